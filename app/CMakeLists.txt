@@ -1,0 +1,1 @@
+# keypose-cli: the command line; keypose: the GUI. Both thin shells over keypose_core.

@@ -1,0 +1,21 @@
+// One entry point for every supported format, chosen by file extension.
+#pragma once
+
+#include "core/formats/limits.h"
+#include "core/model/clip.h"
+
+#include <optional>
+#include <string>
+
+namespace keypose {
+
+struct LoadOptions {
+    std::string asfPath;          // for .amc: explicit skeleton (else findAsfFor)
+    std::optional<double> fps;    // overrides the file's rate (AMC default 120)
+    ParseLimits limits;
+};
+
+// .bvh, or .amc (+ its .asf). Throws ParseError.
+Clip loadClip(const std::string& path, const LoadOptions& options = {});
+
+}  // namespace keypose

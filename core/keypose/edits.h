@@ -1,0 +1,33 @@
+// A person's edits on top of the automatic keyposes. Stored as overrides per frame, so the
+// automatic result can be recomputed (new parameters, new engine) and the edits re-applied.
+#pragma once
+
+#include "core/keypose/analysis.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace keypose {
+
+struct KeyposeEdits {
+    // frame -> true: is a keypose (added), false: is not (removed). Absent: automatic.
+    std::map<int, bool> overrides;
+
+    bool empty() const { return overrides.empty(); }
+    bool operator==(const KeyposeEdits&) const = default;
+};
+
+// The keyposes after edits, time order.
+std::vector<int> applyEdits(const std::vector<int>& automatic, const KeyposeEdits& edits);
+// Sets `frame` to `keypose`; drops the override when it equals the automatic state.
+void setKeypose(KeyposeEdits& edits, const std::vector<int>& automatic, int frame, bool keypose);
+
+// Sidecar file "<clip>.keypose.json" next to the clip.
+std::string sidecarPath(const std::string& clipPath);
+// Writes atomically (temp file + rename). Throws std::runtime_error on I/O failure.
+void saveEdits(const std::string& path, const std::string& clipName, const KeyposeEdits& edits);
+// Missing file: empty edits. Malformed: ParseError.
+KeyposeEdits loadEdits(const std::string& path);
+
+}  // namespace keypose

@@ -1,0 +1,16 @@
+// Correspondence of minima between adjacent scales (METHOD.md step 6, paper Fig. 3).
+#pragma once
+
+#include <span>
+#include <vector>
+
+namespace keypose {
+
+// Monotone, one-to-one matching of `coarse` minima to `fine` minima (both sorted frame lists):
+// the number of matches is maximal (min of the two sizes: a skip costs more than any time
+// difference) and, among those, the total |time difference| is minimal. Dynamic programming,
+// O(n·m). Ties go to the earliest fine index. Returns, per coarse minimum, the index into
+// `fine` it is linked to, or -1 when it is dropped.
+std::vector<int> matchLevels(std::span<const int> fine, std::span<const int> coarse);
+
+}  // namespace keypose

@@ -1,0 +1,38 @@
+// Helpers shared by the core tests: where the real clips are, and how to fail without them.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace keypose::test {
+
+// The shared mocap folder: $KEYPOSE_MOCAP_DIR, else the build's default (../shared/mocap).
+inline std::filesystem::path mocapDir()
+{
+    if (const char* env = std::getenv("KEYPOSE_MOCAP_DIR"); env && *env)
+        return env;
+    return KEYPOSE_DEFAULT_MOCAP_DIR;
+}
+
+inline bool inCi()
+{
+    const char* ci = std::getenv("CI");
+    return ci && std::string(ci) == "true";
+}
+
+inline std::filesystem::path testDataDir() { return KEYPOSE_TEST_DATA_DIR; }
+
+// Path of a real clip, e.g. mocapFile("bvh/07_01.bvh"). Without the data folder the test is
+// skipped locally and fails under CI=true.
+#define KEYPOSE_REQUIRE_MOCAP(relative, var)                                                \
+    const std::filesystem::path var = ::keypose::test::mocapDir() / (relative);             \
+    if (!std::filesystem::exists(var)) {                                                    \
+        if (::keypose::test::inCi())                                                        \
+            FAIL() << "missing real clip " << var << " (CI=true: the data folder is required)"; \
+        GTEST_SKIP() << "missing real clip " << var;                                        \
+    }
+
+}  // namespace keypose::test

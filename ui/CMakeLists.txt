@@ -1,0 +1,1 @@
+# keypose_ui: Qt widgets, models, GL rendering.
