@@ -23,9 +23,14 @@ std::vector<int> applyEdits(const std::vector<int>& automatic, const KeyposeEdit
 // Sets `frame` to `keypose`; drops the override when it equals the automatic state.
 void setKeypose(KeyposeEdits& edits, const std::vector<int>& automatic, int frame, bool keypose);
 
-// Sidecar file "<clip>.keypose.json" next to the clip.
+// Sidecar file "<clip>.keypose.json" next to the clip (docs/formats.md).
 std::string sidecarPath(const std::string& clipPath);
-// Writes atomically (temp file + rename). Throws std::runtime_error on I/O failure.
+// The sidecar's JSON text; `clipName` is recorded so a moved sidecar can be recognised.
+std::string editsToJsonText(const std::string& clipName, const KeyposeEdits& edits);
+// Parses sidecar text; `name` is used in errors. Malformed: ParseError.
+KeyposeEdits editsFromJsonText(const std::string& text, const std::string& name);
+// Writes atomically (temp file + rename), for the CLI; the GUI writes the same text with
+// QSaveFile. Throws std::runtime_error on I/O failure.
 void saveEdits(const std::string& path, const std::string& clipName, const KeyposeEdits& edits);
 // Missing file: empty edits. Malformed: ParseError.
 KeyposeEdits loadEdits(const std::string& path);
