@@ -24,6 +24,9 @@ if(KEYPOSE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)  # GCC 12 false positives in std::string concatenation
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -34,10 +37,10 @@ set(KEYPOSE_MOCAP_DIR "${CMAKE_SOURCE_DIR}/../shared/mocap" CACHE PATH "Shared m
 set(KEYPOSE_REFERENCE_DIR "${CMAKE_SOURCE_DIR}/../shared/reference" CACHE PATH "Reference implementation")
 
 add_subdirectory(core)
-add_subdirectory(app)
 if(KEYPOSE_GUI)
   add_subdirectory(ui)
 endif()
+add_subdirectory(app)
 
 if(KEYPOSE_TESTS)
   enable_testing()

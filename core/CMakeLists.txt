@@ -3,6 +3,22 @@ add_library(keypose_core STATIC
   model/error.cpp
   model/skeleton.cpp
   model/clip.cpp
+  model/demo_clip.cpp
+  kinematics/joint_roles.cpp
+  formats/text_reader.cpp
+  formats/bvh.cpp
+  formats/asf_amc.cpp
+  formats/clip_loader.cpp
+  kinematics/forward_kinematics.cpp
+  keypose/params.cpp
+  keypose/extractor.cpp
+  keypose/edits.cpp
+  io/analysis_json.cpp
+  signal/hp_filter.cpp
+  signal/extrema.cpp
+  signal/scales.cpp
+  keypose/matching.cpp
+  keypose/ward_mojena.cpp
 )
 target_include_directories(keypose_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(keypose_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)

@@ -4,6 +4,14 @@ include(GoogleTest)
 # Core tests: GoogleTest, no Qt. Label "core".
 add_executable(keypose_core_tests
   core/test_main.cpp
+  core/test_hp_filter.cpp
+  core/test_extrema.cpp
+  core/test_scales.cpp
+  core/test_matching.cpp
+  core/test_ward_mojena.cpp
+  core/test_demo_clip.cpp
+  core/test_roles.cpp
+  core/test_extractor.cpp
 )
 target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)
 target_compile_definitions(keypose_core_tests PRIVATE
@@ -13,4 +21,14 @@ gtest_discover_tests(keypose_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT
 
 if(KEYPOSE_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+# GL tests (QtTest under Xvfb): rendering, thumbnails, the 3-D view. Label "gl".
+if(KEYPOSE_GUI)
+  # Qt's imported targets are scoped to the directory that found them (ui/): find them here too.
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Concurrent
+    PrintSupport Test)
+  find_package(QCustomPlotQt6 REQUIRED)
+  add_subdirectory(gl)
+  add_subdirectory(ui)  # Model tests (offscreen, label "ui") and the window test (label "gl")
 endif()

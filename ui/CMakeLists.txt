@@ -1,10 +1,60 @@
 # The Qt side. Two targets with one job each:
 #   keypose_render  GL drawing of skeletons: the 3-D view, offscreen thumbnails, the keypose strip
 #   keypose_ui      models, plots, ranking, undo commands, dialogs, the main window
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Concurrent Test)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Concurrent PrintSupport Test)
 find_package(QCustomPlotQt6 REQUIRED)
 set(CMAKE_AUTOMOC ON)
 
 # ---- keypose_render (owner: rendering) ----
+# Mesh building (render/skeleton_mesh) makes no GL calls; render/skeleton_renderer is the one
+# place that talks to GL, shared by the 3-D view and the offscreen thumbnails.
+add_library(keypose_render STATIC
+  render/gl_format.cpp
+  render/camera.cpp
+  render/skeleton_mesh.cpp
+  render/skeleton_renderer.cpp
+  views/skeleton_view.cpp
+  views/keypose_strip.cpp
+  export/thumbnail_renderer.cpp
+)
+target_link_libraries(keypose_render PUBLIC keypose_core Qt6::Widgets Qt6::OpenGL
+  Qt6::OpenGLWidgets)
+qt_add_resources(keypose_render "keypose_shaders"
+  PREFIX "/shaders"
+  BASE "${PROJECT_SOURCE_DIR}/shaders"
+  FILES
+    ${PROJECT_SOURCE_DIR}/shaders/mesh.vert
+    ${PROJECT_SOURCE_DIR}/shaders/mesh.frag
+    ${PROJECT_SOURCE_DIR}/shaders/grid.vert
+    ${PROJECT_SOURCE_DIR}/shaders/grid.frag
+    ${PROJECT_SOURCE_DIR}/shaders/shadow.vert
+    ${PROJECT_SOURCE_DIR}/shaders/shadow.frag
+    ${PROJECT_SOURCE_DIR}/shaders/background.vert
+    ${PROJECT_SOURCE_DIR}/shaders/background.frag
+)
 
 # ---- keypose_ui (owner: window) ----
+add_library(keypose_ui STATIC
+  models/keypose_document.cpp
+  models/ranking_model.cpp
+  models/keypose_list_export.cpp
+  commands/keypose_commands.cpp
+  views/time_plot.cpp
+  views/speed_plot.cpp
+  views/scale_space_plot.cpp
+  views/descent_plot.cpp
+  views/timeline.cpp
+  views/ranking_view.cpp
+  dialogs/export_dialog.cpp
+  dialogs/settings_dialog.cpp
+  main_window.cpp
+  ${PROJECT_SOURCE_DIR}/resources/keypose.qrc
+)
+set_target_properties(keypose_ui PROPERTIES AUTORCC ON)
+target_link_libraries(keypose_ui PUBLIC keypose_core Qt6::Widgets Qt6::Concurrent
+  QCustomPlotQt6::QCustomPlotQt6)
+# The GL views come from keypose_render; until that target exists the window shows placeholders.
+if(TARGET keypose_render)
+  target_link_libraries(keypose_ui PUBLIC keypose_render)
+  target_compile_definitions(keypose_ui PUBLIC KEYPOSE_HAVE_RENDER=1)
+endif()

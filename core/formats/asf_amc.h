@@ -6,6 +6,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace keypose {
 
@@ -13,8 +14,17 @@ namespace keypose {
 // (its parent's tip), named after the bone, plus "<bone>_End" tips for leaf bones. Channels
 // follow each bone's `dof` list (root: its `order`), values in the AMC's units; the bone's
 // `axis` becomes Skeleton::axes so that local rotation = C·M·Cᵀ.
+// How one AMC line maps to Motion columns: the bone's `dof` list (root: `order`) in file order.
+struct AsfDofMap {
+    std::string bone;           // as named in the AMC ("root" for the root)
+    int joint = -1;             // joint index in AsfSkeleton::skeleton
+    std::vector<int> columns;   // per dof: Motion column, or -1 for an ignored dof (tx/ty/tz/l)
+    std::vector<bool> rotation; // per dof: an angle (converted to degrees when :units angle rad)
+};
+
 struct AsfSkeleton {
     Skeleton skeleton;
+    std::vector<AsfDofMap> dofs;  // root first, then every bone with dofs
     bool degrees = true;        // :units angle
     double lengthScale = 1.0;   // :units length (CMU: 0.45)
     double massScale = 1.0;

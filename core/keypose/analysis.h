@@ -36,6 +36,9 @@ struct ScaleLevel {
     std::vector<int> minima;     // file frames of the minima of F[V, hz]
     std::vector<double> u;       // speed descent at each minimum
     std::vector<int> candidate;  // index into Analysis::candidates owning each minimum, or -1
+    // Samples from either end over which the trend is distorted by the boundary (≈ 0.9/f s).
+    // Minima there are kept, as in the paper; the GUI shades the zone (docs/method.md).
+    int edgeZone = 0;
 };
 
 struct Clustering {
@@ -59,6 +62,8 @@ struct Analysis {
     int frames = 0;              // frames in the file
     int firstFrame = 0;          // first used frame (after an excluded lead-in)
     int lastFrame = 0;           // last used frame (before an excluded lead-out)
+    int leadIn = 0;              // frames excluded at the start (inserted rest pose)
+    int leadOut = 0;             // frames excluded at the end
     std::string frameConvention;
     RoleMap roles;
     std::vector<std::string> roleJoints;  // joint name per role, for output

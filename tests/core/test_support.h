@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -24,6 +25,16 @@ inline bool inCi()
 }
 
 inline std::filesystem::path testDataDir() { return KEYPOSE_TEST_DATA_DIR; }
+
+// A GoogleTest-safe name (letters, digits, '_') from a clip path: "bvh/07_01.bvh" -> "07_01".
+inline std::string testName(const std::string& path)
+{
+    std::string out = std::filesystem::path(path).stem().string();
+    for (char& c : out)
+        if (!std::isalnum(static_cast<unsigned char>(c)))
+            c = '_';
+    return out;
+}
 
 // Path of a real clip, e.g. mocapFile("bvh/07_01.bvh"). Without the data folder the test is
 // skipped locally and fails under CI=true.

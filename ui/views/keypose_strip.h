@@ -18,6 +18,9 @@ public:
     void setClip(const Clip* clip);                   // borrowed
     void setKeyposes(const std::vector<int>& frames); // re-renders only frames not cached
     void setCurrentFrame(int frame);                  // highlights the nearest keypose at/before
+    QSize sizeHint() const override;
+    // False when offscreen GL is unavailable and placeholders are drawn instead.
+    bool thumbnailsAvailable() const;
 
 signals:
     void frameClicked(int frame);
@@ -25,6 +28,7 @@ signals:
 protected:
     void paintEvent(QPaintEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;  // scrolls horizontally when thumbnails overflow
 
 private:
     struct Impl;

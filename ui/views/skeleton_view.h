@@ -4,6 +4,7 @@
 
 #include "core/model/clip.h"
 
+#include <QMatrix4x4>
 #include <QOpenGLWidget>
 #include <memory>
 #include <vector>
@@ -24,6 +25,14 @@ public:
     void setFollowRoot(bool on);
     bool ghostsVisible() const;
     bool followRoot() const;
+    int frame() const;
+
+    // The camera, for "same camera as the view" exports (ThumbnailOptions::viewMatrix/fovY).
+    QMatrix4x4 viewMatrix() const;
+    float fovYDegrees() const;
+    // Orbit/zoom by program (tests, keyboard shortcuts): degrees and wheel steps.
+    void orbitBy(float yawDegrees, float pitchDegrees);
+    void zoomBy(float wheelSteps);
 
 public slots:
     void frameSkeleton();  // fit the camera to the whole motion's extent
@@ -38,6 +47,7 @@ protected:
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;  // frame the whole motion
 
 private:
     struct Impl;

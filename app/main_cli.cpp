@@ -1,0 +1,84 @@
+// keypose-cli: the command line, a thin shell over keypose_core (and keypose_render for thumbnails).
+#include "app/analyze_command.h"
+#include "core/kinematics/joint_roles.h"
+#include "core/model/error.h"
+
+#ifdef KEYPOSE_HAVE_THUMBNAILS
+#include "app/thumbnails_command.h"
+#endif
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"Keypose: adaptive keypose extraction from motion-capture clips"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "keypose-cli 0.1.0");
+
+    keypose::cli::AnalyzeOptions analyze;
+    std::vector<std::string> params;
+    std::string mapFile;
+
+    auto addCommon = [&](CLI::App* cmd) {
+        cmd->add_option("--param", params,
+                        "Method parameter NAME=VALUE (fc fmax fmin rf k leadin leadout height_norm fps map.ROLE)");
+        cmd->add_option("--asf", analyze.load.asfPath, "Skeleton for .amc clips (default: <subject>.asf beside it)");
+        cmd->add_option("--map", mapFile, "Joint-role mapping file: lines 'ROLE = JOINT'");
+    };
+
+    CLI::App* an = app.add_subcommand("analyze", "Find the keyposes of one or more clips");
+    an->add_option("clips", analyze.clips, "BVH or AMC clips")->required()->check(CLI::ExistingFile);
+    an->add_option("--json", analyze.jsonPath, "Write the analysis as JSON to FILE ('-' = stdout)");
+    an->add_option("--csv", analyze.csvPath, "Write the keyposes as CSV to FILE");
+    an->add_flag("--full", analyze.full, "JSON also holds V and every scale's minima and u");
+    an->add_option("--jobs,-j", analyze.jobs, "Clips analysed in parallel (default: one per core)")
+        ->check(CLI::Range(1, 256));
+    an->add_flag("!--no-progress", analyze.progress, "No progress bar");
+    addCommon(an);
+
+#ifdef KEYPOSE_HAVE_THUMBNAILS
+    std::string thumbClip, outDir, size = "320x320";
+    bool sheet = false;
+    CLI::App* th = app.add_subcommand("thumbnails", "Render the keyposes of a clip as PNG images");
+    th->add_option("clip", thumbClip, "BVH or AMC clip")->required()->check(CLI::ExistingFile);
+    th->add_option("--out", outDir, "Output folder")->required();
+    th->add_option("--size", size, "Image size WxH")->capture_default_str();
+    th->add_flag("--sheet", sheet, "Also write DIR/sheet.png, a contact sheet of all keyposes");
+    addCommon(th);
+#endif
+
+    CLI11_PARSE(app, argc, argv);
+
+    try {
+        for (const std::string& p : params) {
+            const auto eq = p.find('=');
+            if (eq == std::string::npos || eq == 0)
+                throw keypose::AnalysisError("--param expects NAME=VALUE, got '" + p + "'");
+            analyze.params.set(p.substr(0, eq), p.substr(eq + 1));
+        }
+        if (!mapFile.empty())
+            for (const auto& [role, joint] : keypose::loadRoleMapping(mapFile))
+                analyze.params.roleMap[role] = joint;
+        if (analyze.params.fps > 0)
+            analyze.load.fps = analyze.params.fps;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "keypose-cli: error: %s\n", e.what());
+        return 2;
+    }
+
+    if (an->parsed())
+        return keypose::cli::runAnalyze(analyze);
+#ifdef KEYPOSE_HAVE_THUMBNAILS
+    if (th->parsed()) {
+        int w = 0, h = 0;
+        if (std::sscanf(size.c_str(), "%dx%d", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) {
+            std::fprintf(stderr, "keypose-cli: error: --size expects WxH between 16 and 8192, got '%s'\n",
+                         size.c_str());
+            return 2;
+        }
+        return runThumbnailsCommand(thumbClip, outDir, w, h, sheet, analyze.load, analyze.params);
+    }
+#endif
+    return 0;
+}

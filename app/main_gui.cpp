@@ -1,0 +1,97 @@
+// keypose: the desktop app. `keypose CLIP` opens a clip; with no argument the built-in demo walk.
+// --screenshot FILE grabs the window once the clip is drawn (for docs and visual checks).
+#include "ui/main_window.h"
+
+#ifdef KEYPOSE_HAVE_RENDER
+#include "ui/render/gl_format.h"
+#endif
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QFileInfo>
+#include <QTimer>
+#include <cstdio>
+
+int main(int argc, char** argv)
+{
+#ifdef KEYPOSE_HAVE_RENDER
+    keypose::ui::setDefaultSurfaceFormat();
+#endif
+    // The 3-D view and the offscreen thumbnail renderer share GL resources.
+    QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("Keypose"));
+    QApplication::setApplicationName(QStringLiteral("keypose"));
+    QApplication::setApplicationDisplayName(QStringLiteral("Keypose"));
+    QApplication::setApplicationVersion(QStringLiteral(KEYPOSE_VERSION));
+    QApplication::setDesktopFileName(QStringLiteral("keypose"));
+    QApplication::setWindowIcon(QIcon(QStringLiteral(":/keypose/keypose.svg")));
+
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("Browse a motion-capture clip and its automatically extracted keyposes."));
+    parser.addHelpOption();
+    parser.addVersionOption();
+    parser.addPositionalArgument(QStringLiteral("clip"),
+                                 QStringLiteral("A .bvh or .amc file (default: the demo walk)."),
+                                 QStringLiteral("[clip]"));
+    QCommandLineOption asf(QStringLiteral("asf"), QStringLiteral("Skeleton for an .amc clip."),
+                           QStringLiteral("file"));
+    QCommandLineOption screenshot(QStringLiteral("screenshot"),
+                                  QStringLiteral("Save a picture of the window and quit."),
+                                  QStringLiteral("png"));
+    QCommandLineOption size(QStringLiteral("size"), QStringLiteral("Window size, WxH."),
+                            QStringLiteral("WxH"));
+    QCommandLineOption frame(QStringLiteral("frame"), QStringLiteral("Start at this frame."),
+                             QStringLiteral("n"));
+    QCommandLineOption select(QStringLiteral("select"),
+                              QStringLiteral("Select this ranking row (1 = strongest)."),
+                              QStringLiteral("rank"));
+    parser.addOptions({asf, screenshot, size, frame, select});
+    parser.process(app);
+
+    keypose::ui::MainWindow window;
+    if (parser.isSet(size)) {
+        const QStringList wh = parser.value(size).split('x');
+        if (wh.size() == 2)
+            window.resize(wh[0].toInt(), wh[1].toInt());
+    }
+    const bool shooting = parser.isSet(screenshot);
+    if (shooting)
+        window.setInteractive(false);
+    window.show();
+
+    QObject::connect(&window, &keypose::ui::MainWindow::clipReady, &window, [&] {
+        if (parser.isSet(select)) {
+            const int row = parser.value(select).toInt() - 1;
+            window.rankingView()->selectRow(row);
+        }
+        if (parser.isSet(frame))
+            window.seekFrame(parser.value(frame).toInt());
+    });
+    if (shooting) {
+        const QString file = parser.value(screenshot);
+        auto shoot = [&window, file] {
+            // Let the plots' queued replots and the strip's thumbnails land first.
+            QTimer::singleShot(1200, &window, [&window, file] {
+                const bool ok = window.grab().save(file);
+                std::fprintf(ok ? stdout : stderr, "%s %s\n", ok ? "wrote" : "could not write",
+                             qPrintable(file));
+                QApplication::exit(ok ? 0 : 1);
+            });
+        };
+        QObject::connect(&window, &keypose::ui::MainWindow::firstFrameDrawn, &window, shoot);
+        QObject::connect(&window, &keypose::ui::MainWindow::loadFailed, &window,
+                         [](const QString& message) {
+                             std::fprintf(stderr, "%s\n", qPrintable(message));
+                             QApplication::exit(2);
+                         });
+    }
+
+    const QStringList args = parser.positionalArguments();
+    if (args.isEmpty())
+        window.openDemo();
+    else
+        window.openClip(QFileInfo(args.first()).absoluteFilePath(), parser.value(asf));
+    return app.exec();
+}

@@ -1,0 +1,19 @@
+// `keypose-cli thumbnails`: render a clip's keyposes (with the user's saved edits) to PNGs.
+#pragma once
+
+#include "core/formats/clip_loader.h"
+#include "core/keypose/params.h"
+
+#include <string>
+
+namespace keypose {
+
+// Loads `clipPath`, analyses it, applies the sidecar edits if any, and writes
+// "<clipbase>_<frame>.png" (and "sheet.png" with `sheet`) of width x height into `outDir`.
+// Creates a QGuiApplication if none exists. Errors go to stderr as "file:line: message";
+// returns 0 on success, 1 on failure.
+int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir, int width,
+                         int height, bool sheet, const LoadOptions& loadOptions,
+                         const Params& params);
+
+}  // namespace keypose

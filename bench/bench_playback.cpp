@@ -1,0 +1,97 @@
+// Playback speed of the 3-D view: a SkeletonView at 1600x1000 on a long real clip, stepping
+// frames as fast as it can for ~5 s with ghosts on. Not a timed test; prints the figures.
+//   xvfb-run -a -s "-screen 0 1600x1000x24" build/bench/keypose_bench_playback [clip]
+#include "core/formats/clip_loader.h"
+#include "ui/render/gl_format.h"
+#include "ui/views/skeleton_view.h"
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QTimer>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace {
+const auto kProcessStart = std::chrono::steady_clock::now();
+
+double sinceStartMs()
+{
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                     kProcessStart)
+        .count();
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    keypose::ui::setDefaultSurfaceFormat();
+    QApplication app(argc, argv);
+    std::string path;
+    if (argc > 1) {
+        path = argv[1];
+    } else {
+        const char* dir = std::getenv("KEYPOSE_MOCAP_DIR");
+        path = std::string(dir && *dir ? dir : KEYPOSE_DEFAULT_MOCAP_DIR) + "/bvh/13_10.bvh";
+    }
+    keypose::Clip clip;
+    try {
+        clip = keypose::loadClip(path);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 1;
+    }
+    const int frames = clip.motion.frameCount();
+    // Ghosts at one frame in 100 (a busy clip's worth of keyposes).
+    std::vector<int> ghosts;
+    for (int f = 50; f < frames; f += 100)
+        ghosts.push_back(f);
+
+    keypose::ui::SkeletonView view;
+    view.resize(1600, 1000);
+    view.setClip(&clip);
+    view.setKeyposeFrames(ghosts);
+    view.setGhostsVisible(true);
+
+    double firstDrawMs = -1;
+    std::vector<double> frameMs;
+    QElapsedTimer run, step;
+    int frame = 0;
+    QObject::connect(&view, &keypose::ui::SkeletonView::frameDrawn, [&] {
+        if (firstDrawMs < 0) {
+            firstDrawMs = sinceStartMs();
+            run.start();
+            step.start();
+        } else {
+            frameMs.push_back(step.nsecsElapsed() / 1e6);
+            step.restart();
+        }
+        if (run.elapsed() > 5000) {
+            QTimer::singleShot(0, &app, &QApplication::quit);
+            return;
+        }
+        frame = (frame + 1) % frames;
+        view.setFrame(frame);  // schedules the next paint
+    });
+    view.show();
+    app.exec();
+    if (frameMs.empty()) {
+        std::fprintf(stderr, "no frame drawn\n");
+        return 1;
+    }
+    std::vector<double> sorted = frameMs;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    const double p95 = sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)];
+    std::printf("clip %s: %d frames, %d joints, %zu ghosts, view %dx%d (dpr %.1f)\n",
+                clip.name().c_str(), frames, clip.skeleton.jointCount(), ghosts.size(),
+                view.width(), view.height(), view.devicePixelRatioF());
+    std::printf("time to first frameDrawn: %.0f ms from process start\n", firstDrawMs);
+    std::printf("frames drawn: %zu in %.1f s\n", frameMs.size() + 1, run.elapsed() / 1000.0);
+    std::printf("median frame time %.2f ms (%.1f frames/s), p95 %.2f ms\n", median,
+                1000.0 / median, p95);
+    return 0;
+}

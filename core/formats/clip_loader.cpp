@@ -1,0 +1,37 @@
+#include "core/formats/clip_loader.h"
+
+#include "core/formats/asf_amc.h"
+#include "core/formats/bvh.h"
+
+#include <cmath>
+#include <filesystem>
+
+namespace keypose {
+
+Clip loadClip(const std::string& path, const LoadOptions& options)
+{
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (options.fps && !(std::isfinite(*options.fps) && *options.fps > 0))
+        throw ParseError(path, 0, 0,
+                         "expected a frame rate > 0, found " + std::to_string(*options.fps));
+    if (ext == ".bvh") {
+        Clip clip = loadBvh(path, options.limits);
+        if (options.fps)
+            clip.motion.frameTime = 1.0 / *options.fps;
+        return clip;
+    }
+    if (ext == ".amc") {
+        const std::string asf = options.asfPath.empty() ? findAsfFor(path) : options.asfPath;
+        return loadAsfAmc(asf, path, options.fps.value_or(120.0), options.limits);
+    }
+    if (ext == ".asf")
+        throw ParseError(path, 0, 0,
+                         "expected a motion file (.bvh or .amc), found a skeleton (.asf); open "
+                         "the .amc and give this file as its skeleton");
+    throw ParseError(path, 0, 0,
+                     "expected a .bvh or .amc file, found extension '" + ext + "'");
+}
+
+}  // namespace keypose

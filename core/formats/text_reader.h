@@ -1,0 +1,193 @@
+// Internal to the format readers: a byte reader over in-memory text or a file read in chunks,
+// tracking line and column, with locale-independent numbers (std::from_chars). One code path for
+// both sources, so parseBvh(text) and loadBvh(path) share the same tokenizer.
+#pragma once
+
+#include "core/model/error.h"
+
+#include <charconv>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace keypose::detail {
+
+class TextReader {
+public:
+    // Longest token accepted. A refill keeps at least this many bytes ahead of the cursor, so a
+    // token is never split across two chunks.
+    static constexpr std::size_t kMaxToken = 4096;
+
+    // Reads `text` in place (no copy).
+    TextReader(std::string_view text, std::string name);
+    // Reads `file` (of `size` bytes) in chunks of `chunkBytes`; the file stays open by the caller.
+    TextReader(std::FILE* file, std::int64_t size, std::string name,
+               std::size_t chunkBytes = 1 << 20);
+
+    const std::string& name() const { return m_name; }
+    int line() const { return m_line; }
+    int column() const { return static_cast<int>(offset() - m_lineStart) + 1; }
+    // Bytes from the start of the input to the cursor, and from the cursor to the end.
+    std::int64_t offset() const { return m_base + (m_p - m_bufStart); }
+    std::int64_t bytesLeft() const { return m_size - offset(); }
+
+    // Spaces, tabs, form feeds (not line ends).
+    void skipBlanks()
+    {
+        for (;;) {
+            if (m_p == m_end && !refill())
+                return;
+            const char c = *m_p;
+            if (c == ' ' || c == '\t' || c == '\f' || c == '\v')
+                ++m_p;
+            else
+                return;
+        }
+    }
+    // Blanks and line ends (LF, CRLF or a lone CR each count as one line).
+    void skipWhitespace()
+    {
+        for (;;) {
+            skipBlanks();
+            if (!skipLineEnd())
+                return;
+        }
+    }
+    // At end of input or at a line end (call after skipBlanks).
+    bool atLineEnd()
+    {
+        if (m_p == m_end && !refill())
+            return true;
+        return *m_p == '\n' || *m_p == '\r';
+    }
+    bool atEof()
+    {
+        return m_p == m_end && !refill();
+    }
+    // Consumes one line end if the cursor is on one.
+    bool skipLineEnd()
+    {
+        if (m_p == m_end && !refill())
+            return false;
+        if (*m_p == '\n') {
+            ++m_p;
+        } else if (*m_p == '\r') {
+            ++m_p;
+            if ((m_p != m_end || refill()) && *m_p == '\n')
+                ++m_p;
+        } else {
+            return false;
+        }
+        ++m_line;
+        m_lineStart = offset();
+        return true;
+    }
+    // Skips to the start of the next line (or the end of input).
+    void skipRestOfLine()
+    {
+        for (;;) {
+            if (m_p == m_end && !refill())
+                return;
+            if (*m_p == '\n' || *m_p == '\r') {
+                skipLineEnd();
+                return;
+            }
+            ++m_p;
+        }
+    }
+    // The next run of non-whitespace bytes (empty at a line end or end of input); the view is
+    // valid until the next call on the reader. tokenLine()/tokenColumn() locate it.
+    std::string_view token()
+    {
+        if (static_cast<std::size_t>(m_end - m_p) < kMaxToken && !m_eof)
+            refill();
+        m_tokLine = m_line;
+        m_tokColumn = column();
+        const char* q = m_p;
+        while (q != m_end && !isSpace(*q))
+            ++q;
+        if (q == m_end && !m_eof && static_cast<std::size_t>(q - m_p) >= kMaxToken)
+            fail(m_tokLine, m_tokColumn, "expected a token of at most " +
+                                             std::to_string(kMaxToken) + " bytes, found a longer one");
+        const std::string_view tok(m_p, static_cast<std::size_t>(q - m_p));
+        m_p = q;
+        return tok;
+    }
+    int tokenLine() const { return m_tokLine; }
+    int tokenColumn() const { return m_tokColumn; }
+
+    // Parses a whole token as a finite number; throws ParseError naming `what` otherwise.
+    double number(std::string_view tok, const char* what) const
+    {
+        double v = 0.0;
+        if (!toDouble(tok, v))
+            fail(m_tokLine, m_tokColumn,
+                 std::string("expected ") + what + ", found " + quote(tok));
+        if (!(v - v == 0.0))  // NaN or infinity
+            fail(m_tokLine, m_tokColumn,
+                 std::string("expected a finite number for ") + what + ", found " + quote(tok));
+        return v;
+    }
+    // from_chars in the C locale; also accepts a leading '+'. False unless the whole token parses.
+    static bool toDouble(std::string_view tok, double& v)
+    {
+        const char* b = tok.data();
+        const char* e = b + tok.size();
+        if (b != e && *b == '+')
+            ++b;
+        if (b == e)
+            return false;
+        const auto r = std::from_chars(b, e, v);
+        return r.ec == std::errc() && r.ptr == e;
+    }
+    static bool toInt(std::string_view tok, std::int64_t& v)
+    {
+        const char* b = tok.data();
+        const char* e = b + tok.size();
+        if (b != e && *b == '+')
+            ++b;
+        if (b == e)
+            return false;
+        const auto r = std::from_chars(b, e, v);
+        return r.ec == std::errc() && r.ptr == e;
+    }
+
+    [[noreturn]] void fail(int line, int column, const std::string& message) const
+    {
+        throw ParseError(m_name, line, column, message);
+    }
+    [[noreturn]] void failHere(const std::string& message) const
+    {
+        throw ParseError(m_name, m_line, column(), message);
+    }
+
+    // "'tok'" for messages: at most 40 bytes, non-printable bytes as '?'; "end of file" if empty.
+    static std::string quote(std::string_view tok, const char* emptyAs = "end of file");
+    static bool isSpace(char c)
+    {
+        return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+    }
+
+private:
+    // Moves the unread bytes to the front of the buffer and reads more. False at end of input
+    // with nothing left unread.
+    bool refill();
+
+    std::string m_name;
+    std::FILE* m_file = nullptr;
+    std::string m_buf;
+    std::size_t m_chunk = 0;
+    const char* m_bufStart = nullptr;
+    const char* m_p = nullptr;
+    const char* m_end = nullptr;
+    bool m_eof = true;
+    std::int64_t m_base = 0;  // input offset of m_bufStart
+    std::int64_t m_size = 0;
+    std::int64_t m_lineStart = 0;
+    int m_line = 1;
+    int m_tokLine = 1;
+    int m_tokColumn = 1;
+};
+
+}  // namespace keypose::detail

@@ -1,0 +1,443 @@
+#include "core/keypose/extractor.h"
+
+#include "core/keypose/matching.h"
+#include "core/keypose/ward_mojena.h"
+#include "core/kinematics/forward_kinematics.h"
+#include "core/signal/extrema.h"
+#include "core/signal/hp_filter.h"
+#include "core/signal/scales.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+namespace keypose {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0)
+{
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string fmt(double v, int precision = 3)
+{
+    std::ostringstream s;
+    s.precision(precision);
+    s << v;
+    return s.str();
+}
+
+// Joints whose positions the method needs: the 16 principal joints, the pelvis, and their
+// ancestors (FK of a joint needs its parent chain). Fingers, eyes, thumbs are skipped.
+std::vector<bool> neededJoints(const Skeleton& skeleton, const RoleMap& roles)
+{
+    std::vector<bool> needed(skeleton.jointCount(), false);
+    auto mark = [&](int j) {
+        for (; j >= 0 && !needed[j]; j = skeleton.parents[j])
+            needed[j] = true;
+    };
+    for (int j : roles.joints)
+        mark(j);
+    mark(roles.pelvis);
+    return needed;
+}
+
+// Principal-joint positions of one frame in the pelvis frame: R_rootᵀ (p − root_pos) (Eq. 1).
+void localPositions(const Pose& pose, const RoleMap& roles, double scale, double* out48)
+{
+    const Eigen::Vector3d& root = pose.positions[roles.pelvis];
+    const Eigen::Matrix3d& rootRot = pose.rotations[roles.pelvis];
+    for (int r = 0; r < kRoleCount; ++r) {
+        const Eigen::Vector3d local = rootRot.transpose() * (pose.positions[roles.joints[r]] - root);
+        for (int a = 0; a < 3; ++a)
+            out48[3 * r + a] = local[a] * scale;
+    }
+}
+
+// Raw speed of the principal joints (no filter, no height), for the lead-in test.
+std::vector<double> rawSpeed(const Clip& clip, const RoleMap& roles, int first, int count)
+{
+    Pose pose;
+    std::vector<double> prev(3 * kRoleCount), cur(3 * kRoleCount), out;
+    for (int i = 0; i < count; ++i) {
+        computePose(clip.skeleton, clip.motion.values.row(first + i).data(), pose);
+        localPositions(pose, roles, 1.0, cur.data());
+        if (i > 0) {
+            double s = 0;
+            for (int c = 0; c < 3 * kRoleCount; ++c)
+                s += (cur[c] - prev[c]) * (cur[c] - prev[c]);
+            out.push_back(std::sqrt(s));
+        }
+        std::swap(prev, cur);
+    }
+    return out;
+}
+
+// A rest pose inserted before (or after) the capture shows as a speed spike in the first (last)
+// few samples, far above the clip's median. Criterion of the reference implementation:
+// spike = max(r0, r1, r2) > 5 × median; the excluded frames run up to the first sample whose
+// speed is back under 2 × median (at most 30). `r` is ordered from the clip's end inwards.
+int trimFromSpike(const std::vector<double>& r)
+{
+    constexpr double kSpike = 5.0;
+    constexpr double kSettle = 2.0;
+    constexpr int kMaxTrim = 30;
+    if (r.size() < 20)
+        return 0;
+    std::vector<double> sorted = r;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    double median = sorted[sorted.size() / 2];
+    if (sorted.size() % 2 == 0) {  // numpy's median: mean of the two middle values
+        const double lowerMid = *std::max_element(sorted.begin(), sorted.begin() + sorted.size() / 2);
+        median = 0.5 * (median + lowerMid);
+    }
+    if (!(std::max({r[0], r[1], r[2]}) > kSpike * median))
+        return 0;
+    int k = 0;
+    while (k < std::min<int>(static_cast<int>(r.size()), kMaxTrim) && r[k] > kSettle * median)
+        ++k;
+    return k;
+}
+
+std::vector<int> offsetFrames(const std::vector<int>& samples, int offset)
+{
+    std::vector<int> out(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i)
+        out[i] = samples[i] + offset;
+    return out;
+}
+
+}  // namespace
+
+double restBodyHeight(const Skeleton& skeleton, const RoleMap& roles)
+{
+    // Feet to head top in the rest pose, Y up (the reference's rest_height): top = highest point
+    // of the head's subtree (its End Site, or the eyes' in the Daz layout), bottom = lowest point
+    // of the ankles' subtrees. A rest pose that is not upright (Bandai Namco bones lie along
+    // local X) falls back to the skeleton path length head top → pelvis → foot end.
+    const Pose rest = restPose(skeleton);
+    const int n = skeleton.jointCount();
+    auto subtree = [&](int root) {
+        std::vector<int> out;
+        for (int j = root; j < n; ++j) {
+            int a = j;
+            while (a >= 0 && a != root)
+                a = skeleton.parents[a];
+            if (a == root)
+                out.push_back(j);
+        }
+        return out;
+    };
+    const std::vector<int> top = subtree(roles.joints[static_cast<int>(Role::Head)]);
+    std::vector<int> low = subtree(roles.joints[static_cast<int>(Role::LAnkle)]);
+    const std::vector<int> lowR = subtree(roles.joints[static_cast<int>(Role::RAnkle)]);
+    low.insert(low.end(), lowR.begin(), lowR.end());
+
+    Eigen::Vector3d lo = rest.positions[0], hi = rest.positions[0];
+    for (const auto& p : rest.positions) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector3d extent = hi - lo;
+    if (extent.y() >= 0.5 * extent.maxCoeff()) {
+        double topY = -1e300, lowY = 1e300;
+        for (int j : top)
+            topY = std::max(topY, rest.positions[j].y());
+        for (int j : low)
+            lowY = std::min(lowY, rest.positions[j].y());
+        return topY - lowY;
+    }
+    auto pathLength = [&](int j) {
+        double len = 0;
+        for (; j > 0; j = skeleton.parents[j])
+            len += skeleton.offsets[j].norm();
+        return len;
+    };
+    double topLen = 0, lowLen = 0;
+    for (int j : top)
+        topLen = std::max(topLen, pathLength(j));
+    for (int j : low)
+        lowLen = std::max(lowLen, pathLength(j));
+    return topLen + lowLen - 2 * pathLength(roles.pelvis);
+}
+
+LeadTrim detectLeadTrim(const Clip& clip, const RoleMap& roles)
+{
+    constexpr int kWindow = 600;  // frames examined at each end
+    const int frames = clip.motion.frameCount();
+    const int count = std::min(frames, kWindow);
+    LeadTrim trim;
+    if (count < 21)
+        return trim;
+    trim.leadIn = trimFromSpike(rawSpeed(clip, roles, 0, count));
+    std::vector<double> tail = rawSpeed(clip, roles, frames - count, count);
+    std::reverse(tail.begin(), tail.end());
+    trim.leadOut = trimFromSpike(tail);
+    return trim;
+}
+
+Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int first, int last,
+                                     double height)
+{
+    const int n = last - first + 1;
+    Eigen::MatrixXd series(n, 3 * kRoleCount);
+    const std::vector<bool> needed = neededJoints(clip.skeleton, roles);
+    // FK only over the joints the method needs: a skeleton restricted to them keeps the
+    // parent-before-child order, so computePose runs unchanged on it.
+    Skeleton reduced;
+    std::vector<int> newIndex(clip.skeleton.jointCount(), -1);
+    std::vector<int> columns;  // source column of each reduced channel
+    for (int j = 0; j < clip.skeleton.jointCount(); ++j) {
+        if (!needed[j])
+            continue;
+        const int parent = clip.skeleton.parents[j] >= 0 ? newIndex[clip.skeleton.parents[j]] : -1;
+        newIndex[j] = reduced.addJoint(clip.skeleton.names[j], parent, clip.skeleton.offsets[j],
+                                       clip.skeleton.channels[j], clip.skeleton.endSite[j]);
+        reduced.axes.back() = clip.skeleton.axes[j];
+        for (size_t c = 0; c < clip.skeleton.channels[j].size(); ++c)
+            columns.push_back(clip.skeleton.firstChannel[j] + static_cast<int>(c));
+    }
+    RoleMap local = roles;
+    for (int& j : local.joints)
+        j = newIndex[j];
+    local.pelvis = newIndex[roles.pelvis];
+
+    const double scale = height > 0 ? 1.0 / height : 1.0;
+    Pose pose;
+    std::vector<float> row(columns.size());
+    double buffer[3 * kRoleCount];
+    for (int i = 0; i < n; ++i) {
+        const float* src = clip.motion.values.row(first + i).data();
+        for (size_t c = 0; c < columns.size(); ++c)
+            row[c] = src[columns[c]];
+        computePose(reduced, row.data(), pose);
+        localPositions(pose, local, scale, buffer);
+        for (int c = 0; c < 3 * kRoleCount; ++c)
+            series(i, c) = buffer[c];
+    }
+    return series;
+}
+
+Analysis analyze(const Clip& clip, const Params& paramsIn)
+{
+    const auto t0 = Clock::now();
+    paramsIn.validate();
+    Analysis out;
+    out.params = paramsIn;
+    const Params& p = out.params;
+    out.clip = clip.name();
+    out.frames = clip.motion.frameCount();
+    out.fps = p.fps > 0 ? p.fps : clip.motion.fps();
+    const double dt = 1.0 / out.fps;
+    out.warnings = clip.warnings;
+    out.frameConvention =
+        "0-based frame index of the file's motion rows; speed sample n (between used frames n and "
+        "n+1) is reported as frame first_frame + n";
+
+    out.roles = findRoles(clip.skeleton, p.roleMap);
+    for (int j : out.roles.joints)
+        out.roleJoints.push_back(clip.skeleton.names[j]);
+    for (const auto& note : out.roles.notes)
+        out.warnings.push_back({"role-stand-in", note, 0});
+    out.bodyHeight = restBodyHeight(clip.skeleton, out.roles);
+    if (!(out.bodyHeight > 0) || !std::isfinite(out.bodyHeight))
+        throw AnalysisError(out.clip + ": the rest pose has no height (head not above the feet)");
+
+    // Inserted rest pose at either end (METHOD.md, "What real clips do").
+    LeadTrim trim;
+    if (p.leadIn < 0 || p.leadOut < 0) {
+        const LeadTrim detected = detectLeadTrim(clip, out.roles);
+        trim.leadIn = p.leadIn < 0 ? detected.leadIn : p.leadIn;
+        trim.leadOut = p.leadOut < 0 ? detected.leadOut : p.leadOut;
+    } else {
+        trim = {p.leadIn, p.leadOut};
+    }
+    if (trim.leadIn + trim.leadOut > out.frames - 2) {
+        out.warnings.push_back({"trim-ignored",
+                                "lead-in/out of " + std::to_string(trim.leadIn + trim.leadOut) +
+                                    " frames would leave too few frames; nothing excluded",
+                                0});
+        trim = {};
+    }
+    out.leadIn = trim.leadIn;
+    out.leadOut = trim.leadOut;
+    if (trim.leadIn > 0)
+        out.warnings.push_back(
+            {"leadin-excluded",
+             "excluded frames 0–" + std::to_string(trim.leadIn - 1) +
+                 " (inserted rest pose" + (trim.leadIn > 1 ? " and blend" : "") +
+                 "); frames keep the file's numbering",
+             0});
+    if (trim.leadOut > 0)
+        out.warnings.push_back({"leadout-excluded",
+                                "excluded the last " + std::to_string(trim.leadOut) +
+                                    " frame(s) (rest pose at the end)",
+                                0});
+    out.firstFrame = trim.leadIn;
+    out.lastFrame = out.frames - 1 - trim.leadOut;
+    const int used = out.lastFrame - out.firstFrame + 1;
+    if (used < 4) {
+        out.warnings.push_back({"too-short", "the clip has fewer than 4 frames: no keyposes", 0});
+        out.lastFrame = std::max(out.lastFrame, out.firstFrame - 1);
+        out.timings.total = msSince(t0);
+        return out;
+    }
+
+    // Steps 1–3: principal joints in the pelvis frame / height, low-pass, speed (Eqs. 1–3).
+    auto t = Clock::now();
+    Eigen::MatrixXd series = principalJointSeries(
+        clip, out.roles, out.firstFrame, out.lastFrame, p.heightNormalise ? out.bodyHeight : 0.0);
+    out.timings.kinematics = msSince(t);
+
+    t = Clock::now();
+    if (p.fc * dt >= 0.5)
+        out.warnings.push_back({"lowpass-skipped",
+                                "position low-pass skipped: fc = " + fmt(p.fc) +
+                                    " Hz is at or above the Nyquist frequency " + fmt(0.5 / dt) + " Hz",
+                                0});
+    else
+        hpLowPassColumns(series, p.fc, dt);
+    out.speed.resize(used - 1);
+    for (int n = 0; n + 1 < used; ++n)
+        out.speed[n] = (series.row(n + 1) - series.row(n)).norm() / dt;
+    series = Eigen::MatrixXd();  // the hour-long case: free 48 × N doubles before the bank
+
+    // Step 4: candidates.
+    const std::vector<int> candidateSamples = localMinima({out.speed.data(), size_t(out.speed.size())});
+    const int nc = static_cast<int>(candidateSamples.size());
+    out.candidates.resize(nc);
+    for (int c = 0; c < nc; ++c)
+        out.candidates[c].frame = candidateSamples[c] + out.firstFrame;
+
+    // Step 5: the filter bank; u_i(m) = |F[V,f_i](m) − F[V,f_i/2](m)| (Eq. 4).
+    const std::vector<double> hz = scaleList(p.fmax, p.fmin, p.rf);
+    std::vector<double> fine(out.speed.size()), half(out.speed.size());
+    bool warnedNyquist = false;
+    auto lowPass = [&](std::vector<double>& y, double f) {
+        std::copy(out.speed.data(), out.speed.data() + out.speed.size(), y.begin());
+        if (f * dt >= 0.5) {
+            if (!warnedNyquist)
+                out.warnings.push_back({"scale-above-nyquist",
+                                        "scales at or above the Nyquist frequency " + fmt(0.5 / dt) +
+                                            " Hz are used unfiltered",
+                                        0});
+            warnedNyquist = true;
+            return;
+        }
+        hpLowPass(y, f, dt);
+    };
+    std::vector<std::vector<int>> levelSamples(hz.size());
+    out.scales.resize(hz.size());
+    for (size_t i = 0; i < hz.size(); ++i) {
+        lowPass(fine, hz[i]);
+        lowPass(half, hz[i] / 2);
+        ScaleLevel& level = out.scales[i];
+        level.hz = hz[i];
+        level.edgeZone = static_cast<int>(std::ceil(0.9 / hz[i] / dt));
+        levelSamples[i] = localMinima(fine);
+        level.minima = offsetFrames(levelSamples[i], out.firstFrame);
+        level.u.resize(levelSamples[i].size());
+        for (size_t m = 0; m < levelSamples[i].size(); ++m)
+            level.u[m] = std::abs(fine[levelSamples[i][m]] - half[levelSamples[i][m]]);
+    }
+    out.timings.filter = msSince(t);
+
+    // Steps 6–7: chains down the scales and intensities U(c) = Σ_i u_i(chain_i(c)).
+    t = Clock::now();
+    std::vector<int> previous = candidateSamples;
+    std::vector<int> previousOwner(nc);
+    std::iota(previousOwner.begin(), previousOwner.end(), 0);
+    for (size_t i = 0; i < hz.size(); ++i) {
+        ScaleLevel& level = out.scales[i];
+        const std::vector<int> link = matchLevels(previous, levelSamples[i]);
+        level.candidate.assign(link.size(), -1);
+        for (size_t m = 0; m < link.size(); ++m) {
+            if (link[m] < 0 || previousOwner[link[m]] < 0)
+                continue;
+            const int owner = previousOwner[link[m]];
+            level.candidate[m] = owner;
+            Candidate& c = out.candidates[owner];
+            c.intensity += level.u[m];
+            c.chain.push_back({static_cast<int>(i) + 1, level.hz, level.minima[m], level.u[m]});
+        }
+        previous = levelSamples[i];
+        previousOwner = level.candidate;
+    }
+    out.timings.matching = msSince(t);
+
+    // Steps 8–9: Ward + Mojena; delete the cluster holding the lowest intensity.
+    t = Clock::now();
+    std::vector<double> intensity(nc);
+    for (int c = 0; c < nc; ++c)
+        intensity[c] = out.candidates[c].intensity;
+    const WardMojena wm = wardMojena(intensity, p.k);
+    Clustering& cl = out.clustering;
+    cl.fusionLevels = wm.fusionLevels;
+    cl.threshold = wm.threshold;
+    cl.count = wm.clusters;
+    cl.stopStage = wm.stopStage;
+    cl.note = wm.note;
+    cl.sizes.assign(wm.clusters, 0);
+    cl.means.assign(wm.clusters, 0.0);
+    for (int c = 0; c < nc; ++c) {
+        out.candidates[c].cluster = wm.labels[c];
+        cl.sizes[wm.labels[c]] += 1;
+        cl.means[wm.labels[c]] += intensity[c];
+    }
+    for (int k = 0; k < wm.clusters; ++k)
+        cl.means[k] /= std::max(1, cl.sizes[k]);
+    if (nc == 0) {
+        out.warnings.push_back({"no-candidates", "the speed curve has no local minimum", 0});
+    } else if (wm.clusters <= 1) {
+        for (auto& c : out.candidates)
+            c.keypose = c.intensity > 0;
+        out.warnings.push_back(
+            {"one-cluster",
+             "only one cluster (" + (wm.note.empty() ? std::string("no fusion level exceeds Mojena's bound") : wm.note) +
+                 "): every candidate with U > 0 is kept",
+             0});
+    } else {
+        const int lowest = static_cast<int>(std::min_element(intensity.begin(), intensity.end()) -
+                                            intensity.begin());
+        cl.deletedCluster = wm.labels[lowest];
+        for (auto& c : out.candidates)
+            c.keypose = c.cluster != cl.deletedCluster;
+    }
+    // Ranks: descending intensity, ties by earlier frame.
+    std::vector<int> order(nc);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return intensity[a] > intensity[b]; });
+    for (int r = 0; r < nc; ++r)
+        out.candidates[order[r]].rank = r + 1;
+    for (const auto& c : out.candidates)
+        if (c.keypose)
+            out.keyposes.push_back(c.frame);
+    out.timings.clustering = msSince(t);
+    out.timings.total = msSince(t0);
+    return out;
+}
+
+Eigen::VectorXd Analysis::filteredSpeed(double hz) const
+{
+    Eigen::VectorXd y = speed;
+    if (y.size() >= 3 && hz / fps < 0.5)
+        hpLowPass({y.data(), size_t(y.size())}, hz, 1.0 / fps);
+    return y;
+}
+
+std::vector<int> Analysis::ranking() const
+{
+    std::vector<int> order(candidates.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return candidates[a].rank < candidates[b].rank; });
+    return order;
+}
+
+}  // namespace keypose

@@ -1,0 +1,188 @@
+// Forward kinematics against the Python reference (bvh.py / asfamc.py forward_kinematics) on
+// real clips, to 1e-9 relative; plus conventions checked on hand-made skeletons.
+#include "core/formats/asf_amc.h"
+#include "core/formats/bvh.h"
+#include "core/kinematics/forward_kinematics.h"
+#include "tests/core/test_support.h"
+
+#include <Eigen/Geometry>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <unistd.h>
+
+namespace keypose {
+namespace {
+
+std::filesystem::path referenceDir()
+{
+    if (const char* env = std::getenv("KEYPOSE_REFERENCE_DIR"); env && *env)
+        return env;
+    return KEYPOSE_DEFAULT_REFERENCE_DIR;
+}
+
+struct RefPoint {
+    int frame;
+    std::string name;
+    Eigen::Vector3d p;
+};
+
+// Runs tests/scripts/fk_reference.py; false (with the reason) when python/numpy/the reference
+// are missing.
+bool runReference(const std::vector<std::string>& args, const std::vector<int>& frames,
+                  std::vector<RefPoint>& out, std::string& why)
+{
+    const std::filesystem::path script = test::testDataDir() / ".." / "scripts" / "fk_reference.py";
+    const std::filesystem::path outFile =
+        std::filesystem::temp_directory_path() /
+        ("keypose_fk_" + std::to_string(::getpid()) + "_" + std::to_string(out.size()) + ".txt");
+    std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + referenceDir().string() + "'";
+    for (const auto& a : args)
+        cmd += " '" + a + "'";
+    cmd += " '" + outFile.string() + "'";
+    for (int f : frames)
+        cmd += " " + std::to_string(f);
+    const int rc = std::system(cmd.c_str());
+    if (rc != 0) {
+        why = "reference FK failed (rc " + std::to_string(rc) + "): " + cmd;
+        return false;
+    }
+    std::ifstream in(outFile);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::istringstream ss(line);
+        ss.imbue(std::locale::classic());
+        RefPoint r;
+        ss >> r.frame >> r.name >> r.p.x() >> r.p.y() >> r.p.z();
+        out.push_back(r);
+    }
+    std::filesystem::remove(outFile);
+    return !out.empty();
+}
+
+void compareWithReference(const Clip& clip, const std::vector<std::string>& args,
+                          const std::vector<int>& frames)
+{
+    std::vector<RefPoint> ref;
+    std::string why;
+    if (!runReference(args, frames, ref, why)) {
+        if (test::inCi())
+            FAIL() << why << " (CI=true: python3 with numpy/scipy is required)";
+        GTEST_SKIP() << why;
+    }
+    ASSERT_EQ(ref.size(), frames.size() * clip.skeleton.jointCount());
+    double scale = 1.0;
+    for (const auto& r : ref)
+        scale = std::max(scale, r.p.cwiseAbs().maxCoeff());
+    double worst = 0.0;
+    Pose pose;
+    std::size_t k = 0;
+    for (int f : frames) {
+        computePose(clip.skeleton, clip.motion.values.row(f).data(), pose);
+        for (int j = 0; j < clip.skeleton.jointCount(); ++j, ++k) {
+            ASSERT_EQ(ref[k].frame, f);
+            ASSERT_EQ(ref[k].name, clip.skeleton.names[j]);
+            worst = std::max(worst, (pose.positions[j] - ref[k].p).cwiseAbs().maxCoeff() / scale);
+        }
+    }
+    EXPECT_LT(worst, 1e-9) << clip.name() << ": worst relative difference " << worst;
+    RecordProperty("worst_relative_difference_" + clip.name(), std::to_string(worst));
+}
+
+TEST(Kinematics, MatchesPythonReferenceOnRealBvhClips)
+{
+    for (const char* rel : {"bvh/07_01.bvh", "bvh/131_01.bvh", "bvh/05_20.bvh",
+                            "bvh-other/bandainamco_dataset-1_walk_normal_001.bvh"}) {
+        SCOPED_TRACE(rel);
+        KEYPOSE_REQUIRE_MOCAP(rel, path);
+        const Clip clip = loadBvh(path.string());
+        const int n = clip.motion.frameCount();
+        compareWithReference(clip, {path.string()}, {0, 1, n / 3, n / 2, n - 1});
+    }
+}
+
+TEST(Kinematics, MatchesPythonReferenceOnAsfAmc)
+{
+    for (const auto& [asfRel, amcRel] : std::vector<std::pair<std::string, std::string>>{
+             {"asf-amc/07.asf", "asf-amc/07_02.amc"}, {"asf-amc/93.asf", "asf-amc/93_04.amc"}}) {
+        SCOPED_TRACE(amcRel);
+        KEYPOSE_REQUIRE_MOCAP(asfRel, asf);
+        KEYPOSE_REQUIRE_MOCAP(amcRel, amc);
+        const Clip clip = loadAsfAmc(asf.string(), amc.string());
+        const int n = clip.motion.frameCount();
+        compareWithReference(clip, {amc.string(), asf.string()}, {0, 7, n / 2, n - 1});
+    }
+}
+
+Skeleton chain()
+{
+    Skeleton s;
+    s.addJoint("root", -1, {1, 2, 3},
+               {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+                Channel::Xrotation});
+    s.addJoint("arm", 0, {0, 10, 0}, {Channel::Yrotation});
+    s.addJoint("arm_End", 1, {5, 0, 0}, {}, true);
+    return s;
+}
+
+TEST(Kinematics, ComposesRotationsIntrinsicallyInFileOrder)
+{
+    const Skeleton s = chain();
+    const float v[] = {4, 5, 6, 90, 90, 90};
+    Pose pose;
+    computePose(s, v, pose);
+    const double d = 3.14159265358979323846 / 2;
+    const Eigen::Matrix3d rz = Eigen::AngleAxisd(d, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d rx = Eigen::AngleAxisd(d, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d ry = Eigen::AngleAxisd(d, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    // Position channels replace the offset (1,2,3) -> (4,5,6).
+    EXPECT_TRUE(pose.positions[0].isApprox(Eigen::Vector3d(4, 5, 6)));
+    EXPECT_TRUE(pose.rotations[0].isApprox(rz * rx));
+    EXPECT_TRUE(pose.positions[1].isApprox(Eigen::Vector3d(4, 5, 6) + rz * rx * Eigen::Vector3d(0, 10, 0)));
+    EXPECT_TRUE(pose.rotations[2].isApprox(rz * rx * ry));
+    EXPECT_TRUE(pose.positions[2].isApprox(pose.positions[1] + rz * rx * ry * Eigen::Vector3d(5, 0, 0)));
+}
+
+TEST(Kinematics, AxisFrameConjugatesTheLocalRotation)
+{
+    Skeleton s = chain();
+    const Eigen::Matrix3d c = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    s.axes[1] = c;
+    const float v[] = {0, 0, 0, 0, 0, 40};
+    Pose pose;
+    computePose(s, v, pose);
+    const Eigen::Matrix3d m = Eigen::AngleAxisd(40 * 3.14159265358979323846 / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    EXPECT_TRUE(pose.rotations[1].isApprox(c * m * c.transpose(), 1e-12));
+}
+
+TEST(Kinematics, RestPoseIsTheOffsetsAndReusingThePoseKeepsItsStorage)
+{
+    const Skeleton s = chain();
+    const Pose rest = restPose(s);
+    EXPECT_EQ(rest.positions[0], Eigen::Vector3d(1, 2, 3));
+    EXPECT_EQ(rest.positions[1], Eigen::Vector3d(1, 12, 3));
+    EXPECT_EQ(rest.positions[2], Eigen::Vector3d(6, 12, 3));
+    Pose pose;
+    const float a[] = {0, 0, 0, 10, 20, 30};
+    computePose(s, a, pose);
+    const auto* positions = pose.positions.data();
+    const auto* rotations = pose.rotations.data();
+    computePose(s, a, pose);
+    EXPECT_EQ(pose.positions.data(), positions);
+    EXPECT_EQ(pose.rotations.data(), rotations);
+}
+
+TEST(Kinematics, PoseAtChecksTheFrame)
+{
+    Clip clip;
+    clip.skeleton = chain();
+    clip.motion.values = ChannelMatrix::Zero(2, 6);
+    clip.motion.values(1, 0) = 7;
+    EXPECT_DOUBLE_EQ(poseAt(clip, 1).positions[0].x(), 7.0);
+    EXPECT_THROW(poseAt(clip, 2), std::out_of_range);
+    EXPECT_THROW(poseAt(clip, -1), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace keypose

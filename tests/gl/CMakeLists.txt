@@ -1,0 +1,15 @@
+# GL tests: QtTest with a real GL context. They need an X server (xvfb-run -a -s "-screen 0
+# 1600x1000x24"); QT_QPA_PLATFORM=offscreen cannot create a GL context on this machine.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Test)
+set(CMAKE_AUTOMOC ON)
+add_executable(keypose_gl_tests test_render.cpp)
+target_link_libraries(keypose_gl_tests PRIVATE keypose_render Qt6::Test)
+if(TARGET keypose_thumbnails_cmd)
+  target_link_libraries(keypose_gl_tests PRIVATE keypose_thumbnails_cmd)
+  target_compile_definitions(keypose_gl_tests PRIVATE KEYPOSE_HAVE_THUMBNAILS_CMD=1)
+endif()
+target_compile_definitions(keypose_gl_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
+  KEYPOSE_GL_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/reference")
+add_test(NAME keypose_gl_tests COMMAND keypose_gl_tests)
+set_tests_properties(keypose_gl_tests PROPERTIES LABELS gl TIMEOUT 300)

@@ -1,0 +1,312 @@
+// GL rendering tests: a reference image, PNG export, the interactive view, degenerate clips.
+// Run under Xvfb. Regenerate the reference image with KEYPOSE_UPDATE_REFERENCE=1.
+#include "core/formats/clip_loader.h"
+#include "core/model/demo_clip.h"
+#include "ui/export/thumbnail_renderer.h"
+#include "ui/render/gl_format.h"
+#include "ui/views/keypose_strip.h"
+#include "ui/views/skeleton_view.h"
+
+#ifdef KEYPOSE_HAVE_THUMBNAILS_CMD
+#include "app/thumbnails_command.h"
+#endif
+
+#include <QApplication>
+#include <QDir>
+#include <QMouseEvent>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <cmath>
+#include <filesystem>
+
+using namespace keypose;
+using namespace keypose::ui;
+
+namespace {
+
+QString mocapDir()
+{
+    const QByteArray env = qgetenv("KEYPOSE_MOCAP_DIR");
+    return env.isEmpty() ? QString::fromUtf8(KEYPOSE_DEFAULT_MOCAP_DIR) : QString::fromUtf8(env);
+}
+
+bool inCi() { return qgetenv("CI") == "true"; }
+
+// Skips locally and fails under CI=true when the shared clips are missing.
+#define REQUIRE_MOCAP(relative, var)                                                        \
+    const QString var = mocapDir() + QStringLiteral("/") + QStringLiteral(relative);       \
+    if (!QFileInfo::exists(var)) {                                                          \
+        if (inCi())                                                                         \
+            QFAIL(qPrintable(QStringLiteral("missing real clip ") + var));                  \
+        QSKIP(qPrintable(QStringLiteral("missing real clip ") + var));                      \
+    }
+
+double variance(const QImage& image)
+{
+    double sum = 0, sum2 = 0;
+    const int n = image.width() * image.height();
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const double g = qGray(image.pixel(x, y));
+            sum += g;
+            sum2 += g * g;
+        }
+    const double mean = sum / n;
+    return sum2 / n - mean * mean;
+}
+
+struct Difference {
+    double meanAbs = 0;         // per channel, 0..255
+    double fractionDiffering = 0;  // pixels with any channel off by more than 24
+};
+
+Difference compare(const QImage& a, const QImage& b)
+{
+    Difference d;
+    const QImage x = a.convertToFormat(QImage::Format_ARGB32);
+    const QImage y = b.convertToFormat(QImage::Format_ARGB32);
+    if (x.size() != y.size())
+        return {255, 1};
+    double total = 0;
+    int differing = 0;
+    for (int r = 0; r < x.height(); ++r)
+        for (int c = 0; c < x.width(); ++c) {
+            const QRgb p = x.pixel(c, r), q = y.pixel(c, r);
+            const int dr = std::abs(qRed(p) - qRed(q)), dg = std::abs(qGreen(p) - qGreen(q)),
+                      db = std::abs(qBlue(p) - qBlue(q));
+            total += dr + dg + db;
+            differing += std::max({dr, dg, db}) > 24;
+        }
+    const double n = double(x.width()) * x.height();
+    d.meanAbs = total / (3 * n);
+    d.fractionDiffering = differing / n;
+    return d;
+}
+
+QImage grabAfterDraw(SkeletonView& view)
+{
+    QSignalSpy spy(&view, &SkeletonView::frameDrawn);
+    view.update();
+    if (!spy.wait(5000))
+        return {};
+    return view.grabFramebuffer();
+}
+
+}  // namespace
+
+class GlTests : public QObject {
+    Q_OBJECT
+private slots:
+    void renderMatchesReference();
+    void exportWritesPngs();
+    void viewDrawsAndInteracts();
+    void degenerateClips();
+    void stripRendersThumbnails();
+    void thumbnailsCommand();
+};
+
+void GlTests::renderMatchesReference()
+{
+    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    const Clip clip = loadClip(path.toStdString());
+    ThumbnailRenderer renderer;
+    ThumbnailOptions options;
+    options.size = QSize(256, 256);
+    options.sideView = true;
+    const QImage image = renderer.render(clip, 120, options);
+    QCOMPARE(image.size(), QSize(256, 256));
+    const QString reference = QStringLiteral(KEYPOSE_GL_REFERENCE_DIR) + "/07_01_f120_side.png";
+    if (qgetenv("KEYPOSE_UPDATE_REFERENCE") == "1") {
+        QVERIFY(image.save(reference));
+        qInfo("wrote %s", qPrintable(reference));
+    }
+    const QImage expected(reference);
+    QVERIFY2(!expected.isNull(), qPrintable("no reference image " + reference +
+                                            " (run with KEYPOSE_UPDATE_REFERENCE=1)"));
+    const Difference d = compare(image, expected);
+    qInfo("reference difference: mean %.3f per channel, %.3f%% pixels differ",
+          d.meanAbs, 100 * d.fractionDiffering);
+    // Tolerance for rasteriser differences (another Mesa version, another MSAA pattern).
+    QVERIFY2(d.meanAbs < 2.0, qPrintable(QString::number(d.meanAbs)));
+    QVERIFY2(d.fractionDiffering < 0.02, qPrintable(QString::number(d.fractionDiffering)));
+    // The reference is not blank: a skeleton is drawn on the background.
+    QVERIFY(variance(image) > 20.0);
+    // A different frame must not pass the same comparison.
+    const Difference other = compare(renderer.render(clip, 200, options), expected);
+    QVERIFY(other.fractionDiffering > 0.01);
+}
+
+void GlTests::exportWritesPngs()
+{
+    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    const Clip clip = loadClip(path.toStdString());
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    ThumbnailOptions options;
+    options.size = QSize(200, 160);
+    const std::vector<int> frames = {56, 120, 186, 249};
+    const QStringList files = exportThumbnails(clip, frames, dir.path(), options, true);
+    QCOMPARE(files.size(), 5);
+    QVERIFY(QFileInfo::exists(dir.filePath("07_01_056.png")));
+    QVERIFY(QFileInfo::exists(dir.filePath("07_01_249.png")));
+    QVERIFY(QFileInfo::exists(dir.filePath("sheet.png")));
+    std::vector<QImage> images;
+    for (int i = 0; i < 4; ++i) {
+        QImage image(files[i]);
+        QCOMPARE(image.size(), QSize(200, 160));
+        QVERIFY2(variance(image) > 20.0, qPrintable(files[i]));
+        images.push_back(image);
+    }
+    for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+            QVERIFY2(compare(images[i], images[j]).fractionDiffering > 0.005,
+                     qPrintable(files[i] + " vs " + files[j]));
+    const QImage sheet(dir.filePath("sheet.png"));
+    QVERIFY(sheet.width() >= 2 * 200 && sheet.height() >= 2 * 160);
+    QVERIFY(variance(sheet) > 20.0);
+    if (qEnvironmentVariableIsSet("KEYPOSE_KEEP_RENDERS")) {
+        const QString keep = qEnvironmentVariable("KEYPOSE_KEEP_RENDERS");
+        QDir().mkpath(keep);
+        for (const QString& f : files)
+            QFile::copy(f, keep + "/" + QFileInfo(f).fileName());
+    }
+}
+
+void GlTests::viewDrawsAndInteracts()
+{
+    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    const Clip clip = loadClip(path.toStdString());
+    SkeletonView view;
+    view.resize(480, 360);
+    view.setClip(&clip);
+    view.setKeyposeFrames({56, 120, 186, 249});
+    view.setFrame(120);
+    QSignalSpy drawn(&view, &SkeletonView::frameDrawn);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    QVERIFY(drawn.count() > 0 || drawn.wait(5000));
+    view.frameSkeleton();
+    const QImage a = grabAfterDraw(view);
+    QVERIFY(!a.isNull());
+    QVERIFY(variance(a) > 20.0);
+
+    // Left drag orbits.
+    const QPointF p0(200, 180), p1(320, 150);
+    QMouseEvent press(QEvent::MouseButtonPress, p0, view.mapToGlobal(p0), Qt::LeftButton,
+                      Qt::LeftButton, Qt::NoModifier);
+    QMouseEvent move(QEvent::MouseMove, p1, view.mapToGlobal(p1), Qt::NoButton, Qt::LeftButton,
+                     Qt::NoModifier);
+    QCoreApplication::sendEvent(&view, &press);
+    const QMatrix4x4 before = view.viewMatrix();
+    QCoreApplication::sendEvent(&view, &move);
+    QVERIFY(!qFuzzyCompare(before, view.viewMatrix()));
+    const QImage b = grabAfterDraw(view);
+    QVERIFY(compare(a, b).fractionDiffering > 0.01);
+
+    // Wheel zooms in.
+    QWheelEvent wheel(QPointF(240, 180), view.mapToGlobal(QPointF(240, 180)), QPoint(),
+                      QPoint(0, 360), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QCoreApplication::sendEvent(&view, &wheel);
+    const QImage c = grabAfterDraw(view);
+    QVERIFY(compare(b, c).fractionDiffering > 0.01);
+
+    // Ghosts toggle changes the picture; follow-root keeps working.
+    view.setGhostsVisible(false);
+    const QImage noGhosts = grabAfterDraw(view);
+    QVERIFY(compare(c, noGhosts).fractionDiffering > 0.001);
+    view.setFollowRoot(true);
+    view.setFrame(300);
+    QVERIFY(!grabAfterDraw(view).isNull());
+    if (qEnvironmentVariableIsSet("KEYPOSE_KEEP_RENDERS")) {
+        const QString keep = qEnvironmentVariable("KEYPOSE_KEEP_RENDERS");
+        a.save(keep + "/view_a.png");
+        c.save(keep + "/view_zoomed.png");
+    }
+}
+
+void GlTests::degenerateClips()
+{
+    SkeletonView view;
+    view.resize(320, 240);
+    view.setClip(nullptr);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    QVERIFY(!grabAfterDraw(view).isNull());
+    view.setFrame(10);
+    view.setKeyposeFrames({0, 5});
+    view.frameSkeleton();
+    QVERIFY(!grabAfterDraw(view).isNull());
+
+    const Clip one = makeDemoClip(1.0 / 120.0);
+    QCOMPARE(one.motion.frameCount(), 1);
+    view.setClip(&one);
+    view.setKeyposeFrames({0, 3, -1});
+    view.setFrame(5);
+    QCOMPARE(view.frame(), 0);
+    const QImage image = grabAfterDraw(view);
+    QVERIFY(variance(image) > 5.0);
+
+    Clip empty = one;
+    empty.motion.values.resize(0, empty.skeleton.channelCount());
+    view.setClip(&empty);
+    QVERIFY(!grabAfterDraw(view).isNull());
+    view.setClip(nullptr);
+    QVERIFY(!grabAfterDraw(view).isNull());
+
+    ThumbnailRenderer renderer;
+    QCOMPARE(renderer.render(one, 0, {}).size(), QSize(320, 320));
+    QCOMPARE(renderer.render(empty, 0, {}).size(), QSize(320, 320));
+    QCOMPARE(renderer.render(Clip{}, 0, {}).size(), QSize(320, 320));
+}
+
+void GlTests::stripRendersThumbnails()
+{
+    const Clip demo = makeDemoClip(3.0);
+    KeyposeStrip strip;
+    strip.resize(300, strip.sizeHint().height());
+    strip.setClip(&demo);
+    strip.setKeyposes({66, 0, 132, 198, 264, 330});
+    QVERIFY(strip.thumbnailsAvailable());
+    strip.setCurrentFrame(140);
+    strip.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&strip));
+    const QImage shot = strip.grab().toImage();
+    QVERIFY(variance(shot) > 20.0);
+    QSignalSpy clicked(&strip, &KeyposeStrip::frameClicked);
+    QTest::mouseClick(&strip, Qt::LeftButton, Qt::NoModifier, QPoint(10, 20));
+    QCOMPARE(clicked.count(), 1);
+    QCOMPARE(clicked.at(0).at(0).toInt(), 0);
+    strip.setClip(nullptr);
+    strip.setKeyposes({1, 2});
+    strip.grab();
+}
+
+void GlTests::thumbnailsCommand()
+{
+#ifdef KEYPOSE_HAVE_THUMBNAILS_CMD
+    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    QTemporaryDir dir;
+    const int rc = runThumbnailsCommand(path.toStdString(), dir.path().toStdString(), 128, 128,
+                                        true, LoadOptions{}, Params{});
+    QCOMPARE(rc, 0);
+    const QStringList pngs = QDir(dir.path()).entryList({"07_01_*.png"});
+    QVERIFY2(pngs.size() >= 2, qPrintable(pngs.join(',')));
+    QVERIFY(QFileInfo::exists(dir.filePath("sheet.png")));
+    QVERIFY(runThumbnailsCommand(dir.filePath("missing.bvh").toStdString(),
+                                 dir.path().toStdString(), 128, 128, false, LoadOptions{},
+                                 Params{}) != 0);
+#else
+    QSKIP("keypose_thumbnails_cmd not built");
+#endif
+}
+
+int main(int argc, char** argv)
+{
+    setDefaultSurfaceFormat();
+    QApplication app(argc, argv);
+    GlTests tests;
+    return QTest::qExec(&tests, argc, argv);
+}
+
+#include "test_render.moc"

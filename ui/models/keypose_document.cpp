@@ -1,0 +1,83 @@
+#include "ui/models/keypose_document.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace keypose::ui {
+
+namespace {
+const std::vector<int> kNoFrames;
+}
+
+KeyposeDocument::KeyposeDocument(QObject* parent) : QObject(parent), m_undo(this) {}
+
+void KeyposeDocument::reset(std::shared_ptr<const Analysis> analysis, KeyposeEdits edits)
+{
+    m_undo.clear();
+    m_analysis = std::move(analysis);
+    m_edits = std::move(edits);
+    refresh();
+    emit analysisChanged();
+    emit editsChanged();
+}
+
+void KeyposeDocument::setAnalysis(std::shared_ptr<const Analysis> analysis)
+{
+    m_analysis = std::move(analysis);
+    refresh();
+    emit analysisChanged();
+    emit editsChanged();
+}
+
+const std::vector<int>& KeyposeDocument::automaticKeyposes() const
+{
+    return m_analysis ? m_analysis->keyposes : kNoFrames;
+}
+
+int KeyposeDocument::candidateAt(int frame) const
+{
+    auto it = std::lower_bound(m_candidateFrames.begin(), m_candidateFrames.end(), frame);
+    if (it == m_candidateFrames.end() || *it != frame)
+        return -1;
+    return m_candidateIndex[it - m_candidateFrames.begin()];
+}
+
+std::vector<int> KeyposeDocument::manualKeyposes() const
+{
+    std::vector<int> out;
+    for (int frame : m_keyposes)
+        if (candidateAt(frame) < 0)
+            out.push_back(frame);
+    return out;
+}
+
+void KeyposeDocument::setEdits(const KeyposeEdits& edits)
+{
+    if (edits == m_edits)
+        return;
+    m_edits = edits;
+    m_keyposes = applyEdits(automaticKeyposes(), m_edits);
+    m_keyposeSet = std::set<int>(m_keyposes.begin(), m_keyposes.end());
+    emit editsChanged();
+}
+
+void KeyposeDocument::refresh()
+{
+    m_candidateFrames.clear();
+    m_candidateIndex.clear();
+    if (m_analysis) {
+        const auto& candidates = m_analysis->candidates;
+        std::vector<int> order(candidates.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(),
+                  [&](int a, int b) { return candidates[a].frame < candidates[b].frame; });
+        for (int i : order) {
+            m_candidateFrames.push_back(candidates[i].frame);
+            m_candidateIndex.push_back(i);
+        }
+    }
+    m_keyposes = applyEdits(automaticKeyposes(), m_edits);
+    m_keyposeSet = std::set<int>(m_keyposes.begin(), m_keyposes.end());
+}
+
+}  // namespace keypose::ui

@@ -1,0 +1,59 @@
+// The open clip's analysis plus the person's keypose edits, and the undo stack that changes them.
+// Every view reads keyposes from here; only undo commands call setEdits().
+#pragma once
+
+#include "core/keypose/analysis.h"
+#include "core/keypose/edits.h"
+
+#include <QObject>
+#include <QUndoStack>
+#include <memory>
+#include <set>
+#include <vector>
+
+namespace keypose::ui {
+
+class KeyposeDocument : public QObject {
+    Q_OBJECT
+public:
+    explicit KeyposeDocument(QObject* parent = nullptr);
+
+    // A new clip: replaces analysis and edits and clears the undo history.
+    void reset(std::shared_ptr<const Analysis> analysis, KeyposeEdits edits = {});
+    // Same clip, new parameters: the edits (per-frame overrides) and the undo history are kept.
+    void setAnalysis(std::shared_ptr<const Analysis> analysis);
+
+    const Analysis* analysis() const { return m_analysis.get(); }
+    std::shared_ptr<const Analysis> sharedAnalysis() const { return m_analysis; }
+    const KeyposeEdits& edits() const { return m_edits; }
+    const std::vector<int>& automaticKeyposes() const;
+    // Keyposes after edits, time order (cached).
+    const std::vector<int>& keyposes() const { return m_keyposes; }
+    bool isKeypose(int frame) const { return m_keyposeSet.count(frame) != 0; }
+    // Index into analysis()->candidates of the candidate at `frame`, or -1 (manual keypose).
+    int candidateAt(int frame) const;
+    // Keyposes that are not candidates (added by hand at an arbitrary frame), time order.
+    std::vector<int> manualKeyposes() const;
+
+    QUndoStack* undoStack() { return &m_undo; }
+
+    // Used by the undo commands.
+    void setEdits(const KeyposeEdits& edits);
+
+signals:
+    void analysisChanged();
+    void editsChanged();
+
+private:
+    void refresh();
+
+    std::shared_ptr<const Analysis> m_analysis;
+    KeyposeEdits m_edits;
+    std::vector<int> m_keyposes;
+    std::set<int> m_keyposeSet;
+    std::vector<int> m_candidateFrames;  // sorted, parallel to m_candidateIndex
+    std::vector<int> m_candidateIndex;
+    QUndoStack m_undo;
+};
+
+}  // namespace keypose::ui

@@ -1,0 +1,12 @@
+// The OpenGL surface format every GL surface of the app uses (3.3 core, depth, MSAA 4x).
+#pragma once
+
+#include <QSurfaceFormat>
+
+namespace keypose::ui {
+
+QSurfaceFormat surfaceFormat();
+// Call before constructing the QApplication (GUI main, GL tests, benchmarks).
+void setDefaultSurfaceFormat();
+
+}  // namespace keypose::ui

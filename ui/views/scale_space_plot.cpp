@@ -1,0 +1,219 @@
+#include "ui/views/scale_space_plot.h"
+
+#include "ui/models/keypose_document.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace keypose::ui {
+
+// Draws every chain in one pass: ~20 candidates × up to 72 links would be too many QCPCurves.
+class ChainPlottable : public QCPAbstractPlottable {
+public:
+    struct Chain {
+        int candidate = -1;
+        QVector<QPointF> points;  // (time s, f Hz)
+        QVector<double> u;
+        bool keypose = false;
+    };
+
+    ChainPlottable(QCPAxis* key, QCPAxis* value) : QCPAbstractPlottable(key, value)
+    {
+        setSelectable(QCP::stNone);
+    }
+
+    QVector<Chain> chains;
+    QVector<QPointF> orphans;  // minima no candidate owns
+    QCPColorGradient gradient = viridisGradient();
+    QCPRange uRange{0.0, 1.0};
+    int selected = -1;
+
+    double selectTest(const QPointF&, bool, QVariant*) const override { return -1.0; }
+    QCPRange getKeyRange(bool& found, QCP::SignDomain) const override
+    {
+        QCPRange r;
+        found = false;
+        for (const Chain& c : chains)
+            for (const QPointF& p : c.points) {
+                if (!found)
+                    r = QCPRange(p.x(), p.x()), found = true;
+                r.expand(p.x());
+            }
+        return r;
+    }
+    QCPRange getValueRange(bool& found, QCP::SignDomain, const QCPRange&) const override
+    {
+        found = !chains.isEmpty();
+        return QCPRange(0.2, 8.0);
+    }
+
+    int nearest(const QPointF& pos, double pixels) const
+    {
+        int best = -1;
+        double bestDist = pixels * pixels;
+        for (const Chain& c : chains)
+            for (const QPointF& p : c.points) {
+                const QPointF px = coordsToPixels(p.x(), p.y());
+                const double d = QPointF::dotProduct(px - pos, px - pos);
+                if (d <= bestDist)
+                    bestDist = d, best = c.candidate;
+            }
+        return best;
+    }
+
+protected:
+    void draw(QCPPainter* painter) override
+    {
+        painter->setRenderHint(QPainter::Antialiasing, true);
+        const QColor text = parentPlot()->palette().color(QPalette::Text);
+        QColor faint = text;
+        faint.setAlphaF(0.25);
+        painter->setPen(Qt::NoPen);
+        painter->setBrush(faint);
+        for (const QPointF& p : orphans)
+            painter->drawEllipse(coordsToPixels(p.x(), p.y()), 1.2, 1.2);
+
+        // Order: plain chains, then keyposes, then the selected one, so emphasis is on top.
+        auto drawChain = [&](const Chain& c) {
+            const bool isSelected = c.candidate == selected;
+            const double width = c.keypose ? 4.5 : 1.8;
+            QVector<QPointF> px(c.points.size());
+            for (int i = 0; i < c.points.size(); ++i)
+                px[i] = coordsToPixels(c.points[i].x(), c.points[i].y());
+            if (isSelected) {
+                painter->setPen(QPen(selectedColour(), width + 5, Qt::SolidLine, Qt::RoundCap,
+                                     Qt::RoundJoin));
+                painter->drawPolyline(px.constData(), px.size());
+            } else if (c.keypose) {
+                painter->setPen(QPen(keyposeColour(), width + 3, Qt::SolidLine, Qt::RoundCap,
+                                     Qt::RoundJoin));
+                painter->drawPolyline(px.constData(), px.size());
+            }
+            if (px.size() == 1) {
+                painter->setPen(Qt::NoPen);
+                painter->setBrush(QColor(gradient.color(c.u[0], uRange)));
+                painter->drawEllipse(px[0], width, width);
+                return;
+            }
+            for (int i = 0; i + 1 < px.size(); ++i) {
+                const double u = 0.5 * (c.u[i] + c.u[i + 1]);
+                painter->setPen(QPen(QColor(gradient.color(u, uRange)), width, Qt::SolidLine,
+                                     Qt::FlatCap, Qt::RoundJoin));
+                painter->drawLine(px[i], px[i + 1]);
+            }
+        };
+        for (const Chain& c : chains)
+            if (!c.keypose && c.candidate != selected)
+                drawChain(c);
+        for (const Chain& c : chains)
+            if (c.keypose && c.candidate != selected)
+                drawChain(c);
+        for (const Chain& c : chains)
+            if (c.candidate == selected)
+                drawChain(c);
+    }
+    void drawLegendIcon(QCPPainter*, const QRectF&) const override {}
+};
+
+ScaleSpacePlot::ScaleSpacePlot(KeyposeDocument* document, QWidget* parent)
+    : TimePlot(parent), m_document(document)
+{
+    xAxis->setLabel(tr("time [s]"));
+    yAxis->setLabel(tr("scale f [Hz]"));
+    yAxis->setScaleType(QCPAxis::stLogarithmic);
+    QSharedPointer<QCPAxisTickerText> ticker(new QCPAxisTickerText);
+    for (double f : {0.2, 0.5, 1.0, 2.0, 4.0, 8.0})
+        ticker->addTick(f, QString::number(f));
+    yAxis->setTicker(ticker);
+    yAxis->setSubTicks(false);
+    yAxis->setRange(0.18, 9.0);
+
+    m_chains = new ChainPlottable(xAxis, yAxis);
+    m_chains->removeFromLegend();
+
+    m_colorScale = new QCPColorScale(this);
+    m_colorScale->setType(QCPAxis::atRight);
+    m_colorScale->setGradient(viridisGradient());
+    m_colorScale->setBarWidth(10);
+    m_colorScale->axis()->setLabel(tr("u(f)"));
+    m_colorScale->axis()->setTicker(QSharedPointer<QCPAxisTicker>(new QCPAxisTicker));
+    m_colorScale->axis()->ticker()->setTickCount(3);
+    // Inside the axis rect (top right), so this pane keeps the same time-axis width as the others.
+    axisRect()->insetLayout()->addElement(m_colorScale, QRectF(0.93, 0.05, 0.06, 0.55));
+    m_colorScale->setMinimumMargins(QMargins(0, 0, 0, 0));
+    const QColor text = palette().color(QPalette::Text);
+    m_colorScale->axis()->setTickLabelColor(text);
+    m_colorScale->axis()->setLabelColor(text);
+    m_colorScale->axis()->setBasePen(QPen(text));
+    m_colorScale->axis()->setTickPen(QPen(text));
+
+    connect(document, &KeyposeDocument::analysisChanged, this, &ScaleSpacePlot::rebuild);
+    connect(document, &KeyposeDocument::editsChanged, this, &ScaleSpacePlot::updateHighlights);
+}
+
+void ScaleSpacePlot::rebuild()
+{
+    m_chains->chains.clear();
+    m_chains->orphans.clear();
+    const Analysis* a = m_document->analysis();
+    double uMax = 0.0;
+    if (a) {
+        for (int i = 0; i < int(a->candidates.size()); ++i) {
+            ChainPlottable::Chain chain;
+            chain.candidate = i;
+            for (const ChainLink& link : a->candidates[i].chain) {
+                chain.points.push_back(QPointF(a->timeOf(link.frame), link.hz));
+                chain.u.push_back(link.u);
+                uMax = std::max(uMax, link.u);
+            }
+            if (!chain.points.isEmpty())
+                m_chains->chains.push_back(std::move(chain));
+        }
+        for (const ScaleLevel& level : a->scales)
+            for (size_t j = 0; j < level.minima.size(); ++j)
+                if (j >= level.candidate.size() || level.candidate[j] < 0)
+                    m_chains->orphans.push_back(QPointF(a->timeOf(level.minima[j]), level.hz));
+        const double lo = std::min(a->params.fmin, a->params.fmax);
+        const double hi = std::max(a->params.fmin, a->params.fmax);
+        yAxis->setRange(lo / 1.12, hi * 1.12);
+    }
+    m_chains->uRange = QCPRange(0.0, uMax > 0 ? uMax : 1.0);
+    m_colorScale->setDataRange(m_chains->uRange);
+    updateHighlights();
+}
+
+void ScaleSpacePlot::updateHighlights()
+{
+    const Analysis* a = m_document->analysis();
+    for (ChainPlottable::Chain& c : m_chains->chains)
+        c.keypose = a && m_document->isKeypose(a->candidates[c.candidate].frame);
+    m_chains->selected = m_selectedCandidate;
+    replot(rpQueuedReplot);
+}
+
+void ScaleSpacePlot::setSelectedCandidate(int candidate)
+{
+    m_selectedCandidate = candidate;
+    updateHighlights();
+}
+
+int ScaleSpacePlot::candidateNear(const QPointF& pos, double pixels) const
+{
+    return m_chains->nearest(pos, pixels);
+}
+
+void ScaleSpacePlot::mousePressEvent(QMouseEvent* event)
+{
+    // A click on a chain selects its candidate (which also seeks to it); elsewhere it seeks.
+    if (event->button() == Qt::LeftButton) {
+        const int c = candidateNear(event->position());
+        if (c >= 0) {
+            emit candidateClicked(c);
+            event->accept();
+            return;
+        }
+    }
+    TimePlot::mousePressEvent(event);
+}
+
+}  // namespace keypose::ui

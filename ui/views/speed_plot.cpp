@@ -1,0 +1,150 @@
+#include "ui/views/speed_plot.h"
+
+#include "ui/models/keypose_document.h"
+
+#include <algorithm>
+
+namespace keypose::ui {
+
+namespace {
+const QColor kFilteredColours[] = {QColor(0x56, 0xB4, 0xE9), QColor(0x00, 0x9E, 0x73),
+                                   QColor(0xCC, 0x79, 0xA7), QColor(0xE6, 0x9F, 0x00)};
+}
+
+SpeedPlot::SpeedPlot(KeyposeDocument* document, QWidget* parent)
+    : TimePlot(parent), m_document(document)
+{
+    yAxis->setLabel(tr("speed V [body heights/s]"));
+    xAxis->setTickLabels(false);
+
+    m_speed = addGraph();
+    m_speed->setName(tr("V"));
+    m_speed->setPen(QPen(palette().color(QPalette::Text), 1.4));
+
+    // Markers on their own layer above the curves, so F[V,f] overlays never hide them.
+    addLayer(QStringLiteral("markers"), layer(QStringLiteral("main")), QCustomPlot::limAbove);
+    m_candidates = addGraph();
+    m_candidates->setName(tr("candidates"));
+    m_candidates->setLineStyle(QCPGraph::lsNone);
+    m_candidates->setScatterStyle(
+        QCPScatterStyle(QCPScatterStyle::ssCircle, QPen(candidateColour(), 1.6), Qt::NoBrush, 8));
+
+    m_keyposes = addGraph();
+    m_keyposes->setName(tr("keyposes"));
+    m_keyposes->setLineStyle(QCPGraph::lsNone);
+    m_keyposes->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDiamond,
+                                                QPen(keyposeColour().darker(130), 1.2),
+                                                keyposeColour(), 13));
+
+    m_selected = addGraph();
+    m_selected->setName(tr("selected"));
+    m_selected->setLineStyle(QCPGraph::lsNone);
+    m_selected->setScatterStyle(
+        QCPScatterStyle(QCPScatterStyle::ssCircle, QPen(selectedColour(), 2.5), Qt::NoBrush, 20));
+    m_selected->removeFromLegend();
+    for (QCPGraph* g : {m_candidates, m_keyposes, m_selected})
+        g->setLayer(QStringLiteral("markers"));
+
+    legend->setVisible(true);
+    legend->setFont(QFont(font().family(), std::max(7, font().pointSize() - 1)));
+    legend->setIconSize(18, 10);
+    axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+
+    connect(document, &KeyposeDocument::analysisChanged, this, &SpeedPlot::rebuild);
+    connect(document, &KeyposeDocument::editsChanged, this, &SpeedPlot::updateMarkers);
+}
+
+double SpeedPlot::speedAt(int frame) const
+{
+    const Analysis* a = m_document->analysis();
+    if (!a || a->speed.size() == 0)
+        return 0.0;
+    const int n = std::clamp(frame - a->firstFrame, 0, int(a->speed.size()) - 1);
+    return a->speed[n];
+}
+
+void SpeedPlot::rebuild()
+{
+    const Analysis* a = m_document->analysis();
+    QVector<double> t, v;
+    if (a) {
+        t.reserve(a->speed.size());
+        v.reserve(a->speed.size());
+        for (int n = 0; n < a->speed.size(); ++n) {
+            t.push_back(a->timeOf(a->firstFrame + n));
+            v.push_back(a->speed[n]);
+        }
+    }
+    m_speed->setData(t, v, true);
+    setFilteredScales(m_filteredHz);  // recomputes overlays, then markers and y range
+}
+
+void SpeedPlot::setFilteredScales(const std::vector<double>& hz)
+{
+    for (QCPGraph* g : m_filtered)
+        removeGraph(g);
+    m_filtered.clear();
+    m_filteredHz = hz;
+    const Analysis* a = m_document->analysis();
+    if (a && a->speed.size() > 0) {
+        for (size_t i = 0; i < hz.size(); ++i) {
+            const Eigen::VectorXd f = a->filteredSpeed(hz[i]);
+            QVector<double> t, v;
+            for (int n = 0; n < f.size(); ++n) {
+                t.push_back(a->timeOf(a->firstFrame + n));
+                v.push_back(f[n]);
+            }
+            QCPGraph* g = addGraph();
+            g->setName(tr("F[V, %1 Hz]").arg(hz[i], 0, 'f', 2));
+            g->setPen(QPen(kFilteredColours[i % 4], 1.3));
+            g->setData(t, v, true);
+            m_filtered.push_back(g);
+        }
+    }
+    m_speed->rescaleValueAxis(false);
+    QCPRange y = yAxis->range();
+    for (QCPGraph* g : m_filtered) {
+        bool found = false;
+        QCPRange r = g->getValueRange(found);
+        if (found)
+            y.expand(r);
+    }
+    const double pad = 0.08 * std::max(y.size(), 1e-6);
+    yAxis->setRange(std::min(0.0, y.lower - pad), y.upper + pad);
+    updateMarkers();
+}
+
+void SpeedPlot::setSelectedCandidate(int candidate)
+{
+    m_selectedCandidate = candidate;
+    updateMarkers();
+}
+
+void SpeedPlot::updateMarkers()
+{
+    const Analysis* a = m_document->analysis();
+    QVector<double> ct, cv, kt, kv, st, sv;
+    if (a) {
+        for (const Candidate& c : a->candidates) {
+            if (m_document->isKeypose(c.frame))
+                continue;
+            ct.push_back(a->timeOf(c.frame));
+            cv.push_back(speedAt(c.frame));
+        }
+        for (int frame : m_document->keyposes()) {
+            kt.push_back(a->timeOf(frame));
+            kv.push_back(speedAt(frame));
+        }
+        if (m_selectedCandidate >= 0 && m_selectedCandidate < int(a->candidates.size())) {
+            const int frame = a->candidates[m_selectedCandidate].frame;
+            st.push_back(a->timeOf(frame));
+            sv.push_back(speedAt(frame));
+        }
+    }
+    m_candidates->setData(ct, cv, true);
+    m_keyposes->setData(kt, kv, true);
+    m_selected->setData(st, sv, true);
+    replot(rpQueuedReplot);
+}
+
+}  // namespace keypose::ui

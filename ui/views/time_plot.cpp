@@ -1,0 +1,185 @@
+#include "ui/views/time_plot.h"
+
+#include <algorithm>
+
+namespace keypose::ui {
+
+TimePlot::TimePlot(QWidget* parent) : QCustomPlot(parent)
+{
+    axisRect()->setAutoMargins(QCP::msTop | QCP::msBottom);
+    axisRect()->setMargins(QMargins(kLeftMargin, 0, kRightMargin, 0));
+    setInteractions(QCP::iRangeZoom);
+    axisRect()->setRangeZoom(Qt::Horizontal);
+    axisRect()->setRangeZoomFactor(0.85);
+    setNoAntialiasingOnDrag(true);
+
+    addLayer(QStringLiteral("cursor"), layer(QStringLiteral("main")), QCustomPlot::limAbove);
+    m_cursorLayer = layer(QStringLiteral("cursor"));
+    m_cursorLayer->setMode(QCPLayer::lmBuffered);
+    m_cursor = new QCPItemStraightLine(this);
+    m_cursor->setLayer(m_cursorLayer);
+    m_cursor->setClipToAxisRect(true);
+    for (QCPItemPosition* p : {m_cursor->point1, m_cursor->point2}) {
+        p->setTypeX(QCPItemPosition::ptPlotCoords);
+        p->setTypeY(QCPItemPosition::ptAxisRectRatio);
+    }
+    m_cursor->point1->setCoords(0.0, 0.0);
+    m_cursor->point2->setCoords(0.0, 1.0);
+    m_cursor->setSelectable(false);
+    applyPalette();
+}
+
+void TimePlot::setCursorTime(double seconds)
+{
+    m_cursorTime = seconds;
+    m_cursor->point1->setCoords(seconds, 0.0);
+    m_cursor->point2->setCoords(seconds, 1.0);
+    m_cursorLayer->replot();
+}
+
+void TimePlot::applyPalette()
+{
+    const QPalette pal = palette();
+    setBackground(pal.base());
+    axisRect()->setBackground(pal.base());
+    const QColor text = pal.color(QPalette::Text);
+    QColor grid = text;
+    grid.setAlphaF(0.12);
+    for (QCPAxis* axis : axisRect()->axes()) {
+        axis->setBasePen(QPen(text, 1));
+        axis->setTickPen(QPen(text, 1));
+        axis->setSubTickPen(QPen(text, 1));
+        axis->setTickLabelColor(text);
+        axis->setLabelColor(text);
+        axis->grid()->setPen(QPen(grid, 1, Qt::DotLine));
+        axis->grid()->setZeroLinePen(Qt::NoPen);
+    }
+    QColor cursor = pal.color(QPalette::Highlight);
+    m_cursor->setPen(QPen(cursor, 1.5));
+    legend->setBrush(pal.base());
+    legend->setTextColor(text);
+    legend->setBorderPen(QPen(grid, 1));
+}
+
+void TimePlot::changeEvent(QEvent* event)
+{
+    if (event->type() == QEvent::PaletteChange) {
+        applyPalette();
+        replot(rpQueuedReplot);
+    }
+    QCustomPlot::changeEvent(event);
+}
+
+void TimePlot::mousePressEvent(QMouseEvent* event)
+{
+    if (event->button() == Qt::LeftButton && axisRect()->rect().contains(event->pos())) {
+        m_seeking = true;
+        emit seekRequested(xAxis->pixelToCoord(event->position().x()));
+        event->accept();
+        return;
+    }
+    if (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton) {
+        m_panning = true;
+        m_panStart = event->pos();
+        m_panRange = xAxis->range();
+        setCursor(Qt::ClosedHandCursor);
+        event->accept();
+        return;
+    }
+    QCustomPlot::mousePressEvent(event);
+}
+
+void TimePlot::mouseMoveEvent(QMouseEvent* event)
+{
+    if (m_seeking) {
+        emit seekRequested(xAxis->pixelToCoord(event->position().x()));
+        return;
+    }
+    if (m_panning) {
+        const double perPixel = m_panRange.size() / std::max(1, axisRect()->width());
+        const double shift = -(event->pos().x() - m_panStart.x()) * perPixel;
+        xAxis->setRange(m_panRange.lower + shift, m_panRange.upper + shift);
+        replot(rpQueuedReplot);
+        return;
+    }
+    QCustomPlot::mouseMoveEvent(event);
+}
+
+void TimePlot::mouseReleaseEvent(QMouseEvent* event)
+{
+    if (m_seeking || m_panning) {
+        m_seeking = m_panning = false;
+        unsetCursor();
+        return;
+    }
+    QCustomPlot::mouseReleaseEvent(event);
+}
+
+void TimePlot::mouseDoubleClickEvent(QMouseEvent* event)
+{
+    emit fitAllRequested();
+    event->accept();
+}
+
+TimeAxisGroup::TimeAxisGroup(QObject* parent) : QObject(parent) {}
+
+void TimeAxisGroup::addPlot(TimePlot* plot)
+{
+    m_plots.push_back(plot);
+    plot->xAxis->setRange(m_range);
+    connect(plot->xAxis, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
+            &TimeAxisGroup::setRange);
+    connect(plot, &TimePlot::fitAllRequested, this, &TimeAxisGroup::fitAll);
+}
+
+void TimeAxisGroup::setDuration(double seconds) { m_duration = std::max(seconds, 1e-3); }
+
+void TimeAxisGroup::setRange(const QCPRange& range)
+{
+    if (m_updating)
+        return;
+    // Never zoom in below 5 frames' worth at 120 fps nor out beyond 4× the clip.
+    QCPRange r = range;
+    const double minSize = 0.04, maxSize = 4.0 * m_duration + 1.0;
+    if (r.size() < minSize)
+        r = QCPRange(r.center() - minSize / 2, r.center() + minSize / 2);
+    if (r.size() > maxSize)
+        r = QCPRange(r.center() - maxSize / 2, r.center() + maxSize / 2);
+    m_updating = true;
+    m_range = r;
+    for (TimePlot* plot : m_plots) {
+        if (plot->xAxis->range() != r) {
+            plot->xAxis->setRange(r);
+        }
+        plot->replot(QCustomPlot::rpQueuedReplot);
+    }
+    m_updating = false;
+    emit rangeChanged(r);
+}
+
+void TimeAxisGroup::fitAll()
+{
+    const double pad = m_duration * 0.01;
+    setRange(QCPRange(-pad, m_duration + pad));
+}
+
+void TimeAxisGroup::zoom(double factor)
+{
+    const double c = m_range.center(), half = m_range.size() / 2 / factor;
+    setRange(QCPRange(c - half, c + half));
+}
+
+QCPColorGradient viridisGradient()
+{
+    QCPColorGradient g;
+    g.clearColorStops();
+    const char* stops[] = {"#440154", "#472c7a", "#3b518b", "#2c718e", "#21908d",
+                           "#27ad81", "#5cc863", "#aadc32", "#fde725"};
+    for (int i = 0; i < 9; ++i)
+        g.setColorStopAt(i / 8.0, QColor(stops[i]));
+    g.setColorInterpolation(QCPColorGradient::ciRGB);
+    g.setLevelCount(256);
+    return g;
+}
+
+}  // namespace keypose::ui

@@ -1,0 +1,83 @@
+// A QCustomPlot whose x axis is clip time in seconds, with the shared cursor; TimeAxisGroup keeps
+// several of them (and the timeline) on one visible range. Every time plot uses the same fixed
+// left/right margins, so a given time is at the same x pixel in every pane.
+#pragma once
+
+#include <qcustomplot.h>
+
+#include <QObject>
+#include <vector>
+
+namespace keypose::ui {
+
+class TimePlot : public QCustomPlot {
+    Q_OBJECT
+public:
+    static constexpr int kLeftMargin = 64;
+    static constexpr int kRightMargin = 18;
+
+    explicit TimePlot(QWidget* parent = nullptr);
+
+    void setCursorTime(double seconds);
+    double cursorTime() const { return m_cursorTime; }
+    // Interaction: left click/drag seeks, wheel zooms time, right or middle drag pans,
+    // double click fits the whole clip.
+
+signals:
+    void seekRequested(double seconds);
+    void fitAllRequested();
+
+protected:
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
+    void changeEvent(QEvent* event) override;
+    // Colours from the widget palette, so the plots follow a dark or light desktop theme.
+    virtual void applyPalette();
+
+    QCPLayer* m_cursorLayer = nullptr;  // buffered separately: moving the cursor redraws only it
+
+private:
+    QCPItemStraightLine* m_cursor = nullptr;
+    double m_cursorTime = 0.0;
+    bool m_seeking = false;
+    bool m_panning = false;
+    QPoint m_panStart;
+    QCPRange m_panRange;
+};
+
+// Keeps the x ranges of its plots equal; the timeline listens to rangeChanged.
+class TimeAxisGroup : public QObject {
+    Q_OBJECT
+public:
+    explicit TimeAxisGroup(QObject* parent = nullptr);
+    void addPlot(TimePlot* plot);
+    void setDuration(double seconds);  // the clip's length; fitAll shows [0, seconds]
+    QCPRange range() const { return m_range; }
+
+public slots:
+    void setRange(const QCPRange& range);
+    void fitAll();
+    void zoom(double factor);  // > 1 zooms in, about the centre
+
+signals:
+    void rangeChanged(const QCPRange& range);
+
+private:
+    std::vector<TimePlot*> m_plots;
+    QCPRange m_range{0.0, 1.0};
+    double m_duration = 1.0;
+    bool m_updating = false;
+};
+
+// Colours shared by every pane (Okabe–Ito, distinguishable with colour-blindness); keyposes are
+// also told apart by shape (filled diamonds vs hollow circles).
+inline QColor keyposeColour() { return QColor(0xD5, 0x5E, 0x00); }   // vermillion
+inline QColor candidateColour() { return QColor(0x80, 0x80, 0x80); } // grey
+inline QColor selectedColour() { return QColor(0x00, 0x72, 0xB2); }  // blue
+
+// The viridis colour map (perceptually uniform, readable with colour-blindness).
+QCPColorGradient viridisGradient();
+
+}  // namespace keypose::ui
