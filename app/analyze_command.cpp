@@ -105,35 +105,40 @@ int runAnalyze(const AnalyzeOptions& options)
     pool.clear();  // joins
 
     int failures = 0;
-    nlohmann::json all = nlohmann::json::array();
     for (int i = 0; i < n; ++i) {
         const Outcome& o = outcomes[i];
         if (!o.analysis) {
             ++failures;
             std::fprintf(stderr, "%s\n", o.error.c_str());
-            all.push_back({{"clip", options.clips[i]}, {"error", o.error}});
             continue;
         }
         for (const Warning& w : o.analysis->warnings)
             std::fprintf(stderr, "%s: warning: %s\n", options.clips[i].c_str(), w.message.c_str());
         if (options.jsonPath != "-")
             printSummary(*o.analysis);
-        all.push_back(toJson(*o.analysis, options.full));
     }
 
-    if (!options.jsonPath.empty()) {
-        const nlohmann::json& doc = n == 1 ? all[0] : all;
-        if (!(n == 1 && failures == 1)) {
-            if (options.jsonPath == "-") {
-                std::cout << doc.dump() << "\n";
-            } else {
-                std::ofstream out(options.jsonPath);
-                out << doc.dump(1) << "\n";
-                if (!out) {
-                    std::fprintf(stderr, "%s: error: cannot write the JSON output\n", options.jsonPath.c_str());
-                    ++failures;
-                }
-            }
+    // One clip: one object; several: an array in input order, a failed clip as {clip, error}.
+    if (!options.jsonPath.empty() && !(n == 1 && failures == 1)) {
+        std::ofstream file;
+        if (options.jsonPath != "-")
+            file.open(options.jsonPath, std::ios::binary | std::ios::trunc);
+        std::ostream& out = options.jsonPath == "-" ? std::cout : file;
+        if (n > 1)
+            out << "[\n";
+        for (int i = 0; i < n; ++i) {
+            if (i)
+                out << ",\n";
+            if (outcomes[i].analysis)
+                writeJson(out, *outcomes[i].analysis, options.full);
+            else
+                out << nlohmann::json{{"clip", options.clips[i]}, {"error", outcomes[i].error}}.dump();
+        }
+        out << (n > 1 ? "\n]\n" : "\n");
+        out.flush();
+        if (!out) {
+            std::fprintf(stderr, "%s: error: cannot write the JSON output\n", options.jsonPath.c_str());
+            ++failures;
         }
     }
     if (!options.csvPath.empty()) {

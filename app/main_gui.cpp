@@ -1,6 +1,7 @@
 // keypose: the desktop app. `keypose CLIP` opens a clip; with no argument the built-in demo walk.
 // --screenshot FILE grabs the window once the clip is drawn (for docs and visual checks).
 #include "ui/main_window.h"
+#include "ui/views/ranking_view.h"
 
 #ifdef KEYPOSE_HAVE_RENDER
 #include "ui/render/gl_format.h"

@@ -1,4 +1,14 @@
 # Google Benchmark targets; bench/run prints the figures.
+find_package(benchmark REQUIRED)
+
+# Engine: BVH parsing throughput, analysis of a 2,000-frame clip (owner: lead).
+add_executable(keypose_bench_core bench_core.cpp)
+target_link_libraries(keypose_bench_core PRIVATE keypose_core benchmark::benchmark)
+target_compile_definitions(keypose_bench_core PRIVATE KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+
+# Signal: HP solves, the 144-solve bank and the 48-column position filter (owner: signal).
+add_executable(keypose_bench_signal bench_signal.cpp)
+target_link_libraries(keypose_bench_signal PRIVATE keypose_core benchmark::benchmark)
 
 # Playback benchmark of the 3-D view (an executable, run under Xvfb; owner: rendering).
 if(KEYPOSE_GUI)

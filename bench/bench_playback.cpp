@@ -54,7 +54,7 @@ int main(int argc, char** argv)
     view.resize(1600, 1000);
     view.setClip(&clip);
     view.setKeyposeFrames(ghosts);
-    view.setGhostsVisible(true);
+    view.setGhostsVisible(!qEnvironmentVariableIsSet("TMP_NOGHOST"));
 
     double firstDrawMs = -1;
     std::vector<double> frameMs;

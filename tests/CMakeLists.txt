@@ -4,6 +4,10 @@ include(GoogleTest)
 # Core tests: GoogleTest, no Qt. Label "core".
 add_executable(keypose_core_tests
   core/test_main.cpp
+  core/test_bvh.cpp
+  core/test_asf_amc.cpp
+  core/test_kinematics.cpp
+  core/test_malformed.cpp
   core/test_hp_filter.cpp
   core/test_extrema.cpp
   core/test_scales.cpp
@@ -16,8 +20,15 @@ add_executable(keypose_core_tests
 target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)
 target_compile_definitions(keypose_core_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
-  KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  KEYPOSE_DEFAULT_REFERENCE_DIR="${KEYPOSE_REFERENCE_DIR}")
 gtest_discover_tests(keypose_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
+# Every shared clip against the Python reference implementation (stage by stage). Label "reference".
+add_test(NAME reference_agreement
+  COMMAND ${PROJECT_SOURCE_DIR}/script/compare-reference --cli $<TARGET_FILE:keypose-cli> --check)
+set_tests_properties(reference_agreement PROPERTIES LABELS reference TIMEOUT 600
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")
 
 if(KEYPOSE_FUZZ)
   add_subdirectory(fuzz)

@@ -10,9 +10,45 @@ nlohmann::json finiteOrNull(double v)
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 
+nlohmann::json candidateJson(const Analysis& a, const Candidate& c)
+{
+    using nlohmann::json;
+    json chain = json::array();
+    for (const ChainLink& l : c.chain)
+        chain.push_back({{"scale", l.scale}, {"scale_hz", l.hz}, {"frame", l.frame}, {"u", l.u}});
+    return {{"frame", c.frame},       {"time", a.timeOf(c.frame)}, {"intensity", c.intensity},
+            {"rank", c.rank},         {"cluster", c.cluster},      {"keypose", c.keypose},
+            {"chain", std::move(chain)}};
+}
+
+// Everything but the candidates.
+nlohmann::json headJson(const Analysis& a, bool full);
+
 }  // namespace
 
 nlohmann::json toJson(const Analysis& a, bool full)
+{
+    nlohmann::json out = headJson(a, full);
+    nlohmann::json candidates = nlohmann::json::array();
+    for (const Candidate& c : a.candidates)
+        candidates.push_back(candidateJson(a, c));
+    out["candidates"] = std::move(candidates);
+    return out;
+}
+
+void writeJson(std::ostream& out, const Analysis& a, bool full)
+{
+    std::string head = headJson(a, full).dump();
+    head.pop_back();  // the closing brace: the candidates follow
+    out << head << ",\"candidates\":[";
+    for (size_t i = 0; i < a.candidates.size(); ++i)
+        out << (i ? "," : "") << candidateJson(a, a.candidates[i]).dump();
+    out << "]}";
+}
+
+namespace {
+
+nlohmann::json headJson(const Analysis& a, bool full)
 {
     using nlohmann::json;
     json keyposes = json::array();
@@ -20,15 +56,6 @@ nlohmann::json toJson(const Analysis& a, bool full)
         if (c.keypose)
             keyposes.push_back({{"frame", c.frame}, {"time", a.timeOf(c.frame)},
                                 {"intensity", c.intensity}, {"rank", c.rank}, {"cluster", c.cluster}});
-    }
-    json candidates = json::array();
-    for (const Candidate& c : a.candidates) {
-        json chain = json::array();
-        for (const ChainLink& l : c.chain)
-            chain.push_back({{"scale", l.scale}, {"scale_hz", l.hz}, {"frame", l.frame}, {"u", l.u}});
-        candidates.push_back({{"frame", c.frame}, {"time", a.timeOf(c.frame)},
-                              {"intensity", c.intensity}, {"rank", c.rank}, {"cluster", c.cluster},
-                              {"keypose", c.keypose}, {"chain", std::move(chain)}});
     }
     json scales = json::array();
     json minimaPerScale = json::array();
@@ -76,7 +103,6 @@ nlohmann::json toJson(const Analysis& a, bool full)
         {"n_keyposes", keyposes.size()},
         {"keyposes", std::move(keyposes)},
         {"n_candidates", a.candidates.size()},
-        {"candidates", std::move(candidates)},
         {"n_scales", a.scales.size()},
         {"scales_hz", std::move(scales)},
         {"n_minima_per_scale", std::move(minimaPerScale)},
@@ -102,4 +128,5 @@ nlohmann::json toJson(const Analysis& a, bool full)
     return out;
 }
 
+}  // namespace
 }  // namespace keypose

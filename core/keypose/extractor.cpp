@@ -313,9 +313,11 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
     out.candidates.resize(nc);
     for (int c = 0; c < nc; ++c)
         out.candidates[c].frame = candidateSamples[c] + out.firstFrame;
+    const std::vector<double> hz = scaleList(p.fmax, p.fmin, p.rf);
+    for (Candidate& c : out.candidates)
+        c.chain.reserve(hz.size());  // exact: growth by doubling would waste half of ~60 MB
 
     // Step 5: the filter bank; u_i(m) = |F[V,f_i](m) − F[V,f_i/2](m)| (Eq. 4).
-    const std::vector<double> hz = scaleList(p.fmax, p.fmin, p.rf);
     std::vector<double> fine(out.speed.size()), half(out.speed.size());
     bool warnedNyquist = false;
     auto lowPass = [&](std::vector<double>& y, double f) {

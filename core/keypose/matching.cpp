@@ -21,20 +21,25 @@ std::vector<int> embedShort(std::span<const int> s, std::span<const int> L)
     const int M = static_cast<int>(L.size());
     const int W = M - K + 1;
     std::vector<std::int64_t> c(W), next(W);
-    std::vector<std::int32_t> back(static_cast<std::size_t>(K) * W);
+    // The back-pointer of (k, t) is the earliest argmin of row k−1 over offsets ≤ t, i.e. the
+    // last offset ≤ t at which row k−1's running minimum strictly dropped. One bit per cell
+    // records those drops: an hour-long clip (K ≈ 20,000, W ≈ 7,000) needs 17 MB, where
+    // int32 back-pointers took 560 MB.
+    std::vector<std::uint64_t> drops((static_cast<std::size_t>(K) * W + 63) / 64, 0);
+    auto mark = [&](std::size_t bit) { drops[bit >> 6] |= std::uint64_t{1} << (bit & 63); };
+    auto marked = [&](std::size_t bit) { return (drops[bit >> 6] >> (bit & 63)) & 1u; };
     for (int t = 0; t < W; ++t)
         c[t] = std::llabs(static_cast<std::int64_t>(s[0]) - L[t]);
     for (int k = 1; k < K; ++k) {
         std::int64_t pm = c[0];
-        int am = 0;
-        std::int32_t* bk = back.data() + static_cast<std::size_t>(k) * W;
+        const std::size_t row = static_cast<std::size_t>(k - 1) * W;
+        mark(row);
         for (int t = 0; t < W; ++t) {
             if (c[t] < pm) {  // strict: keep the earliest index of the running minimum
                 pm = c[t];
-                am = t;
+                mark(row + t);
             }
             next[t] = std::llabs(static_cast<std::int64_t>(s[k]) - L[k + t]) + pm;
-            bk[t] = am;  // offset t' in row k−1, i.e. j' = k − 1 + t'
         }
         c.swap(next);
     }
@@ -45,8 +50,11 @@ std::vector<int> embedShort(std::span<const int> s, std::span<const int> L)
     std::vector<int> out(K);
     for (int k = K - 1; k >= 0; --k) {
         out[k] = k + t;
-        if (k > 0)
-            t = back[static_cast<std::size_t>(k) * W + t];
+        if (k > 0) {
+            const std::size_t row = static_cast<std::size_t>(k - 1) * W;
+            while (!marked(row + t))
+                --t;  // offset 0 is always marked
+        }
     }
     return out;
 }

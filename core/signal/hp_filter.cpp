@@ -24,9 +24,9 @@ struct Row {
     double invd = 1.0;
 };
 
-// Rows beyond this are taken as the steady row even if not yet within half an ulp of it
-// (only for λ far beyond any practical cut-off, ~1e15 and more; 32 MB).
-constexpr int kMaxStoredRows = 1 << 20;
+// Rows beyond this are taken as the steady row even if not yet within two ulps of it (only
+// for λ far beyond any practical cut-off, ~1e13 and more; 8 MB).
+constexpr int kMaxStoredRows = 1 << 18;
 
 // Entries of row i of A = I + λDᵀD for length n: a0 = A(i,i), a1 = A(i,i−1), a2 = A(i,i−2).
 // Row r of D has (1, −2, 1) at columns r, r+1, r+2 for r = 0 … n−3. For i ≤ n−3 these do not
@@ -136,10 +136,12 @@ HpFactor::HpFactor(double lambda) : m_lambda(lambda)
     }
     const RowLd inf = steadyRow(lam);
     // Rows are computed in extended precision and rounded, so consecutive stored rows are
-    // consistent to far below a double ulp; storage stops once a row is within half an ulp
-    // of the steady state (the recurrence has reached its fixed point in double), and the
-    // steady row stands for every later one.
-    const long double tol = std::ldexp(1.0L, -53);
+    // consistent to below a double ulp; storage stops once a row is within two ulps of the
+    // steady state (the recurrence has reached its fixed point in double precision: even in
+    // long double its rounding walk stalls at ~1.5 ulp for λ ~ 1e10), and the steady row
+    // stands for every later one. Rows stored: 35 at λ = 3, ~800 at 1e6, ~5,000 at 1.3e9,
+    // ~10,000 at 1e10.
+    const long double tol = std::ldexp(1.0L, -51);
     RowLd p2, p1;
     for (long i = 0; i < kMaxStoredRows; ++i) {
         const RowLd r = nextRow(aRow(lam, i, i + 3), i, p1, p2);
@@ -252,8 +254,16 @@ void residual(System& s, long n)
     for (long i = 0; i < n; ++i) {
         double zi = 0.0;
         if (i <= n - 3) {
-            const long double dd = (static_cast<long double>(y[i]) + y[i + 2]) - 2.0L * y[i + 1];
-            zi = static_cast<double>(s.lam * dd);
+            // Second difference with the rounding errors of both additions kept (Knuth's
+            // TwoSum): as accurate as long double, and vectorisable.
+            const double a = y[i], c = y[i + 2], m2 = -2.0 * y[i + 1];
+            const double s1 = a + c;
+            const double bb = s1 - a;
+            const double e1 = (a - (s1 - bb)) + (c - bb);
+            const double s2 = s1 + m2;
+            const double b2 = s2 - s1;
+            const double e2 = (s1 - (s2 - b2)) + (m2 - b2);
+            zi = static_cast<double>(s.lam) * (s2 + (e1 + e2));
         }
         b[i] = (b[i] - y[i]) - ((zi - 2.0 * zm1) + zm2);
         zm2 = zm1;

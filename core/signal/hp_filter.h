@@ -24,7 +24,7 @@ public:
     // below 1e-6 up to λ = 1e10. Safe to call from several threads at once.
     void solve(std::span<double> y) const;
     // Rows of the length-independent leading factor that are stored (the rest equal the
-    // steady row); e.g. ~8,000 at λ = 1e10.
+    // steady row); e.g. ~5,000 at λ = 1.3e9, ~10,000 at 1e10.
     int storedRows() const;
 
     struct Impl;
@@ -50,7 +50,7 @@ void hpLowPass(std::span<double> y, double fc, double dt);
 void hpLowPassColumns(Eigen::Ref<Eigen::MatrixXd> columns, double fc, double dt);
 
 // Filter bank: out.col(j) = trend of y at fcs[j] (out must be N × fcs.size()). Same result as
-// hpLowPass per column, but four systems are solved interleaved, ~2× faster than one by one.
+// hpLowPass per column (bitwise), but four systems are solved interleaved (~1.2× faster).
 void hpLowPassBank(std::span<const double> y, std::span<const double> fcs, double dt,
                    Eigen::Ref<Eigen::MatrixXd> out);
 

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
 #include <unistd.h>
@@ -87,7 +88,8 @@ void compareWithReference(const Clip& clip, const std::vector<std::string>& args
         }
     }
     EXPECT_LT(worst, 1e-9) << clip.name() << ": worst relative difference " << worst;
-    RecordProperty("worst_relative_difference_" + clip.name(), std::to_string(worst));
+    ::testing::Test::RecordProperty("worst_relative_difference_" + clip.name(), std::to_string(worst));
+    std::cout << clip.name() << ": worst relative FK difference vs Python " << worst << "\n";
 }
 
 TEST(Kinematics, MatchesPythonReferenceOnRealBvhClips)

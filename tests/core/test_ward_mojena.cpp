@@ -240,16 +240,20 @@ TEST(WardMojena, RandomAgainstNaiveLanceWilliams)
 
 TEST(WardMojena, TiesAgainstNaiveLanceWilliams)
 {
-    // Small integers: many equal values and equal distances. Level sequences must agree; the
-    // partition may pick another of two tied merges, so compare it as a set of (size, sum).
+    // Small integers: many equal values and equal distances. Which of two tied merges goes
+    // first can change the later levels, so the input is sorted: then the naive rule (first
+    // (i, j) in index order) and the adjacent-pair heap (leftmost pair) make the same choice,
+    // and the whole result must agree.
     std::mt19937 rng(5);
     for (int trial = 0; trial < 300; ++trial) {
         const int n = std::uniform_int_distribution<int>(3, 30)(rng);
         std::vector<double> x(n);
         for (double& v : x)
             v = std::uniform_int_distribution<int>(0, 6)(rng);
+        std::sort(x.begin(), x.end());
         const Naive ref = naiveWard(x);
         const WardMojena w = wardMojena(x, 1.0);
+        ASSERT_EQ(w.labels, ref.partitions[w.stopStage]) << "trial " << trial;
         for (std::size_t j = 0; j < ref.levels.size(); ++j)
             ASSERT_NEAR(w.fusionLevels[j], ref.levels[j], 1e-9 * (1.0 + ref.levels[j]))
                 << "trial " << trial << " level " << j;

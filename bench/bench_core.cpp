@@ -1,0 +1,124 @@
+// Engine benchmarks on the shared real clips: BVH parsing throughput and the analysis of a
+// 2,000-frame 120 fps clip. Run through bench/run, which prints medians.
+#include "core/formats/bvh.h"
+#include "core/formats/clip_loader.h"
+#include "core/keypose/extractor.h"
+
+#include <benchmark/benchmark.h>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+std::filesystem::path mocapDir()
+{
+    if (const char* env = std::getenv("KEYPOSE_MOCAP_DIR"); env && *env)
+        return env;
+    return KEYPOSE_DEFAULT_MOCAP_DIR;
+}
+
+struct Text {
+    std::string name;
+    std::string bytes;
+};
+
+// The shared CMU BVH clips, read into memory once: parsing is measured, not the disk.
+const std::vector<Text>& cmuClips()
+{
+    static const std::vector<Text> clips = [] {
+        std::vector<Text> out;
+        for (const auto& e : std::filesystem::directory_iterator(mocapDir() / "bvh")) {
+            if (e.path().extension() != ".bvh")
+                continue;
+            std::ifstream in(e.path(), std::ios::binary);
+            std::ostringstream s;
+            s << in.rdbuf();
+            out.push_back({e.path().filename().string(), s.str()});
+        }
+        return out;
+    }();
+    return clips;
+}
+
+void BM_ParseBvhCmu(benchmark::State& state)
+{
+    const auto& clips = cmuClips();
+    if (clips.empty()) {
+        state.SkipWithError("no clips in KEYPOSE_MOCAP_DIR/bvh");
+        return;
+    }
+    size_t bytes = 0;
+    for (auto _ : state) {
+        for (const Text& t : clips) {
+            keypose::Clip clip = keypose::parseBvh(t.bytes, t.name);
+            benchmark::DoNotOptimize(clip.motion.values.data());
+            bytes += t.bytes.size();
+        }
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(bytes));
+}
+BENCHMARK(BM_ParseBvhCmu)->Unit(benchmark::kMillisecond);
+
+void BM_LoadBvhFile(benchmark::State& state)
+{
+    const auto path = mocapDir() / "bvh" / "13_10.bvh";
+    const auto size = std::filesystem::file_size(path);
+    for (auto _ : state) {
+        keypose::Clip clip = keypose::loadBvh(path.string());
+        benchmark::DoNotOptimize(clip.motion.values.data());
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * size));
+}
+BENCHMARK(BM_LoadBvhFile)->Unit(benchmark::kMillisecond);
+
+// A 2,000-frame 120 fps clip: frames 1–2000 of 13_10.bvh (2,397 frames, its T-pose dropped).
+const keypose::Clip& clip2000()
+{
+    static const keypose::Clip clip = [] {
+        keypose::Clip c = keypose::loadClip((mocapDir() / "bvh" / "13_10.bvh").string());
+        c.motion.values = c.motion.values.middleRows(1, 2000).eval();
+        return c;
+    }();
+    return clip;
+}
+
+void reportStages(benchmark::State& state, const keypose::Analysis& a)
+{
+    state.counters["kinematics_ms"] = a.timings.kinematics;
+    state.counters["filter_ms"] = a.timings.filter;
+    state.counters["matching_ms"] = a.timings.matching;
+    state.counters["clustering_ms"] = a.timings.clustering;
+}
+
+// The whole analysis after loading: FK, position filter, speed, 144-solve bank, DP, Ward+Mojena.
+void BM_Analyze2000Frames(benchmark::State& state)
+{
+    const keypose::Clip& clip = clip2000();
+    keypose::Params p;
+    p.leadIn = 0;
+    p.leadOut = 0;
+    keypose::Analysis last;
+    for (auto _ : state) {
+        last = keypose::analyze(clip, p);
+        benchmark::DoNotOptimize(last.keyposes.data());
+    }
+    reportStages(state, last);
+}
+BENCHMARK(BM_Analyze2000Frames)->Unit(benchmark::kMillisecond);
+
+// The same with lead-in/out detection on (the default), which runs FK on 2 × 600 more frames.
+void BM_Analyze2000FramesDefault(benchmark::State& state)
+{
+    const keypose::Clip& clip = clip2000();
+    for (auto _ : state) {
+        keypose::Analysis a = keypose::analyze(clip);
+        benchmark::DoNotOptimize(a.keyposes.data());
+    }
+}
+BENCHMARK(BM_Analyze2000FramesDefault)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
