@@ -19,3 +19,13 @@ if(KEYPOSE_GUI)
   target_compile_definitions(keypose_bench_playback PRIVATE
     KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
 endif()
+
+# The window: launch to first frame, toggle-to-repaint (an executable, run under Xvfb; owner: window).
+if(KEYPOSE_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent PrintSupport)
+  find_package(QCustomPlotQt6 REQUIRED)
+  add_executable(keypose_bench_gui bench_gui.cpp)
+  target_link_libraries(keypose_bench_gui PRIVATE keypose_ui)
+  target_compile_definitions(keypose_bench_gui PRIVATE
+    KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+endif()

@@ -52,7 +52,7 @@ int main(int argc, char** argv)
 
     keypose::ui::SkeletonView view;
     view.resize(1600, 1000);
-    view.setClip(&clip);
+    view.setClip(qEnvironmentVariableIsSet("TMP_EMPTY") ? nullptr : &clip);
     view.setKeyposeFrames(ghosts);
     view.setGhostsVisible(!qEnvironmentVariableIsSet("TMP_NOGHOST"));
 

@@ -59,22 +59,13 @@ void localPositions(const Pose& pose, const RoleMap& roles, double scale, double
     }
 }
 
-// Raw speed of the principal joints (no filter, no height), for the lead-in test.
-std::vector<double> rawSpeed(const Clip& clip, const RoleMap& roles, int first, int count)
+// Raw speed (no filter) of rows [first, first + count) of the principal-joint series, for the
+// lead-in test; its thresholds are multiples of the median, so the height scale is irrelevant.
+std::vector<double> rawSpeed(const Eigen::MatrixXd& series, int first, int count)
 {
-    Pose pose;
-    std::vector<double> prev(3 * kRoleCount), cur(3 * kRoleCount), out;
-    for (int i = 0; i < count; ++i) {
-        computePose(clip.skeleton, clip.motion.values.row(first + i).data(), pose);
-        localPositions(pose, roles, 1.0, cur.data());
-        if (i > 0) {
-            double s = 0;
-            for (int c = 0; c < 3 * kRoleCount; ++c)
-                s += (cur[c] - prev[c]) * (cur[c] - prev[c]);
-            out.push_back(std::sqrt(s));
-        }
-        std::swap(prev, cur);
-    }
+    std::vector<double> out(std::max(0, count - 1));
+    for (int i = 0; i + 1 < count; ++i)
+        out[i] = (series.row(first + i + 1) - series.row(first + i)).norm();
     return out;
 }
 
@@ -166,16 +157,16 @@ double restBodyHeight(const Skeleton& skeleton, const RoleMap& roles)
     return topLen + lowLen - 2 * pathLength(roles.pelvis);
 }
 
-LeadTrim detectLeadTrim(const Clip& clip, const RoleMap& roles)
+LeadTrim detectLeadTrim(const Eigen::MatrixXd& series)
 {
     constexpr int kWindow = 600;  // frames examined at each end
-    const int frames = clip.motion.frameCount();
+    const int frames = static_cast<int>(series.rows());
     const int count = std::min(frames, kWindow);
     LeadTrim trim;
     if (count < 21)
         return trim;
-    trim.leadIn = trimFromSpike(rawSpeed(clip, roles, 0, count));
-    std::vector<double> tail = rawSpeed(clip, roles, frames - count, count);
+    trim.leadIn = trimFromSpike(rawSpeed(series, 0, count));
+    std::vector<double> tail = rawSpeed(series, frames - count, count);
     std::reverse(tail.begin(), tail.end());
     trim.leadOut = trimFromSpike(tail);
     return trim;
@@ -189,18 +180,32 @@ Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int
     const std::vector<bool> needed = neededJoints(clip.skeleton, roles);
     // FK only over the joints the method needs: a skeleton restricted to them keeps the
     // parent-before-child order, so computePose runs unchanged on it.
+    // A leaf of the reduced skeleton (a toe, a finger, the head) needs its position only, which
+    // its own rotation does not change: its rotation channels are left out (exact, and a third
+    // fewer sin/cos). The pelvis keeps its rotation: positions are expressed in its frame.
+    std::vector<bool> hasNeededChild(clip.skeleton.jointCount(), false);
+    for (int j = 0; j < clip.skeleton.jointCount(); ++j)
+        if (needed[j] && clip.skeleton.parents[j] >= 0)
+            hasNeededChild[clip.skeleton.parents[j]] = true;
     Skeleton reduced;
     std::vector<int> newIndex(clip.skeleton.jointCount(), -1);
     std::vector<int> columns;  // source column of each reduced channel
     for (int j = 0; j < clip.skeleton.jointCount(); ++j) {
         if (!needed[j])
             continue;
+        const bool keepRotation = hasNeededChild[j] || j == roles.pelvis;
+        std::vector<Channel> channels;
+        for (size_t c = 0; c < clip.skeleton.channels[j].size(); ++c) {
+            const Channel ch = clip.skeleton.channels[j][c];
+            if (keepRotation || !isRotation(ch)) {
+                channels.push_back(ch);
+                columns.push_back(clip.skeleton.firstChannel[j] + static_cast<int>(c));
+            }
+        }
         const int parent = clip.skeleton.parents[j] >= 0 ? newIndex[clip.skeleton.parents[j]] : -1;
         newIndex[j] = reduced.addJoint(clip.skeleton.names[j], parent, clip.skeleton.offsets[j],
-                                       clip.skeleton.channels[j], clip.skeleton.endSite[j]);
+                                       std::move(channels), clip.skeleton.endSite[j]);
         reduced.axes.back() = clip.skeleton.axes[j];
-        for (size_t c = 0; c < clip.skeleton.channels[j].size(); ++c)
-            columns.push_back(clip.skeleton.firstChannel[j] + static_cast<int>(c));
     }
     RoleMap local = roles;
     for (int& j : local.joints)
@@ -248,10 +253,17 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
     if (!(out.bodyHeight > 0) || !std::isfinite(out.bodyHeight))
         throw AnalysisError(out.clip + ": the rest pose has no height (head not above the feet)");
 
+    // Steps 1: principal joints in the pelvis frame / height (Eq. 1), for every frame of the file:
+    // the lead-in test below reads the same series.
+    auto t = Clock::now();
+    Eigen::MatrixXd series = principalJointSeries(clip, out.roles, 0, out.frames - 1,
+                                                  p.heightNormalise ? out.bodyHeight : 0.0);
+    out.timings.kinematics = msSince(t);
+
     // Inserted rest pose at either end (METHOD.md, "What real clips do").
     LeadTrim trim;
     if (p.leadIn < 0 || p.leadOut < 0) {
-        const LeadTrim detected = detectLeadTrim(clip, out.roles);
+        const LeadTrim detected = detectLeadTrim(series);
         trim.leadIn = p.leadIn < 0 ? detected.leadIn : p.leadIn;
         trim.leadOut = p.leadOut < 0 ? detected.leadOut : p.leadOut;
     } else {
@@ -288,23 +300,19 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
         return out;
     }
 
-    // Steps 1–3: principal joints in the pelvis frame / height, low-pass, speed (Eqs. 1–3).
-    auto t = Clock::now();
-    Eigen::MatrixXd series = principalJointSeries(
-        clip, out.roles, out.firstFrame, out.lastFrame, p.heightNormalise ? out.bodyHeight : 0.0);
-    out.timings.kinematics = msSince(t);
-
+    // Steps 2–3: low-pass and speed (Eqs. 2–3) over the used frames, in place.
     t = Clock::now();
+    auto usedRows = series.middleRows(out.firstFrame, used);
     if (p.fc * dt >= 0.5)
         out.warnings.push_back({"lowpass-skipped",
                                 "position low-pass skipped: fc = " + fmt(p.fc) +
                                     " Hz is at or above the Nyquist frequency " + fmt(0.5 / dt) + " Hz",
                                 0});
     else
-        hpLowPassColumns(series, p.fc, dt);
+        hpLowPassColumns(usedRows, p.fc, dt);
     out.speed.resize(used - 1);
     for (int n = 0; n + 1 < used; ++n)
-        out.speed[n] = (series.row(n + 1) - series.row(n)).norm() / dt;
+        out.speed[n] = (usedRows.row(n + 1) - usedRows.row(n)).norm() / dt;
     series = Eigen::MatrixXd();  // the hour-long case: free 48 × N doubles before the bank
 
     // Step 4: candidates.
@@ -318,34 +326,46 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
         c.chain.reserve(hz.size());  // exact: growth by doubling would waste half of ~60 MB
 
     // Step 5: the filter bank; u_i(m) = |F[V,f_i](m) − F[V,f_i/2](m)| (Eq. 4).
-    std::vector<double> fine(out.speed.size()), half(out.speed.size());
+    // Solved in blocks of scales: the bank's interleaved solves are faster than one by one,
+    // and a block bounds the memory of hour-long clips (16 × N doubles).
+    constexpr size_t kBlock = 8;
+    const std::span<const double> v(out.speed.data(), size_t(out.speed.size()));
+    Eigen::MatrixXd bank(out.speed.size(), 2 * kBlock);
+    std::vector<std::vector<int>> levelSamples(hz.size());
+    out.scales.resize(hz.size());
     bool warnedNyquist = false;
-    auto lowPass = [&](std::vector<double>& y, double f) {
-        std::copy(out.speed.data(), out.speed.data() + out.speed.size(), y.begin());
-        if (f * dt >= 0.5) {
-            if (!warnedNyquist)
+    for (size_t b0 = 0; b0 < hz.size(); b0 += kBlock) {
+        const size_t nb = std::min(kBlock, hz.size() - b0);
+        std::vector<double> cutoffs;
+        std::vector<int> column(2 * nb, -1);  // bank column of F[V, f_i] / F[V, f_i/2], -1 = V
+        for (size_t q = 0; q < 2 * nb; ++q) {
+            const double f = q % 2 == 0 ? hz[b0 + q / 2] : hz[b0 + q / 2] / 2;
+            if (f * dt < 0.5) {
+                column[q] = static_cast<int>(cutoffs.size());
+                cutoffs.push_back(f);
+            } else if (!warnedNyquist) {
                 out.warnings.push_back({"scale-above-nyquist",
                                         "scales at or above the Nyquist frequency " + fmt(0.5 / dt) +
                                             " Hz are used unfiltered",
                                         0});
-            warnedNyquist = true;
-            return;
+                warnedNyquist = true;
+            }
         }
-        hpLowPass(y, f, dt);
-    };
-    std::vector<std::vector<int>> levelSamples(hz.size());
-    out.scales.resize(hz.size());
-    for (size_t i = 0; i < hz.size(); ++i) {
-        lowPass(fine, hz[i]);
-        lowPass(half, hz[i] / 2);
-        ScaleLevel& level = out.scales[i];
-        level.hz = hz[i];
-        level.edgeZone = static_cast<int>(std::ceil(0.9 / hz[i] / dt));
-        levelSamples[i] = localMinima(fine);
-        level.minima = offsetFrames(levelSamples[i], out.firstFrame);
-        level.u.resize(levelSamples[i].size());
-        for (size_t m = 0; m < levelSamples[i].size(); ++m)
-            level.u[m] = std::abs(fine[levelSamples[i][m]] - half[levelSamples[i][m]]);
+        if (!cutoffs.empty())
+            hpLowPassBank(v, cutoffs, dt, bank.leftCols(static_cast<Eigen::Index>(cutoffs.size())));
+        for (size_t q = 0; q < nb; ++q) {
+            const size_t i = b0 + q;
+            const double* fine = column[2 * q] >= 0 ? bank.col(column[2 * q]).data() : v.data();
+            const double* half = column[2 * q + 1] >= 0 ? bank.col(column[2 * q + 1]).data() : v.data();
+            ScaleLevel& level = out.scales[i];
+            level.hz = hz[i];
+            level.edgeZone = static_cast<int>(std::ceil(0.9 / hz[i] / dt));
+            levelSamples[i] = localMinima({fine, v.size()});
+            level.minima = offsetFrames(levelSamples[i], out.firstFrame);
+            level.u.resize(levelSamples[i].size());
+            for (size_t m = 0; m < levelSamples[i].size(); ++m)
+                level.u[m] = std::abs(fine[levelSamples[i][m]] - half[levelSamples[i][m]]);
+        }
     }
     out.timings.filter = msSince(t);
 

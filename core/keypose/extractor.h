@@ -17,7 +17,8 @@ Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int
 // Body height from the rest pose (feet to head top), file units.
 double restBodyHeight(const Skeleton& skeleton, const RoleMap& roles);
 struct LeadTrim { int leadIn = 0; int leadOut = 0; };
-// Inserted rest pose at the start (and end) of CMU conversions: frames to exclude.
-LeadTrim detectLeadTrim(const Clip& clip, const RoleMap& roles);
+// Inserted rest pose at the start (and end) of CMU conversions: frames to exclude, from the
+// principal-joint series of the whole clip (any height scale).
+LeadTrim detectLeadTrim(const Eigen::MatrixXd& series);
 
 }  // namespace keypose

@@ -9,29 +9,25 @@ namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-// Right-handed rotation by `deg` degrees about axis 0/1/2 (X/Y/Z), as bvh.py's _axis_rot.
-Eigen::Matrix3d axisRotation(int axis, double deg)
-{
-    const double a = deg * kDegToRad;
-    const double c = std::cos(a), s = std::sin(a);
-    Eigen::Matrix3d r;
-    switch (axis) {
-    case 0:
-        r << 1, 0, 0, 0, c, -s, 0, s, c;
-        break;
-    case 1:
-        r << c, 0, s, 0, 1, 0, -s, 0, c;
-        break;
-    default:
-        r << c, -s, 0, s, c, 0, 0, 0, 1;
-        break;
-    }
-    return r;
-}
-
 bool isIdentity(const Eigen::Matrix3d& m)
 {
     return m == Eigen::Matrix3d::Identity();
+}
+
+// m ← m · R_axis(deg): a right-multiplication by an axis rotation mixes two columns only
+// (12 flops instead of a 3×3 product's 45).
+inline void rotateColumns(Eigen::Matrix3d& m, int axis, double deg)
+{
+    const double a = deg * kDegToRad;
+    const double c = std::cos(a), s = std::sin(a);
+    // Rx: (c1, c2) ← (c·c1 + s·c2, −s·c1 + c·c2); Ry: (c0, c2) ← (c·c0 − s·c2, s·c0 + c·c2);
+    // Rz: (c0, c1) ← (c·c0 + s·c1, −s·c0 + c·c1).
+    const int p = axis == 0 ? 1 : 0;
+    const int q = axis == 2 ? 1 : 2;
+    const double sign = axis == 1 ? -1.0 : 1.0;
+    const Eigen::Vector3d cp = m.col(p), cq = m.col(q);
+    m.col(p) = c * cp + sign * s * cq;
+    m.col(q) = -sign * s * cp + c * cq;
 }
 
 }  // namespace
@@ -45,16 +41,18 @@ void computePose(const Skeleton& skeleton, const float* frameValues, Pose& out)
         out.rotations.resize(n);
     for (int j = 0; j < n; ++j) {
         Eigen::Vector3d t = skeleton.offsets[j];
-        Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-        bool rotated = false;
         const float* v = frameValues + skeleton.firstChannel[j];
         const auto& chans = skeleton.channels[j];
+        const int p = skeleton.parents[j];
+        const bool axisFrame = !isIdentity(skeleton.axes[j]);
+        // BVH: R_j = R_parent · R_ch1 · R_ch2 · R_ch3 (intrinsic, file order), composed column-wise
+        // on the parent's rotation. ASF: R_local = C · M · Cᵀ, composed as full products.
+        Eigen::Matrix3d r = (p < 0 || axisFrame) ? Eigen::Matrix3d::Identity() : out.rotations[p];
+        bool rotated = false;
         for (std::size_t k = 0; k < chans.size(); ++k) {
             const Channel c = chans[k];
             if (isRotation(c)) {
-                // Intrinsic composition in file order: R = R_ch1 · R_ch2 · R_ch3.
-                r = rotated ? Eigen::Matrix3d(r * axisRotation(axisOf(c), v[k]))
-                            : axisRotation(axisOf(c), v[k]);
+                rotateColumns(r, axisOf(c), v[k]);
                 rotated = true;
             } else {
                 // Position channels replace the OFFSET component (Bandai Namco: 6 channels
@@ -62,17 +60,18 @@ void computePose(const Skeleton& skeleton, const float* frameValues, Pose& out)
                 t[axisOf(c)] = v[k];
             }
         }
-        // ASF: the rotation acts in the bone's axis frame, R_local = C · M · Cᵀ.
-        if (rotated && !isIdentity(skeleton.axes[j]))
-            r = skeleton.axes[j] * r * skeleton.axes[j].transpose();
-        const int p = skeleton.parents[j];
+        if (axisFrame) {
+            if (rotated)
+                r = skeleton.axes[j] * r * skeleton.axes[j].transpose();
+            if (p >= 0)
+                r = out.rotations[p] * r;
+        }
         if (p < 0) {
             out.positions[j] = t;
-            out.rotations[j] = r;
         } else {
             out.positions[j] = out.positions[p] + out.rotations[p] * t;
-            out.rotations[j] = out.rotations[p] * r;
         }
+        out.rotations[j] = r;
     }
 }
 

@@ -4,6 +4,7 @@
 
 #include "core/model/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <map>
@@ -190,31 +191,100 @@ void prepareTail(System& s, long n)
 }
 
 // L·diag(d)·Lᵀ x = v in place for K systems interleaved, so that the recurrences' latency
-// chains overlap.
+// chains overlap. The rows come from three places — the stored leading rows, the steady row,
+// the two tail rows — so the loops run in segments where every system reads the same kind of
+// row without a branch: stored rows for i < min m, the steady row for i ≥ max m (m = stored
+// rows, clipped to n − 2), the generic lookup only between and at the tail.
 template <int K>
 void substitute(System* sys, double* const* v, long n)
 {
+    long mMin = n - 2, mMax = 2;
+    for (int k = 0; k < K; ++k) {
+        const long m = std::min<long>(static_cast<long>(sys[k].f->rows.size()), n - 2);
+        mMin = std::min(mMin, m);
+        mMax = std::max(mMax, m);
+    }
+    mMin = std::max<long>(mMin, 2);
+    mMax = std::max(mMax, mMin);
+
     for (int k = 0; k < K; ++k)
         v[k][1] -= rowAt(sys[k], 1, n).l1 * v[k][0];
-    for (long i = 2; i < n; ++i) {
+    long i = 2;
+    for (; i < mMin; ++i) {
+        for (int k = 0; k < K; ++k) {
+            const Row& r = sys[k].f->rows[i];
+            double* x = v[k];
+            x[i] -= r.l1 * x[i - 1] + r.l2 * x[i - 2];
+        }
+    }
+    for (; i < mMax; ++i) {
         for (int k = 0; k < K; ++k) {
             const Row& r = rowAt(sys[k], i, n);
             double* x = v[k];
             x[i] -= r.l1 * x[i - 1] + r.l2 * x[i - 2];
         }
     }
+    {
+        double l1[K], l2[K];
+        for (int k = 0; k < K; ++k) {
+            l1[k] = sys[k].f->steady.l1;
+            l2[k] = sys[k].f->steady.l2;
+        }
+        for (; i < n - 2; ++i) {
+            for (int k = 0; k < K; ++k) {
+                double* x = v[k];
+                x[i] -= l1[k] * x[i - 1] + l2[k] * x[i - 2];
+            }
+        }
+    }
+    for (; i < n; ++i) {
+        for (int k = 0; k < K; ++k) {
+            const Row& r = rowAt(sys[k], i, n);
+            double* x = v[k];
+            x[i] -= r.l1 * x[i - 1] + r.l2 * x[i - 2];
+        }
+    }
+
     for (int k = 0; k < K; ++k) {
         double* x = v[k];
         x[n - 1] *= rowAt(sys[k], n - 1, n).invd;
         x[n - 2] = x[n - 2] * rowAt(sys[k], n - 2, n).invd - rowAt(sys[k], n - 1, n).l1 * x[n - 1];
     }
-    for (long i = n - 3; i >= 0; --i) {
+    // Backward: row i uses rows i, i+1, i+2. Steady when i ≥ mMax and i + 2 < n − 2; stored
+    // when i + 2 < mMin.
+    i = n - 3;
+    auto generic = [&](long at) {
         for (int k = 0; k < K; ++k) {
-            const Row& r0 = rowAt(sys[k], i, n);
-            const Row& r1 = rowAt(sys[k], i + 1, n);
-            const Row& r2 = rowAt(sys[k], i + 2, n);
+            const Row& r0 = rowAt(sys[k], at, n);
+            const Row& r1 = rowAt(sys[k], at + 1, n);
+            const Row& r2 = rowAt(sys[k], at + 2, n);
             double* x = v[k];
-            x[i] = x[i] * r0.invd - (r1.l1 * x[i + 1] + r2.l2 * x[i + 2]);
+            x[at] = x[at] * r0.invd - (r1.l1 * x[at + 1] + r2.l2 * x[at + 2]);
+        }
+    };
+    for (; i >= 0 && i + 2 >= n - 2; --i)
+        generic(i);
+    {
+        double l1[K], l2[K], invd[K];
+        for (int k = 0; k < K; ++k) {
+            l1[k] = sys[k].f->steady.l1;
+            l2[k] = sys[k].f->steady.l2;
+            invd[k] = sys[k].f->steady.invd;
+        }
+        for (; i >= mMax; --i) {
+            for (int k = 0; k < K; ++k) {
+                double* x = v[k];
+                x[i] = x[i] * invd[k] - (l1[k] * x[i + 1] + l2[k] * x[i + 2]);
+            }
+        }
+    }
+    for (; i >= 0 && i + 2 >= mMin; --i)
+        generic(i);
+    for (; i >= 0; --i) {
+        for (int k = 0; k < K; ++k) {
+            const Row* rows = sys[k].f->rows.data();
+            double* x = v[k];
+            x[i] = x[i] * rows[i].invd - (rows[i + 1].l1 * x[i + 1] + rows[i + 2].l2 * x[i + 2]);
         }
     }
 }
@@ -294,10 +364,21 @@ void solveGroup(System* sys, long n)
         bs[k] = sys[k].b;
     }
     substitute<K>(sys, ys, n);
-    // One step of iterative refinement (METHOD.md: huge λ, condition number ~16λ).
+    // One step of iterative refinement (METHOD.md: huge λ, condition number ~16λ). Below
+    // kRefineLambda the first solve is already accurate to ~16λ·ε < 2e-10 relative, and the
+    // step would only double the cost of the fine scales.
+    constexpr double kRefineLambda = 1e5;
+    bool refine = false;
     for (int k = 0; k < K; ++k)
-        residual(sys[k], n);
-    substitute<K>(sys, bs, n);
+        refine = refine || sys[k].lam > kRefineLambda;
+    if (refine) {
+        for (int k = 0; k < K; ++k)
+            residual(sys[k], n);
+        substitute<K>(sys, bs, n);
+    } else {
+        for (int k = 0; k < K; ++k)
+            std::fill(sys[k].b, sys[k].b + n, 0.0);
+    }
     for (int k = 0; k < K; ++k)
         addBack(sys[k], n);
 }

@@ -1,0 +1,112 @@
+// The window's speed: (1) launch to the first drawn frame of a 2,000-frame clip (process start to
+// the 3-D view's first paint of the clip: Qt start-up, window, load, analysis, plots, paint);
+// (2) one keypose toggle in the ranking until the plots and the 3-D view have repainted, median
+// over 50 toggles. Not a timed test; prints the figures. Targets: (1) ≤ 1 s, (2) ≤ 30 ms.
+//   xvfb-run -a -s "-screen 0 1600x1000x24" build/bench/keypose_bench_gui [clip]
+#include "ui/main_window.h"
+#include "ui/models/keypose_document.h"
+#include "ui/models/ranking_model.h"
+#include "ui/render/gl_format.h"
+#include "ui/views/scale_space_plot.h"
+#include "ui/views/skeleton_view.h"
+#include "ui/views/speed_plot.h"
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QStandardPaths>
+#include <QTimer>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace {
+const auto kProcessStart = std::chrono::steady_clock::now();
+
+double sinceStartMs()
+{
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                     kProcessStart)
+        .count();
+}
+
+double percentile(std::vector<double> v, double p)
+{
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, size_t(p * (v.size() - 1) + 0.5))];
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    keypose::ui::setDefaultSurfaceFormat();
+    QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
+    QApplication app(argc, argv);
+    QStandardPaths::setTestModeEnabled(true);  // no user settings: the default layout
+    QApplication::setOrganizationName(QStringLiteral("KeyposeBench"));
+    QString path;
+    if (argc > 1) {
+        path = QString::fromLocal8Bit(argv[1]);
+    } else {
+        const char* dir = std::getenv("KEYPOSE_MOCAP_DIR");
+        path = QString::fromLocal8Bit(dir && *dir ? dir : KEYPOSE_DEFAULT_MOCAP_DIR) +
+               QStringLiteral("/bvh/13_10.bvh");
+    }
+
+    keypose::ui::MainWindow window;
+    window.setInteractive(false);
+    window.resize(1500, 950);
+    window.show();
+    double firstFrameMs = -1;
+    QString failure;
+    QObject::connect(&window, &keypose::ui::MainWindow::firstFrameDrawn, &app, [&] {
+        firstFrameMs = sinceStartMs();
+        app.quit();
+    });
+    QObject::connect(&window, &keypose::ui::MainWindow::loadFailed, &app, [&](const QString& m) {
+        failure = m;
+        app.quit();
+    });
+    window.openClip(path);
+    QTimer::singleShot(60000, &app, &QApplication::quit);
+    app.exec();
+    if (firstFrameMs < 0) {
+        std::fprintf(stderr, "bench_gui: %s\n",
+                     qPrintable(failure.isEmpty() ? QStringLiteral("no frame drawn") : failure));
+        return 1;
+    }
+    const keypose::Analysis* a = window.document()->analysis();
+    std::printf("launch to first drawn frame: %.0f ms (%s, %d frames; analysis %.0f ms)  "
+                "[target <= 1000 ms]\n",
+                firstFrameMs, a->clip.c_str(), a->frames, a->timings.total);
+
+    // Toggles: the keypose checkbox of the top-ranked row, through the model as a click does.
+    // Each measurement ends when both plots have replotted and the 3-D view has painted.
+    auto* model = window.rankingModel();
+    auto* view = qobject_cast<keypose::ui::SkeletonView*>(window.skeletonWidget());
+    bool speedDone = false, scaleDone = false, viewDone = false;
+    QObject::connect(window.speedPlot(), &QCustomPlot::afterReplot, [&] { speedDone = true; });
+    QObject::connect(window.scaleSpacePlot(), &QCustomPlot::afterReplot, [&] { scaleDone = true; });
+    QObject::connect(view, &keypose::ui::SkeletonView::frameDrawn, [&] { viewDone = true; });
+    std::vector<double> toggleMs;
+    QElapsedTimer clock;
+    for (int i = 0; i < 52; ++i) {
+        const QModelIndex cell = model->index(0, keypose::ui::RankingModel::KeyposeColumn);
+        const bool on = cell.data(Qt::CheckStateRole).toInt() == Qt::Checked;
+        speedDone = scaleDone = viewDone = false;
+        clock.start();
+        model->setData(cell, on ? Qt::Unchecked : Qt::Checked, Qt::CheckStateRole);
+        while (!(speedDone && scaleDone && viewDone) && clock.elapsed() < 2000)
+            QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+        const double ms = clock.nsecsElapsed() / 1e6;
+        if (i >= 2)  // the first two warm caches (thumbnail of a new keypose)
+            toggleMs.push_back(ms);
+    }
+    std::printf("toggle a keypose -> plots + 3-D view repainted: median %.1f ms, p90 %.1f ms, "
+                "max %.1f ms over %zu toggles  [target <= 30 ms]\n",
+                percentile(toggleMs, 0.5), percentile(toggleMs, 0.9), percentile(toggleMs, 1.0),
+                toggleMs.size());
+    return 0;
+}

@@ -1,0 +1,327 @@
+// The whole window on a real clip (bvh/07_01.bvh, copied into a temporary folder): edits through
+// the ranking view (key, checkbox) and the "add at current frame" action, undo, the sidecar file
+// written and re-applied on reopen, a failed save, a broken file, playback and the PNG export.
+// Needs a GL context: run under Xvfb (label "gl").
+#include "core/keypose/edits.h"
+#include "ui/main_window.h"
+#include "ui/models/keypose_document.h"
+#include "ui/models/ranking_model.h"
+#include "ui/views/ranking_view.h"
+#include "ui_test_support.h"
+
+#ifdef KEYPOSE_HAVE_RENDER
+#include "ui/render/gl_format.h"
+#endif
+
+#include <QAction>
+#include <QApplication>
+#include <QFile>
+#include <QImage>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QUndoStack>
+#include <QtTest>
+
+using namespace keypose;
+using namespace keypose::ui;
+
+class TestMainWindow : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase();
+    void editsUndoSidecarAndReopen();
+    void failedSaveKeepsEditsAndSaysSo();
+    void brokenFileShowsParserMessageAndKeepsClip();
+    void playbackFollowsWallClock();
+    void exportsThumbnailsAndLists();
+
+private:
+    // Opens `path` in `w` and waits for the analysis to land.
+    static bool openAndWait(MainWindow& w, const QString& path);
+    QString copyClip(const QTemporaryDir& dir);
+    QTemporaryDir m_dir;
+};
+
+bool TestMainWindow::openAndWait(MainWindow& w, const QString& path)
+{
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    w.openClip(path);
+    return QTest::qWaitFor([&] { return !ready.isEmpty() || !failed.isEmpty(); }, 60000) &&
+           !ready.isEmpty();
+}
+
+QString TestMainWindow::copyClip(const QTemporaryDir& dir)
+{
+    const QString source =
+        QDir(keypose::test::mocapDir()).filePath(QStringLiteral("bvh/07_01.bvh"));
+    const QString target = dir.filePath(QStringLiteral("07_01.bvh"));
+    QFile::remove(target);
+    return QFile::copy(source, target) ? target : QString();
+}
+
+void TestMainWindow::initTestCase()
+{
+    QStandardPaths::setTestModeEnabled(true);  // QSettings go to a test location
+    QVERIFY(m_dir.isValid());
+}
+
+void TestMainWindow::editsUndoSidecarAndReopen()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    const QString clip = copyClip(dir);
+    QVERIFY(!clip.isEmpty());
+
+    std::vector<int> automatic;
+    KeyposeEdits edited;
+    {
+        MainWindow w;
+        w.setInteractive(false);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        w.activateWindow();
+        QVERIFY(openAndWait(w, clip));
+        QVERIFY(!w.windowTitle().isEmpty());
+        KeyposeDocument* doc = w.document();
+        automatic = doc->automaticKeyposes();
+        QVERIFY(automatic.size() >= 2);
+        QCOMPARE(doc->keyposes(), automatic);
+        QVERIFY(!w.isWindowModified());
+        RankingView* view = w.rankingView();
+        RankingModel* model = w.rankingModel();
+        QCOMPARE(model->rowCount(), int(doc->analysis()->candidates.size()));
+
+        // 1. Remove the strongest keypose with K on its selected row.
+        view->setFocus();
+        view->selectRow(0);
+        const int first = model->frameAt(0);
+        QCOMPARE(w.currentFrame(), first);  // selecting a row seeks
+        QVERIFY(doc->isKeypose(first));
+        QTest::keyClick(view, Qt::Key_K);
+        QVERIFY(!doc->isKeypose(first));
+        QCOMPARE(doc->keyposes().size(), automatic.size() - 1);
+
+        // 2. Re-add it with the row's checkbox (a mouse click on the indicator).
+        const QRect cell = view->visualRect(model->index(0, RankingModel::KeyposeColumn));
+        QTest::mouseClick(view->viewport(), Qt::LeftButton, {},
+                          QPoint(cell.left() + 11, cell.center().y()));
+        QVERIFY2(doc->isKeypose(first), "the checkbox click did not re-add the keypose");
+
+        // 3. Remove the second-ranked keypose with Delete.
+        view->selectRow(1);
+        const int second = model->frameAt(1);
+        QVERIFY(doc->isKeypose(second));
+        QTest::keyClick(view, Qt::Key_Delete);
+        QVERIFY(!doc->isKeypose(second));
+
+        // 4. Add a keypose at the current frame (not a candidate) with the action's key.
+        int manual = 0;
+        for (int f = doc->analysis()->firstFrame + 5;; ++f)
+            if (doc->candidateAt(f) < 0 && !doc->isKeypose(f)) {
+                manual = f;
+                break;
+            }
+        w.seekFrame(manual);
+        QCOMPARE(w.currentFrame(), manual);
+        const int rows = model->rowCount();
+        QTest::keyClick(&w, Qt::Key_A);
+        QVERIFY(doc->isKeypose(manual));
+        QCOMPARE(model->rowCount(), rows + 1);
+        const int manualRow = model->rowOfFrame(manual);
+        QVERIFY(model->index(manualRow, 0).data(RankingModel::ManualRole).toBool());
+        QCOMPARE(view->selectedRow(), manualRow);
+
+        // 5. Undo the addition (Ctrl+Z), the Edit menu's text names the edit before.
+        QAction* undo = w.findChild<QAction*>(QStringLiteral("actionUndo"));
+        QVERIFY(undo);
+        QVERIFY(undo->text().contains(QString::number(manual)));
+        QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+        QVERIFY(!doc->isKeypose(manual));
+        QCOMPARE(model->rowCount(), rows);
+        // ... and redo it (Ctrl+Shift+Z), then undo again: the state kept is "second removed".
+        QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+        QVERIFY(doc->isKeypose(manual));
+        undo->trigger();
+        QVERIFY(!doc->isKeypose(manual));
+
+        // Every edit is stored at once: the sidecar holds exactly the document's edits.
+        const QString sidecar = w.sidecarFile();
+        QCOMPARE(sidecar, QString::fromStdString(sidecarPath(clip.toStdString())));
+        QVERIFY(QFileInfo::exists(sidecar));
+        edited = loadEdits(sidecar.toStdString());
+        QCOMPARE(edited, doc->edits());
+        QCOMPARE(edited.overrides, (std::map<int, bool>{{second, false}}));
+        QVERIFY(!w.isWindowModified());
+    }
+
+    // Reopen in a new window: the edits come back from the sidecar.
+    MainWindow again;
+    again.setInteractive(false);
+    QVERIFY(openAndWait(again, clip));
+    QCOMPARE(again.document()->edits(), edited);
+    std::vector<int> expected = automatic;
+    expected.erase(std::find(expected.begin(), expected.end(), edited.overrides.begin()->first));
+    QCOMPARE(again.document()->keyposes(), expected);
+    QCOMPARE(again.document()->undoStack()->count(), 0);
+    // Reset to the automatic result is one undoable step, and is stored too.
+    again.resetEdits();
+    QCOMPARE(again.document()->keyposes(), automatic);
+    QVERIFY(loadEdits(again.sidecarFile().toStdString()).empty());
+}
+
+void TestMainWindow::failedSaveKeepsEditsAndSaysSo()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    const QString clip = copyClip(dir);
+    // A folder where the sidecar should go makes every write fail (even for root, for whom a
+    // read-only folder is writable).
+    QVERIFY(QDir().mkpath(QString::fromStdString(sidecarPath(clip.toStdString()))));
+    MainWindow w;
+    w.setInteractive(false);
+    QVERIFY(openAndWait(w, clip));
+    const int frame = w.document()->automaticKeyposes().front();
+    w.seekFrame(frame);
+    w.removeKeypose();
+    QVERIFY(!w.document()->isKeypose(frame));  // the edit is kept in memory
+    QVERIFY(w.hasUnsavedEdits());
+    QVERIFY(w.isWindowModified());             // "*" in the title
+    QVERIFY2(!w.lastMessage().isEmpty() && w.lastMessage().contains(QStringLiteral("not")),
+             qPrintable(w.lastMessage()));
+}
+
+void TestMainWindow::brokenFileShowsParserMessageAndKeepsClip()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    const QString clip = copyClip(dir);
+    MainWindow w;
+    w.setInteractive(false);
+    QVERIFY(openAndWait(w, clip));
+    const std::string name = w.clip()->name();
+
+    // A copy cut inside the hierarchy is derived at test time (never stored in the repo).
+    QFile in(source);
+    QVERIFY(in.open(QIODevice::ReadOnly));
+    const QByteArray text = in.readAll();
+    const QString broken = dir.filePath(QStringLiteral("broken.bvh"));
+    QFile out(broken);
+    QVERIFY(out.open(QIODevice::WriteOnly));
+    out.write(text.left(text.indexOf("MOTION") / 2));
+    out.close();
+
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    w.openClip(broken);
+    QVERIFY(QTest::qWaitFor([&] { return !failed.isEmpty(); }, 30000));
+    const QString message = failed.first().first().toString();
+    QVERIFY2(message.contains(QStringLiteral("broken.bvh")) &&
+                 message.contains(QStringLiteral("error")),
+             qPrintable(message));
+    QCOMPARE(w.lastMessage(), message);
+    QVERIFY(w.clip());
+    QCOMPARE(w.clip()->name(), name);  // the app carries on with what it had
+}
+
+void TestMainWindow::playbackFollowsWallClock()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    w.show();
+    QVERIFY(openAndWait(w, copyClip(dir)));
+    w.seekFrame(0);
+    w.setPlaybackSpeed(1.0);
+    QElapsedTimer clock;
+    clock.start();
+    w.setPlaying(true);
+    QTest::qWait(800);
+    const double expected = clock.elapsed() / 1000.0 * w.clip()->motion.fps();
+    w.setPlaying(false);
+    // Even when paints are slow, the position follows elapsed time, not the number of ticks.
+    QVERIFY2(std::abs(w.currentFrame() - expected) < 0.25 * expected,
+             qPrintable(QStringLiteral("frame %1, expected about %2")
+                            .arg(w.currentFrame())
+                            .arg(expected)));
+    // Half speed covers half the frames.
+    w.seekFrame(0);
+    w.setPlaybackSpeed(0.5);
+    clock.restart();
+    w.setPlaying(true);
+    QTest::qWait(800);
+    const double half = clock.elapsed() / 1000.0 * w.clip()->motion.fps() * 0.5;
+    w.setPlaying(false);
+    QVERIFY(std::abs(w.currentFrame() - half) < 0.3 * half);
+}
+
+void TestMainWindow::exportsThumbnailsAndLists()
+{
+#ifndef KEYPOSE_HAVE_RENDER
+    QSKIP("keypose_render not built");
+#else
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    QVERIFY(openAndWait(w, copyClip(dir)));
+    const std::vector<int> keys = w.document()->keyposes();
+    QVERIFY(keys.size() >= 2);
+    ExportSettings settings;
+    settings.dir = dir.filePath(QStringLiteral("export"));
+    settings.size = QSize(200, 160);
+    settings.sheet = true;
+    const QStringList files = w.exportKeyposes(settings);
+    QStringList pngs;
+    for (const QString& f : files) {
+        QVERIFY2(QFileInfo::exists(f), qPrintable(f));
+        if (f.endsWith(QStringLiteral(".png")) && !f.endsWith(QStringLiteral("sheet.png")))
+            pngs << f;
+    }
+    QCOMPARE(pngs.size(), int(keys.size()));
+    QVERIFY(QFileInfo::exists(QDir(settings.dir).filePath(QStringLiteral("sheet.png"))));
+    std::vector<QImage> images;
+    for (const QString& f : pngs) {
+        QImage image(f);
+        QCOMPARE(image.size(), QSize(200, 160));
+        // Not blank: a good share of pixels differ from the corner (background) colour.
+        const QRgb bg = image.pixel(0, 0);
+        int differing = 0;
+        for (int y = 0; y < image.height(); y += 2)
+            for (int x = 0; x < image.width(); x += 2)
+                differing += image.pixel(x, y) != bg;
+        QVERIFY2(differing > 200, qPrintable(QStringLiteral("%1: %2 non-background samples")
+                                                 .arg(f)
+                                                 .arg(differing)));
+        images.push_back(image);
+    }
+    for (size_t i = 1; i < images.size(); ++i)
+        QVERIFY2(images[i] != images[i - 1], "two keypose thumbnails are identical");
+
+    // The lists: one CSV line per keypose plus the header, JSON with as many entries.
+    const QString base = dir.filePath(QStringLiteral("export/07_01_keyposes"));
+    QFile csv(base + QStringLiteral(".csv"));
+    QVERIFY(csv.open(QIODevice::ReadOnly));
+    const QList<QByteArray> lines = csv.readAll().trimmed().split('\n');
+    QCOMPARE(lines.size(), int(keys.size()) + 1);
+    QCOMPARE(lines[1].split(',').first().toInt(), keys.front());
+    QFile json(base + QStringLiteral(".json"));
+    QVERIFY(json.open(QIODevice::ReadOnly));
+    QCOMPARE(QJsonDocument::fromJson(json.readAll()).object()["keyposes"].toArray().size(),
+             int(keys.size()));
+#endif
+}
+
+int main(int argc, char** argv)
+{
+#ifdef KEYPOSE_HAVE_RENDER
+    keypose::ui::setDefaultSurfaceFormat();
+#endif
+    QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("KeyposeTest"));
+    TestMainWindow test;
+    return QTest::qExec(&test, argc, argv);
+}
+#include "test_main_window.moc"
