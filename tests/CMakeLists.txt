@@ -24,6 +24,12 @@ target_compile_definitions(keypose_core_tests PRIVATE
   KEYPOSE_DEFAULT_REFERENCE_DIR="${KEYPOSE_REFERENCE_DIR}")
 gtest_discover_tests(keypose_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
+# keypose-cli end to end on real clips and broken variants made at test time. Label "cli".
+add_test(NAME cli_end_to_end
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_end_to_end PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+
 # Every shared clip against the Python reference implementation (stage by stage). Label "reference".
 add_test(NAME reference_agreement
   COMMAND ${PROJECT_SOURCE_DIR}/script/compare-reference --cli $<TARGET_FILE:keypose-cli> --check)

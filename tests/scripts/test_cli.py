@@ -1,0 +1,129 @@
+#!/usr/bin/env python3
+"""End-to-end tests of keypose-cli on the shared clips and on broken variants derived at test time.
+
+    test_cli.py PATH/TO/keypose-cli
+
+Exits non-zero on the first failure; prints 'N passed, 0 failed' at the end."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+CLI = sys.argv[1]
+MOCAP = os.environ.get("KEYPOSE_MOCAP_DIR") or os.path.join(
+    os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "mocap")
+passed = 0
+
+
+def run(*args):
+    return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300)
+
+
+def check(name, cond, detail=""):
+    global passed
+    if not cond:
+        print("FAIL:", name, detail)
+        print("0 passed, 1 failed" if passed == 0 else "%d passed, 1 failed" % passed)
+        sys.exit(1)
+    passed += 1
+    print("ok:", name)
+
+
+def clip(rel):
+    p = os.path.join(MOCAP, rel)
+    if not os.path.exists(p):
+        print("missing real clip", p)
+        sys.exit(1)  # never a skip: the data is part of the test
+    return p
+
+
+tmp = tempfile.mkdtemp(prefix="keypose-cli-test-")
+try:
+    walk = clip("bvh/07_01.bvh")
+
+    # One clip: one JSON object with the documented fields.
+    r = run("analyze", walk, "--json", "-")
+    check("single clip exits 0", r.returncode == 0, r.stderr)
+    doc = json.loads(r.stdout)
+    check("single clip gives an object", isinstance(doc, dict))
+    for key in ("clip", "fps", "frames", "frame_convention", "keyposes", "candidates", "clusters",
+                "mojena_threshold", "warnings", "timings_ms"):
+        check("field " + key, key in doc)
+    check("keypose fields", all(set(k) >= {"frame", "time", "intensity", "rank"} for k in doc["keyposes"]))
+    check("chain fields", all(set(l) >= {"scale_hz", "frame", "u"} for c in doc["candidates"] for l in c["chain"]))
+    check("lead-in reported", any(w["code"] == "leadin-excluded" for w in doc["warnings"]))
+
+    # Several clips, in parallel: an array in input order; one broken clip fails alone.
+    broken = os.path.join(tmp, "truncated.bvh")
+    with open(walk, "rb") as fh:
+        data = fh.read()
+    cut = data.index(b"MOTION")
+    with open(broken, "wb") as fh:
+        fh.write(data[: cut // 2])  # hierarchy cut in the middle
+    amc = clip("asf-amc/07_02.amc")
+    r = run("analyze", walk, broken, amc, "--jobs", "2", "--json", os.path.join(tmp, "all.json"),
+            "--csv", os.path.join(tmp, "kp.csv"))
+    check("a failing clip makes the exit code non-zero", r.returncode != 0)
+    check("the error names the file and line", "truncated.bvh:" in r.stderr and "error:" in r.stderr, r.stderr)
+    with open(os.path.join(tmp, "all.json")) as fh:
+        arr = json.load(fh)
+    check("array in input order", [a.get("clip") for a in arr][0] == "07_01.bvh" and arr[2]["clip"] == "07_02.amc",
+          str([a.get("clip") for a in arr]))
+    check("failed clip in its place", "error" in arr[1])
+    check("amc found its asf (07.asf beside it)", arr[2]["joint_scheme"] == "cmu-asf")
+    with open(os.path.join(tmp, "kp.csv")) as fh:
+        rows = fh.read().strip().splitlines()
+    check("csv header", rows[0] == "clip,frame,time,intensity,rank")
+    check("csv rows for both good clips", len(rows) - 1 == len(arr[0]["keyposes"]) + len(arr[2]["keyposes"]))
+
+    # A file accepted with repairs says so: fewer rows than Frames: declares.
+    short = os.path.join(tmp, "short.bvh")
+    lines = data.decode().splitlines()
+    with open(short, "w") as fh:
+        fh.write("\n".join(lines[:-40]) + "\n")
+    r = run("analyze", short, "--json", "-")
+    check("short file still analyses", r.returncode == 0, r.stderr)
+    check("short file warns", any("frames" in w["code"] for w in json.loads(r.stdout)["warnings"]),
+          r.stdout[:300])
+
+    # --asf, and an .amc whose skeleton cannot be found.
+    lone = os.path.join(tmp, "lone")
+    os.mkdir(lone)
+    shutil.copy(amc, os.path.join(lone, "07_02.amc"))
+    r = run("analyze", os.path.join(lone, "07_02.amc"))
+    check("amc without asf fails clearly", r.returncode != 0 and ".asf" in r.stderr, r.stderr)
+    r = run("analyze", os.path.join(lone, "07_02.amc"), "--asf", clip("asf-amc/07.asf"), "--json", "-")
+    check("--asf is used", r.returncode == 0 and json.loads(r.stdout)["frames"] == 329, r.stderr)
+
+    # Parameters.
+    r = run("analyze", walk, "--param", "fmin=1", "--json", "-")
+    check("--param changes the bank", json.loads(r.stdout)["n_scales"] < 72)
+    r = run("analyze", walk, "--param", "bogus=1")
+    check("unknown parameter is an error", r.returncode != 0 and "bogus" in r.stderr, r.stderr)
+    r = run("analyze", walk, "--param", "leadin=off", "--json", "-")
+    check("leadin=off keeps frame 0", json.loads(r.stdout)["first_frame"] == 0)
+
+    # Missing roles: a clear error naming them.
+    renamed = os.path.join(tmp, "renamed.bvh")
+    with open(renamed, "w") as fh:
+        fh.write(data.decode().replace("lShin", "lLowerThing"))
+    r = run("analyze", renamed)
+    check("missing role is named", r.returncode != 0 and "LKnee" in r.stderr, r.stderr)
+    mapping = os.path.join(tmp, "roles.map")
+    with open(mapping, "w") as fh:
+        fh.write("# my rig\nLKnee = lLowerThing\n")
+    r = run("analyze", renamed, "--map", mapping, "--json", "-")
+    check("a mapping file supplies the role", r.returncode == 0, r.stderr)
+
+    # Garbage does not crash.
+    garbage = os.path.join(tmp, "garbage.bvh")
+    with open(garbage, "wb") as fh:
+        fh.write(bytes(range(256)) * 64)
+    r = run("analyze", garbage)
+    check("binary garbage is an error, not a crash", r.returncode == 1 and "error" in r.stderr, r.stderr)
+finally:
+    shutil.rmtree(tmp)
+
+print("%d passed, 0 failed" % passed)
