@@ -129,26 +129,34 @@ double restBodyHeight(const Skeleton& skeleton, const RoleMap& roles)
     const std::vector<int> lowR = subtree(roles.joints[static_cast<int>(Role::RAnkle)]);
     low.insert(low.end(), lowR.begin(), lowR.end());
 
-    Eigen::Vector3d lo = rest.positions[0], hi = rest.positions[0];
-    for (const auto& p : rest.positions) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-    }
-    const Eigen::Vector3d extent = hi - lo;
-    if (extent.y() >= 0.5 * extent.maxCoeff()) {
-        double topY = -1e300, lowY = 1e300;
-        for (int j : top)
-            topY = std::max(topY, rest.positions[j].y());
-        for (int j : low)
-            lowY = std::min(lowY, rest.positions[j].y());
-        return topY - lowY;
-    }
     auto pathLength = [&](int j) {
         double len = 0;
         for (; j > 0; j = skeleton.parents[j])
             len += skeleton.offsets[j].norm();
         return len;
     };
+    // Upright: the head's subtree reaches above the pelvis, and the feet below it, by at least
+    // half of the bone length in between. (The reference tests the rest pose's vertical extent
+    // against its widest one; Bandai Namco's rest pose passes that test lying along X and gives
+    // 6 cm for a 170 cm actor. Keyposes do not depend on the scale, speeds in heights/s do.)
+    const int pelvis = roles.pelvis;
+    const double pelvisY = rest.positions[pelvis].y();
+    double topY = -1e300, lowY = 1e300;
+    int topJoint = top.front(), lowJoint = low.front();
+    for (int j : top)
+        if (rest.positions[j].y() > topY) {
+            topY = rest.positions[j].y();
+            topJoint = j;
+        }
+    for (int j : low)
+        if (rest.positions[j].y() < lowY) {
+            lowY = rest.positions[j].y();
+            lowJoint = j;
+        }
+    const double upper = pathLength(topJoint) - pathLength(pelvis);
+    const double lower = pathLength(lowJoint) - pathLength(pelvis);
+    if (topY - pelvisY > 0.5 * upper && pelvisY - lowY > 0.5 * lower)
+        return topY - lowY;
     double topLen = 0, lowLen = 0;
     for (int j : top)
         topLen = std::max(topLen, pathLength(j));

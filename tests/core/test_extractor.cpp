@@ -265,3 +265,22 @@ TEST(Edits, OverridesApplyAndRoundTrip)
 
 }  // namespace
 }  // namespace keypose
+
+namespace keypose {
+namespace {
+
+// Rest-pose heights in file units: Daz figure units (~150), ASF units (~25), Bandai Namco cm.
+// Bandai's rest pose lies along X: the path-length fallback must give an adult's height.
+TEST(Extractor, BodyHeightIsPlausibleInEveryLayout)
+{
+    KEYPOSE_REQUIRE_MOCAP("bvh-other/bandainamco_dataset-1_walk_normal_001.bvh", bandai);
+    KEYPOSE_REQUIRE_MOCAP("bvh/07_01.bvh", daz);
+    KEYPOSE_REQUIRE_MOCAP("asf-amc/07_02.amc", asf);
+    EXPECT_GT(analyseShared(bandai).bodyHeight, 130.0);
+    EXPECT_LT(analyseShared(bandai).bodyHeight, 200.0);
+    EXPECT_NEAR(analyseShared(daz).bodyHeight, 152.7, 1.0);
+    EXPECT_NEAR(analyseShared(asf).bodyHeight, 26.8, 0.5);
+}
+
+}  // namespace
+}  // namespace keypose
