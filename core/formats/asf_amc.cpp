@@ -50,7 +50,7 @@ bool readLine(TextReader& in, std::vector<Tok>& toks)
                 in.skipRestOfLine();
                 break;
             }
-            toks.push_back({std::string(t), in.tokenLine(), in.tokenColumn()});
+            toks.push_back({ std::string(t), in.tokenLine(), in.tokenColumn() });
             in.skipBlanks();
         }
         if (!toks.empty())
@@ -63,12 +63,12 @@ bool readLine(TextReader& in, std::vector<Tok>& toks)
     in.fail(t.line, t.column, "expected " + expected + ", found " + TextReader::quote(t.text));
 }
 
-[[noreturn]] void failAfter(const TextReader& in, const std::vector<Tok>& toks,
-                            const std::string& expected)
+[[noreturn]] void failAfter(
+    const TextReader& in, const std::vector<Tok>& toks, const std::string& expected)
 {
     const Tok& last = toks.back();
     in.fail(last.line, last.column + static_cast<int>(last.text.size()),
-            "expected " + expected + ", found end of line");
+        "expected " + expected + ", found end of line");
 }
 
 double numberAt(const TextReader& in, const Tok& t, const char* what)
@@ -87,7 +87,8 @@ Eigen::Vector3d vec3(const TextReader& in, const std::vector<Tok>& toks, const c
         failAfter(in, toks, std::string("three numbers for ") + what);
     if (toks.size() > 4)
         failAt(in, toks[4], std::string("the end of the line after three numbers for ") + what);
-    return {numberAt(in, toks[1], what), numberAt(in, toks[2], what), numberAt(in, toks[3], what)};
+    return { numberAt(in, toks[1], what), numberAt(in, toks[2], what),
+        numberAt(in, toks[3], what) };
 }
 
 Eigen::Matrix3d axisRotation(int axis, double deg)
@@ -101,7 +102,7 @@ bool parseOrder(std::string_view s, std::array<int, 3>& order)
 {
     if (s.size() != 3)
         return false;
-    bool seen[3] = {false, false, false};
+    bool seen[3] = { false, false, false };
     for (int i = 0; i < 3; ++i) {
         char c = s[i];
         if (c >= 'a' && c <= 'z')
@@ -116,8 +117,8 @@ bool parseOrder(std::string_view s, std::array<int, 3>& order)
 
 Eigen::Matrix3d axisMatrix(const Eigen::Vector3d& angles, const std::array<int, 3>& order)
 {
-    return axisRotation(order[2], angles[order[2]]) * axisRotation(order[1], angles[order[1]]) *
-           axisRotation(order[0], angles[order[0]]);
+    return axisRotation(order[2], angles[order[2]]) * axisRotation(order[1], angles[order[1]])
+        * axisRotation(order[0], angles[order[0]]);
 }
 
 struct Bone {
@@ -125,17 +126,21 @@ struct Bone {
     Eigen::Vector3d direction = Eigen::Vector3d::Zero();
     double length = 0.0;
     Eigen::Vector3d axis = Eigen::Vector3d::Zero();
-    std::array<int, 3> order{0, 1, 2};
-    std::vector<std::string> dofs;  // lower case: rx ry rz tx ty tz l
+    std::array<int, 3> order { 0, 1, 2 };
+    std::vector<std::string> dofs; // lower case: rx ry rz tx ty tz l
     bool hasDirection = false, hasLength = false;
     int line = 0;
-    int parent = -2;  // -2 none yet, -1 root, else bone index
+    int parent = -2; // -2 none yet, -1 root, else bone index
     std::vector<int> children;
 };
 
 class AsfParser {
 public:
-    AsfParser(TextReader& in, const ParseLimits& limits) : m_in(in), m_limits(limits) {}
+    AsfParser(TextReader& in, const ParseLimits& limits)
+        : m_in(in)
+        , m_limits(limits)
+    {
+    }
 
     AsfSkeleton parse()
     {
@@ -156,10 +161,10 @@ public:
                     sawBones = true;
                 else if (section == "hierarchy")
                     sawHierarchy = true;
-                else if (section != "version" && section != "name" && section != "units" &&
-                         section != "documentation")
-                    m_result.warnings.push_back(
-                        {"asf-unknown-section", "section " + first.text + " ignored", first.line});
+                else if (section != "version" && section != "name" && section != "units"
+                    && section != "documentation")
+                    m_result.warnings.push_back({ "asf-unknown-section",
+                        "section " + first.text + " ignored", first.line });
                 haveLine = readLine(m_in, toks);
                 continue;
             }
@@ -168,7 +173,7 @@ public:
             else if (section == "root")
                 rootLine(toks);
             else if (section == "bonedata") {
-                bonedata(toks);  // consumes the whole begin ... end block
+                bonedata(toks); // consumes the whole begin ... end block
             } else if (section == "hierarchy") {
                 hierarchy(toks);
             } else if (section.empty()) {
@@ -210,7 +215,7 @@ private:
             (key == "length" ? m_result.lengthScale : m_result.massScale) = v;
         } else {
             m_result.warnings.push_back(
-                {"asf-unknown-unit", "unit '" + toks[0].text + "' ignored", toks[0].line});
+                { "asf-unknown-unit", "unit '" + toks[0].text + "' ignored", toks[0].line });
         }
     }
 
@@ -221,7 +226,7 @@ private:
             m_rootOrder.clear();
             for (std::size_t i = 1; i < toks.size(); ++i) {
                 const std::string d = lower(toks[i].text);
-                static const char* kDofs[] = {"tx", "ty", "tz", "rx", "ry", "rz"};
+                static const char* kDofs[] = { "tx", "ty", "tz", "rx", "ry", "rz" };
                 if (std::find(std::begin(kDofs), std::end(kDofs), d) == std::end(kDofs))
                     failAt(m_in, toks[i], "a root dof (TX TY TZ RX RY RZ)");
                 if (std::find(m_rootOrder.begin(), m_rootOrder.end(), d) != m_rootOrder.end())
@@ -231,7 +236,7 @@ private:
         } else if (key == "axis") {
             if (toks.size() != 2 || !parseOrder(toks[1].text, m_rootAxisOrder))
                 failAt(m_in, toks.size() > 1 ? toks[1] : toks[0],
-                       "an axis order such as XYZ after 'axis'");
+                    "an axis order such as XYZ after 'axis'");
         } else if (key == "position") {
             m_rootPosition = vec3(m_in, toks, "the root position");
         } else if (key == "orientation") {
@@ -250,19 +255,19 @@ private:
         bool inLimits = false;
         for (;;) {
             if (!readLine(m_in, toks))
-                m_in.failHere("expected 'end' closing the bone begun on line " +
-                              std::to_string(bone.line) + ", found end of file");
+                m_in.failHere("expected 'end' closing the bone begun on line "
+                    + std::to_string(bone.line) + ", found end of file");
             const std::string key = lower(toks[0].text);
             if (key == "end")
                 break;
             if (!toks[0].text.empty() && toks[0].text[0] == ':')
                 failAt(m_in, toks[0],
-                       "'end' closing the bone begun on line " + std::to_string(bone.line));
+                    "'end' closing the bone begun on line " + std::to_string(bone.line));
             if (key == "begin")
                 failAt(m_in, toks[0],
-                       "'end' closing the bone begun on line " + std::to_string(bone.line));
+                    "'end' closing the bone begun on line " + std::to_string(bone.line));
             if (toks[0].text[0] == '(' && inLimits)
-                continue;  // limits continue on the following lines, one "(min max)" per dof
+                continue; // limits continue on the following lines, one "(min max)" per dof
             inLimits = false;
             if (key == "id") {
                 continue;
@@ -281,9 +286,9 @@ private:
             } else if (key == "axis") {
                 if (toks.size() < 4)
                     failAfter(m_in, toks, "'axis ax ay az ORDER'");
-                bone.axis = {numberAt(m_in, toks[1], "an axis angle"),
-                             numberAt(m_in, toks[2], "an axis angle"),
-                             numberAt(m_in, toks[3], "an axis angle")};
+                bone.axis = { numberAt(m_in, toks[1], "an axis angle"),
+                    numberAt(m_in, toks[2], "an axis angle"),
+                    numberAt(m_in, toks[3], "an axis angle") };
                 if (toks.size() >= 5 && !parseOrder(toks[4].text, bone.order))
                     failAt(m_in, toks[4], "an axis order such as XYZ");
                 if (toks.size() > 5)
@@ -292,7 +297,7 @@ private:
                 bone.dofs.clear();
                 for (std::size_t i = 1; i < toks.size(); ++i) {
                     const std::string d = lower(toks[i].text);
-                    static const char* kDofs[] = {"rx", "ry", "rz", "tx", "ty", "tz", "l"};
+                    static const char* kDofs[] = { "rx", "ry", "rz", "tx", "ty", "tz", "l" };
                     if (std::find(std::begin(kDofs), std::end(kDofs), d) == std::end(kDofs))
                         failAt(m_in, toks[i], "a dof (rx ry rz tx ty tz l)");
                     if (std::find(bone.dofs.begin(), bone.dofs.end(), d) != bone.dofs.end())
@@ -305,7 +310,7 @@ private:
                 continue;
             } else {
                 failAt(m_in, toks[0],
-                       "a bone field (id, name, direction, length, axis, dof, limits, end)");
+                    "a bone field (id, name, direction, length, axis, dof, limits, end)");
             }
         }
         if (bone.name.empty())
@@ -315,12 +320,12 @@ private:
         if (!bone.hasLength)
             m_in.fail(bone.line, 0, "expected a 'length' in bone '" + bone.name + "'");
         if (bone.name == "root" || m_boneIndex.count(bone.name))
-            m_in.fail(bone.line, 0, "expected unique bone names, found '" + bone.name +
-                                        "' a second time");
+            m_in.fail(bone.line, 0,
+                "expected unique bone names, found '" + bone.name + "' a second time");
         if (static_cast<int>(m_bones.size()) >= m_limits.maxJoints)
             m_in.fail(bone.line, 0,
-                      "expected at most " + std::to_string(m_limits.maxJoints) +
-                          " bones (ParseLimits::maxJoints), found more");
+                "expected at most " + std::to_string(m_limits.maxJoints)
+                    + " bones (ParseLimits::maxJoints), found more");
         m_boneIndex[bone.name] = static_cast<int>(m_bones.size());
         m_bones.push_back(std::move(bone));
     }
@@ -353,8 +358,8 @@ private:
                 failAt(m_in, toks[i], "a bone declared in :bonedata");
             Bone& child = m_bones[it->second];
             if (child.parent != -2)
-                failAt(m_in, toks[i], "each bone to have one parent ('" + child.name +
-                                          "' already has one)");
+                failAt(m_in, toks[i],
+                    "each bone to have one parent ('" + child.name + "' already has one)");
             if (it->second == parent)
                 failAt(m_in, toks[i], "a bone other than its own parent");
             child.parent = parent;
@@ -396,7 +401,7 @@ private:
         };
         std::vector<Item> stack;
         for (auto it = m_rootChildren.rbegin(); it != m_rootChildren.rend(); ++it)
-            stack.push_back({*it, 0, 1});
+            stack.push_back({ *it, 0, 1 });
         std::vector<bool> reached(m_bones.size(), false);
         while (!stack.empty()) {
             const Item item = stack.back();
@@ -405,12 +410,12 @@ private:
             reached[item.bone] = true;
             if (item.depth > m_limits.maxDepth)
                 m_in.fail(b.line, 0,
-                          "expected bones nested at most " + std::to_string(m_limits.maxDepth) +
-                              " deep (ParseLimits::maxDepth), found deeper nesting");
+                    "expected bones nested at most " + std::to_string(m_limits.maxDepth)
+                        + " deep (ParseLimits::maxDepth), found deeper nesting");
             if (s.jointCount() + 2 > m_limits.maxJoints)
                 m_in.fail(b.line, 0,
-                          "expected at most " + std::to_string(m_limits.maxJoints) +
-                              " joints (ParseLimits::maxJoints), found more");
+                    "expected at most " + std::to_string(m_limits.maxJoints)
+                        + " joints (ParseLimits::maxJoints), found more");
             // The joint sits at the bone's start: the parent bone's tip.
             Eigen::Vector3d offset = Eigen::Vector3d::Zero();
             if (b.parent >= 0)
@@ -434,8 +439,8 @@ private:
                     if (d[0] == 'r') {
                         const Channel c = static_cast<Channel>(3 + (d[1] - 'x'));
                         const auto pos = std::find(channels.begin(), channels.end(), c);
-                        map.columns.push_back(firstColumn +
-                                              static_cast<int>(pos - channels.begin()));
+                        map.columns.push_back(
+                            firstColumn + static_cast<int>(pos - channels.begin()));
                         map.rotation.push_back(true);
                     } else {
                         map.columns.push_back(-1);
@@ -447,9 +452,8 @@ private:
                     std::string list;
                     for (const auto& d : ignored)
                         list += (list.empty() ? "" : " ") + d;
-                    m_result.warnings.push_back(
-                        {"asf-dof-ignored",
-                         "bone '" + b.name + "': dofs " + list + " are read but ignored", b.line});
+                    m_result.warnings.push_back({ "asf-dof-ignored",
+                        "bone '" + b.name + "': dofs " + list + " are read but ignored", b.line });
                 }
                 m_result.dofs.push_back(std::move(map));
             }
@@ -457,26 +461,25 @@ private:
                 s.addJoint(b.name + "_End", joint, b.direction * b.length, {}, true);
             } else {
                 for (auto it = b.children.rbegin(); it != b.children.rend(); ++it)
-                    stack.push_back({*it, joint, item.depth + 1});
+                    stack.push_back({ *it, joint, item.depth + 1 });
             }
         }
         for (std::size_t i = 0; i < m_bones.size(); ++i)
             if (!reached[i])
-                m_result.warnings.push_back({"asf-unreachable-bone",
-                                             "bone '" + m_bones[i].name +
-                                                 "' is not below the root in :hierarchy; ignored",
-                                             m_bones[i].line});
+                m_result.warnings.push_back({ "asf-unreachable-bone",
+                    "bone '" + m_bones[i].name + "' is not below the root in :hierarchy; ignored",
+                    m_bones[i].line });
         if (s.channelCount() > m_limits.maxChannels)
-            m_in.failHere("expected at most " + std::to_string(m_limits.maxChannels) +
-                          " channels (ParseLimits::maxChannels), found " +
-                          std::to_string(s.channelCount()));
+            m_in.failHere("expected at most " + std::to_string(m_limits.maxChannels)
+                + " channels (ParseLimits::maxChannels), found "
+                + std::to_string(s.channelCount()));
     }
 
     TextReader& m_in;
     const ParseLimits& m_limits;
     AsfSkeleton m_result;
-    std::vector<std::string> m_rootOrder{"tx", "ty", "tz", "rx", "ry", "rz"};
-    std::array<int, 3> m_rootAxisOrder{0, 1, 2};
+    std::vector<std::string> m_rootOrder { "tx", "ty", "tz", "rx", "ry", "rz" };
+    std::array<int, 3> m_rootAxisOrder { 0, 1, 2 };
     Eigen::Vector3d m_rootPosition = Eigen::Vector3d::Zero();
     Eigen::Vector3d m_rootOrientation = Eigen::Vector3d::Zero();
     std::vector<Bone> m_bones;
@@ -495,7 +498,7 @@ std::string readWholeFile(const std::string& path)
     return ss.str();
 }
 
-}  // namespace
+} // namespace
 
 AsfSkeleton parseAsf(std::string_view text, const std::string& name, const ParseLimits& limits)
 {
@@ -509,8 +512,8 @@ AsfSkeleton loadAsf(const std::string& path, const ParseLimits& limits)
     return parseAsf(text, path, limits);
 }
 
-Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton& asf,
-              double fps, const ParseLimits& limits)
+Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton& asf, double fps,
+    const ParseLimits& limits)
 {
     if (!(std::isfinite(fps) && fps > 0))
         throw ParseError(name, 0, 0, "expected a frame rate > 0, found " + std::to_string(fps));
@@ -546,16 +549,20 @@ Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton&
                 degrees = true;
             else if (h == ":radians")
                 degrees = false;
-            continue;  // :FULLY-SPECIFIED and other headers carry nothing we need
+            continue; // :FULLY-SPECIFIED and other headers carry nothing we need
         }
         std::int64_t number = 0;
         if (toks.size() == 1 && TextReader::toInt(first.text, number)) {
+            if (number < 0 || number > std::numeric_limits<int>::max() - 1)
+                failAt(in, first,
+                    "a frame number between 0 and "
+                        + std::to_string(std::numeric_limits<int>::max() - 1));
             if (frames > 0) {
                 closeFrame();
                 if (number != lastNumber + 1)
                     in.fail(first.line, first.column,
-                            "expected frame number " + std::to_string(lastNumber + 1) +
-                                " (frames must be consecutive), found " + first.text);
+                        "expected frame number " + std::to_string(lastNumber + 1)
+                            + " (frames must be consecutive), found " + first.text);
             } else {
                 firstNumber = number;
             }
@@ -563,8 +570,8 @@ Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton&
             ++frames;
             if (nch > 0 && frames > limits.maxValues / nch)
                 in.fail(first.line, first.column,
-                        "expected at most " + std::to_string(limits.maxValues) +
-                            " values (ParseLimits::maxValues), found more frames");
+                    "expected at most " + std::to_string(limits.maxValues)
+                        + " values (ParseLimits::maxValues), found more frames");
             data.resize(data.size() + static_cast<std::size_t>(nch), 0.0f);
             std::fill(seen.begin(), seen.end(), 0);
             continue;
@@ -572,21 +579,22 @@ Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton&
         const auto it = byName.find(first.text);
         if (it == byName.end())
             failAt(in, first,
-                   frames == 0 ? "a frame number" : "a frame number or a bone named in the .asf");
+                frames == 0 ? "a frame number" : "a frame number or a bone named in the .asf");
         if (frames == 0)
             failAt(in, first, "a frame number before the first bone line");
         const std::size_t want = it->second < 0 ? 0 : asf.dofs[it->second].columns.size();
         if (toks.size() - 1 != want) {
             const Tok& at = toks.size() - 1 > want ? toks[want + 1] : toks.back();
             in.fail(at.line, at.column,
-                    "expected " + std::to_string(want) + " values for bone '" + first.text +
-                        "' (its dof count), found " + std::to_string(toks.size() - 1));
+                "expected " + std::to_string(want) + " values for bone '" + first.text
+                    + "' (its dof count), found " + std::to_string(toks.size() - 1));
         }
         if (it->second < 0)
             continue;
         if (seen[it->second])
-            failAt(in, first, "each bone once per frame ('" + first.text +
-                                  "' appears twice in frame " + std::to_string(lastNumber) + ")");
+            failAt(in, first,
+                "each bone once per frame ('" + first.text + "' appears twice in frame "
+                    + std::to_string(lastNumber) + ")");
         seen[it->second] = 1;
         const AsfDofMap& map = asf.dofs[it->second];
         float* row = data.data() + (frames - 1) * nch;
@@ -610,27 +618,26 @@ Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton&
     clip.motion.frameTime = 1.0 / fps;
     clip.motion.values = Eigen::Map<const ChannelMatrix>(data.data(), frames, nch);
     clip.firstFrameNumber = static_cast<int>(firstNumber);
-    clip.lengthUnitToMetres = 0.0254 / asf.lengthScale;  // Acclaim lengths are inches × scale
+    clip.lengthUnitToMetres = 0.0254 / asf.lengthScale; // Acclaim lengths are inches × scale
     clip.warnings = asf.warnings;
     std::string missing;
     int missingBones = 0;
     for (std::size_t i = 0; i < seen.size(); ++i)
         if (missingCount[i] > 0) {
             ++missingBones;
-            missing += (missing.empty() ? "" : ", ") + asf.dofs[i].bone + " (" +
-                       std::to_string(missingCount[i]) + " frames from frame " +
-                       std::to_string(missingFirst[i]) + ")";
+            missing += (missing.empty() ? "" : ", ") + asf.dofs[i].bone + " ("
+                + std::to_string(missingCount[i]) + " frames from frame "
+                + std::to_string(missingFirst[i]) + ")";
         }
     if (missingBones > 0)
-        clip.warnings.push_back({"amc-bone-missing",
-                                 std::to_string(missingBones) +
-                                     " bones missing from some frames keep zeros: " + missing,
-                                 0});
+        clip.warnings.push_back({ "amc-bone-missing",
+            std::to_string(missingBones) + " bones missing from some frames keep zeros: " + missing,
+            0 });
     return clip;
 }
 
-Clip loadAsfAmc(const std::string& asfPath, const std::string& amcPath, double fps,
-                const ParseLimits& limits)
+Clip loadAsfAmc(
+    const std::string& asfPath, const std::string& amcPath, double fps, const ParseLimits& limits)
 {
     const AsfSkeleton asf = loadAsf(asfPath, limits);
     const std::string text = readWholeFile(amcPath);
@@ -663,10 +670,11 @@ std::string findAsfFor(const std::string& amcPath)
     if (found.size() == 1)
         return found[0].string();
     throw ParseError(amcPath, 0, 0,
-                     "expected a skeleton " + subject + ".asf beside the .amc (or exactly one .asf "
-                     "in its folder, or --asf), found " +
-                         (found.empty() ? std::string("none")
-                                        : std::to_string(found.size()) + " other .asf files"));
+        "expected a skeleton " + subject
+            + ".asf beside the .amc (or exactly one .asf "
+              "in its folder, or --asf), found "
+            + (found.empty() ? std::string("none")
+                             : std::to_string(found.size()) + " other .asf files"));
 }
 
-}  // namespace keypose
+} // namespace keypose

@@ -34,8 +34,8 @@ bool iequals(std::string_view a, std::string_view b)
 
 bool channelFromName(std::string_view s, Channel& c)
 {
-    static constexpr std::string_view kNames[] = {"Xposition", "Yposition", "Zposition",
-                                                  "Xrotation", "Yrotation", "Zrotation"};
+    static constexpr std::string_view kNames[]
+        = { "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation" };
     for (int i = 0; i < 6; ++i)
         if (iequals(s, kNames[i])) {
             c = static_cast<Channel>(i);
@@ -44,11 +44,11 @@ bool channelFromName(std::string_view s, Channel& c)
     return false;
 }
 
-// Display-only unit guess from the rest pose's height (vertical extent, or the largest extent
-// when the rest pose is not upright, e.g. Bandai Namco's bones along X):
-//   0.5–3 units → metres; 10–40 → CMU/ASF units (1/0.45 inch = 0.056444 m, cgspeed MB/3dsMax);
-//   40–100 → inches; 100–250 → centimetres (Daz ~148, Bandai ~170); 250–2500 → millimetres;
-//   anything else → 0 (unknown).
+// Display-only unit guess from the rest pose's size: its largest extent (the height, or the arm
+// span of a T-pose, which is about the same; Bandai Namco's rest pose lies along X):
+//   0.5–3 units → metres; 10–40 → CMU/ASF units (1/0.45 inch = 0.056444 m, cgspeed MB/3dsMax,
+//   ~25); 40–100 → inches; 100–250 → centimetres (Daz ~152, Bandai ~184); 250–2500 →
+//   millimetres; anything else → 0 (unknown).
 double guessBvhUnitToMetres(const Skeleton& skeleton)
 {
     if (skeleton.jointCount() == 0)
@@ -60,9 +60,7 @@ double guessBvhUnitToMetres(const Skeleton& skeleton)
         hi = hi.cwiseMax(p);
     }
     const Eigen::Vector3d ext = hi - lo;
-    double h = ext.y();
-    if (h < 0.5 * ext.maxCoeff())
-        h = ext.maxCoeff();
+    const double h = ext.maxCoeff();
     if (!std::isfinite(h))
         return 0.0;
     if (h >= 0.5 && h <= 3.0)
@@ -80,7 +78,11 @@ double guessBvhUnitToMetres(const Skeleton& skeleton)
 
 class BvhParser {
 public:
-    BvhParser(TextReader& in, const ParseLimits& limits) : m_in(in), m_limits(limits) {}
+    BvhParser(TextReader& in, const ParseLimits& limits)
+        : m_in(in)
+        , m_limits(limits)
+    {
+    }
 
     Clip parse()
     {
@@ -102,7 +104,7 @@ private:
     [[noreturn]] void failTok(const std::string& expected, std::string_view found)
     {
         m_in.fail(m_in.tokenLine(), m_in.tokenColumn(),
-                  "expected " + expected + ", found " + TextReader::quote(found));
+            "expected " + expected + ", found " + TextReader::quote(found));
     }
 
     void skipBom()
@@ -110,8 +112,8 @@ private:
         // A UTF-8 byte-order mark is three bytes EF BB BF before the first token.
         m_in.skipWhitespace();
         std::string_view t = m_in.token();
-        if (t.size() >= 3 && static_cast<unsigned char>(t[0]) == 0xEF &&
-            static_cast<unsigned char>(t[1]) == 0xBB && static_cast<unsigned char>(t[2]) == 0xBF)
+        if (t.size() >= 3 && static_cast<unsigned char>(t[0]) == 0xEF
+            && static_cast<unsigned char>(t[1]) == 0xBB && static_cast<unsigned char>(t[2]) == 0xBF)
             t.remove_prefix(3);
         if (t.empty())
             t = next();
@@ -120,16 +122,17 @@ private:
     }
 
     void addJoint(std::string name, int parent, const Eigen::Vector3d& offset,
-                  std::vector<Channel> channels, bool endSite, int line, int column)
+        std::vector<Channel> channels, bool endSite, int line, int column)
     {
         Skeleton& s = m_clip.skeleton;
         if (s.jointCount() >= m_limits.maxJoints)
-            m_in.fail(line, column, "expected at most " + std::to_string(m_limits.maxJoints) +
-                                        " joints (ParseLimits::maxJoints), found more");
+            m_in.fail(line, column,
+                "expected at most " + std::to_string(m_limits.maxJoints)
+                    + " joints (ParseLimits::maxJoints), found more");
         if (m_channelTotal + static_cast<std::int64_t>(channels.size()) > m_limits.maxChannels)
             m_in.fail(line, column,
-                      "expected at most " + std::to_string(m_limits.maxChannels) +
-                          " channels in all (ParseLimits::maxChannels), found more");
+                "expected at most " + std::to_string(m_limits.maxChannels)
+                    + " channels in all (ParseLimits::maxChannels), found more");
         s.names.push_back(std::move(name));
         s.parents.push_back(parent);
         s.offsets.push_back(offset);
@@ -158,21 +161,21 @@ private:
             failTok("a channel count after CHANNELS", countTok);
         if (n > m_limits.maxChannelsPerJoint)
             m_in.fail(m_in.tokenLine(), m_in.tokenColumn(),
-                      "expected at most " + std::to_string(m_limits.maxChannelsPerJoint) +
-                          " channels per joint, found CHANNELS " + std::to_string(n));
+                "expected at most " + std::to_string(m_limits.maxChannelsPerJoint)
+                    + " channels per joint, found CHANNELS " + std::to_string(n));
         std::vector<Channel> out;
         for (std::int64_t i = 0; i < n; ++i) {
             const std::string_view t = next();
             Channel c;
             if (!channelFromName(t, c))
-                failTok("a channel name (Xposition ... Zrotation), channel " +
-                            std::to_string(i + 1) + " of " + std::to_string(n),
-                        t);
+                failTok("a channel name (Xposition ... Zrotation), channel " + std::to_string(i + 1)
+                        + " of " + std::to_string(n),
+                    t);
             for (Channel seen : out)
                 if (seen == c)
                     m_in.fail(m_in.tokenLine(), m_in.tokenColumn(),
-                              "expected each channel once per joint, found " +
-                                  TextReader::quote(t) + " twice");
+                        "expected each channel once per joint, found " + TextReader::quote(t)
+                            + " twice");
             out.push_back(c);
         }
         return out;
@@ -209,27 +212,27 @@ private:
             } else {
                 const std::string_view nameTok = next();
                 if (nameTok.empty() || nameTok == "{" || nameTok == "}")
-                    failTok(std::string("a joint name after ") + (isRoot ? "ROOT" : "JOINT"),
-                            nameTok);
+                    failTok(
+                        std::string("a joint name after ") + (isRoot ? "ROOT" : "JOINT"), nameTok);
                 name = std::string(nameTok);
                 if (names.count(name))
                     m_in.fail(m_in.tokenLine(), m_in.tokenColumn(),
-                              "expected unique joint names, found " + TextReader::quote(nameTok) +
-                                  " a second time");
+                        "expected unique joint names, found " + TextReader::quote(nameTok)
+                            + " a second time");
             }
             const std::string_view brace = next();
             if (brace != "{")
-                failTok(std::string("'{' after ") +
-                            (endSite ? "End Site" : (isRoot ? "ROOT name" : "JOINT name")),
-                        brace);
+                failTok(std::string("'{' after ")
+                        + (endSite ? "End Site" : (isRoot ? "ROOT name" : "JOINT name")),
+                    brace);
             if (static_cast<int>(stack.size()) >= m_limits.maxDepth)
                 m_in.fail(m_in.tokenLine(), m_in.tokenColumn(),
-                          "expected joints nested at most " + std::to_string(m_limits.maxDepth) +
-                              " deep (ParseLimits::maxDepth), found deeper nesting");
+                    "expected joints nested at most " + std::to_string(m_limits.maxDepth)
+                        + " deep (ParseLimits::maxDepth), found deeper nesting");
             t = next();
             if (!iequals(t, "OFFSET"))
-                failTok(std::string("OFFSET in ") + (endSite ? "End Site" : "joint '" + name + "'"),
-                        t);
+                failTok(
+                    std::string("OFFSET in ") + (endSite ? "End Site" : "joint '" + name + "'"), t);
             const Eigen::Vector3d offset = readOffset();
             std::vector<Channel> channels;
             t = next();
@@ -240,11 +243,11 @@ private:
                 t = next();
             }
             names.insert(name);
-            addJoint(std::move(name), parent, offset, std::move(channels), endSite, kwLine,
-                     kwColumn);
+            addJoint(
+                std::move(name), parent, offset, std::move(channels), endSite, kwLine, kwColumn);
             if (!stack.empty())
                 stack.back().hasChildren = true;
-            stack.push_back({m_clip.skeleton.jointCount() - 1, false});
+            stack.push_back({ m_clip.skeleton.jointCount() - 1, false });
             isRoot = false;
             // Children and closing braces until a new block starts or the hierarchy ends.
             for (;;) {
@@ -262,15 +265,14 @@ private:
                     break;
                 }
                 if (iequals(t, "CHANNELS") || iequals(t, "OFFSET"))
-                    failTok("JOINT, End Site or '}' (" + std::string(t) +
-                                " must come right after the joint's '{')",
-                            t);
+                    failTok("JOINT, End Site or '}' (" + std::string(t)
+                            + " must come right after the joint's '{')",
+                        t);
                 if (iequals(t, "ROOT"))
                     failTok("JOINT, End Site or '}' (only one ROOT is supported)", t);
                 if (t.empty())
-                    failTok("'}' closing joint '" +
-                                m_clip.skeleton.names[stack.back().joint] + "'",
-                            t);
+                    failTok(
+                        "'}' closing joint '" + m_clip.skeleton.names[stack.back().joint] + "'", t);
                 failTok("JOINT, End Site or '}'", t);
             }
             if (stack.empty())
@@ -322,9 +324,9 @@ private:
         const std::int64_t nch = m_channelTotal;
         if (declared > 0 && declared > m_limits.maxValues / nch)
             m_in.fail(framesLine, framesColumn,
-                      "expected at most " + std::to_string(m_limits.maxValues) +
-                          " values (ParseLimits::maxValues), found Frames: " +
-                          std::to_string(declared) + " x " + std::to_string(nch) + " channels");
+                "expected at most " + std::to_string(m_limits.maxValues)
+                    + " values (ParseLimits::maxValues), found Frames: " + std::to_string(declared)
+                    + " x " + std::to_string(nch) + " channels");
         // Never allocate from the declared count alone: every value takes at least two bytes
         // (one digit and a separator, the very last one possibly without), so the bytes left
         // bound the rows the file can hold.
@@ -335,8 +337,8 @@ private:
         ChannelMatrix& values = m_clip.motion.values;
         values.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(nch));
 
-        std::int64_t row = 0;    // rows stored
-        std::int64_t extra = 0;  // complete rows beyond the declared count (or capacity)
+        std::int64_t row = 0; // rows stored
+        std::int64_t extra = 0; // complete rows beyond the declared count (or capacity)
         int extraLine = 0;
         std::vector<float> scratch(static_cast<std::size_t>(nch));
         for (;;) {
@@ -355,13 +357,12 @@ private:
                         m_in.skipWhitespace();
                         if (!m_in.atEof())
                             m_in.fail(shortLine, shortColumn,
-                                      "expected " + std::to_string(nch) +
-                                          " values in the frame row, found " + std::to_string(c));
-                        m_clip.warnings.push_back(
-                            {"partial-row",
-                             "the last frame row has " + std::to_string(c) + " of " +
-                                 std::to_string(nch) + " values; dropped",
-                             shortLine});
+                                "expected " + std::to_string(nch)
+                                    + " values in the frame row, found " + std::to_string(c));
+                        m_clip.warnings.push_back({ "partial-row",
+                            "the last frame row has " + std::to_string(c) + " of "
+                                + std::to_string(nch) + " values; dropped",
+                            shortLine });
                         finishMotion(declared, row, extra, extraLine, framesLine);
                         return;
                     }
@@ -370,22 +371,21 @@ private:
                 double v = 0.0;
                 if (!TextReader::toDouble(tok, v))
                     m_in.fail(m_in.tokenLine(), m_in.tokenColumn(),
-                              "expected a number (frame " + std::to_string(row + extra) +
-                                  ", channel " + std::to_string(c + 1) + "), found " +
-                                  TextReader::quote(tok));
+                        "expected a number (frame " + std::to_string(row + extra) + ", channel "
+                            + std::to_string(c + 1) + "), found " + TextReader::quote(tok));
                 if (!(std::fabs(v) <= std::numeric_limits<float>::max()))
                     m_in.fail(m_in.tokenLine(), m_in.tokenColumn(),
-                              "expected a finite number that fits a float (frame " +
-                                  std::to_string(row + extra) + ", channel " +
-                                  std::to_string(c + 1) + "), found " + TextReader::quote(tok));
+                        "expected a finite number that fits a float (frame "
+                            + std::to_string(row + extra) + ", channel " + std::to_string(c + 1)
+                            + "), found " + TextReader::quote(tok));
                 dst[c] = static_cast<float>(v);
             }
             m_in.skipBlanks();
             if (!m_in.atLineEnd()) {
                 const std::string_view tok = m_in.token();
                 m_in.fail(m_in.tokenLine(), m_in.tokenColumn(),
-                          "expected the end of the frame row after " + std::to_string(nch) +
-                              " values, found " + TextReader::quote(tok));
+                    "expected the end of the frame row after " + std::to_string(nch)
+                        + " values, found " + TextReader::quote(tok));
             }
             if (row < rows) {
                 ++row;
@@ -398,25 +398,23 @@ private:
         finishMotion(declared, row, extra, extraLine, framesLine);
     }
 
-    void finishMotion(std::int64_t declared, std::int64_t row, std::int64_t extra, int extraLine,
-                      int framesLine)
+    void finishMotion(
+        std::int64_t declared, std::int64_t row, std::int64_t extra, int extraLine, int framesLine)
     {
         ChannelMatrix& values = m_clip.motion.values;
         if (row < values.rows())
             values.conservativeResize(static_cast<Eigen::Index>(row), values.cols());
         if (row < declared)
-            m_clip.warnings.push_back(
-                {"frames-short",
-                 "'Frames:' declares " + std::to_string(declared) + " frames but the file has " +
-                     std::to_string(row) + "; using " + std::to_string(row),
-                 framesLine});
+            m_clip.warnings.push_back({ "frames-short",
+                "'Frames:' declares " + std::to_string(declared) + " frames but the file has "
+                    + std::to_string(row) + "; using " + std::to_string(row),
+                framesLine });
         if (extra > 0)
-            m_clip.warnings.push_back(
-                {"frames-extra",
-                 "'Frames:' declares " + std::to_string(declared) + " frames but the file has " +
-                     std::to_string(row + extra) + "; the " + std::to_string(extra) +
-                     " extra rows are ignored",
-                 extraLine});
+            m_clip.warnings.push_back({ "frames-extra",
+                "'Frames:' declares " + std::to_string(declared) + " frames but the file has "
+                    + std::to_string(row + extra) + "; the " + std::to_string(extra)
+                    + " extra rows are ignored",
+                extraLine });
     }
 
     TextReader& m_in;
@@ -425,7 +423,7 @@ private:
     std::int64_t m_channelTotal = 0;
 };
 
-}  // namespace
+} // namespace
 
 Clip parseBvh(std::string_view text, const std::string& name, const ParseLimits& limits)
 {
@@ -439,8 +437,8 @@ Clip loadBvh(const std::string& path, const ParseLimits& limits)
 {
     std::error_code ec;
     const auto size = std::filesystem::file_size(path, ec);
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                        &std::fclose);
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(
+        std::fopen(path.c_str(), "rb"), &std::fclose);
     if (ec || !file)
         throw ParseError(path, 0, 0, "expected a readable file, could not open it");
     TextReader in(file.get(), static_cast<std::int64_t>(size), path);
@@ -449,4 +447,4 @@ Clip loadBvh(const std::string& path, const ParseLimits& limits)
     return clip;
 }
 
-}  // namespace keypose
+} // namespace keypose

@@ -14,8 +14,8 @@ Clip loadClip(const std::string& path, const LoadOptions& options)
     for (char& c : ext)
         c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (options.fps && !(std::isfinite(*options.fps) && *options.fps > 0))
-        throw ParseError(path, 0, 0,
-                         "expected a frame rate > 0, found " + std::to_string(*options.fps));
+        throw ParseError(
+            path, 0, 0, "expected a frame rate > 0, found " + std::to_string(*options.fps));
     if (ext == ".bvh") {
         Clip clip = loadBvh(path, options.limits);
         if (options.fps)
@@ -28,10 +28,9 @@ Clip loadClip(const std::string& path, const LoadOptions& options)
     }
     if (ext == ".asf")
         throw ParseError(path, 0, 0,
-                         "expected a motion file (.bvh or .amc), found a skeleton (.asf); open "
-                         "the .amc and give this file as its skeleton");
-    throw ParseError(path, 0, 0,
-                     "expected a .bvh or .amc file, found extension '" + ext + "'");
+            "expected a motion file (.bvh or .amc), found a skeleton (.asf); open "
+            "the .amc and give this file as its skeleton");
+    throw ParseError(path, 0, 0, "expected a .bvh or .amc file, found extension '" + ext + "'");
 }
 
-}  // namespace keypose
+} // namespace keypose

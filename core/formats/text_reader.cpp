@@ -14,8 +14,7 @@ TextReader::TextReader(std::string_view text, std::string name)
 {
 }
 
-TextReader::TextReader(std::FILE* file, std::int64_t size, std::string name,
-                       std::size_t chunkBytes)
+TextReader::TextReader(std::FILE* file, std::int64_t size, std::string name, std::size_t chunkBytes)
     : m_name(std::move(name))
     , m_file(file)
     , m_chunk(chunkBytes < 4 * kMaxToken ? 4 * kMaxToken : chunkBytes)
@@ -72,4 +71,4 @@ std::string TextReader::quote(std::string_view tok, const char* emptyAs)
     return out;
 }
 
-}  // namespace keypose::detail
+} // namespace keypose::detail

@@ -22,8 +22,8 @@ public:
     // Reads `text` in place (no copy).
     TextReader(std::string_view text, std::string name);
     // Reads `file` (of `size` bytes) in chunks of `chunkBytes`; the file stays open by the caller.
-    TextReader(std::FILE* file, std::int64_t size, std::string name,
-               std::size_t chunkBytes = 1 << 20);
+    TextReader(
+        std::FILE* file, std::int64_t size, std::string name, std::size_t chunkBytes = 1 << 20);
 
     const std::string& name() const { return m_name; }
     int line() const { return m_line; }
@@ -61,10 +61,7 @@ public:
             return true;
         return *m_p == '\n' || *m_p == '\r';
     }
-    bool atEof()
-    {
-        return m_p == m_end && !refill();
-    }
+    bool atEof() { return m_p == m_end && !refill(); }
     // Consumes one line end if the cursor is on one.
     bool skipLineEnd()
     {
@@ -108,8 +105,9 @@ public:
         while (q != m_end && !isSpace(*q))
             ++q;
         if (q == m_end && !m_eof && static_cast<std::size_t>(q - m_p) >= kMaxToken)
-            fail(m_tokLine, m_tokColumn, "expected a token of at most " +
-                                             std::to_string(kMaxToken) + " bytes, found a longer one");
+            fail(m_tokLine, m_tokColumn,
+                "expected a token of at most " + std::to_string(kMaxToken)
+                    + " bytes, found a longer one");
         const std::string_view tok(m_p, static_cast<std::size_t>(q - m_p));
         m_p = q;
         return tok;
@@ -122,11 +120,10 @@ public:
     {
         double v = 0.0;
         if (!toDouble(tok, v))
+            fail(m_tokLine, m_tokColumn, std::string("expected ") + what + ", found " + quote(tok));
+        if (!(v - v == 0.0)) // NaN or infinity
             fail(m_tokLine, m_tokColumn,
-                 std::string("expected ") + what + ", found " + quote(tok));
-        if (!(v - v == 0.0))  // NaN or infinity
-            fail(m_tokLine, m_tokColumn,
-                 std::string("expected a finite number for ") + what + ", found " + quote(tok));
+                std::string("expected a finite number for ") + what + ", found " + quote(tok));
         return v;
     }
     // from_chars in the C locale; also accepts a leading '+'. False unless the whole token parses.
@@ -182,7 +179,7 @@ private:
     const char* m_p = nullptr;
     const char* m_end = nullptr;
     bool m_eof = true;
-    std::int64_t m_base = 0;  // input offset of m_bufStart
+    std::int64_t m_base = 0; // input offset of m_bufStart
     std::int64_t m_size = 0;
     std::int64_t m_lineStart = 0;
     int m_line = 1;
@@ -190,4 +187,4 @@ private:
     int m_tokColumn = 1;
 };
 
-}  // namespace keypose::detail
+} // namespace keypose::detail

@@ -44,7 +44,9 @@ void computePose(const Skeleton& skeleton, const float* frameValues, Pose& out)
         const float* v = frameValues + skeleton.firstChannel[j];
         const auto& chans = skeleton.channels[j];
         const int p = skeleton.parents[j];
-        const bool axisFrame = !isIdentity(skeleton.axes[j]);
+        // Guarded: a Skeleton assembled by hand may leave `axes` empty (identity).
+        const bool axisFrame =
+            j < static_cast<int>(skeleton.axes.size()) && !isIdentity(skeleton.axes[j]);
         // BVH: R_j = R_parent · R_ch1 · R_ch2 · R_ch3 (intrinsic, file order), composed column-wise
         // on the parent's rotation. ASF: R_local = C · M · Cᵀ, composed as full products.
         Eigen::Matrix3d r = (p < 0 || axisFrame) ? Eigen::Matrix3d::Identity() : out.rotations[p];

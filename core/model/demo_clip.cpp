@@ -14,7 +14,6 @@
 #include "core/model/demo_clip.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 
@@ -24,53 +23,71 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFps = 120.0;
-constexpr double kCycle = 1.1;          // seconds per gait cycle (two steps)
-constexpr double kStride = 20.0;        // units per cycle (1.13 m): 1.03 m/s
-constexpr double kStance = 0.6;         // fraction of the cycle a foot is planted
-constexpr double kAnkleHeight = 1.1;    // ankle above the ground with the foot flat
-constexpr double kHipsHeight = 16.2;    // mean pelvis height while walking
-constexpr double kBob = 0.45;           // pelvis vertical amplitude
-constexpr double kSway = 0.35;          // pelvis lateral amplitude
+constexpr double kCycle = 1.1; // seconds per gait cycle (two steps)
+constexpr double kStride = 20.0; // units per cycle (1.13 m): 1.03 m/s
+constexpr double kStance = 0.6; // fraction of the cycle a foot is planted
+constexpr double kAnkleHeight = 1.1; // ankle above the ground with the foot flat
+constexpr double kHipsHeight = 16.2; // mean pelvis height while walking
+constexpr double kBob = 0.45; // pelvis vertical amplitude
+constexpr double kSway = 0.35; // pelvis lateral amplitude
 constexpr double kHipHalfWidth = 1.6;
 constexpr double kThigh = 7.6;
 constexpr double kShin = 7.4;
-constexpr double kFootLift = 1.8;       // swing clearance of the ankle
+constexpr double kFootLift = 1.8; // swing clearance of the ankle
 
-const std::vector<Channel> kRot = {Channel::Zrotation, Channel::Yrotation, Channel::Xrotation};
+const std::vector<Channel> kRot = { Channel::Zrotation, Channel::Yrotation, Channel::Xrotation };
 
-double deg(double rad) { return rad * 180.0 / kPi; }
+double deg(double rad)
+{
+    return rad * 180.0 / kPi;
+}
 
-Eigen::Matrix3d rotX(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).matrix(); }
-Eigen::Matrix3d rotY(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix(); }
-Eigen::Matrix3d rotZ(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix(); }
+Eigen::Matrix3d rotX(double a)
+{
+    return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).matrix();
+}
+Eigen::Matrix3d rotY(double a)
+{
+    return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix();
+}
+Eigen::Matrix3d rotZ(double a)
+{
+    return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix();
+}
 
 // BVH "Zrotation Yrotation Xrotation": R = Rz(z) Ry(y) Rx(x). Returns (z, y, x) in radians.
 Eigen::Vector3d zyxAngles(const Eigen::Matrix3d& r)
 {
     const double y = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-    return {std::atan2(r(1, 0), r(0, 0)), y, std::atan2(r(2, 1), r(2, 2))};
+    return { std::atan2(r(1, 0), r(0, 0)), y, std::atan2(r(2, 1), r(2, 2)) };
 }
 
-Eigen::Matrix3d fromZyx(double z, double y, double x) { return rotZ(z) * rotY(y) * rotX(x); }
+Eigen::Matrix3d fromZyx(double z, double y, double x)
+{
+    return rotZ(z) * rotY(y) * rotX(x);
+}
 
-double smoothStep(double s) { return s * s * (3.0 - 2.0 * s); }
+double smoothStep(double s)
+{
+    return s * s * (3.0 - 2.0 * s);
+}
 
 // Where a leg's ankle is at cycle phase `phase` (0 = heel strike) of the cycle `cycleIndex`.
 // Footprints are centred under the hip at mid-stance.
-Eigen::Vector3d anklePosition(double side, double phase, double heelStrikeTime, double speed,
-                              double& pitch)
+Eigen::Vector3d anklePosition(
+    double side, double phase, double heelStrikeTime, double speed, double& pitch)
 {
-    const double lead = 0.5 * kStance * kStride;  // ankle ahead of the pelvis at heel strike
+    const double lead = 0.5 * kStance * kStride; // ankle ahead of the pelvis at heel strike
     const double plantZ = speed * heelStrikeTime + lead;
     pitch = 0.0;
     if (phase < kStance)
-        return {side * kHipHalfWidth, kAnkleHeight, plantZ};
+        return { side * kHipHalfWidth, kAnkleHeight, plantZ };
     const double s = (phase - kStance) / (1.0 - kStance);
     const double z = plantZ + kStride * smoothStep(s);
     // Toe down after push-off, toe up before heel strike.
     // Both profiles start and end with zero velocity, so the speed curve has no kinks.
     pitch = 0.35 * std::sin(2.0 * kPi * s) * std::sin(kPi * s);
-    return {side * kHipHalfWidth, kAnkleHeight + kFootLift * std::pow(std::sin(kPi * s), 2), z};
+    return { side * kHipHalfWidth, kAnkleHeight + kFootLift * std::pow(std::sin(kPi * s), 2), z };
 }
 
 struct Columns {
@@ -89,7 +106,7 @@ void setRotation(float* row, int column, const Eigen::Vector3d& zyx)
 // Two-bone IK in world space: hip, ankle target, knee bending forward (+Z). Returns the world
 // rotations of thigh and shin whose local -Y axis points along the bone (as in the rest pose).
 void solveLeg(const Eigen::Vector3d& hip, const Eigen::Vector3d& ankle, Eigen::Matrix3d& thigh,
-              Eigen::Matrix3d& shin)
+    Eigen::Matrix3d& shin)
 {
     Eigen::Vector3d d = ankle - hip;
     const double reach = std::min(d.norm(), 0.999 * (kThigh + kShin));
@@ -116,7 +133,7 @@ void solveLeg(const Eigen::Vector3d& hip, const Eigen::Vector3d& ankle, Eigen::M
     shin = frame(shinDir);
 }
 
-}  // namespace
+} // namespace
 
 Clip makeDemoClip(double seconds)
 {
@@ -127,16 +144,14 @@ Clip makeDemoClip(double seconds)
     clip.firstFrameNumber = 0;
 
     Skeleton& s = clip.skeleton;
-    const std::vector<Channel> rootChannels = {Channel::Xposition, Channel::Yposition,
-                                               Channel::Zposition, Channel::Zrotation,
-                                               Channel::Yrotation, Channel::Xrotation};
+    const std::vector<Channel> rootChannels = { Channel::Xposition, Channel::Yposition,
+        Channel::Zposition, Channel::Zrotation, Channel::Yrotation, Channel::Xrotation };
     using V = Eigen::Vector3d;
-    Columns c{};
+    Columns c {};
     const int hips = s.addJoint("Hips", -1, V(0, 0, 0), rootChannels);
     c.hips = s.firstChannel[hips];
-    auto leg = [&](const char* hipJoint, const char* upLeg, const char* legName,
-                   const char* foot, const char* toe, double side, int& cUp, int& cLeg,
-                   int& cFoot, int& cToe) {
+    auto leg = [&](const char* hipJoint, const char* upLeg, const char* legName, const char* foot,
+                   const char* toe, double side, int& cUp, int& cLeg, int& cFoot, int& cToe) {
         const int hj = s.addJoint(hipJoint, hips, V(0, 0, 0), kRot);
         const int up = s.addJoint(upLeg, hj, V(side * kHipHalfWidth, -1.2, 0.0), kRot);
         const int kn = s.addJoint(legName, up, V(0, -kThigh, 0), kRot);
@@ -150,8 +165,8 @@ Clip makeDemoClip(double seconds)
     };
     leg("LHipJoint", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase", 1.0, c.lUpLeg, c.lLeg,
         c.lFoot, c.lToe);
-    leg("RHipJoint", "RightUpLeg", "RightLeg", "RightFoot", "RightToeBase", -1.0, c.rUpLeg,
-        c.rLeg, c.rFoot, c.rToe);
+    leg("RHipJoint", "RightUpLeg", "RightLeg", "RightFoot", "RightToeBase", -1.0, c.rUpLeg, c.rLeg,
+        c.rFoot, c.rToe);
     const int lowerBack = s.addJoint("LowerBack", hips, V(0, 0.6, -0.1), kRot);
     const int spine = s.addJoint("Spine", lowerBack, V(0, 2.2, 0), kRot);
     const int spine1 = s.addJoint("Spine1", spine, V(0, 2.2, 0), kRot);
@@ -165,9 +180,9 @@ Clip makeDemoClip(double seconds)
     c.neck = s.firstChannel[neck];
     c.neck1 = s.firstChannel[neck1];
     c.head = s.firstChannel[head];
-    auto arm = [&](const char* shoulder, const char* armName, const char* foreArm,
-                   const char* hand, const char* fingerBase, const char* index,
-                   const char* thumb, double side, int& cArm, int& cFore, int& cHand) {
+    auto arm = [&](const char* shoulder, const char* armName, const char* foreArm, const char* hand,
+                   const char* fingerBase, const char* index, const char* thumb, double side,
+                   int& cArm, int& cFore, int& cHand) {
         const int sh = s.addJoint(shoulder, spine1, V(side * 0.4, 2.0, 0.1), kRot);
         const int ar = s.addJoint(armName, sh, V(side * 3.0, 0.1, 0.0), kRot);
         const int fo = s.addJoint(foreArm, ar, V(0, -5.4, 0), kRot);
@@ -181,8 +196,8 @@ Clip makeDemoClip(double seconds)
         cFore = s.firstChannel[fo];
         cHand = s.firstChannel[ha];
     };
-    arm("LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand", "LeftFingerBase",
-        "LeftHandIndex1", "LThumb", 1.0, c.lArm, c.lForeArm, c.lHand);
+    arm("LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand", "LeftFingerBase", "LeftHandIndex1",
+        "LThumb", 1.0, c.lArm, c.lForeArm, c.lHand);
     arm("RightShoulder", "RightArm", "RightForeArm", "RightHand", "RightFingerBase",
         "RightHandIndex1", "RThumb", -1.0, c.rArm, c.rForeArm, c.rHand);
 
@@ -206,8 +221,8 @@ Clip makeDemoClip(double seconds)
         // Pelvis: lowest in double support (phase 0.05 and 0.55), over the stance leg at
         // mid-stance, twisting so the swing-side hip leads.
         const V pelvis(kSway * std::sin(w - 2.0 * kPi * 0.05),
-                       kHipsHeight - kBob * std::cos(2.0 * (w - 2.0 * kPi * 0.05)), speed * t);
-        const double yaw = -0.10 * std::cos(w);  // left hip forward at left heel strike
+            kHipsHeight - kBob * std::cos(2.0 * (w - 2.0 * kPi * 0.05)), speed * t);
+        const double yaw = -0.10 * std::cos(w); // left hip forward at left heel strike
         const double roll = 0.04 * std::sin(2.0 * (w - 2.0 * kPi * 0.05));
         const Eigen::Matrix3d rHips = fromZyx(roll, yaw, 0.0);
         row[c.hips + 0] = static_cast<float>(pelvis.x());
@@ -215,19 +230,19 @@ Clip makeDemoClip(double seconds)
         row[c.hips + 2] = static_cast<float>(pelvis.z());
         setRotation(row, c.hips + 3, V(roll, yaw, 0.0));
 
-        auto driveLeg = [&](double side, double phase, double strike, int cUp, int cLeg,
-                            int cFoot) {
-            const V hip = pelvis + rHips * V(side * kHipHalfWidth, -1.2, 0.0);
-            double pitch = 0.0;
-            const V ankle = anklePosition(side, phase, strike, speed, pitch);
-            Eigen::Matrix3d thigh, shin;
-            solveLeg(hip, ankle, thigh, shin);
-            // Flat foot in stance, pitched in swing; forward = +Z.
-            const Eigen::Matrix3d foot = rotX(pitch);
-            setRotation(row, cUp, zyxAngles(rHips.transpose() * thigh));
-            setRotation(row, cLeg, zyxAngles(thigh.transpose() * shin));
-            setRotation(row, cFoot, zyxAngles(shin.transpose() * foot));
-        };
+        auto driveLeg
+            = [&](double side, double phase, double strike, int cUp, int cLeg, int cFoot) {
+                  const V hip = pelvis + rHips * V(side * kHipHalfWidth, -1.2, 0.0);
+                  double pitch = 0.0;
+                  const V ankle = anklePosition(side, phase, strike, speed, pitch);
+                  Eigen::Matrix3d thigh, shin;
+                  solveLeg(hip, ankle, thigh, shin);
+                  // Flat foot in stance, pitched in swing; forward = +Z.
+                  const Eigen::Matrix3d foot = rotX(pitch);
+                  setRotation(row, cUp, zyxAngles(rHips.transpose() * thigh));
+                  setRotation(row, cLeg, zyxAngles(thigh.transpose() * shin));
+                  setRotation(row, cFoot, zyxAngles(shin.transpose() * foot));
+              };
         driveLeg(1.0, phaseL, strikeL, c.lUpLeg, c.lLeg, c.lFoot);
         driveLeg(-1.0, phaseR, strikeR, c.rUpLeg, c.rLeg, c.rFoot);
 
@@ -240,7 +255,7 @@ Clip makeDemoClip(double seconds)
         setRotation(row, c.head, V(0.0, 0.1 * yaw, -0.03));
 
         // Arms: the left arm swings forward (negative X rotation) with the right leg.
-        const double swing = 0.35 * std::cos(w);  // + when the left leg is forward
+        const double swing = 0.35 * std::cos(w); // + when the left leg is forward
         auto driveArm = [&](double side, double armSwing, int cArm, int cFore, int cHand) {
             // Slight abduction keeps the hands off the thighs.
             setRotation(row, cArm, V(side * 0.12, 0.0, armSwing));
@@ -254,4 +269,4 @@ Clip makeDemoClip(double seconds)
     return clip;
 }
 
-}  // namespace keypose
+} // namespace keypose

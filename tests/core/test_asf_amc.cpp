@@ -26,18 +26,21 @@ std::string readFile(const std::filesystem::path& p)
     return ss.str();
 }
 
-std::filesystem::path tiny(const char* name) { return test::testDataDir() / "asf" / name; }
+std::filesystem::path tiny(const char* name)
+{
+    return test::testDataDir() / "asf" / name;
+}
 
 constexpr double kPi = 3.14159265358979323846;
 
 TEST(AsfAmc, EveryRealAmcLoadsWithItsAsf)
 {
     // Frame counts from SOURCES.md.
-    const std::map<std::string, int> frames = {
-        {"93_04.amc", 506}, {"93_05.amc", 546}, {"93_08.amc", 557},  {"13_17.amc", 4840},
-        {"13_29.amc", 4592}, {"02_07.amc", 2251}, {"06_02.amc", 721}, {"19_15.amc", 1536},
-        {"07_02.amc", 329}, {"06_01.amc", 494}, {"07_05.amc", 517},  {"09_06.amc", 141},
-        {"131_04.amc", 1086}, {"135_06.amc", 3261}};
+    const std::map<std::string, int> frames = { { "93_04.amc", 506 }, { "93_05.amc", 546 },
+        { "93_08.amc", 557 }, { "13_17.amc", 4840 }, { "13_29.amc", 4592 }, { "02_07.amc", 2251 },
+        { "06_02.amc", 721 }, { "19_15.amc", 1536 }, { "07_02.amc", 329 }, { "06_01.amc", 494 },
+        { "07_05.amc", 517 }, { "09_06.amc", 141 }, { "131_04.amc", 1086 },
+        { "135_06.amc", 3261 } };
     KEYPOSE_REQUIRE_MOCAP("asf-amc", dir);
     int seen = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir)) {
@@ -52,7 +55,7 @@ TEST(AsfAmc, EveryRealAmcLoadsWithItsAsf)
         EXPECT_EQ(clip.format, ClipFormat::AsfAmc);
         EXPECT_EQ(clip.firstFrameNumber, 1);
         EXPECT_EQ(std::filesystem::path(clip.skeletonPath).filename().string(),
-                  name.substr(0, name.find('_')) + ".asf");
+            name.substr(0, name.find('_')) + ".asf");
         // SOURCES.md: root + 30 bones, plus 7 tips for the leaf bones; root 6 dofs; 29 bones
         // listed per frame (lhipjoint/rhipjoint carry none): 6 + 56 rotation channels.
         EXPECT_EQ(clip.skeleton.jointCount(), 38);
@@ -70,9 +73,10 @@ TEST(AsfAmc, TinySkeletonIsBuiltAsTheHeaderSays)
 {
     const AsfSkeleton asf = loadAsf(tiny("tiny.asf").string());
     const Skeleton& s = asf.skeleton;
-    ASSERT_EQ(s.names, (std::vector<std::string>{"root", "lfemur", "ltibia", "ltibia_End",
-                                                 "lowerback", "lowerback_End"}));
-    EXPECT_EQ(s.parents, (std::vector<int>{-1, 0, 1, 2, 0, 4}));
+    ASSERT_EQ(s.names,
+        (std::vector<std::string> {
+            "root", "lfemur", "ltibia", "ltibia_End", "lowerback", "lowerback_End" }));
+    EXPECT_EQ(s.parents, (std::vector<int> { -1, 0, 1, 2, 0, 4 }));
     EXPECT_DOUBLE_EQ(asf.lengthScale, 0.45);
     EXPECT_TRUE(asf.degrees);
     // A joint sits at its bone's start: ltibia at lfemur's tip.
@@ -82,20 +86,20 @@ TEST(AsfAmc, TinySkeletonIsBuiltAsTheHeaderSays)
     EXPECT_EQ(s.offsets[5], Eigen::Vector3d(0, 2, 0));
     EXPECT_TRUE(s.endSite[3]);
     // Root: TX TY TZ then rotations in composition order (axis XYZ -> Rz·Ry·Rx).
-    EXPECT_EQ(s.channels[0], (std::vector<Channel>{Channel::Xposition, Channel::Yposition,
-                                                   Channel::Zposition, Channel::Zrotation,
-                                                   Channel::Yrotation, Channel::Xrotation}));
-    EXPECT_EQ(s.channels[1], (std::vector<Channel>{Channel::Zrotation, Channel::Yrotation,
-                                                   Channel::Xrotation}));
-    EXPECT_EQ(s.channels[2], (std::vector<Channel>{Channel::Xrotation}));
-    const Eigen::Matrix3d c20 =
-        Eigen::AngleAxisd(20 * kPi / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    EXPECT_EQ(s.channels[0],
+        (std::vector<Channel> { Channel::Xposition, Channel::Yposition, Channel::Zposition,
+            Channel::Zrotation, Channel::Yrotation, Channel::Xrotation }));
+    EXPECT_EQ(s.channels[1],
+        (std::vector<Channel> { Channel::Zrotation, Channel::Yrotation, Channel::Xrotation }));
+    EXPECT_EQ(s.channels[2], (std::vector<Channel> { Channel::Xrotation }));
+    const Eigen::Matrix3d c20
+        = Eigen::AngleAxisd(20 * kPi / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     EXPECT_TRUE(s.axes[1].isApprox(c20, 1e-12));
     // AMC dof "rx ry rz" lands in columns Xrot, Yrot, Zrot of the Z,Y,X channel list.
     ASSERT_EQ(asf.dofs.size(), 4u);
-    EXPECT_EQ(asf.dofs[0].columns, (std::vector<int>{0, 1, 2, 5, 4, 3}));
+    EXPECT_EQ(asf.dofs[0].columns, (std::vector<int> { 0, 1, 2, 5, 4, 3 }));
     EXPECT_EQ(asf.dofs[1].bone, "lfemur");
-    EXPECT_EQ(asf.dofs[1].columns, (std::vector<int>{8, 7, 6}));
+    EXPECT_EQ(asf.dofs[1].columns, (std::vector<int> { 8, 7, 6 }));
 }
 
 TEST(AsfAmc, TinyMotionValuesGoToTheirColumnsAndTheLocalRotationIsCMCt)
@@ -104,11 +108,11 @@ TEST(AsfAmc, TinyMotionValuesGoToTheirColumnsAndTheLocalRotationIsCMCt)
     ASSERT_EQ(clip.motion.frameCount(), 3);
     EXPECT_DOUBLE_EQ(clip.motion.frameTime, 1.0 / 60.0);
     const auto& v = clip.motion.values;
-    EXPECT_FLOAT_EQ(v(1, 4), 90.0f);   // root RY
-    EXPECT_FLOAT_EQ(v(1, 8), 12.0f);   // lfemur rx
-    EXPECT_FLOAT_EQ(v(1, 7), -5.0f);   // lfemur ry
-    EXPECT_FLOAT_EQ(v(1, 6), 7.0f);    // lfemur rz
-    EXPECT_FLOAT_EQ(v(2, 9), 30.0f);   // ltibia rx
+    EXPECT_FLOAT_EQ(v(1, 4), 90.0f); // root RY
+    EXPECT_FLOAT_EQ(v(1, 8), 12.0f); // lfemur rx
+    EXPECT_FLOAT_EQ(v(1, 7), -5.0f); // lfemur ry
+    EXPECT_FLOAT_EQ(v(1, 6), 7.0f); // lfemur rz
+    EXPECT_FLOAT_EQ(v(2, 9), 30.0f); // ltibia rx
     // lowerback is missing from frame 3: zeros and one warning.
     EXPECT_FLOAT_EQ(v(2, 10), 0.0f);
     ASSERT_EQ(clip.warnings.size(), 1u);
@@ -135,9 +139,9 @@ TEST(AsfAmc, RadiansAreConvertedToDegreesAtLoad)
     EXPECT_FALSE(asf.degrees);
     EXPECT_TRUE(asf.skeleton.axes[1].isApprox(
         Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix(), 1e-12));
-    const Clip clip = parseAmc("1\nroot 1 2 3 0.5 0 0\nlfemur 1 0 0\nltibia 0\nlowerback 0 0 0\n",
-                               "rad.amc", asf);
-    EXPECT_FLOAT_EQ(clip.motion.values(0, 0), 1.0f);  // translations untouched
+    const Clip clip = parseAmc(
+        "1\nroot 1 2 3 0.5 0 0\nlfemur 1 0 0\nltibia 0\nlowerback 0 0 0\n", "rad.amc", asf);
+    EXPECT_FLOAT_EQ(clip.motion.values(0, 0), 1.0f); // translations untouched
     EXPECT_NEAR(clip.motion.values(0, 5), 0.5 * 180 / kPi, 1e-4);
     EXPECT_NEAR(clip.motion.values(0, 8), 180 / kPi, 1e-4);
 }
@@ -147,16 +151,15 @@ TEST(AsfAmc, AxisOrderZyxReversesTheComposition)
     std::string asfText = readFile(tiny("tiny.asf"));
     asfText.replace(asfText.find("axis 0 0 20 XYZ"), 15, "axis 10 0 20 ZYX");
     const AsfSkeleton asf = parseAsf(asfText, "zyx.asf");
-    EXPECT_EQ(asf.skeleton.channels[1], (std::vector<Channel>{Channel::Xrotation,
-                                                              Channel::Yrotation,
-                                                              Channel::Zrotation}));
+    EXPECT_EQ(asf.skeleton.channels[1],
+        (std::vector<Channel> { Channel::Xrotation, Channel::Yrotation, Channel::Zrotation }));
     const auto rot = [](int axis, double deg) {
         return Eigen::AngleAxisd(deg * kPi / 180, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
     };
     // ZYX: rotate about Z first, then Y, then X: C = Rx(10)·Ry(0)·Rz(20).
     EXPECT_TRUE(asf.skeleton.axes[1].isApprox(rot(0, 10) * rot(2, 20), 1e-12));
-    const Clip clip = parseAmc("1\nroot 0 0 0 0 0 0\nlfemur 12 -5 7\nltibia 0\nlowerback 0 0 0\n",
-                               "zyx.amc", asf);
+    const Clip clip = parseAmc(
+        "1\nroot 0 0 0 0 0 0\nlfemur 12 -5 7\nltibia 0\nlowerback 0 0 0\n", "zyx.amc", asf);
     const Pose pose = poseAt(clip, 0);
     const Eigen::Matrix3d c = rot(0, 10) * rot(2, 20);
     const Eigen::Matrix3d m = rot(0, 12) * rot(1, -5) * rot(2, 7);
@@ -170,16 +173,17 @@ TEST(AsfAmc, TranslationDofsOnBonesAreIgnoredWithAWarning)
     const AsfSkeleton asf = parseAsf(asfText, "t.asf");
     ASSERT_FALSE(asf.warnings.empty());
     EXPECT_EQ(asf.warnings[0].code, "asf-dof-ignored");
-    EXPECT_EQ(asf.skeleton.channels[2], (std::vector<Channel>{Channel::Xrotation}));
-    const Clip clip =
-        parseAmc("1\nroot 0 0 0 0 0 0\nlfemur 0 0 0\nltibia 5 33 7\nlowerback 0 0 0\n", "t.amc", asf);
+    EXPECT_EQ(asf.skeleton.channels[2], (std::vector<Channel> { Channel::Xrotation }));
+    const Clip clip = parseAmc(
+        "1\nroot 0 0 0 0 0 0\nlfemur 0 0 0\nltibia 5 33 7\nlowerback 0 0 0\n", "t.amc", asf);
     EXPECT_FLOAT_EQ(clip.motion.values(0, 9), 33.0f);
 }
 
 TEST(AsfAmc, FindAsfForPrefersTheSubjectFileThenTheOnlyOne)
 {
     namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("keypose_findasf_" + std::to_string(::getpid()));
+    const fs::path dir
+        = fs::temp_directory_path() / ("keypose_findasf_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     const auto touch = [&](const char* n) { std::ofstream(dir / n) << "x"; };
@@ -211,12 +215,11 @@ TEST(AsfAmc, SameTrialFromAsfAmcAndBvhHasTheSameTrajectories)
     const Clip bvh = loadBvh(bvhPath.string());
     ASSERT_EQ(amc.motion.frameCount(), 329);
     ASSERT_EQ(bvh.motion.frameCount(), 330);
-    const std::vector<std::pair<const char*, const char*>> pairs = {
-        {"lhumerus", "lShldr"}, {"rhumerus", "rShldr"}, {"lradius", "lForeArm"},
-        {"rradius", "rForeArm"}, {"lwrist", "lHand"},   {"rwrist", "rHand"},
-        {"ltibia", "lShin"},     {"rtibia", "rShin"},   {"lfoot", "lFoot"},
-        {"rfoot", "rFoot"},      {"lfemur", "lThigh"},  {"rfemur", "rThigh"},
-        {"head", "head"}};
+    const std::vector<std::pair<const char*, const char*>> pairs = { { "lhumerus", "lShldr" },
+        { "rhumerus", "rShldr" }, { "lradius", "lForeArm" }, { "rradius", "rForeArm" },
+        { "lwrist", "lHand" }, { "rwrist", "rHand" }, { "ltibia", "lShin" }, { "rtibia", "rShin" },
+        { "lfoot", "lFoot" }, { "rfoot", "rFoot" }, { "lfemur", "lThigh" }, { "rfemur", "rThigh" },
+        { "head", "head" } };
     std::vector<int> ja, jb;
     for (const auto& [a, b] : pairs) {
         ja.push_back(amc.skeleton.find(a));
@@ -285,5 +288,5 @@ TEST(AsfAmc, SameTrialFromAsfAmcAndBvhHasTheSameTrajectories)
     EXPECT_LT(scale, 6.5);
 }
 
-}  // namespace
-}  // namespace keypose
+} // namespace
+} // namespace keypose

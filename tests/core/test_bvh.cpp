@@ -22,10 +22,13 @@ std::string readFile(const std::filesystem::path& p)
     return ss.str();
 }
 
-std::filesystem::path fixture(const std::string& name) { return test::testDataDir() / "bvh" / name; }
+std::filesystem::path fixture(const std::string& name)
+{
+    return test::testDataDir() / "bvh" / name;
+}
 
 struct Layout {
-    int joints;      // incl. End Sites
+    int joints; // incl. End Sites
     int endSites;
     int channels;
 };
@@ -33,10 +36,10 @@ struct Layout {
 // From SOURCES.md: CMU-Daz 43 joints + 14 End Sites, 132 channels; CMU-MB / 3dsMax 31 + 7, 96;
 // Bandai Namco 22 + 5, 6 channels on every joint = 132.
 const std::map<std::string, Layout> kLayouts = {
-    {"CMU-Daz", {57, 14, 132}},
-    {"CMU-MB", {38, 7, 96}},
-    {"CMU-3dsMax", {38, 7, 96}},
-    {"BandaiNamco", {27, 5, 132}},
+    { "CMU-Daz", { 57, 14, 132 } },
+    { "CMU-MB", { 38, 7, 96 } },
+    { "CMU-3dsMax", { 38, 7, 96 } },
+    { "BandaiNamco", { 27, 5, 132 } },
 };
 
 struct RealClip {
@@ -48,26 +51,35 @@ struct RealClip {
 
 // Frame counts as listed in SOURCES.md.
 const std::vector<RealClip> kClips = {
-    {"bvh/07_01.bvh", 317, "CMU-Daz", 120},   {"bvh/07_02.bvh", 330, "CMU-Daz", 120},
-    {"bvh/07_03.bvh", 416, "CMU-Daz", 120},   {"bvh/07_06.bvh", 418, "CMU-Daz", 120},
-    {"bvh/08_01.bvh", 278, "CMU-Daz", 120},   {"bvh/08_02.bvh", 310, "CMU-Daz", 120},
-    {"bvh/02_01.bvh", 344, "CMU-Daz", 120},   {"bvh/12_01.bvh", 524, "CMU-Daz", 120},
-    {"bvh/03_01.bvh", 433, "CMU-Daz", 120},   {"bvh/09_01.bvh", 149, "CMU-Daz", 120},
-    {"bvh/09_02.bvh", 131, "CMU-Daz", 120},   {"bvh/02_03.bvh", 174, "CMU-Daz", 120},
-    {"bvh/13_11.bvh", 416, "CMU-Daz", 120},   {"bvh/02_04.bvh", 484, "CMU-Daz", 120},
-    {"bvh/13_10.bvh", 2397, "CMU-Daz", 120},  {"bvh/131_01.bvh", 994, "CMU-3dsMax", 120},
-    {"bvh/131_03.bvh", 1102, "CMU-3dsMax", 120}, {"bvh/05_20.bvh", 1096, "CMU-MB", 120},
-    {"bvh/94_01.bvh", 3602, "CMU-3dsMax", 120},
-    {"bvh-other/bandainamco_dataset-1_walk_normal_001.bvh", 195, "BandaiNamco", 30},
-    {"bvh-other/bandainamco_dataset-1_dance-short_normal_001.bvh", 1901, "BandaiNamco", 30},
-    {"bvh-other/bandainamco_dataset-1_punch_normal_001.bvh", 224, "BandaiNamco", 30},
-    {"bvh-other/bandainamco_dataset-2_raise-up-both-hands_normal_001.bvh", 51, "BandaiNamco", 30},
+    { "bvh/07_01.bvh", 317, "CMU-Daz", 120 },
+    { "bvh/07_02.bvh", 330, "CMU-Daz", 120 },
+    { "bvh/07_03.bvh", 416, "CMU-Daz", 120 },
+    { "bvh/07_06.bvh", 418, "CMU-Daz", 120 },
+    { "bvh/08_01.bvh", 278, "CMU-Daz", 120 },
+    { "bvh/08_02.bvh", 310, "CMU-Daz", 120 },
+    { "bvh/02_01.bvh", 344, "CMU-Daz", 120 },
+    { "bvh/12_01.bvh", 524, "CMU-Daz", 120 },
+    { "bvh/03_01.bvh", 433, "CMU-Daz", 120 },
+    { "bvh/09_01.bvh", 149, "CMU-Daz", 120 },
+    { "bvh/09_02.bvh", 131, "CMU-Daz", 120 },
+    { "bvh/02_03.bvh", 174, "CMU-Daz", 120 },
+    { "bvh/13_11.bvh", 416, "CMU-Daz", 120 },
+    { "bvh/02_04.bvh", 484, "CMU-Daz", 120 },
+    { "bvh/13_10.bvh", 2397, "CMU-Daz", 120 },
+    { "bvh/131_01.bvh", 994, "CMU-3dsMax", 120 },
+    { "bvh/131_03.bvh", 1102, "CMU-3dsMax", 120 },
+    { "bvh/05_20.bvh", 1096, "CMU-MB", 120 },
+    { "bvh/94_01.bvh", 3602, "CMU-3dsMax", 120 },
+    { "bvh-other/bandainamco_dataset-1_walk_normal_001.bvh", 195, "BandaiNamco", 30 },
+    { "bvh-other/bandainamco_dataset-1_dance-short_normal_001.bvh", 1901, "BandaiNamco", 30 },
+    { "bvh-other/bandainamco_dataset-1_punch_normal_001.bvh", 224, "BandaiNamco", 30 },
+    { "bvh-other/bandainamco_dataset-2_raise-up-both-hands_normal_001.bvh", 51, "BandaiNamco", 30 },
 };
 
 TEST(Bvh, EveryRealClipLoadsWithItsFrameAndChannelCounts)
 {
     int bvhFiles = 0;
-    for (const char* sub : {"bvh", "bvh-other"}) {
+    for (const char* sub : { "bvh", "bvh-other" }) {
         KEYPOSE_REQUIRE_MOCAP(sub, dir);
         for (const auto& e : std::filesystem::directory_iterator(dir))
             bvhFiles += e.path().extension() == ".bvh";
@@ -81,7 +93,7 @@ TEST(Bvh, EveryRealClipLoadsWithItsFrameAndChannelCounts)
         EXPECT_EQ(clip.motion.frameCount(), rc.frames);
         EXPECT_EQ(clip.skeleton.jointCount(), l.joints);
         EXPECT_EQ(std::count(clip.skeleton.endSite.begin(), clip.skeleton.endSite.end(), true),
-                  l.endSites);
+            l.endSites);
         EXPECT_EQ(clip.skeleton.channelCount(), l.channels);
         EXPECT_EQ(clip.motion.values.cols(), l.channels);
         EXPECT_NEAR(clip.motion.fps(), rc.fps, 0.01);
@@ -99,12 +111,12 @@ TEST(Bvh, RealClipsHaveTheirLayoutsChannelOrders)
     KEYPOSE_REQUIRE_MOCAP("bvh/07_01.bvh", daz);
     const Clip c = loadBvh(daz.string());
     EXPECT_EQ(c.skeleton.names[0], "hip");
-    const std::vector<Channel> root = {Channel::Xposition, Channel::Yposition, Channel::Zposition,
-                                       Channel::Zrotation, Channel::Yrotation, Channel::Xrotation};
+    const std::vector<Channel> root = { Channel::Xposition, Channel::Yposition, Channel::Zposition,
+        Channel::Zrotation, Channel::Yrotation, Channel::Xrotation };
     EXPECT_EQ(c.skeleton.channels[0], root);
     const int lShin = c.skeleton.find("lShin");
     ASSERT_GE(lShin, 0);
-    const std::vector<Channel> zxy = {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
+    const std::vector<Channel> zxy = { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
     EXPECT_EQ(c.skeleton.channels[lShin], zxy);
     EXPECT_GE(c.skeleton.find("lFoot_End"), 0);
     // Units guess: Daz figures are ~150 units tall -> centimetres.
@@ -114,8 +126,8 @@ TEST(Bvh, RealClipsHaveTheirLayoutsChannelOrders)
     const Clip m = loadBvh(max.string());
     int zyx = 0, zxyCount = 0;
     for (const auto& ch : m.skeleton.channels) {
-        zyx += ch == std::vector<Channel>{Channel::Zrotation, Channel::Yrotation,
-                                          Channel::Xrotation};
+        zyx += ch
+            == std::vector<Channel> { Channel::Zrotation, Channel::Yrotation, Channel::Xrotation };
         zxyCount += ch == zxy;
     }
     // SOURCES.md: 3dsMax layout mixes 18 ZYX joints and 12 ZXY joints (+ the root).
@@ -125,9 +137,12 @@ TEST(Bvh, RealClipsHaveTheirLayoutsChannelOrders)
 
     KEYPOSE_REQUIRE_MOCAP("bvh-other/bandainamco_dataset-1_walk_normal_001.bvh", bandai);
     const Clip b = loadBvh(bandai.string());
-    for (const auto& ch : b.skeleton.channels)
-        if (!ch.empty())
+    EXPECT_DOUBLE_EQ(b.lengthUnitToMetres, 0.01);  // cm-scale, ~184 units across at rest
+    for (const auto& ch : b.skeleton.channels) {
+        if (!ch.empty()) {
             EXPECT_EQ(ch.size(), 6u);
+        }
+    }
 }
 
 TEST(Bvh, FirstValuesOfARealClipAreReadExactly)
@@ -146,7 +161,8 @@ TEST(Bvh, FirstValuesOfARealClipAreReadExactly)
     const Clip c = parseBvh(text, "07_01.bvh");
     ASSERT_EQ(static_cast<int>(expected.size()), c.skeleton.channelCount());
     for (std::size_t k = 0; k < expected.size(); ++k)
-        EXPECT_EQ(c.motion.values(0, static_cast<Eigen::Index>(k)), static_cast<float>(expected[k]));
+        EXPECT_EQ(
+            c.motion.values(0, static_cast<Eigen::Index>(k)), static_cast<float>(expected[k]));
 }
 
 TEST(Bvh, StreamingEqualsInMemoryAcrossChunkBoundaries)
@@ -158,8 +174,9 @@ TEST(Bvh, StreamingEqualsInMemoryAcrossChunkBoundaries)
     EXPECT_EQ(inMemory.motion.values, streamed.motion.values);
     EXPECT_EQ(inMemory.skeleton.names, streamed.skeleton.names);
     // Small chunks put chunk boundaries inside numbers, keywords and CRLFs.
-    for (const std::size_t chunk : {std::size_t(16384), std::size_t(16411), std::size_t(20000)}) {
-        std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+    for (const std::size_t chunk : { std::size_t(16384), std::size_t(16411), std::size_t(20000) }) {
+        std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(
+            std::fopen(path.c_str(), "rb"), &std::fclose);
         ASSERT_TRUE(f);
         detail::TextReader in(f.get(), static_cast<std::int64_t>(text.size()), "05_20.bvh", chunk);
         std::size_t tokens = 0, bytes = 0;
@@ -186,12 +203,12 @@ TEST(Bvh, LineEndingsBomTabsAndCaseGiveTheSameClip)
 {
     const Clip ref = loadBvh(fixture("tabs_lf.bvh").string());
     ASSERT_EQ(ref.motion.frameCount(), 3);
-    EXPECT_EQ(ref.skeleton.names, (std::vector<std::string>{"Hips", "Chest", "Chest_End"}));
-    EXPECT_FLOAT_EQ(ref.motion.values(2, 0), 2.0f);   // "2e0"
-    EXPECT_FLOAT_EQ(ref.motion.values(2, 1), 2.5f);   // "2.5E+0"
+    EXPECT_EQ(ref.skeleton.names, (std::vector<std::string> { "Hips", "Chest", "Chest_End" }));
+    EXPECT_FLOAT_EQ(ref.motion.values(2, 0), 2.0f); // "2e0"
+    EXPECT_FLOAT_EQ(ref.motion.values(2, 1), 2.5f); // "2.5E+0"
     EXPECT_FLOAT_EQ(ref.motion.values(1, 3), 90.0f);
     EXPECT_NEAR(ref.motion.frameTime, 0.0333333, 1e-12);
-    for (const char* name : {"crlf.bvh", "cr_only.bvh", "bom.bvh", "mixed_case_keywords.bvh"}) {
+    for (const char* name : { "crlf.bvh", "cr_only.bvh", "bom.bvh", "mixed_case_keywords.bvh" }) {
         SCOPED_TRACE(name);
         const Clip c = loadBvh(fixture(name).string());
         EXPECT_EQ(c.skeleton.names, ref.skeleton.names);
@@ -203,9 +220,9 @@ TEST(Bvh, LineEndingsBomTabsAndCaseGiveTheSameClip)
 
 TEST(Bvh, LineNumbersCountCrLfAndLoneCrAsOneLine)
 {
-    for (const char* name : {"tabs_lf.bvh", "crlf.bvh", "cr_only.bvh"}) {
+    for (const char* name : { "tabs_lf.bvh", "crlf.bvh", "cr_only.bvh" }) {
         std::string text = readFile(fixture(name));
-        const auto pos = text.find("2e0");  // on line 21
+        const auto pos = text.find("2e0"); // on line 21
         text.replace(pos, 3, "2x0");
         try {
             parseBvh(text, name);
@@ -221,15 +238,16 @@ TEST(Bvh, OddChannelOrdersZeroChannelJointsAndEndSites)
 {
     const Clip c = loadBvh(fixture("odd_channels.bvh").string());
     const Skeleton& s = c.skeleton;
-    ASSERT_EQ(s.names, (std::vector<std::string>{"root", "fixed", "a", "b", "c", "c_End",
-                                                 "nochannels", "nochannels_End"}));
-    EXPECT_EQ(s.parents, (std::vector<int>{-1, 0, 1, 2, 3, 4, 0, 6}));
-    EXPECT_EQ(s.channels[0], (std::vector<Channel>{Channel::Zposition, Channel::Yrotation,
-                                                   Channel::Xposition, Channel::Xrotation,
-                                                   Channel::Yposition, Channel::Zrotation}));
+    ASSERT_EQ(s.names,
+        (std::vector<std::string> {
+            "root", "fixed", "a", "b", "c", "c_End", "nochannels", "nochannels_End" }));
+    EXPECT_EQ(s.parents, (std::vector<int> { -1, 0, 1, 2, 3, 4, 0, 6 }));
+    EXPECT_EQ(s.channels[0],
+        (std::vector<Channel> { Channel::Zposition, Channel::Yrotation, Channel::Xposition,
+            Channel::Xrotation, Channel::Yposition, Channel::Zrotation }));
     EXPECT_TRUE(s.channels[1].empty());
     EXPECT_TRUE(s.channels[6].empty());
-    EXPECT_EQ(s.firstChannel, (std::vector<int>{0, 6, 6, 9, 11, 12, 12, 12}));
+    EXPECT_EQ(s.firstChannel, (std::vector<int> { 0, 6, 6, 9, 11, 12, 12, 12 }));
     EXPECT_TRUE(s.endSite[5]);
     EXPECT_TRUE(s.endSite[7]);
     EXPECT_FALSE(s.endSite[6]);
@@ -264,7 +282,7 @@ TEST(Bvh, LimitsAreCheckedBeforeAllocating)
     limits.maxChannels = 8;
     EXPECT_THROW(loadBvh(fixture("tabs_lf.bvh").string(), limits), ParseError);
     limits = {};
-    limits.maxValues = 26;  // 3 frames x 9 channels = 27
+    limits.maxValues = 26; // 3 frames x 9 channels = 27
     EXPECT_THROW(loadBvh(fixture("tabs_lf.bvh").string(), limits), ParseError);
     limits.maxValues = 27;
     EXPECT_EQ(loadBvh(fixture("tabs_lf.bvh").string(), limits).motion.frameCount(), 3);
@@ -303,5 +321,5 @@ TEST(Bvh, LoadClipOverridesTheFrameRate)
     EXPECT_THROW(loadClip(fixture("tabs_lf.bvh").string(), o), ParseError);
 }
 
-}  // namespace
-}  // namespace keypose
+} // namespace
+} // namespace keypose

@@ -1,11 +1,11 @@
 // The generated demo walk: structure, finite values, and a gait whose feet alternate on the floor.
+#include "core/keypose/extractor.h"
 #include "core/kinematics/forward_kinematics.h"
 #include "core/model/demo_clip.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
+#include <gtest/gtest.h>
 
 namespace keypose {
 namespace {
@@ -15,19 +15,20 @@ TEST(DemoClip, HasTheCmuMotionBuilderSkeleton)
     const Clip clip = makeDemoClip();
     EXPECT_EQ(clip.format, ClipFormat::Generated);
     EXPECT_EQ(clip.path, "demo-walk (generated)");
-    const char* names[] = {"Hips", "LHipJoint", "LeftUpLeg", "LeftLeg", "LeftFoot",
-                           "LeftToeBase", "RHipJoint", "RightUpLeg", "RightLeg", "RightFoot",
-                           "RightToeBase", "LowerBack", "Spine", "Spine1", "Neck", "Neck1",
-                           "Head", "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand",
-                           "LeftFingerBase", "LeftHandIndex1", "LThumb", "RightShoulder",
-                           "RightArm", "RightForeArm", "RightHand", "RightFingerBase",
-                           "RightHandIndex1", "RThumb"};
+    const char* names[] = { "Hips", "LHipJoint", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase",
+        "RHipJoint", "RightUpLeg", "RightLeg", "RightFoot", "RightToeBase", "LowerBack", "Spine",
+        "Spine1", "Neck", "Neck1", "Head", "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand",
+        "LeftFingerBase", "LeftHandIndex1", "LThumb", "RightShoulder", "RightArm", "RightForeArm",
+        "RightHand", "RightFingerBase", "RightHandIndex1", "RThumb" };
     int joints = 0;
-    for (int j = 0; j < clip.skeleton.jointCount(); ++j)
-        if (!clip.skeleton.endSite[j])
-            EXPECT_EQ(clip.skeleton.names[j], names[joints++]) << "joint " << j;
+    for (int j = 0; j < clip.skeleton.jointCount(); ++j) {
+        if (clip.skeleton.endSite[j])
+            continue;
+        ASSERT_LT(joints, 31);
+        EXPECT_EQ(clip.skeleton.names[j], names[joints++]) << "joint " << j;
+    }
     EXPECT_EQ(joints, 31);
-    EXPECT_EQ(clip.skeleton.jointCount(), 38);  // 31 joints + 7 end sites, as the MB release
+    EXPECT_EQ(clip.skeleton.jointCount(), 38); // 31 joints + 7 end sites, as the MB release
     EXPECT_EQ(clip.skeleton.channelCount(), 96);
     for (int j = 1; j < clip.skeleton.jointCount(); ++j)
         EXPECT_LT(clip.skeleton.parents[j], j);
@@ -71,11 +72,11 @@ TEST(DemoClip, FeetTouchTheGroundAlternately)
     Pose pose;
     double groundMin = 1e9;
     int leftOnly = 0, rightOnly = 0, both = 0, none = 0, switches = 0;
-    int last = -1;  // 0 = left only, 1 = right only
+    int last = -1; // 0 = left only, 1 = right only
     double travelStart = 0.0, travelEnd = 0.0;
     for (int f = 0; f < clip.motion.frameCount(); ++f) {
         computePose(clip.skeleton, clip.motion.values.row(f).data(), pose);
-        groundMin = std::min({groundMin, pose.positions[lToe].y(), pose.positions[rToe].y()});
+        groundMin = std::min({ groundMin, pose.positions[lToe].y(), pose.positions[rToe].y() });
         const bool l = pose.positions[lFoot].y() < 1.2;
         const bool r = pose.positions[rFoot].y() < 1.2;
         leftOnly += l && !r;
@@ -91,14 +92,31 @@ TEST(DemoClip, FeetTouchTheGroundAlternately)
             travelStart = pose.positions[0].z();
         travelEnd = pose.positions[0].z();
     }
-    EXPECT_NEAR(groundMin, 0.1, 0.05);  // toes rest just above y = 0
+    EXPECT_NEAR(groundMin, 0.1, 0.05); // toes rest just above y = 0
     EXPECT_EQ(none, 0);
     EXPECT_GT(leftOnly, 100);
     EXPECT_GT(rightOnly, 100);
     EXPECT_GT(both, 50);
-    EXPECT_GE(switches, 9);  // 6 s at 1.1 s per cycle: ~11 single-support changes
-    EXPECT_GT((travelEnd - travelStart) * clip.lengthUnitToMetres, 5.0);  // ~1 m/s forward
+    EXPECT_GE(switches, 9); // 6 s at 1.1 s per cycle: ~11 single-support changes
+    EXPECT_GT((travelEnd - travelStart) * clip.lengthUnitToMetres, 5.0); // ~1 m/s forward
 }
 
-}  // namespace
-}  // namespace keypose
+// The engine finds the heel strikes: one keypose per step (every 66 frames = 0.55 s), each
+// within a few frames of a strike, and no keypose elsewhere.
+TEST(DemoClip, EngineFindsTheHeelStrikes)
+{
+    const Clip clip = makeDemoClip(6.0);
+    const Analysis analysis = analyze(clip);
+    ASSERT_GE(analysis.keyposes.size(), 9u);
+    EXPECT_LE(analysis.keyposes.size(), 11u);
+    constexpr int kStep = 66; // 1.1 s cycle at 120 fps, two steps
+    for (int k : analysis.keyposes) {
+        const int nearest = ((k + kStep / 2) / kStep) * kStep;
+        EXPECT_LE(std::abs(k - nearest), 8) << "keypose " << k;
+    }
+    for (std::size_t i = 1; i < analysis.keyposes.size(); ++i)
+        EXPECT_NEAR(analysis.keyposes[i] - analysis.keyposes[i - 1], kStep, 3);
+}
+
+} // namespace
+} // namespace keypose

@@ -32,13 +32,13 @@ struct RefPoint {
 // Runs tests/scripts/fk_reference.py; false (with the reason) when python/numpy/the reference
 // are missing.
 bool runReference(const std::vector<std::string>& args, const std::vector<int>& frames,
-                  std::vector<RefPoint>& out, std::string& why)
+    std::vector<RefPoint>& out, std::string& why)
 {
     const std::filesystem::path script = test::testDataDir() / ".." / "scripts" / "fk_reference.py";
-    const std::filesystem::path outFile =
-        std::filesystem::temp_directory_path() /
-        ("keypose_fk_" + std::to_string(::getpid()) + "_" + std::to_string(out.size()) + ".txt");
-    std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + referenceDir().string() + "'";
+    const std::filesystem::path outFile = std::filesystem::temp_directory_path()
+        / ("keypose_fk_" + std::to_string(::getpid()) + "_" + std::to_string(out.size()) + ".txt");
+    std::string cmd
+        = "/usr/bin/python3 '" + script.string() + "' '" + referenceDir().string() + "'";
     for (const auto& a : args)
         cmd += " '" + a + "'";
     cmd += " '" + outFile.string() + "'";
@@ -62,8 +62,8 @@ bool runReference(const std::vector<std::string>& args, const std::vector<int>& 
     return !out.empty();
 }
 
-void compareWithReference(const Clip& clip, const std::vector<std::string>& args,
-                          const std::vector<int>& frames)
+void compareWithReference(
+    const Clip& clip, const std::vector<std::string>& args, const std::vector<int>& frames)
 {
     std::vector<RefPoint> ref;
     std::string why;
@@ -88,50 +88,52 @@ void compareWithReference(const Clip& clip, const std::vector<std::string>& args
         }
     }
     EXPECT_LT(worst, 1e-9) << clip.name() << ": worst relative difference " << worst;
-    ::testing::Test::RecordProperty("worst_relative_difference_" + clip.name(), std::to_string(worst));
+    ::testing::Test::RecordProperty(
+        "worst_relative_difference_" + clip.name(), std::to_string(worst));
     std::cout << clip.name() << ": worst relative FK difference vs Python " << worst << "\n";
 }
 
 TEST(Kinematics, MatchesPythonReferenceOnRealBvhClips)
 {
-    for (const char* rel : {"bvh/07_01.bvh", "bvh/131_01.bvh", "bvh/05_20.bvh",
-                            "bvh-other/bandainamco_dataset-1_walk_normal_001.bvh"}) {
+    for (const char* rel : { "bvh/07_01.bvh", "bvh/131_01.bvh", "bvh/05_20.bvh",
+             "bvh-other/bandainamco_dataset-1_walk_normal_001.bvh" }) {
         SCOPED_TRACE(rel);
         KEYPOSE_REQUIRE_MOCAP(rel, path);
         const Clip clip = loadBvh(path.string());
         const int n = clip.motion.frameCount();
-        compareWithReference(clip, {path.string()}, {0, 1, n / 3, n / 2, n - 1});
+        compareWithReference(clip, { path.string() }, { 0, 1, n / 3, n / 2, n - 1 });
     }
 }
 
 TEST(Kinematics, MatchesPythonReferenceOnAsfAmc)
 {
-    for (const auto& [asfRel, amcRel] : std::vector<std::pair<std::string, std::string>>{
-             {"asf-amc/07.asf", "asf-amc/07_02.amc"}, {"asf-amc/93.asf", "asf-amc/93_04.amc"}}) {
+    for (const auto& [asfRel, amcRel] : std::vector<std::pair<std::string, std::string>> {
+             { "asf-amc/07.asf", "asf-amc/07_02.amc" },
+             { "asf-amc/93.asf", "asf-amc/93_04.amc" } }) {
         SCOPED_TRACE(amcRel);
         KEYPOSE_REQUIRE_MOCAP(asfRel, asf);
         KEYPOSE_REQUIRE_MOCAP(amcRel, amc);
         const Clip clip = loadAsfAmc(asf.string(), amc.string());
         const int n = clip.motion.frameCount();
-        compareWithReference(clip, {amc.string(), asf.string()}, {0, 7, n / 2, n - 1});
+        compareWithReference(clip, { amc.string(), asf.string() }, { 0, 7, n / 2, n - 1 });
     }
 }
 
 Skeleton chain()
 {
     Skeleton s;
-    s.addJoint("root", -1, {1, 2, 3},
-               {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
-                Channel::Xrotation});
-    s.addJoint("arm", 0, {0, 10, 0}, {Channel::Yrotation});
-    s.addJoint("arm_End", 1, {5, 0, 0}, {}, true);
+    s.addJoint("root", -1, { 1, 2, 3 },
+        { Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+            Channel::Xrotation });
+    s.addJoint("arm", 0, { 0, 10, 0 }, { Channel::Yrotation });
+    s.addJoint("arm_End", 1, { 5, 0, 0 }, {}, true);
     return s;
 }
 
 TEST(Kinematics, ComposesRotationsIntrinsicallyInFileOrder)
 {
     const Skeleton s = chain();
-    const float v[] = {4, 5, 6, 90, 90, 90};
+    const float v[] = { 4, 5, 6, 90, 90, 90 };
     Pose pose;
     computePose(s, v, pose);
     const double d = 3.14159265358979323846 / 2;
@@ -141,20 +143,25 @@ TEST(Kinematics, ComposesRotationsIntrinsicallyInFileOrder)
     // Position channels replace the offset (1,2,3) -> (4,5,6).
     EXPECT_TRUE(pose.positions[0].isApprox(Eigen::Vector3d(4, 5, 6)));
     EXPECT_TRUE(pose.rotations[0].isApprox(rz * rx));
-    EXPECT_TRUE(pose.positions[1].isApprox(Eigen::Vector3d(4, 5, 6) + rz * rx * Eigen::Vector3d(0, 10, 0)));
+    EXPECT_TRUE(
+        pose.positions[1].isApprox(Eigen::Vector3d(4, 5, 6) + rz * rx * Eigen::Vector3d(0, 10, 0)));
     EXPECT_TRUE(pose.rotations[2].isApprox(rz * rx * ry));
-    EXPECT_TRUE(pose.positions[2].isApprox(pose.positions[1] + rz * rx * ry * Eigen::Vector3d(5, 0, 0)));
+    EXPECT_TRUE(
+        pose.positions[2].isApprox(pose.positions[1] + rz * rx * ry * Eigen::Vector3d(5, 0, 0)));
 }
 
 TEST(Kinematics, AxisFrameConjugatesTheLocalRotation)
 {
     Skeleton s = chain();
-    const Eigen::Matrix3d c = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    const Eigen::Matrix3d c
+        = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
     s.axes[1] = c;
-    const float v[] = {0, 0, 0, 0, 0, 40};
+    const float v[] = { 0, 0, 0, 0, 0, 40 };
     Pose pose;
     computePose(s, v, pose);
-    const Eigen::Matrix3d m = Eigen::AngleAxisd(40 * 3.14159265358979323846 / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Matrix3d m
+        = Eigen::AngleAxisd(40 * 3.14159265358979323846 / 180, Eigen::Vector3d::UnitY())
+              .toRotationMatrix();
     EXPECT_TRUE(pose.rotations[1].isApprox(c * m * c.transpose(), 1e-12));
 }
 
@@ -166,7 +173,7 @@ TEST(Kinematics, RestPoseIsTheOffsetsAndReusingThePoseKeepsItsStorage)
     EXPECT_EQ(rest.positions[1], Eigen::Vector3d(1, 12, 3));
     EXPECT_EQ(rest.positions[2], Eigen::Vector3d(6, 12, 3));
     Pose pose;
-    const float a[] = {0, 0, 0, 10, 20, 30};
+    const float a[] = { 0, 0, 0, 10, 20, 30 };
     computePose(s, a, pose);
     const auto* positions = pose.positions.data();
     const auto* rotations = pose.rotations.data();
@@ -186,5 +193,5 @@ TEST(Kinematics, PoseAtChecksTheFrame)
     EXPECT_THROW(poseAt(clip, -1), std::out_of_range);
 }
 
-}  // namespace
-}  // namespace keypose
+} // namespace
+} // namespace keypose

@@ -36,7 +36,8 @@ std::vector<Expected> manifest()
             continue;
         const auto a = ln.find('\t');
         const auto b = ln.find('\t', a + 1);
-        out.push_back({ln.substr(0, a), std::stoi(ln.substr(a + 1, b - a - 1)), ln.substr(b + 1)});
+        out.push_back(
+            { ln.substr(0, a), std::stoi(ln.substr(a + 1, b - a - 1)), ln.substr(b + 1) });
     }
     return out;
 }
@@ -68,8 +69,8 @@ TEST(Malformed, CorpusHasAtLeastFortyFilesAndEveryOneIsListed)
             continue;
         ++files;
         const std::string name = d.path().filename().string();
-        EXPECT_TRUE(std::any_of(entries.begin(), entries.end(),
-                                [&](const Expected& e) { return e.file == name; }))
+        EXPECT_TRUE(std::any_of(
+            entries.begin(), entries.end(), [&](const Expected& e) { return e.file == name; }))
             << name << " has no line in EXPECTED.tsv";
     }
     EXPECT_EQ(files, static_cast<int>(entries.size()));
@@ -83,11 +84,11 @@ TEST(Malformed, EveryFileGivesItsExpectedErrorOrWarning)
         const bool wantWarning = e.text.rfind("warning:", 0) == 0;
         try {
             const Clip clip = parseCorpusFile(e, text);
-            ASSERT_TRUE(wantWarning) << "loaded without error; expected line " << e.line << ": "
-                                     << e.text;
+            ASSERT_TRUE(wantWarning)
+                << "loaded without error; expected line " << e.line << ": " << e.text;
             const std::string code = e.text.substr(8);
             const auto it = std::find_if(clip.warnings.begin(), clip.warnings.end(),
-                                         [&](const Warning& w) { return w.code == code; });
+                [&](const Warning& w) { return w.code == code; });
             ASSERT_NE(it, clip.warnings.end()) << "no warning " << code;
             EXPECT_EQ(it->line, e.line) << it->message;
         } catch (const ParseError& err) {
@@ -104,7 +105,8 @@ TEST(Malformed, EveryFileGivesItsExpectedErrorOrWarning)
 
 TEST(Malformed, FramesHugeWithFewRowsDoesNotAllocateTheDeclaredCount)
 {
-    const std::string text = readFile(test::testDataDir() / "malformed" / "frames_huge_few_rows.bvh");
+    const std::string text
+        = readFile(test::testDataDir() / "malformed" / "frames_huge_few_rows.bvh");
     const Clip clip = parseBvh(text, "frames_huge_few_rows.bvh");
     EXPECT_EQ(clip.motion.frameCount(), 2);
     EXPECT_EQ(clip.motion.values.cols(), 9);
@@ -112,8 +114,8 @@ TEST(Malformed, FramesHugeWithFewRowsDoesNotAllocateTheDeclaredCount)
 
 // Cuts a real clip at many offsets: each prefix gives a ParseError or loads with a repair
 // warning (or is complete), never anything else.
-void truncateEverywhere(const std::string& text, const std::string& name, bool bvh,
-                        const AsfSkeleton* asf)
+void truncateEverywhere(
+    const std::string& text, const std::string& name, bool bvh, const AsfSkeleton* asf)
 {
     int errors = 0, warned = 0;
     const std::size_t steps = 97;
@@ -142,7 +144,7 @@ TEST(Malformed, TruncatedRealBvhNeverCrashes)
     KEYPOSE_REQUIRE_MOCAP("bvh/07_01.bvh", daz);
     KEYPOSE_REQUIRE_MOCAP("bvh/05_20.bvh", mb);
     KEYPOSE_REQUIRE_MOCAP("bvh-other/bandainamco_dataset-1_walk_normal_001.bvh", bandai);
-    for (const auto& p : {daz, mb, bandai})
+    for (const auto& p : { daz, mb, bandai })
         truncateEverywhere(readFile(p), p.filename().string(), true, nullptr);
     // A cut inside the hierarchy is an error with its line.
     const std::string text = readFile(daz);
@@ -169,5 +171,5 @@ TEST(Malformed, TruncatedRealAsfAmcNeverCrashes)
     EXPECT_GT(errors, 30);
 }
 
-}  // namespace
-}  // namespace keypose
+} // namespace
+} // namespace keypose

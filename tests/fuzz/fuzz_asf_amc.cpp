@@ -46,8 +46,8 @@ constexpr std::string_view kSkeleton = R"(:version 1.10
 void tryAmc(std::string_view amc, const keypose::AsfSkeleton& asf)
 {
     try {
-        const keypose::Clip clip = keypose::parseAmc(amc, "fuzz.amc", asf, 120.0,
-                                                     keypose::fuzz::limits());
+        const keypose::Clip clip
+            = keypose::parseAmc(amc, "fuzz.amc", asf, 120.0, keypose::fuzz::limits());
         if (clip.motion.frameCount() > 0) {
             keypose::Pose pose;
             keypose::computePose(clip.skeleton, clip.motion.values.data(), pose);
@@ -56,7 +56,7 @@ void tryAmc(std::string_view amc, const keypose::AsfSkeleton& asf)
     }
 }
 
-}  // namespace
+} // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
@@ -72,8 +72,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         return 0;
     }
     try {
-        const keypose::AsfSkeleton asf =
-            keypose::parseAsf(text.substr(0, marker), "fuzz.asf", keypose::fuzz::limits());
+        const keypose::AsfSkeleton asf
+            = keypose::parseAsf(text.substr(0, marker), "fuzz.asf", keypose::fuzz::limits());
         tryAmc(text.substr(marker + 4), asf);
     } catch (const keypose::ParseError&) {
     }

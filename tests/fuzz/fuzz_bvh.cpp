@@ -16,8 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (clip.motion.frameCount() > 0) {
             keypose::Pose pose;
             keypose::computePose(clip.skeleton, clip.motion.values.data(), pose);
-            keypose::computePose(clip.skeleton,
-                                 clip.motion.values.row(clip.motion.frameCount() - 1).data(), pose);
+            keypose::computePose(
+                clip.skeleton, clip.motion.values.row(clip.motion.frameCount() - 1).data(), pose);
         }
     } catch (const keypose::ParseError&) {
     }

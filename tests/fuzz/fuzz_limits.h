@@ -14,4 +14,4 @@ inline ParseLimits limits()
     return l;
 }
 
-}  // namespace keypose::fuzz
+} // namespace keypose::fuzz

@@ -242,6 +242,8 @@ CASES = [
     ("amc_bone_before_frame.amc", amc({3: None}), 3, "expected a frame number before the first bone line, found 'root'"),
     ("amc_bone_twice.amc", amc({6: ["ltibia 20", "ltibia 21"]}), 7, "expected each bone once per frame"),
     ("amc_binary_garbage.amc", garbage, 1, "expected a frame number"),
+    ("amc_frame_number_huge.amc", amc({3: "99999999999999999"}), 3, "expected a frame number between 0 and 2147483646"),
+    ("amc_last_frame_number_max.amc", amc({7: "9223372036854775807"}), 7, "expected a frame number between 0 and"),
     ("amc_missing_bone.amc", amc({9: None}), 0, "warning:amc-bone-missing"),
 ]
 
