@@ -60,7 +60,6 @@ int main(int argc, char** argv)
     const bool shooting = parser.isSet(screenshot);
     if (shooting)
         window.setInteractive(false);
-    window.show();
 
     QObject::connect(&window, &keypose::ui::MainWindow::clipReady, &window, [&] {
         if (parser.isSet(select)) {
@@ -89,10 +88,13 @@ int main(int argc, char** argv)
                          });
     }
 
+    // Start loading before showing: the clip is read and analysed on a worker thread while the
+    // UI thread creates the window and its GL context.
     const QStringList args = parser.positionalArguments();
     if (args.isEmpty())
         window.openDemo();
     else
         window.openClip(QFileInfo(args.first()).absoluteFilePath(), parser.value(asf));
+    window.show();
     return app.exec();
 }

@@ -13,7 +13,6 @@ namespace keypose {
 // Creates a QGuiApplication if none exists. Errors go to stderr as "file:line: message";
 // returns 0 on success, 1 on failure.
 int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir, int width,
-                         int height, bool sheet, const LoadOptions& loadOptions,
-                         const Params& params);
+    int height, bool sheet, const LoadOptions& loadOptions, const Params& params);
 
-}  // namespace keypose
+} // namespace keypose

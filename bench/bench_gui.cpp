@@ -15,6 +15,7 @@
 #include <QElapsedTimer>
 #include <QStandardPaths>
 #include <QTimer>
+#include <QWindow>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -44,8 +45,9 @@ int main(int argc, char** argv)
     keypose::ui::setDefaultSurfaceFormat();
     QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
     QApplication app(argc, argv);
-    QStandardPaths::setTestModeEnabled(true);  // no user settings: the default layout
+    // QStandardPaths::setTestModeEnabled(true);
     QApplication::setOrganizationName(QStringLiteral("KeyposeBench"));
+    QApplication::setApplicationName(QStringLiteral("keypose"));
     QString path;
     if (argc > 1) {
         path = QString::fromLocal8Bit(argv[1]);
@@ -55,29 +57,40 @@ int main(int argc, char** argv)
                QStringLiteral("/bvh/13_10.bvh");
     }
 
+    const double appMs = sinceStartMs();
     keypose::ui::MainWindow window;
+    const double windowMs = sinceStartMs();
+    double readyMs = -1;
+    QObject::connect(&window, &keypose::ui::MainWindow::clipReady, &app,
+                     [&] { readyMs = sinceStartMs(); });
     window.setInteractive(false);
     window.resize(1500, 950);
-    window.show();
+    // A local loop: QApplication::quit() would close the window (Qt 6).
+    QEventLoop loop;
     double firstFrameMs = -1;
     QString failure;
     QObject::connect(&window, &keypose::ui::MainWindow::firstFrameDrawn, &app, [&] {
-        firstFrameMs = sinceStartMs();
-        app.quit();
+        if (firstFrameMs < 0)
+            firstFrameMs = sinceStartMs();
+        loop.quit();
     });
     QObject::connect(&window, &keypose::ui::MainWindow::loadFailed, &app, [&](const QString& m) {
         failure = m;
-        app.quit();
+        loop.quit();
     });
-    window.openClip(path);
-    QTimer::singleShot(60000, &app, &QApplication::quit);
-    app.exec();
+    window.openClip(path);  // as the app does: load while the window is being shown
+    window.show();
+    QTimer::singleShot(60000, &loop, &QEventLoop::quit);
+    loop.exec();
     if (firstFrameMs < 0) {
         std::fprintf(stderr, "bench_gui: %s\n",
                      qPrintable(failure.isEmpty() ? QStringLiteral("no frame drawn") : failure));
         return 1;
     }
     const keypose::Analysis* a = window.document()->analysis();
+    std::printf("  phases: QApplication %.0f ms, window built %.0f ms, clip analysed and shown "
+                "%.0f ms, first paint %.0f ms\n",
+                appMs, windowMs, readyMs, firstFrameMs);
     std::printf("launch to first drawn frame: %.0f ms (%s, %d frames; analysis %.0f ms)  "
                 "[target <= 1000 ms]\n",
                 firstFrameMs, a->clip.c_str(), a->frames, a->timings.total);
@@ -101,6 +114,9 @@ int main(int argc, char** argv)
         while (!(speedDone && scaleDone && viewDone) && clock.elapsed() < 2000)
             QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
         const double ms = clock.nsecsElapsed() / 1e6;
+        if (!(speedDone && scaleDone && viewDone))
+            std::fprintf(stderr, "toggle %d: incomplete (speed %d scale %d view %d)\n", i,
+                         speedDone, scaleDone, viewDone);
         if (i >= 2)  // the first two warm caches (thumbnail of a new keypose)
             toggleMs.push_back(ms);
     }

@@ -7,6 +7,7 @@
 
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QSurfaceFormat>
 #include <QTimer>
 #include <algorithm>
 #include <chrono>
@@ -20,20 +21,33 @@ const auto kProcessStart = std::chrono::steady_clock::now();
 
 double sinceStartMs()
 {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                     kProcessStart)
+    return std::chrono::duration<double, std::milli>(
+        std::chrono::steady_clock::now() - kProcessStart)
         .count();
 }
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv)
 {
-    keypose::ui::setDefaultSurfaceFormat();
-    QApplication app(argc, argv);
+    // Options: [clip] [--no-ghosts] [--samples N] (MSAA samples, default 4 as in the app).
     std::string path;
-    if (argc > 1) {
-        path = argv[1];
-    } else {
+    bool ghostsOn = true;
+    int samples = 4;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--no-ghosts")
+            ghostsOn = false;
+        else if (a == "--samples" && i + 1 < argc)
+            samples = std::atoi(argv[++i]);
+        else
+            path = a;
+    }
+    keypose::ui::setDefaultSurfaceFormat();
+    QSurfaceFormat format = QSurfaceFormat::defaultFormat();
+    format.setSamples(samples);
+    QSurfaceFormat::setDefaultFormat(format);
+    QApplication app(argc, argv);
+    if (path.empty()) {
         const char* dir = std::getenv("KEYPOSE_MOCAP_DIR");
         path = std::string(dir && *dir ? dir : KEYPOSE_DEFAULT_MOCAP_DIR) + "/bvh/13_10.bvh";
     }
@@ -52,9 +66,9 @@ int main(int argc, char** argv)
 
     keypose::ui::SkeletonView view;
     view.resize(1600, 1000);
-    view.setClip(qEnvironmentVariableIsSet("TMP_EMPTY") ? nullptr : &clip);
+    view.setClip(&clip);
     view.setKeyposeFrames(ghosts);
-    view.setGhostsVisible(!qEnvironmentVariableIsSet("TMP_NOGHOST"));
+    view.setGhostsVisible(ghostsOn);
 
     double firstDrawMs = -1;
     std::vector<double> frameMs;
@@ -74,7 +88,7 @@ int main(int argc, char** argv)
             return;
         }
         frame = (frame + 1) % frames;
-        view.setFrame(frame);  // schedules the next paint
+        view.setFrame(frame); // schedules the next paint
     });
     view.show();
     app.exec();
@@ -86,12 +100,12 @@ int main(int argc, char** argv)
     std::sort(sorted.begin(), sorted.end());
     const double median = sorted[sorted.size() / 2];
     const double p95 = sorted[std::min(sorted.size() - 1, sorted.size() * 95 / 100)];
-    std::printf("clip %s: %d frames, %d joints, %zu ghosts, view %dx%d (dpr %.1f)\n",
-                clip.name().c_str(), frames, clip.skeleton.jointCount(), ghosts.size(),
-                view.width(), view.height(), view.devicePixelRatioF());
+    std::printf("clip %s: %d frames, %d joints, %zu ghosts %s, view %dx%d (dpr %.1f), MSAA %d\n",
+        clip.name().c_str(), frames, clip.skeleton.jointCount(), ghosts.size(),
+        ghostsOn ? "on" : "off", view.width(), view.height(), view.devicePixelRatioF(), samples);
     std::printf("time to first frameDrawn: %.0f ms from process start\n", firstDrawMs);
     std::printf("frames drawn: %zu in %.1f s\n", frameMs.size() + 1, run.elapsed() / 1000.0);
-    std::printf("median frame time %.2f ms (%.1f frames/s), p95 %.2f ms\n", median,
-                1000.0 / median, p95);
+    std::printf(
+        "median frame time %.2f ms (%.1f frames/s), p95 %.2f ms\n", median, 1000.0 / median, p95);
     return 0;
 }

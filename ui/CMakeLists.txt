@@ -29,8 +29,6 @@ qt_add_resources(keypose_render "keypose_shaders"
     ${PROJECT_SOURCE_DIR}/shaders/grid.frag
     ${PROJECT_SOURCE_DIR}/shaders/shadow.vert
     ${PROJECT_SOURCE_DIR}/shaders/shadow.frag
-    ${PROJECT_SOURCE_DIR}/shaders/background.vert
-    ${PROJECT_SOURCE_DIR}/shaders/background.frag
 )
 
 # ---- keypose_ui (owner: window) ----

@@ -51,6 +51,9 @@
 #include <chrono>
 #include <cmath>
 
+// Resources of a static library must be registered by hand (outside any namespace).
+static void initKeyposeResources() { Q_INIT_RESOURCE(keypose); }
+
 namespace keypose::ui {
 
 namespace {
@@ -92,6 +95,7 @@ MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent), m_document(new KeyposeDocument(this)),
       m_rankingModel(new RankingModel(m_document, this))
 {
+    initKeyposeResources();
     setWindowIcon(QIcon(QStringLiteral(":/keypose/keypose.svg")));
     setAcceptDrops(true);
     m_timer.setTimerType(Qt::PreciseTimer);
@@ -246,9 +250,9 @@ void MainWindow::buildActions()
     m_followAction->setToolTip(tr("The camera follows the character (Shift+F)"));
     m_resetLayoutAction = make("ResetLayout", tr("Reset &Layout"), none, [this] {
         restoreState(m_defaultLayout);
-        m_mainSplitter->setSizes({560, 440});
+        m_mainSplitter->setSizes({400, 500});
         m_topSplitter->setSizes({1000, 420});
-        m_plotSplitter->setSizes({200, 200, 110});
+        m_plotSplitter->setSizes({170, 210, 120});
         m_rankSplitter->setSizes({380, 160});
     });
 
@@ -427,7 +431,16 @@ void MainWindow::buildCentral()
     connect(m_skeletonView, &SkeletonView::frameDrawn, this, [this] {
         if (m_waitingFirstFrame && m_clip) {
             m_waitingFirstFrame = false;
-            emit firstFrameDrawn();
+            // Queued: listeners (screenshots, benchmarks) must not run inside paintGL. The strip's
+            // thumbnails were held back so the first frame comes sooner (docs/ui.md).
+            QMetaObject::invokeMethod(this, &MainWindow::firstFrameDrawn, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this,
+                [this] {
+                    m_strip->setKeyposes(m_document->keyposes());
+                    m_strip->setCurrentFrame(m_frame);
+                },
+                Qt::QueuedConnection);
         }
     });
     m_strip = new KeyposeStrip;
@@ -442,7 +455,7 @@ void MainWindow::buildCentral()
     m_stripWidget = stripPlaceholder;
 #endif
     m_viewWidget->setMinimumSize(320, 240);
-    m_stripWidget->setMinimumHeight(70);
+    m_stripWidget->setMinimumHeight(112);
 
     // Ranking panel: header with edit buttons, the table, the selected candidate's u(f).
     auto* rankingPanel = new QWidget;
@@ -522,9 +535,9 @@ void MainWindow::buildCentral()
     m_mainSplitter->setStretchFactor(0, 5);
     m_mainSplitter->setStretchFactor(1, 4);
     setCentralWidget(m_mainSplitter);
-    m_mainSplitter->setSizes({560, 440});
+    m_mainSplitter->setSizes({400, 500});
     m_topSplitter->setSizes({1000, 420});
-    m_plotSplitter->setSizes({200, 200, 110});
+    m_plotSplitter->setSizes({170, 210, 120});
     m_rankSplitter->setSizes({380, 160});
 }
 
@@ -964,7 +977,8 @@ void MainWindow::onEditsChanged()
     const std::vector<int>& keys = m_document->keyposes();
 #ifdef KEYPOSE_HAVE_RENDER
     m_skeletonView->setKeyposeFrames(keys);
-    m_strip->setKeyposes(keys);
+    if (!m_waitingFirstFrame)
+        m_strip->setKeyposes(keys);
 #endif
     m_resetAction->setEnabled(!m_document->edits().empty());
     updateClipInfo();

@@ -1,6 +1,7 @@
 // GL rendering tests: a reference image, PNG export, the interactive view, degenerate clips.
 // Run under Xvfb. Regenerate the reference image with KEYPOSE_UPDATE_REFERENCE=1.
 #include "core/formats/clip_loader.h"
+#include "core/keypose/edits.h"
 #include "core/model/demo_clip.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "ui/render/gl_format.h"
@@ -31,15 +32,18 @@ QString mocapDir()
     return env.isEmpty() ? QString::fromUtf8(KEYPOSE_DEFAULT_MOCAP_DIR) : QString::fromUtf8(env);
 }
 
-bool inCi() { return qgetenv("CI") == "true"; }
+bool inCi()
+{
+    return qgetenv("CI") == "true";
+}
 
 // Skips locally and fails under CI=true when the shared clips are missing.
-#define REQUIRE_MOCAP(relative, var)                                                        \
-    const QString var = mocapDir() + QStringLiteral("/") + QStringLiteral(relative);       \
-    if (!QFileInfo::exists(var)) {                                                          \
-        if (inCi())                                                                         \
-            QFAIL(qPrintable(QStringLiteral("missing real clip ") + var));                  \
-        QSKIP(qPrintable(QStringLiteral("missing real clip ") + var));                      \
+#define REQUIRE_MOCAP(relative, var)                                                               \
+    const QString var = mocapDir() + QStringLiteral("/") + QStringLiteral(relative);               \
+    if (!QFileInfo::exists(var)) {                                                                 \
+        if (inCi())                                                                                \
+            QFAIL(qPrintable(QStringLiteral("missing real clip ") + var));                         \
+        QSKIP(qPrintable(QStringLiteral("missing real clip ") + var));                             \
     }
 
 double variance(const QImage& image)
@@ -57,8 +61,8 @@ double variance(const QImage& image)
 }
 
 struct Difference {
-    double meanAbs = 0;         // per channel, 0..255
-    double fractionDiffering = 0;  // pixels with any channel off by more than 24
+    double meanAbs = 0; // per channel, 0..255
+    double fractionDiffering = 0; // pixels with any channel off by more than 24
 };
 
 Difference compare(const QImage& a, const QImage& b)
@@ -67,7 +71,7 @@ Difference compare(const QImage& a, const QImage& b)
     const QImage x = a.convertToFormat(QImage::Format_ARGB32);
     const QImage y = b.convertToFormat(QImage::Format_ARGB32);
     if (x.size() != y.size())
-        return {255, 1};
+        return { 255, 1 };
     double total = 0;
     int differing = 0;
     for (int r = 0; r < x.height(); ++r)
@@ -76,7 +80,7 @@ Difference compare(const QImage& a, const QImage& b)
             const int dr = std::abs(qRed(p) - qRed(q)), dg = std::abs(qGreen(p) - qGreen(q)),
                       db = std::abs(qBlue(p) - qBlue(q));
             total += dr + dg + db;
-            differing += std::max({dr, dg, db}) > 24;
+            differing += std::max({ dr, dg, db }) > 24;
         }
     const double n = double(x.width()) * x.height();
     d.meanAbs = total / (3 * n);
@@ -93,7 +97,7 @@ QImage grabAfterDraw(SkeletonView& view)
     return view.grabFramebuffer();
 }
 
-}  // namespace
+} // namespace
 
 class GlTests : public QObject {
     Q_OBJECT
@@ -122,11 +126,11 @@ void GlTests::renderMatchesReference()
         qInfo("wrote %s", qPrintable(reference));
     }
     const QImage expected(reference);
-    QVERIFY2(!expected.isNull(), qPrintable("no reference image " + reference +
-                                            " (run with KEYPOSE_UPDATE_REFERENCE=1)"));
+    QVERIFY2(!expected.isNull(),
+        qPrintable("no reference image " + reference + " (run with KEYPOSE_UPDATE_REFERENCE=1)"));
     const Difference d = compare(image, expected);
-    qInfo("reference difference: mean %.3f per channel, %.3f%% pixels differ",
-          d.meanAbs, 100 * d.fractionDiffering);
+    qInfo("reference difference: mean %.3f per channel, %.3f%% pixels differ", d.meanAbs,
+        100 * d.fractionDiffering);
     // Tolerance for rasteriser differences (another Mesa version, another MSAA pattern).
     QVERIFY2(d.meanAbs < 2.0, qPrintable(QString::number(d.meanAbs)));
     QVERIFY2(d.fractionDiffering < 0.02, qPrintable(QString::number(d.fractionDiffering)));
@@ -145,7 +149,7 @@ void GlTests::exportWritesPngs()
     QVERIFY(dir.isValid());
     ThumbnailOptions options;
     options.size = QSize(200, 160);
-    const std::vector<int> frames = {56, 120, 186, 249};
+    const std::vector<int> frames = { 56, 120, 186, 249 };
     const QStringList files = exportThumbnails(clip, frames, dir.path(), options, true);
     QCOMPARE(files.size(), 5);
     QVERIFY(QFileInfo::exists(dir.filePath("07_01_056.png")));
@@ -161,7 +165,7 @@ void GlTests::exportWritesPngs()
     for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j)
             QVERIFY2(compare(images[i], images[j]).fractionDiffering > 0.005,
-                     qPrintable(files[i] + " vs " + files[j]));
+                qPrintable(files[i] + " vs " + files[j]));
     const QImage sheet(dir.filePath("sheet.png"));
     QVERIFY(sheet.width() >= 2 * 200 && sheet.height() >= 2 * 160);
     QVERIFY(variance(sheet) > 20.0);
@@ -180,7 +184,7 @@ void GlTests::viewDrawsAndInteracts()
     SkeletonView view;
     view.resize(480, 360);
     view.setClip(&clip);
-    view.setKeyposeFrames({56, 120, 186, 249});
+    view.setKeyposeFrames({ 56, 120, 186, 249 });
     view.setFrame(120);
     QSignalSpy drawn(&view, &SkeletonView::frameDrawn);
     view.show();
@@ -194,9 +198,9 @@ void GlTests::viewDrawsAndInteracts()
     // Left drag orbits.
     const QPointF p0(200, 180), p1(320, 150);
     QMouseEvent press(QEvent::MouseButtonPress, p0, view.mapToGlobal(p0), Qt::LeftButton,
-                      Qt::LeftButton, Qt::NoModifier);
-    QMouseEvent move(QEvent::MouseMove, p1, view.mapToGlobal(p1), Qt::NoButton, Qt::LeftButton,
-                     Qt::NoModifier);
+        Qt::LeftButton, Qt::NoModifier);
+    QMouseEvent move(
+        QEvent::MouseMove, p1, view.mapToGlobal(p1), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
     QCoreApplication::sendEvent(&view, &press);
     const QMatrix4x4 before = view.viewMatrix();
     QCoreApplication::sendEvent(&view, &move);
@@ -206,7 +210,7 @@ void GlTests::viewDrawsAndInteracts()
 
     // Wheel zooms in.
     QWheelEvent wheel(QPointF(240, 180), view.mapToGlobal(QPointF(240, 180)), QPoint(),
-                      QPoint(0, 360), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+        QPoint(0, 360), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
     QCoreApplication::sendEvent(&view, &wheel);
     const QImage c = grabAfterDraw(view);
     QVERIFY(compare(b, c).fractionDiffering > 0.01);
@@ -234,14 +238,14 @@ void GlTests::degenerateClips()
     QVERIFY(QTest::qWaitForWindowExposed(&view));
     QVERIFY(!grabAfterDraw(view).isNull());
     view.setFrame(10);
-    view.setKeyposeFrames({0, 5});
+    view.setKeyposeFrames({ 0, 5 });
     view.frameSkeleton();
     QVERIFY(!grabAfterDraw(view).isNull());
 
     const Clip one = makeDemoClip(1.0 / 120.0);
     QCOMPARE(one.motion.frameCount(), 1);
     view.setClip(&one);
-    view.setKeyposeFrames({0, 3, -1});
+    view.setKeyposeFrames({ 0, 3, -1 });
     view.setFrame(5);
     QCOMPARE(view.frame(), 0);
     const QImage image = grabAfterDraw(view);
@@ -257,7 +261,7 @@ void GlTests::degenerateClips()
     ThumbnailRenderer renderer;
     QCOMPARE(renderer.render(one, 0, {}).size(), QSize(320, 320));
     QCOMPARE(renderer.render(empty, 0, {}).size(), QSize(320, 320));
-    QCOMPARE(renderer.render(Clip{}, 0, {}).size(), QSize(320, 320));
+    QCOMPARE(renderer.render(Clip {}, 0, {}).size(), QSize(320, 320));
 }
 
 void GlTests::stripRendersThumbnails()
@@ -266,7 +270,7 @@ void GlTests::stripRendersThumbnails()
     KeyposeStrip strip;
     strip.resize(300, strip.sizeHint().height());
     strip.setClip(&demo);
-    strip.setKeyposes({66, 0, 132, 198, 264, 330});
+    strip.setKeyposes({ 66, 0, 132, 198, 264, 330 });
     QVERIFY(strip.thumbnailsAvailable());
     strip.setCurrentFrame(140);
     strip.show();
@@ -278,7 +282,7 @@ void GlTests::stripRendersThumbnails()
     QCOMPARE(clicked.count(), 1);
     QCOMPARE(clicked.at(0).at(0).toInt(), 0);
     strip.setClip(nullptr);
-    strip.setKeyposes({1, 2});
+    strip.setKeyposes({ 1, 2 });
     strip.grab();
 }
 
@@ -287,15 +291,33 @@ void GlTests::thumbnailsCommand()
 #ifdef KEYPOSE_HAVE_THUMBNAILS_CMD
     REQUIRE_MOCAP("bvh/07_01.bvh", path);
     QTemporaryDir dir;
-    const int rc = runThumbnailsCommand(path.toStdString(), dir.path().toStdString(), 128, 128,
-                                        true, LoadOptions{}, Params{});
+    const int rc = runThumbnailsCommand(
+        path.toStdString(), dir.path().toStdString(), 128, 128, true, LoadOptions {}, Params {});
     QCOMPARE(rc, 0);
-    const QStringList pngs = QDir(dir.path()).entryList({"07_01_*.png"});
+    const QStringList pngs = QDir(dir.path()).entryList({ "07_01_*.png" });
     QVERIFY2(pngs.size() >= 2, qPrintable(pngs.join(',')));
     QVERIFY(QFileInfo::exists(dir.filePath("sheet.png")));
+    // The user's saved edits are applied: a copy of the clip (in a temporary folder) with a
+    // sidecar that adds frame 30 and removes the first automatic keypose.
+    const QString copy = dir.filePath("edited/07_01.bvh");
+    QVERIFY(QDir().mkpath(dir.filePath("edited")));
+    QVERIFY(QFile::copy(path, copy));
+    const QString firstAuto = pngs.first();  // "07_01_NNN.png", time order
+    const int firstFrame = firstAuto.mid(6, 3).toInt();
+    KeyposeEdits edits;
+    edits.overrides[30] = true;
+    edits.overrides[firstFrame] = false;
+    saveEdits(sidecarPath(copy.toStdString()), "07_01.bvh", edits);
+    const QString editedOut = dir.filePath("edited-out");
+    QCOMPARE(runThumbnailsCommand(copy.toStdString(), editedOut.toStdString(), 96, 96, false,
+                 LoadOptions {}, Params {}),
+        0);
+    QVERIFY(QFileInfo::exists(editedOut + "/07_01_030.png"));
+    QVERIFY(!QFileInfo::exists(editedOut + "/" + firstAuto));
+    QCOMPARE(QDir(editedOut).entryList({ "07_01_*.png" }).size(), pngs.size());
     QVERIFY(runThumbnailsCommand(dir.filePath("missing.bvh").toStdString(),
-                                 dir.path().toStdString(), 128, 128, false, LoadOptions{},
-                                 Params{}) != 0);
+                dir.path().toStdString(), 128, 128, false, LoadOptions {}, Params {})
+        != 0);
 #else
     QSKIP("keypose_thumbnails_cmd not built");
 #endif

@@ -240,12 +240,13 @@ void TestMainWindow::playbackFollowsWallClock()
     QTest::qWait(800);
     const double expected = clock.elapsed() / 1000.0 * w.clip()->motion.fps();
     w.setPlaying(false);
-    // Even when paints are slow, the position follows elapsed time, not the number of ticks.
-    QVERIFY2(std::abs(w.currentFrame() - expected) < 0.25 * expected,
+    // The position follows elapsed time: never ahead of the wall clock; behind it only by what a
+    // starved event loop (a loaded machine) delays the last tick.
+    QVERIFY2(w.currentFrame() <= expected + 3 && w.currentFrame() >= 0.5 * expected,
              qPrintable(QStringLiteral("frame %1, expected about %2")
                             .arg(w.currentFrame())
                             .arg(expected)));
-    // Half speed covers half the frames.
+    // Half speed covers half the frames (counting timer ticks would cover ~100 at any speed).
     w.seekFrame(0);
     w.setPlaybackSpeed(0.5);
     clock.restart();
@@ -253,7 +254,8 @@ void TestMainWindow::playbackFollowsWallClock()
     QTest::qWait(800);
     const double half = clock.elapsed() / 1000.0 * w.clip()->motion.fps() * 0.5;
     w.setPlaying(false);
-    QVERIFY(std::abs(w.currentFrame() - half) < 0.3 * half);
+    QVERIFY2(w.currentFrame() <= half + 3 && w.currentFrame() >= 0.5 * half,
+             qPrintable(QStringLiteral("frame %1, expected about %2").arg(w.currentFrame()).arg(half)));
 }
 
 void TestMainWindow::exportsThumbnailsAndLists()

@@ -39,8 +39,8 @@ struct ThumbnailRenderer::Impl {
 
     void prepareClip(const Clip& c)
     {
-        if (clip == &c && clipFrames == c.motion.frameCount() &&
-            clipJoints == c.skeleton.jointCount())
+        if (clip == &c && clipFrames == c.motion.frameCount()
+            && clipJoints == c.skeleton.jointCount())
             return;
         clip = &c;
         clipFrames = c.motion.frameCount();
@@ -106,8 +106,8 @@ ThumbnailRenderer::~ThumbnailRenderer()
 QImage ThumbnailRenderer::render(const Clip& clip, int frame, const ThumbnailOptions& options)
 {
     Impl& d = *m_impl;
-    const QSize size = options.size.isValid() && !options.size.isEmpty() ? options.size
-                                                                         : QSize(320, 320);
+    const QSize size
+        = options.size.isValid() && !options.size.isEmpty() ? options.size : QSize(320, 320);
     if (!d.context.makeCurrent(&d.surface))
         throw std::runtime_error("thumbnail: cannot make the OpenGL context current");
     d.prepareClip(clip);
@@ -118,15 +118,15 @@ QImage ThumbnailRenderer::render(const Clip& clip, int frame, const ThumbnailOpt
     if (hasPose) {
         const int f = std::clamp(frame, 0, clip.motion.frameCount() - 1);
         computePose(clip.skeleton, clip.motion.values.row(f).data(), d.pose);
-        d.builder.appendPose(d.pose, PoseStyle{}, d.batch);
+        d.builder.appendPose(d.pose, PoseStyle {}, d.batch);
     }
 
     // Camera: the pose's own box (with the floor under it) seen from the side of the travel.
     Eigen::AlignedBox3d box;
     if (hasPose)
-        for (const auto& p : d.pose.positions)
-            if (p.allFinite())
-                box.extend(p);
+        for (int j = 0; j < static_cast<int>(d.pose.positions.size()); ++j)
+            if (d.builder.isDrawn(j) && d.pose.positions[j].allFinite())
+                box.extend(d.pose.positions[j]);
     if (box.isEmpty())
         box = Eigen::AlignedBox3d(Eigen::Vector3d(-0.5, 0, -0.5), Eigen::Vector3d(0.5, 1, 0.5));
     Eigen::Vector3d lo = box.min(), hi = box.max();
@@ -142,37 +142,37 @@ QImage ThumbnailRenderer::render(const Clip& clip, int frame, const ThumbnailOpt
         const QVector3D dir(float(-n.x()), -0.22f, float(-n.z()));
         // The side view sees the box's travel-up face: fit that rectangle, not the sphere.
         const Eigen::Vector3d sz = box.sizes();
-        const double across = std::abs(sz.x() * d.metrics.travel.x()) +
-                              std::abs(sz.z() * d.metrics.travel.z());
+        const double across
+            = std::abs(sz.x() * d.metrics.travel.x()) + std::abs(sz.z() * d.metrics.travel.z());
         const float halfW = float(0.5 * std::max(across, 1e-6));
-        const float halfH = float(0.5 * sz.y());
-        const float r = std::max(halfH, halfW / std::max(aspect, 1e-3f)) * 1.08f;
-        camera.fovYDegrees = 30.f;
+        // At least the standing height, so a crouch is not blown up: thumbnails of one clip
+        // share a scale unless a pose is larger than the body (arms up, a lying pose).
+        const float halfH = float(std::max(0.5 * sz.y(), 0.55 * d.metrics.height));
+        const float r = std::max(halfH, halfW / std::max(aspect, 1e-3f)) * 1.15f;
+        camera.fovYDegrees = 22.f; // narrow: little perspective between near and far limbs
         camera.lookAlong(QVector3D(float(c.x()), float(c.y()), float(c.z())), dir, r, 1.f);
         // lookAlong fits a sphere; a rectangle facing the camera needs only tan, not sin.
-        camera.distance = r / std::tan(qDegreesToRadians(camera.fovYDegrees) * 0.5f) +
-                          float(0.5 * sz.norm());
+        camera.distance
+            = r / std::tan(qDegreesToRadians(camera.fovYDegrees) * 0.5f) + float(0.5 * sz.norm());
         view = camera.viewMatrix();
     } else {
-        view = QMatrix4x4(options.viewMatrix).transposed();  // QMatrix4x4 takes row-major
+        view = QMatrix4x4(options.viewMatrix).transposed(); // QMatrix4x4 takes row-major
         camera.fovYDegrees = options.fovYDegrees;
-        camera.distance = (view.inverted().map(QVector3D()) -
-                           QVector3D(float(c.x()), float(c.y()), float(c.z())))
+        camera.distance = (view.inverted().map(QVector3D())
+            - QVector3D(float(c.x()), float(c.y()), float(c.z())))
                               .length();
     }
-    const float radius = float(std::max(0.5 * d.metrics.bounds.diagonal().norm(), d.metrics.height));
+    const float radius
+        = float(std::max(0.5 * d.metrics.bounds.diagonal().norm(), d.metrics.height));
 
     DrawParams params;
     params.view = view;
     params.projection = camera.projection(aspect, radius);
     params.theme = RenderTheme::forBackground(options.background);
-    params.theme.backgroundTop = options.background;
-    params.theme.backgroundBottom = options.background;
-    params.drawBackground = false;
     params.groundY = float(d.metrics.groundY);
     params.gridCenter = QVector3D(float(c.x()), params.groundY, float(c.z()));
-    params.gridFadeStart = float(0.6 * d.metrics.height);
-    params.gridFadeEnd = float(1.4 * d.metrics.height);
+    params.gridFadeStart = float(0.8 * d.metrics.height);
+    params.gridFadeEnd = float(2.0 * d.metrics.height);
 
     d.msaa->bind();
     QOpenGLFunctions* gl = d.context.functions();
@@ -190,7 +190,7 @@ QImage ThumbnailRenderer::render(const Clip& clip, int frame, const ThumbnailOpt
 }
 
 QStringList exportThumbnails(const Clip& clip, const std::vector<int>& frames, const QString& dir,
-                             const ThumbnailOptions& options, bool sheet)
+    const ThumbnailOptions& options, bool sheet)
 {
     QDir out(dir);
     if (!out.exists() && !QDir().mkpath(dir))
@@ -205,8 +205,8 @@ QStringList exportThumbnails(const Clip& clip, const std::vector<int>& frames, c
     std::vector<QImage> images;
     for (int f : frames) {
         const QImage image = renderer.render(clip, f, options);
-        const QString path =
-            out.filePath(QStringLiteral("%1_%2.png").arg(base).arg(f, digits, 10, QChar('0')));
+        const QString path
+            = out.filePath(QStringLiteral("%1_%2.png").arg(base).arg(f, digits, 10, QChar('0')));
         if (!image.save(path, "PNG"))
             throw std::runtime_error("cannot write " + path.toStdString());
         written << path;
@@ -217,11 +217,11 @@ QStringList exportThumbnails(const Clip& clip, const std::vector<int>& frames, c
         const int n = int(images.size());
         const int cols = std::clamp(int(std::ceil(std::sqrt(double(std::max(n, 1))))), 1, 6);
         const int rows = std::max(1, (n + cols - 1) / cols);
-        const QSize cell = options.size.scaled(QSize(256, 256), Qt::KeepAspectRatio)
-                               .boundedTo(options.size);
+        const QSize cell
+            = options.size.scaled(QSize(256, 256), Qt::KeepAspectRatio).boundedTo(options.size);
         const int label = 30, pad = 10, title = 36;
         QImage page(pad + cols * (cell.width() + pad),
-                    title + pad + rows * (cell.height() + label + pad), QImage::Format_RGB32);
+            title + pad + rows * (cell.height() + label + pad), QImage::Format_RGB32);
         page.fill(QColor(250, 250, 248));
         QPainter p(&page);
         p.setRenderHint(QPainter::Antialiasing);
@@ -232,7 +232,7 @@ QStringList exportThumbnails(const Clip& clip, const std::vector<int>& frames, c
         p.setFont(font);
         p.setPen(QColor(40, 44, 52));
         p.drawText(QRect(pad, 0, page.width() - 2 * pad, title), Qt::AlignVCenter | Qt::AlignLeft,
-                   QStringLiteral("%1 — %2 keyposes").arg(QString::fromStdString(clip.name())).arg(n));
+            QStringLiteral("%1 — %2 keyposes").arg(QString::fromStdString(clip.name())).arg(n));
         font.setPixelSize(13);
         font.setBold(false);
         p.setFont(font);
@@ -247,7 +247,7 @@ QStringList exportThumbnails(const Clip& clip, const std::vector<int>& frames, c
             p.setPen(QColor(40, 44, 52));
             const double t = frames[i] * clip.motion.frameTime;
             p.drawText(QRect(x, y + cell.height(), cell.width(), label), Qt::AlignCenter,
-                       QStringLiteral("frame %1 · %2 s").arg(frames[i]).arg(t, 0, 'f', 2));
+                QStringLiteral("frame %1 · %2 s").arg(frames[i]).arg(t, 0, 'f', 2));
         }
         p.end();
         const QString path = out.filePath(QStringLiteral("sheet.png"));
@@ -258,4 +258,4 @@ QStringList exportThumbnails(const Clip& clip, const std::vector<int>& frames, c
     return written;
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -10,11 +10,14 @@ QVector3D OrbitCamera::forward() const
 {
     const float yaw = qDegreesToRadians(yawDegrees);
     const float pitch = qDegreesToRadians(pitchDegrees);
-    return QVector3D(-std::sin(yaw) * std::cos(pitch), -std::sin(pitch),
-                     -std::cos(yaw) * std::cos(pitch));
+    return QVector3D(
+        -std::sin(yaw) * std::cos(pitch), -std::sin(pitch), -std::cos(yaw) * std::cos(pitch));
 }
 
-QVector3D OrbitCamera::eye() const { return target - distance * forward(); }
+QVector3D OrbitCamera::eye() const
+{
+    return target - distance * forward();
+}
 
 QMatrix4x4 OrbitCamera::viewMatrix() const
 {
@@ -42,16 +45,18 @@ void OrbitCamera::orbit(float dxPixels, float dyPixels)
 
 void OrbitCamera::pan(float dxPixels, float dyPixels, float viewportHeight)
 {
-    const float unitsPerPixel =
-        2.f * distance * std::tan(qDegreesToRadians(fovYDegrees) * 0.5f) /
-        std::max(viewportHeight, 1.f);
+    const float unitsPerPixel = 2.f * distance * std::tan(qDegreesToRadians(fovYDegrees) * 0.5f)
+        / std::max(viewportHeight, 1.f);
     const QVector3D f = forward();
     const QVector3D right = QVector3D::crossProduct(f, QVector3D(0.f, 1.f, 0.f)).normalized();
     const QVector3D up = QVector3D::crossProduct(right, f).normalized();
     target += (-dxPixels * right + dyPixels * up) * unitsPerPixel;
 }
 
-void OrbitCamera::zoom(float wheelSteps) { distance *= std::pow(0.88f, wheelSteps); }
+void OrbitCamera::zoom(float wheelSteps)
+{
+    distance *= std::pow(0.88f, wheelSteps);
+}
 
 void OrbitCamera::fit(const QVector3D& center, float radius, float aspect)
 {
@@ -62,8 +67,8 @@ void OrbitCamera::fit(const QVector3D& center, float radius, float aspect)
     distance = std::max(radius, 1e-4f) / std::sin(half) * 1.05f;
 }
 
-void OrbitCamera::lookAlong(const QVector3D& center, const QVector3D& viewDirection, float radius,
-                            float aspect)
+void OrbitCamera::lookAlong(
+    const QVector3D& center, const QVector3D& viewDirection, float radius, float aspect)
 {
     const QVector3D d = viewDirection.normalized();
     pitchDegrees = qRadiansToDegrees(std::asin(std::clamp(-d.y(), -1.f, 1.f)));
@@ -71,4 +76,4 @@ void OrbitCamera::lookAlong(const QVector3D& center, const QVector3D& viewDirect
     fit(center, radius, aspect);
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

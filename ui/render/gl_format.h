@@ -1,4 +1,5 @@
-// The OpenGL surface format every GL surface of the app uses (3.3 core, depth, MSAA 4x).
+// The OpenGL surface format every GL surface of the app uses (3.3 core, depth, MSAA 4x;
+// environment variable KEYPOSE_MSAA=N sets the sample count, 0 = off).
 #pragma once
 
 #include <QSurfaceFormat>
@@ -9,4 +10,4 @@ QSurfaceFormat surfaceFormat();
 // Call before constructing the QApplication (GUI main, GL tests, benchmarks).
 void setDefaultSurfaceFormat();
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

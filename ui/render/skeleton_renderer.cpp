@@ -9,13 +9,15 @@
 
 namespace keypose::ui {
 
-RenderTheme RenderTheme::light() { return RenderTheme{}; }
+RenderTheme RenderTheme::light()
+{
+    return RenderTheme {};
+}
 
 RenderTheme RenderTheme::dark()
 {
     RenderTheme t;
-    t.backgroundTop = QColor(58, 63, 74);
-    t.backgroundBottom = QColor(30, 33, 40);
+    t.background = QColor(44, 48, 56);
     t.gridMinor = QColor(170, 180, 200, 40);
     t.gridMajor = QColor(190, 200, 220, 90);
     t.shadow = QColor(0, 0, 0);
@@ -25,97 +27,105 @@ RenderTheme RenderTheme::dark()
 RenderTheme RenderTheme::forBackground(const QColor& background)
 {
     RenderTheme t = background.lightness() < 128 ? dark() : light();
-    t.backgroundTop = background.lighter(104);
-    t.backgroundBottom = background.darker(110);
+    t.background = background;
     return t;
 }
 
 namespace {
 
-struct Uniforms {
-    int viewProjection = -1, sphere = -1, eye = -1, keyDir = -1, fillDir = -1, alphaScale = -1;
-};
+QVector3D toVec(const QColor& c)
+{
+    return QVector3D(c.redF(), c.greenF(), c.blueF());
+}
+QVector4D toVec4(const QColor& c)
+{
+    return QVector4D(c.redF(), c.greenF(), c.blueF(), c.alphaF());
+}
 
-QVector3D toVec(const QColor& c) { return QVector3D(c.redF(), c.greenF(), c.blueF()); }
-QVector4D toVec4(const QColor& c) { return QVector4D(c.redF(), c.greenF(), c.blueF(), c.alphaF()); }
+// A vertex array with its own vertex and index buffers.
+struct Geometry {
+    QOpenGLVertexArrayObject vao;
+    QOpenGLBuffer vbo { QOpenGLBuffer::VertexBuffer };
+    QOpenGLBuffer ibo { QOpenGLBuffer::IndexBuffer };
+    int indexCount = 0;
 
-}  // namespace
-
-struct SkeletonRenderer::Impl {
-    bool initialized = false;
-    QString error;
-    QOpenGLShaderProgram mesh, grid, shadow, background;
-    Uniforms mu;  // mesh uniform locations, cached once
-    int gridVp = -1, gridMinor = -1, gridMajor = -1, gridCenter = -1, gridFade0 = -1,
-        gridFade1 = -1;
-    int shadowVp = -1, shadowGround = -1, shadowColor = -1;
-    int bgTop = -1, bgBottom = -1;
-
-    QOpenGLVertexArrayObject sphereVao, cylinderVao, gridVao, shadowVao, bgVao;
-    QOpenGLBuffer sphereVbo{QOpenGLBuffer::VertexBuffer}, sphereIbo{QOpenGLBuffer::IndexBuffer};
-    QOpenGLBuffer cylinderVbo{QOpenGLBuffer::VertexBuffer},
-        cylinderIbo{QOpenGLBuffer::IndexBuffer};
-    QOpenGLBuffer quadVbo{QOpenGLBuffer::VertexBuffer};
-    QOpenGLBuffer gridVbo{QOpenGLBuffer::VertexBuffer};
-    // Instance streams, re-filled each frame.
-    QOpenGLBuffer boneInst{QOpenGLBuffer::VertexBuffer}, jointInst{QOpenGLBuffer::VertexBuffer},
-        ghostBoneInst{QOpenGLBuffer::VertexBuffer}, ghostJointInst{QOpenGLBuffer::VertexBuffer},
-        shadowInst{QOpenGLBuffer::VertexBuffer};
-    int sphereIndexCount = 0, cylinderIndexCount = 0, gridVertexCount = 0;
-
-    bool build(QOpenGLShaderProgram& program, const char* name)
-    {
-        const QString base = QStringLiteral(":/shaders/") + QString::fromLatin1(name);
-        if (!program.addShaderFromSourceFile(QOpenGLShader::Vertex, base + ".vert") ||
-            !program.addShaderFromSourceFile(QOpenGLShader::Fragment, base + ".frag") ||
-            !program.link()) {
-            error = QStringLiteral("shader %1: %2").arg(QString::fromLatin1(name), program.log());
-            return false;
-        }
-        return true;
-    }
-
-    void setupMesh(QOpenGLExtraFunctions* gl, QOpenGLVertexArrayObject& vao, QOpenGLBuffer& vbo,
-                   QOpenGLBuffer& ibo, const UnitMesh& m, int& indexCount)
+    // `layout`: component counts of consecutive float attributes 0, 1, 2, ...
+    void create(QOpenGLExtraFunctions* gl, std::initializer_list<int> layout)
     {
         vao.create();
         vao.bind();
         vbo.create();
+        vbo.setUsagePattern(QOpenGLBuffer::DynamicDraw);
         vbo.bind();
-        vbo.allocate(m.vertices.data(), int(m.vertices.size() * sizeof(float)));
-        gl->glEnableVertexAttribArray(0);
-        gl->glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-        gl->glEnableVertexAttribArray(1);
-        gl->glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                                  reinterpret_cast<void*>(3 * sizeof(float)));
         ibo.create();
+        ibo.setUsagePattern(QOpenGLBuffer::DynamicDraw);
         ibo.bind();
-        ibo.allocate(m.indices.data(), int(m.indices.size() * sizeof(std::uint32_t)));
-        for (int loc = 2; loc <= 4; ++loc) {
-            gl->glEnableVertexAttribArray(loc);
-            gl->glVertexAttribDivisor(loc, 1);
+        int stride = 0;
+        for (int n : layout)
+            stride += n;
+        int offset = 0, location = 0;
+        for (int n : layout) {
+            gl->glEnableVertexAttribArray(location);
+            gl->glVertexAttribPointer(location, n, GL_FLOAT, GL_FALSE, stride * int(sizeof(float)),
+                reinterpret_cast<void*>(std::size_t(offset) * sizeof(float)));
+            offset += n;
+            ++location;
         }
         vao.release();
-        indexCount = static_cast<int>(m.indices.size());
     }
-
-    // Points the mesh VAO's instance attributes at `inst` filled with `data`.
-    void drawMesh(QOpenGLExtraFunctions* gl, QOpenGLVertexArrayObject& vao, QOpenGLBuffer& inst,
-                  const std::vector<float>& data, int indexCount, bool sphere)
+    void upload(const std::vector<float>& vertices, const std::vector<std::uint32_t>& indices)
     {
-        const int count = static_cast<int>(data.size()) / InstanceBatch::kMeshStride;
-        if (count == 0)
+        vbo.bind();
+        vbo.allocate(vertices.data(), int(vertices.size() * sizeof(float)));
+        ibo.bind(); // binds into the VAO only when it is bound; bind it for the draw below
+        ibo.allocate(indices.data(), int(indices.size() * sizeof(std::uint32_t)));
+        indexCount = int(indices.size());
+    }
+    void draw(QOpenGLExtraFunctions* gl)
+    {
+        if (indexCount == 0)
             return;
         vao.bind();
-        inst.bind();
-        inst.allocate(data.data(), int(data.size() * sizeof(float)));
-        const int stride = InstanceBatch::kMeshStride * sizeof(float);
-        for (int k = 0; k < 3; ++k)
-            gl->glVertexAttribPointer(2 + k, 4, GL_FLOAT, GL_FALSE, stride,
-                                      reinterpret_cast<void*>(std::size_t(4 * k) * sizeof(float)));
-        mesh.setUniformValue(mu.sphere, sphere ? 1 : 0);
-        gl->glDrawElementsInstanced(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr, count);
+        gl->glDrawElements(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT, nullptr);
         vao.release();
+    }
+    void destroy()
+    {
+        vao.destroy();
+        vbo.destroy();
+        ibo.destroy();
+        indexCount = 0;
+    }
+};
+
+} // namespace
+
+struct SkeletonRenderer::Impl {
+    bool initialized = false;
+    QString error;
+    QOpenGLShaderProgram mesh, grid, shadow;
+    // Uniform locations, looked up once.
+    int meshVp = -1, meshEye = -1, meshKey = -1, meshFill = -1, meshAlpha = -1;
+    int gridVp = -1, gridMinor = -1, gridMajor = -1, gridCenter = -1, gridFade0 = -1,
+        gridFade1 = -1;
+    int shadowVp = -1, shadowGround = -1, shadowColor = -1;
+
+    Geometry live, ghosts, shadows;
+    std::uint64_t ghostGeneration = ~std::uint64_t(0);
+    QOpenGLVertexArrayObject gridVao;
+    QOpenGLBuffer gridVbo { QOpenGLBuffer::VertexBuffer };
+    int gridVertexCount = 0;
+
+    bool build(QOpenGLShaderProgram& program, const char* name)
+    {
+        const QString base = QStringLiteral(":/shaders/") + QString::fromLatin1(name);
+        if (!program.addShaderFromSourceFile(QOpenGLShader::Vertex, base + ".vert")
+            || !program.addShaderFromSourceFile(QOpenGLShader::Fragment, base + ".frag")
+            || !program.link()) {
+            error = QStringLiteral("shader %1: %2").arg(QString::fromLatin1(name), program.log());
+            return false;
+        }
+        return true;
     }
 };
 
@@ -126,8 +136,14 @@ SkeletonRenderer::SkeletonRenderer()
 
 SkeletonRenderer::~SkeletonRenderer() = default;
 
-bool SkeletonRenderer::isInitialized() const { return m_impl->initialized; }
-QString SkeletonRenderer::error() const { return m_impl->error; }
+bool SkeletonRenderer::isInitialized() const
+{
+    return m_impl->initialized;
+}
+QString SkeletonRenderer::error() const
+{
+    return m_impl->error;
+}
 
 bool SkeletonRenderer::initialize()
 {
@@ -138,15 +154,13 @@ bool SkeletonRenderer::initialize()
         return false;
     }
     QOpenGLExtraFunctions* gl = ctx->extraFunctions();
-    if (!d.build(d.mesh, "mesh") || !d.build(d.grid, "grid") || !d.build(d.shadow, "shadow") ||
-        !d.build(d.background, "background"))
+    if (!d.build(d.mesh, "mesh") || !d.build(d.grid, "grid") || !d.build(d.shadow, "shadow"))
         return false;
-    d.mu.viewProjection = d.mesh.uniformLocation("u_viewProjection");
-    d.mu.sphere = d.mesh.uniformLocation("u_sphere");
-    d.mu.eye = d.mesh.uniformLocation("u_eye");
-    d.mu.keyDir = d.mesh.uniformLocation("u_keyDir");
-    d.mu.fillDir = d.mesh.uniformLocation("u_fillDir");
-    d.mu.alphaScale = d.mesh.uniformLocation("u_alphaScale");
+    d.meshVp = d.mesh.uniformLocation("u_viewProjection");
+    d.meshEye = d.mesh.uniformLocation("u_eye");
+    d.meshKey = d.mesh.uniformLocation("u_keyDir");
+    d.meshFill = d.mesh.uniformLocation("u_fillDir");
+    d.meshAlpha = d.mesh.uniformLocation("u_alphaScale");
     d.gridVp = d.grid.uniformLocation("u_viewProjection");
     d.gridMinor = d.grid.uniformLocation("u_minorColor");
     d.gridMajor = d.grid.uniformLocation("u_majorColor");
@@ -156,17 +170,10 @@ bool SkeletonRenderer::initialize()
     d.shadowVp = d.shadow.uniformLocation("u_viewProjection");
     d.shadowGround = d.shadow.uniformLocation("u_groundY");
     d.shadowColor = d.shadow.uniformLocation("u_shadowColor");
-    d.bgTop = d.background.uniformLocation("u_top");
-    d.bgBottom = d.background.uniformLocation("u_bottom");
 
-    for (QOpenGLBuffer* b : {&d.boneInst, &d.jointInst, &d.ghostBoneInst, &d.ghostJointInst,
-                             &d.shadowInst}) {
-        b->create();
-        b->setUsagePattern(QOpenGLBuffer::StreamDraw);
-    }
-    d.setupMesh(gl, d.sphereVao, d.sphereVbo, d.sphereIbo, unitSphere(), d.sphereIndexCount);
-    d.setupMesh(gl, d.cylinderVao, d.cylinderVbo, d.cylinderIbo, unitCylinder(),
-                d.cylinderIndexCount);
+    d.live.create(gl, { 3, 3, 4 });
+    d.ghosts.create(gl, { 3, 3, 4 });
+    d.shadows.create(gl, { 2, 4, 2 });
 
     d.gridVao.create();
     d.gridVao.bind();
@@ -176,26 +183,6 @@ bool SkeletonRenderer::initialize()
     gl->glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
     d.gridVao.release();
 
-    d.shadowVao.create();
-    d.shadowVao.bind();
-    const float quad[] = {-1.f, -1.f, 1.f, -1.f, -1.f, 1.f, 1.f, 1.f};
-    d.quadVbo.create();
-    d.quadVbo.bind();
-    d.quadVbo.allocate(quad, sizeof(quad));
-    gl->glEnableVertexAttribArray(0);
-    gl->glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
-    d.shadowInst.bind();
-    const int stride = InstanceBatch::kShadowStride * sizeof(float);
-    gl->glEnableVertexAttribArray(1);
-    gl->glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride, nullptr);
-    gl->glVertexAttribDivisor(1, 1);
-    gl->glEnableVertexAttribArray(2);
-    gl->glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
-                              reinterpret_cast<void*>(4 * sizeof(float)));
-    gl->glVertexAttribDivisor(2, 1);
-    d.shadowVao.release();
-
-    d.bgVao.create();  // core profile: drawing needs a bound VAO even with no attributes
     d.initialized = true;
     return true;
 }
@@ -211,8 +198,8 @@ void SkeletonRenderer::setGrid(const std::vector<float>& lines)
     d.gridVertexCount = static_cast<int>(lines.size() / 4);
 }
 
-void SkeletonRenderer::draw(const DrawParams& params, const InstanceBatch& live,
-                            const InstanceBatch* ghosts)
+void SkeletonRenderer::draw(
+    const DrawParams& params, const InstanceBatch& live, const InstanceBatch* ghosts)
 {
     Impl& d = *m_impl;
     if (!d.initialized)
@@ -226,18 +213,6 @@ void SkeletonRenderer::draw(const DrawParams& params, const InstanceBatch& live,
     const QVector3D back = inv.mapVector(QVector3D(0, 0, 1)).normalized();
 
     gl->glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    if (params.drawBackground) {
-        gl->glDisable(GL_DEPTH_TEST);
-        gl->glDepthMask(GL_FALSE);
-        gl->glDisable(GL_BLEND);
-        d.background.bind();
-        d.background.setUniformValue(d.bgTop, toVec(params.theme.backgroundTop));
-        d.background.setUniformValue(d.bgBottom, toVec(params.theme.backgroundBottom));
-        d.bgVao.bind();
-        gl->glDrawArrays(GL_TRIANGLES, 0, 3);
-        d.bgVao.release();
-    }
-
     gl->glEnable(GL_BLEND);
     gl->glDisable(GL_DEPTH_TEST);
     gl->glDepthMask(GL_FALSE);
@@ -254,16 +229,15 @@ void SkeletonRenderer::draw(const DrawParams& params, const InstanceBatch& live,
         d.gridVao.release();
     }
     // Shadows lie on the floor under everything: no depth test, the skeleton covers them.
-    if (live.shadowCount() > 0) {
+    if (live.shadowCount > 0) {
         d.shadow.bind();
         d.shadow.setUniformValue(d.shadowVp, vp);
         d.shadow.setUniformValue(d.shadowGround, params.groundY);
         d.shadow.setUniformValue(d.shadowColor, toVec(params.theme.shadow));
-        d.shadowVao.bind();
-        d.shadowInst.bind();
-        d.shadowInst.allocate(live.shadows.data(), int(live.shadows.size() * sizeof(float)));
-        gl->glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, live.shadowCount());
-        d.shadowVao.release();
+        d.shadows.vao.bind();
+        d.shadows.upload(live.shadowVertices, live.shadowIndices);
+        d.shadows.vao.release();
+        d.shadows.draw(gl);
     }
 
     gl->glEnable(GL_DEPTH_TEST);
@@ -271,21 +245,34 @@ void SkeletonRenderer::draw(const DrawParams& params, const InstanceBatch& live,
     gl->glDepthMask(GL_TRUE);
     gl->glDisable(GL_BLEND);
     d.mesh.bind();
-    d.mesh.setUniformValue(d.mu.viewProjection, vp);
-    d.mesh.setUniformValue(d.mu.eye, eye);
+    d.mesh.setUniformValue(d.meshVp, vp);
+    d.mesh.setUniformValue(d.meshEye, eye);
     // Key light above and to the left of the camera, fill from the lower right.
-    d.mesh.setUniformValue(d.mu.keyDir, (0.55f * back + 0.75f * up - 0.35f * right).normalized());
-    d.mesh.setUniformValue(d.mu.fillDir, (0.6f * back - 0.2f * up + 0.75f * right).normalized());
-    d.mesh.setUniformValue(d.mu.alphaScale, 1.f);
-    d.drawMesh(gl, d.cylinderVao, d.boneInst, live.bones, d.cylinderIndexCount, false);
-    d.drawMesh(gl, d.sphereVao, d.jointInst, live.joints, d.sphereIndexCount, true);
+    d.mesh.setUniformValue(d.meshKey, (0.55f * back + 0.75f * up - 0.35f * right).normalized());
+    d.mesh.setUniformValue(d.meshFill, (0.6f * back - 0.2f * up + 0.75f * right).normalized());
+    d.mesh.setUniformValue(d.meshAlpha, 1.f);
+    d.live.vao.bind();
+    d.live.upload(live.vertices, live.indices);
+    d.live.vao.release();
+    d.live.draw(gl);
 
-    if (ghosts && (ghosts->boneCount() > 0 || ghosts->jointCount() > 0)) {
-        // Translucent, no depth writes: ghosts never hide each other or the live pose.
+    if (ghosts && !ghosts->indices.empty()) {
+        if (ghosts->generation != d.ghostGeneration) {
+            d.ghosts.vao.bind();
+            d.ghosts.upload(ghosts->vertices, ghosts->indices);
+            d.ghosts.vao.release();
+            d.ghostGeneration = ghosts->generation;
+        }
+        // Depth first, then colour where the depth matches: each ghost shows only its front
+        // surface once (no darker overlaps at the joints), and the live pose is never hidden.
+        gl->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        d.ghosts.draw(gl);
+        gl->glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         gl->glEnable(GL_BLEND);
         gl->glDepthMask(GL_FALSE);
-        d.drawMesh(gl, d.cylinderVao, d.ghostBoneInst, ghosts->bones, d.cylinderIndexCount, false);
-        d.drawMesh(gl, d.sphereVao, d.ghostJointInst, ghosts->joints, d.sphereIndexCount, true);
+        gl->glDepthFunc(GL_LEQUAL);
+        d.ghosts.draw(gl);
+        gl->glDepthFunc(GL_LESS);
         gl->glDepthMask(GL_TRUE);
     }
     d.mesh.release();
@@ -296,15 +283,13 @@ void SkeletonRenderer::release()
     Impl& d = *m_impl;
     if (!d.initialized)
         return;
-    for (QOpenGLVertexArrayObject* v : {&d.sphereVao, &d.cylinderVao, &d.gridVao, &d.shadowVao,
-                                        &d.bgVao})
-        v->destroy();
-    for (QOpenGLBuffer* b : {&d.sphereVbo, &d.sphereIbo, &d.cylinderVbo, &d.cylinderIbo,
-                             &d.quadVbo, &d.gridVbo, &d.boneInst, &d.jointInst, &d.ghostBoneInst,
-                             &d.ghostJointInst, &d.shadowInst})
-        b->destroy();
+    d.live.destroy();
+    d.ghosts.destroy();
+    d.shadows.destroy();
+    d.gridVao.destroy();
+    d.gridVbo.destroy();
     // The shader programs are deleted with the Impl, while the context is still current.
     m_impl = std::make_unique<Impl>();
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

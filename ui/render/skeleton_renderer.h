@@ -1,6 +1,6 @@
 // The GL side of skeleton drawing, shared by the 3-D view and the offscreen thumbnails:
-// compiles the shaders, uploads what SkeletonMeshBuilder produced and draws it (about seven
-// draw calls a frame: background, grid, shadows, bones, joints, ghost bones, ghost joints).
+// compiles the shaders, uploads what SkeletonMeshBuilder produced and draws it (four
+// draw calls a frame: grid, shadows, skeleton, ghosts). The caller clears the background.
 #pragma once
 
 #include "ui/render/skeleton_mesh.h"
@@ -15,11 +15,10 @@ namespace keypose::ui {
 
 // Colours of everything that is not the skeleton; light or dark to suit the surroundings.
 struct RenderTheme {
-    QColor backgroundTop{238, 240, 244};
-    QColor backgroundBottom{214, 218, 226};
-    QColor gridMinor{90, 98, 112, 60};
-    QColor gridMajor{70, 78, 92, 120};
-    QColor shadow{20, 24, 32};
+    QColor background { 226, 229, 235 };
+    QColor gridMinor { 90, 98, 112, 60 };
+    QColor gridMajor { 70, 78, 92, 120 };
+    QColor shadow { 20, 24, 32 };
     static RenderTheme light();
     static RenderTheme dark();
     // Dark when `background` is dark (lightness < 128).
@@ -30,9 +29,8 @@ struct DrawParams {
     QMatrix4x4 view;
     QMatrix4x4 projection;
     RenderTheme theme;
-    bool drawBackground = true;  // false: leave the cleared colour (solid or transparent)
     bool drawGrid = true;
-    QVector3D gridCenter;        // grid lines fade out around this point
+    QVector3D gridCenter; // grid lines fade out around this point
     float gridFadeStart = 10.f;
     float gridFadeEnd = 20.f;
     float groundY = 0.f;
@@ -41,7 +39,7 @@ struct DrawParams {
 class SkeletonRenderer {
 public:
     SkeletonRenderer();
-    ~SkeletonRenderer();  // call release() first, with the context current
+    ~SkeletonRenderer(); // call release() first, with the context current
     SkeletonRenderer(const SkeletonRenderer&) = delete;
     SkeletonRenderer& operator=(const SkeletonRenderer&) = delete;
 
@@ -50,7 +48,8 @@ public:
     bool isInitialized() const;
     QString error() const;
     void setGrid(const std::vector<float>& lines);
-    // `ghosts` may be null. Sets the GL state it needs; leaves blending and depth enabled.
+    // `ghosts` may be null; it is uploaded again only when its generation changed. Sets the GL
+    // state it needs.
     void draw(const DrawParams& params, const InstanceBatch& live, const InstanceBatch* ghosts);
     // Frees every GL object; with the same context current as initialize().
     void release();
@@ -60,4 +59,4 @@ private:
     std::unique_ptr<Impl> m_impl;
 };
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

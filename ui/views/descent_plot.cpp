@@ -34,6 +34,7 @@ DescentPlot::DescentPlot(KeyposeDocument* document, QWidget* parent)
         grid.setAlphaF(0.12);
         axis->grid()->setPen(QPen(grid, 1, Qt::DotLine));
     }
+    yAxis->ticker()->setTickCount(3);
     m_graph = addGraph();
     m_graph->setPen(QPen(selectedColour(), 1.8));
     m_graph->setBrush(QColor(0x00, 0x72, 0xB2, 40));
@@ -76,7 +77,7 @@ void DescentPlot::rebuild()
     for (double v : u)
         top = std::max(top, v);
     yAxis->setRange(0.0, top > 0 ? top * 1.1 : 1.0);
-    replot(rpQueuedReplot);
+    queueReplot(this);
 }
 
 }  // namespace keypose::ui

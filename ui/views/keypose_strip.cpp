@@ -11,20 +11,20 @@
 namespace keypose::ui {
 
 namespace {
-constexpr int kThumb = 84;     // thumbnail side, logical pixels
+constexpr int kThumb = 84; // thumbnail side, logical pixels
 constexpr int kLabel = 18;
 constexpr int kGap = 6;
 constexpr int kMargin = 4;
-}  // namespace
+} // namespace
 
 struct KeyposeStrip::Impl {
     const Clip* clip = nullptr;
     std::vector<int> frames;
-    std::map<int, QImage> cache;  // frame -> rendered thumbnail, kept while the clip stays
+    std::map<int, QImage> cache; // frame -> rendered thumbnail, kept while the clip stays
     std::unique_ptr<ThumbnailRenderer> renderer;
     bool rendererFailed = false;
-    int current = -1;   // index into frames of the highlighted keypose
-    int scroll = 0;     // pixels scrolled to the right
+    int current = -1; // index into frames of the highlighted keypose
+    int scroll = 0; // pixels scrolled to the right
 
     int contentWidth() const { return kMargin + int(frames.size()) * (kThumb + kGap); }
     QRect cellRect(int i) const
@@ -43,9 +43,15 @@ KeyposeStrip::KeyposeStrip(QWidget* parent)
 
 KeyposeStrip::~KeyposeStrip() = default;
 
-QSize KeyposeStrip::sizeHint() const { return QSize(600, kThumb + kLabel + 2 * kMargin); }
+QSize KeyposeStrip::sizeHint() const
+{
+    return QSize(600, kThumb + kLabel + 2 * kMargin);
+}
 
-bool KeyposeStrip::thumbnailsAvailable() const { return !m_impl->rendererFailed; }
+bool KeyposeStrip::thumbnailsAvailable() const
+{
+    return !m_impl->rendererFailed;
+}
 
 void KeyposeStrip::setClip(const Clip* clip)
 {
@@ -73,7 +79,7 @@ void KeyposeStrip::setKeyposes(const std::vector<int>& frames)
         try {
             for (int f : d.frames) {
                 if (d.cache.count(f))
-                    continue;  // rendered before: only new frames cost a render
+                    continue; // rendered before: only new frames cost a render
                 if (!d.renderer)
                     d.renderer = std::make_unique<ThumbnailRenderer>();
                 QImage image = d.renderer->render(*d.clip, f, options);
@@ -100,7 +106,7 @@ void KeyposeStrip::setCurrentFrame(int frame)
     if (best == d.current)
         return;
     d.current = best;
-    if (best >= 0) {  // keep the highlighted thumbnail in view
+    if (best >= 0) { // keep the highlighted thumbnail in view
         const QRect r = d.cellRect(best);
         if (r.left() < 0)
             d.scroll += r.left() - kMargin;
@@ -136,7 +142,7 @@ void KeyposeStrip::paintEvent(QPaintEvent*)
             p.fillRect(r, pal.color(QPalette::AlternateBase));
             p.setPen(pal.color(QPalette::PlaceholderText));
             p.drawText(r, Qt::AlignCenter | Qt::TextWordWrap,
-                       d.rendererFailed ? tr("no GL\npreview") : tr("…"));
+                d.rendererFailed ? tr("no GL\npreview") : tr("…"));
         }
         const bool current = i == d.current;
         p.setPen(QPen(current ? highlight : pal.color(QPalette::Mid), current ? 3 : 1));
@@ -147,7 +153,7 @@ void KeyposeStrip::paintEvent(QPaintEvent*)
         f.setBold(current);
         p.setFont(f);
         p.drawText(QRect(r.left(), r.bottom() + 1, r.width(), kLabel), Qt::AlignCenter,
-                   QString::number(d.frames[i]));
+            QString::number(d.frames[i]));
     }
 }
 
@@ -174,4 +180,4 @@ void KeyposeStrip::wheelEvent(QWheelEvent* event)
     event->accept();
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -24,6 +24,9 @@ public:
 
     QVector<Chain> chains;
     QVector<QPointF> orphans;  // minima no candidate owns
+    // Boundary-distorted zones (ScaleLevel::edgeZone): inner edge per scale, from fine to coarse.
+    QVector<QPointF> leftEdge, rightEdge;
+    double tStart = 0.0, tEnd = 0.0;
     QCPColorGradient gradient = viridisGradient();
     QCPRange uRange{0.0, 1.0};
     int selected = -1;
@@ -68,7 +71,24 @@ protected:
         const QColor text = parentPlot()->palette().color(QPalette::Text);
         QColor faint = text;
         faint.setAlphaF(0.25);
+        // Shade where each scale's trend is distorted by the clip's ends (minima there are kept,
+        // as in the paper, but are less trustworthy).
+        QColor shade = text;
+        shade.setAlphaF(0.05);
         painter->setPen(Qt::NoPen);
+        painter->setBrush(shade);
+        auto shadeZone = [&](const QVector<QPointF>& edge, double outer) {
+            if (edge.isEmpty())
+                return;
+            QVector<QPointF> poly;
+            poly.push_back(coordsToPixels(outer, edge.front().y()));
+            for (const QPointF& p : edge)
+                poly.push_back(coordsToPixels(p.x(), p.y()));
+            poly.push_back(coordsToPixels(outer, edge.back().y()));
+            painter->drawPolygon(poly.constData(), poly.size());
+        };
+        shadeZone(leftEdge, tStart);
+        shadeZone(rightEdge, tEnd);
         painter->setBrush(faint);
         for (const QPointF& p : orphans)
             painter->drawEllipse(coordsToPixels(p.x(), p.y()), 1.2, 1.2);
@@ -120,6 +140,8 @@ ScaleSpacePlot::ScaleSpacePlot(KeyposeDocument* document, QWidget* parent)
 {
     xAxis->setLabel(tr("time [s]"));
     yAxis->setLabel(tr("scale f [Hz]"));
+    yAxis->setTickLabelPadding(3);
+    yAxis->setLabelPadding(2);
     yAxis->setScaleType(QCPAxis::stLogarithmic);
     QSharedPointer<QCPAxisTickerText> ticker(new QCPAxisTickerText);
     for (double f : {0.2, 0.5, 1.0, 2.0, 4.0, 8.0})
@@ -139,7 +161,7 @@ ScaleSpacePlot::ScaleSpacePlot(KeyposeDocument* document, QWidget* parent)
     m_colorScale->axis()->setTicker(QSharedPointer<QCPAxisTicker>(new QCPAxisTicker));
     m_colorScale->axis()->ticker()->setTickCount(3);
     // Inside the axis rect (top right), so this pane keeps the same time-axis width as the others.
-    axisRect()->insetLayout()->addElement(m_colorScale, QRectF(0.93, 0.05, 0.06, 0.55));
+    axisRect()->insetLayout()->addElement(m_colorScale, QRectF(0.955, 0.04, 0.04, 0.6));
     m_colorScale->setMinimumMargins(QMargins(0, 0, 0, 0));
     const QColor text = palette().color(QPalette::Text);
     m_colorScale->axis()->setTickLabelColor(text);
@@ -155,6 +177,8 @@ void ScaleSpacePlot::rebuild()
 {
     m_chains->chains.clear();
     m_chains->orphans.clear();
+    m_chains->leftEdge.clear();
+    m_chains->rightEdge.clear();
     const Analysis* a = m_document->analysis();
     double uMax = 0.0;
     if (a) {
@@ -173,6 +197,17 @@ void ScaleSpacePlot::rebuild()
             for (size_t j = 0; j < level.minima.size(); ++j)
                 if (j >= level.candidate.size() || level.candidate[j] < 0)
                     m_chains->orphans.push_back(QPointF(a->timeOf(level.minima[j]), level.hz));
+        const int samples = int(a->speed.size());
+        m_chains->tStart = a->timeOf(a->firstFrame);
+        m_chains->tEnd = a->timeOf(a->firstFrame + std::max(0, samples - 1));
+        for (const ScaleLevel& level : a->scales) {
+            if (level.edgeZone <= 0)
+                continue;
+            const int zone = std::min(level.edgeZone, samples / 2);
+            m_chains->leftEdge.push_back(QPointF(a->timeOf(a->firstFrame + zone), level.hz));
+            m_chains->rightEdge.push_back(
+                QPointF(a->timeOf(a->firstFrame + samples - 1 - zone), level.hz));
+        }
         const double lo = std::min(a->params.fmin, a->params.fmax);
         const double hi = std::max(a->params.fmin, a->params.fmax);
         yAxis->setRange(lo / 1.12, hi * 1.12);
@@ -188,7 +223,7 @@ void ScaleSpacePlot::updateHighlights()
     for (ChainPlottable::Chain& c : m_chains->chains)
         c.keypose = a && m_document->isKeypose(a->candidates[c.candidate].frame);
     m_chains->selected = m_selectedCandidate;
-    replot(rpQueuedReplot);
+    queueReplot(this);
 }
 
 void ScaleSpacePlot::setSelectedCandidate(int candidate)

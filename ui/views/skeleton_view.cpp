@@ -7,6 +7,7 @@
 
 #include <QMouseEvent>
 #include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QWheelEvent>
 #include <algorithm>
 
@@ -33,19 +34,21 @@ struct SkeletonView::Impl {
     float sceneRadius() const
     {
         return metrics.bounds.isEmpty()
-                   ? float(metrics.height)
-                   : float(std::max(0.5 * metrics.bounds.diagonal().norm(), metrics.height));
+            ? float(metrics.height)
+            : float(std::max(0.5 * metrics.bounds.diagonal().norm(), metrics.height));
     }
 
     void rebuildGhosts()
     {
         ghostBatch.clear();
+        ++ghostBatch.generation;
         ghostsDirty = false;
         if (!clip)
             return;
         PoseStyle style;
         style.ghost = true;
         style.shadow = false;
+        style.lowDetail = true;
         Pose p;
         for (int f : keyframes) {
             if (f < 0 || f >= clip->motion.frameCount())
@@ -66,7 +69,10 @@ SkeletonView::SkeletonView(QWidget* parent)
 
 SkeletonView::~SkeletonView()
 {
-    // hellogl2: GL objects go while the widget's context can still be made current.
+    // hellogl2: GL objects go while the widget's context can still be made current. The
+    // context outlives this destructor (QOpenGLWidget owns it), so drop the cleanup slot too.
+    if (context())
+        disconnect(context(), nullptr, this, nullptr);
     if (m_impl->renderer.isInitialized() && context()) {
         makeCurrent();
         m_impl->renderer.release();
@@ -85,8 +91,8 @@ void SkeletonView::setClip(const Clip* clip)
         d.builder = SkeletonMeshBuilder(clip->skeleton, d.metrics);
     } else {
         d.clip = nullptr;
-        d.metrics = SceneMetrics{};
-        d.builder = SkeletonMeshBuilder{};
+        d.metrics = SceneMetrics {};
+        d.builder = SkeletonMeshBuilder {};
     }
     d.gridDirty = true;
     d.ghostsDirty = true;
@@ -120,16 +126,32 @@ void SkeletonView::setFollowRoot(bool on)
     update();
 }
 
-bool SkeletonView::ghostsVisible() const { return m_impl->ghosts; }
-bool SkeletonView::followRoot() const { return m_impl->follow; }
-int SkeletonView::frame() const { return m_impl->frame; }
-QMatrix4x4 SkeletonView::viewMatrix() const { return m_impl->camera.viewMatrix(); }
-float SkeletonView::fovYDegrees() const { return m_impl->camera.fovYDegrees; }
+bool SkeletonView::ghostsVisible() const
+{
+    return m_impl->ghosts;
+}
+bool SkeletonView::followRoot() const
+{
+    return m_impl->follow;
+}
+int SkeletonView::frame() const
+{
+    return m_impl->frame;
+}
+QMatrix4x4 SkeletonView::viewMatrix() const
+{
+    return m_impl->camera.viewMatrix();
+}
+float SkeletonView::fovYDegrees() const
+{
+    return m_impl->camera.fovYDegrees;
+}
 
 void SkeletonView::orbitBy(float yawDegrees, float pitchDegrees)
 {
     m_impl->camera.yawDegrees += yawDegrees;
-    m_impl->camera.pitchDegrees = std::clamp(m_impl->camera.pitchDegrees + pitchDegrees, -89.f, 89.f);
+    m_impl->camera.pitchDegrees
+        = std::clamp(m_impl->camera.pitchDegrees + pitchDegrees, -89.f, 89.f);
     update();
 }
 
@@ -147,10 +169,10 @@ void SkeletonView::frameSkeleton()
         d.camera.fit(QVector3D(0.f, 0.5f, 0.f), 1.f, aspect);
     } else {
         const Eigen::Vector3d c = d.metrics.bounds.center();
-        // A box fits in less than its bounding sphere; 0.8 of the half diagonal still shows
+        // A box fits in less than its bounding sphere; 0.68 of the half diagonal still shows
         // every corner at the default 15° elevation for walk-like extents.
-        const float r = float(std::max(0.4 * d.metrics.bounds.diagonal().norm(),
-                                       0.6 * d.metrics.height));
+        const float r
+            = float(std::max(0.34 * d.metrics.bounds.diagonal().norm(), 0.6 * d.metrics.height));
         d.camera.yawDegrees = 35.f;
         d.camera.pitchDegrees = 15.f;
         d.camera.fit(QVector3D(float(c.x()), float(c.y()), float(c.z())), r, aspect);
@@ -179,10 +201,15 @@ void SkeletonView::resizeGL(int w, int h)
 void SkeletonView::paintGL()
 {
     Impl& d = *m_impl;
-    const RenderTheme theme = RenderTheme::forBackground(palette().color(QPalette::Window));
+    // Follows the desktop theme: a light or a dark studio backdrop, not the exact window colour.
+    const RenderTheme theme = palette().color(QPalette::Window).lightness() < 128
+        ? RenderTheme::dark()
+        : RenderTheme::light();
     QOpenGLFunctions* gl = context()->functions();
-    gl->glClearColor(theme.backgroundBottom.redF(), theme.backgroundBottom.greenF(),
-                     theme.backgroundBottom.blueF(), 1.f);
+    // A solid clear, not a gradient pass: at 1600x1000 on llvmpipe every full-screen pass
+    // costs several milliseconds.
+    gl->glClearColor(
+        theme.background.redF(), theme.background.greenF(), theme.background.blueF(), 1.f);
     gl->glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     if (!d.renderer.isInitialized()) {
         emit frameDrawn();
@@ -198,7 +225,7 @@ void SkeletonView::paintGL()
     d.live.clear();
     if (d.clip && d.clip->motion.frameCount() > 0) {
         computePose(d.clip->skeleton, d.clip->motion.values.row(d.frame).data(), d.pose);
-        d.builder.appendPose(d.pose, PoseStyle{}, d.live);
+        d.builder.appendPose(d.pose, PoseStyle {}, d.live);
         if (d.follow && d.metrics.trackJoint < int(d.pose.positions.size())) {
             const Eigen::Vector3d& root = d.pose.positions[d.metrics.trackJoint];
             d.camera.target.setX(float(root.x()));
@@ -212,11 +239,12 @@ void SkeletonView::paintGL()
     const float aspect = height() > 0 ? float(width()) / float(height()) : 1.f;
     params.projection = d.camera.projection(aspect, d.sceneRadius());
     params.groundY = float(d.metrics.groundY);
-    const Eigen::Vector3d c = d.metrics.bounds.isEmpty() ? Eigen::Vector3d::Zero()
-                                                          : d.metrics.bounds.center();
+    const Eigen::Vector3d c = d.metrics.bounds.isEmpty()
+        ? Eigen::Vector3d(Eigen::Vector3d::Zero())
+        : Eigen::Vector3d(d.metrics.bounds.center());
     params.gridCenter = d.follow ? d.camera.target : QVector3D(float(c.x()), 0.f, float(c.z()));
-    const float extent = float(d.metrics.bounds.isEmpty() ? d.metrics.height
-                                                          : 0.5 * d.metrics.bounds.sizes().norm());
+    const float extent = float(
+        d.metrics.bounds.isEmpty() ? d.metrics.height : 0.5 * d.metrics.bounds.sizes().norm());
     params.gridFadeStart = extent + 0.5f * float(d.metrics.height);
     params.gridFadeEnd = extent + 1.5f * float(d.metrics.height);
     d.renderer.draw(params, d.live, d.ghosts ? &d.ghostBatch : nullptr);
@@ -235,8 +263,8 @@ void SkeletonView::mouseMoveEvent(QMouseEvent* event)
     const QPoint p = event->position().toPoint();
     const QPoint delta = p - d.lastMouse;
     d.lastMouse = p;
-    const bool pan = (event->buttons() & Qt::MiddleButton) ||
-                     ((event->buttons() & Qt::LeftButton) && (event->modifiers() & Qt::ShiftModifier));
+    const bool pan = (event->buttons() & Qt::MiddleButton)
+        || ((event->buttons() & Qt::LeftButton) && (event->modifiers() & Qt::ShiftModifier));
     if (pan)
         d.camera.pan(float(delta.x()), float(delta.y()), float(height()));
     else if (event->buttons() & Qt::LeftButton)
@@ -260,4 +288,4 @@ void SkeletonView::mouseDoubleClickEvent(QMouseEvent* event)
     event->accept();
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -14,7 +14,9 @@ const QColor kFilteredColours[] = {QColor(0x56, 0xB4, 0xE9), QColor(0x00, 0x9E, 
 SpeedPlot::SpeedPlot(KeyposeDocument* document, QWidget* parent)
     : TimePlot(parent), m_document(document)
 {
-    yAxis->setLabel(tr("speed V [body heights/s]"));
+    yAxis->setLabel(tr("speed V [bh/s]"));
+    yAxis->setTickLabelPadding(3);
+    yAxis->setLabelPadding(2);
     xAxis->setTickLabels(false);
 
     m_speed = addGraph();
@@ -48,6 +50,10 @@ SpeedPlot::SpeedPlot(KeyposeDocument* document, QWidget* parent)
     legend->setVisible(true);
     legend->setFont(QFont(font().family(), std::max(7, font().pointSize() - 1)));
     legend->setIconSize(18, 10);
+    legend->setRowSpacing(-2);
+    QColor legendBackground = palette().color(QPalette::Base);
+    legendBackground.setAlpha(200);
+    legend->setBrush(legendBackground);
     axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
 
     connect(document, &KeyposeDocument::analysisChanged, this, &SpeedPlot::rebuild);
@@ -144,7 +150,7 @@ void SpeedPlot::updateMarkers()
     m_candidates->setData(ct, cv, true);
     m_keyposes->setData(kt, kv, true);
     m_selected->setData(st, sv, true);
-    replot(rpQueuedReplot);
+    queueReplot(this);
 }
 
 }  // namespace keypose::ui

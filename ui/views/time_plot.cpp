@@ -1,5 +1,6 @@
 #include "ui/views/time_plot.h"
 
+#include <QTimer>
 #include <algorithm>
 
 namespace keypose::ui {
@@ -65,7 +66,7 @@ void TimePlot::changeEvent(QEvent* event)
 {
     if (event->type() == QEvent::PaletteChange) {
         applyPalette();
-        replot(rpQueuedReplot);
+        queueReplot(this);
     }
     QCustomPlot::changeEvent(event);
 }
@@ -99,7 +100,7 @@ void TimePlot::mouseMoveEvent(QMouseEvent* event)
         const double perPixel = m_panRange.size() / std::max(1, axisRect()->width());
         const double shift = -(event->pos().x() - m_panStart.x()) * perPixel;
         xAxis->setRange(m_panRange.lower + shift, m_panRange.upper + shift);
-        replot(rpQueuedReplot);
+        queueReplot(this);
         return;
     }
     QCustomPlot::mouseMoveEvent(event);
@@ -151,7 +152,7 @@ void TimeAxisGroup::setRange(const QCPRange& range)
         if (plot->xAxis->range() != r) {
             plot->xAxis->setRange(r);
         }
-        plot->replot(QCustomPlot::rpQueuedReplot);
+        queueReplot(plot);
     }
     m_updating = false;
     emit rangeChanged(r);
@@ -167,6 +168,18 @@ void TimeAxisGroup::zoom(double factor)
 {
     const double c = m_range.center(), half = m_range.size() / 2 / factor;
     setRange(QCPRange(c - half, c + half));
+}
+
+void queueReplot(QCustomPlot* plot)
+{
+    static const char* kPending = "keyposeReplotPending";
+    if (plot->property(kPending).toBool())
+        return;
+    plot->setProperty(kPending, true);
+    QTimer::singleShot(0, plot, [plot] {
+        plot->setProperty(kPending, false);
+        plot->replot(QCustomPlot::rpQueuedRefresh);
+    });
 }
 
 QCPColorGradient viridisGradient()

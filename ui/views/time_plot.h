@@ -77,6 +77,11 @@ inline QColor keyposeColour() { return QColor(0xD5, 0x5E, 0x00); }   // vermilli
 inline QColor candidateColour() { return QColor(0x80, 0x80, 0x80); } // grey
 inline QColor selectedColour() { return QColor(0x00, 0x72, 0xB2); }  // blue
 
+// Replots `plot` once on the next event-loop pass and then only schedules its repaint
+// (update(), not repaint()): with a GL view in the window every synchronous repaint composites
+// the whole window, so edits that touch several panes must share one composition.
+void queueReplot(QCustomPlot* plot);
+
 // The viridis colour map (perceptually uniform, readable with colour-blindness).
 QCPColorGradient viridisGradient();
 
