@@ -136,6 +136,11 @@ MainWindow::MainWindow(QWidget* parent)
 MainWindow::~MainWindow()
 {
     saveSettings();
+    // The document is a child and outlives this destructor's body: its undo stack emits
+    // cleanChanged while it is torn down, which must not reach this half-destroyed window or
+    // the views (UBSan caught the call).
+    m_document->undoStack()->disconnect();
+    m_document->disconnect();
 #ifdef KEYPOSE_HAVE_RENDER
     // The views borrow the clip: detach them before it goes.
     if (m_skeletonView)

@@ -18,13 +18,7 @@
 namespace keypose {
 namespace {
 
-std::string readFile(const std::filesystem::path& p)
-{
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
+using test::readFile;
 
 std::filesystem::path tiny(const char* name)
 {

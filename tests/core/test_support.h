@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace keypose::test {
@@ -25,6 +27,15 @@ inline bool inCi()
 }
 
 inline std::filesystem::path testDataDir() { return KEYPOSE_TEST_DATA_DIR; }
+
+// The whole file as bytes (empty if it cannot be read).
+inline std::string readFile(const std::filesystem::path& p)
+{
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
 
 // A GoogleTest-safe name (letters, digits, '_') from a clip path: "bvh/07_01.bvh" -> "07_01".
 inline std::string testName(const std::string& path)

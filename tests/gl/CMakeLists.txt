@@ -13,3 +13,8 @@ target_compile_definitions(keypose_gl_tests PRIVATE
   KEYPOSE_GL_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/reference")
 add_test(NAME keypose_gl_tests COMMAND keypose_gl_tests)
 set_tests_properties(keypose_gl_tests PROPERTIES LABELS gl TIMEOUT 300)
+if(KEYPOSE_SANITIZE)
+  # LeakSanitizer's tracer crashes on Mesa llvmpipe's worker threads at exit ("Tracer caught
+  # signal 11"); ASan and UBSan stay on, leak checking stays on for every non-GL test.
+  set_property(TEST keypose_gl_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()

@@ -15,3 +15,7 @@ target_compile_definitions(keypose_ui_window_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
 add_test(NAME keypose_ui_window_tests COMMAND keypose_ui_window_tests)
 set_tests_properties(keypose_ui_window_tests PROPERTIES LABELS gl TIMEOUT 300)
+if(KEYPOSE_SANITIZE)
+  # As in tests/gl: LeakSanitizer cannot trace Mesa llvmpipe's threads; ASan and UBSan stay on.
+  set_property(TEST keypose_ui_window_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
