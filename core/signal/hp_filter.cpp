@@ -353,32 +353,29 @@ void addBack(System& s, long n)
 template <int K>
 void solveGroup(System* sys, long n)
 {
-    for (int k = 0; k < K; ++k) {
-        prepareTail(sys[k], n);
-        removeLine(sys[k], n);
-    }
-    double* ys[K];
-    double* bs[K];
-    for (int k = 0; k < K; ++k) {
-        ys[k] = sys[k].y;
-        bs[k] = sys[k].b;
-    }
-    substitute<K>(sys, ys, n);
-    // One step of iterative refinement (METHOD.md: huge λ, condition number ~16λ). Below
-    // kRefineLambda the first solve is already accurate to ~16λ·ε < 2e-10 relative, and the
-    // step would only double the cost of the fine scales.
+    // Large λ (condition number ~16λ): remove the least-squares line, solve, and take one step
+    // of iterative refinement (METHOD.md). Below kRefineLambda a plain solve is already accurate
+    // to ~16λ·ε < 2e-10 relative, and line removal and refinement would triple the cost of the
+    // fine scales.
     constexpr double kRefineLambda = 1e5;
     bool refine = false;
     for (int k = 0; k < K; ++k)
         refine = refine || sys[k].lam > kRefineLambda;
-    if (refine) {
-        for (int k = 0; k < K; ++k)
-            residual(sys[k], n);
-        substitute<K>(sys, bs, n);
-    } else {
-        for (int k = 0; k < K; ++k)
-            std::fill(sys[k].b, sys[k].b + n, 0.0);
+    double* ys[K];
+    double* bs[K];
+    for (int k = 0; k < K; ++k) {
+        prepareTail(sys[k], n);
+        if (refine)
+            removeLine(sys[k], n);
+        ys[k] = sys[k].y;
+        bs[k] = sys[k].b;
     }
+    substitute<K>(sys, ys, n);
+    if (!refine)
+        return;
+    for (int k = 0; k < K; ++k)
+        residual(sys[k], n);
+    substitute<K>(sys, bs, n);
     for (int k = 0; k < K; ++k)
         addBack(sys[k], n);
 }
