@@ -142,13 +142,23 @@ HpFactor::HpFactor(double lambda) : m_lambda(lambda)
     // long double its rounding walk stalls at ~1.5 ulp for λ ~ 1e10), and the steady row
     // stands for every later one. Rows stored: 35 at λ = 3, ~800 at 1e6, ~5,000 at 1.3e9,
     // ~10,000 at 1e10.
+    // For some λ (e.g. 120.0048 fps clips, Frame Time .0083333) the long-double walk stalls
+    // just outside two ulps and never got there: 262,144 rows, 8 MB and ~1 ms per factor. So
+    // storage also stops once a row no longer moves (the walk has stalled) within 256 ulps of the
+    // steady row; the refinement step absorbs that difference.
     const long double tol = std::ldexp(1.0L, -51);
+    const long double stallTol = std::ldexp(1.0L, -44);
+    const long double still = std::ldexp(1.0L, -58);
     RowLd p2, p1;
     for (long i = 0; i < kMaxStoredRows; ++i) {
         const RowLd r = nextRow(aRow(lam, i, i + 3), i, p1, p2);
         impl->rows.push_back(toRow(r));
         if (i >= 2 && within(r.l1, inf.l1, tol) && within(r.l2, inf.l2, tol)
             && within(r.d, inf.d, tol))
+            break;
+        if (i >= 2 && within(r.l1, inf.l1, stallTol) && within(r.l2, inf.l2, stallTol)
+            && within(r.d, inf.d, stallTol) && within(r.l1, p1.l1, still)
+            && within(r.l2, p1.l2, still) && within(r.d, p1.d, still))
             break;
         p2 = p1;
         p1 = r;

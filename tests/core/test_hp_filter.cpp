@@ -361,3 +361,24 @@ TEST(HpFilter, RealClipChannel)
 
 }  // namespace
 }  // namespace keypose
+
+namespace keypose {
+namespace {
+
+// Regression: with Frame Time .0083333 (05_20.bvh) the factor for 0.1287 Hz never came within
+// two ulps of its steady row and stored 262,144 rows (8 MB, ~100 ms for the bank). Every bank
+// factor of the frame rates in real files must stay compact.
+TEST(HpFilter, BankFactorsStayCompactForRealFrameTimes)
+{
+    for (double dt : {0.0083333, 0.008333, 0.00833333, 1.0 / 120, 1.0 / 60, 0.0333333, 1.0 / 30}) {
+        for (double f = 8.0; f >= 0.2; f *= 0.95) {
+            for (double g : {f, f / 2}) {
+                const HpFactor factor(hpLambda(g, dt));
+                EXPECT_LT(factor.storedRows(), 20000) << "dt " << dt << " f " << g;
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace keypose
