@@ -14,6 +14,9 @@
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QStandardPaths>
+#include <QFile>
+#include <QFileInfo>
+#include <QTemporaryDir>
 #include <QTimer>
 #include <QWindow>
 #include <algorithm>
@@ -45,7 +48,6 @@ int main(int argc, char** argv)
     keypose::ui::setDefaultSurfaceFormat();
     QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
     QApplication app(argc, argv);
-    // QStandardPaths::setTestModeEnabled(true);
     QApplication::setOrganizationName(QStringLiteral("KeyposeBench"));
     QApplication::setApplicationName(QStringLiteral("keypose"));
     QString path;
@@ -56,6 +58,14 @@ int main(int argc, char** argv)
         path = QString::fromLocal8Bit(dir && *dir ? dir : KEYPOSE_DEFAULT_MOCAP_DIR) +
                QStringLiteral("/bvh/13_10.bvh");
     }
+    // Toggles save the edits beside the clip: work on a copy, never in the shared data folder.
+    QTemporaryDir scratch;
+    const QString copy = scratch.filePath(QFileInfo(path).fileName());
+    if (!scratch.isValid() || !QFile::copy(path, copy)) {
+        std::fprintf(stderr, "cannot copy %s to a temporary folder\n", qPrintable(path));
+        return 1;
+    }
+    path = copy;
 
     const double appMs = sinceStartMs();
     keypose::ui::MainWindow window;
@@ -124,5 +134,26 @@ int main(int argc, char** argv)
                 "max %.1f ms over %zu toggles  [target <= 30 ms]\n",
                 percentile(toggleMs, 0.5), percentile(toggleMs, 0.9), percentile(toggleMs, 1.0),
                 toggleMs.size());
+
+    // Playback in the whole window at the screen's 1600×1000: frames the 3-D view paints per
+    // second while playing at 1× (the cursor, timeline and strip move too).
+    window.resize(1600, 1000);
+    for (int i = 0; i < 20; ++i)
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    int painted = 0;
+    QObject::connect(view, &keypose::ui::SkeletonView::frameDrawn, [&] { ++painted; });
+    const int startFrame = window.currentFrame();
+    window.setPlaying(true);
+    QElapsedTimer playClock;
+    playClock.start();
+    painted = 0;
+    while (playClock.elapsed() < 4000)
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    const double seconds = playClock.nsecsElapsed() / 1e9;
+    window.setPlaying(false);
+    std::printf("playback in the 1600x1000 window: %.1f frames/s painted, clip advanced %d frames "
+                "in %.1f s (%.0f fps clip)  [target >= 60 frames/s]\n",
+                painted / seconds, window.currentFrame() - startFrame, seconds,
+                a->fps);
     return 0;
 }

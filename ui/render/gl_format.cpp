@@ -1,6 +1,20 @@
 #include "ui/render/gl_format.h"
 
+#include <QByteArray>
+
 namespace keypose::ui {
+
+int viewSampleCount()
+{
+    // On a software rasteriser (llvmpipe) 4x multisampling at 1600x1000 costs more than the
+    // whole scene, so a user without a GPU can turn the antialiasing off altogether.
+    int samples = 4;
+    bool ok = false;
+    const int requested = qEnvironmentVariableIntValue("KEYPOSE_MSAA", &ok);
+    if (ok && requested >= 0 && requested <= 16)
+        samples = requested;
+    return samples;
+}
 
 QSurfaceFormat surfaceFormat()
 {
@@ -10,15 +24,13 @@ QSurfaceFormat surfaceFormat()
     format.setProfile(QSurfaceFormat::CoreProfile);
     format.setDepthBufferSize(24);
     format.setStencilBufferSize(8);
-    // MSAA 4x; KEYPOSE_MSAA=N overrides it (0 turns it off). On a software rasteriser
-    // (llvmpipe) 4x multisampling at 1600x1000 costs more than the whole scene, so a user
-    // without a GPU can trade the antialiasing for frame rate.
-    int samples = 4;
-    bool ok = false;
-    const int requested = qEnvironmentVariableIntValue("KEYPOSE_MSAA", &ok);
-    if (ok && requested >= 0 && requested <= 16)
-        samples = requested;
-    format.setSamples(samples);
+    // No multisampled windows: the default format is also the top-level window's, which Qt
+    // composites the GL widgets into; a 4x window costs llvmpipe ~35 ms a frame at 1600x1000
+    // for nothing (the widgets' pictures are textures). The 3-D view antialiases its still
+    // frame in its own FBO (viewSampleCount()), the thumbnails theirs. KEYPOSE_PROGRESSIVE_AA=0
+    // restores the former multisampled surfaces (the view then draws every frame with MSAA).
+    const bool progressive = qgetenv("KEYPOSE_PROGRESSIVE_AA") != "0";
+    format.setSamples(progressive ? 0 : viewSampleCount());
     format.setAlphaBufferSize(8);
     format.setSwapInterval(0); // playback speed is set by the timer, not by vsync
     return format;

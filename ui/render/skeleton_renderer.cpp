@@ -216,7 +216,7 @@ void SkeletonRenderer::draw(
     gl->glEnable(GL_BLEND);
     gl->glDisable(GL_DEPTH_TEST);
     gl->glDepthMask(GL_FALSE);
-    if (params.drawGrid && d.gridVertexCount > 0) {
+    if (params.drawGrid && (params.parts & kDrawGrid) && d.gridVertexCount > 0) {
         d.grid.bind();
         d.grid.setUniformValue(d.gridVp, vp);
         d.grid.setUniformValue(d.gridMinor, toVec4(params.theme.gridMinor));
@@ -229,7 +229,7 @@ void SkeletonRenderer::draw(
         d.gridVao.release();
     }
     // Shadows lie on the floor under everything: no depth test, the skeleton covers them.
-    if (live.shadowCount > 0) {
+    if ((params.parts & kDrawShadows) && live.shadowCount > 0) {
         d.shadow.bind();
         d.shadow.setUniformValue(d.shadowVp, vp);
         d.shadow.setUniformValue(d.shadowGround, params.groundY);
@@ -251,12 +251,14 @@ void SkeletonRenderer::draw(
     d.mesh.setUniformValue(d.meshKey, (0.55f * back + 0.75f * up - 0.35f * right).normalized());
     d.mesh.setUniformValue(d.meshFill, (0.6f * back - 0.2f * up + 0.75f * right).normalized());
     d.mesh.setUniformValue(d.meshAlpha, 1.f);
-    d.live.vao.bind();
-    d.live.upload(live.vertices, live.indices);
-    d.live.vao.release();
-    d.live.draw(gl);
+    if (params.parts & kDrawLive) {
+        d.live.vao.bind();
+        d.live.upload(live.vertices, live.indices);
+        d.live.vao.release();
+        d.live.draw(gl);
+    }
 
-    if (ghosts && !ghosts->indices.empty()) {
+    if ((params.parts & kDrawGhosts) && ghosts && !ghosts->indices.empty()) {
         if (ghosts->generation != d.ghostGeneration) {
             d.ghosts.vao.bind();
             d.ghosts.upload(ghosts->vertices, ghosts->indices);

@@ -34,6 +34,16 @@ struct DrawParams {
     float gridFadeStart = 10.f;
     float gridFadeEnd = 20.f;
     float groundY = 0.f;
+    // Which layers to draw (DrawPart bits). The 3-D view caches grid + ghosts in a texture and
+    // draws only shadows + live skeleton per playback frame; everyone else draws everything.
+    unsigned parts = ~0u;
+};
+
+enum DrawPart : unsigned {
+    kDrawGrid = 1u,
+    kDrawShadows = 2u,
+    kDrawLive = 4u,
+    kDrawGhosts = 8u,
 };
 
 class SkeletonRenderer {

@@ -50,6 +50,7 @@ protected:
     void mouseDoubleClickEvent(QMouseEvent* event) override;  // frame the whole motion
 
 private:
+    void changed(); // the picture changed: fast frame now, antialiased one when it rests
     struct Impl;
     std::unique_ptr<Impl> m_impl;
 };
