@@ -14,6 +14,7 @@
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QStandardPaths>
+#include <QEvent>
 #include <QFile>
 #include <QFileInfo>
 #include <QTemporaryDir>
@@ -42,6 +43,21 @@ double percentile(std::vector<double> v, double p)
     return v[std::min(v.size() - 1, size_t(p * (v.size() - 1) + 0.5))];
 }
 }  // namespace
+
+// Sets a flag when its watched widget receives a paint event (painted right after).
+class PaintWatch : public QObject {
+public:
+    explicit PaintWatch(bool* flag) : m_flag(flag) {}
+    bool eventFilter(QObject*, QEvent* event) override
+    {
+        if (event->type() == QEvent::Paint)
+            *m_flag = true;
+        return false;
+    }
+
+private:
+    bool* m_flag;
+};
 
 int main(int argc, char** argv)
 {
@@ -110,8 +126,11 @@ int main(int argc, char** argv)
     auto* model = window.rankingModel();
     auto* view = qobject_cast<keypose::ui::SkeletonView*>(window.skeletonWidget());
     bool speedDone = false, scaleDone = false, viewDone = false;
-    QObject::connect(window.speedPlot(), &QCustomPlot::afterReplot, [&] { speedDone = true; });
-    QObject::connect(window.scaleSpacePlot(), &QCustomPlot::afterReplot, [&] { scaleDone = true; });
+    // A plot repaints either by a full replot or by replotting one buffered layer (markers,
+    // highlights): both end in a paint event of the plot widget.
+    PaintWatch speedWatch(&speedDone), scaleWatch(&scaleDone);
+    window.speedPlot()->installEventFilter(&speedWatch);
+    window.scaleSpacePlot()->installEventFilter(&scaleWatch);
     QObject::connect(view, &keypose::ui::SkeletonView::frameDrawn, [&] { viewDone = true; });
     std::vector<double> toggleMs;
     QElapsedTimer clock;

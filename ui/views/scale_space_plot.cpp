@@ -30,6 +30,11 @@ public:
     QCPColorGradient gradient = viridisGradient();
     QCPRange uRange{0.0, 1.0};
     int selected = -1;
+    // Two instances share the chains: the base (every chain thin, the edge zones, the orphan
+    // minima) on the main layer, and the highlights (keypose and selected chains, drawn over
+    // their thin selves) on a buffered layer of their own, so an edit or a selection repaints
+    // only that layer instead of the whole picture.
+    bool highlights = false;
 
     double selectTest(const QPointF&, bool, QVariant*) const override { return -1.0; }
     QCPRange getKeyRange(bool& found, QCP::SignDomain) const override
@@ -68,6 +73,13 @@ protected:
     void draw(QCPPainter* painter) override
     {
         painter->setRenderHint(QPainter::Antialiasing, true);
+        if (!highlights)
+            drawBase(painter);
+        drawChains(painter);
+    }
+
+    void drawBase(QCPPainter* painter)
+    {
         const QColor text = parentPlot()->palette().color(QPalette::Text);
         QColor faint = text;
         faint.setAlphaF(0.25);
@@ -92,11 +104,15 @@ protected:
         painter->setBrush(faint);
         for (const QPointF& p : orphans)
             painter->drawEllipse(coordsToPixels(p.x(), p.y()), 1.2, 1.2);
+    }
 
+    void drawChains(QCPPainter* painter)
+    {
         // Order: plain chains, then keyposes, then the selected one, so emphasis is on top.
         auto drawChain = [&](const Chain& c) {
-            const bool isSelected = c.candidate == selected;
-            const double width = c.keypose ? 4.5 : 1.8;
+            const bool isSelected = highlights && c.candidate == selected;
+            const bool isKeypose = highlights && c.keypose;
+            const double width = isKeypose ? 4.5 : 1.8;
             QVector<QPointF> px(c.points.size());
             for (int i = 0; i < c.points.size(); ++i)
                 px[i] = coordsToPixels(c.points[i].x(), c.points[i].y());
@@ -104,7 +120,7 @@ protected:
                 painter->setPen(QPen(selectedColour(), width + 5, Qt::SolidLine, Qt::RoundCap,
                                      Qt::RoundJoin));
                 painter->drawPolyline(px.constData(), px.size());
-            } else if (c.keypose) {
+            } else if (isKeypose) {
                 painter->setPen(QPen(keyposeColour(), width + 3, Qt::SolidLine, Qt::RoundCap,
                                      Qt::RoundJoin));
                 painter->drawPolyline(px.constData(), px.size());
@@ -122,9 +138,11 @@ protected:
                 painter->drawLine(px[i], px[i + 1]);
             }
         };
-        for (const Chain& c : chains)
-            if (!c.keypose && c.candidate != selected)
+        if (!highlights) {
+            for (const Chain& c : chains)
                 drawChain(c);
+            return;
+        }
         for (const Chain& c : chains)
             if (c.keypose && c.candidate != selected)
                 drawChain(c);
@@ -152,6 +170,13 @@ ScaleSpacePlot::ScaleSpacePlot(KeyposeDocument* document, QWidget* parent)
 
     m_chains = new ChainPlottable(xAxis, yAxis);
     m_chains->removeFromLegend();
+    addLayer(QStringLiteral("highlights"), layer(QStringLiteral("main")), QCustomPlot::limAbove);
+    m_highlightLayer = layer(QStringLiteral("highlights"));
+    m_highlightLayer->setMode(QCPLayer::lmBuffered);
+    m_highlights = new ChainPlottable(xAxis, yAxis);
+    m_highlights->removeFromLegend();
+    m_highlights->highlights = true;
+    m_highlights->setLayer(m_highlightLayer);
 
     m_colorScale = new QCPColorScale(this);
     m_colorScale->setType(QCPAxis::atRight);
@@ -214,16 +239,19 @@ void ScaleSpacePlot::rebuild()
     }
     m_chains->uRange = QCPRange(0.0, uMax > 0 ? uMax : 1.0);
     m_colorScale->setDataRange(m_chains->uRange);
+    m_highlights->chains = m_chains->chains;
+    m_highlights->uRange = m_chains->uRange;
     updateHighlights();
+    queueReplot(this);  // the base layer changed too
 }
 
 void ScaleSpacePlot::updateHighlights()
 {
     const Analysis* a = m_document->analysis();
-    for (ChainPlottable::Chain& c : m_chains->chains)
+    for (ChainPlottable::Chain& c : m_highlights->chains)
         c.keypose = a && m_document->isKeypose(a->candidates[c.candidate].frame);
-    m_chains->selected = m_selectedCandidate;
-    queueReplot(this);
+    m_highlights->selected = m_selectedCandidate;
+    m_highlightLayer->replot();  // only this layer: the base picture did not change
 }
 
 void ScaleSpacePlot::setSelectedCandidate(int candidate)

@@ -30,7 +30,9 @@ private:
     void updateHighlights();
 
     KeyposeDocument* m_document;
-    ChainPlottable* m_chains;
+    ChainPlottable* m_chains;      // every chain, thin, with the edge zones (main layer)
+    ChainPlottable* m_highlights;  // keypose and selected chains (own buffered layer)
+    QCPLayer* m_highlightLayer;
     QCPColorScale* m_colorScale;
     int m_selectedCandidate = -1;
 };

@@ -25,6 +25,8 @@ SpeedPlot::SpeedPlot(KeyposeDocument* document, QWidget* parent)
 
     // Markers on their own layer above the curves, so F[V,f] overlays never hide them.
     addLayer(QStringLiteral("markers"), layer(QStringLiteral("main")), QCustomPlot::limAbove);
+    // Buffered: an edit moves markers only, and repaints this layer alone (not V and F[V,f]).
+    layer(QStringLiteral("markers"))->setMode(QCPLayer::lmBuffered);
     m_candidates = addGraph();
     m_candidates->setName(tr("candidates"));
     m_candidates->setLineStyle(QCPGraph::lsNone);
@@ -118,6 +120,7 @@ void SpeedPlot::setFilteredScales(const std::vector<double>& hz)
     const double pad = 0.08 * std::max(y.size(), 1e-6);
     yAxis->setRange(std::min(0.0, y.lower - pad), y.upper + pad);
     updateMarkers();
+    queueReplot(this);  // the curves changed: every layer
 }
 
 void SpeedPlot::setSelectedCandidate(int candidate)
@@ -150,7 +153,7 @@ void SpeedPlot::updateMarkers()
     m_candidates->setData(ct, cv, true);
     m_keyposes->setData(kt, kv, true);
     m_selected->setData(st, sv, true);
-    queueReplot(this);
+    layer(QStringLiteral("markers"))->replot();
 }
 
 }  // namespace keypose::ui
