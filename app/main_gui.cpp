@@ -18,8 +18,6 @@ int main(int argc, char** argv)
 #ifdef KEYPOSE_HAVE_RENDER
     keypose::ui::setDefaultSurfaceFormat();
 #endif
-    // The 3-D view and the offscreen thumbnail renderer share GL resources.
-    QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
     QApplication app(argc, argv);
     QApplication::setOrganizationName(QStringLiteral("Keypose"));
     QApplication::setApplicationName(QStringLiteral("keypose"));

@@ -62,7 +62,6 @@ private:
 int main(int argc, char** argv)
 {
     keypose::ui::setDefaultSurfaceFormat();
-    QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
     QApplication app(argc, argv);
     QApplication::setOrganizationName(QStringLiteral("KeyposeBench"));
     QApplication::setApplicationName(QStringLiteral("keypose"));

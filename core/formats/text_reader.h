@@ -127,7 +127,8 @@ public:
         return v;
     }
     // from_chars in the C locale; also accepts a leading '+'. False unless the whole token parses.
-    static bool toDouble(std::string_view tok, double& v)
+    template <class T>
+    static bool parseWhole(std::string_view tok, T& v)
     {
         const char* b = tok.data();
         const char* e = b + tok.size();
@@ -138,17 +139,8 @@ public:
         const auto r = std::from_chars(b, e, v);
         return r.ec == std::errc() && r.ptr == e;
     }
-    static bool toInt(std::string_view tok, std::int64_t& v)
-    {
-        const char* b = tok.data();
-        const char* e = b + tok.size();
-        if (b != e && *b == '+')
-            ++b;
-        if (b == e)
-            return false;
-        const auto r = std::from_chars(b, e, v);
-        return r.ec == std::errc() && r.ptr == e;
-    }
+    static bool toDouble(std::string_view tok, double& v) { return parseWhole(tok, v); }
+    static bool toInt(std::string_view tok, std::int64_t& v) { return parseWhole(tok, v); }
 
     [[noreturn]] void fail(int line, int column, const std::string& message) const
     {

@@ -320,7 +320,6 @@ int main(int argc, char** argv)
 #ifdef KEYPOSE_HAVE_RENDER
     keypose::ui::setDefaultSurfaceFormat();
 #endif
-    QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
     QApplication app(argc, argv);
     QApplication::setOrganizationName(QStringLiteral("KeyposeTest"));
     TestMainWindow test;

@@ -1,5 +1,7 @@
 #include "ui/render/gl_format.h"
 
+#include <QCoreApplication>
+
 #include <QByteArray>
 
 namespace keypose::ui {
@@ -39,6 +41,7 @@ QSurfaceFormat surfaceFormat()
 void setDefaultSurfaceFormat()
 {
     QSurfaceFormat::setDefaultFormat(surfaceFormat());
+    QCoreApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
 }
 
 } // namespace keypose::ui

@@ -10,7 +10,9 @@ namespace keypose::ui {
 QSurfaceFormat surfaceFormat();
 // Samples of the 3-D view's still frame (its own multisampled FBO): KEYPOSE_MSAA or 4.
 int viewSampleCount();
-// Call before constructing the QApplication (GUI main, GL tests, benchmarks).
+// Call before constructing the QApplication (GUI main, GL tests, benchmarks): sets the default
+// format and shares GL contexts (the 3-D view and the offscreen thumbnail renderer share
+// resources).
 void setDefaultSurfaceFormat();
 
 } // namespace keypose::ui
