@@ -261,7 +261,7 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
     if (!(out.bodyHeight > 0) || !std::isfinite(out.bodyHeight))
         throw AnalysisError(out.clip + ": the rest pose has no height (head not above the feet)");
 
-    // Steps 1: principal joints in the pelvis frame / height (Eq. 1), for every frame of the file:
+    // Step 1: principal joints in the pelvis frame / height (Eq. 1), for every frame of the file:
     // the lead-in test below reads the same series.
     auto t = Clock::now();
     Eigen::MatrixXd series = principalJointSeries(clip, out.roles, 0, out.frames - 1,
