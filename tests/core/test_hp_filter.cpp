@@ -136,6 +136,23 @@ TEST(HpFilter, LambdaFromCutoff)
     EXPECT_THROW(hpLambda(std::nan(""), 0.01), AnalysisError);
 }
 
+// Gain of the HP trend on a long sinusoid at f Hz, measured in the middle third (away from the
+// distorted ends) as the projection <τ, y> / <y, y>.
+double measuredGain(double f, double fc, double dt, int n, double phase)
+{
+    std::vector<double> y(n);
+    for (int i = 0; i < n; ++i)
+        y[i] = std::cos(2.0 * M_PI * f * dt * i + phase);
+    std::vector<double> tau = y;
+    hpLowPass(tau, fc, dt);
+    double num = 0.0, den = 0.0;
+    for (int i = n / 3; i < 2 * n / 3; ++i) {
+        num += tau[i] * y[i];
+        den += y[i] * y[i];
+    }
+    return num / den;
+}
+
 TEST(HpFilter, GainAtCutoffIsHalf)
 {
     for (double fps : {30.0, 60.0, 120.0, 240.0}) {
@@ -145,17 +162,7 @@ TEST(HpFilter, GainAtCutoffIsHalf)
                 continue;
             // At least 40 periods, and the middle third far from the distorted ends.
             const int n = std::max(24000, static_cast<int>(40.0 / (fc * dt)));
-            std::vector<double> y(n);
-            for (int i = 0; i < n; ++i)
-                y[i] = std::cos(2.0 * M_PI * fc * dt * i + 0.3);
-            std::vector<double> tau = y;
-            hpLowPass(tau, fc, dt);
-            double num = 0.0, den = 0.0;
-            for (int i = n / 3; i < 2 * n / 3; ++i) {
-                num += tau[i] * y[i];
-                den += y[i] * y[i];
-            }
-            EXPECT_NEAR(num / den, 0.5, 0.01) << fc << " Hz at " << fps << " fps";
+            EXPECT_NEAR(measuredGain(fc, fc, dt, n, 0.3), 0.5, 0.01) << fc << " Hz at " << fps << " fps";
         }
     }
 }
@@ -165,18 +172,9 @@ TEST(HpFilter, PassbandAndStopband)
     const double dt = 1.0 / 120.0, fc = 2.0;
     const int n = 24000;
     for (auto [f, lo, hi] : {std::tuple{0.2, 0.99, 1.0001}, std::tuple{20.0, -0.001, 0.001}}) {
-        std::vector<double> y(n);
-        for (int i = 0; i < n; ++i)
-            y[i] = std::sin(2.0 * M_PI * f * dt * i);
-        std::vector<double> tau = y;
-        hpLowPass(tau, fc, dt);
-        double num = 0.0, den = 0.0;
-        for (int i = n / 3; i < 2 * n / 3; ++i) {
-            num += tau[i] * y[i];
-            den += y[i] * y[i];
-        }
-        EXPECT_GT(num / den, lo) << f;
-        EXPECT_LT(num / den, hi) << f;
+        const double gain = measuredGain(f, fc, dt, n, -M_PI / 2);  // sin = cos(x − π/2)
+        EXPECT_GT(gain, lo) << f;
+        EXPECT_LT(gain, hi) << f;
     }
 }
 

@@ -35,11 +35,11 @@ Frame Time: 0.033333
 """.split("\n")[:-1]  # 20 lines
 
 
-def bvh(repl=None):
-    """BVH with 1-based line numbers replaced (None deletes, a list inserts several)."""
+def edited(lines, repl=None):
+    """The lines with 1-based line numbers replaced (None deletes, a list inserts several)."""
     out = []
     repl = repl or {}
-    for i, ln in enumerate(BVH, start=1):
+    for i, ln in enumerate(lines, start=1):
         if i in repl:
             r = repl[i]
             if r is None:
@@ -48,6 +48,10 @@ def bvh(repl=None):
         else:
             out.append(ln)
     return "\n".join(out) + "\n"
+
+
+def bvh(repl=None):
+    return edited(BVH, repl)
 
 
 ASF = """# hand-made skeleton for the malformed corpus
@@ -88,17 +92,7 @@ ASF = """# hand-made skeleton for the malformed corpus
 
 
 def asf(repl=None):
-    out = []
-    repl = repl or {}
-    for i, ln in enumerate(ASF, start=1):
-        if i in repl:
-            r = repl[i]
-            if r is None:
-                continue
-            out.extend(r if isinstance(r, list) else [r])
-        else:
-            out.append(ln)
-    return "\n".join(out) + "\n"
+    return edited(ASF, repl)
 
 
 AMC = """:FULLY-SPECIFIED
@@ -115,17 +109,7 @@ ltibia 25
 
 
 def amc(repl=None):
-    out = []
-    repl = repl or {}
-    for i, ln in enumerate(AMC, start=1):
-        if i in repl:
-            r = repl[i]
-            if r is None:
-                continue
-            out.extend(r if isinstance(r, list) else [r])
-        else:
-            out.append(ln)
-    return "\n".join(out) + "\n"
+    return edited(AMC, repl)
 
 
 def deep_bvh(depth):
