@@ -131,7 +131,7 @@ int main(int argc, char** argv)
     window.speedPlot()->installEventFilter(&speedWatch);
     window.scaleSpacePlot()->installEventFilter(&scaleWatch);
     QObject::connect(view, &keypose::ui::SkeletonView::frameDrawn, [&] { viewDone = true; });
-    std::vector<double> toggleMs;
+    std::vector<double> toggleMs, syncMs, speedMs, scaleMs, viewMs;
     QElapsedTimer clock;
     for (int i = 0; i < 52; ++i) {
         const QModelIndex cell = model->index(0, keypose::ui::RankingModel::KeyposeColumn);
@@ -139,19 +139,38 @@ int main(int argc, char** argv)
         speedDone = scaleDone = viewDone = false;
         clock.start();
         model->setData(cell, on ? Qt::Unchecked : Qt::Checked, Qt::CheckStateRole);
-        while (!(speedDone && scaleDone && viewDone) && clock.elapsed() < 2000)
+        const double sync = clock.nsecsElapsed() / 1e6;
+        double speedAt = -1, scaleAt = -1, viewAt = -1;
+        while (!(speedDone && scaleDone && viewDone) && clock.elapsed() < 2000) {
             QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+            const double now = clock.nsecsElapsed() / 1e6;
+            if (speedDone && speedAt < 0)
+                speedAt = now;
+            if (scaleDone && scaleAt < 0)
+                scaleAt = now;
+            if (viewDone && viewAt < 0)
+                viewAt = now;
+        }
         const double ms = clock.nsecsElapsed() / 1e6;
         if (!(speedDone && scaleDone && viewDone))
             std::fprintf(stderr, "toggle %d: incomplete (speed %d scale %d view %d)\n", i,
                          speedDone, scaleDone, viewDone);
-        if (i >= 2)  // the first two warm caches (thumbnail of a new keypose)
+        if (i >= 2) {  // the first two warm caches (thumbnail of a new keypose)
             toggleMs.push_back(ms);
+            syncMs.push_back(sync);
+            speedMs.push_back(speedAt);
+            scaleMs.push_back(scaleAt);
+            viewMs.push_back(viewAt);
+        }
     }
     std::printf("toggle a keypose -> plots + 3-D view repainted: median %.1f ms, p90 %.1f ms, "
                 "max %.1f ms over %zu toggles  [target <= 30 ms]\n",
                 percentile(toggleMs, 0.5), percentile(toggleMs, 0.9), percentile(toggleMs, 1.0),
                 toggleMs.size());
+    std::printf("  medians: edit handled (document, models, sidecar) %.1f ms; speed plot painted "
+                "by %.1f ms, scale-space plot by %.1f ms, 3-D view by %.1f ms\n",
+                percentile(syncMs, 0.5), percentile(speedMs, 0.5), percentile(scaleMs, 0.5),
+                percentile(viewMs, 0.5));
 
     // Playback in the whole window at the screen's 1600×1000: frames the 3-D view paints per
     // second while playing at 1× (the cursor, timeline and strip move too).

@@ -91,7 +91,7 @@ Difference compare(const QImage& a, const QImage& b)
 QImage grabAfterDraw(SkeletonView& view)
 {
     QSignalSpy spy(&view, &SkeletonView::frameDrawn);
-    view.update();
+    view.requestFrame();
     if (!spy.wait(5000))
         return {};
     return view.grabFramebuffer();

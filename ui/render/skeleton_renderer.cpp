@@ -267,6 +267,13 @@ void SkeletonRenderer::draw(
         }
         // Depth first, then colour where the depth matches: each ghost shows only its front
         // surface once (no darker overlaps at the joints), and the live pose is never hidden.
+        // Back faces culled: only the front surface shows anyway, and a clip that stays in
+        // place stacks every ghost on the same pixels (13_10: 26 deep), where rasterising the
+        // far sides cost llvmpipe as much as the near ones. Every mesh winds its outside
+        // clockwise (spheres as built, bones through their mirrored (u, dir, w) frame).
+        gl->glEnable(GL_CULL_FACE);
+        gl->glFrontFace(GL_CW);
+        gl->glCullFace(GL_BACK);
         gl->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
         d.ghosts.draw(gl);
         gl->glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -276,6 +283,7 @@ void SkeletonRenderer::draw(
         d.ghosts.draw(gl);
         gl->glDepthFunc(GL_LESS);
         gl->glDepthMask(GL_TRUE);
+        gl->glDisable(GL_CULL_FACE);
     }
     d.mesh.release();
 }

@@ -6,16 +6,133 @@
 #include "ui/render/skeleton_mesh.h"
 #include "ui/render/skeleton_renderer.h"
 
+#include <QCoreApplication>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QOpenGLExtraFunctions>
 #include <QOpenGLFramebufferObject>
+#include <QOpenGLWidget>
+#include <QOpenGLWindow>
 #include <QTimer>
+#include <QVBoxLayout>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 
 namespace keypose::ui {
+
+// The GL surface the view draws into; both kinds hand their framebuffer to paintScene().
+class GlSurface {
+public:
+    virtual ~GlSurface() = default;
+    virtual QWidget* widget() = 0; // what goes into the view's layout
+    virtual void requestPaint() = 0;
+    virtual bool makeCurrent() = 0; // false: no context yet
+    virtual void doneCurrent() = 0;
+    virtual QOpenGLContext* context() const = 0;
+};
+
+// A QOpenGLWidget: Qt draws it into a texture and composes the whole top-level window with it
+// on every frame. Its framebuffer keeps the last picture (PartialUpdate), so a playback frame
+// restores only the previous pose's rectangle. Mouse events it ignores reach the view.
+class ViewGlWidget final : public QOpenGLWidget, public GlSurface {
+public:
+    ViewGlWidget(SkeletonView* view, bool partialUpdate)
+        : QOpenGLWidget(view)
+        , m_view(view)
+    {
+        QSurfaceFormat f = format();
+        f.setSamples(0); // progressive AA: only the still frame is multisampled (Impl)
+        setFormat(f);
+        if (partialUpdate)
+            setUpdateBehavior(QOpenGLWidget::PartialUpdate);
+        setFocusPolicy(Qt::NoFocus);
+    }
+    QWidget* widget() override { return this; }
+    void requestPaint() override { QOpenGLWidget::update(); }
+    bool makeCurrent() override
+    {
+        if (!QOpenGLWidget::context())
+            return false;
+        QOpenGLWidget::makeCurrent();
+        return true;
+    }
+    void doneCurrent() override { QOpenGLWidget::doneCurrent(); }
+    QOpenGLContext* context() const override { return QOpenGLWidget::context(); }
+
+protected:
+    void initializeGL() override { m_view->initializeScene(QOpenGLWidget::context()); }
+    void resizeGL(int, int) override { m_view->resizeScene(); }
+    void paintGL() override
+    {
+        const qreal dpr = devicePixelRatioF();
+        m_view->paintScene(defaultFramebufferObject(),
+            QSize(qRound(width() * dpr), qRound(height() * dpr)),
+            updateBehavior() == QOpenGLWidget::PartialUpdate);
+    }
+
+private:
+    SkeletonView* m_view;
+};
+
+// A QOpenGLWindow in QWidget::createWindowContainer: a native child window that swaps its own
+// buffers, so the rest of the main window is not composed again for each frame (on llvmpipe at
+// 1600x1000 that composition alone costs ~10 ms, docs/rendering.md). After a swap its back
+// buffer is undefined (NoPartialUpdate): each playback frame copies the whole cached layer.
+// Input goes to the window; it is handed on to the view, which keeps the keyboard focus.
+class ViewGlWindow final : public QOpenGLWindow, public GlSurface {
+public:
+    explicit ViewGlWindow(SkeletonView* view)
+        : QOpenGLWindow(QOpenGLWindow::NoPartialUpdate)
+        , m_view(view)
+    {
+        QSurfaceFormat f = QSurfaceFormat::defaultFormat();
+        f.setSamples(0);
+        setFormat(f);
+        setFlag(Qt::WindowDoesNotAcceptFocus);
+        m_container = QWidget::createWindowContainer(this, view);
+        m_container->setFocusPolicy(Qt::NoFocus);
+        m_container->setMinimumSize(1, 1);
+    }
+    QWidget* widget() override { return m_container; }
+    void requestPaint() override { QOpenGLWindow::update(); }
+    bool makeCurrent() override
+    {
+        if (!QOpenGLWindow::context())
+            return false;
+        QOpenGLWindow::makeCurrent();
+        return true;
+    }
+    void doneCurrent() override { QOpenGLWindow::doneCurrent(); }
+    QOpenGLContext* context() const override { return QOpenGLWindow::context(); }
+
+protected:
+    void initializeGL() override { m_view->initializeScene(QOpenGLWindow::context()); }
+    void resizeGL(int, int) override { m_view->resizeScene(); }
+    void paintGL() override
+    {
+        const qreal dpr = devicePixelRatio();
+        m_view->paintScene(defaultFramebufferObject(),
+            QSize(qRound(width() * dpr), qRound(height() * dpr)), false);
+    }
+    void mousePressEvent(QMouseEvent* e) override
+    {
+        m_view->setFocus(Qt::MouseFocusReason);
+        forward(e);
+    }
+    void mouseReleaseEvent(QMouseEvent* e) override { forward(e); }
+    void mouseMoveEvent(QMouseEvent* e) override { forward(e); }
+    void mouseDoubleClickEvent(QMouseEvent* e) override { forward(e); }
+    void wheelEvent(QWheelEvent* e) override { forward(e); }
+    void keyPressEvent(QKeyEvent* e) override { forward(e); }
+    void keyReleaseEvent(QKeyEvent* e) override { forward(e); }
+
+private:
+    // The container fills the view, so window and view coordinates are the same.
+    void forward(QEvent* e) { QCoreApplication::sendEvent(m_view, e); }
+    SkeletonView* m_view;
+    QWidget* m_container = nullptr;
+};
 
 struct SkeletonView::Impl {
     const Clip* clip = nullptr;
@@ -34,6 +151,8 @@ struct SkeletonView::Impl {
     bool gridDirty = true;
     bool ghostsDirty = true;
     QPoint lastMouse;
+    SurfaceKind kind = SurfaceKind::Window;
+    GlSurface* surface = nullptr; // a child of the view (or of its window container)
 
     // Speed under a software rasteriser (Mesa llvmpipe at 1600x1000, see docs/rendering.md):
     // (1) progressive antialiasing: the widget itself has no multisampling; frames drawn while
@@ -131,6 +250,12 @@ struct SkeletonView::Impl {
             : float(std::max(0.5 * metrics.bounds.diagonal().norm(), metrics.height));
     }
 
+    static RenderTheme themeFor(const QPalette& palette);
+    static void clearTarget(QOpenGLExtraFunctions* gl, const RenderTheme& theme);
+    // Grid, ghosts and the live pose brought up to date; the frame's draw parameters.
+    DrawParams prepare(const RenderTheme& theme, QSize size);
+    void drawStill(QOpenGLExtraFunctions* gl, GLuint target, QSize size, const DrawParams& params);
+
     void rebuildGhosts()
     {
         ghostBatch.clear();
@@ -152,50 +277,78 @@ struct SkeletonView::Impl {
     }
 };
 
+SkeletonView::SurfaceKind SkeletonView::defaultSurfaceKind()
+{
+    return qEnvironmentVariable("KEYPOSE_VIEW_SURFACE") == QLatin1String("widget")
+        ? SurfaceKind::Widget
+        : SurfaceKind::Window;
+}
+
 SkeletonView::SkeletonView(QWidget* parent)
-    : QOpenGLWidget(parent)
+    : SkeletonView(defaultSurfaceKind(), parent)
+{
+}
+
+SkeletonView::SkeletonView(SurfaceKind kind, QWidget* parent)
+    : QWidget(parent)
     , m_impl(std::make_unique<Impl>())
 {
     setMinimumSize(160, 120);
     setFocusPolicy(Qt::StrongFocus);
     Impl& d = *m_impl;
+    d.kind = kind;
     d.progressive = qEnvironmentVariable("KEYPOSE_PROGRESSIVE_AA") != QLatin1String("0");
     d.cacheEnabled = qEnvironmentVariable("KEYPOSE_VIEW_CACHE") != QLatin1String("0");
     d.partialRestore = qEnvironmentVariable("KEYPOSE_VIEW_CACHE") != QLatin1String("full");
-    QSurfaceFormat f = format();
     d.stillSamples = viewSampleCount();
-    f.setSamples(d.progressive ? 0 : d.stillSamples); // with progressive AA: only the still frame
-    setFormat(f);
-    if (d.progressive && d.cacheEnabled && d.partialRestore)
-        setUpdateBehavior(QOpenGLWidget::PartialUpdate); // see Impl::holdsLayer
     if (!d.progressive && d.stillSamples > 0)
-        d.cacheEnabled = false; // the layer would have to be multisampled too
+        d.cacheEnabled = false; // every frame is drawn multisampled, straight from the scene
+    if (kind == SurfaceKind::Widget) {
+        auto* w = new ViewGlWidget(this, d.progressive && d.cacheEnabled && d.partialRestore);
+        d.surface = w;
+    } else {
+        d.surface = new ViewGlWindow(this);
+    }
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(d.surface->widget());
     d.restTimer.setSingleShot(true);
     d.restTimer.setInterval(Impl::kRestMs);
     connect(&d.restTimer, &QTimer::timeout, this, [this] {
         if (!m_impl->lastWasStill)
-            update(); // not marked changed: paintGL draws the antialiased still frame
+            m_impl->surface->requestPaint(); // not marked changed: the antialiased still frame
     });
 }
 
 void SkeletonView::changed()
 {
     m_impl->changed = true;
-    update();
+    m_impl->surface->requestPaint();
+}
+
+void SkeletonView::requestFrame()
+{
+    m_impl->surface->requestPaint();
 }
 
 SkeletonView::~SkeletonView()
 {
-    // hellogl2: GL objects go while the widget's context can still be made current. The
-    // context outlives this destructor (QOpenGLWidget owns it), so drop the cleanup slot too.
-    if (context())
-        disconnect(context(), nullptr, this, nullptr);
-    if (m_impl->renderer.isInitialized() && context()) {
-        makeCurrent();
-        m_impl->releaseTargets();
-        m_impl->renderer.release();
-        doneCurrent();
+    // hellogl2: GL objects go while the surface's context can still be made current. The
+    // context outlives this destructor (the surface, a child, owns it), so drop the cleanup
+    // slot too.
+    Impl& d = *m_impl;
+    if (QOpenGLContext* c = d.surface->context())
+        disconnect(c, nullptr, this, nullptr);
+    if (d.renderer.isInitialized() && d.surface->makeCurrent()) {
+        d.releaseTargets();
+        d.renderer.release();
+        d.surface->doneCurrent();
     }
+}
+
+SkeletonView::SurfaceKind SkeletonView::surfaceKind() const
+{
+    return m_impl->kind;
 }
 
 void SkeletonView::setClip(const Clip* clip)
@@ -299,14 +452,15 @@ void SkeletonView::frameSkeleton()
     changed();
 }
 
-void SkeletonView::initializeGL()
+void SkeletonView::initializeScene(QOpenGLContext* context)
 {
     Impl& d = *m_impl;
-    connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
-        makeCurrent();
+    connect(context, &QOpenGLContext::aboutToBeDestroyed, this, [this] {
+        if (!m_impl->surface->makeCurrent())
+            return;
         m_impl->releaseTargets();
         m_impl->renderer.release();
-        doneCurrent();
+        m_impl->surface->doneCurrent();
     });
     if (!d.renderer.initialize())
         qWarning("SkeletonView: %s", qPrintable(d.renderer.error()));
@@ -317,7 +471,7 @@ void SkeletonView::initializeGL()
     d.changed = true;
 }
 
-void SkeletonView::resizeGL(int, int)
+void SkeletonView::resizeScene()
 {
     // Qt sets the viewport to the framebuffer size itself. A resize is a change (drag of the
     // splitter): fast frames until it stops.
@@ -326,90 +480,130 @@ void SkeletonView::resizeGL(int, int)
     m_impl->holdsLayer = false;
 }
 
-void SkeletonView::paintGL()
+RenderTheme SkeletonView::Impl::themeFor(const QPalette& palette)
 {
-    Impl& d = *m_impl;
     // Follows the desktop theme: a light or a dark studio backdrop, not the exact window colour.
-    const RenderTheme theme = palette().color(QPalette::Window).lightness() < 128
-        ? RenderTheme::dark()
-        : RenderTheme::light();
-    QOpenGLExtraFunctions* gl = context()->extraFunctions();
-    const GLuint target = defaultFramebufferObject();
-    const qreal dpr = devicePixelRatioF();
-    const QSize size(qRound(width() * dpr), qRound(height() * dpr));
+    return palette.color(QPalette::Window).lightness() < 128 ? RenderTheme::dark()
+                                                             : RenderTheme::light();
+}
+
+void SkeletonView::Impl::clearTarget(QOpenGLExtraFunctions* gl, const RenderTheme& theme)
+{
     // A solid clear, not a gradient pass: at 1600x1000 on llvmpipe every full-screen pass
     // costs several milliseconds.
-    const auto clear = [&] {
-        gl->glClearColor(
-            theme.background.redF(), theme.background.greenF(), theme.background.blueF(), 1.f);
-        gl->glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    };
-    if (!d.renderer.isInitialized()) {
-        clear();
-        emit frameDrawn();
-        return;
-    }
-    if (d.gridDirty) {
-        d.renderer.setGrid(gridLines(d.metrics));
-        d.gridDirty = false;
-        d.layerValid = false;
-    }
-    if (d.ghostsDirty)
-        d.rebuildGhosts();
+    gl->glClearColor(
+        theme.background.redF(), theme.background.greenF(), theme.background.blueF(), 1.f);
+    gl->glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
 
-    d.live.clear();
-    if (d.clip && d.clip->motion.frameCount() > 0) {
-        computePose(d.clip->skeleton, d.clip->motion.values.row(d.frame).data(), d.pose);
-        d.builder.appendPose(d.pose, PoseStyle {}, d.live);
-        if (d.follow && d.metrics.trackJoint < int(d.pose.positions.size())) {
-            const Eigen::Vector3d& root = d.pose.positions[d.metrics.trackJoint];
-            d.camera.target.setX(float(root.x()));
-            d.camera.target.setZ(float(root.z()));
+DrawParams SkeletonView::Impl::prepare(const RenderTheme& theme, QSize size)
+{
+    if (gridDirty) {
+        renderer.setGrid(gridLines(metrics));
+        gridDirty = false;
+        layerValid = false;
+    }
+    if (ghostsDirty)
+        rebuildGhosts();
+
+    live.clear();
+    if (clip && clip->motion.frameCount() > 0) {
+        computePose(clip->skeleton, clip->motion.values.row(frame).data(), pose);
+        builder.appendPose(pose, PoseStyle {}, live);
+        if (follow && metrics.trackJoint < int(pose.positions.size())) {
+            const Eigen::Vector3d& root = pose.positions[metrics.trackJoint];
+            camera.target.setX(float(root.x()));
+            camera.target.setZ(float(root.z()));
         }
     }
 
     DrawParams params;
     params.theme = theme;
-    params.view = d.camera.viewMatrix();
-    const float aspect = height() > 0 ? float(width()) / float(height()) : 1.f;
-    params.projection = d.camera.projection(aspect, d.sceneRadius());
-    params.groundY = float(d.metrics.groundY);
-    const Eigen::Vector3d c = d.metrics.bounds.isEmpty()
+    params.view = camera.viewMatrix();
+    const float aspect = size.height() > 0 ? float(size.width()) / float(size.height()) : 1.f;
+    params.projection = camera.projection(aspect, sceneRadius());
+    params.groundY = float(metrics.groundY);
+    const Eigen::Vector3d c = metrics.bounds.isEmpty()
         ? Eigen::Vector3d(Eigen::Vector3d::Zero())
-        : Eigen::Vector3d(d.metrics.bounds.center());
-    params.gridCenter = d.follow ? d.camera.target : QVector3D(float(c.x()), 0.f, float(c.z()));
-    const float extent = float(
-        d.metrics.bounds.isEmpty() ? d.metrics.height : 0.5 * d.metrics.bounds.sizes().norm());
-    params.gridFadeStart = extent + 0.5f * float(d.metrics.height);
-    params.gridFadeEnd = extent + 1.5f * float(d.metrics.height);
+        : Eigen::Vector3d(metrics.bounds.center());
+    params.gridCenter = follow ? camera.target : QVector3D(float(c.x()), 0.f, float(c.z()));
+    const float extent
+        = float(metrics.bounds.isEmpty() ? metrics.height : 0.5 * metrics.bounds.sizes().norm());
+    params.gridFadeStart = extent + 0.5f * float(metrics.height);
+    params.gridFadeEnd = extent + 1.5f * float(metrics.height);
+    return params;
+}
+
+void SkeletonView::Impl::drawStill(
+    QOpenGLExtraFunctions* gl, GLuint target, QSize size, const DrawParams& params)
+{
+    // The whole scene at once, antialiased: into the multisampled FBO, resolved into target.
+    if (stillSamples > 0) {
+        if (!msaa || msaa->size() != size) {
+            QOpenGLFramebufferObjectFormat f;
+            f.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
+            f.setSamples(stillSamples);
+            msaa = std::make_unique<QOpenGLFramebufferObject>(size, f);
+        }
+        msaa->bind();
+    }
+    gl->glViewport(0, 0, size.width(), size.height());
+    clearTarget(gl, params.theme);
+    renderer.draw(params, live, ghosts ? &ghostBatch : nullptr);
+    if (stillSamples > 0) {
+        gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa->handle());
+        gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+        gl->glBlitFramebuffer(0, 0, size.width(), size.height(), 0, 0, size.width(),
+            size.height(), GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    gl->glBindFramebuffer(GL_FRAMEBUFFER, target);
+}
+
+QImage SkeletonView::grabFramebuffer()
+{
+    Impl& d = *m_impl;
+    if (!d.surface->makeCurrent())
+        return {};
+    const qreal dpr = devicePixelRatioF();
+    const QSize size(qRound(width() * dpr), qRound(height() * dpr));
+    QOpenGLExtraFunctions* gl = d.surface->context()->extraFunctions();
+    const RenderTheme theme = Impl::themeFor(palette());
+    QOpenGLFramebufferObject fbo(size, QOpenGLFramebufferObject::CombinedDepthStencil);
+    fbo.bind();
+    if (d.renderer.isInitialized()) {
+        d.drawStill(gl, fbo.handle(), size, d.prepare(theme, size));
+    } else {
+        gl->glViewport(0, 0, size.width(), size.height());
+        Impl::clearTarget(gl, theme);
+    }
+    QImage image = fbo.toImage();
+    fbo.release();
+    d.surface->doneCurrent();
+    image.setDevicePixelRatio(dpr);
+    return image;
+}
+
+void SkeletonView::paintScene(unsigned target, QSize size, bool preserved)
+{
+    Impl& d = *m_impl;
+    const RenderTheme theme = Impl::themeFor(palette());
+    QOpenGLExtraFunctions* gl = d.surface->context()->extraFunctions();
+    const auto clear = [&] { Impl::clearTarget(gl, theme); };
+    if (!d.renderer.isInitialized()) {
+        clear();
+        emit frameDrawn();
+        return;
+    }
+    DrawParams params = d.prepare(theme, size);
     const InstanceBatch* ghosts = d.ghosts ? &d.ghostBatch : nullptr;
 
     const bool still = d.progressive && !d.changed;
     d.changed = false;
     d.lastWasStill = still;
-    const bool held = d.holdsLayer && d.heldTarget == target;
+    const bool held = preserved && d.holdsLayer && d.heldTarget == target;
     d.holdsLayer = false; // until a cached frame below says otherwise
     if (still) {
-        // At rest: the whole scene once more, antialiased.
-        if (d.stillSamples > 0) {
-            if (!d.msaa || d.msaa->size() != size) {
-                QOpenGLFramebufferObjectFormat f;
-                f.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
-                f.setSamples(d.stillSamples);
-                d.msaa = std::make_unique<QOpenGLFramebufferObject>(size, f);
-            }
-            d.msaa->bind();
-            gl->glViewport(0, 0, size.width(), size.height());
-        }
-        clear();
-        d.renderer.draw(params, d.live, ghosts);
-        if (d.stillSamples > 0) {
-            gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, d.msaa->handle());
-            gl->glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
-            gl->glBlitFramebuffer(0, 0, size.width(), size.height(), 0, 0, size.width(),
-                size.height(), GL_COLOR_BUFFER_BIT, GL_NEAREST);
-            gl->glBindFramebuffer(GL_FRAMEBUFFER, target);
-        }
+        d.drawStill(gl, target, size, params);
         emit frameDrawn();
         return;
     }

@@ -1,20 +1,34 @@
 // The 3-D view: draws the skeleton of one pose it is handed, the ground grid with a shadow,
 // and faint keypose ghosts. Owns its GL objects; makes no decision about the clip.
+//
+// It draws into one of two GL surfaces (docs/rendering.md, "Surface"): a QOpenGLWindow in a
+// window container (the default: a native child window that presents itself, so a playback
+// frame costs the view's pixels only), or a QOpenGLWidget, which Qt composes into the whole
+// window on every frame (KEYPOSE_VIEW_SURFACE=widget; for platforms where native child windows
+// misbehave). Both draw the same picture with the same code.
 #pragma once
 
 #include "core/model/clip.h"
 
+#include <QImage>
 #include <QMatrix4x4>
-#include <QOpenGLWidget>
+#include <QWidget>
 #include <memory>
 #include <vector>
 
+class QOpenGLContext;
+
 namespace keypose::ui {
 
-class SkeletonView : public QOpenGLWidget {
+class SkeletonView : public QWidget {
     Q_OBJECT
 public:
+    enum class SurfaceKind { Window, Widget };
+    // KEYPOSE_VIEW_SURFACE=widget or =window, else Window.
+    static SurfaceKind defaultSurfaceKind();
+
     explicit SkeletonView(QWidget* parent = nullptr);
+    explicit SkeletonView(SurfaceKind kind, QWidget* parent = nullptr);
     ~SkeletonView() override;
 
     // The clip is borrowed: it must outlive the view or be replaced with setClip(nullptr).
@@ -26,6 +40,11 @@ public:
     bool ghostsVisible() const;
     bool followRoot() const;
     int frame() const;
+    SurfaceKind surfaceKind() const;
+
+    // The current picture as the view shows it at rest (antialiased), drawn offscreen at the
+    // view's size in device pixels. Null before the view has a GL context (never shown).
+    QImage grabFramebuffer();
 
     // The camera, for "same camera as the view" exports (ThumbnailOptions::viewMatrix/fovY).
     QMatrix4x4 viewMatrix() const;
@@ -36,20 +55,25 @@ public:
 
 public slots:
     void frameSkeleton();  // fit the camera to the whole motion's extent
+    void requestFrame();   // draw the GL surface again (QWidget::update() repaints only the frame)
 
 signals:
-    void frameDrawn();  // emitted after each paintGL, for benchmarks and tests
+    void frameDrawn();  // emitted after each frame drawn on screen, for benchmarks and tests
 
 protected:
-    void initializeGL() override;
-    void resizeGL(int w, int h) override;
-    void paintGL() override;
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void mouseDoubleClickEvent(QMouseEvent* event) override;  // frame the whole motion
 
 private:
+    friend class ViewGlWidget;
+    friend class ViewGlWindow;
+    // Called by the surface with its context current.
+    void initializeScene(QOpenGLContext* context);
+    void resizeScene();
+    // `preserved`: the target still holds what the previous call drew into it.
+    void paintScene(unsigned target, QSize pixels, bool preserved);
     void changed(); // the picture changed: fast frame now, antialiased one when it rests
     struct Impl;
     std::unique_ptr<Impl> m_impl;
