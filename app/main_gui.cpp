@@ -72,7 +72,7 @@ int main(int argc, char** argv)
         auto shoot = [&window, file] {
             // Let the plots' queued replots and the strip's thumbnails land first.
             QTimer::singleShot(1200, &window, [&window, file] {
-                const bool ok = window.grab().save(file);
+                const bool ok = window.snapshot().save(file);
                 std::fprintf(ok ? stdout : stderr, "%s %s\n", ok ? "wrote" : "could not write",
                              qPrintable(file));
                 QApplication::exit(ok ? 0 : 1);

@@ -36,6 +36,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QPainter>
 #include <QProgressBar>
 #include <QSaveFile>
 #include <QSettings>
@@ -991,6 +992,22 @@ void MainWindow::onEditsChanged()
     if (m_document->edits() != m_storedEdits && !m_clipPath.isEmpty())
         saveEdits();
     updateTitle();
+}
+
+QImage MainWindow::snapshot()
+{
+    QImage image = grab().toImage();
+#ifdef KEYPOSE_HAVE_RENDER
+    if (m_skeletonView && m_skeletonView->isVisible()) {
+        const QImage view = m_skeletonView->grabFramebuffer();
+        if (!view.isNull()) {
+            QPainter painter(&image);
+            painter.drawImage(
+                QRect(m_skeletonView->mapTo(this, QPoint(0, 0)), m_skeletonView->size()), view);
+        }
+    }
+#endif
+    return image;
 }
 
 bool MainWindow::hasUnsavedEdits() const { return m_document->edits() != m_storedEdits; }

@@ -63,6 +63,9 @@ public:
     SpeedPlot* speedPlot() const { return m_speedPlot; }
     ScaleSpacePlot* scaleSpacePlot() const { return m_scalePlot; }
     QWidget* skeletonWidget() const { return m_viewWidget; }
+    // The window as it looks, for screenshots: QWidget::grab() plus the 3-D view's picture,
+    // which grab() leaves out when the view is a native child window.
+    QImage snapshot();
     QWidget* stripWidget() const { return m_stripWidget; }
     const Clip* clip() const { return m_clip.get(); }
     QString clipPath() const { return m_clipPath; }

@@ -4,7 +4,9 @@
 #include "core/keypose/edits.h"
 #include "core/model/demo_clip.h"
 #include "ui/export/thumbnail_renderer.h"
+#include "core/kinematics/forward_kinematics.h"
 #include "ui/render/gl_format.h"
+#include "ui/render/skeleton_mesh.h"
 #include "ui/views/keypose_strip.h"
 #include "ui/views/skeleton_view.h"
 
@@ -16,7 +18,10 @@
 #include <QDir>
 #include <QMouseEvent>
 #include <QSignalSpy>
+#include <QScreen>
 #include <QTemporaryDir>
+#include <QVBoxLayout>
+#include <QWindow>
 #include <QtTest>
 #include <cmath>
 #include <filesystem>
@@ -104,7 +109,13 @@ class GlTests : public QObject {
 private slots:
     void renderMatchesReference();
     void exportWritesPngs();
+    void viewDrawsAndInteracts_data();
     void viewDrawsAndInteracts();
+    void surfaceShowsTheGrabbedPicture_data();
+    void surfaceShowsTheGrabbedPicture();
+    void nativeWindowHandsInputToTheView();
+    void meshesWindOutsideClockwise();
+    void degenerateClips_data();
     void degenerateClips();
     void stripRendersThumbnails();
     void thumbnailsCommand();
@@ -177,11 +188,27 @@ void GlTests::exportWritesPngs()
     }
 }
 
+// The view's two GL surfaces (ui/views/skeleton_view.h) run the same tests.
+void addSurfaceRows()
+{
+    QTest::addColumn<int>("kind");
+    QTest::newRow("window") << int(SkeletonView::SurfaceKind::Window);
+    QTest::newRow("widget") << int(SkeletonView::SurfaceKind::Widget);
+}
+
+void GlTests::viewDrawsAndInteracts_data()
+{
+    addSurfaceRows();
+}
+
 void GlTests::viewDrawsAndInteracts()
 {
+    QFETCH(int, kind);
     REQUIRE_MOCAP("bvh/07_01.bvh", path);
     const Clip clip = loadClip(path.toStdString());
-    SkeletonView view;
+    SkeletonView view { SkeletonView::SurfaceKind(kind) };
+    QCOMPARE(int(view.surfaceKind()), kind);
+    QCOMPARE(view.nativeWindow() != nullptr, kind == int(SkeletonView::SurfaceKind::Window));
     view.resize(480, 360);
     view.setClip(&clip);
     view.setKeyposeFrames({ 56, 120, 186, 249 });
@@ -229,9 +256,140 @@ void GlTests::viewDrawsAndInteracts()
     }
 }
 
+void GlTests::surfaceShowsTheGrabbedPicture_data()
+{
+    addSurfaceRows();
+}
+
+// What is on the screen (read back from the X server, the native window included) is the
+// picture grabFramebuffer() returns once the view rests, and both surfaces show the same one.
+void GlTests::surfaceShowsTheGrabbedPicture()
+{
+    QFETCH(int, kind);
+    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    const Clip clip = loadClip(path.toStdString());
+    QWidget top;
+    auto* layout = new QVBoxLayout(&top);
+    layout->setContentsMargins(0, 0, 0, 0);
+    auto* view = new SkeletonView(SkeletonView::SurfaceKind(kind));
+    layout->addWidget(view);
+    top.resize(400, 300);
+    view->setClip(&clip);
+    view->setKeyposeFrames({ 56, 120, 186, 249 });
+    view->setFrame(120);
+    QSignalSpy drawn(view, &SkeletonView::frameDrawn);
+    top.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&top));
+    // The fast frame, then the antialiased still frame 150 ms later.
+    QTRY_VERIFY_WITH_TIMEOUT(drawn.count() >= 2, 5000);
+    QTest::qWait(300);
+    const QImage grabbed = view->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    QCOMPARE(grabbed.size(), view->size() * view->devicePixelRatioF());
+    QVERIFY(variance(grabbed) > 20.0);
+    const QPoint origin = view->mapTo(&top, QPoint(0, 0));
+    const QImage screen = top.screen()
+                              ->grabWindow(top.winId(), origin.x(), origin.y(), view->width(),
+                                  view->height())
+                              .toImage()
+                              .convertToFormat(QImage::Format_RGB32)
+                              .scaled(grabbed.size());
+    const Difference d = compare(screen, grabbed);
+    qInfo("screen vs grab: %.4f%% of pixels differ, mean %.3f per channel",
+        100 * d.fractionDiffering, d.meanAbs);
+    QVERIFY2(d.fractionDiffering < 0.002,
+        qPrintable(QStringLiteral("screen vs grab: %1 of pixels differ, mean %2")
+                .arg(d.fractionDiffering)
+                .arg(d.meanAbs)));
+    // The other surface draws the same picture.
+    SkeletonView other(kind == int(SkeletonView::SurfaceKind::Window)
+            ? SkeletonView::SurfaceKind::Widget
+            : SkeletonView::SurfaceKind::Window);
+    other.resize(view->size());
+    other.setClip(&clip);
+    other.setKeyposeFrames({ 56, 120, 186, 249 });
+    other.setFrame(120);
+    QSignalSpy otherDrawn(&other, &SkeletonView::frameDrawn);
+    other.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&other));
+    QTRY_VERIFY_WITH_TIMEOUT(otherDrawn.count() >= 1, 5000);
+    const QImage second = other.grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    QVERIFY(compare(second, grabbed).fractionDiffering < 0.001);
+}
+
+// The native window takes no keyboard focus and hands mouse input to the view.
+void GlTests::nativeWindowHandsInputToTheView()
+{
+    const Clip demo = makeDemoClip(2.0);
+    SkeletonView view(SkeletonView::SurfaceKind::Window);
+    view.resize(320, 240);
+    view.setClip(&demo);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    QWindow* window = view.nativeWindow();
+    QVERIFY(window);
+    QVERIFY(window->flags() & Qt::WindowDoesNotAcceptFocus);
+    const QMatrix4x4 before = view.viewMatrix();
+    QTest::mousePress(window, Qt::LeftButton, Qt::NoModifier, QPoint(100, 100));
+    QTest::mouseMove(window, QPoint(180, 90));
+    QTest::mouseRelease(window, Qt::LeftButton, Qt::NoModifier, QPoint(180, 90));
+    QVERIFY(!qFuzzyCompare(before, view.viewMatrix()));
+    QVERIFY(view.hasFocus() || !view.isActiveWindow());
+    const QMatrix4x4 orbited = view.viewMatrix();
+    QWheelEvent wheel(QPointF(160, 120), window->mapToGlobal(QPointF(160, 120)), QPoint(),
+        QPoint(0, 240), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QCoreApplication::sendEvent(window, &wheel);
+    QVERIFY(!qFuzzyCompare(orbited, view.viewMatrix()));
+}
+
+// Ghosts are drawn with back faces culled and glFrontFace(GL_CW): every triangle of every
+// mesh (bones through their mirrored frame, spheres, ghosts' low detail) must wind its
+// outside clockwise, i.e. (c - a) x (b - a) agrees with the outward vertex normals.
+void GlTests::meshesWindOutsideClockwise()
+{
+    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    const Clip clip = loadClip(path.toStdString());
+    const SceneMetrics metrics = measureClip(clip);
+    const SkeletonMeshBuilder builder(clip.skeleton, metrics);
+    for (const bool low : { false, true }) {
+        PoseStyle style;
+        style.lowDetail = low;
+        style.ghost = low;
+        InstanceBatch batch;
+        Pose pose;
+        for (int f : { 0, 120, 249 }) {
+            computePose(clip.skeleton, clip.motion.values.row(f).data(), pose);
+            builder.appendPose(pose, style, batch);
+        }
+        QVERIFY(batch.indices.size() > 300);
+        const auto vertex = [&](std::uint32_t i) {
+            const float* v = &batch.vertices[i * InstanceBatch::kVertexStride];
+            return std::pair(QVector3D(v[0], v[1], v[2]), QVector3D(v[3], v[4], v[5]));
+        };
+        int inward = 0, counted = 0;
+        for (std::size_t t = 0; t + 2 < batch.indices.size(); t += 3) {
+            const auto [a, na] = vertex(batch.indices[t]);
+            const auto [b, nb] = vertex(batch.indices[t + 1]);
+            const auto [c, nc] = vertex(batch.indices[t + 2]);
+            const QVector3D n = QVector3D::crossProduct(c - a, b - a);
+            if (n.length() < 1e-3f * (b - a).length() * (c - a).length())
+                continue; // the poles of a sphere: no area
+            ++counted;
+            inward += QVector3D::dotProduct(n, na + nb + nc) < 0;
+        }
+        QVERIFY(counted > 100);
+        QCOMPARE(inward, 0);
+    }
+}
+
+void GlTests::degenerateClips_data()
+{
+    addSurfaceRows();
+}
+
 void GlTests::degenerateClips()
 {
-    SkeletonView view;
+    QFETCH(int, kind);
+    SkeletonView view { SkeletonView::SurfaceKind(kind) };
     view.resize(320, 240);
     view.setClip(nullptr);
     view.show();

@@ -7,6 +7,7 @@
 #include "ui/models/keypose_document.h"
 #include "ui/models/ranking_model.h"
 #include "ui/views/ranking_view.h"
+#include "ui/views/skeleton_view.h"
 #include "ui_test_support.h"
 
 #ifdef KEYPOSE_HAVE_RENDER
@@ -17,7 +18,9 @@
 #include <QApplication>
 #include <QFile>
 #include <QImage>
+#include <QScreen>
 #include <QSignalSpy>
+#include <QWindow>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QUndoStack>
@@ -35,6 +38,7 @@ private slots:
     void brokenFileShowsParserMessageAndKeepsClip();
     void playbackFollowsWallClock();
     void exportsThumbnailsAndLists();
+    void viewTakesClicksAndKeepsShortcuts();
 
 private:
     // Opens `path` in `w` and waits for the analysis to land.
@@ -313,6 +317,64 @@ void TestMainWindow::exportsThumbnailsAndLists()
     QCOMPARE(QJsonDocument::fromJson(json.readAll()).object()["keyposes"].toArray().size(),
              int(keys.size()));
 #endif
+}
+
+
+// The 3-D view is a native child window (ui/views/skeleton_view.h): a click in it gives the
+// keyboard focus to the view, the window's shortcuts still work, and snapshot() (docs,
+// --screenshot) shows what the screen shows, the view included.
+void TestMainWindow::viewTakesClicksAndKeepsShortcuts()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    w.resize(1200, 800);
+    QSignalSpy drawn(&w, &MainWindow::firstFrameDrawn);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.activateWindow();
+    QVERIFY(openAndWait(w, copyClip(dir)));
+    QTRY_VERIFY_WITH_TIMEOUT(!drawn.isEmpty(), 10000);
+    auto* view = qobject_cast<SkeletonView*>(w.skeletonWidget());
+    QVERIFY(view);
+    if (QWindow* native = view->nativeWindow()) {
+        QTest::mouseClick(native, Qt::LeftButton, Qt::NoModifier, QPoint(40, 40));
+        QTRY_VERIFY(view->hasFocus());
+    }
+    w.seekFrame(0);
+    QVERIFY(!w.isPlaying());
+    QTest::keyClick(w.windowHandle(), Qt::Key_Right); // through the focus widget and shortcuts
+    QCOMPARE(w.currentFrame(), 1);
+    QTest::keyClick(w.windowHandle(), Qt::Key_End);
+    QCOMPARE(w.currentFrame(), w.clip()->motion.frameCount() - 1);
+
+    QTest::qWait(400); // the still frame
+    const QImage shot = w.snapshot().convertToFormat(QImage::Format_RGB32);
+    const QRect area(view->mapTo(&w, QPoint(0, 0)) * shot.devicePixelRatio(),
+        view->size() * shot.devicePixelRatio());
+    const QImage fromShot = shot.copy(area);
+    const QImage fromScreen = w.screen()
+                                  ->grabWindow(w.winId(), view->mapTo(&w, QPoint(0, 0)).x(),
+                                      view->mapTo(&w, QPoint(0, 0)).y(), view->width(),
+                                      view->height())
+                                  .toImage()
+                                  .convertToFormat(QImage::Format_RGB32)
+                                  .scaled(fromShot.size());
+    int differing = 0, distinct = 0;
+    QRgb first = fromShot.pixel(0, 0);
+    for (int y = 0; y < fromShot.height(); y += 2)
+        for (int x = 0; x < fromShot.width(); x += 2) {
+            const QRgb a = fromShot.pixel(x, y), b = fromScreen.pixel(x, y);
+            differing += std::abs(qGray(a) - qGray(b)) > 24;
+            distinct += a != first;
+        }
+    const int samples = (fromShot.height() / 2) * (fromShot.width() / 2);
+    QVERIFY2(distinct > samples / 50, "the snapshot's 3-D view area is blank");
+    QVERIFY2(differing < samples / 200,
+        qPrintable(QStringLiteral("snapshot vs screen: %1 of %2 samples differ")
+                .arg(differing)
+                .arg(samples)));
 }
 
 int main(int argc, char** argv)

@@ -351,6 +351,12 @@ SkeletonView::SurfaceKind SkeletonView::surfaceKind() const
     return m_impl->kind;
 }
 
+QWindow* SkeletonView::nativeWindow() const
+{
+    return m_impl->kind == SurfaceKind::Window ? static_cast<ViewGlWindow*>(m_impl->surface)
+                                               : nullptr;
+}
+
 void SkeletonView::setClip(const Clip* clip)
 {
     Impl& d = *m_impl;

@@ -17,6 +17,7 @@
 #include <vector>
 
 class QOpenGLContext;
+class QWindow;
 
 namespace keypose::ui {
 
@@ -41,6 +42,7 @@ public:
     bool followRoot() const;
     int frame() const;
     SurfaceKind surfaceKind() const;
+    QWindow* nativeWindow() const; // the QOpenGLWindow of a Window surface, else nullptr
 
     // The current picture as the view shows it at rest (antialiased), drawn offscreen at the
     // view's size in device pixels. Null before the view has a GL context (never shown).
