@@ -1128,6 +1128,13 @@ QStringList MainWindow::exportKeyposes(const ExportSettings& settings)
         options.transparent = settings.transparent;
         options.background = settings.background;
         options.sideView = settings.sideView;
+#ifdef KEYPOSE_HAVE_RENDER
+        if (!settings.sideView && m_skeletonView) {
+            const QMatrix4x4 view = m_skeletonView->viewMatrix();
+            std::copy(view.constData(), view.constData() + 16, options.viewMatrix);
+            options.fovYDegrees = m_skeletonView->fovYDegrees();
+        }
+#endif
         written += exportThumbnails(*m_clip, frames, settings.dir, options, settings.sheet);
     }
 #else
@@ -1162,7 +1169,7 @@ void MainWindow::showExportDialog()
                           ? QDir::homePath() + "/keyposes"
                           : QFileInfo(m_clipPath).absolutePath() + "/" +
                                 QFileInfo(m_clipPath).completeBaseName() + "_keyposes";
-    ExportDialog dialog(initial, int(m_document->keyposes().size()), false, this);
+    ExportDialog dialog(initial, int(m_document->keyposes().size()), m_skeletonView != nullptr, this);
     if (dialog.exec() != QDialog::Accepted)
         return;
     m_exportSettings = dialog.settings();

@@ -5,6 +5,7 @@
 #include "core/model/demo_clip.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "core/kinematics/forward_kinematics.h"
+#include "ui/render/camera.h"
 #include "ui/render/gl_format.h"
 #include "ui/render/skeleton_mesh.h"
 #include "ui/views/keypose_strip.h"
@@ -109,6 +110,7 @@ class GlTests : public QObject {
 private slots:
     void renderMatchesReference();
     void exportWritesPngs();
+    void viewCameraThumbnailsFrameEachPose();
     void viewDrawsAndInteracts_data();
     void viewDrawsAndInteracts();
     void surfaceShowsTheGrabbedPicture_data();
@@ -185,6 +187,65 @@ void GlTests::exportWritesPngs()
         QDir().mkpath(keep);
         for (const QString& f : files)
             QFile::copy(f, keep + "/" + QFileInfo(f).fileName());
+    }
+}
+
+// "Same camera as the 3-D view": the view's direction and field of view, aimed at each pose.
+// From the front and from above the same frame looks different, and a pose far along the walk
+// is as centred and as large as one near the start.
+void GlTests::viewCameraThumbnailsFrameEachPose()
+{
+    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    const Clip clip = loadClip(path.toStdString());
+    ThumbnailRenderer renderer;
+    const auto render = [&](float yaw, float pitch, int frame) {
+        OrbitCamera camera;
+        camera.yawDegrees = yaw;
+        camera.pitchDegrees = pitch;
+        camera.fovYDegrees = 35.f;
+        camera.target = QVector3D(0, 0, 0); // wherever the user left it: not used for aiming
+        camera.distance = 5.f;
+        ThumbnailOptions options;
+        options.size = QSize(200, 160);
+        options.sideView = false;
+        const QMatrix4x4 view = camera.viewMatrix();
+        std::copy(view.constData(), view.constData() + 16, options.viewMatrix);
+        options.fovYDegrees = camera.fovYDegrees;
+        return renderer.render(clip, frame, options);
+    };
+    // The bounding box of the pixels that are not the background (top-left corner colour).
+    const auto drawn = [](const QImage& image) {
+        const QRgb bg = image.pixel(0, 0);
+        QRect box;
+        for (int y = 0; y < image.height(); ++y)
+            for (int x = 0; x < image.width(); ++x) {
+                const QRgb p = image.pixel(x, y);
+                if (std::abs(qGray(p) - qGray(bg)) > 40)
+                    box |= QRect(x, y, 1, 1);
+            }
+        return box;
+    };
+    const QImage front = render(0.f, 10.f, 30);
+    const QImage above = render(0.f, 70.f, 30);
+    QVERIFY(compare(front, above).fractionDiffering > 0.02);
+    for (const int frame : { 30, 290 }) {
+        const QImage image = render(35.f, 15.f, frame);
+        if (qEnvironmentVariableIsSet("KEYPOSE_KEEP_RENDERS"))
+            image.save(qEnvironmentVariable("KEYPOSE_KEEP_RENDERS")
+                + QStringLiteral("/view_camera_%1.png").arg(frame));
+        const QRect box = drawn(image);
+        QVERIFY2(!box.isEmpty(), qPrintable(QStringLiteral("frame %1 blank").arg(frame)));
+        const QPointF offset = QPointF(box.center()) - QPointF(image.rect().center());
+        QVERIFY2(std::abs(offset.x()) < 0.2 * image.width()
+                && std::abs(offset.y()) < 0.25 * image.height(),
+            qPrintable(QStringLiteral("frame %1: pose at %2,%3 %4x%5")
+                    .arg(frame)
+                    .arg(box.x())
+                    .arg(box.y())
+                    .arg(box.width())
+                    .arg(box.height())));
+        QVERIFY2(box.height() > 0.4 * image.height(),
+            qPrintable(QStringLiteral("frame %1: pose %2 px high").arg(frame).arg(box.height())));
     }
 }
 

@@ -305,6 +305,27 @@ void TestMainWindow::exportsThumbnailsAndLists()
     for (size_t i = 1; i < images.size(); ++i)
         QVERIFY2(images[i] != images[i - 1], "two keypose thumbnails are identical");
 
+    // Same camera as the 3-D view: other pictures of the same poses, none blank.
+    ExportSettings same = settings;
+    same.dir = dir.filePath(QStringLiteral("export-view"));
+    same.sideView = false;
+    same.sheet = false;
+    same.json = same.csv = false;
+    const QStringList viewFiles = w.exportKeyposes(same);
+    QCOMPARE(viewFiles.size(), int(keys.size()));
+    for (int i = 0; i < viewFiles.size(); ++i) {
+        const QImage image(viewFiles[i]);
+        QCOMPARE(image.size(), QSize(200, 160));
+        QCOMPARE(QFileInfo(viewFiles[i]).fileName(), QFileInfo(pngs[i]).fileName());
+        QVERIFY2(image != images[size_t(i)], "the view camera gave the side view's picture");
+        const QRgb bg = image.pixel(0, 0);
+        int differing = 0;
+        for (int y = 0; y < image.height(); y += 2)
+            for (int x = 0; x < image.width(); x += 2)
+                differing += image.pixel(x, y) != bg;
+        QVERIFY2(differing > 200, qPrintable(viewFiles[i]));
+    }
+
     // The lists: one CSV line per keypose plus the header, JSON with as many entries.
     const QString base = dir.filePath(QStringLiteral("export/07_01_keyposes"));
     QFile csv(base + QStringLiteral(".csv"));

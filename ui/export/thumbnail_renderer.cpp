@@ -156,11 +156,17 @@ QImage ThumbnailRenderer::render(const Clip& clip, int frame, const ThumbnailOpt
             = r / std::tan(qDegreesToRadians(camera.fovYDegrees) * 0.5f) + float(0.5 * sz.norm());
         view = camera.viewMatrix();
     } else {
-        view = QMatrix4x4(options.viewMatrix).transposed(); // QMatrix4x4 takes row-major
-        camera.fovYDegrees = options.fovYDegrees;
-        camera.distance = (view.inverted().map(QVector3D())
-            - QVector3D(float(c.x()), float(c.y()), float(c.z())))
-                              .length();
+        // The 3-D view's camera: its viewing direction and field of view, aimed at this pose
+        // and fitted to its box, so every keypose of a clip that travels stays in the frame
+        // (the view's own target and zoom follow wherever the user left them).
+        const QMatrix4x4 given = QMatrix4x4(options.viewMatrix).transposed(); // row-major ctor
+        QVector3D dir = given.inverted().mapVector(QVector3D(0.f, 0.f, -1.f));
+        if (dir.lengthSquared() < 1e-12f || !std::isfinite(dir.lengthSquared()))
+            dir = QVector3D(0.f, -0.2f, -1.f);
+        camera.fovYDegrees = std::clamp(options.fovYDegrees, 5.f, 120.f);
+        camera.lookAlong(QVector3D(float(c.x()), float(c.y()), float(c.z())), dir,
+            float(0.5 * box.diagonal().norm()) * 1.05f, aspect);
+        view = camera.viewMatrix();
     }
     const float radius
         = float(std::max(0.5 * d.metrics.bounds.diagonal().norm(), d.metrics.height));

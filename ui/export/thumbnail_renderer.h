@@ -19,7 +19,8 @@ struct ThumbnailOptions {
     bool transparent = false;
     QColor background{245, 245, 242};
     // Automatic side view (camera perpendicular to the clip's main travel direction, fitted to
-    // the pose); otherwise `viewMatrix`/`fovY` of the 3-D view are used.
+    // the pose); otherwise the viewing direction of `viewMatrix` and `fovYDegrees` (the 3-D
+    // view's camera), aimed at and fitted to each pose.
     bool sideView = true;
     float viewMatrix[16] = {};  // column-major, used when !sideView
     float fovYDegrees = 40.f;
