@@ -18,6 +18,9 @@ if(KEYPOSE_GUI)
   target_link_libraries(keypose_bench_playback PRIVATE keypose_render)
   target_compile_definitions(keypose_bench_playback PRIVATE
     KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+  # Qt's floor: a GL surface that only clears, composed widget vs native window.
+  add_executable(keypose_bench_surface bench_surface.cpp)
+  target_link_libraries(keypose_bench_surface PRIVATE keypose_render)
 endif()
 
 # The window: launch to first frame, toggle-to-repaint (an executable, run under Xvfb; owner: window).
