@@ -342,8 +342,11 @@ void GlTests::surfaceShowsTheGrabbedPicture()
     top.show();
     QVERIFY(QTest::qWaitForWindowExposed(&top));
     // The fast frame, then the antialiased still frame 150 ms later.
-    QTRY_VERIFY_WITH_TIMEOUT(drawn.count() >= 2, 5000);
-    QTest::qWait(300);
+    QTRY_VERIFY_WITH_TIMEOUT(drawn.count() >= 2, 20000);
+    for (int quiet = 0, seen = -1; quiet < 20 && seen != drawn.count(); ++quiet) {
+        seen = drawn.count();
+        QTest::qWait(300); // until no frame came for 300 ms: the view rests
+    }
     const QImage grabbed = view->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
     QCOMPARE(grabbed.size(), view->size() * view->devicePixelRatioF());
     QVERIFY(variance(grabbed) > 20.0);

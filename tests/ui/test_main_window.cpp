@@ -367,10 +367,16 @@ void TestMainWindow::viewTakesClicksAndKeepsShortcuts()
     QVERIFY(!w.isPlaying());
     QTest::keyClick(w.windowHandle(), Qt::Key_Right); // through the focus widget and shortcuts
     QCOMPARE(w.currentFrame(), 1);
+    QSignalSpy viewDrawn(view, &SkeletonView::frameDrawn);
     QTest::keyClick(w.windowHandle(), Qt::Key_End);
     QCOMPARE(w.currentFrame(), w.clip()->motion.frameCount() - 1);
-
-    QTest::qWait(400); // the still frame
+    // The fast frame, then the antialiased still frame once the view rests (what
+    // snapshot() draws); slow under the sanitizers.
+    QTRY_VERIFY_WITH_TIMEOUT(viewDrawn.count() >= 2, 20000);
+    for (int quiet = 0, seen = -1; quiet < 20 && seen != viewDrawn.count(); ++quiet) {
+        seen = viewDrawn.count();
+        QTest::qWait(300); // until no frame came for 300 ms: the view rests
+    }
     const QImage shot = w.snapshot().convertToFormat(QImage::Format_RGB32);
     const QRect area(view->mapTo(&w, QPoint(0, 0)) * shot.devicePixelRatio(),
         view->size() * shot.devicePixelRatio());
