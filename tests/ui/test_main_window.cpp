@@ -350,7 +350,9 @@ void TestMainWindow::viewTakesClicksAndKeepsShortcuts()
     QTemporaryDir dir;
     MainWindow w;
     w.setInteractive(false);
-    w.resize(1200, 800);
+    // On the screen as a whole (QT_SCALE_FACTOR=2 halves the screen): the off-screen part of a
+    // window reads back black.
+    w.resize(QSize(1200, 800).boundedTo(w.screen()->availableGeometry().size() * 0.95));
     QSignalSpy drawn(&w, &MainWindow::firstFrameDrawn);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -388,6 +390,10 @@ void TestMainWindow::viewTakesClicksAndKeepsShortcuts()
                                   .toImage()
                                   .convertToFormat(QImage::Format_RGB32)
                                   .scaled(fromShot.size());
+    if (qEnvironmentVariableIsSet("KEYPOSE_KEEP_RENDERS")) {
+        fromShot.save(qEnvironmentVariable("KEYPOSE_KEEP_RENDERS") + "/view_snapshot.png");
+        fromScreen.save(qEnvironmentVariable("KEYPOSE_KEEP_RENDERS") + "/view_screen.png");
+    }
     int differing = 0, distinct = 0;
     QRgb first = fromShot.pixel(0, 0);
     for (int y = 0; y < fromShot.height(); y += 2)
