@@ -155,7 +155,7 @@ struct SkeletonView::Impl {
     GlSurface* surface = nullptr; // a child of the view (or of its window container)
 
     // Speed under a software rasteriser (Mesa llvmpipe at 1600x1000, see docs/rendering.md):
-    // (1) progressive antialiasing: the widget itself has no multisampling; frames drawn while
+    // (1) progressive antialiasing: the surface itself has no multisampling; frames drawn while
     // something changes go straight into its framebuffer, and once the picture has been still
     // for kRestMs one more frame is drawn into a multisampled FBO and resolved into it.
     // (2) layer cache: grid and ghosts only change with the camera, the size, the theme or the
@@ -171,7 +171,7 @@ struct SkeletonView::Impl {
     bool lastWasStill = false;
     QTimer restTimer;
     std::unique_ptr<QOpenGLFramebufferObject> layer; // grid + ghosts, colour + depth
-    std::unique_ptr<QOpenGLFramebufferObject> msaa; // the still frame, resolved into the widget
+    std::unique_ptr<QOpenGLFramebufferObject> msaa; // the still frame, resolved into the target
     // What the layer shows; it is valid while this matches the frame being drawn.
     struct LayerKey {
         QMatrix4x4 view, projection;
@@ -189,10 +189,10 @@ struct SkeletonView::Impl {
     };
     LayerKey layerKey, previousKey;
     bool layerValid = false;
-    // The widget's framebuffer is kept between frames (PartialUpdate). While it holds the
-    // layer plus the live pose inside `liveRect` (GL pixels), the next cached frame restores
-    // only that rectangle from the layer instead of copying the whole picture: on llvmpipe a
-    // full-screen copy is a full-screen shader pass.
+    // A QOpenGLWidget surface keeps its framebuffer between frames (PartialUpdate; paintScene's
+    // `preserved`). While it holds the layer plus the live pose inside `liveRect` (GL pixels),
+    // the next cached frame restores only that rectangle from the layer instead of copying the
+    // whole picture. The native window's back buffer is undefined after a swap: full copy.
     bool holdsLayer = false;
     GLuint heldTarget = 0;
     QRect liveRect;
