@@ -18,6 +18,7 @@
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace keypose::ui {
 
@@ -32,14 +33,49 @@ public:
     virtual QOpenGLContext* context() const = 0;
 };
 
+// What QOpenGLWidget and QOpenGLWindow (Base) do alike: their GL callbacks go to the view.
+template <class Base>
+class GlSurfaceOf : public Base, public GlSurface {
+public:
+    template <class... Args>
+    explicit GlSurfaceOf(SkeletonView* view, Args&&... args)
+        : Base(std::forward<Args>(args)...)
+        , m_view(view)
+    {
+    }
+    void requestPaint() override { Base::update(); }
+    bool makeCurrent() override
+    {
+        if (!Base::context())
+            return false;
+        Base::makeCurrent();
+        return true;
+    }
+    void doneCurrent() override { Base::doneCurrent(); }
+    QOpenGLContext* context() const override { return Base::context(); }
+
+protected:
+    // Whether the framebuffer still holds the previous frame when paintGL() starts.
+    virtual bool preservesContents() const = 0;
+    void initializeGL() override { m_view->initializeScene(Base::context()); }
+    void resizeGL(int, int) override { m_view->resizeScene(); }
+    void paintGL() override
+    {
+        const qreal dpr = Base::devicePixelRatio();
+        m_view->paintScene(Base::defaultFramebufferObject(),
+            QSize(qRound(Base::width() * dpr), qRound(Base::height() * dpr)),
+            preservesContents());
+    }
+    SkeletonView* m_view;
+};
+
 // A QOpenGLWidget: Qt draws it into a texture and composes the whole top-level window with it
 // on every frame. Its framebuffer keeps the last picture (PartialUpdate), so a playback frame
 // restores only the previous pose's rectangle. Mouse events it ignores reach the view.
-class ViewGlWidget final : public QOpenGLWidget, public GlSurface {
+class ViewGlWidget final : public GlSurfaceOf<QOpenGLWidget> {
 public:
     ViewGlWidget(SkeletonView* view, bool partialUpdate)
-        : QOpenGLWidget(view)
-        , m_view(view)
+        : GlSurfaceOf(view, view)
     {
         QSurfaceFormat f = format();
         f.setSamples(0); // progressive AA: only the still frame is multisampled (Impl)
@@ -49,30 +85,12 @@ public:
         setFocusPolicy(Qt::NoFocus);
     }
     QWidget* widget() override { return this; }
-    void requestPaint() override { QOpenGLWidget::update(); }
-    bool makeCurrent() override
-    {
-        if (!QOpenGLWidget::context())
-            return false;
-        QOpenGLWidget::makeCurrent();
-        return true;
-    }
-    void doneCurrent() override { QOpenGLWidget::doneCurrent(); }
-    QOpenGLContext* context() const override { return QOpenGLWidget::context(); }
 
 protected:
-    void initializeGL() override { m_view->initializeScene(QOpenGLWidget::context()); }
-    void resizeGL(int, int) override { m_view->resizeScene(); }
-    void paintGL() override
+    bool preservesContents() const override
     {
-        const qreal dpr = devicePixelRatioF();
-        m_view->paintScene(defaultFramebufferObject(),
-            QSize(qRound(width() * dpr), qRound(height() * dpr)),
-            updateBehavior() == QOpenGLWidget::PartialUpdate);
+        return updateBehavior() == QOpenGLWidget::PartialUpdate;
     }
-
-private:
-    SkeletonView* m_view;
 };
 
 // A QOpenGLWindow in QWidget::createWindowContainer: a native child window that swaps its own
@@ -80,11 +98,10 @@ private:
 // 1600x1000 that composition alone costs ~10 ms, docs/rendering.md). After a swap its back
 // buffer is undefined (NoPartialUpdate): each playback frame copies the whole cached layer.
 // Input goes to the window; it is handed on to the view, which keeps the keyboard focus.
-class ViewGlWindow final : public QOpenGLWindow, public GlSurface {
+class ViewGlWindow final : public GlSurfaceOf<QOpenGLWindow> {
 public:
     explicit ViewGlWindow(SkeletonView* view)
-        : QOpenGLWindow(QOpenGLWindow::NoPartialUpdate)
-        , m_view(view)
+        : GlSurfaceOf(view, QOpenGLWindow::NoPartialUpdate)
     {
         QSurfaceFormat f = QSurfaceFormat::defaultFormat();
         f.setSamples(0);
@@ -95,26 +112,9 @@ public:
         m_container->setMinimumSize(1, 1);
     }
     QWidget* widget() override { return m_container; }
-    void requestPaint() override { QOpenGLWindow::update(); }
-    bool makeCurrent() override
-    {
-        if (!QOpenGLWindow::context())
-            return false;
-        QOpenGLWindow::makeCurrent();
-        return true;
-    }
-    void doneCurrent() override { QOpenGLWindow::doneCurrent(); }
-    QOpenGLContext* context() const override { return QOpenGLWindow::context(); }
 
 protected:
-    void initializeGL() override { m_view->initializeScene(QOpenGLWindow::context()); }
-    void resizeGL(int, int) override { m_view->resizeScene(); }
-    void paintGL() override
-    {
-        const qreal dpr = devicePixelRatio();
-        m_view->paintScene(defaultFramebufferObject(),
-            QSize(qRound(width() * dpr), qRound(height() * dpr)), false);
-    }
+    bool preservesContents() const override { return false; }
     void mousePressEvent(QMouseEvent* e) override
     {
         m_view->setFocus(Qt::MouseFocusReason);
@@ -130,7 +130,6 @@ protected:
 private:
     // The container fills the view, so window and view coordinates are the same.
     void forward(QEvent* e) { QCoreApplication::sendEvent(m_view, e); }
-    SkeletonView* m_view;
     QWidget* m_container = nullptr;
 };
 

@@ -21,6 +21,9 @@ class QWindow;
 
 namespace keypose::ui {
 
+template <class Base>
+class GlSurfaceOf;
+
 class SkeletonView : public QWidget {
     Q_OBJECT
 public:
@@ -69,8 +72,8 @@ protected:
     void mouseDoubleClickEvent(QMouseEvent* event) override;  // frame the whole motion
 
 private:
-    friend class ViewGlWidget;
-    friend class ViewGlWindow;
+    template <class Base>
+    friend class GlSurfaceOf; // the GL surfaces (skeleton_view.cpp) call the three below
     // Called by the surface with its context current.
     void initializeScene(QOpenGLContext* context);
     void resizeScene();
