@@ -267,13 +267,16 @@ void SkeletonRenderer::draw(
         }
         // Depth first, then colour where the depth matches: each ghost shows only its front
         // surface once (no darker overlaps at the joints), and the live pose is never hidden.
-        // Back faces culled: only the front surface shows anyway, and a clip that stays in
-        // place stacks every ghost on the same pixels (13_10: 26 deep), where rasterising the
-        // far sides cost llvmpipe as much as the near ones. Every mesh winds its outside
-        // clockwise (spheres as built, bones through their mirrored (u, dir, w) frame).
-        gl->glEnable(GL_CULL_FACE);
-        gl->glFrontFace(GL_CW);
-        gl->glCullFace(GL_BACK);
+        // cullGhostBackFaces: a clip that stays in place stacks every ghost on the same pixels
+        // (13_10: 26 deep), where rasterising the far sides cost llvmpipe as much as the near
+        // ones (13-17 ms of a 25 ms frame). Every mesh winds its outside clockwise (spheres as
+        // built, bones through their mirrored (u, dir, w) frame). Bones are open tubes: culled,
+        // their ends show what is behind instead of the inside.
+        if (params.cullGhostBackFaces) {
+            gl->glEnable(GL_CULL_FACE);
+            gl->glFrontFace(GL_CW);
+            gl->glCullFace(GL_BACK);
+        }
         gl->glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
         d.ghosts.draw(gl);
         gl->glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);

@@ -37,6 +37,10 @@ struct DrawParams {
     // Which layers to draw (DrawPart bits). The 3-D view caches grid + ghosts in a texture and
     // draws only shadows + live skeleton per playback frame; everyone else draws everything.
     unsigned parts = ~0u;
+    // Ghosts without their back faces: about half the fragments (see the renderer), but a
+    // ghost bone's open end then shows what is behind it. For frames drawn while something
+    // changes; the still picture keeps them.
+    bool cullGhostBackFaces = false;
 };
 
 enum DrawPart : unsigned {

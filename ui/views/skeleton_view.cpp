@@ -74,11 +74,11 @@ protected:
 // restores only the previous pose's rectangle. Mouse events it ignores reach the view.
 class ViewGlWidget final : public GlSurfaceOf<QOpenGLWidget> {
 public:
-    ViewGlWidget(SkeletonView* view, bool partialUpdate)
+    ViewGlWidget(SkeletonView* view, int samples, bool partialUpdate)
         : GlSurfaceOf(view, view)
     {
         QSurfaceFormat f = format();
-        f.setSamples(0); // progressive AA: only the still frame is multisampled (Impl)
+        f.setSamples(samples);
         setFormat(f);
         if (partialUpdate)
             setUpdateBehavior(QOpenGLWidget::PartialUpdate);
@@ -100,11 +100,11 @@ protected:
 // Input goes to the window; it is handed on to the view, which keeps the keyboard focus.
 class ViewGlWindow final : public GlSurfaceOf<QOpenGLWindow> {
 public:
-    explicit ViewGlWindow(SkeletonView* view)
+    ViewGlWindow(SkeletonView* view, int samples)
         : GlSurfaceOf(view, QOpenGLWindow::NoPartialUpdate)
     {
         QSurfaceFormat f = QSurfaceFormat::defaultFormat();
-        f.setSamples(0);
+        f.setSamples(samples);
         setFormat(f);
         setFlag(Qt::WindowDoesNotAcceptFocus);
         m_container = QWidget::createWindowContainer(this, view);
@@ -302,12 +302,14 @@ SkeletonView::SkeletonView(SurfaceKind kind, QWidget* parent)
     d.stillSamples = viewSampleCount();
     if (!d.progressive && d.stillSamples > 0)
         d.cacheEnabled = false; // every frame is drawn multisampled, straight from the scene
-    if (kind == SurfaceKind::Widget) {
-        auto* w = new ViewGlWidget(this, d.progressive && d.cacheEnabled && d.partialRestore);
-        d.surface = w;
-    } else {
-        d.surface = new ViewGlWindow(this);
-    }
+    // With progressive AA only the still frame is multisampled (its own FBO, Impl); without it
+    // every frame is, straight into a multisampled surface.
+    const int samples = d.progressive ? 0 : d.stillSamples;
+    if (kind == SurfaceKind::Widget)
+        d.surface = new ViewGlWidget(
+            this, samples, d.progressive && d.cacheEnabled && d.partialRestore);
+    else
+        d.surface = new ViewGlWindow(this, samples);
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(d.surface->widget());
@@ -614,6 +616,7 @@ void SkeletonView::paintScene(unsigned target, QSize size, bool preserved)
     }
     if (d.progressive)
         d.restTimer.start();
+    params.cullGhostBackFaces = d.progressive; // a fast frame: the still one comes at rest
 
     Impl::LayerKey key;
     key.view = params.view;
