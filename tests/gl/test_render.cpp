@@ -10,6 +10,7 @@
 #include "ui/render/skeleton_mesh.h"
 #include "ui/views/keypose_strip.h"
 #include "ui/views/skeleton_view.h"
+#include "tests/qt_test_support.h"
 
 #ifdef KEYPOSE_HAVE_THUMBNAILS_CMD
 #include "app/thumbnails_command.h"
@@ -31,26 +32,6 @@ using namespace keypose;
 using namespace keypose::ui;
 
 namespace {
-
-QString mocapDir()
-{
-    const QByteArray env = qgetenv("KEYPOSE_MOCAP_DIR");
-    return env.isEmpty() ? QString::fromUtf8(KEYPOSE_DEFAULT_MOCAP_DIR) : QString::fromUtf8(env);
-}
-
-bool inCi()
-{
-    return qgetenv("CI") == "true";
-}
-
-// Skips locally and fails under CI=true when the shared clips are missing.
-#define REQUIRE_MOCAP(relative, var)                                                               \
-    const QString var = mocapDir() + QStringLiteral("/") + QStringLiteral(relative);               \
-    if (!QFileInfo::exists(var)) {                                                                 \
-        if (inCi())                                                                                \
-            QFAIL(qPrintable(QStringLiteral("missing real clip ") + var));                         \
-        QSKIP(qPrintable(QStringLiteral("missing real clip ") + var));                             \
-    }
 
 double variance(const QImage& image)
 {
@@ -125,7 +106,7 @@ private slots:
 
 void GlTests::renderMatchesReference()
 {
-    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
     const Clip clip = loadClip(path.toStdString());
     ThumbnailRenderer renderer;
     ThumbnailOptions options;
@@ -156,7 +137,7 @@ void GlTests::renderMatchesReference()
 
 void GlTests::exportWritesPngs()
 {
-    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
     const Clip clip = loadClip(path.toStdString());
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
@@ -195,7 +176,7 @@ void GlTests::exportWritesPngs()
 // is as centred and as large as one near the start.
 void GlTests::viewCameraThumbnailsFrameEachPose()
 {
-    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
     const Clip clip = loadClip(path.toStdString());
     ThumbnailRenderer renderer;
     const auto render = [&](float yaw, float pitch, int frame) {
@@ -265,7 +246,7 @@ void GlTests::viewDrawsAndInteracts_data()
 void GlTests::viewDrawsAndInteracts()
 {
     QFETCH(int, kind);
-    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
     const Clip clip = loadClip(path.toStdString());
     SkeletonView view { SkeletonView::SurfaceKind(kind) };
     QCOMPARE(int(view.surfaceKind()), kind);
@@ -327,7 +308,7 @@ void GlTests::surfaceShowsTheGrabbedPicture_data()
 void GlTests::surfaceShowsTheGrabbedPicture()
 {
     QFETCH(int, kind);
-    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
     const Clip clip = loadClip(path.toStdString());
     QWidget top;
     auto* layout = new QVBoxLayout(&top);
@@ -343,10 +324,7 @@ void GlTests::surfaceShowsTheGrabbedPicture()
     QVERIFY(QTest::qWaitForWindowExposed(&top));
     // The fast frame, then the antialiased still frame 150 ms later.
     QTRY_VERIFY_WITH_TIMEOUT(drawn.count() >= 2, 20000);
-    for (int quiet = 0, seen = -1; quiet < 20 && seen != drawn.count(); ++quiet) {
-        seen = drawn.count();
-        QTest::qWait(300); // until no frame came for 300 ms: the view rests
-    }
+    keypose::test::waitUntilViewRests(drawn);
     const QImage grabbed = view->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
     QCOMPARE(grabbed.size(), view->size() * view->devicePixelRatioF());
     QVERIFY(variance(grabbed) > 20.0);
@@ -410,7 +388,7 @@ void GlTests::nativeWindowHandsInputToTheView()
 // outside clockwise, i.e. (c - a) x (b - a) agrees with the outward vertex normals.
 void GlTests::meshesWindOutsideClockwise()
 {
-    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
     const Clip clip = loadClip(path.toStdString());
     const SceneMetrics metrics = measureClip(clip);
     const SkeletonMeshBuilder builder(clip.skeleton, metrics);
@@ -511,7 +489,7 @@ void GlTests::stripRendersThumbnails()
 void GlTests::thumbnailsCommand()
 {
 #ifdef KEYPOSE_HAVE_THUMBNAILS_CMD
-    REQUIRE_MOCAP("bvh/07_01.bvh", path);
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
     QTemporaryDir dir;
     const int rc = runThumbnailsCommand(
         path.toStdString(), dir.path().toStdString(), 128, 128, true, LoadOptions {}, Params {});

@@ -8,7 +8,7 @@
 #include "ui/models/ranking_model.h"
 #include "ui/views/ranking_view.h"
 #include "ui/views/skeleton_view.h"
-#include "ui_test_support.h"
+#include "tests/qt_test_support.h"
 
 #ifdef KEYPOSE_HAVE_RENDER
 #include "ui/render/gl_format.h"
@@ -375,10 +375,7 @@ void TestMainWindow::viewTakesClicksAndKeepsShortcuts()
     // The fast frame, then the antialiased still frame once the view rests (what
     // snapshot() draws); slow under the sanitizers.
     QTRY_VERIFY_WITH_TIMEOUT(viewDrawn.count() >= 2, 20000);
-    for (int quiet = 0, seen = -1; quiet < 20 && seen != viewDrawn.count(); ++quiet) {
-        seen = viewDrawn.count();
-        QTest::qWait(300); // until no frame came for 300 ms: the view rests
-    }
+    keypose::test::waitUntilViewRests(viewDrawn);
     const QImage shot = w.snapshot().convertToFormat(QImage::Format_RGB32);
     const QRect area(view->mapTo(&w, QPoint(0, 0)) * shot.devicePixelRatio(),
         view->size() * shot.devicePixelRatio());

@@ -1,9 +1,11 @@
-// QtTest counterparts of tests/core/test_support.h: where the real clips are, and how to fail
-// (CI=true) or skip (locally) without them.
+// QtTest counterparts of tests/core/test_support.h, for tests/ui and tests/gl: where the real
+// clips are, how to fail (CI=true) or skip (locally) without them, and waiting for a 3-D view
+// to rest.
 #pragma once
 
 #include <QDir>
 #include <QFileInfo>
+#include <QSignalSpy>
 #include <QString>
 #include <QtTest>
 
@@ -16,6 +18,16 @@ inline QString mocapDir()
 }
 
 inline bool inCi() { return qgetenv("CI") == "true"; }
+
+// `frames` spies on SkeletonView::frameDrawn: returns once no frame came for 300 ms, i.e. the
+// view drew its antialiased still frame and rests (at most 20 rounds; slow under sanitizers).
+inline void waitUntilViewRests(const QSignalSpy& frames)
+{
+    for (int round = 0, seen = -1; round < 20 && seen != frames.count(); ++round) {
+        seen = frames.count();
+        QTest::qWait(300);
+    }
+}
 
 }  // namespace keypose::test
 
