@@ -107,6 +107,20 @@ private:
             "expected " + expected + ", found " + TextReader::quote(found));
     }
 
+    // The next token is `word` followed by ':', written as one token ("Frames:") or as two
+    // ("Frames" ":"); `label` names it in the message, `expected` says what was expected.
+    void expectLabel(std::string_view word, const char* label, const char* expected)
+    {
+        const std::string_view t = next();
+        if (iequals(t, word)) {
+            const std::string_view colon = next();
+            if (colon != ":")
+                failTok("':' after '" + std::string(label) + "'", colon);
+        } else if (!iequals(t, std::string(word) + ":")) {
+            failTok(expected, t);
+        }
+    }
+
     void skipBom()
     {
         // A UTF-8 byte-order mark is three bytes EF BB BF before the first token.
@@ -290,14 +304,7 @@ private:
                 failTok("'MOTION' after the hierarchy (only one ROOT is supported)", t);
             failTok("'MOTION' after the hierarchy", t);
         }
-        t = next();
-        if (iequals(t, "Frames")) {
-            t = next();
-            if (t != ":")
-                failTok("':' after 'Frames'", t);
-        } else if (!iequals(t, "Frames:")) {
-            failTok("'Frames:' after MOTION", t);
-        }
+        expectLabel("Frames", "Frames", "'Frames:' after MOTION");
         t = next();
         std::int64_t declared = 0;
         if (!TextReader::toInt(t, declared) || declared < 0)
@@ -307,14 +314,7 @@ private:
         t = next();
         if (!iequals(t, "Frame"))
             failTok("'Frame Time:' after the frame count", t);
-        t = next();
-        if (iequals(t, "Time")) {
-            t = next();
-            if (t != ":")
-                failTok("':' after 'Frame Time'", t);
-        } else if (!iequals(t, "Time:")) {
-            failTok("'Frame Time:' after the frame count", t);
-        }
+        expectLabel("Time", "Frame Time", "'Frame Time:' after the frame count");
         t = next();
         double frameTime = 0.0;
         if (!TextReader::toDouble(t, frameTime) || !std::isfinite(frameTime) || frameTime <= 0.0)
