@@ -10,6 +10,7 @@ add_library(keypose_core STATIC
   formats/asf_amc.cpp
   formats/clip_loader.cpp
   kinematics/forward_kinematics.cpp
+  kinematics/pose_features.cpp
   keypose/params.cpp
   keypose/extractor.cpp
   keypose/edits.cpp

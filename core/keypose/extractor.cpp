@@ -32,33 +32,6 @@ std::string fmt(double v, int precision = 3)
     return s.str();
 }
 
-// Joints whose positions the method needs: the 16 principal joints, the pelvis, and their
-// ancestors (FK of a joint needs its parent chain). Fingers, eyes, thumbs are skipped.
-std::vector<bool> neededJoints(const Skeleton& skeleton, const RoleMap& roles)
-{
-    std::vector<bool> needed(skeleton.jointCount(), false);
-    auto mark = [&](int j) {
-        for (; j >= 0 && !needed[j]; j = skeleton.parents[j])
-            needed[j] = true;
-    };
-    for (int j : roles.joints)
-        mark(j);
-    mark(roles.pelvis);
-    return needed;
-}
-
-// Principal-joint positions of one frame in the pelvis frame: R_rootᵀ (p − root_pos) (Eq. 1).
-void localPositions(const Pose& pose, const RoleMap& roles, double scale, double* out48)
-{
-    const Eigen::Vector3d& root = pose.positions[roles.pelvis];
-    const Eigen::Matrix3d& rootRot = pose.rotations[roles.pelvis];
-    for (int r = 0; r < kRoleCount; ++r) {
-        const Eigen::Vector3d local = rootRot.transpose() * (pose.positions[roles.joints[r]] - root);
-        for (int a = 0; a < 3; ++a)
-            out48[3 * r + a] = local[a] * scale;
-    }
-}
-
 // Raw speed (no filter) of rows [first, first + count) of the principal-joint series, for the
 // lead-in test; its thresholds are multiples of the median, so the height scale is irrelevant.
 std::vector<double> rawSpeed(const Eigen::MatrixXd& series, int first, int count)
@@ -105,66 +78,6 @@ std::vector<int> offsetFrames(const std::vector<int>& samples, int offset)
 
 }  // namespace
 
-double restBodyHeight(const Skeleton& skeleton, const RoleMap& roles)
-{
-    // Feet to head top in the rest pose, Y up (the reference's rest_height): top = highest point
-    // of the head's subtree (its End Site, or the eyes' in the Daz layout), bottom = lowest point
-    // of the ankles' subtrees. A rest pose that is not upright (Bandai Namco bones lie along
-    // local X) falls back to the skeleton path length head top → pelvis → foot end.
-    const Pose rest = restPose(skeleton);
-    const int n = skeleton.jointCount();
-    auto subtree = [&](int root) {
-        std::vector<int> out;
-        for (int j = root; j < n; ++j) {
-            int a = j;
-            while (a >= 0 && a != root)
-                a = skeleton.parents[a];
-            if (a == root)
-                out.push_back(j);
-        }
-        return out;
-    };
-    const std::vector<int> top = subtree(roles.joints[static_cast<int>(Role::Head)]);
-    std::vector<int> low = subtree(roles.joints[static_cast<int>(Role::LAnkle)]);
-    const std::vector<int> lowR = subtree(roles.joints[static_cast<int>(Role::RAnkle)]);
-    low.insert(low.end(), lowR.begin(), lowR.end());
-
-    auto pathLength = [&](int j) {
-        double len = 0;
-        for (; j > 0; j = skeleton.parents[j])
-            len += skeleton.offsets[j].norm();
-        return len;
-    };
-    // Upright: the head's subtree reaches above the pelvis, and the feet below it, by at least
-    // half of the bone length in between. (The reference tests the rest pose's vertical extent
-    // against its widest one; Bandai Namco's rest pose passes that test lying along X and gives
-    // 6 cm for a 170 cm actor. Keyposes do not depend on the scale, speeds in heights/s do.)
-    const int pelvis = roles.pelvis;
-    const double pelvisY = rest.positions[pelvis].y();
-    double topY = -1e300, lowY = 1e300;
-    int topJoint = top.front(), lowJoint = low.front();
-    for (int j : top)
-        if (rest.positions[j].y() > topY) {
-            topY = rest.positions[j].y();
-            topJoint = j;
-        }
-    for (int j : low)
-        if (rest.positions[j].y() < lowY) {
-            lowY = rest.positions[j].y();
-            lowJoint = j;
-        }
-    const double upper = pathLength(topJoint) - pathLength(pelvis);
-    const double lower = pathLength(lowJoint) - pathLength(pelvis);
-    if (topY - pelvisY > 0.5 * upper && pelvisY - lowY > 0.5 * lower)
-        return topY - lowY;
-    double topLen = 0, lowLen = 0;
-    for (int j : top)
-        topLen = std::max(topLen, pathLength(j));
-    for (int j : low)
-        lowLen = std::max(lowLen, pathLength(j));
-    return topLen + lowLen - 2 * pathLength(roles.pelvis);
-}
-
 LeadTrim detectLeadTrim(const Eigen::MatrixXd& series)
 {
     constexpr int kWindow = 600;  // frames examined at each end
@@ -180,64 +93,15 @@ LeadTrim detectLeadTrim(const Eigen::MatrixXd& series)
     return trim;
 }
 
-Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int first, int last,
-                                     double height)
+Analysis analyze(const Clip& clip, const Params& paramsIn, const AnalyzeControl& control)
 {
-    const int n = last - first + 1;
-    Eigen::MatrixXd series(n, 3 * kRoleCount);
-    const std::vector<bool> needed = neededJoints(clip.skeleton, roles);
-    // FK only over the joints the method needs: a skeleton restricted to them keeps the
-    // parent-before-child order, so computePose runs unchanged on it.
-    // A leaf of the reduced skeleton (a toe, a finger, the head) needs its position only, which
-    // its own rotation does not change: its rotation channels are left out (exact, and a third
-    // fewer sin/cos). The pelvis keeps its rotation: positions are expressed in its frame.
-    std::vector<bool> hasNeededChild(clip.skeleton.jointCount(), false);
-    for (int j = 0; j < clip.skeleton.jointCount(); ++j)
-        if (needed[j] && clip.skeleton.parents[j] >= 0)
-            hasNeededChild[clip.skeleton.parents[j]] = true;
-    Skeleton reduced;
-    std::vector<int> newIndex(clip.skeleton.jointCount(), -1);
-    std::vector<int> columns;  // source column of each reduced channel
-    for (int j = 0; j < clip.skeleton.jointCount(); ++j) {
-        if (!needed[j])
-            continue;
-        const bool keepRotation = hasNeededChild[j] || j == roles.pelvis;
-        std::vector<Channel> channels;
-        for (size_t c = 0; c < clip.skeleton.channels[j].size(); ++c) {
-            const Channel ch = clip.skeleton.channels[j][c];
-            if (keepRotation || !isRotation(ch)) {
-                channels.push_back(ch);
-                columns.push_back(clip.skeleton.firstChannel[j] + static_cast<int>(c));
-            }
-        }
-        const int parent = clip.skeleton.parents[j] >= 0 ? newIndex[clip.skeleton.parents[j]] : -1;
-        newIndex[j] = reduced.addJoint(clip.skeleton.names[j], parent, clip.skeleton.offsets[j],
-                                       std::move(channels), clip.skeleton.endSite[j]);
-        reduced.axes.back() = clip.skeleton.axes[j];
-    }
-    RoleMap local = roles;
-    for (int& j : local.joints)
-        j = newIndex[j];
-    local.pelvis = newIndex[roles.pelvis];
-
-    const double scale = height > 0 ? 1.0 / height : 1.0;
-    Pose pose;
-    std::vector<float> row(columns.size());
-    double buffer[3 * kRoleCount];
-    for (int i = 0; i < n; ++i) {
-        const float* src = clip.motion.values.row(first + i).data();
-        for (size_t c = 0; c < columns.size(); ++c)
-            row[c] = src[columns[c]];
-        computePose(reduced, row.data(), pose);
-        localPositions(pose, local, scale, buffer);
-        for (int c = 0; c < 3 * kRoleCount; ++c)
-            series(i, c) = buffer[c];
-    }
-    return series;
-}
-
-Analysis analyze(const Clip& clip, const Params& paramsIn)
-{
+    // Checked between steps (and between filter blocks): a cancelled run stops within one block.
+    auto checkpoint = [&](double fraction, const char* step) {
+        if (control.cancel && control.cancel->load(std::memory_order_relaxed))
+            throw AnalysisCancelled();
+        if (control.progress)
+            control.progress(fraction, step);
+    };
     const auto t0 = Clock::now();
     paramsIn.validate();
     Analysis out;
@@ -261,6 +125,7 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
     if (!(out.bodyHeight > 0) || !std::isfinite(out.bodyHeight))
         throw AnalysisError(out.clip + ": the rest pose has no height (head not above the feet)");
 
+    checkpoint(0.0, "kinematics");
     // Step 1: principal joints in the pelvis frame / height (Eq. 1), for every frame of the file:
     // the lead-in test below reads the same series.
     auto t = Clock::now();
@@ -308,6 +173,7 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
         return out;
     }
 
+    checkpoint(0.15, "speed");
     // Steps 2–3: low-pass and speed (Eqs. 2–3) over the used frames, in place.
     t = Clock::now();
     auto usedRows = series.middleRows(out.firstFrame, used);
@@ -343,6 +209,7 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
     out.scales.resize(hz.size());
     bool warnedNyquist = false;
     for (size_t b0 = 0; b0 < hz.size(); b0 += kBlock) {
+        checkpoint(0.2 + 0.6 * double(b0) / double(hz.size()), "filter bank");
         const size_t nb = std::min(kBlock, hz.size() - b0);
         std::vector<double> cutoffs;
         std::vector<int> column(2 * nb, -1);  // bank column of F[V, f_i] / F[V, f_i/2], -1 = V
@@ -378,6 +245,7 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
     out.timings.filter = msSince(t);
 
     // Steps 6–7: chains down the scales and intensities U(c) = Σ_i u_i(chain_i(c)).
+    checkpoint(0.8, "correspondence");
     t = Clock::now();
     std::vector<int> previous = candidateSamples;
     std::vector<int> previousOwner(nc);
@@ -401,6 +269,7 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
     out.timings.matching = msSince(t);
 
     // Steps 8–9: Ward + Mojena; delete the cluster holding the lowest intensity.
+    checkpoint(0.95, "clustering");
     t = Clock::now();
     std::vector<double> intensity(nc);
     for (int c = 0; c < nc; ++c)
@@ -450,6 +319,7 @@ Analysis analyze(const Clip& clip, const Params& paramsIn)
             out.keyposes.push_back(c.frame);
     out.timings.clustering = msSince(t);
     out.timings.total = msSince(t0);
+    checkpoint(1.0, "done");
     return out;
 }
 

@@ -2,20 +2,33 @@
 #pragma once
 
 #include "core/keypose/analysis.h"
+#include "core/kinematics/pose_features.h"
 #include "core/model/clip.h"
+
+#include <atomic>
+#include <functional>
+#include <stdexcept>
 
 namespace keypose {
 
-// Throws AnalysisError (bad parameters, missing roles, clip too short).
-Analysis analyze(const Clip& clip, const Params& params = {});
+// Cooperative cancellation and progress for one analyze() call (the GUI's worker thread, the
+// library indexer). Both are optional; progress is called on the analysing thread with the
+// fraction done (0–1) and the step's name, and must be cheap.
+struct AnalyzeControl {
+    const std::atomic<bool>* cancel = nullptr;  // set from any thread; analyze() then throws
+    std::function<void(double fraction, const char* step)> progress;
+};
 
-// Step 1–3 pieces, exposed for tests and the GUI.
-// Principal-joint positions in the pelvis frame, frames [first, last] (N x 48), divided by
-// `height` when height > 0.
-Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int first, int last,
-                                     double height);
-// Body height from the rest pose (feet to head top), file units.
-double restBodyHeight(const Skeleton& skeleton, const RoleMap& roles);
+// Thrown by analyze() when its AnalyzeControl::cancel was set; carries no result.
+class AnalysisCancelled : public std::runtime_error {
+public:
+    AnalysisCancelled() : std::runtime_error("analysis cancelled") {}
+};
+
+// Throws AnalysisError (bad parameters, missing roles, clip too short) or AnalysisCancelled.
+Analysis analyze(const Clip& clip, const Params& params = {}, const AnalyzeControl& control = {});
+
+// Step 1 (principalJointSeries, restBodyHeight) lives in core/kinematics/pose_features.h.
 struct LeadTrim { int leadIn = 0; int leadOut = 0; };
 // Inserted rest pose at the start (and end) of CMU conversions: frames to exclude, from the
 // principal-joint series of the whole clip (any height scale).

@@ -1,0 +1,156 @@
+#include "core/kinematics/pose_features.h"
+
+#include "core/kinematics/forward_kinematics.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+
+namespace keypose {
+namespace {
+
+// Joints whose positions the method needs: the 16 principal joints, the pelvis, and their
+// ancestors (FK of a joint needs its parent chain). Fingers, eyes, thumbs are skipped.
+std::vector<bool> neededJoints(const Skeleton& skeleton, const RoleMap& roles)
+{
+    std::vector<bool> needed(skeleton.jointCount(), false);
+    auto mark = [&](int j) {
+        for (; j >= 0 && !needed[j]; j = skeleton.parents[j])
+            needed[j] = true;
+    };
+    for (int j : roles.joints)
+        mark(j);
+    mark(roles.pelvis);
+    return needed;
+}
+
+// Principal-joint positions of one frame in the pelvis frame: R_rootᵀ (p − root_pos) (Eq. 1).
+void localPositions(const Pose& pose, const RoleMap& roles, double scale, double* out48)
+{
+    const Eigen::Vector3d& root = pose.positions[roles.pelvis];
+    const Eigen::Matrix3d& rootRot = pose.rotations[roles.pelvis];
+    for (int r = 0; r < kRoleCount; ++r) {
+        const Eigen::Vector3d local = rootRot.transpose() * (pose.positions[roles.joints[r]] - root);
+        for (int a = 0; a < 3; ++a)
+            out48[3 * r + a] = local[a] * scale;
+    }
+}
+
+}  // namespace
+
+double restBodyHeight(const Skeleton& skeleton, const RoleMap& roles)
+{
+    // Feet to head top in the rest pose, Y up (the reference's rest_height): top = highest point
+    // of the head's subtree (its End Site, or the eyes' in the Daz layout), bottom = lowest point
+    // of the ankles' subtrees. A rest pose that is not upright (Bandai Namco bones lie along
+    // local X) falls back to the skeleton path length head top → pelvis → foot end.
+    const Pose rest = restPose(skeleton);
+    const int n = skeleton.jointCount();
+    auto subtree = [&](int root) {
+        std::vector<int> out;
+        for (int j = root; j < n; ++j) {
+            int a = j;
+            while (a >= 0 && a != root)
+                a = skeleton.parents[a];
+            if (a == root)
+                out.push_back(j);
+        }
+        return out;
+    };
+    const std::vector<int> top = subtree(roles.joints[static_cast<int>(Role::Head)]);
+    std::vector<int> low = subtree(roles.joints[static_cast<int>(Role::LAnkle)]);
+    const std::vector<int> lowR = subtree(roles.joints[static_cast<int>(Role::RAnkle)]);
+    low.insert(low.end(), lowR.begin(), lowR.end());
+
+    auto pathLength = [&](int j) {
+        double len = 0;
+        for (; j > 0; j = skeleton.parents[j])
+            len += skeleton.offsets[j].norm();
+        return len;
+    };
+    // Upright: the head's subtree reaches above the pelvis, and the feet below it, by at least
+    // half of the bone length in between. (The reference tests the rest pose's vertical extent
+    // against its widest one; Bandai Namco's rest pose passes that test lying along X and gives
+    // 6 cm for a 170 cm actor. Keyposes do not depend on the scale, speeds in heights/s do.)
+    const int pelvis = roles.pelvis;
+    const double pelvisY = rest.positions[pelvis].y();
+    double topY = -1e300, lowY = 1e300;
+    int topJoint = top.front(), lowJoint = low.front();
+    for (int j : top)
+        if (rest.positions[j].y() > topY) {
+            topY = rest.positions[j].y();
+            topJoint = j;
+        }
+    for (int j : low)
+        if (rest.positions[j].y() < lowY) {
+            lowY = rest.positions[j].y();
+            lowJoint = j;
+        }
+    const double upper = pathLength(topJoint) - pathLength(pelvis);
+    const double lower = pathLength(lowJoint) - pathLength(pelvis);
+    if (topY - pelvisY > 0.5 * upper && pelvisY - lowY > 0.5 * lower)
+        return topY - lowY;
+    double topLen = 0, lowLen = 0;
+    for (int j : top)
+        topLen = std::max(topLen, pathLength(j));
+    for (int j : low)
+        lowLen = std::max(lowLen, pathLength(j));
+    return topLen + lowLen - 2 * pathLength(roles.pelvis);
+}
+
+Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int first, int last,
+                                     double height)
+{
+    const int n = last - first + 1;
+    Eigen::MatrixXd series(n, 3 * kRoleCount);
+    const std::vector<bool> needed = neededJoints(clip.skeleton, roles);
+    // FK only over the joints the method needs: a skeleton restricted to them keeps the
+    // parent-before-child order, so computePose runs unchanged on it.
+    // A leaf of the reduced skeleton (a toe, a finger, the head) needs its position only, which
+    // its own rotation does not change: its rotation channels are left out (exact, and a third
+    // fewer sin/cos). The pelvis keeps its rotation: positions are expressed in its frame.
+    std::vector<bool> hasNeededChild(clip.skeleton.jointCount(), false);
+    for (int j = 0; j < clip.skeleton.jointCount(); ++j)
+        if (needed[j] && clip.skeleton.parents[j] >= 0)
+            hasNeededChild[clip.skeleton.parents[j]] = true;
+    Skeleton reduced;
+    std::vector<int> newIndex(clip.skeleton.jointCount(), -1);
+    std::vector<int> columns;  // source column of each reduced channel
+    for (int j = 0; j < clip.skeleton.jointCount(); ++j) {
+        if (!needed[j])
+            continue;
+        const bool keepRotation = hasNeededChild[j] || j == roles.pelvis;
+        std::vector<Channel> channels;
+        for (size_t c = 0; c < clip.skeleton.channels[j].size(); ++c) {
+            const Channel ch = clip.skeleton.channels[j][c];
+            if (keepRotation || !isRotation(ch)) {
+                channels.push_back(ch);
+                columns.push_back(clip.skeleton.firstChannel[j] + static_cast<int>(c));
+            }
+        }
+        const int parent = clip.skeleton.parents[j] >= 0 ? newIndex[clip.skeleton.parents[j]] : -1;
+        newIndex[j] = reduced.addJoint(clip.skeleton.names[j], parent, clip.skeleton.offsets[j],
+                                       std::move(channels), clip.skeleton.endSite[j]);
+        reduced.axes.back() = clip.skeleton.axes[j];
+    }
+    RoleMap local = roles;
+    for (int& j : local.joints)
+        j = newIndex[j];
+    local.pelvis = newIndex[roles.pelvis];
+
+    const double scale = height > 0 ? 1.0 / height : 1.0;
+    Pose pose;
+    std::vector<float> row(columns.size());
+    double buffer[3 * kRoleCount];
+    for (int i = 0; i < n; ++i) {
+        const float* src = clip.motion.values.row(first + i).data();
+        for (size_t c = 0; c < columns.size(); ++c)
+            row[c] = src[columns[c]];
+        computePose(reduced, row.data(), pose);
+        localPositions(pose, local, scale, buffer);
+        for (int c = 0; c < 3 * kRoleCount; ++c)
+            series(i, c) = buffer[c];
+    }
+    return series;
+}
+
+}  // namespace keypose
