@@ -13,6 +13,11 @@ add_library(keypose_core STATIC
   kinematics/pose_features.cpp
   keypose/params.cpp
   keypose/extractor.cpp
+  keypose/lead_trim.cpp
+  keypose/speed_stream.cpp
+  keypose/scale_levels.cpp
+  keypose/chains.cpp
+  keypose/selection.cpp
   keypose/edits.cpp
   io/analysis_json.cpp
   signal/hp_filter.cpp

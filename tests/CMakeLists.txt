@@ -16,6 +16,8 @@ add_executable(keypose_core_tests
   core/test_demo_clip.cpp
   core/test_roles.cpp
   core/test_extractor.cpp
+  core/test_steps.cpp
+  core/test_engine_edges.cpp
 )
 target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)
 target_compile_definitions(keypose_core_tests PRIVATE

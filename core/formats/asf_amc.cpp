@@ -515,8 +515,9 @@ AsfSkeleton loadAsf(const std::string& path, const ParseLimits& limits)
 Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton& asf, double fps,
     const ParseLimits& limits)
 {
-    if (!(std::isfinite(fps) && fps > 0))
-        throw ParseError(name, 0, 0, "expected a frame rate > 0, found " + std::to_string(fps));
+    if (!(std::isfinite(fps) && fps >= 1.0 / kMaxFrameTime && fps <= 1.0 / kMinFrameTime))
+        throw ParseError(name, 0, 0,
+            "expected a frame rate from 0.1 to 10,000 fps, found " + std::to_string(fps));
     TextReader in(text, name);
     const int nch = asf.skeleton.channelCount();
     std::unordered_map<std::string, int> byName;

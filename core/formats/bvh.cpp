@@ -319,6 +319,8 @@ private:
         double frameTime = 0.0;
         if (!TextReader::toDouble(t, frameTime) || !std::isfinite(frameTime) || frameTime <= 0.0)
             failTok("a finite Frame Time > 0 (seconds per frame)", t);
+        if (frameTime < kMinFrameTime || frameTime > kMaxFrameTime)
+            failTok("a Frame Time from 0.0001 to 10 seconds per frame (10,000 fps to 0.1 fps)", t);
         m_clip.motion.frameTime = frameTime;
 
         const std::int64_t nch = m_channelTotal;

@@ -13,9 +13,11 @@ Clip loadClip(const std::string& path, const LoadOptions& options)
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext)
         c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (options.fps && !(std::isfinite(*options.fps) && *options.fps > 0))
-        throw ParseError(
-            path, 0, 0, "expected a frame rate > 0, found " + std::to_string(*options.fps));
+    if (options.fps
+        && !(std::isfinite(*options.fps) && *options.fps >= 1.0 / kMaxFrameTime
+             && *options.fps <= 1.0 / kMinFrameTime))
+        throw ParseError(path, 0, 0,
+            "expected a frame rate from 0.1 to 10,000 fps, found " + std::to_string(*options.fps));
     if (ext == ".bvh") {
         Clip clip = loadBvh(path, options.limits);
         if (options.fps)

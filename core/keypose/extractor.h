@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/keypose/analysis.h"
+#include "core/keypose/lead_trim.h"
 #include "core/kinematics/pose_features.h"
 #include "core/model/clip.h"
 
@@ -28,10 +29,8 @@ public:
 // Throws AnalysisError (bad parameters, missing roles, clip too short) or AnalysisCancelled.
 Analysis analyze(const Clip& clip, const Params& params = {}, const AnalyzeControl& control = {});
 
-// Step 1 (principalJointSeries, restBodyHeight) lives in core/kinematics/pose_features.h.
-struct LeadTrim { int leadIn = 0; int leadOut = 0; };
-// Inserted rest pose at the start (and end) of CMU conversions: frames to exclude, from the
-// principal-joint series of the whole clip (any height scale).
-LeadTrim detectLeadTrim(const Eigen::MatrixXd& series);
+// Step 1 (principalJointSeries, restBodyHeight) lives in core/kinematics/pose_features.h, the
+// lead-in/out test in lead_trim.h, steps 2–4 in speed_stream.h, 5 in scale_levels.h, 6–7 in
+// chains.h, 8–9 in selection.h.
 
 }  // namespace keypose

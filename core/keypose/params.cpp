@@ -1,5 +1,6 @@
 #include "core/keypose/params.h"
 
+#include "core/formats/limits.h"
 #include "core/model/error.h"
 
 #include <charconv>
@@ -98,7 +99,8 @@ void Params::validate() const
     require(rf > 0 && rf < 1, "rf must lie in (0, 1)");
     require(std::log(fmin / fmax) / std::log(rf) < 10000, "rf too close to 1 (over 10,000 scales)");
     require(k > 0, "k must be > 0");
-    require(fps >= 0 && fps < 100000, "fps must be 0 (the clip's own) or a positive rate");
+    require(fps == 0 || (fps >= 1.0 / kMaxFrameTime && fps <= 1.0 / kMinFrameTime),
+            "fps must be 0 (the clip's own) or a rate from 0.1 to 10,000");
 }
 
 std::vector<std::pair<std::string, std::string>> Params::list() const

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
@@ -112,6 +113,7 @@ std::vector<double>& scratch(std::size_t n)
 
 struct HpFactor::Impl {
     std::vector<Row> rows;  // rows 0 … m−1 of the length-independent leading factor
+    long maxLength = -1;    // longest series the rows serve; -1: any (converged)
     Row steady;             // every later leading row (the fixed point of the recurrence)
     RowLd steadyLd;
 
@@ -122,7 +124,9 @@ struct HpFactor::Impl {
     }
 };
 
-HpFactor::HpFactor(double lambda) : m_lambda(lambda)
+HpFactor::HpFactor(double lambda) : HpFactor(lambda, kMaxStoredRows + 2L) {}
+
+HpFactor::HpFactor(double lambda, long length) : m_lambda(lambda)
 {
     if (!(lambda >= 0.0) || !std::isfinite(lambda))
         throw AnalysisError("HP filter: lambda must be finite and >= 0, got " + std::to_string(lambda));
@@ -130,6 +134,7 @@ HpFactor::HpFactor(double lambda) : m_lambda(lambda)
     const long double lam = lambda;
     if (lambda == 0.0) {
         impl->rows.push_back(Row{});
+        impl->maxLength = -1;
         impl->steady = Row{};
         impl->steadyLd = RowLd{};
         m_impl = std::move(impl);
@@ -149,20 +154,25 @@ HpFactor::HpFactor(double lambda) : m_lambda(lambda)
     const long double tol = std::ldexp(1.0L, -51);
     const long double stallTol = std::ldexp(1.0L, -44);
     const long double still = std::ldexp(1.0L, -58);
+    // A factor for series of at most `length` samples needs no row beyond length − 2 (the
+    // leading rows a solve reads): memory stays O(N) however slowly the rows converge.
+    const long limit = std::clamp<long>(length - 2, 3, kMaxStoredRows);
     RowLd p2, p1;
-    for (long i = 0; i < kMaxStoredRows; ++i) {
+    bool converged = false;
+    for (long i = 0; i < limit && !converged; ++i) {
         const RowLd r = nextRow(aRow(lam, i, i + 3), i, p1, p2);
         impl->rows.push_back(toRow(r));
-        if (i >= 2 && within(r.l1, inf.l1, tol) && within(r.l2, inf.l2, tol)
-            && within(r.d, inf.d, tol))
-            break;
-        if (i >= 2 && within(r.l1, inf.l1, stallTol) && within(r.l2, inf.l2, stallTol)
-            && within(r.d, inf.d, stallTol) && within(r.l1, p1.l1, still)
-            && within(r.l2, p1.l2, still) && within(r.d, p1.d, still))
-            break;
+        converged = i >= 2 && within(r.l1, inf.l1, tol) && within(r.l2, inf.l2, tol)
+                    && within(r.d, inf.d, tol);
+        converged = converged
+                    || (i >= 2 && within(r.l1, inf.l1, stallTol) && within(r.l2, inf.l2, stallTol)
+                        && within(r.d, inf.d, stallTol) && within(r.l1, p1.l1, still)
+                        && within(r.l2, p1.l2, still) && within(r.d, p1.d, still));
         p2 = p1;
         p1 = r;
     }
+    // At kMaxStoredRows the steady row stands in (λ ≳ 1e13, beyond the accuracy claim).
+    impl->maxLength = converged || limit == kMaxStoredRows ? -1 : limit + 2;
     impl->steadyLd = inf;
     impl->steady = toRow(inf);
     m_impl = std::move(impl);
@@ -367,27 +377,36 @@ void solveGroup(System* sys, long n)
     // of iterative refinement (METHOD.md). Below kRefineLambda a plain solve is already accurate
     // to ~16λ·ε < 2e-10 relative, and line removal and refinement would triple the cost of the
     // fine scales.
+    // The choice is per system, so a series gets the same operations, bit for bit, whether it
+    // is solved alone or interleaved with others (hp_filter.h): a system without refinement
+    // runs the second substitution on zeros (exactly zero out) and keeps its first solution.
     constexpr double kRefineLambda = 1e5;
-    bool refine = false;
-    for (int k = 0; k < K; ++k)
-        refine = refine || sys[k].lam > kRefineLambda;
+    bool refine[K];
+    bool any = false;
     double* ys[K];
     double* bs[K];
     for (int k = 0; k < K; ++k) {
+        refine[k] = sys[k].lam > kRefineLambda;
+        any = any || refine[k];
         prepareTail(sys[k], n);
-        if (refine)
+        if (refine[k])
             removeLine(sys[k], n);
         ys[k] = sys[k].y;
         bs[k] = sys[k].b;
     }
     substitute<K>(sys, ys, n);
-    if (!refine)
+    if (!any)
         return;
-    for (int k = 0; k < K; ++k)
-        residual(sys[k], n);
+    for (int k = 0; k < K; ++k) {
+        if (refine[k])
+            residual(sys[k], n);
+        else
+            std::fill(sys[k].b, sys[k].b + n, 0.0);
+    }
     substitute<K>(sys, bs, n);
     for (int k = 0; k < K; ++k)
-        addBack(sys[k], n);
+        if (refine[k])
+            addBack(sys[k], n);
 }
 
 // Solves count systems (factor f[j], data y[j], all of length n) in groups of up to four.
@@ -395,6 +414,10 @@ void solveMany(const HpFactor::Impl* const* f, const double* lam, double* const*
 {
     if (n < 3 || count <= 0)
         return;
+    for (int j = 0; j < count; ++j)
+        if (f[j]->maxLength >= 0 && n > f[j]->maxLength)
+            throw AnalysisError("HP filter: a factor for " + std::to_string(f[j]->maxLength)
+                                + " samples cannot solve " + std::to_string(n));
     std::vector<double>& buf = scratch(static_cast<std::size_t>(4 * n));
     for (int j = 0; j < count; j += 4) {
         const int k = std::min(4, count - j);
@@ -441,17 +464,75 @@ double hpLambda(double fc, double dt)
     return 1.0 / (4.0 * omc * omc);
 }
 
-std::shared_ptr<const HpFactor> hpFactor(double lambda)
+std::size_t HpFactor::bytes() const
 {
-    static std::mutex mutex;
-    static std::map<double, std::shared_ptr<const HpFactor>> cache;
-    std::lock_guard<std::mutex> lock(mutex);
-    auto it = cache.find(lambda);
-    if (it != cache.end())
-        return it->second;
-    auto f = std::make_shared<const HpFactor>(lambda);
-    cache.emplace(lambda, f);
+    return sizeof(Impl) + m_impl->rows.capacity() * sizeof(Row);
+}
+
+bool HpFactor::serves(long length) const
+{
+    return m_impl->maxLength < 0 || length <= m_impl->maxLength;
+}
+
+namespace {
+
+struct FactorCache {
+    struct Entry {
+        std::shared_ptr<const HpFactor> factor;
+        std::uint64_t lastUse = 0;
+    };
+    std::mutex mutex;
+    std::map<double, Entry> entries;
+    std::size_t bytes = 0;
+    std::uint64_t clock = 0;
+};
+
+FactorCache& factorCache()
+{
+    static FactorCache cache;
+    return cache;
+}
+
+}  // namespace
+
+std::shared_ptr<const HpFactor> hpFactor(double lambda, long length)
+{
+    FactorCache& c = factorCache();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    const long want = length > 0 ? length : kMaxStoredRows + 2L;
+    auto it = c.entries.find(lambda);
+    if (it != c.entries.end() && it->second.factor->serves(want)) {
+        it->second.lastUse = ++c.clock;
+        return it->second.factor;
+    }
+    // Grown geometrically, so a run of ever longer clips builds O(log N) factors per λ.
+    long rows = want;
+    if (it != c.entries.end()) {
+        rows = std::max(want, 2 * (it->second.factor->storedRows() + 2L));
+        c.bytes -= it->second.factor->bytes();
+        c.entries.erase(it);
+    }
+    auto f = std::make_shared<const HpFactor>(lambda, rows);
+    c.entries[lambda] = {f, ++c.clock};
+    c.bytes += f->bytes();
+    // Least recently used first out (callers keep what they hold alive): the budget bounds the
+    // cache however many distinct λ (frame rates × cut-offs) a session meets.
+    while (c.bytes > kHpCacheBudget && c.entries.size() > 1) {
+        auto oldest = c.entries.begin();
+        for (auto e = c.entries.begin(); e != c.entries.end(); ++e)
+            if (e->second.lastUse < oldest->second.lastUse)
+                oldest = e;
+        c.bytes -= oldest->second.factor->bytes();
+        c.entries.erase(oldest);
+    }
     return f;
+}
+
+std::size_t hpFactorCacheBytes()
+{
+    FactorCache& c = factorCache();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    return c.bytes;
 }
 
 void hpLowPass(std::span<double> y, double fc, double dt)
@@ -459,7 +540,7 @@ void hpLowPass(std::span<double> y, double fc, double dt)
     const double lam = hpLambda(fc, dt);
     if (y.size() < 3)
         return;
-    hpFactor(lam)->solve(y);
+    hpFactor(lam, static_cast<long>(y.size()))->solve(y);
 }
 
 void hpLowPassColumns(Eigen::Ref<Eigen::MatrixXd> columns, double fc, double dt)
@@ -468,7 +549,7 @@ void hpLowPassColumns(Eigen::Ref<Eigen::MatrixXd> columns, double fc, double dt)
     const long n = columns.rows();
     if (n < 3 || columns.cols() == 0)
         return;
-    const auto factor = hpFactor(lam);
+    const auto factor = hpFactor(lam, n);
     const int count = static_cast<int>(columns.cols());
     std::vector<const HpFactor::Impl*> f(count, factor->m_impl.get());
     std::vector<double> lams(count, lam);
@@ -491,7 +572,7 @@ void hpLowPassBank(std::span<const double> y, std::span<const double> fcs, doubl
     std::vector<double*> ys(count);
     for (int j = 0; j < count; ++j) {
         lams[j] = hpLambda(fcs[j], dt);
-        keep[j] = hpFactor(lams[j]);
+        keep[j] = hpFactor(lams[j], n);
         f[j] = keep[j]->m_impl.get();
         out.col(j) = Eigen::Map<const Eigen::VectorXd>(y.data(), n);
         ys[j] = out.col(j).data();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <memory>
 #include <span>
 
@@ -16,7 +17,11 @@ double hpLambda(double fc, double dt);
 // rows are stored up to convergence, the last two rows are recomputed per N.
 class HpFactor {
 public:
+    // Every leading row up to convergence (at most 2¹⁸ rows; the steady row beyond): any length.
     explicit HpFactor(double lambda);
+    // Rows for series of at most `length` samples only (fewer if they converge first): a slowly
+    // converging λ (high frame rates) then costs O(length) memory and time, not 8 MB.
+    HpFactor(double lambda, long length);
     double lambda() const { return m_lambda; }
     // Solves (I + λ DᵀD) τ = y in place, O(N); y.size() >= 3 (shorter series are left as is).
     // The least-squares line is removed first (D·line = 0) and one step of iterative
@@ -26,6 +31,9 @@ public:
     // Rows of the length-independent leading factor that are stored (the rest equal the
     // steady row); e.g. ~5,000 at λ = 1.3e9, ~10,000 at 1e10.
     int storedRows() const;
+    // Whether solve() accepts a series of this length (solve throws AnalysisError otherwise).
+    bool serves(long length) const;
+    std::size_t bytes() const;  // memory held by the factor
 
     struct Impl;
 
@@ -37,8 +45,13 @@ private:
     std::shared_ptr<const Impl> m_impl;
 };
 
-// Shared, thread-safe cache of factors keyed by λ (never evicted: one per distinct λ).
-std::shared_ptr<const HpFactor> hpFactor(double lambda);
+// Shared, thread-safe cache of factors keyed by λ: one that serves series of `length` samples
+// (0: any length). A longer request replaces a shorter factor (grown at least 2×). The cache
+// holds at most kHpCacheBudget bytes, least recently used out first; a factor a caller holds
+// stays valid after eviction.
+inline constexpr std::size_t kHpCacheBudget = std::size_t{64} << 20;
+std::shared_ptr<const HpFactor> hpFactor(double lambda, long length = 0);
+std::size_t hpFactorCacheBytes();
 
 // Trend of y at 50 %-gain frequency fc (Hz) for sample interval dt, in place; N < 3 is left
 // unchanged. These functions always filter: skipping the filter when fc is at or above the
@@ -50,7 +63,9 @@ void hpLowPass(std::span<double> y, double fc, double dt);
 void hpLowPassColumns(Eigen::Ref<Eigen::MatrixXd> columns, double fc, double dt);
 
 // Filter bank: out.col(j) = trend of y at fcs[j] (out must be N × fcs.size()). Same result as
-// hpLowPass per column (bitwise), but four systems are solved interleaved (~1.2× faster).
+// hpLowPass per column, bit for bit (each system takes the same operations in the same order;
+// tested with cut-offs on both sides of the refinement threshold in one group), but four
+// systems are solved interleaved (~1.2× faster).
 void hpLowPassBank(std::span<const double> y, std::span<const double> fcs, double dt,
                    Eigen::Ref<Eigen::MatrixXd> out);
 

@@ -6,8 +6,12 @@
 #include "core/model/demo_clip.h"
 #include "test_support.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <unistd.h>
 
 namespace keypose {
 namespace {
@@ -61,18 +65,38 @@ TEST(Extractor, ResultIsSelfConsistent)
     std::vector<int> order = a.ranking();
     for (size_t r = 1; r < order.size(); ++r)
         EXPECT_GE(a.candidates[order[r - 1]].intensity, a.candidates[order[r]].intensity);
-    // Intensity is the sum of the chain's u; chains run down the scales without gaps.
+    // Second path for steps 5–7: F[V, f] by single solves (Analysis::filteredSpeed), not the
+    // bank. Every chain link is a minimum of that curve, its u is |F[V,f] − F[V,f/2]| there, and
+    // the intensity is the sum of those recomputed u (chains run down the scales without gaps).
+    std::vector<Eigen::VectorXd> fine, half;
+    for (const ScaleLevel& level : a.scales) {
+        fine.push_back(a.filteredSpeed(level.hz));
+        half.push_back(a.filteredSpeed(level.hz / 2));
+    }
     for (const Candidate& c : a.candidates) {
         double sum = 0;
         for (size_t i = 0; i < c.chain.size(); ++i) {
-            sum += c.chain[i].u;
             EXPECT_EQ(c.chain[i].scale, static_cast<int>(i) + 1);
+            const Eigen::VectorXd& f = fine[i];
+            const int n = c.chain[i].frame - a.firstFrame;
+            ASSERT_GT(n, 0);
+            ASSERT_LT(n, f.size() - 1);
+            EXPECT_LT(f[n], f[n - 1]);
+            EXPECT_LE(f[n], f[n + 1]);
+            sum += std::abs(f[n] - half[i][n]);
         }
-        EXPECT_NEAR(sum, c.intensity, 1e-12 * std::max(1.0, sum));
+        EXPECT_NEAR(sum, c.intensity, 1e-9 * std::max(1.0, sum));
     }
-    // Each keypose is in a kept cluster, every candidate of the deleted cluster is dropped.
-    for (const Candidate& c : a.candidates)
-        EXPECT_EQ(c.keypose, c.cluster != a.clustering.deletedCluster);
+    // Ward on a line makes clusters that are intervals of intensity, and the deleted one holds
+    // the lowest: every keypose is more intense than every dropped candidate.
+    double lowestKept = INFINITY, highestDropped = -INFINITY;
+    for (const Candidate& c : a.candidates) {
+        if (c.keypose)
+            lowestKept = std::min(lowestKept, c.intensity);
+        else
+            highestDropped = std::max(highestDropped, c.intensity);
+    }
+    EXPECT_GT(lowestKept, highestDropped);
     // A candidate is a minimum of V.
     for (const Candidate& c : a.candidates) {
         const int n = c.frame - a.firstFrame;
@@ -269,17 +293,49 @@ TEST(Edits, OverridesApplyAndRoundTrip)
 namespace keypose {
 namespace {
 
+std::filesystem::path referenceDir()
+{
+    if (const char* env = std::getenv("KEYPOSE_REFERENCE_DIR"); env && *env)
+        return env;
+    return KEYPOSE_DEFAULT_REFERENCE_DIR;
+}
+
+// The reference implementation's body height for a clip (its own readers and rest pose), or
+// NaN when python/numpy or the reference are missing.
+double referenceHeight(const std::filesystem::path& clip)
+{
+    const auto out = std::filesystem::temp_directory_path()
+                     / ("keypose_height_" + std::to_string(::getpid()) + ".json");
+    const std::string cmd = "/usr/bin/python3 '" + (referenceDir() / "oracle.py").string() + "' '"
+                            + clip.string() + "' --json '" + out.string() + "' --quiet";
+    if (std::system(cmd.c_str()) != 0)
+        return NAN;
+    const double h = nlohmann::json::parse(test::readFile(out))["body_height"].get<double>();
+    std::filesystem::remove(out);
+    return h;
+}
+
 // Rest-pose heights in file units: Daz figure units (~150), ASF units (~25), Bandai Namco cm.
-// Bandai's rest pose lies along X: the path-length fallback must give an adult's height.
+// CMU layouts against the reference's independent readers and rest pose; Bandai's rest pose
+// lies along X, where the reference takes its width (docs/method.md, "Body height"): the
+// path-length fallback must give an adult's height.
 TEST(Extractor, BodyHeightIsPlausibleInEveryLayout)
 {
     KEYPOSE_REQUIRE_MOCAP("bvh-other/bandainamco_dataset-1_walk_normal_001.bvh", bandai);
     KEYPOSE_REQUIRE_MOCAP("bvh/07_01.bvh", daz);
+    KEYPOSE_REQUIRE_MOCAP("bvh/05_20.bvh", mb);
     KEYPOSE_REQUIRE_MOCAP("asf-amc/07_02.amc", asf);
     EXPECT_GT(analyseShared(bandai).bodyHeight, 130.0);
     EXPECT_LT(analyseShared(bandai).bodyHeight, 200.0);
-    EXPECT_NEAR(analyseShared(daz).bodyHeight, 152.7, 1.0);
-    EXPECT_NEAR(analyseShared(asf).bodyHeight, 26.8, 0.5);
+    for (const auto& clip : {daz, mb, asf}) {
+        const double ref = referenceHeight(clip);
+        if (std::isnan(ref)) {
+            if (test::inCi())
+                FAIL() << "the reference implementation did not run (CI=true: required)";
+            GTEST_SKIP() << "the reference implementation did not run";
+        }
+        EXPECT_NEAR(analyseShared(clip).bodyHeight, ref, 1e-6 * ref) << clip;
+    }
 }
 
 }  // namespace

@@ -1,0 +1,45 @@
+#include "core/keypose/speed_stream.h"
+
+#include "core/signal/extrema.h"
+#include "core/signal/hp_filter.h"
+
+#include <algorithm>
+#include <sstream>
+
+namespace keypose {
+
+Eigen::VectorXd speedStream(Eigen::Ref<Eigen::MatrixXd> rows, double fc, double dt,
+                            Warnings& warnings)
+{
+    if (fc * dt >= 0.5) {
+        std::ostringstream s;
+        s.precision(3);
+        s << "position low-pass skipped: fc = " << fc << " Hz is at or above the Nyquist frequency "
+          << 0.5 / dt << " Hz";
+        warnings.push_back({"lowpass-skipped", s.str(), 0});
+    } else {
+        hpLowPassColumns(rows, fc, dt);
+    }
+    const Eigen::Index n = rows.rows();
+    Eigen::VectorXd v(std::max<Eigen::Index>(0, n - 1));
+    for (Eigen::Index i = 0; i + 1 < n; ++i)
+        v[i] = (rows.row(i + 1) - rows.row(i)).norm() / dt;
+    return v;
+}
+
+double noiseFloor(const Eigen::VectorXd& speed, double unit)
+{
+    // Roundoff in V is ~1e-14 of its scale and the bank's solves are accurate to ~1e-9 of the
+    // range (hp_filter.h); the slowest real motion in the shared clips is ~1e-3 body heights
+    // per second. 1e-6 lies between, with three orders of margin on each side.
+    constexpr double kFloor = 1e-6;
+    const double mean = speed.size() > 0 ? speed.mean() : 0.0;
+    return kFloor * std::max(unit, mean);
+}
+
+std::vector<int> candidateSamples(const Eigen::VectorXd& speed, double floor)
+{
+    return localMinima({speed.data(), static_cast<std::size_t>(speed.size())}, floor);
+}
+
+}  // namespace keypose
