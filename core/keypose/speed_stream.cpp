@@ -29,9 +29,8 @@ Eigen::VectorXd speedStream(Eigen::Ref<Eigen::MatrixXd> rows, double fc, double 
 
 double noiseFloor(const Eigen::VectorXd& speed, double unit)
 {
-    // Roundoff in V is ~1e-14 of its scale and the bank's solves are accurate to ~1e-9 of the
-    // range (hp_filter.h); the slowest real motion in the shared clips is ~1e-3 body heights
-    // per second. 1e-6 lies between, with three orders of margin on each side.
+    // Roundoff in the V of identical frames is ~1e-14 body heights/s; the lowest V on the
+    // shared clips is ~0.03. 1e-6 lies far from both (docs/method.md, "Noise floor").
     constexpr double kFloor = 1e-6;
     const double mean = speed.size() > 0 ? speed.mean() : 0.0;
     return kFloor * std::max(unit, mean);
