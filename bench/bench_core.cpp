@@ -119,6 +119,20 @@ void BM_Analyze2000FramesDefault(benchmark::State& state)
 }
 BENCHMARK(BM_Analyze2000FramesDefault)->Unit(benchmark::kMillisecond);
 
+// The same clip declared at 10,000 fps (the fastest frame time readers accept): the HP factors
+// converge slowly there and must stay bounded by the clip's length (docs/method.md, HP filter).
+void BM_Analyze2000FramesAt10kHz(benchmark::State& state)
+{
+    const keypose::Clip& clip = clip2000();
+    keypose::Params p;
+    p.fps = 10000;
+    for (auto _ : state) {
+        keypose::Analysis a = keypose::analyze(clip, p);
+        benchmark::DoNotOptimize(a.keyposes.data());
+    }
+}
+BENCHMARK(BM_Analyze2000FramesAt10kHz)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -36,7 +36,8 @@ void requireFinite(const Clip& clip)
         for (Eigen::Index c = 0; c < m.cols(); ++c)
             if (!std::isfinite(m(f, c)))
                 throw AnalysisError(clip.name() + ": frame " + std::to_string(f) + ", channel "
-                                    + std::to_string(c) + " is " + (std::isnan(m(f, c)) ? "NaN" : "infinite")
+                                    + std::to_string(c) + " is "
+                                    + (std::isnan(m(f, c)) ? "NaN" : "infinite")
                                     + ": every channel value must be a finite number");
 }
 
@@ -156,8 +157,8 @@ Analysis analyze(const Clip& clip, const Params& paramsIn, const AnalyzeControl&
 
     // Step 5: the filter bank.
     const std::span<const double> v(out.speed.data(), std::size_t(out.speed.size()));
-    BankLevels bank = scaleLevels(v, hz, dt, floor, out.firstFrame, out.warnings,
-                                  [&](double done) { checkpoint(0.2 + 0.6 * done, "filter bank"); });
+    auto bankProgress = [&](double done) { checkpoint(0.2 + 0.6 * done, "filter bank"); };
+    BankLevels bank = scaleLevels(v, hz, dt, floor, out.firstFrame, out.warnings, bankProgress);
     out.scales = std::move(bank.levels);
     out.timings.filter = msSince(t);
 

@@ -52,8 +52,8 @@ int trimFromSpike(const std::vector<double>& r, double dt)
     if (static_cast<int>(moving.size()) < kMinSamples)
         return 0;
     const double m = median(std::move(moving));
-    const int spikeSamples =
-        std::min<int>(r.size(), std::max(3, static_cast<int>(std::ceil(kSpikeSeconds / dt - 1e-9))));
+    const int inSpikeTime = static_cast<int>(std::ceil(kSpikeSeconds / dt - 1e-9));
+    const int spikeSamples = std::min<int>(static_cast<int>(r.size()), std::max(3, inSpikeTime));
     if (!(*std::max_element(r.begin(), r.begin() + spikeSamples) > kSpike * m))
         return 0;
     const int maxTrim = std::max(1, static_cast<int>(std::lround(kMaxTrimSeconds / dt)));

@@ -82,7 +82,8 @@ void matchGated(std::span<const int> fine, std::span<const int> coarse, int gap,
                 int coarseAt, std::vector<int>& link)
 {
     const std::size_t n = fine.size(), m = coarse.size();
-    const std::int64_t big = static_cast<std::int64_t>(gap) * static_cast<std::int64_t>(std::min(n, m) + 1) + 1;
+    const std::int64_t big =
+        static_cast<std::int64_t>(gap) * static_cast<std::int64_t>(std::min(n, m) + 1) + 1;
     std::vector<std::int64_t> prev(m + 1, 0), row(m + 1, 0);
     std::vector<std::uint8_t> step((n + 1) * (m + 1), 0);  // 1 link, 2 skip fine, 3 skip coarse
     for (std::size_t j = 1; j <= m; ++j)
@@ -97,7 +98,8 @@ void matchGated(std::span<const int> fine, std::span<const int> coarse, int gap,
                 best = row[j - 1];
                 how = 3;
             }
-            const std::int64_t d = std::llabs(static_cast<std::int64_t>(fine[i - 1]) - coarse[j - 1]);
+            const std::int64_t d =
+                std::llabs(static_cast<std::int64_t>(fine[i - 1]) - coarse[j - 1]);
             if (d <= gap && prev[j - 1] + big - d >= best) {
                 best = prev[j - 1] + big - d;
                 how = 1;

@@ -37,7 +37,8 @@ Clustering selectKeyposes(std::vector<Candidate>& candidates, double k, Warnings
         warnings.push_back(
             {"one-cluster",
              "only one cluster ("
-                 + (wm.note.empty() ? std::string("no fusion level exceeds Mojena's bound") : wm.note)
+                 + (wm.note.empty() ? std::string("no fusion level exceeds Mojena's bound")
+                                    : wm.note)
                  + "): every candidate with U > 0 is kept",
              0});
     } else {

@@ -79,7 +79,8 @@ TEST(Holds, AHoldAtEitherEndKeepsTheMovingPartsKeyposes)
         ASSERT_EQ(moving.leadIn, 0) << "a walk that moves from its first frame keeps every frame";
         ASSERT_FALSE(moving.keyposes.empty());
         for (bool before : {false, true}) {
-            SCOPED_TRACE(std::to_string(count) + (before ? " frames after a hold" : " frames, then a hold"));
+            SCOPED_TRACE(std::to_string(count)
+                         + (before ? " frames after a hold" : " frames, then a hold"));
             const Analysis held = analyze(withHold(clip, first, count, 400, before));
             EXPECT_EQ(held.leadIn, 0);
             EXPECT_EQ(held.leadOut, 0);
@@ -130,7 +131,8 @@ TEST(Refusals, NonFiniteValuesAreRefusedNamingTheFrame)
             analyze(clip);
             FAIL() << "accepted " << bad;
         } catch (const AnalysisError& e) {
-            EXPECT_NE(std::string(e.what()).find("frame 42, channel 5"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("frame 42, channel 5"), std::string::npos)
+                << e.what();
         }
     }
 }

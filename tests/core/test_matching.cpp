@@ -155,6 +155,51 @@ TEST(Matching, LongerListsAgainstReferenceTable)
     }
 }
 
+// Exhaustive with the bound: only links within `gap` are allowed.
+void enumerateGated(const std::vector<int>& fine, const std::vector<int>& coarse, int gap,
+                    std::size_t j, int lastFine, int matches, long cost, Score& best)
+{
+    if (j == coarse.size()) {
+        if (matches > best.matches || (matches == best.matches && cost < best.cost))
+            best = {matches, cost};
+        return;
+    }
+    enumerateGated(fine, coarse, gap, j + 1, lastFine, matches, cost, best);
+    for (int i = lastFine + 1; i < static_cast<int>(fine.size()); ++i)
+        if (std::abs(fine[i] - coarse[j]) <= gap)
+            enumerateGated(fine, coarse, gap, j + 1, i, matches + 1,
+                           cost + std::abs(fine[i] - coarse[j]), best);
+}
+
+TEST(Matching, BoundedRandomAgainstExhaustive)
+{
+    std::mt19937 rng(99);
+    int acted = 0;
+    for (int trial = 0; trial < 600; ++trial) {
+        const int n = std::uniform_int_distribution<int>(0, 7)(rng);
+        const int m = std::uniform_int_distribution<int>(0, 7)(rng);
+        const int span = std::uniform_int_distribution<int>(8, 60)(rng);
+        const int gap = std::uniform_int_distribution<int>(1, 12)(rng);
+        const std::vector<int> fine = randomSorted(rng, n, span);
+        const std::vector<int> coarse = randomSorted(rng, m, span);
+        int changed = 0;
+        const std::vector<int> link = matchLevels(fine, coarse, gap, &changed);
+        ASSERT_TRUE(monotoneInjective(link, n)) << "trial " << trial;
+        for (std::size_t j = 0; j < link.size(); ++j)
+            if (link[j] >= 0)
+                ASSERT_LE(std::abs(fine[link[j]] - coarse[j]), gap) << "trial " << trial;
+        Score best;
+        enumerateGated(fine, coarse, gap, 0, -1, 0, 0, best);
+        const Score got = score(fine, coarse, link);
+        ASSERT_EQ(got.matches, best.matches) << "trial " << trial;
+        ASSERT_EQ(got.cost, best.cost) << "trial " << trial;
+        if (changed == 0)  // the bound did not act: the unbounded optimum, ties and all
+            ASSERT_EQ(link, referenceMatch(fine, coarse)) << "trial " << trial;
+        acted += changed > 0;
+    }
+    EXPECT_GT(acted, 100);  // 166 of the 600 cases exercise the bounded table
+}
+
 TEST(Matching, TiesGoToEarliestIndex)
 {
     // 5 is 5 away from both 0 and 10: the earliest fine index wins.
