@@ -5,6 +5,7 @@ add_library(keypose_core STATIC
   model/clip.cpp
   model/demo_clip.cpp
   kinematics/joint_roles.cpp
+  kinematics/skeleton_structure.cpp
   formats/text_reader.cpp
   formats/bvh.cpp
   formats/asf_amc.cpp

@@ -15,6 +15,7 @@ add_executable(keypose_core_tests
   core/test_ward_mojena.cpp
   core/test_demo_clip.cpp
   core/test_roles.cpp
+  core/test_roles_variants.cpp
   core/test_extractor.cpp
 )
 target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)

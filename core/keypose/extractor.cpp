@@ -117,10 +117,10 @@ Analysis analyze(const Clip& clip, const Params& paramsIn, const AnalyzeControl&
         "n+1) is reported as frame first_frame + n";
 
     out.roles = findRoles(clip.skeleton, p.roleMap);
-    for (int j : out.roles.joints)
-        out.roleJoints.push_back(clip.skeleton.names[j]);
-    for (const auto& note : out.roles.notes)
-        out.warnings.push_back({"role-stand-in", note, 0});
+    if (!out.roles.generic)
+        for (int j : out.roles.joints)
+            out.roleJoints.push_back(clip.skeleton.names[j]);
+    out.warnings.insert(out.warnings.end(), out.roles.warnings.begin(), out.roles.warnings.end());
     out.bodyHeight = restBodyHeight(clip.skeleton, out.roles);
     if (!(out.bodyHeight > 0) || !std::isfinite(out.bodyHeight))
         throw AnalysisError(out.clip + ": the rest pose has no height (head not above the feet)");

@@ -1,11 +1,14 @@
 #include "core/kinematics/joint_roles.h"
 
+#include "core/kinematics/forward_kinematics.h"
 #include "core/model/error.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 namespace keypose {
 namespace {
@@ -21,13 +24,6 @@ std::string lower(std::string_view s)
     for (char& c : out)
         c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return out;
-}
-
-// Namespace prefixes ("mixamorig:", "Armature|") are not part of the joint's name.
-std::string stripNamespace(std::string_view name)
-{
-    const auto cut = name.find_last_of(":|");
-    return lower(cut == std::string_view::npos ? name : name.substr(cut + 1));
 }
 
 // One naming scheme: per body part (role without side), the joint names to try in order.
@@ -119,12 +115,6 @@ char sideOf(Role role)
     return roleName(role)[0];
 }
 
-int findJoint(const std::vector<std::string>& names, const std::string& wanted)
-{
-    const auto it = std::find(names.begin(), names.end(), wanted);
-    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-}
-
 }  // namespace
 
 std::string_view roleName(Role r)
@@ -147,14 +137,237 @@ bool roleFromName(std::string_view name, Role& role, bool& isPelvis)
     return false;
 }
 
+std::string_view roleSourceName(RoleSource s)
+{
+    switch (s) {
+    case RoleSource::Name: return "name";
+    case RoleSource::Structure: return "structure";
+    case RoleSource::StandIn: return "stand-in";
+    case RoleSource::User: return "mapping";
+    }
+    return "structure";
+}
+
+namespace {
+
+constexpr double kBranch = 0.25;  // a branch shorter than this share of its longest sibling is not a limb
+constexpr int R(Role r) { return static_cast<int>(r); }
+
+// The body as the hierarchy shows it, before left and right are known.
+struct Body {
+    bool found = false;
+    std::string why;           // when not found: why the skeleton is not a human body
+    int pelvis = 0, chest = -1;
+    std::array<int, 2> legs{-1, -1}, arms{-1, -1};  // first joint of each limb below pelvis/chest
+    int headBranch = -1;       // first joint of the chest's branch to the head, -1 if none
+};
+
+struct Similarity {
+    int a = -1, b = -1;
+    double score = 1e300;  // lower is more alike
+};
+
+// The two branches of `candidates` most alike in length and joint count; names that claim
+// opposite sides make a pair likelier, the same side unlikelier.
+Similarity mostAlikePair(const SkeletonTree& tree, const std::vector<int>& candidates,
+                         const std::vector<int>& size, const std::vector<int>& sideScore)
+{
+    Similarity best;
+    for (size_t i = 0; i < candidates.size(); ++i)
+        for (size_t k = i + 1; k < candidates.size(); ++k) {
+            const int a = candidates[i], b = candidates[k];
+            const double la = tree.branchLength(a), lb = tree.branchLength(b);
+            double s = 1.0 - std::min(la, lb) / std::max(la, lb);
+            s += std::abs(size[a] - size[b]) / double(std::max(size[a], size[b]));
+            const int sa = sideScore[a], sb = sideScore[b];
+            if ((sa > 0 && sb < 0) || (sa < 0 && sb > 0))
+                s -= 0.5;
+            else if ((sa > 0 && sb > 0) || (sa < 0 && sb < 0))
+                s += 0.5;
+            if (s < best.score)
+                best = {a, b, s};
+        }
+    return best;
+}
+
+bool alike(const SkeletonTree& tree, int a, int b)
+{
+    const double la = tree.branchLength(a), lb = tree.branchLength(b);
+    return std::min(la, lb) >= 0.5 * std::max(la, lb);
+}
+
+Body findBody(const SkeletonTree& tree, const std::vector<int>& size, const std::vector<int>& sideScore)
+{
+    Body body;
+    // Pelvis: the first joint below the root where the tree splits into three or more limbs.
+    int j = 0;
+    std::vector<int> sig = tree.significantChildren(j, kBranch);
+    while (sig.size() == 1) {
+        j = sig.front();
+        sig = tree.significantChildren(j, kBranch);
+    }
+    if (sig.size() < 3) {
+        body.why = "no joint splits into two legs and a spine";
+        return body;
+    }
+    body.pelvis = j;
+    // Legs: the two most alike branches; the spine: a remaining branch that reaches a chest.
+    const Similarity legs = mostAlikePair(tree, sig, size, sideScore);
+    if (!alike(tree, legs.a, legs.b)) {
+        body.why = "no two branches of the hips are alike (no pair of legs)";
+        return body;
+    }
+    body.legs = {legs.a, legs.b};
+    std::vector<int> rest;
+    for (int c : sig)
+        if (c != legs.a && c != legs.b)
+            rest.push_back(c);
+    std::sort(rest.begin(), rest.end(),
+              [&](int a, int b) { return tree.branchLength(a) > tree.branchLength(b); });
+    for (int spine : rest) {
+        int k = spine;
+        for (;;) {
+            std::vector<int> s = tree.significantChildren(k, kBranch);
+            if (s.size() == 1) {
+                k = s.front();
+                continue;
+            }
+            if (s.size() < 2)
+                break;
+            const Similarity arms = mostAlikePair(tree, s, size, sideScore);
+            if (!alike(tree, arms.a, arms.b))
+                break;
+            body.chest = k;
+            body.arms = {arms.a, arms.b};
+            // The head: the longest other branch of the chest, however short.
+            for (int c : tree.children[k])
+                if (c != arms.a && c != arms.b && tree.branchLength(c) > 0 &&
+                    (body.headBranch < 0 || tree.branchLength(c) > tree.branchLength(body.headBranch)))
+                    body.headBranch = c;
+            body.found = true;
+            return body;
+        }
+    }
+    body.why = "the spine does not split into two arms";
+    return body;
+}
+
+// Roles of one limb from its chain (top, then the longest child down to a leaf).
+struct LimbRoles {
+    int upper = -1, middle = -1, end = -1, tip = -1;  // shoulder/elbow/wrist/finger or -/knee/ankle/toe
+    RoleSource endSource = RoleSource::Structure, tipSource = RoleSource::Structure;
+};
+
+int nextBone(const SkeletonTree& tree, const std::vector<int>& chain, size_t after, double eps)
+{
+    for (size_t i = after + 1; i < chain.size(); ++i)
+        if (tree.boneLength[chain[i]] > eps)
+            return static_cast<int>(i);
+    return -1;
+}
+
+// The tip beyond `endIdx` (finger, toe): the next joint that has a bone, else the next joint
+// (an End Site on top of its parent), else the end joint itself.
+void tipAfter(const SkeletonTree& tree, const Skeleton& s, const std::vector<int>& chain,
+              size_t endIdx, double eps, LimbRoles& out)
+{
+    int t = nextBone(tree, chain, endIdx, eps);
+    if (t < 0 && endIdx + 1 < chain.size())
+        t = static_cast<int>(endIdx) + 1;
+    out.tip = t < 0 ? chain[endIdx] : chain[t];
+    out.tipSource = (t < 0 || s.endSite[out.tip]) ? RoleSource::StandIn : RoleSource::Structure;
+}
+
+// Arm: the upper arm is the longest bone below the chest's child; the shoulder is its top, the
+// elbow its end, the wrist the end of the next bone, the finger the next bone's end after that.
+bool armRoles(const SkeletonTree& tree, const Skeleton& s, int top, double eps, LimbRoles& out)
+{
+    const std::vector<int> chain = tree.chainFrom(top);
+    if (chain.size() < 2)
+        return false;
+    size_t e = 1;
+    for (size_t i = 2; i < chain.size(); ++i)
+        if (tree.boneLength[chain[i]] > tree.boneLength[chain[e]])
+            e = i;
+    out.upper = chain[e - 1];
+    out.middle = chain[e];
+    int w = nextBone(tree, chain, e, eps);
+    if (w < 0) {  // no forearm: the elbow's End Site or the elbow stands in for the wrist
+        w = e + 1 < chain.size() ? static_cast<int>(e) + 1 : static_cast<int>(e);
+        out.endSource = RoleSource::StandIn;
+    }
+    out.end = chain[w];
+    if (s.endSite[out.end])
+        out.endSource = RoleSource::StandIn;
+    tipAfter(tree, s, chain, w, eps, out);
+    return true;
+}
+
+// Leg: thigh and shin are the two longest bones below the pelvis's child; the knee joins them,
+// the ankle ends the lower one, the toe ends the next bone.
+bool legRoles(const SkeletonTree& tree, const Skeleton& s, int top, double eps, LimbRoles& out)
+{
+    const std::vector<int> chain = tree.chainFrom(top);
+    if (chain.size() < 3)
+        return false;
+    size_t a = 1, b = 2;
+    if (tree.boneLength[chain[b]] > tree.boneLength[chain[a]])
+        std::swap(a, b);
+    for (size_t i = 3; i < chain.size(); ++i) {
+        const double l = tree.boneLength[chain[i]];
+        if (l > tree.boneLength[chain[a]]) {
+            b = a;
+            a = i;
+        } else if (l > tree.boneLength[chain[b]]) {
+            b = i;
+        }
+    }
+    const size_t knee = std::min(a, b), ankle = std::max(a, b);
+    out.middle = chain[knee];
+    out.end = chain[ankle];
+    if (s.endSite[out.end])
+        out.endSource = RoleSource::StandIn;
+    tipAfter(tree, s, chain, ankle, eps, out);
+    return true;
+}
+
+std::string joined(const Skeleton& s, int j) { return "'" + s.names[j] + "'"; }
+
+void standInWarning(RoleMap& map, const Skeleton& s, Role role)
+{
+    const int j = map.joints[R(role)];
+    const std::string name(roleName(role));
+    const bool finger = role == Role::LFinger || role == Role::RFinger;
+    const bool toe = role == Role::LToe || role == Role::RToe;
+    std::string text;
+    if (finger || toe) {
+        const char* part = finger ? "hand" : "foot";
+        text = name + ": no " + (finger ? "finger" : "toe") + " joint; " +
+               (s.endSite[j] ? "the " + std::string(part) + "'s End Site " + joined(s, j)
+                             : "the " + std::string(part) + " " + joined(s, j)) +
+               " stands in";
+    } else if (role == Role::Neck) {
+        text = "Neck: no neck joint; " + joined(s, j) + ", the joint below the head, stands in";
+    } else if (role == Role::Head) {
+        text = "Head: no head joint; " + joined(s, j) + ", the top of the spine, stands in";
+    } else {
+        text = name + ": no such joint; " + joined(s, j) + " stands in";
+    }
+    map.warnings.push_back({"role-stand-in", text, 0});
+}
+
+std::string lowerBase(std::string_view name) { return lower(baseName(name)); }
+
+}  // namespace
+
 RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::string>& overrides)
 {
-    std::vector<std::string> names;
-    names.reserve(skeleton.names.size());
-    for (const auto& n : skeleton.names)
-        names.push_back(stripNamespace(n));
+    const int n = skeleton.jointCount();
+    RoleMap map;
+    map.joints.fill(-1);
+    map.source.fill(RoleSource::Structure);
 
-    // Overrides name joints exactly (case-sensitive first, then case-insensitive).
+    // Overrides name joints exactly (case-sensitive first, then case-insensitive, no namespace).
     std::map<int, int> roleOverride;  // role index (kRoleCount = pelvis) -> joint
     for (const auto& [roleText, jointName] : overrides) {
         Role role{};
@@ -163,64 +376,319 @@ RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::str
             throw AnalysisError("unknown role '" + roleText +
                                 "' in the joint mapping (roles: LShoulder … Head, Pelvis)");
         int j = skeleton.find(jointName);
-        if (j < 0)
-            j = findJoint(names, stripNamespace(jointName));
+        for (int k = 0; k < n && j < 0; ++k)
+            if (lowerBase(skeleton.names[k]) == lowerBase(jointName))
+                j = k;
         if (j < 0)
             throw AnalysisError("joint mapping: no joint named '" + jointName + "' for role " +
                                 roleText);
         roleOverride[pelvis ? kRoleCount : static_cast<int>(role)] = j;
     }
 
-    std::string closestScheme;
-    std::vector<std::string> closestMissing;
-    for (const Scheme& scheme : schemes()) {
-        RoleMap map;
-        map.scheme = scheme.name;
-        std::vector<std::string> missing;
-        for (int r = 0; r < kRoleCount; ++r) {
-            const Role role = static_cast<Role>(r);
-            if (auto it = roleOverride.find(r); it != roleOverride.end()) {
-                map.joints[r] = it->second;
-                continue;
-            }
-            int found = -1;
-            for (std::string_view pattern : partPatterns(scheme, role)) {
-                found = findJoint(names, expand(pattern, sideOf(role)));
-                if (found >= 0)
-                    break;
-            }
-            if (found < 0)
-                missing.emplace_back(roleName(role));
-            map.joints[r] = found;
-        }
-        if (missing.empty()) {
-            map.pelvis = 0;
-            if (!scheme.pelvis.empty()) {
-                if (int p = findJoint(names, lower(scheme.pelvis)); p >= 0)
-                    map.pelvis = p;
-            }
-            if (auto it = roleOverride.find(kRoleCount); it != roleOverride.end())
-                map.pelvis = it->second;
-            if (!scheme.fingerNote.empty() && !roleOverride.count(static_cast<int>(Role::LFinger)))
-                map.notes.emplace_back(scheme.fingerNote);
-            if (!scheme.toeNote.empty() && !roleOverride.count(static_cast<int>(Role::LToe)))
-                map.notes.emplace_back(scheme.toeNote);
-            if (!roleOverride.empty())
-                map.notes.emplace_back(std::to_string(roleOverride.size()) +
-                                       " role(s) set by the joint mapping");
-            return map;
-        }
-        if (closestScheme.empty() || missing.size() < closestMissing.size()) {
-            closestScheme = scheme.name;
-            closestMissing = missing;
+    const SkeletonTree tree(skeleton);
+    std::vector<int> size(n, 1), sideScore(n, 0);
+    for (int j = n - 1; j >= 0; --j) {
+        const Side side = sideOfName(skeleton.names[j]);
+        sideScore[j] += side == Side::Left ? 1 : side == Side::Right ? -1 : 0;
+        if (const int p = skeleton.parents[j]; p >= 0) {
+            size[p] += size[j];
+            sideScore[p] += sideScore[j];
         }
     }
-    std::string list;
-    for (const auto& m : closestMissing)
-        list += (list.empty() ? "" : ", ") + m;
-    throw AnalysisError("cannot find the joints for roles " + list + " (closest naming scheme: " +
-                        closestScheme + "); give them with a joint mapping, e.g. --param map." +
-                        closestMissing.front() + "=JOINT");
+    const double extent = n > 0 ? tree.reach[0] : 0.0;
+    const double eps = 1e-6 * std::max(extent, 1e-12);
+
+    // Names as tie-breakers: lower-cased base name -> first joint with it.
+    std::unordered_map<std::string, int> byName;
+    byName.reserve(n);
+    for (int j = n - 1; j >= 0; --j)
+        byName[lowerBase(skeleton.names[j])] = j;
+    auto named = [&](const Scheme& scheme, Role role) {
+        for (std::string_view pattern : partPatterns(scheme, role))
+            if (auto it = byName.find(expand(pattern, sideOf(role))); it != byName.end())
+                return it->second;
+        return -1;
+    };
+
+    Body body = n > 0 ? findBody(tree, size, sideScore) : Body{};
+    if (n == 0)
+        body.why = "it has no joints";
+    std::array<LimbRoles, 2> arm, leg;
+    if (body.found && !(armRoles(tree, skeleton, body.arms[0], eps, arm[0]) &&
+                        armRoles(tree, skeleton, body.arms[1], eps, arm[1]) &&
+                        legRoles(tree, skeleton, body.legs[0], eps, leg[0]) &&
+                        legRoles(tree, skeleton, body.legs[1], eps, leg[1]))) {
+        body.found = false;
+        body.why = "its limbs are too short a chain of joints";
+    }
+
+    const Pose rest = n > 0 ? restPose(skeleton) : Pose{};
+    auto at = [&](int j) -> const Eigen::Vector3d& { return rest.positions[j]; };
+    if (body.found) {
+        // A human trunk stands on its legs: the spine points away from both feet. Across both
+        // legs (within 60° of square): an animal's horizontal spine. Anything else is a rest
+        // pose that is not a pose (Bandai Namco's bones all lie along ±X): geometry says nothing.
+        const Eigen::Vector3d spine = at(body.chest) - at(body.pelvis);
+        auto cosToSpine = [&](int j) {
+            const Eigen::Vector3d d = at(j) - at(body.pelvis);
+            return spine.norm() > 0 && d.norm() > 0 ? spine.dot(d) / (spine.norm() * d.norm()) : 1.0;
+        };
+        const double c0 = cosToSpine(leg[0].end), c1 = cosToSpine(leg[1].end);
+        const double c = std::max(c0, c1);
+        auto across = [](double v) { return v >= -0.5 && v <= 0.5; };
+        if (across(c0) && across(c1)) {
+            body.found = false;
+            body.why = "its spine does not rise above its legs in the rest pose";
+        } else if (c < -0.5) {
+            const int headLeaf = body.headBranch >= 0 ? tree.chainFrom(body.headBranch).back() : body.chest;
+            const Eigen::Vector3d u = at(headLeaf) - 0.5 * (at(leg[0].end) + at(leg[1].end));
+            Eigen::Index k = 0;
+            u.cwiseAbs().maxCoeff(&k);
+            if (std::abs(u[k]) >= 0.7 * u.norm()) {
+                map.up.axis = static_cast<int>(k);
+                map.up.sign = u[k] > 0 ? 1 : -1;
+                map.up.detected = true;
+            }
+        }
+    }
+
+    if (body.found) {
+        map.pelvis = body.pelvis;
+        // Left and right: the names first, then the rest pose (left = up × forward, forward =
+        // where the toes point), else the first limb in the file.
+        bool guessed = false;
+        auto leftFirst = [&](std::array<int, 2> tops, const std::array<LimbRoles, 2>& roles,
+                             const Eigen::Vector3d& leftDir) {
+            const int d = sideScore[tops[0]] - sideScore[tops[1]];
+            if (d != 0)
+                return d > 0;
+            const double g = (at(roles[0].end) - at(roles[1].end)).dot(leftDir);
+            if (std::abs(g) > 1e-3 * std::max(extent, 1e-12))
+                return g > 0;
+            guessed = true;
+            return tops[0] < tops[1];
+        };
+        const Eigen::Vector3d up = map.up.vector();
+        Eigen::Vector3d forward = (at(leg[0].tip) - at(leg[0].end)) + (at(leg[1].tip) - at(leg[1].end));
+        forward -= forward.dot(up) * up;
+        const Eigen::Vector3d leftDir = map.up.detected ? up.cross(forward) : Eigen::Vector3d::Zero();
+        if (!leftFirst(body.legs, leg, leftDir))
+            std::swap(leg[0], leg[1]), std::swap(body.legs[0], body.legs[1]);
+        if (!leftFirst(body.arms, arm, leftDir))
+            std::swap(arm[0], arm[1]), std::swap(body.arms[0], body.arms[1]);
+        if (guessed)
+            map.warnings.push_back({"sides-guessed",
+                                    "neither the joint names nor the rest pose tell left from right; "
+                                    "the first limb in the file is taken as the left one",
+                                    0});
+        for (int side = 0; side < 2; ++side) {
+            const int o = side;  // L roles are even, R roles odd
+            map.joints[R(Role::LShoulder) + o] = arm[side].upper;
+            map.joints[R(Role::LElbow) + o] = arm[side].middle;
+            map.joints[R(Role::LWrist) + o] = arm[side].end;
+            map.source[R(Role::LWrist) + o] = arm[side].endSource;
+            map.joints[R(Role::LFinger) + o] = arm[side].tip;
+            map.source[R(Role::LFinger) + o] = arm[side].tipSource;
+            map.joints[R(Role::LKnee) + o] = leg[side].middle;
+            map.joints[R(Role::LAnkle) + o] = leg[side].end;
+            map.source[R(Role::LAnkle) + o] = leg[side].endSource;
+            map.joints[R(Role::LToe) + o] = leg[side].tip;
+            map.source[R(Role::LToe) + o] = leg[side].tipSource;
+        }
+        // Head: down the head branch while it does not split (eyes) and has a joint below.
+        if (body.headBranch >= 0) {
+            int h = body.headBranch;
+            for (;;) {
+                int only = -1, count = 0;
+                for (int c : tree.children[h])
+                    if (!skeleton.endSite[c])
+                        only = c, ++count;
+                if (count != 1)
+                    break;
+                h = only;
+            }
+            map.joints[R(Role::Head)] = h;
+            map.joints[R(Role::Neck)] = h != body.headBranch ? body.headBranch : body.chest;
+            if (h == body.headBranch)
+                map.source[R(Role::Neck)] = RoleSource::StandIn;
+        } else {
+            map.joints[R(Role::Head)] = map.joints[R(Role::Neck)] = body.chest;
+            map.source[R(Role::Head)] = map.source[R(Role::Neck)] = RoleSource::StandIn;
+        }
+
+        // Names break the ties inside each limb: the scheme whose names land in the most of
+        // the right limbs wins, and its joints replace the structure's where they do.
+        std::array<int, kRoleCount> region{};
+        for (int side = 0; side < 2; ++side) {
+            for (Role r : {Role::LShoulder, Role::LElbow, Role::LWrist, Role::LFinger})
+                region[R(r) + side] = body.arms[side];
+            for (Role r : {Role::LKnee, Role::LAnkle, Role::LToe})
+                region[R(r) + side] = body.legs[side];
+        }
+        region[R(Role::Neck)] = region[R(Role::Head)] = body.headBranch;
+        // A name may only settle what the structure leaves open: which of the joints at the
+        // same place (a zero-length bone) is the shoulder, elbow, wrist, knee, ankle or neck;
+        // which finger or toe below the hand or foot; which joint of the head branch is the head.
+        // (A name never moves a joint along the limb: "LeftShoulder" is the clavicle in one
+        // scheme and the shoulder in another.)
+        const std::array<int, kRoleCount> structural = map.joints;
+        auto tieBreak = [&](Role role, int j, int top) {
+            if (!isAncestorOrSelf(skeleton, top, j))
+                return false;
+            const int r = R(role);
+            switch (role) {
+            case Role::LFinger: case Role::RFinger:
+                return j != structural[r - 2] && isAncestorOrSelf(skeleton, structural[r - 2], j);
+            case Role::LToe: case Role::RToe:
+                return j != structural[r - 2] && isAncestorOrSelf(skeleton, structural[r - 2], j);
+            case Role::Head:
+                return true;
+            default:
+                return (at(j) - at(structural[r])).norm() <= eps;
+            }
+        };
+        const Scheme* bestScheme = nullptr;
+        std::array<int, kRoleCount> bestJoints{};
+        int bestCount = 0;
+        for (const Scheme& scheme : schemes()) {
+            std::array<int, kRoleCount> js{};
+            int count = 0;
+            for (int r = 0; r < kRoleCount; ++r) {
+                const int j = region[r] >= 0 ? named(scheme, static_cast<Role>(r)) : -1;
+                js[r] = j >= 0 && tieBreak(static_cast<Role>(r), j, region[r]) ? j : -1;
+                count += js[r] >= 0;
+            }
+            if (count > bestCount) {
+                bestCount = count;
+                bestScheme = &scheme;
+                bestJoints = js;
+            }
+        }
+        int fromNames = 0;
+        if (bestScheme) {
+            std::array<int, kRoleCount> joints = map.joints;
+            for (int r = 0; r < kRoleCount; ++r)
+                if (bestJoints[r] >= 0)
+                    joints[r] = bestJoints[r];
+            // Keep a limb's names only if they keep it a chain (shoulder above elbow above …).
+            const std::vector<std::vector<Role>> limbs = {
+                {Role::LShoulder, Role::LElbow, Role::LWrist, Role::LFinger},
+                {Role::RShoulder, Role::RElbow, Role::RWrist, Role::RFinger},
+                {Role::LKnee, Role::LAnkle, Role::LToe}, {Role::RKnee, Role::RAnkle, Role::RToe},
+                {Role::Neck, Role::Head}};
+            for (const auto& limb : limbs) {
+                int prev = -1;
+                bool ok = true;
+                for (Role r : limb) {
+                    const int j = joints[R(r)];
+                    const bool tip = r == Role::LFinger || r == Role::RFinger || r == Role::LToe ||
+                                     r == Role::RToe;
+                    if (prev >= 0 && (!isAncestorOrSelf(skeleton, prev, j) || (j == prev && !tip)))
+                        ok = false;
+                    prev = j;
+                }
+                for (Role r : limb) {
+                    if (!ok || bestJoints[R(r)] < 0 || bestJoints[R(r)] == map.joints[R(r)]) {
+                        fromNames += ok && bestJoints[R(r)] >= 0;
+                        if (ok && bestJoints[R(r)] >= 0 && map.source[R(r)] == RoleSource::Structure)
+                            map.source[R(r)] = RoleSource::Name;
+                        continue;
+                    }
+                    map.joints[R(r)] = bestJoints[R(r)];
+                    map.source[R(r)] = skeleton.endSite[bestJoints[R(r)]] ? RoleSource::StandIn
+                                                                           : RoleSource::Name;
+                    ++fromNames;
+                }
+            }
+        }
+        if (fromNames == kRoleCount)
+            map.scheme = bestScheme->name;
+        else if (fromNames > 0)
+            map.scheme = std::string(bestScheme->name) + " + structure";
+        else
+            map.scheme = "by structure";
+    } else {
+        // Not a human body by its structure. A scheme that names every role still maps it
+        // (a hierarchy the structure does not read, e.g. a flat one).
+        for (const Scheme& scheme : schemes()) {
+            bool all = true;
+            for (int r = 0; r < kRoleCount && all; ++r) {
+                map.joints[r] = named(scheme, static_cast<Role>(r));
+                all = map.joints[r] >= 0;
+            }
+            if (all) {
+                map.scheme = scheme.name;
+                map.source.fill(RoleSource::Name);
+                map.pelvis = 0;
+                if (!scheme.pelvis.empty())
+                    if (auto it = byName.find(lower(scheme.pelvis)); it != byName.end())
+                        map.pelvis = it->second;
+                body.found = true;
+                break;
+            }
+        }
+        if (!body.found)
+            map.joints.fill(-1);
+    }
+
+    // The user's mapping wins over both.
+    for (const auto& [r, j] : roleOverride) {
+        if (r == kRoleCount) {
+            map.pelvis = j;
+            continue;
+        }
+        map.joints[r] = j;
+        map.source[r] = RoleSource::User;
+    }
+    const bool userComplete =
+        std::all_of(map.joints.begin(), map.joints.end(), [](int j) { return j >= 0; });
+    if (!body.found && userComplete) {
+        body.found = true;
+        map.scheme = "user mapping";
+        for (int r = 0; r < kRoleCount; ++r)
+            if (!roleOverride.count(r))
+                map.source[r] = RoleSource::Name;
+    }
+
+    if (body.found) {
+        map.featureJoints.assign(map.joints.begin(), map.joints.end());
+        for (int r = 0; r < kRoleCount; ++r)
+            if (map.source[r] == RoleSource::StandIn)
+                standInWarning(map, skeleton, static_cast<Role>(r));
+        if (map.scheme == "by structure")
+            map.warnings.push_back({"roles-by-structure",
+                                    "the joint names follow no known naming scheme; the joints "
+                                    "were chosen from the skeleton's shape",
+                                    0});
+        if (!roleOverride.empty())
+            map.warnings.push_back({"role-mapping",
+                                    std::to_string(roleOverride.size()) +
+                                        " role(s) set by the joint mapping",
+                                    0});
+        return map;
+    }
+
+    // Generic mode: every joint relative to the root (docs/method.md).
+    map.generic = true;
+    map.scheme = "generic";
+    map.joints.fill(-1);
+    map.pelvis = 0;
+    map.up = UpAxis{};
+    for (int j = 1; j < n; ++j)
+        map.featureJoints.push_back(j);
+    map.warnings.push_back(
+        {"generic-skeleton",
+         "not a human skeleton (" + body.why +
+             "): the paper's 16 joints were not found, so keyposes come from the speed of every "
+             "joint relative to the root",
+         0});
+    if (!roleOverride.empty())
+        map.warnings.push_back({"role-mapping-unused",
+                                "the joint mapping sets " + std::to_string(roleOverride.size()) +
+                                    " of the 16 roles; all 16 are needed to treat this skeleton "
+                                    "as a human body",
+                                0});
+    return map;
 }
 
 std::map<std::string, std::string> loadRoleMapping(const std::string& path)

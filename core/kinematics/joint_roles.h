@@ -1,9 +1,14 @@
-// The 16 principal joints of the method (METHOD.md step 1), found from joint names.
+// The 16 principal joints of the method (METHOD.md step 1), found from the skeleton's structure
+// (hierarchy + rest pose); names only tell left from right and break ties (docs/method.md,
+// "Joint roles and non-human skeletons").
 #pragma once
 
+#include "core/kinematics/skeleton_structure.h"
+#include "core/model/error.h"
 #include "core/model/skeleton.h"
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <string_view>
@@ -20,16 +25,37 @@ std::string_view roleName(Role r);        // "LShoulder", …
 // Role from its name (also accepts "Pelvis" → -1 via `isPelvis`); false when unknown.
 bool roleFromName(std::string_view name, Role& role, bool& isPelvis);
 
+// How the joint of a role was chosen.
+enum class RoleSource : std::uint8_t {
+    Name,       // the naming scheme's joint, inside the limb the structure found
+    Structure,  // the hierarchy and bone lengths alone
+    StandIn,    // no such joint: a neighbour stands in (an End Site, the hand, the chest)
+    User,       // a joint mapping (CLI --map / map.ROLE, the GUI, a remembered mapping)
+};
+std::string_view roleSourceName(RoleSource s);  // "name", "structure", "stand-in", "mapping"
+
 struct RoleMap {
-    std::string scheme;                  // "cmu-cgspeed-mb", "cmu-cgspeed-daz", "cmu-asf", …
-    std::array<int, kRoleCount> joints{};  // joint index per role
-    int pelvis = 0;                      // the joint whose frame the positions are expressed in
-    std::vector<std::string> notes;      // stand-ins used, e.g. "finger: Hand_L_End (no finger joint)"
+    // The naming scheme that settled ties ("cmu-cgspeed-mb", …), "by structure" when no names
+    // were recognised, "generic" when the skeleton is not a human body.
+    std::string scheme;
+    std::array<int, kRoleCount> joints{};  // joint index per role; -1 in generic mode
+    std::array<RoleSource, kRoleCount> source{};
+    int pelvis = 0;  // the joint whose frame the positions are expressed in
+    // Generic mode: the paper's joint set was not found; the series holds every joint relative
+    // to the root, normalised by the rest-pose extent (docs/method.md).
+    bool generic = false;
+    // Joints whose positions make the pose vector: the 16 roles in role order, or in generic
+    // mode every joint but the root.
+    std::vector<int> featureJoints;
+    UpAxis up;        // of the rest pose
+    Warnings warnings;  // stand-ins, guessed sides, generic mode, the mapping used
+
+    bool isStandIn(Role r) const { return source[static_cast<int>(r)] == RoleSource::StandIn; }
 };
 
-// Recognises the naming scheme as a whole, then maps (the same name means different joints in
-// different schemes). `overrides` maps role names ("LFinger", "Pelvis") to joint names and wins.
-// Throws AnalysisError naming the missing roles and the closest scheme.
+// Finds the roles. `overrides` maps role names ("LFinger", "Pelvis") to joint names and wins.
+// Never refuses a skeleton: one that is not a human body is mapped in generic mode. Throws
+// AnalysisError only for an override naming an unknown role or joint.
 RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::string>& overrides = {});
 
 // Reads a mapping file: one "ROLE = JOINT" per line, '#' comments. Throws ParseError.

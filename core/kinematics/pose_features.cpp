@@ -3,6 +3,7 @@
 #include "core/kinematics/forward_kinematics.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <algorithm>
 
 namespace keypose {
@@ -17,29 +18,55 @@ std::vector<bool> neededJoints(const Skeleton& skeleton, const RoleMap& roles)
         for (; j >= 0 && !needed[j]; j = skeleton.parents[j])
             needed[j] = true;
     };
-    for (int j : roles.joints)
+    for (int j : roles.featureJoints)
         mark(j);
     mark(roles.pelvis);
     return needed;
 }
 
-// Principal-joint positions of one frame in the pelvis frame: R_rootᵀ (p − root_pos) (Eq. 1).
-void localPositions(const Pose& pose, const RoleMap& roles, double scale, double* out48)
+// Feature-joint positions of one frame in the pelvis frame: R_rootᵀ (p − root_pos) (Eq. 1).
+void localPositions(const Pose& pose, const RoleMap& roles, double scale, double* out)
 {
     const Eigen::Vector3d& root = pose.positions[roles.pelvis];
     const Eigen::Matrix3d& rootRot = pose.rotations[roles.pelvis];
-    for (int r = 0; r < kRoleCount; ++r) {
-        const Eigen::Vector3d local = rootRot.transpose() * (pose.positions[roles.joints[r]] - root);
+    for (size_t r = 0; r < roles.featureJoints.size(); ++r) {
+        const Eigen::Vector3d local =
+            rootRot.transpose() * (pose.positions[roles.featureJoints[r]] - root);
         for (int a = 0; a < 3; ++a)
-            out48[3 * r + a] = local[a] * scale;
+            out[3 * r + a] = local[a] * scale;
     }
 }
 
 }  // namespace
 
+double restExtent(const Skeleton& skeleton)
+{
+    if (skeleton.jointCount() == 0)
+        return 0.0;
+    const Pose rest = restPose(skeleton);
+    Eigen::AlignedBox3d box;
+    for (const auto& p : rest.positions)
+        box.extend(p);
+    return box.sizes().maxCoeff();
+}
+
 double restBodyHeight(const Skeleton& skeleton, const RoleMap& roles)
 {
-    // Feet to head top in the rest pose, Y up (the reference's rest_height): top = highest point
+    if (roles.generic) {
+        // Generic mode (docs/method.md): the rest pose's largest extent; a rest pose of
+        // coincident joints falls back to the longest chain from the root.
+        const double e = restExtent(skeleton);
+        if (e > 0)
+            return e;
+        double longest = 0;
+        std::vector<double> path(skeleton.jointCount(), 0.0);
+        for (int j = 1; j < skeleton.jointCount(); ++j) {
+            path[j] = path[skeleton.parents[j]] + skeleton.offsets[j].norm();
+            longest = std::max(longest, path[j]);
+        }
+        return longest > 0 ? longest : 1.0;
+    }
+    // Feet to head top in the rest pose along its up axis (the reference's rest_height): top = highest point
     // of the head's subtree (its End Site, or the eyes' in the Daz layout), bottom = lowest point
     // of the ankles' subtrees. A rest pose that is not upright (Bandai Namco bones lie along
     // local X) falls back to the skeleton path length head top → pelvis → foot end.
@@ -72,17 +99,19 @@ double restBodyHeight(const Skeleton& skeleton, const RoleMap& roles)
     // against its widest one; Bandai Namco's rest pose passes that test lying along X and gives
     // 6 cm for a 170 cm actor. Keyposes do not depend on the scale, speeds in heights/s do.)
     const int pelvis = roles.pelvis;
-    const double pelvisY = rest.positions[pelvis].y();
+    const Eigen::Vector3d up = roles.up.vector();
+    auto height = [&](int j) { return rest.positions[j].dot(up); };
+    const double pelvisY = height(pelvis);
     double topY = -1e300, lowY = 1e300;
     int topJoint = top.front(), lowJoint = low.front();
     for (int j : top)
-        if (rest.positions[j].y() > topY) {
-            topY = rest.positions[j].y();
+        if (height(j) > topY) {
+            topY = height(j);
             topJoint = j;
         }
     for (int j : low)
-        if (rest.positions[j].y() < lowY) {
-            lowY = rest.positions[j].y();
+        if (height(j) < lowY) {
+            lowY = height(j);
             lowJoint = j;
         }
     const double upper = pathLength(topJoint) - pathLength(pelvis);
@@ -101,7 +130,8 @@ Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int
                                      double height)
 {
     const int n = last - first + 1;
-    Eigen::MatrixXd series(n, 3 * kRoleCount);
+    const int width = 3 * static_cast<int>(roles.featureJoints.size());
+    Eigen::MatrixXd series(n, width);
     const std::vector<bool> needed = neededJoints(clip.skeleton, roles);
     // FK only over the joints the method needs: a skeleton restricted to them keeps the
     // parent-before-child order, so computePose runs unchanged on it.
@@ -132,22 +162,22 @@ Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int
                                        std::move(channels), clip.skeleton.endSite[j]);
         reduced.axes.back() = clip.skeleton.axes[j];
     }
-    RoleMap local = roles;
-    for (int& j : local.joints)
-        j = newIndex[j];
+    RoleMap local;
+    for (int j : roles.featureJoints)
+        local.featureJoints.push_back(newIndex[j]);
     local.pelvis = newIndex[roles.pelvis];
 
     const double scale = height > 0 ? 1.0 / height : 1.0;
     Pose pose;
     std::vector<float> row(columns.size());
-    double buffer[3 * kRoleCount];
+    std::vector<double> buffer(width);
     for (int i = 0; i < n; ++i) {
         const float* src = clip.motion.values.row(first + i).data();
         for (size_t c = 0; c < columns.size(); ++c)
             row[c] = src[columns[c]];
         computePose(reduced, row.data(), pose);
-        localPositions(pose, local, scale, buffer);
-        for (int c = 0; c < 3 * kRoleCount; ++c)
+        localPositions(pose, local, scale, buffer.data());
+        for (int c = 0; c < width; ++c)
             series(i, c) = buffer[c];
     }
     return series;

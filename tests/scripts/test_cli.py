@@ -105,17 +105,22 @@ try:
     r = run("analyze", walk, "--param", "leadin=off", "--json", "-")
     check("leadin=off keeps frame 0", json.loads(r.stdout)["first_frame"] == 0)
 
-    # Missing roles: a clear error naming them.
+    # An unknown joint name: the structure still finds the knee; a mapping file can set it.
     renamed = os.path.join(tmp, "renamed.bvh")
     with open(renamed, "w") as fh:
         fh.write(data.decode().replace("lShin", "lLowerThing"))
-    r = run("analyze", renamed)
-    check("missing role is named", r.returncode != 0 and "LKnee" in r.stderr, r.stderr)
+    r = run("analyze", renamed, "--json", "-")
+    check("a renamed knee is found by the structure",
+          r.returncode == 0 and json.loads(r.stdout)["joints"]["LKnee"] == "lLowerThing", r.stderr)
     mapping = os.path.join(tmp, "roles.map")
     with open(mapping, "w") as fh:
-        fh.write("# my rig\nLKnee = lLowerThing\n")
+        fh.write("# my rig\nLKnee = lThigh\n")
     r = run("analyze", renamed, "--map", mapping, "--json", "-")
-    check("a mapping file supplies the role", r.returncode == 0, r.stderr)
+    check("a mapping file sets the role",
+          r.returncode == 0 and json.loads(r.stdout)["joints"]["LKnee"] == "lThigh", r.stderr)
+    r = run("analyze", renamed, "--param", "map.LKnee=NoSuchJoint")
+    check("a mapping naming no joint is an error",
+          r.returncode != 0 and "NoSuchJoint" in r.stderr, r.stderr)
 
     # Garbage does not crash.
     garbage = os.path.join(tmp, "garbage.bvh")
