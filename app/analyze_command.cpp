@@ -2,12 +2,14 @@
 
 #include "core/io/analysis_json.h"
 #include "core/keypose/extractor.h"
+#include "core/kinematics/role_mapping_store.h"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -22,7 +24,7 @@ struct Outcome {
     std::string error;  // "file:line: error: ..." when the clip failed
 };
 
-Outcome analyseOne(const std::string& path, const AnalyzeOptions& options)
+Outcome analyseOne(const std::string& path, const AnalyzeOptions& options, RoleMappingStore* store)
 {
     Outcome out;
     try {
@@ -30,7 +32,17 @@ Outcome analyseOne(const std::string& path, const AnalyzeOptions& options)
         const Clip clip = loadClip(path, options.load);
         const double loadMs =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        out.analysis = analyze(clip, options.params);
+        // A mapping given is remembered for the clip's skeleton; a clip given none gets the one
+        // remembered for its skeleton, if any.
+        Params params = options.params;
+        if (store) {
+            const std::string signature = skeletonSignature(clip.skeleton);
+            if (!params.roleMap.empty())
+                store->remember(signature, params.roleMap);
+            else if (auto remembered = store->lookup(signature))
+                params.roleMap = *remembered;
+        }
+        out.analysis = analyze(clip, params);
         out.analysis->timings.load = loadMs;
         out.analysis->timings.total += loadMs;
     } catch (const ParseError& e) {
@@ -87,6 +99,9 @@ int runAnalyze(const AnalyzeOptions& options)
 {
     const int n = static_cast<int>(options.clips.size());
     std::vector<Outcome> outcomes(n);
+    std::unique_ptr<RoleMappingStore> store;
+    if (!options.mappingStore.empty())
+        store = std::make_unique<RoleMappingStore>(options.mappingStore);
     int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency());
     jobs = std::clamp(jobs, 1, std::max(1, n));
 
@@ -94,7 +109,7 @@ int runAnalyze(const AnalyzeOptions& options)
     std::atomic<int> next{0};
     auto worker = [&] {
         for (int i = next++; i < n; i = next++) {
-            outcomes[i] = analyseOne(options.clips[i], options);
+            outcomes[i] = analyseOne(options.clips[i], options, store.get());
             bar.step(options.clips[i]);
         }
     };

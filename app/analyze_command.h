@@ -16,6 +16,7 @@ struct AnalyzeOptions {
     bool full = false;     // JSON adds V and the per-scale minima
     int jobs = 0;          // 0 = one per core
     bool progress = true;  // progress bar when stderr is a terminal
+    std::string mappingStore;  // folder of remembered role mappings ("" none)
     LoadOptions load;
     Params params;
 };

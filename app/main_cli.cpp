@@ -35,6 +35,9 @@ int main(int argc, char** argv)
     an->add_option("--jobs,-j", analyze.jobs, "Clips analysed in parallel (default: one per core)")
         ->check(CLI::Range(1, 256));
     an->add_flag("!--no-progress", analyze.progress, "No progress bar");
+    an->add_option("--mapping-store", analyze.mappingStore,
+                   "Folder of remembered role mappings: a --map / map.ROLE mapping is remembered "
+                   "for each clip's skeleton there, and clips given none get theirs");
     addCommon(an);
 
 #ifdef KEYPOSE_HAVE_THUMBNAILS

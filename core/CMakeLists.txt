@@ -6,6 +6,7 @@ add_library(keypose_core STATIC
   model/demo_clip.cpp
   kinematics/joint_roles.cpp
   kinematics/skeleton_structure.cpp
+  kinematics/role_mapping_store.cpp
   formats/text_reader.cpp
   formats/bvh.cpp
   formats/asf_amc.cpp

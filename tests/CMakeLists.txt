@@ -16,6 +16,7 @@ add_executable(keypose_core_tests
   core/test_demo_clip.cpp
   core/test_roles.cpp
   core/test_roles_variants.cpp
+  core/test_role_mapping_store.cpp
   core/test_extractor.cpp
 )
 target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)

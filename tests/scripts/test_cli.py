@@ -118,6 +118,16 @@ try:
     r = run("analyze", renamed, "--map", mapping, "--json", "-")
     check("a mapping file sets the role",
           r.returncode == 0 and json.loads(r.stdout)["joints"]["LKnee"] == "lThigh", r.stderr)
+    # --mapping-store: a mapping given once is remembered for the skeleton and applied to a
+    # second clip of it given none.
+    store = os.path.join(tmp, "store")
+    r = run("analyze", renamed, "--map", mapping, "--mapping-store", store, "--json", "-")
+    check("--mapping-store remembers", r.returncode == 0 and os.path.exists(os.path.join(store, "role_mappings.json")), r.stderr)
+    second = os.path.join(tmp, "second.bvh")
+    shutil.copy(renamed, second)
+    r = run("analyze", second, "--mapping-store", store, "--json", "-")
+    check("--mapping-store applies the remembered mapping",
+          r.returncode == 0 and json.loads(r.stdout)["joints"]["LKnee"] == "lThigh", r.stderr)
     r = run("analyze", renamed, "--param", "map.LKnee=NoSuchJoint")
     check("a mapping naming no joint is an error",
           r.returncode != 0 and "NoSuchJoint" in r.stderr, r.stderr)

@@ -1,0 +1,96 @@
+#include "core/kinematics/role_mapping_store.h"
+
+#include "core/model/error.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace keypose {
+namespace {
+
+using Json = nlohmann::json;
+
+Json readStore(const std::filesystem::path& file)
+{
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        return Json::object();
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+        Json j = Json::parse(text.str());
+        if (!j.is_object() || (j.contains("mappings") && !j["mappings"].is_object()))
+            throw ParseError(file.string(), 0, 0, "expected {\"mappings\": {signature: {role: joint}}}");
+        return j;
+    } catch (const Json::parse_error& e) {
+        throw ParseError(file.string(), 0, 0, std::string("not a role-mapping file: ") + e.what());
+    }
+}
+
+}  // namespace
+
+std::string skeletonSignature(const Skeleton& skeleton)
+{
+    std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64
+    auto mix = [&h](unsigned char c) {
+        h ^= c;
+        h *= 1099511628211ull;
+    };
+    for (int j = 0; j < skeleton.jointCount(); ++j) {
+        for (char c : skeleton.names[j])
+            mix(static_cast<unsigned char>(c));
+        mix(0);
+        for (char c : std::to_string(skeleton.parents[j]))
+            mix(static_cast<unsigned char>(c));
+        mix('\n');
+    }
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+RoleMappingStore::RoleMappingStore(std::filesystem::path directory)
+    : m_file(std::move(directory) / "role_mappings.json")
+{
+}
+
+std::optional<std::map<std::string, std::string>> RoleMappingStore::lookup(const std::string& signature) const
+{
+    std::lock_guard lock(m_mutex);
+    const Json store = readStore(m_file);
+    if (!store.contains("mappings") || !store["mappings"].contains(signature))
+        return std::nullopt;
+    std::map<std::string, std::string> out;
+    for (const auto& [role, joint] : store["mappings"][signature].items())
+        if (joint.is_string())
+            out[role] = joint.get<std::string>();
+    return out;
+}
+
+void RoleMappingStore::remember(const std::string& signature,
+                                const std::map<std::string, std::string>& mapping)
+{
+    std::lock_guard lock(m_mutex);
+    Json store = readStore(m_file);
+    store["version"] = 1;
+    if (!store.contains("mappings"))
+        store["mappings"] = Json::object();
+    if (mapping.empty())
+        store["mappings"].erase(signature);
+    else
+        store["mappings"][signature] = mapping;
+    std::filesystem::create_directories(m_file.parent_path());
+    const std::filesystem::path tmp = m_file.string() + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << store.dump(2) << '\n';
+        if (!out)
+            throw std::runtime_error("cannot write " + tmp.string());
+    }
+    std::filesystem::rename(tmp, m_file);  // atomic on POSIX: readers see old or new
+}
+
+}  // namespace keypose
