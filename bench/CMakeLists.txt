@@ -10,6 +10,11 @@ target_compile_definitions(keypose_bench_core PRIVATE KEYPOSE_DEFAULT_MOCAP_DIR=
 add_executable(keypose_bench_signal bench_signal.cpp)
 target_link_libraries(keypose_bench_signal PRIVATE keypose_core benchmark::benchmark)
 
+# Joint roles of a 200-joint skeleton, target <= 1 ms (owner: roles).
+add_executable(keypose_bench_roles bench_roles.cpp)
+target_link_libraries(keypose_bench_roles PRIVATE keypose_core benchmark::benchmark)
+target_compile_definitions(keypose_bench_roles PRIVATE KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+
 # Playback benchmark of the 3-D view (an executable, run under Xvfb; owner: rendering).
 if(KEYPOSE_GUI)
   # Qt's imported targets are directory-scoped: find them here too.
