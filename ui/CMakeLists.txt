@@ -45,6 +45,7 @@ add_library(keypose_ui STATIC
   views/ranking_view.cpp
   dialogs/export_dialog.cpp
   dialogs/settings_dialog.cpp
+  dialogs/clip_health_dialog.cpp
   main_window.cpp
   ${PROJECT_SOURCE_DIR}/resources/keypose.qrc
 )

@@ -19,3 +19,15 @@ if(KEYPOSE_SANITIZE)
   # As in tests/gl: LeakSanitizer cannot trace Mesa llvmpipe's threads; ASan and UBSan stay on.
   set_property(TEST keypose_ui_window_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+
+# The clip-health dialog (owner: roles), offscreen; built from its own source so the test needs
+# only keypose_core and Qt Widgets. Label "ui".
+add_executable(keypose_ui_health_tests test_clip_health.cpp
+  ${PROJECT_SOURCE_DIR}/ui/dialogs/clip_health_dialog.cpp)
+target_link_libraries(keypose_ui_health_tests PRIVATE keypose_core Qt6::Widgets Qt6::Test)
+target_include_directories(keypose_ui_health_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(keypose_ui_health_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+add_test(NAME keypose_ui_health_tests COMMAND keypose_ui_health_tests)
+set_tests_properties(keypose_ui_health_tests PROPERTIES LABELS ui TIMEOUT 120
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
