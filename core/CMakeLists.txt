@@ -7,6 +7,7 @@ add_library(keypose_core STATIC
   kinematics/joint_roles.cpp
   kinematics/skeleton_structure.cpp
   kinematics/role_mapping_store.cpp
+  kinematics/upright.cpp
   formats/text_reader.cpp
   formats/bvh.cpp
   formats/asf_amc.cpp

@@ -4,6 +4,7 @@
 #include "core/formats/clip_loader.h"
 #include "core/keypose/extractor.h"
 #include "core/kinematics/joint_roles.h"
+#include "core/kinematics/upright.h"
 #include "test_support.h"
 
 #include <filesystem>
@@ -254,6 +255,10 @@ TEST_P(WildHumanRoles, RolesComeFromTheStructure)
     EXPECT_EQ(m.isStandIn(Role::LFinger), w.fingerStandIn);
     EXPECT_EQ(m.isStandIn(Role::RToe), w.toeStandIn);
     expectBodyShape(clip.skeleton, m);
+    // Stood upright for drawing, it is a Y-up skeleton with the same roles.
+    const RoleMap upright = findRoles(uprightClip(clip, m.up).skeleton);
+    EXPECT_EQ(upright.up.text(), "+Y");
+    EXPECT_EQ(upright.joints, m.joints);
     // Every stand-in is a warning naming the joint used.
     for (int r = 0; r < kRoleCount; ++r)
         if (m.source[r] == RoleSource::StandIn) {

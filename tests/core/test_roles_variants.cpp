@@ -5,6 +5,7 @@
 #include "core/keypose/extractor.h"
 #include "core/kinematics/forward_kinematics.h"
 #include "core/kinematics/joint_roles.h"
+#include "core/kinematics/upright.h"
 #include "skeleton_variants.h"
 #include "test_support.h"
 
@@ -182,6 +183,12 @@ TEST_P(RoleVariants, ZUpIsDetectedAndMeasuredAlongZ)
     const Analysis z = analyze(v);
     EXPECT_NEAR(z.bodyHeight, m_analysis.bodyHeight, 1e-9 * m_analysis.bodyHeight);
     expectSameKeyposes(m_analysis, z, 0, "Z up");
+    // Stood upright again (what the views draw): every position back where it was.
+    const Clip up = uprightClip(v, m.up);
+    const Pose c = poseAt(up, 10);
+    for (int j = 0; j < m_clip.skeleton.jointCount(); ++j)
+        ASSERT_LT((c.positions[j] - a.positions[j]).norm(), 1e-3) << m_clip.skeleton.names[j];
+    EXPECT_EQ(findRoles(up.skeleton).up.text(), "+Y");
     // Both ways round at once: anonymous and Z up.
     const Clip both = test::renamed(v, [](const std::string&, int j) { return "j" + std::to_string(j); });
     EXPECT_EQ(findRoles(both.skeleton).joints, m_roles.joints);
