@@ -1,0 +1,131 @@
+// A folder of clips as a library: an index of clip identities and edits (library.db, the user's)
+// and a disposable cache of analyses, pose descriptors and thumbnails (cache.db). Qt-free; all
+// SQL lives in core/library/store.cpp (docs/library.md).
+#pragma once
+
+#include "core/keypose/analysis.h"
+#include "core/keypose/edits.h"
+#include "core/keypose/params.h"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace keypose::library {
+
+class Store;
+
+// The library cannot be used (damaged library.db, no writable place for the databases, …).
+// what() is "path: error: message".
+class LibraryError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Where a library's two databases live: <root>/.keypose/ when writable, else a per-user data
+// folder keyed by the root's absolute path; `dbDir` overrides.
+struct Location {
+    std::string root;      // absolute library folder
+    std::string dbDir;     // folder holding library.db (user data) and cache.db (disposable)
+    bool fallback = false; // true when the root was not writable
+};
+// Does not create anything. Per-user folder: $XDG_DATA_HOME/keypose/libraries/<16 hex digits of
+// XXH3-64 of the absolute root>/, else ~/.local/share/keypose/libraries/<…>/.
+Location locate(const std::string& root, const std::string& dbDirOverride = {});
+
+struct ClipRow {                 // one clip as the UI lists it (plain value; cheap to copy)
+    std::int64_t id = 0;         // stable clip id (survives rename/move via content hash)
+    std::string relPath;         // relative to root, '/' separated
+    std::string format;          // "bvh", "asf-amc"
+    std::int64_t size = 0;
+    std::int64_t mtimeNs = 0;
+    int frames = 0;
+    double fps = 0;
+    double duration = 0;         // seconds
+    int joints = 0;
+    std::string layout;          // skeleton layout / role scheme, e.g. "cmu-cgspeed-mb"
+    std::vector<int> keyposes;   // after edits, time order (empty until analysed)
+    int automaticKeyposes = 0;
+    bool edited = false;
+    bool missing = false;        // file gone; edits kept
+    bool analysed = false;
+    std::string problem;         // error text for a bad file ("file:line: error: …"), else empty
+    std::string note;            // the user's note (library.db)
+};
+
+struct IndexProgress { int done = 0; int total = 0; std::string current; double secondsLeft = -1; };
+
+struct IndexSummary {
+    int added = 0, changed = 0, unchanged = 0, moved = 0, missing = 0, failed = 0;
+    int analysed = 0;  // clips (re)analysed by this run (new, changed, stale or resumed)
+    std::vector<std::pair<std::string, std::string>> failures;  // relPath, error
+    bool cancelled = false;
+};
+
+struct IndexOptions {
+    int jobs = 0;                                  // 0 = all cores
+    const std::atomic<bool>* cancel = nullptr;
+    std::function<void(const IndexProgress&)> progress;  // from worker threads; must be cheap
+    std::function<void(const ClipRow&)> clipDone;        // a clip was (re)analysed or failed
+    bool lowPriority = true;                       // workers run at nice +10
+};
+
+class Library {
+public:
+    // Opens (creating when needed) both databases. A damaged library.db: throws LibraryError with
+    // a clear message, the damaged file renamed aside, never replaced silently. A damaged or
+    // missing cache.db: rebuilt silently.
+    static std::unique_ptr<Library> open(const std::string& root, const std::string& dbDir = {});
+    ~Library();
+    Library(const Library&) = delete;
+    Library& operator=(const Library&) = delete;
+    const Location& location() const;
+
+    // Scan + analyse what is new/changed (resumable: a killed run continues where it stopped).
+    // Thread-safe against the other methods (one connection per call site, WAL).
+    IndexSummary index(const IndexOptions& options = {});
+    std::vector<ClipRow> clips() const;          // every clip, by relPath
+    std::optional<ClipRow> clip(std::int64_t id) const;
+    std::optional<ClipRow> clipByPath(const std::string& relPath) const;
+    std::string absolutePath(const ClipRow& row) const;
+
+    // The stored automatic result for a clip (cache), or nullopt when not analysed/stale.
+    std::optional<Analysis> analysis(std::int64_t id) const;
+
+    // Edits: one transaction each.
+    KeyposeEdits edits(std::int64_t id) const;
+    void setEdits(std::int64_t id, const KeyposeEdits& edits);
+    // Writes the clip's edits to a sidecar (default: "<clip>.keypose.json" beside it).
+    void exportEdits(std::int64_t id, const std::string& sidecar = {}) const;
+    void setNote(std::int64_t id, const std::string& note);
+    // Drops a missing clip and its edits for good (`keypose-cli forget`). False if not missing.
+    bool forget(std::int64_t id);
+
+    // Parameters per library and per clip (override), stored with each result.
+    Params libraryParams() const;
+    void setLibraryParams(const Params& p);
+    Params clipParams(std::int64_t id) const;  // library params + the clip's overrides
+    // The clip's overrides as NAME=VALUE pairs (Params::set names); empty = none.
+    void setClipOverrides(std::int64_t id, const std::vector<std::pair<std::string, std::string>>& o);
+
+    // Thumbnails cache (PNG bytes), keyed by clip, frame, size; the GUI renders them.
+    std::optional<std::vector<unsigned char>> thumbnail(std::int64_t id, int frame, int size) const;
+    void storeThumbnail(std::int64_t id, int frame, int size, const std::vector<unsigned char>& png);
+
+    // Pose search (docs/library.md): every keypose of the library ranked by pose distance.
+    struct Match { std::int64_t clip; int frame; double distance; bool mirrored; };
+    std::vector<Match> similar(std::int64_t clip, int frame, int top = 50, bool mirror = false) const;
+
+private:
+    Library();
+    struct Impl;
+    std::unique_ptr<Impl> m;
+};
+
+}  // namespace keypose::library
