@@ -24,3 +24,15 @@ add_library(keypose_core STATIC
 target_include_directories(keypose_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(keypose_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(keypose_core PRIVATE $<$<CONFIG:Release>:-O3>)
+
+# keypose_library: the library index (docs/library.md) — SQLite (C API) and xxHash, no Qt.
+find_package(SQLite3 REQUIRED)
+find_library(KEYPOSE_XXHASH_LIB xxhash REQUIRED)
+add_library(keypose_library STATIC
+  library/store.cpp
+  library/analysis_codec.cpp
+  library/pose_descriptor.cpp
+  library/library.cpp
+)
+target_link_libraries(keypose_library PUBLIC keypose_core PRIVATE SQLite::SQLite3 ${KEYPOSE_XXHASH_LIB})
+target_compile_options(keypose_library PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -1,0 +1,861 @@
+#include "core/library/library.h"
+
+#include "core/formats/asf_amc.h"
+#include "core/formats/clip_loader.h"
+#include "core/keypose/extractor.h"
+#include "core/library/analysis_codec.h"
+#include "core/library/pose_descriptor.h"
+#include "core/library/store.h"
+
+#include <sqlite3.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#include <xxhash.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <unordered_map>
+
+namespace fs = std::filesystem;
+
+namespace keypose::library {
+namespace {
+
+// Bump when the engine's results or the cached layout change: every clip is analysed again.
+constexpr int kAnalysisVersion = 1;
+
+std::string hex(const void* data, size_t bytes)
+{
+    static const char* digits = "0123456789abcdef";
+    const auto* p = static_cast<const unsigned char*>(data);
+    std::string out;
+    for (size_t i = 0; i < bytes; ++i) {
+        out += digits[p[i] >> 4];
+        out += digits[p[i] & 15];
+    }
+    return out;
+}
+
+std::string hashText(const std::string& text)
+{
+    const XXH128_hash_t h = XXH3_128bits(text.data(), text.size());
+    const unsigned long long parts[2] = {h.high64, h.low64};
+    return hex(parts, sizeof parts);
+}
+
+// Content hash of a whole file (XXH3-128, streamed). Throws LibraryError when unreadable.
+std::string hashFile(const std::string& path)
+{
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f)
+        throw LibraryError(path + ": error: cannot read the file");
+    XXH3_state_t* state = XXH3_createState();
+    XXH3_128bits_reset(state);
+    std::vector<char> buf(1 << 20);
+    size_t n;
+    while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0)
+        XXH3_128bits_update(state, buf.data(), n);
+    const bool bad = std::ferror(f);
+    std::fclose(f);
+    const XXH128_hash_t h = XXH3_128bits_digest(state);
+    XXH3_freeState(state);
+    if (bad)
+        throw LibraryError(path + ": error: read error");
+    const unsigned long long parts[2] = {h.high64, h.low64};
+    return hex(parts, sizeof parts);
+}
+
+struct FileStat {
+    std::string relPath;
+    std::string format;
+    std::int64_t size = 0;
+    std::int64_t mtimeNs = 0;
+};
+
+bool statFile(const std::string& path, std::int64_t& size, std::int64_t& mtimeNs)
+{
+    struct stat st{};
+    if (::stat(path.c_str(), &st) != 0)
+        return false;
+    size = st.st_size;
+    mtimeNs = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
+    return true;
+}
+
+std::string lower(std::string s)
+{
+    for (char& c : s)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+// Every .bvh and .amc under the root; hidden folders (.keypose, .git) are skipped.
+std::vector<FileStat> scan(const std::string& root)
+{
+    std::vector<FileStat> out;
+    std::error_code ec;
+    fs::recursive_directory_iterator it(root, fs::directory_options::skip_permission_denied, ec);
+    if (ec)
+        throw LibraryError(root + ": error: cannot list the folder: " + ec.message());
+    for (; it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        if (ec)
+            break;
+        const fs::path& p = it->path();
+        const std::string name = p.filename().string();
+        if (!name.empty() && name[0] == '.') {
+            if (it->is_directory(ec))
+                it.disable_recursion_pending();
+            continue;
+        }
+        if (!it->is_regular_file(ec))
+            continue;
+        const std::string ext = lower(p.extension().string());
+        if (ext != ".bvh" && ext != ".amc")
+            continue;
+        FileStat f;
+        f.relPath = fs::relative(p, root, ec).generic_string();
+        f.format = ext == ".bvh" ? "bvh" : "asf-amc";
+        if (statFile(p.string(), f.size, f.mtimeNs))
+            out.push_back(std::move(f));
+    }
+    std::sort(out.begin(), out.end(), [](const FileStat& a, const FileStat& b) {
+        return a.relPath < b.relPath;
+    });
+    return out;
+}
+
+NameValues paramsToValues(const Params& p)
+{
+    NameValues v = p.list();
+    for (const auto& [role, joint] : p.roleMap)
+        v.emplace_back("map." + role, joint);
+    return v;
+}
+
+void applyValues(Params& p, const NameValues& values)
+{
+    for (const auto& [n, v] : values)
+        p.set(n, v);
+}
+
+// What an analysis depends on besides the motion file: for AMC its skeleton file (by path,
+// size and time: a touched .asf re-analyses its clips, docs/library.md).
+std::string skeletonStamp(const std::string& absPath, const std::string& format)
+{
+    if (format != "asf-amc")
+        return "";
+    try {
+        const std::string asf = findAsfFor(absPath);
+        std::int64_t size = 0, mtime = 0;
+        statFile(asf, size, mtime);
+        return fs::path(asf).filename().string() + ":" + std::to_string(size) + ":" +
+               std::to_string(mtime);
+    } catch (const std::exception&) {
+        return "no-skeleton";
+    }
+}
+
+std::string inputKey(const StoredClip& c, const Params& p, const std::string& skeleton)
+{
+    std::string text = "v" + std::to_string(kAnalysisVersion) + "|" + c.contentHash + "|" + skeleton;
+    for (const auto& [n, v] : paramsToValues(p))
+        text += "|" + n + "=" + v;
+    return hashText(text);
+}
+
+// The error text of a failed clip, "file:line: error: …" like `keypose-cli analyze`.
+std::string problemText(const std::string& path, const std::exception& e)
+{
+    if (dynamic_cast<const ParseError*>(&e))
+        return e.what();
+    return path + ": error: " + e.what();
+}
+
+void lowerThreadPriority()
+{
+    // Per-thread nice on Linux: the UI and the user's other work go first.
+    setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 10);
+}
+
+struct Work {
+    StoredClip clip;
+    Params params;
+    std::string key;
+};
+
+struct Result {
+    CacheEntry entry;
+    std::vector<std::uint8_t> blob;
+    StoredDescriptors descriptors;
+};
+
+// Loads and analyses one clip; a failure becomes the entry's problem, never an exception.
+Result analyseClip(const std::string& root, const Work& w, const std::atomic<bool>* cancel)
+{
+    Result r;
+    r.entry.clipId = w.clip.id;
+    r.entry.inputKey = w.key;
+    r.descriptors.clipId = w.clip.id;
+    const std::string path = (fs::path(root) / w.clip.relPath).string();
+    try {
+        LoadOptions load;
+        if (w.params.fps > 0)
+            load.fps = w.params.fps;
+        const Clip clip = loadClip(path, load);
+        r.entry.frames = clip.motion.frameCount();
+        r.entry.fps = clip.motion.fps();
+        r.entry.joints = clip.skeleton.jointCount();
+        const Analysis a = analyze(clip, w.params, AnalyzeControl{cancel, {}});
+        r.entry.layout = a.roles.scheme;
+        r.entry.automatic = a.keyposes;
+        r.blob = encodeAnalysis(a);
+        // Descriptors of every candidate (the frames a person is likely to add) and keypose.
+        std::set<int> frames(a.keyposes.begin(), a.keyposes.end());
+        for (const Candidate& c : a.candidates)
+            frames.insert(c.frame);
+        const double height = restBodyHeight(clip.skeleton, a.roles);
+        Pose pose;
+        for (int f : frames) {
+            if (f < 0 || f >= clip.motion.frameCount())
+                continue;
+            computePose(clip.skeleton, clip.motion.values.row(f).data(), pose);
+            const Descriptor d = poseDescriptor(pose, a.roles, height);
+            r.descriptors.frames.push_back(f);
+            r.descriptors.values.insert(r.descriptors.values.end(), d.begin(), d.end());
+        }
+    } catch (const AnalysisCancelled&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        r.entry.problem = path + ": error: out of memory while loading";
+    } catch (const std::exception& e) {
+        r.entry.problem = problemText(path, e);
+    }
+    if (!r.entry.problem.empty())
+        r.blob.clear();
+    return r;
+}
+
+}  // namespace
+
+Location locate(const std::string& root, const std::string& dbDirOverride)
+{
+    Location loc;
+    std::error_code ec;
+    fs::path abs = fs::weakly_canonical(fs::absolute(root), ec);
+    if (ec)
+        abs = fs::absolute(root);
+    loc.root = abs.string();
+    if (!dbDirOverride.empty()) {
+        loc.dbDir = fs::absolute(dbDirOverride).lexically_normal().string();
+        return loc;
+    }
+    const fs::path local = abs / ".keypose";
+    const bool localOk = fs::is_directory(local, ec)
+                             ? ::access(local.c_str(), W_OK | X_OK) == 0
+                             : ::access(abs.c_str(), W_OK | X_OK) == 0;
+    if (localOk) {
+        loc.dbDir = local.string();
+        return loc;
+    }
+    loc.fallback = true;
+    fs::path base;
+    if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg && fs::path(xdg).is_absolute())
+        base = xdg;
+    else if (const char* home = std::getenv("HOME"); home && *home)
+        base = fs::path(home) / ".local" / "share";
+    else
+        base = fs::temp_directory_path() / ("keypose-" + std::to_string(::getuid()));
+    const XXH64_hash_t h = XXH3_64bits(loc.root.data(), loc.root.size());
+    char name[17];
+    std::snprintf(name, sizeof name, "%016llx", static_cast<unsigned long long>(h));
+    loc.dbDir = (base / "keypose" / "libraries" / name).string();
+    return loc;
+}
+
+struct Library::Impl {
+    Location location;
+    mutable std::mutex mutex;  // guards `store` (the connection of the calling threads)
+    std::unique_ptr<Store> store;
+
+    // Pose search data, reloaded when cache.db changed (PRAGMA data_version, any connection).
+    struct Entry { std::int64_t clip; int frame; };
+    mutable std::vector<Entry> entries;
+    mutable std::vector<float> values;
+    mutable std::unordered_map<std::int64_t, std::vector<int>> automatic;
+    mutable std::int64_t loadedVersion = -1;
+    mutable std::atomic<int> localWrites{0};
+    mutable int loadedLocalWrites = -1;
+
+    std::string abs(const std::string& rel) const { return (fs::path(location.root) / rel).string(); }
+
+    Params paramsFor(const Store& s, std::int64_t id) const
+    {
+        Params p;
+        applyValues(p, s.libraryParams());
+        applyValues(p, s.clipOverrides(id));
+        return p;
+    }
+
+    ClipRow row(const StoredClip& c, const CacheEntry* e, const KeyposeEdits* edits) const
+    {
+        ClipRow r;
+        r.id = c.id;
+        r.relPath = c.relPath;
+        r.format = c.format;
+        r.size = c.size;
+        r.mtimeNs = c.mtimeNs;
+        r.missing = c.missing;
+        r.note = c.note;
+        r.edited = edits && !edits->empty();
+        if (e) {
+            r.frames = e->frames;
+            r.fps = e->fps;
+            r.duration = e->fps > 0 ? e->frames / e->fps : 0;
+            r.joints = e->joints;
+            r.layout = e->layout;
+            r.problem = e->problem;
+            r.analysed = e->problem.empty();
+            if (r.analysed) {
+                r.automaticKeyposes = static_cast<int>(e->automatic.size());
+                r.keyposes = edits ? applyEdits(e->automatic, *edits) : e->automatic;
+            }
+        }
+        return r;
+    }
+
+    void loadSearchData() const
+    {
+        sqlite3_stmt* st = nullptr;
+        std::int64_t version = 0;
+        if (sqlite3_prepare_v2(store->handle(), "PRAGMA cache.data_version", -1, &st, nullptr) ==
+                SQLITE_OK &&
+            sqlite3_step(st) == SQLITE_ROW)
+            version = sqlite3_column_int64(st, 0);
+        sqlite3_finalize(st);
+        if (version == loadedVersion && localWrites == loadedLocalWrites)
+            return;
+        entries.clear();
+        values.clear();
+        automatic.clear();
+        for (StoredDescriptors& d : store->descriptors()) {
+            if (d.values.size() != d.frames.size() * kDescriptorSize)
+                continue;
+            for (int f : d.frames)
+                entries.push_back({d.clipId, f});
+            values.insert(values.end(), d.values.begin(), d.values.end());
+        }
+        for (auto& [id, e] : store->cacheEntries())
+            automatic[id] = e.automatic;
+        loadedVersion = version;
+        loadedLocalWrites = localWrites;
+    }
+};
+
+Library::Library() : m(std::make_unique<Impl>()) {}
+Library::~Library() = default;
+
+std::unique_ptr<Library> Library::open(const std::string& root, const std::string& dbDir)
+{
+    std::unique_ptr<Library> lib(new Library());
+    lib->m->location = locate(root, dbDir);
+    const Location& loc = lib->m->location;
+    if (!fs::is_directory(loc.root))
+        throw LibraryError(loc.root + ": error: not a folder");
+    std::error_code ec;
+    fs::create_directories(loc.dbDir, ec);
+    if (ec || ::access(loc.dbDir.c_str(), W_OK | X_OK) != 0)
+        throw LibraryError(loc.dbDir + ": error: cannot create the library's database folder" +
+                           (ec ? ": " + ec.message() : std::string()));
+    lib->m->store = std::make_unique<Store>(loc.dbDir);
+    if (lib->m->store->meta("root").empty())
+        lib->m->store->setMeta("root", loc.root);
+    return lib;
+}
+
+const Location& Library::location() const { return m->location; }
+
+IndexSummary Library::index(const IndexOptions& options)
+{
+    IndexSummary summary;
+    const std::string& root = m->location.root;
+    // The indexer's own connection: the callers' connection stays free for the UI meanwhile.
+    Store store(m->location.dbDir);
+    const int jobs = std::max(1, options.jobs > 0 ? options.jobs
+                                                  : static_cast<int>(std::thread::hardware_concurrency()));
+    auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+
+    auto runPool = [&](int count, const std::function<void(int)>& task) {
+        std::atomic<int> next{0};
+        auto worker = [&] {
+            if (options.lowPriority)
+                lowerThreadPriority();
+            for (int i = next++; i < count && !cancelled(); i = next++)
+                task(i);
+        };
+        std::vector<std::jthread> pool;
+        for (int t = 0; t < std::min(jobs, std::max(1, count)); ++t)
+            pool.emplace_back(worker);
+    };
+
+    // 1. Scan and compare identities: path + size + mtime; a content hash for the rest.
+    const std::vector<FileStat> files = scan(root);
+    std::vector<StoredClip> stored = store.clips();
+    std::unordered_map<std::string, size_t> byPath;
+    for (size_t i = 0; i < stored.size(); ++i)
+        byPath[stored[i].relPath] = i;
+    std::vector<size_t> toHash;  // indices into files
+    std::vector<std::string> hashes(files.size());
+    std::vector<bool> present(stored.size(), false);
+    for (size_t i = 0; i < files.size(); ++i) {
+        auto it = byPath.find(files[i].relPath);
+        if (it != byPath.end()) {
+            present[it->second] = true;
+            const StoredClip& s = stored[it->second];
+            if (s.size == files[i].size && s.mtimeNs == files[i].mtimeNs) {
+                hashes[i] = s.contentHash;
+                continue;
+            }
+        }
+        toHash.push_back(i);
+    }
+    std::vector<std::string> hashErrors(files.size());
+    runPool(static_cast<int>(toHash.size()), [&](int k) {
+        const size_t i = toHash[k];
+        try {
+            hashes[i] = hashFile(m->abs(files[i].relPath));
+        } catch (const std::exception& e) {
+            hashErrors[i] = e.what();
+        }
+    });
+    if (cancelled()) {
+        summary.cancelled = true;
+        return summary;
+    }
+
+    std::vector<std::int64_t> added;
+    {
+        Store::Transaction tx(store);
+        // Clips whose file is gone, by content hash: a new path with that hash is a move.
+        std::unordered_multimap<std::string, size_t> gone;
+        for (size_t i = 0; i < stored.size(); ++i)
+            if (!present[i])
+                gone.emplace(stored[i].contentHash, i);
+        for (size_t i = 0; i < files.size(); ++i) {
+            const FileStat& f = files[i];
+            if (!hashErrors[i].empty()) {
+                summary.failures.emplace_back(f.relPath, hashErrors[i]);
+                ++summary.failed;
+                continue;
+            }
+            auto known = byPath.find(f.relPath);
+            if (known != byPath.end()) {
+                StoredClip& s = stored[known->second];
+                const bool same = s.contentHash == hashes[i];
+                if (same && s.size == f.size && s.mtimeNs == f.mtimeNs && !s.missing) {
+                    ++summary.unchanged;
+                    continue;
+                }
+                (same ? summary.unchanged : summary.changed)++;
+                s.size = f.size;
+                s.mtimeNs = f.mtimeNs;
+                s.contentHash = hashes[i];
+                s.format = f.format;
+                s.missing = false;
+                store.updateClip(s);
+                continue;
+            }
+            auto moved = gone.find(hashes[i]);
+            if (moved != gone.end()) {
+                StoredClip& s = stored[moved->second];
+                gone.erase(moved);
+                s.relPath = f.relPath;
+                s.size = f.size;
+                s.mtimeNs = f.mtimeNs;
+                s.format = f.format;
+                s.missing = false;
+                store.updateClip(s);
+                ++summary.moved;
+                continue;
+            }
+            StoredClip s{0, f.relPath, f.format, f.size, f.mtimeNs, hashes[i], false, ""};
+            s.id = store.insertClip(s);
+            added.push_back(s.id);
+            ++summary.added;
+            // An existing sidecar's edits come into the library once, when the clip is added.
+            const std::string sidecar = sidecarPath(m->abs(f.relPath));
+            if (fs::exists(sidecar)) {
+                try {
+                    store.replaceEdits(s.id, loadEdits(sidecar));
+                } catch (const std::exception& e) {
+                    summary.failures.emplace_back(f.relPath + ".keypose.json", e.what());
+                }
+            }
+        }
+        for (const auto& [hash, i] : gone)
+            if (!stored[i].missing)
+                store.setMissing(stored[i].id, true);
+        tx.commit();
+    }
+
+    // 2. Analyse what has no result for its current inputs (new, changed, stale, or left over
+    // by a cancelled or killed run).
+    stored = store.clips();
+    const std::map<std::int64_t, CacheEntry> cache = store.cacheEntries();
+    Params libParams;
+    applyValues(libParams, store.libraryParams());
+    std::vector<Work> work;
+    for (const StoredClip& c : stored) {
+        if (c.missing) {
+            ++summary.missing;
+            continue;
+        }
+        Params p = libParams;
+        applyValues(p, store.clipOverrides(c.id));
+        const std::string key = inputKey(c, p, skeletonStamp(m->abs(c.relPath), c.format));
+        auto e = cache.find(c.id);
+        if (e != cache.end() && e->second.inputKey == key) {
+            if (!e->second.problem.empty()) {
+                ++summary.failed;
+                summary.failures.emplace_back(c.relPath, e->second.problem);
+            }
+            continue;
+        }
+        work.push_back({c, p, key});
+    }
+    std::vector<std::int64_t> keep;
+    for (const StoredClip& c : stored)
+        keep.push_back(c.id);
+    {
+        Store::Transaction tx(store);
+        store.dropCacheExcept(keep);
+        tx.commit();
+    }
+
+    // Workers analyse; this thread writes their results in batches (one writer per process).
+    std::mutex mutex;
+    std::condition_variable ready;
+    std::deque<Result> results;
+    int finished = 0;
+    bool poolDone = false;
+    const int total = static_cast<int>(work.size());
+    const auto start = std::chrono::steady_clock::now();
+    std::jthread producer([&] {
+        runPool(total, [&](int i) {
+            if (options.progress) {
+                IndexProgress pr;
+                pr.total = total;
+                pr.current = work[i].clip.relPath;
+                {
+                    std::lock_guard lock(mutex);
+                    pr.done = finished;
+                }
+                const double elapsed =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                if (pr.done > 0)
+                    pr.secondsLeft = elapsed / pr.done * (total - pr.done);
+                options.progress(pr);
+            }
+            try {
+                Result r = analyseClip(root, work[i], options.cancel);
+                std::lock_guard lock(mutex);
+                ++finished;
+                results.push_back(std::move(r));
+            } catch (const AnalysisCancelled&) {
+            }
+            ready.notify_one();
+        });
+        std::lock_guard lock(mutex);
+        poolDone = true;
+        ready.notify_one();
+    });
+    std::unordered_map<std::int64_t, const Work*> workById;
+    for (const Work& w : work)
+        workById[w.clip.id] = &w;
+    for (;;) {
+        std::deque<Result> batch;
+        bool last = false;
+        {
+            std::unique_lock lock(mutex);
+            ready.wait_for(lock, std::chrono::milliseconds(250),
+                           [&] { return poolDone || results.size() >= 32; });
+            batch.swap(results);
+            last = poolDone;
+        }
+        if (!batch.empty()) {
+            Store::Transaction tx(store);
+            for (const Result& r : batch)
+                store.storeResult(r.entry, r.blob, r.descriptors);
+            tx.commit();
+            m->localWrites++;
+            for (const Result& r : batch) {
+                ++summary.analysed;
+                const Work& w = *workById[r.entry.clipId];
+                if (!r.entry.problem.empty()) {
+                    ++summary.failed;
+                    summary.failures.emplace_back(w.clip.relPath, r.entry.problem);
+                }
+                if (options.clipDone) {
+                    const KeyposeEdits edits = store.edits(w.clip.id);
+                    options.clipDone(m->row(w.clip, &r.entry, &edits));
+                }
+            }
+        }
+        if (last && batch.empty())
+            break;
+    }
+    producer.join();
+    if (options.progress && !cancelled())
+        options.progress({total, total, "", 0});
+    summary.cancelled = cancelled() && summary.analysed < total;
+    std::sort(summary.failures.begin(), summary.failures.end());
+    return summary;
+}
+
+std::vector<ClipRow> Library::clips() const
+{
+    std::lock_guard lock(m->mutex);
+    const auto cache = m->store->cacheEntries();
+    const auto edits = m->store->allEdits();
+    std::vector<ClipRow> out;
+    for (const StoredClip& c : m->store->clips()) {
+        auto e = cache.find(c.id);
+        auto ed = edits.find(c.id);
+        out.push_back(m->row(c, e == cache.end() ? nullptr : &e->second,
+                             ed == edits.end() ? nullptr : &ed->second));
+    }
+    return out;
+}
+
+std::optional<ClipRow> Library::clip(std::int64_t id) const
+{
+    std::lock_guard lock(m->mutex);
+    const auto c = m->store->clip(id);
+    if (!c)
+        return std::nullopt;
+    const auto cache = m->store->cacheEntries();
+    const KeyposeEdits edits = m->store->edits(id);
+    auto e = cache.find(id);
+    return m->row(*c, e == cache.end() ? nullptr : &e->second, &edits);
+}
+
+std::optional<ClipRow> Library::clipByPath(const std::string& relPath) const
+{
+    std::int64_t id = 0;
+    {
+        std::lock_guard lock(m->mutex);
+        for (const StoredClip& c : m->store->clips())
+            if (c.relPath == relPath)
+                id = c.id;
+    }
+    return id ? clip(id) : std::nullopt;
+}
+
+std::string Library::absolutePath(const ClipRow& row) const { return m->abs(row.relPath); }
+
+std::optional<Analysis> Library::analysis(std::int64_t id) const
+{
+    std::lock_guard lock(m->mutex);
+    const auto c = m->store->clip(id);
+    if (!c || c->missing)
+        return std::nullopt;
+    const Params p = m->paramsFor(*m->store, id);
+    const std::string key = inputKey(*c, p, skeletonStamp(m->abs(c->relPath), c->format));
+    const auto blob = m->store->analysisBlob(id, key);
+    if (!blob)
+        return std::nullopt;
+    try {
+        return decodeAnalysis(*blob);
+    } catch (const std::exception&) {
+        return std::nullopt;  // a cache entry of another layout: as if not analysed
+    }
+}
+
+KeyposeEdits Library::edits(std::int64_t id) const
+{
+    std::lock_guard lock(m->mutex);
+    return m->store->edits(id);
+}
+
+void Library::setEdits(std::int64_t id, const KeyposeEdits& edits)
+{
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    m->store->replaceEdits(id, edits);
+    tx.commit();
+}
+
+void Library::exportEdits(std::int64_t id, const std::string& sidecar) const
+{
+    std::optional<StoredClip> c;
+    KeyposeEdits e;
+    {
+        std::lock_guard lock(m->mutex);
+        c = m->store->clip(id);
+        if (!c)
+            throw LibraryError("no clip with id " + std::to_string(id));
+        e = m->store->edits(id);
+    }
+    const std::string path = sidecar.empty() ? sidecarPath(m->abs(c->relPath)) : sidecar;
+    saveEdits(path, fs::path(c->relPath).filename().string(), e);
+}
+
+void Library::setNote(std::int64_t id, const std::string& note)
+{
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    m->store->setNote(id, note);
+    tx.commit();
+}
+
+bool Library::forget(std::int64_t id)
+{
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    const auto c = m->store->clip(id);
+    if (!c || !c->missing)
+        return false;
+    m->store->deleteClip(id);
+    tx.commit();
+    m->localWrites++;
+    return true;
+}
+
+Params Library::libraryParams() const
+{
+    std::lock_guard lock(m->mutex);
+    Params p;
+    applyValues(p, m->store->libraryParams());
+    return p;
+}
+
+void Library::setLibraryParams(const Params& p)
+{
+    p.validate();
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    m->store->setLibraryParams(paramsToValues(p));
+    tx.commit();
+}
+
+Params Library::clipParams(std::int64_t id) const
+{
+    std::lock_guard lock(m->mutex);
+    return m->paramsFor(*m->store, id);
+}
+
+void Library::setClipOverrides(std::int64_t id, const NameValues& o)
+{
+    Params check = clipParams(id);
+    applyValues(check, o);  // throws AnalysisError on a bad name or value
+    check.validate();
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    m->store->setClipOverrides(id, o);
+    tx.commit();
+}
+
+std::optional<std::vector<unsigned char>> Library::thumbnail(std::int64_t id, int frame, int size) const
+{
+    std::lock_guard lock(m->mutex);
+    return m->store->thumbnail(id, frame, size);
+}
+
+void Library::storeThumbnail(std::int64_t id, int frame, int size, const std::vector<unsigned char>& png)
+{
+    std::lock_guard lock(m->mutex);
+    m->store->storeThumbnail(id, frame, size, png);
+}
+
+std::vector<Library::Match> Library::similar(std::int64_t clipId, int frame, int top,
+                                             bool mirror) const
+{
+    std::unique_lock lock(m->mutex);
+    m->loadSearchData();
+    const std::map<std::int64_t, KeyposeEdits> edits = m->store->allEdits();
+    std::set<std::int64_t> missing;
+    for (const StoredClip& c : m->store->clips())
+        if (c.missing)
+            missing.insert(c.id);
+
+    // The query: a stored descriptor, or computed from the file for any other frame.
+    Descriptor query{};
+    bool found = false;
+    for (size_t i = 0; i < m->entries.size(); ++i)
+        if (m->entries[i].clip == clipId && m->entries[i].frame == frame) {
+            std::copy_n(m->values.begin() + i * kDescriptorSize, kDescriptorSize, query.begin());
+            found = true;
+            break;
+        }
+    if (!found) {
+        const auto c = m->store->clip(clipId);
+        if (!c)
+            throw LibraryError("no clip with id " + std::to_string(clipId));
+        const Params p = m->paramsFor(*m->store, clipId);
+        lock.unlock();
+        LoadOptions load;
+        if (p.fps > 0)
+            load.fps = p.fps;
+        const Clip clip = loadClip(m->abs(c->relPath), load);
+        if (frame < 0 || frame >= clip.motion.frameCount())
+            throw LibraryError(c->relPath + ": error: frame " + std::to_string(frame) +
+                               " is outside the clip (0–" +
+                               std::to_string(clip.motion.frameCount() - 1) + ")");
+        const RoleMap roles = findRoles(clip.skeleton, p.roleMap);
+        Pose pose;
+        computePose(clip.skeleton, clip.motion.values.row(frame).data(), pose);
+        query = poseDescriptor(pose, roles, restBodyHeight(clip.skeleton, roles));
+        lock.lock();
+        m->loadSearchData();
+    }
+    const Descriptor queryMirrored = mirrored(query);
+
+    // A linear scan: ~26,000 keyposes for the CMU database is well under a millisecond per
+    // thousand (docs/library.md); an index only pays at millions.
+    std::vector<Match> out;
+    std::int64_t current = -1;
+    std::set<int> keyposes;
+    for (size_t i = 0; i < m->entries.size(); ++i) {
+        const auto& e = m->entries[i];
+        if (e.clip != current) {
+            current = e.clip;
+            keyposes.clear();
+            if (!missing.count(e.clip)) {
+                const auto& automatic = m->automatic[e.clip];
+                auto ed = edits.find(e.clip);
+                const std::vector<int> k =
+                    ed == edits.end() ? automatic : applyEdits(automatic, ed->second);
+                keyposes.insert(k.begin(), k.end());
+            }
+        }
+        if (!keyposes.count(e.frame))
+            continue;
+        const float* v = m->values.data() + i * kDescriptorSize;
+        const double d = descriptorDistance(query.data(), v);
+        Match match{e.clip, e.frame, d, false};
+        if (mirror) {
+            const double dm = descriptorDistance(queryMirrored.data(), v);
+            if (dm < d)
+                match = {e.clip, e.frame, dm, true};
+        }
+        out.push_back(match);
+    }
+    const size_t n = std::min(out.size(), static_cast<size_t>(std::max(0, top)));
+    auto byDistance = [](const Match& a, const Match& b) {
+        return a.distance != b.distance ? a.distance < b.distance
+                                        : std::tie(a.clip, a.frame) < std::tie(b.clip, b.frame);
+    };
+    std::partial_sort(out.begin(), out.begin() + n, out.end(), byDistance);
+    out.resize(n);
+    return out;
+}
+
+}  // namespace keypose::library

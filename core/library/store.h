@@ -1,0 +1,120 @@
+// Every SQL statement of the library lives here: the schemas (library.db: what the user owns;
+// cache.db: disposable), their migrations, and one method per query. A server backend
+// (PostgreSQL, docs/library.md) would be a second implementation of this class.
+#pragma once
+
+#include "core/keypose/edits.h"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+struct sqlite3;
+
+namespace keypose::library {
+
+using NameValues = std::vector<std::pair<std::string, std::string>>;
+
+struct StoredClip {  // library.db: one clip's identity
+    std::int64_t id = 0;
+    std::string relPath;
+    std::string format;
+    std::int64_t size = 0;
+    std::int64_t mtimeNs = 0;
+    std::string contentHash;  // 32 hex digits, XXH3-128 of the whole motion file
+    bool missing = false;
+    std::string note;
+};
+
+struct CacheEntry {  // cache.db: what the last analysis of a clip found
+    std::int64_t clipId = 0;
+    std::string inputKey;  // content hash + skeleton file + parameters + analysis version
+    int frames = 0;
+    double fps = 0;
+    int joints = 0;
+    std::string layout;
+    std::vector<int> automatic;  // automatic keyposes
+    std::string problem;         // non-empty: the clip failed with this error
+};
+
+struct StoredDescriptors {  // cache.db: pose descriptors of one clip's candidate frames
+    std::int64_t clipId = 0;
+    std::vector<int> frames;
+    std::vector<float> values;  // kDescriptorSize floats per frame
+};
+
+class Store {
+public:
+    static constexpr int kLibraryVersion = 2;  // library.db schema (PRAGMA user_version)
+    static constexpr int kCacheVersion = 1;    // cache.db schema; another value: rebuilt
+
+    // Opens library.db and cache.db in `dbDir` (which must exist). library.db damaged: renamed
+    // aside, LibraryError thrown. cache.db damaged, missing or of another version: rebuilt.
+    explicit Store(const std::string& dbDir);
+    ~Store();
+    Store(const Store&) = delete;
+    Store& operator=(const Store&) = delete;
+
+    // The first schema (version 1), kept as history; tests create a v1 file with it.
+    static const char* libraryDdlV1();
+
+    // BEGIN IMMEDIATE … COMMIT over both files; rolled back when destroyed uncommitted.
+    class Transaction {
+    public:
+        explicit Transaction(Store& store);
+        ~Transaction();
+        void commit();
+
+    private:
+        Store& m_store;
+        bool m_done = false;
+    };
+
+    std::string meta(const std::string& key) const;
+    void setMeta(const std::string& key, const std::string& value);
+
+    std::vector<StoredClip> clips() const;  // by relPath
+    std::optional<StoredClip> clip(std::int64_t id) const;
+    std::int64_t insertClip(const StoredClip& c);
+    void updateClip(const StoredClip& c);  // every column but note
+    void setMissing(std::int64_t id, bool missing);
+    void setNote(std::int64_t id, const std::string& note);
+    void deleteClip(std::int64_t id);  // edits and overrides go with it (foreign keys)
+
+    KeyposeEdits edits(std::int64_t id) const;
+    std::map<std::int64_t, KeyposeEdits> allEdits() const;
+    void replaceEdits(std::int64_t id, const KeyposeEdits& edits);  // within the caller's transaction
+
+    NameValues libraryParams() const;
+    void setLibraryParams(const NameValues& values);
+    NameValues clipOverrides(std::int64_t id) const;
+    void setClipOverrides(std::int64_t id, const NameValues& values);
+
+    std::map<std::int64_t, CacheEntry> cacheEntries() const;
+    void storeResult(const CacheEntry& entry, const std::vector<std::uint8_t>& analysisBlob,
+                     const StoredDescriptors& descriptors);
+    // The serialised Analysis when the entry's key matches, else nullopt.
+    std::optional<std::vector<std::uint8_t>> analysisBlob(std::int64_t id,
+                                                          const std::string& inputKey) const;
+    std::vector<StoredDescriptors> descriptors() const;
+    void dropCache(std::int64_t id);
+    void dropCacheExcept(const std::vector<std::int64_t>& keep);
+
+    std::optional<std::vector<unsigned char>> thumbnail(std::int64_t id, int frame, int size) const;
+    void storeThumbnail(std::int64_t id, int frame, int size, const std::vector<unsigned char>& png);
+
+    sqlite3* handle() const { return m_db; }
+
+private:
+    void openLibrary(const std::string& path);
+    void openCache(const std::string& path);
+    void exec(const char* sql);
+
+    sqlite3* m_db = nullptr;
+    std::string m_libraryPath;
+};
+
+}  // namespace keypose::library
