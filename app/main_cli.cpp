@@ -1,5 +1,6 @@
 // keypose-cli: the command line, a thin shell over keypose_core (and keypose_render for thumbnails).
 #include "app/analyze_command.h"
+#include "app/library_command.h"
 #include "core/kinematics/joint_roles.h"
 #include "core/model/error.h"
 
@@ -37,6 +38,44 @@ int main(int argc, char** argv)
     an->add_flag("!--no-progress", analyze.progress, "No progress bar");
     addCommon(an);
 
+    // ---- the library (docs/library.md) ----
+    keypose::cli::LibraryOptions lib;
+    auto addDb = [&](CLI::App* cmd) {
+        cmd->add_option("dir", lib.dir, "The library folder")->required()->check(CLI::ExistingDirectory);
+        cmd->add_option("--db", lib.db, "Folder of library.db and cache.db (default: DIR/.keypose, "
+                                        "or a per-user folder when DIR is read-only)");
+    };
+    CLI::App* ix = app.add_subcommand("index", "Index a folder of clips: analyse what is new or changed");
+    addDb(ix);
+    ix->add_option("--jobs,-j", lib.jobs, "Clips analysed in parallel (default: one per core)")
+        ->check(CLI::Range(1, 256));
+    ix->add_option("--param", lib.params, "Library parameter NAME=VALUE, stored for later runs");
+    ix->add_flag("!--no-progress", lib.progress, "No progress bar");
+    CLI::App* ls = app.add_subcommand("list", "Every clip of a library with its keyposes and problems");
+    addDb(ls);
+    ls->add_option("--json", lib.json, "Write the list as JSON to FILE ('-' = stdout)");
+    CLI::App* ed = app.add_subcommand("edit", "Add or remove keyposes of a library clip");
+    addDb(ed);
+    ed->add_option("clip", lib.clip, "The clip: its path in the library, or a unique file name");
+    ed->add_option("--add", lib.add, "Frames to make keyposes")->expected(1, -1);
+    ed->add_option("--remove", lib.remove, "Frames to make not keyposes")->expected(1, -1);
+    ed->add_flag("--reset", lib.reset, "Drop every edit of the clip first");
+    ed->add_option("--export", lib.exportPath,
+                   "Write the clip's edits to a sidecar FILE ('-' = <clip>.keypose.json beside it)");
+    ed->add_option("--script", lib.script,
+                   "Edits from FILE ('-' = stdin), lines 'CLIP +FRAME|-FRAME|reset', one "
+                   "transaction each, 'ok N' printed when line N is stored");
+    CLI::App* si = app.add_subcommand("similar", "Rank every keypose of a library by pose distance");
+    addDb(si);
+    si->add_option("query", lib.query, "CLIP:FRAME")->required();
+    si->add_option("--top", lib.top, "How many matches")->check(CLI::Range(1, 1000000))->capture_default_str();
+    si->add_flag("--mirror", lib.mirror, "Also match the left-right mirrored pose");
+    si->add_option("--json", lib.json, "Write the matches as JSON to FILE ('-' = stdout)");
+    CLI::App* fg = app.add_subcommand("forget", "Drop missing clips and their edits from a library");
+    addDb(fg);
+    fg->add_option("clips", lib.clips, "Missing clips to drop");
+    fg->add_flag("--all-missing", lib.allMissing, "Drop every missing clip");
+
 #ifdef KEYPOSE_HAVE_THUMBNAILS
     std::string thumbClip, outDir, size = "320x320";
     bool sheet = false;
@@ -69,6 +108,21 @@ int main(int argc, char** argv)
 
     if (an->parsed())
         return keypose::cli::runAnalyze(analyze);
+    if (ix->parsed())
+        return keypose::cli::runIndex(lib);
+    if (ls->parsed())
+        return keypose::cli::runList(lib);
+    if (ed->parsed()) {
+        if (lib.clip.empty() == lib.script.empty()) {
+            std::fprintf(stderr, "keypose-cli: error: edit needs CLIP or --script, not both\n");
+            return 2;
+        }
+        return keypose::cli::runEdit(lib);
+    }
+    if (si->parsed())
+        return keypose::cli::runSimilar(lib);
+    if (fg->parsed())
+        return keypose::cli::runForget(lib);
 #ifdef KEYPOSE_HAVE_THUMBNAILS
     if (th->parsed()) {
         int w = 0, h = 0;

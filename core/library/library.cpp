@@ -326,6 +326,7 @@ struct Library::Impl {
             r.analysed = e->problem.empty();
             if (r.analysed) {
                 r.automaticKeyposes = static_cast<int>(e->automatic.size());
+                r.automatic = e->automatic;
                 r.keyposes = edits ? applyEdits(e->automatic, *edits) : e->automatic;
             }
         }

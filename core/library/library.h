@@ -52,6 +52,7 @@ struct ClipRow {                 // one clip as the UI lists it (plain value; ch
     std::string layout;          // skeleton layout / role scheme, e.g. "cmu-cgspeed-mb"
     std::vector<int> keyposes;   // after edits, time order (empty until analysed)
     int automaticKeyposes = 0;
+    std::vector<int> automatic;  // the automatic keyposes (before edits), time order
     bool edited = false;
     bool missing = false;        // file gone; edits kept
     bool analysed = false;
