@@ -49,3 +49,12 @@ if(KEYPOSE_GUI)
   add_subdirectory(gl)
   add_subdirectory(ui)  # Model tests (offscreen, label "ui") and the window test (label "gl")
 endif()
+
+# The library index (core/library) on temporary copies of the shared clips. Label "core".
+find_package(SQLite3 REQUIRED)
+add_executable(keypose_library_tests core/test_main.cpp core/test_library.cpp)
+target_link_libraries(keypose_library_tests PRIVATE keypose_library SQLite::SQLite3 GTest::gtest)
+target_compile_definitions(keypose_library_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
+  KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(keypose_library_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)

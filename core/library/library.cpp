@@ -136,6 +136,10 @@ std::vector<FileStat> scan(const std::string& root)
 NameValues paramsToValues(const Params& p)
 {
     NameValues v = p.list();
+    // list() shows fps 0 as "clip", which set() does not read back.
+    for (auto& [name, value] : v)
+        if (name == "fps" && p.fps <= 0)
+            value = "0";
     for (const auto& [role, joint] : p.roleMap)
         v.emplace_back("map." + role, joint);
     return v;
