@@ -58,3 +58,10 @@ target_compile_definitions(keypose_library_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
   KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(keypose_library_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
+# The library sub-commands end to end: read-only folder as an unprivileged user (setpriv), two
+# processes at once, SIGKILL during scripted edits. Label "cli".
+add_test(NAME cli_library
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_library_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_library PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")

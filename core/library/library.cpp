@@ -448,7 +448,31 @@ IndexSummary Library::index(const IndexOptions& options)
 
     std::vector<std::int64_t> added;
     {
+        // Compared again under the write lock: another process may have indexed meanwhile.
         Store::Transaction tx(store);
+        stored = store.clips();
+        byPath.clear();
+        for (size_t i = 0; i < stored.size(); ++i)
+            byPath[stored[i].relPath] = i;
+        present.assign(stored.size(), false);
+        for (size_t i = 0; i < files.size(); ++i) {
+            auto it = byPath.find(files[i].relPath);
+            if (it == byPath.end())
+                continue;
+            present[it->second] = true;
+            const StoredClip& sc = stored[it->second];
+            if (hashes[i].empty() && hashErrors[i].empty()) {
+                if (sc.size == files[i].size && sc.mtimeNs == files[i].mtimeNs) {
+                    hashes[i] = sc.contentHash;
+                } else {
+                    try {
+                        hashes[i] = hashFile(m->abs(files[i].relPath));
+                    } catch (const std::exception& e) {
+                        hashErrors[i] = e.what();
+                    }
+                }
+            }
+        }
         // Clips whose file is gone, by content hash: a new path with that hash is a move.
         std::unordered_multimap<std::string, size_t> gone;
         for (size_t i = 0; i < stored.size(); ++i)

@@ -2,13 +2,16 @@
 
 #include "core/library/library.h"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 
 namespace fs = std::filesystem;
 
@@ -150,12 +153,17 @@ void configure(sqlite3* db, const char* schema)
     execOn(db, ("PRAGMA " + s + ".journal_mode=WAL; PRAGMA " + s + ".synchronous=NORMAL;").c_str());
 }
 
-bool hasSqliteHeader(const std::string& path)
+// An empty main file is a new database to SQLite: damage unless its pages are all still in the
+// -wal file (a fresh WAL database before its first checkpoint). Anything else is left to SQLite
+// (quick_check). Only stat() here: opening and closing another descriptor on a database file
+// would drop this process's POSIX locks on it, and another process could then checkpoint and
+// delete a WAL still in use here.
+bool looksLikeSqlite(const std::string& path)
 {
-    std::ifstream f(path, std::ios::binary);
-    char header[16] = {};
-    f.read(header, 16);
-    return f.gcount() == 16 && std::memcmp(header, "SQLite format 3\0", 16) == 0;
+    std::error_code ec;
+    if (fs::file_size(path, ec) == 0 && !ec)
+        return fs::file_size(path + "-wal", ec) > 0 && !ec;
+    return true;
 }
 
 // "ok" from PRAGMA quick_check, else the first problem (or the error that stopped it).
@@ -190,8 +198,30 @@ std::string timestamp()
 
 const char* Store::libraryDdlV1() { return kLibraryV1; }
 
+// Held while a process checks, creates, migrates or repairs the files, so that two processes
+// opening one library at once never take each other's half-made file for a damaged one.
+class OpenLock {
+public:
+    explicit OpenLock(const std::string& dbDir)
+        : m_fd(::open((fs::path(dbDir) / "open.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644))
+    {
+        if (m_fd >= 0)
+            while (::flock(m_fd, LOCK_EX) != 0 && errno == EINTR) {
+            }
+    }
+    ~OpenLock()
+    {
+        if (m_fd >= 0)
+            ::close(m_fd);  // releases the lock
+    }
+
+private:
+    int m_fd;
+};
+
 Store::Store(const std::string& dbDir)
 {
+    const OpenLock lock(dbDir);
     m_libraryPath = (fs::path(dbDir) / "library.db").string();
     openLibrary(m_libraryPath);
     try {
@@ -210,8 +240,8 @@ void Store::openLibrary(const std::string& path)
     const bool existed = fs::exists(path, ec);
     // An empty or foreign file would be taken by SQLite as a new database: refuse instead.
     std::string problem;
-    if (existed && !hasSqliteHeader(path))
-        problem = fs::file_size(path, ec) == 0 ? "the file is empty" : "not an SQLite database";
+    if (existed && !looksLikeSqlite(path))
+        problem = "the file is empty";
     if (problem.empty()) {
         if (sqlite3_open_v2(path.c_str(), &m_db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE |
                                                      SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
@@ -278,7 +308,7 @@ void Store::openCache(const std::string& path)
     auto usable = [&] {
         if (!fs::exists(path))
             return false;
-        if (!hasSqliteHeader(path))
+        if (!looksLikeSqlite(path))
             return false;
         sqlite3* c = nullptr;
         bool ok = sqlite3_open_v2(path.c_str(), &c, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK;

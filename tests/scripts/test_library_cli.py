@@ -1,0 +1,234 @@
+#!/usr/bin/env python3
+"""End-to-end tests of the library sub-commands of keypose-cli (index, list, edit, similar,
+forget) on temporary copies of the shared clips: the read-only folder as an unprivileged user,
+two processes on one library at once, and a SIGKILL in the middle of 200 scripted edits.
+
+    test_library_cli.py PATH/TO/keypose-cli
+
+Exits non-zero on the first failure; prints 'N passed, 0 failed' at the end."""
+import json
+import os
+import re
+import shutil
+import signal
+import sqlite3
+import subprocess
+import sys
+import tempfile
+
+CLI = os.path.abspath(sys.argv[1])
+MOCAP = os.environ.get("KEYPOSE_MOCAP_DIR") or os.path.join(
+    os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "mocap")
+NOBODY = 65534
+passed = 0
+
+
+def run(*args, env=None, prefix=()):
+    return subprocess.run([*prefix, CLI, *args], capture_output=True, text=True, timeout=300,
+                          env=env)
+
+
+def check(name, cond, detail=""):
+    global passed
+    if not cond:
+        print("FAIL:", name, detail)
+        print("%d passed, 1 failed" % passed)
+        sys.exit(1)
+    passed += 1
+    print("ok:", name)
+
+
+def summary(text):
+    m = re.search(r"(\d+) new, (\d+) changed, (\d+) unchanged, (\d+) moved, (\d+) missing, "
+                  r"(\d+) failed; (\d+) analysed", text)
+    check("summary line", m is not None, text)
+    keys = ("new", "changed", "unchanged", "moved", "missing", "failed", "analysed")
+    return dict(zip(keys, map(int, m.groups())))
+
+
+def copy_library(dest):
+    if not os.path.isdir(os.path.join(MOCAP, "bvh")):
+        print("missing real clips in", MOCAP)
+        sys.exit(1)  # never a skip: the data is part of the test
+    shutil.copytree(MOCAP, dest)
+    for d, dirs, files in os.walk(dest):
+        os.chmod(d, 0o755)
+        for f in files:
+            os.chmod(os.path.join(d, f), 0o644)
+    return sum(f.lower().endswith((".bvh", ".amc")) for _, _, fs in os.walk(dest) for f in fs)
+
+
+def listed(lib, *extra):
+    r = run("list", lib, "--json", "-", *extra)
+    check("list --json exits 0", r.returncode == 0, r.stderr)
+    return {c["path"]: c for c in json.loads(r.stdout)["clips"]}
+
+
+tmp = tempfile.mkdtemp(prefix="keypose-library-cli-")
+os.chmod(tmp, 0o755)
+try:
+    lib = os.path.join(tmp, "lib")
+    n = copy_library(lib)
+
+    # Index, then again with nothing changed.
+    r = run("index", lib, "--jobs", "2")
+    check("index exits 0", r.returncode == 0, r.stderr)
+    s = summary(r.stdout)
+    check("every clip new and analysed", s["new"] == n and s["analysed"] == n, r.stdout)
+    check("index made DIR/.keypose", os.path.exists(os.path.join(lib, ".keypose", "library.db")))
+    r = run("index", lib)
+    s = summary(r.stdout)
+    check("re-index analyses nothing", s["unchanged"] == n and s["analysed"] == 0, r.stdout)
+    check("no progress bar off a terminal", r.stderr == "", r.stderr)
+
+    clips = listed(lib)
+    check("list has every clip", len(clips) == n)
+    walk = clips["bvh/07_01.bvh"]
+    for key in ("id", "path", "format", "frames", "fps", "duration", "joints", "layout",
+                "keyposes", "automatic_keyposes", "edited", "edits", "missing", "problem"):
+        check("list field " + key, key in walk)
+    ref = json.loads(run("analyze", os.path.join(lib, "bvh/07_01.bvh"), "--json", "-").stdout)
+    check("list keyposes = analyze keyposes",
+          walk["keyposes"] == [k["frame"] for k in ref["keyposes"]], str(walk["keyposes"]))
+
+    # Edits from the command line.
+    auto = walk["keyposes"]
+    r = run("edit", lib, "bvh/07_01.bvh", "--add", "3", "5", "--remove", str(auto[0]))
+    check("edit exits 0", r.returncode == 0, r.stderr)
+    after = listed(lib)["bvh/07_01.bvh"]
+    check("edit applied", after["keyposes"] == sorted([3, 5] + auto[1:]), str(after["keyposes"]))
+    check("edit recorded", after["edits"] == {"added": [3, 5], "removed": [auto[0]]} and after["edited"])
+    r = run("edit", lib, "07_01.bvh", "--export", "-")
+    side = os.path.join(lib, "bvh/07_01.bvh.keypose.json")
+    check("export writes the sidecar", r.returncode == 0 and os.path.exists(side), r.stderr)
+    with open(side) as fh:
+        doc = json.load(fh)
+    check("sidecar holds the edits", doc["added"] == [3, 5] and doc["removed"] == [auto[0]])
+    os.remove(side)
+    r = run("edit", lib, "bvh/07_01.bvh", "--reset")
+    check("reset drops the edits", listed(lib)["bvh/07_01.bvh"]["keyposes"] == auto)
+    r = run("edit", lib, "nope.bvh", "--add", "1")
+    check("unknown clip: exit 2", r.returncode == 2 and "no such clip" in r.stderr, r.stderr)
+
+    # Similar poses.
+    r = run("similar", lib, "bvh/07_01.bvh:%d" % auto[1], "--top", "5", "--json", "-")
+    check("similar exits 0", r.returncode == 0, r.stderr)
+    m = json.loads(r.stdout)["matches"]
+    check("own pose first", m[0]["clip"] == "bvh/07_01.bvh" and m[0]["frame"] == auto[1]
+          and m[0]["distance"] == 0, str(m[0]))
+    check("ranked by distance", [x["distance"] for x in m] == sorted(x["distance"] for x in m))
+    r = run("similar", lib, "bvh/07_01.bvh:x")
+    check("bad CLIP:FRAME: exit 2", r.returncode == 2, r.stderr)
+
+    # Delete one: missing, forget drops it.
+    os.remove(os.path.join(lib, "bvh/02_01.bvh"))
+    s = summary(run("index", lib).stdout)
+    check("deleted file is missing", s["missing"] == 1 and s["unchanged"] == n - 1)
+    check("list marks it missing", listed(lib)["bvh/02_01.bvh"]["missing"])
+    r = run("forget", lib, "--all-missing")
+    check("forget drops it", r.returncode == 0 and "bvh/02_01.bvh" not in listed(lib), r.stderr)
+
+    # A bad file among good ones: listed, exit 0.
+    with open(os.path.join(lib, "bvh/07_01.bvh"), "rb") as fh:
+        head = fh.read(900)
+    with open(os.path.join(lib, "bvh/zz_cut.bvh"), "wb") as fh:
+        fh.write(head)
+    r = run("index", lib)
+    s = summary(r.stdout)
+    check("bad file: exit 0, one failure", r.returncode == 0 and s["failed"] == 1, r.stdout)
+    check("bad file listed with its error",
+          re.search(r"failed: .*zz_cut\.bvh:\d+(:\d+)?: error: ", r.stdout) is not None, r.stdout)
+    check("problem in list", listed(lib)["bvh/zz_cut.bvh"]["problem"] != "")
+
+    # A damaged library.db: exit 2, a clear message, the file kept aside.
+    dam = os.path.join(tmp, "damaged")
+    os.makedirs(dam)
+    shutil.copy(os.path.join(lib, "bvh/07_02.bvh"), dam)
+    run("index", dam)
+    with open(os.path.join(dam, ".keypose", "library.db"), "r+b") as fh:
+        fh.seek(0)
+        fh.write(b"garbage!" * 64)
+    r = run("index", dam)
+    check("damaged library: exit 2", r.returncode == 2, r.stdout + r.stderr)
+    check("damaged library: says so", "damaged" in r.stderr and "moved to" in r.stderr, r.stderr)
+    check("damaged file kept aside",
+          any(f.startswith("library.db.damaged-") for f in os.listdir(os.path.join(dam, ".keypose"))))
+
+    # The read-only folder, as an unprivileged user: the index goes to the per-user folder.
+    if os.geteuid() == 0:
+        ro = os.path.join(tmp, "readonly")
+        shutil.copytree(os.path.join(lib, "asf-amc"), ro, ignore=shutil.ignore_patterns(".keypose"))
+        for d, dirs, files in os.walk(ro):
+            os.chmod(d, 0o555)
+        xdg = os.path.join(tmp, "xdg")
+        os.makedirs(xdg)
+        os.chown(xdg, NOBODY, NOBODY)
+        env = dict(os.environ, XDG_DATA_HOME=xdg, HOME="/nonexistent")
+        prefix = ("setpriv", "--reuid=%d" % NOBODY, "--regid=%d" % NOBODY, "--clear-groups")
+        r = run("index", ro, env=env, prefix=prefix)
+        check("read-only as nobody: exit 0", r.returncode == 0, r.stdout + r.stderr)
+        check("read-only: says where", "not writable" in r.stdout, r.stdout)
+        check("read-only: nothing written beside the clips", not os.path.exists(os.path.join(ro, ".keypose")))
+        dbs = [os.path.join(d, f) for d, _, fs in os.walk(xdg) for f in fs if f == "library.db"]
+        check("read-only: index in $XDG_DATA_HOME/keypose/libraries/<hash>",
+              len(dbs) == 1 and "/keypose/libraries/" in dbs[0], str(dbs))
+        r = run("list", ro, "--json", "-", env=env, prefix=prefix)
+        check("read-only: list finds it", r.returncode == 0 and
+              all(c["analysed"] for c in json.loads(r.stdout)["clips"]), r.stderr)
+    else:
+        print("skip: read-only case needs root to switch to an unprivileged user")
+
+    # Two processes on one library at once (two indexers and an editor): no corruption, no
+    # "database is locked".
+    both = os.path.join(tmp, "both")
+    copy_library(both)
+    script = "".join("bvh/07_01.bvh +%d\n" % f for f in range(1, 60))
+    procs = [subprocess.Popen([CLI, "index", both, "--jobs", "1"], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    editor = subprocess.Popen([CLI, "edit", both, "--script", "-"], stdin=subprocess.PIPE,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # The clip must be known to the editor: wait for one indexer's first transaction.
+    out = [p.communicate(timeout=300) for p in procs]
+    eout = editor.communicate(script, timeout=300)
+    for i, (p, (o, e)) in enumerate(zip(procs, out)):
+        check("concurrent index %d exits 0" % i, p.returncode == 0, o + e)
+        check("concurrent index %d: no 'locked'" % i, "locked" not in (o + e), o + e)
+    check("concurrent editor exits 0", editor.returncode == 0, eout[1])
+    check("concurrent editor: every edit acknowledged", eout[0].count("ok ") == 59, eout[0][-300:])
+    db = sqlite3.connect(os.path.join(both, ".keypose", "library.db"))
+    check("concurrent: integrity ok", db.execute("PRAGMA integrity_check").fetchone()[0] == "ok")
+    db.close()
+    s = summary(run("index", both).stdout)
+    check("concurrent: every clip indexed once", s["unchanged"] == n and s["new"] == 0 and
+          s["analysed"] == 0, str(s))
+
+    # SIGKILL during 200 scripted edits: every acknowledged edit is there, integrity ok.
+    long_clip = listed(both)["asf-amc/13_17.amc"]
+    frames = [f for f in range(1, long_clip["frames"]) if f not in long_clip["keyposes"]][:200]
+    editor = subprocess.Popen([CLI, "edit", both, "--script", "-"], stdin=subprocess.PIPE,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    editor.stdin.write("".join("asf-amc/13_17.amc +%d\n" % f for f in frames).encode())
+    editor.stdin.close()
+    acknowledged = []
+    while len(acknowledged) < 100:
+        line = editor.stdout.readline().decode()
+        check("editor answers", line.startswith("ok "), line)
+        acknowledged.append(frames[int(line.split()[1]) - 1])
+    os.kill(editor.pid, signal.SIGKILL)
+    editor.wait()
+    check("editor was killed mid-way", editor.returncode == -signal.SIGKILL)
+    path = os.path.join(both, ".keypose", "library.db")
+    db = sqlite3.connect(path)
+    check("after SIGKILL: integrity ok", db.execute("PRAGMA integrity_check").fetchone()[0] == "ok")
+    stored = {f for (f,) in db.execute(
+        "SELECT frame FROM edits WHERE clip_id = ? AND keypose = 1", (long_clip["id"],))}
+    db.close()
+    check("after SIGKILL: every acknowledged edit stored", set(acknowledged) <= stored,
+          str(sorted(set(acknowledged) - stored)[:10]))
+    print("  (%d edits acknowledged, %d stored when killed)" % (len(acknowledged), len(stored)))
+    check("killed before the 200th edit", len(stored) < 200, str(len(stored)))
+    check("after SIGKILL: the library opens", run("list", both).returncode == 0)
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)
+
+print("%d passed, 0 failed" % passed)
