@@ -54,10 +54,19 @@ std::vector<std::uint8_t> encodeAnalysis(const Analysis& a)
     for (const Warning& w : a.warnings)
         warnings.push_back({w.code, w.message, w.line});
     const Timings& t = a.timings;
+    json roleSources = json::array();
+    for (RoleSource src : a.roles.source)
+        roleSources.push_back(static_cast<int>(src));
+    json roleWarnings = json::array();
+    for (const Warning& w : a.roles.warnings)
+        roleWarnings.push_back({w.code, w.message, w.line});
+    const json roles = {a.roles.scheme, a.roles.joints, a.roles.pelvis, roleSources,
+                        a.roles.generic, a.roles.featureJoints,
+                        {a.roles.up.axis, a.roles.up.sign, a.roles.up.detected}, roleWarnings};
     const json doc = {
         a.clip, a.fps, a.frames, a.firstFrame, a.lastFrame, a.leadIn, a.leadOut,
         a.frameConvention,
-        {a.roles.scheme, a.roles.joints, a.roles.pelvis, a.roles.notes},
+        roles,
         a.roleJoints, a.bodyHeight, toJ(a.params),
         binary(a.speed.data(), a.speed.size() * sizeof(double)),
         scales, candidates,
@@ -86,7 +95,15 @@ Analysis decodeAnalysis(const std::vector<std::uint8_t>& bytes)
     a.roles.scheme = j[8][0];
     a.roles.joints = j[8][1].get<std::array<int, kRoleCount>>();
     a.roles.pelvis = j[8][2];
-    a.roles.notes = j[8][3].get<std::vector<std::string>>();
+    for (size_t r = 0; r < a.roles.source.size() && r < j[8][3].size(); ++r)
+        a.roles.source[r] = static_cast<RoleSource>(j[8][3][r].get<int>());
+    a.roles.generic = j[8][4];
+    a.roles.featureJoints = j[8][5].get<std::vector<int>>();
+    a.roles.up.axis = j[8][6][0];
+    a.roles.up.sign = j[8][6][1];
+    a.roles.up.detected = j[8][6][2];
+    for (const json& w : j[8][7])
+        a.roles.warnings.push_back({w[0], w[1], w[2]});
     a.roleJoints = j[9].get<std::vector<std::string>>();
     a.bodyHeight = j[10];
     a.params = paramsFrom(j[11]);

@@ -31,7 +31,7 @@ namespace keypose::library {
 namespace {
 
 // Bump when the engine's results or the cached layout change: every clip is analysed again.
-constexpr int kAnalysisVersion = 1;
+constexpr int kAnalysisVersion = 2;  // 2: roles from the structure, noise floor
 
 std::string hex(const void* data, size_t bytes)
 {
