@@ -78,14 +78,27 @@ std::vector<int> matchAll(std::span<const int> fine, std::span<const int> coarse
 // Gated, on one stretch of both lists: links only where |Δ| <= gap; the most links, then the
 // least total |Δ|. A plain alignment table (skip either side free, a link scores BIG − |Δ| with
 // BIG above any total cost); ties prefer a link, then skipping the fine minimum.
+struct GatedScratch {
+    std::vector<std::int64_t> prev, row;
+    std::vector<std::uint8_t> step;
+};
+
 void matchGated(std::span<const int> fine, std::span<const int> coarse, int gap, int fineAt,
-                int coarseAt, std::vector<int>& link)
+                int coarseAt, std::vector<int>& link, GatedScratch& scratch)
 {
     const std::size_t n = fine.size(), m = coarse.size();
+    if (n == 1 && m == 1) {  // the common stretch: one minimum each, within the gap
+        link[coarseAt] = fineAt;
+        return;
+    }
     const std::int64_t big =
         static_cast<std::int64_t>(gap) * static_cast<std::int64_t>(std::min(n, m) + 1) + 1;
-    std::vector<std::int64_t> prev(m + 1, 0), row(m + 1, 0);
-    std::vector<std::uint8_t> step((n + 1) * (m + 1), 0);  // 1 link, 2 skip fine, 3 skip coarse
+    std::vector<std::int64_t>& prev = scratch.prev;
+    std::vector<std::int64_t>& row = scratch.row;
+    std::vector<std::uint8_t>& step = scratch.step;  // 1 link, 2 skip fine, 3 skip coarse
+    prev.assign(m + 1, 0);
+    row.assign(m + 1, 0);
+    step.assign((n + 1) * (m + 1), 0);
     for (std::size_t j = 1; j <= m; ++j)
         step[j] = 3;
     for (std::size_t i = 1; i <= n; ++i) {
@@ -135,6 +148,7 @@ std::vector<int> matchLevels(std::span<const int> fine, std::span<const int> coa
     // No link may span more than maxGap, so the lists fall apart into stretches separated by
     // gaps wider than maxGap (no link can cross one), each solved alone.
     std::vector<int> gated(coarse.size(), -1);
+    GatedScratch scratch;
     constexpr std::size_t kMaxCells = std::size_t{1} << 22;  // 4 M table cells per stretch
     std::size_t i = 0, j = 0;
     while (i < fine.size() || j < coarse.size()) {
@@ -155,7 +169,7 @@ std::vector<int> matchLevels(std::span<const int> fine, std::span<const int> coa
         if (f.empty() || c.empty())
             continue;
         if (f.size() * c.size() <= kMaxCells) {
-            matchGated(f, c, maxGap, static_cast<int>(i0), static_cast<int>(j0), gated);
+            matchGated(f, c, maxGap, static_cast<int>(i0), static_cast<int>(j0), gated, scratch);
         } else {
             // A pathological stretch (minima denser than maxGap over thousands of them): the
             // unbounded optimum there, its overlong links cut.

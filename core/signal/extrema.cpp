@@ -11,21 +11,25 @@ std::vector<int> localMinima(std::span<const double> x, double floor)
     const long n = static_cast<long>(x.size());
     if (n < 3)
         return out;
-    // Walk the runs of equal values (values within the floor of zero read as zero): a run is a
-    // minimum when both neighbouring runs exist and are higher. A run touching either end has no
-    // neighbour there, so it never qualifies.
-    auto at = [&](long i) { return std::abs(x[i]) <= floor ? 0.0 : x[i]; };
-    long prevStart = -1;  // start of the previous run (-1: none)
-    long start = 0;
-    while (start < n) {
-        const double value = at(start);
-        long end = start;
-        while (end + 1 < n && at(end + 1) == value)
-            ++end;
-        if (prevStart >= 0 && end + 1 < n && value < at(prevStart) && value < at(end + 1))
-            out.push_back(static_cast<int>((start + end) / 2));
-        prevStart = start;
-        start = end + 1;
+    // One pass over the runs of equal values (values within the floor of zero read as zero),
+    // each sample read once: a run is a minimum when both neighbouring runs exist and are
+    // higher. The first run has no left neighbour and the last none on the right (a run
+    // touching either end never qualifies).
+    auto at = [floor](double v) { return std::abs(v) <= floor ? 0.0 : v; };
+    double runValue = at(x[0]);
+    double previous = 0.0;
+    bool hasPrevious = false;
+    long runStart = 0;
+    for (long i = 1; i < n; ++i) {
+        const double v = at(x[i]);
+        if (v == runValue)
+            continue;
+        if (hasPrevious && runValue < previous && runValue < v)
+            out.push_back(static_cast<int>((runStart + i - 1) / 2));
+        previous = runValue;
+        hasPrevious = true;
+        runValue = v;
+        runStart = i;
     }
     return out;
 }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -83,6 +84,22 @@ TEST(LocalMinima, RandomAgainstBruteForce)
         for (double& v : x)
             v = g(rng);
         ASSERT_EQ(localMinima(x), bruteMinima(x));
+    }
+}
+
+// With a noise floor: the plain rule on the values with everything within ±floor read as 0.
+TEST(LocalMinima, FloorAgainstBruteForceOnTheBandedValues)
+{
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> level(-3, 3);
+    for (int trial = 0; trial < 500; ++trial) {
+        std::vector<double> x(std::uniform_int_distribution<int>(0, 25)(rng));
+        for (double& v : x)
+            v = level(rng) * 0.5;  // -1.5 … 1.5: many values inside a floor of 0.6
+        std::vector<double> banded = x;
+        for (double& v : banded)
+            v = std::abs(v) <= 0.6 ? 0.0 : v;
+        ASSERT_EQ(localMinima(x, 0.6), bruteMinima(banded)) << "trial " << trial;
     }
 }
 
