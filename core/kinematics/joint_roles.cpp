@@ -335,23 +335,27 @@ std::string joined(const Skeleton& s, int j) { return "'" + s.names[j] + "'"; }
 
 void standInWarning(RoleMap& map, const Skeleton& s, Role role)
 {
+    static constexpr const char* kWords[kRoleCount] = {
+        "Left shoulder", "Right shoulder", "Left elbow", "Right elbow", "Left wrist", "Right wrist",
+        "Left finger",   "Right finger",   "Left knee",  "Right knee",  "Left ankle", "Right ankle",
+        "Left toe",      "Right toe",      "Neck",       "Head"};
     const int j = map.joints[R(role)];
-    const std::string name(roleName(role));
+    const std::string name = kWords[R(role)];
     const bool finger = role == Role::LFinger || role == Role::RFinger;
     const bool toe = role == Role::LToe || role == Role::RToe;
     std::string text;
     if (finger || toe) {
         const char* part = finger ? "hand" : "foot";
-        text = name + ": no " + (finger ? "finger" : "toe") + " joint; " +
+        text = name + ": no " + (finger ? "finger" : "toe") + " joint, so " +
                (s.endSite[j] ? "the " + std::string(part) + "'s End Site " + joined(s, j)
                              : "the " + std::string(part) + " " + joined(s, j)) +
                " stands in";
     } else if (role == Role::Neck) {
-        text = "Neck: no neck joint; " + joined(s, j) + ", the joint below the head, stands in";
+        text = "Neck: no neck joint, so " + joined(s, j) + ", the joint below the head, stands in";
     } else if (role == Role::Head) {
-        text = "Head: no head joint; " + joined(s, j) + ", the top of the spine, stands in";
+        text = "Head: no head joint, so " + joined(s, j) + ", the top of the spine, stands in";
     } else {
-        text = name + ": no such joint; " + joined(s, j) + " stands in";
+        text = name + ": no such joint, so " + joined(s, j) + " stands in";
     }
     map.warnings.push_back({"role-stand-in", text, 0});
 }

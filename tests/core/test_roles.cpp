@@ -40,6 +40,15 @@ std::filesystem::path wildDir()
     return test::mocapDir() / ".." / "mocap-wild";
 }
 
+// `var` = ../shared/mocap-wild/<name>; skipped locally, failed under CI=true when missing.
+#define KEYPOSE_REQUIRE_WILD(name, var)                                                \
+    const std::filesystem::path var = wildDir() / (name);                              \
+    if (!std::filesystem::exists(var)) {                                               \
+        if (test::inCi())                                                              \
+            FAIL() << "missing " << var << " (CI=true: the data folder is required)";  \
+        GTEST_SKIP() << "missing " << var;                                             \
+    }
+
 TEST(SideTokens, EveryConvention)
 {
     for (const char* left : {"LeftArm", "ShoulderLeft", "left_hip", "lShldr", "LHipJoint", "L_Hip",
@@ -238,12 +247,7 @@ class WildHumanRoles : public ::testing::TestWithParam<WildHuman> {};
 TEST_P(WildHumanRoles, RolesComeFromTheStructure)
 {
     const WildHuman& w = GetParam();
-    const std::filesystem::path path = wildDir() / w.file;
-    if (!std::filesystem::exists(path)) {
-        if (test::inCi())
-            FAIL() << "missing " << path << " (CI=true: the data folder is required)";
-        GTEST_SKIP() << "missing " << path;
-    }
+    KEYPOSE_REQUIRE_WILD(w.file, path);
     const Clip clip = loadClip(path.string());
     const RoleMap m = findRoles(clip.skeleton);
     ASSERT_FALSE(m.generic) << m.warnings.back().message;
@@ -315,12 +319,7 @@ class WildOtherSkeletons : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(WildOtherSkeletons, AnalyseInGenericModeWithItsWarning)
 {
-    const std::filesystem::path path = wildDir() / GetParam();
-    if (!std::filesystem::exists(path)) {
-        if (test::inCi())
-            FAIL() << "missing " << path << " (CI=true: the data folder is required)";
-        GTEST_SKIP() << "missing " << path;
-    }
+    KEYPOSE_REQUIRE_WILD(GetParam(), path);
     const Clip clip = loadClip(path.string());
     const Analysis a = analyze(clip);
     EXPECT_TRUE(a.roles.generic);
@@ -337,11 +336,7 @@ INSTANTIATE_TEST_SUITE_P(MocapWild, WildOtherSkeletons,
 
 TEST(WildFiles, EveryFileOpensAndAnalyses)
 {
-    if (!std::filesystem::exists(wildDir())) {
-        if (test::inCi())
-            FAIL() << "missing " << wildDir();
-        GTEST_SKIP() << "missing " << wildDir();
-    }
+    KEYPOSE_REQUIRE_WILD("SOURCES.md", sources);
     int files = 0;
     for (const auto& e : std::filesystem::directory_iterator(wildDir())) {
         if (e.path().extension() != ".bvh")

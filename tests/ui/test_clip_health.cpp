@@ -63,6 +63,8 @@ private slots:
         QVERIFY(warnings->item(0)->text().contains("lFoot_End"));
         QVERIFY(clipHealthNeedsAttention(a));
         QVERIFY(!dialog.applyButton()->isEnabled());
+        if (const QString keep = qEnvironmentVariable("KEYPOSE_KEEP_RENDERS"); !keep.isEmpty())
+            dialog.grab().save(QDir(keep).filePath("clip_health.png"));
     }
 
     void zUpAndGenericFilesSayWhatTheyAre()

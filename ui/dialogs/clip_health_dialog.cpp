@@ -120,8 +120,8 @@ ClipHealthFacts clipHealthFacts(const Clip& clip, const Analysis& a)
     if (s.jointCount() > 0)
         for (Channel c : s.channels[0])
             rootChannels << QString::fromUtf8(channelName(c).data(), int(channelName(c).size()));
-    f.channelLayout = QObject::tr("root: %1; %2 joints with 6 channels, %3 with 3, %4 with other "
-                                  "counts; %5 End Sites")
+    f.channelLayout = QObject::tr("root: %1; joints with 6 channels: %2, with 3: %3, with other "
+                                  "counts: %4; End Sites: %5")
                           .arg(rootChannels.isEmpty() ? QObject::tr("no channels") : rootChannels.join(' '))
                           .arg(six)
                           .arg(three)
