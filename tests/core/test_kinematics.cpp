@@ -3,6 +3,7 @@
 #include "core/formats/asf_amc.h"
 #include "core/formats/bvh.h"
 #include "core/kinematics/forward_kinematics.h"
+#include "core/kinematics/pose_features.h"
 #include "tests/core/test_support.h"
 
 #include <Eigen/Geometry>
@@ -195,3 +196,44 @@ TEST(Kinematics, PoseAtChecksTheFrame)
 
 } // namespace
 } // namespace keypose
+
+namespace keypose {
+namespace {
+
+// Generic mode's pose vector (docs/method.md): every joint but the root, in the root frame,
+// over the rest pose's extent — checked against full FK of every joint (poseAt), not the
+// reduced skeleton principalJointSeries evaluates.
+TEST(PoseFeatures, GenericSeriesIsEveryJointInTheRootFrameOverTheExtent)
+{
+    KEYPOSE_REQUIRE_MOCAP("bvh/05_20.bvh", path);
+    Clip clip = loadBvh(path.string());
+    RoleMap roles;
+    roles.generic = true;
+    roles.pelvis = 0;
+    for (int j = 1; j < clip.skeleton.jointCount(); ++j)
+        roles.featureJoints.push_back(j);
+    const double extent = restExtent(clip.skeleton);
+    EXPECT_DOUBLE_EQ(restBodyHeight(clip.skeleton, roles), extent);
+    // The extent by hand: the largest side of the rest pose's box.
+    const Pose rest = restPose(clip.skeleton);
+    Eigen::Vector3d lo = rest.positions[0], hi = lo;
+    for (const auto& p : rest.positions) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    EXPECT_NEAR(extent, (hi - lo).maxCoeff(), 1e-12);
+    const Eigen::MatrixXd series = principalJointSeries(clip, roles, 10, 19, extent);
+    ASSERT_EQ(series.cols(), 3 * (clip.skeleton.jointCount() - 1));
+    for (int f = 10; f < 20; ++f) {
+        const Pose pose = poseAt(clip, f);
+        for (int j = 1; j < clip.skeleton.jointCount(); ++j) {
+            const Eigen::Vector3d want =
+                pose.rotations[0].transpose() * (pose.positions[j] - pose.positions[0]) / extent;
+            for (int a = 0; a < 3; ++a)
+                EXPECT_NEAR(series(f - 10, 3 * (j - 1) + a), want[a], 1e-9) << clip.skeleton.names[j];
+        }
+    }
+}
+
+}  // namespace
+}  // namespace keypose

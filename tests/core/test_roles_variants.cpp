@@ -266,6 +266,23 @@ TEST_P(RoleVariants, NeckRemovedTheJointBelowTheHeadStandsIn)
     expectSameKeyposes(m_analysis, analyze(v), 2, "no neck");
 }
 
+TEST_P(RoleVariants, UpperBodyOnlyOpensInGenericMode)
+{
+    // Legs cut off at the hips: part of a body, not the paper's joint set.
+    const Skeleton& s = m_clip.skeleton;
+    std::vector<bool> drop(s.jointCount(), false);
+    for (int j = 0; j < s.jointCount(); ++j)
+        drop[j] = (s.parents[j] >= 0 && drop[s.parents[j]]) || s.names[j] == "LHipJoint" ||
+                  s.names[j] == "RHipJoint";
+    const Clip v = test::withoutJoints(m_clip, drop);
+    const Analysis a = analyze(v);
+    EXPECT_TRUE(a.roles.generic);
+    EXPECT_EQ(a.roles.featureJoints.size(), size_t(v.skeleton.jointCount() - 1));
+    EXPECT_TRUE(std::any_of(a.warnings.begin(), a.warnings.end(),
+                            [](const Warning& w) { return w.code == "generic-skeleton"; }));
+    EXPECT_FALSE(a.keyposes.empty());
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedClips, RoleVariants, ::testing::ValuesIn(kSources),
                          [](const auto& info) { return test::testName(info.param.file); });
 
