@@ -31,50 +31,46 @@ std::string lower(std::string_view s)
 struct Scheme {
     std::string_view name;
     std::vector<std::string_view> shoulder, elbow, wrist, finger, knee, ankle, toe, neck, head;
-    std::string_view pelvis;  // empty: the root
-    std::string_view fingerNote, toeNote;
+    std::string_view pelvis;  // empty: the root (used only when the structure says nothing)
 };
 
 // Whole schemes, not a pool of aliases: the same word means different joints in different
-// schemes (cgspeed MB's "LeftShoulder" is the clavicle, 3dsMax's is the shoulder), so the first
-// scheme in which every role resolves wins. Order and tables follow METHOD.md and the reference.
+// schemes (cgspeed MB's "LeftShoulder" is the clavicle, 3dsMax's is the shoulder). They break
+// ties inside the limbs the structure found (findRoles); a flat hierarchy falls back to the
+// first scheme that names every role. Order and tables follow METHOD.md and the reference.
 const std::vector<Scheme>& schemes()
 {
     static const std::vector<Scheme> kSchemes = {
         {"cmu-cgspeed-mb", {"{Left}Arm"}, {"{Left}ForeArm"}, {"{Left}Hand"},
          {"{Left}HandIndex1", "{Left}FingerBase"}, {"{Left}Leg"}, {"{Left}Foot"},
-         {"{Left}ToeBase", "{Left}Foot_End"}, {"Neck"}, {"Head"}, {}, {}, {}},
+         {"{Left}ToeBase", "{Left}Foot_End"}, {"Neck"}, {"Head"}, {}},
         {"cmu-cgspeed-daz", {"{l}Shldr"}, {"{l}ForeArm"}, {"{l}Hand"}, {"{l}Index1", "{l}Mid1"},
-         {"{l}Shin"}, {"{l}Foot"}, {"{l}Foot_End"}, {"neck"}, {"head"}, {}, {},
-         "toe: the foot's End Site (the Daz layout has no toe joint)"},
+         {"{l}Shin"}, {"{l}Foot"}, {"{l}Foot_End"}, {"neck"}, {"head"}, {}},
         {"cmu-asf", {"{l}humerus"}, {"{l}radius"}, {"{l}wrist"}, {"{l}fingers", "{l}hand"},
          {"{l}tibia"}, {"{l}foot"}, {"{l}toes", "{l}foot_End"}, {"lowerneck", "upperneck"},
-         {"head"}, {}, {}, {}},
+         {"head"}, {}},
         {"bandai-namco", {"UpperArm_{L}"}, {"LowerArm_{L}"}, {"Hand_{L}"}, {"Hand_{L}_End"},
-         {"LowerLeg_{L}"}, {"Foot_{L}"}, {"Toes_{L}"}, {"Neck"}, {"Head"}, "Hips",
-         "finger: the hand's End Site (the Bandai Namco layout has no finger joint)", {}},
+         {"LowerLeg_{L}"}, {"Foot_{L}"}, {"Toes_{L}"}, {"Neck"}, {"Head"}, "Hips"},
         {"joint-named", {"{Left}Shoulder"}, {"{Left}Elbow"}, {"{Left}Wrist"},
          {"{L}Fingers", "{Left}Fingers", "{l}hand", "{Left}Wrist_End"}, {"{Left}Knee"},
-         {"{Left}Ankle"}, {"{Left}Toe", "{Left}Ankle_End"}, {"lowerneck", "Neck"}, {"Head"}, {},
-         {}, {}},
+         {"{Left}Ankle"}, {"{Left}Toe", "{Left}Ankle_End"}, {"lowerneck", "Neck"}, {"Head"}, {}},
         // Unity humanoid (also Mixamo-like exports with UpperArm/LowerArm).
         {"unity-humanoid", {"{Left}UpperArm"}, {"{Left}LowerArm", "{Left}Forearm"}, {"{Left}Hand"},
          {"{Left}IndexProximal", "{Left}Index1", "{Left}Hand_End"}, {"{Left}LowerLeg", "{Left}Shin", "{Left}Calf"},
-         {"{Left}Foot"}, {"{Left}Toes", "{Left}ToeBase", "{Left}Foot_End"}, {"Neck"}, {"Head"}, "Hips",
-         {}, {}},
+         {"{Left}Foot"}, {"{Left}Toes", "{Left}ToeBase", "{Left}Foot_End"}, {"Neck"}, {"Head"}, "Hips"},
         // Unreal mannequin.
         {"unreal", {"upperarm_{l}"}, {"lowerarm_{l}"}, {"hand_{l}"}, {"index_01_{l}", "hand_{l}_End"},
          {"calf_{l}"}, {"foot_{l}"}, {"ball_{l}", "foot_{l}_End"}, {"neck_01", "neck"}, {"head"},
-         "pelvis", {}, {}},
+         "pelvis"},
         // Blender / Rigify-style suffixes.
         {"blender", {"upper_arm.{L}", "upperarm.{L}"}, {"forearm.{L}"}, {"hand.{L}"},
          {"f_index.01.{L}", "hand.{L}_End"}, {"shin.{L}"}, {"foot.{L}"}, {"toe.{L}", "foot.{L}_End"},
-         {"neck"}, {"head"}, {}, {}, {}},
+         {"neck"}, {"head"}, {}},
         // l_/L_ prefixed names with UpperArm/Forearm, Shin/Calf words.
         {"prefixed", {"{L}_UpperArm", "{L}_Shoulder", "{L}_Arm"}, {"{L}_Forearm", "{L}_LowerArm", "{L}_Elbow"},
          {"{L}_Hand", "{L}_Wrist"}, {"{L}_Index1", "{L}_Finger", "{L}_Fingers", "{L}_Hand_End"},
          {"{L}_Shin", "{L}_Calf", "{L}_LowerLeg", "{L}_Knee"}, {"{L}_Foot", "{L}_Ankle"},
-         {"{L}_Toe", "{L}_Toes", "{L}_ToeBase", "{L}_Foot_End"}, {"Neck"}, {"Head"}, {}, {}, {}},
+         {"{L}_Toe", "{L}_Toes", "{L}_ToeBase", "{L}_Foot_End"}, {"Neck"}, {"Head"}, {}},
     };
     return kSchemes;
 }
