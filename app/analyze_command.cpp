@@ -34,15 +34,15 @@ Outcome analyseOne(const std::string& path, const AnalyzeOptions& options, RoleM
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         // A mapping given is remembered for the clip's skeleton; a clip given none gets the one
         // remembered for its skeleton, if any.
+        // (remembered only once it analysed: a mapping naming joints the skeleton lacks is not).
         Params params = options.params;
-        if (store) {
-            const std::string signature = skeletonSignature(clip.skeleton);
-            if (!params.roleMap.empty())
-                store->remember(signature, params.roleMap);
-            else if (auto remembered = store->lookup(signature))
+        const std::string signature = store ? skeletonSignature(clip.skeleton) : std::string();
+        if (store && params.roleMap.empty())
+            if (auto remembered = store->lookup(signature))
                 params.roleMap = *remembered;
-        }
         out.analysis = analyze(clip, params);
+        if (store && !options.params.roleMap.empty())
+            store->remember(signature, options.params.roleMap);
         out.analysis->timings.load = loadMs;
         out.analysis->timings.total += loadMs;
     } catch (const ParseError& e) {

@@ -128,6 +128,10 @@ try:
     r = run("analyze", second, "--mapping-store", store, "--json", "-")
     check("--mapping-store applies the remembered mapping",
           r.returncode == 0 and json.loads(r.stdout)["joints"]["LKnee"] == "lThigh", r.stderr)
+    r = run("analyze", clip("bvh/05_20.bvh"), "--map", mapping, "--mapping-store", store)
+    check("a mapping that does not fit is not remembered",
+          r.returncode != 0 and json.load(open(os.path.join(store, "role_mappings.json")))["mappings"].__len__() == 1,
+          r.stderr)
     r = run("analyze", renamed, "--param", "map.LKnee=NoSuchJoint")
     check("a mapping naming no joint is an error",
           r.returncode != 0 and "NoSuchJoint" in r.stderr, r.stderr)
