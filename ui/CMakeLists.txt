@@ -1,6 +1,7 @@
 # The Qt side. Two targets with one job each:
 #   keypose_render  GL drawing of skeletons: the 3-D view, offscreen thumbnails, the keypose strip
-#   keypose_ui      models, plots, ranking, undo commands, dialogs, the main window
+#   keypose_ui      models, plots, ranking, undo commands, dialogs, the clip view's parts
+#                   (session/), the main window
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Concurrent PrintSupport Test)
 find_package(QCustomPlotQt6 REQUIRED)
 set(CMAKE_AUTOMOC ON)
@@ -45,6 +46,11 @@ add_library(keypose_ui STATIC
   views/ranking_view.cpp
   dialogs/export_dialog.cpp
   dialogs/settings_dialog.cpp
+  session/clip_session.cpp
+  session/edits_store.cpp
+  session/playback_controller.cpp
+  session/clip_actions.cpp
+  session/clip_view.cpp
   main_window.cpp
   ${PROJECT_SOURCE_DIR}/resources/keypose.qrc
 )

@@ -1,21 +1,25 @@
-# UI tests. test_ranking_model: models + undo, QT_QPA_PLATFORM=offscreen, label "ui".
-# test_main_window: the whole window on a real clip, needs a GL context (Xvfb), label "gl".
+# UI tests, one executable per file, each linking keypose_ui:
+#   label "ui" (QT_QPA_PLATFORM=offscreen, no GL): test_ranking_model (models + undo),
+#     test_edits_store (where and when edits are written);
+#   label "gl" (need a GL context: Xvfb): test_main_window (the whole window on a real clip),
+#     test_clip_window (the window's data paths, issue 9, each reproduced first).
 set(CMAKE_AUTOMOC ON)
-add_executable(keypose_ui_model_tests test_ranking_model.cpp)
-target_link_libraries(keypose_ui_model_tests PRIVATE keypose_ui Qt6::Test)
-target_compile_definitions(keypose_ui_model_tests PRIVATE
-  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
-add_test(NAME keypose_ui_model_tests COMMAND keypose_ui_model_tests)
-set_tests_properties(keypose_ui_model_tests PROPERTIES LABELS ui TIMEOUT 120
-  ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+function(keypose_ui_test name source label timeout)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE keypose_ui Qt6::Test)
+  target_compile_definitions(${name} PRIVATE KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout})
+  if(label STREQUAL "ui")
+    set_property(TEST ${name} APPEND PROPERTY ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  elseif(KEYPOSE_SANITIZE)
+    # As in tests/gl: LeakSanitizer cannot trace Mesa llvmpipe's threads; ASan and UBSan stay on.
+    set_property(TEST ${name} APPEND PROPERTY ENVIRONMENT
+      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+endfunction()
 
-add_executable(keypose_ui_window_tests test_main_window.cpp)
-target_link_libraries(keypose_ui_window_tests PRIVATE keypose_ui Qt6::Test)
-target_compile_definitions(keypose_ui_window_tests PRIVATE
-  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
-add_test(NAME keypose_ui_window_tests COMMAND keypose_ui_window_tests)
-set_tests_properties(keypose_ui_window_tests PROPERTIES LABELS gl TIMEOUT 300)
-if(KEYPOSE_SANITIZE)
-  # As in tests/gl: LeakSanitizer cannot trace Mesa llvmpipe's threads; ASan and UBSan stay on.
-  set_property(TEST keypose_ui_window_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
-endif()
+keypose_ui_test(keypose_ui_model_tests test_ranking_model.cpp ui 120)
+keypose_ui_test(keypose_ui_edits_store_tests test_edits_store.cpp ui 120)
+keypose_ui_test(keypose_ui_window_tests test_main_window.cpp gl 300)
+keypose_ui_test(keypose_ui_clip_window_tests test_clip_window.cpp gl 300)

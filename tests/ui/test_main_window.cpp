@@ -150,7 +150,9 @@ void TestMainWindow::editsUndoSidecarAndReopen()
         undo->trigger();
         QVERIFY(!doc->isKeypose(manual));
 
-        // Every edit is stored at once: the sidecar holds exactly the document's edits.
+        // Every edit is stored (from a queued slot after push()): the sidecar holds exactly the
+        // document's edits.
+        QTRY_VERIFY_WITH_TIMEOUT(!w.hasUnsavedEdits(), 5000);
         const QString sidecar = w.sidecarFile();
         QCOMPARE(sidecar, QString::fromStdString(sidecarPath(clip.toStdString())));
         QVERIFY(QFileInfo::exists(sidecar));
@@ -172,6 +174,7 @@ void TestMainWindow::editsUndoSidecarAndReopen()
     // Reset to the automatic result is one undoable step, and is stored too.
     again.resetEdits();
     QCOMPARE(again.document()->keyposes(), automatic);
+    QTRY_VERIFY_WITH_TIMEOUT(!again.hasUnsavedEdits(), 5000);
     QVERIFY(loadEdits(again.sidecarFile().toStdString()).empty());
 }
 
@@ -192,6 +195,7 @@ void TestMainWindow::failedSaveKeepsEditsAndSaysSo()
     QVERIFY(!w.document()->isKeypose(frame));  // the edit is kept in memory
     QVERIFY(w.hasUnsavedEdits());
     QVERIFY(w.isWindowModified());             // "*" in the title
+    QTRY_VERIFY_WITH_TIMEOUT(!w.lastMessage().isEmpty(), 5000);  // the queued save failed
     QVERIFY2(!w.lastMessage().isEmpty() && w.lastMessage().contains(QStringLiteral("not")),
              qPrintable(w.lastMessage()));
 }

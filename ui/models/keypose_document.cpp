@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <utility>
 
 namespace keypose::ui {
 
@@ -11,12 +12,16 @@ const std::vector<int> kNoFrames;
 
 KeyposeDocument::KeyposeDocument(QObject* parent) : QObject(parent), m_undo(this) {}
 
-void KeyposeDocument::reset(std::shared_ptr<const Analysis> analysis, KeyposeEdits edits)
+void KeyposeDocument::reset(std::shared_ptr<const Clip> clip,
+                            std::shared_ptr<const Analysis> analysis, KeyposeEdits edits)
 {
     m_undo.clear();
+    // Released at the end, after every view has switched to the new clip.
+    std::shared_ptr<const Clip> previous = std::exchange(m_clip, std::move(clip));
     m_analysis = std::move(analysis);
     m_edits = std::move(edits);
     refresh();
+    emit clipChanged();
     emit analysisChanged();
     emit editsChanged();
 }

@@ -1,9 +1,10 @@
-// The open clip's analysis plus the person's keypose edits, and the undo stack that changes them.
-// Every view reads keyposes from here; only undo commands call setEdits().
+// The open clip, its analysis and the person's keypose edits, and the undo stack that changes
+// them: the one source of truth for what every view shows. Only undo commands call setEdits().
 #pragma once
 
 #include "core/keypose/analysis.h"
 #include "core/keypose/edits.h"
+#include "core/model/clip.h"
 
 #include <QObject>
 #include <QUndoStack>
@@ -18,11 +19,20 @@ class KeyposeDocument : public QObject {
 public:
     explicit KeyposeDocument(QObject* parent = nullptr);
 
-    // A new clip: replaces analysis and edits and clears the undo history.
-    void reset(std::shared_ptr<const Analysis> analysis, KeyposeEdits edits = {});
+    // A new clip: replaces clip, analysis and edits and clears the undo history. clipChanged()
+    // comes first (views borrowing the old clip switch to the new one before it is released).
+    void reset(std::shared_ptr<const Clip> clip, std::shared_ptr<const Analysis> analysis,
+               KeyposeEdits edits = {});
+    // The same without a clip (models and tests that need only the analysis).
+    void reset(std::shared_ptr<const Analysis> analysis, KeyposeEdits edits = {})
+    {
+        reset(nullptr, std::move(analysis), std::move(edits));
+    }
     // Same clip, new parameters: the edits (per-frame overrides) and the undo history are kept.
     void setAnalysis(std::shared_ptr<const Analysis> analysis);
 
+    const Clip* clip() const { return m_clip.get(); }
+    std::shared_ptr<const Clip> sharedClip() const { return m_clip; }
     const Analysis* analysis() const { return m_analysis.get(); }
     std::shared_ptr<const Analysis> sharedAnalysis() const { return m_analysis; }
     const KeyposeEdits& edits() const { return m_edits; }
@@ -41,12 +51,14 @@ public:
     void setEdits(const KeyposeEdits& edits);
 
 signals:
+    void clipChanged();
     void analysisChanged();
     void editsChanged();
 
 private:
     void refresh();
 
+    std::shared_ptr<const Clip> m_clip;
     std::shared_ptr<const Analysis> m_analysis;
     KeyposeEdits m_edits;
     std::vector<int> m_keyposes;

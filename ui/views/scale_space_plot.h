@@ -16,6 +16,7 @@ public:
     explicit ScaleSpacePlot(KeyposeDocument* document, QWidget* parent = nullptr);
 
     void setSelectedCandidate(int candidate);
+    int selectedCandidate() const { return m_selectedCandidate; }
     // The candidate whose chain passes within `pixels` of `pos`, or -1.
     int candidateNear(const QPointF& pos, double pixels = 6.0) const;
 

@@ -16,6 +16,7 @@ public:
     explicit SpeedPlot(KeyposeDocument* document, QWidget* parent = nullptr);
 
     void setSelectedCandidate(int candidate);  // -1: none
+    int selectedCandidate() const { return m_selectedCandidate; }
     // Overlays F[V, hz] for each of `hz` (empty: none). Computed on demand.
     void setFilteredScales(const std::vector<double>& hz);
     const std::vector<double>& filteredScales() const { return m_filteredHz; }

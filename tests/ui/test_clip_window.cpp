@@ -1,0 +1,671 @@
+// The clip window's data paths (issue 9, "The clip window"), each a bug reproduced first on the
+// 1,400-line MainWindow: a parameter change or re-analysis while a clip opens, edits made while
+// a clip loads, a stale sidecar on re-open, the autosave's clean index and its dialog inside
+// push(), the plots' selection after a model reset, superseded and abandoned analyses. Real
+// clips (bvh/07_01.bvh, bvh/07_02.bvh) copied into temporary folders; long variants are made at
+// test time by repeating a clip's frames. Needs a GL context: run under Xvfb (label "gl").
+#include "core/keypose/edits.h"
+#include "ui/main_window.h"
+#include "ui/models/keypose_document.h"
+#include "ui/models/ranking_model.h"
+#include "ui/session/clip_session.h"
+#include "ui/session/clip_view.h"
+#include "ui/session/edits_store.h"
+#include "ui/session/playback_controller.h"
+#include "ui/views/descent_plot.h"
+#include "ui/views/ranking_view.h"
+#include "ui/views/scale_space_plot.h"
+#include "ui/views/speed_plot.h"
+#include "tests/qt_test_support.h"
+
+#ifdef KEYPOSE_HAVE_RENDER
+#include "ui/render/gl_format.h"
+#endif
+
+#include <QAction>
+#include <QApplication>
+#include <QFile>
+#include <QMenu>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QProgressBar>
+#include <QSplitter>
+#include <QToolButton>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QThread>
+#include <QThreadPool>
+#include <QTimer>
+#include <QUndoStack>
+#include <QtTest>
+
+using namespace keypose;
+using namespace keypose::ui;
+
+namespace {
+
+QString copyMocap(const QTemporaryDir& dir, const QString& relative)
+{
+    const QString source = QDir(keypose::test::mocapDir()).filePath(relative);
+    const QString target = dir.filePath(QFileInfo(relative).fileName());
+    QFile::remove(target);
+    return QFile::copy(source, target) ? target : QString();
+}
+
+// A long clip derived at test time: the MOTION lines of `relative` repeated `times` times.
+QString repeatedClip(const QTemporaryDir& dir, const QString& relative, int times)
+{
+    QFile in(QDir(keypose::test::mocapDir()).filePath(relative));
+    if (!in.open(QIODevice::ReadOnly))
+        return {};
+    const QList<QByteArray> lines = in.readAll().split('\n');
+    QByteArray head, motion;
+    int frames = 0;
+    bool inMotion = false;
+    for (const QByteArray& line : lines) {
+        if (inMotion) {
+            if (!line.trimmed().isEmpty()) {
+                motion += line + '\n';
+                ++frames;
+            }
+        } else if (line.startsWith("Frames:")) {
+            head += "Frames: " + QByteArray::number(frames) + '\n';  // patched below
+        } else {
+            head += line + '\n';
+            inMotion = line.startsWith("Frame Time:");
+        }
+    }
+    head.replace("Frames: 0\n", "Frames: " + QByteArray::number(frames * times) + '\n');
+    const QString path = dir.filePath(QStringLiteral("long.bvh"));
+    QFile out(path);
+    if (!out.open(QIODevice::WriteOnly))
+        return {};
+    out.write(head);
+    for (int i = 0; i < times; ++i)
+        out.write(motion);
+    return path;
+}
+
+// Parameters that make the analysis of repeatedClip(..., 40) take seconds: about 440 scales
+// instead of 72.
+Params slowParams()
+{
+    Params p;
+    p.rf = 0.99;
+    p.fmin = 0.1;
+    return p;
+}
+
+bool waitReady(MainWindow& w, QSignalSpy& ready, QSignalSpy& failed, int ms = 60000)
+{
+    return QTest::qWaitFor([&] { return !ready.isEmpty() || !failed.isEmpty(); }, ms) &&
+           !ready.isEmpty() && !w.isBusy();
+}
+
+bool openAndWait(MainWindow& w, const QString& path)
+{
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    w.openClip(path);
+    return waitReady(w, ready, failed);
+}
+
+// Shows 07_01, then starts opening 07_02 (returned; empty if 07_01 did not open).
+QString openSecondWhileFirstShown(MainWindow& w, const QTemporaryDir& dir)
+{
+    if (!openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))))
+        return {};
+    const QString b = copyMocap(dir, QStringLiteral("bvh/07_02.bvh"));
+    w.openClip(b);
+    return b;
+}
+
+// Blocks the UI thread (no events) until the thread pool has no running job: the worker has
+// finished and its result waits in the event queue.
+bool waitWorkerDoneWithoutEvents(int ms = 60000)
+{
+    QElapsedTimer clock;
+    clock.start();
+    while (QThreadPool::globalInstance()->activeThreadCount() > 0) {
+        if (clock.elapsed() > ms)
+            return false;
+        QThread::msleep(5);
+    }
+    return true;
+}
+
+// An automatic keypose other than `notThis`.
+int otherKeypose(const KeyposeDocument& doc, int notThis)
+{
+    for (int f : doc.keyposes())
+        if (f != notThis)
+            return f;
+    return -1;
+}
+
+}  // namespace
+
+class TestClipWindow : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+    void init() { QSettings().clear(); }
+    void paramsWhileOpeningKeepTheOpen();
+    void reanalyseWhileOpeningKeepsTheOpen();
+    void reopenReadsTheSidecarWhenApplied();
+    void editsWhileLoadingAreNotLostSilently();
+    void autosaveAfterPushCleanIndexCurrent();
+    void failedSaveOpensNoDialogInsidePush();
+    void plotsFollowSelectionAfterReset();
+    void closingCancelsTheAnalysis();
+    void discardPromptAnswers();
+    void progressAndCancel();
+    void recentFilesRoundTrip();
+    void dropOpensAClip();
+    void settingsRoundTrip();
+    void readOnlyFolderUsesThePerUserStore();
+};
+
+// setParams() captured the open clip and superseded the open that was still loading.
+void TestClipWindow::paramsWhileOpeningKeepTheOpen()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_02.bvh", second);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    const QString b = openSecondWhileFirstShown(w, dir);
+    QVERIFY(!b.isEmpty());
+    ready.clear();  // the first clip's
+    Params p = w.params();
+    p.k = 2.0;  // Mojena's constant, kept in Analysis::params
+    w.setParams(p);
+    QVERIFY(waitReady(w, ready, failed));
+    QCOMPARE(w.clipPath(), b);
+    QCOMPARE(w.document()->analysis()->params.k, 2.0);
+    QCOMPARE(QFileInfo(QString::fromStdString(w.clip()->name())).fileName(),
+             QStringLiteral("07_02.bvh"));
+}
+
+void TestClipWindow::reanalyseWhileOpeningKeepsTheOpen()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_02.bvh", second);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    const QString b = openSecondWhileFirstShown(w, dir);
+    QVERIFY(!b.isEmpty());
+    ready.clear();  // the first clip's
+    auto* reanalyse = w.findChild<QAction*>(QStringLiteral("actionReanalyse"));
+    QVERIFY(reanalyse);
+    reanalyse->trigger();
+    QVERIFY(waitReady(w, ready, failed));
+    QCOMPARE(w.clipPath(), b);
+    QCOMPARE(w.document()->analysis()->frames, int(w.clip()->motion.frameCount()));
+}
+
+// Re-opening the clip that is open: an edit made after the worker read the sidecar but before
+// the result was applied was dropped from the document, and the next edit overwrote it on disk.
+void TestClipWindow::reopenReadsTheSidecarWhenApplied()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
+    MainWindow w;
+    w.setInteractive(false);
+    QVERIFY(openAndWait(w, a));
+    KeyposeDocument* doc = w.document();
+    const int first = doc->keyposes().front();
+    w.seekFrame(first);
+    w.removeKeypose();
+    QVERIFY(QTest::qWaitFor([&] { return !w.hasUnsavedEdits(); }, 5000));
+
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    w.openClip(a);
+    QVERIFY(waitWorkerDoneWithoutEvents());
+    const int second = otherKeypose(*doc, first);
+    QVERIFY(second >= 0);
+    w.seekFrame(second);
+    w.removeKeypose();  // made while the re-open's result waits to be applied
+    QVERIFY(waitReady(w, ready, failed));
+    const std::map<int, bool> both{{first, false}, {second, false}};
+    QCOMPARE(doc->edits().overrides, both);
+    QVERIFY(QTest::qWaitFor([&] { return !w.hasUnsavedEdits(); }, 5000));
+    QCOMPARE(loadEdits(w.sidecarFile().toStdString()).overrides, both);
+}
+
+// An edit that cannot be stored (the sidecar path is a folder), made while another clip loads:
+// the open replaced the document without asking. Now the prompt comes when the result lands.
+void TestClipWindow::editsWhileLoadingAreNotLostSilently()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_02.bvh", second);
+    QTemporaryDir dir;
+    const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
+    QVERIFY(QDir().mkpath(QString::fromStdString(sidecarPath(a.toStdString()))));
+    MainWindow w;
+    w.setInteractive(true);
+    // Answers every modal message box with Cancel (the prompt) or its default (the rest).
+    int prompts = 0;
+    QTimer answerer;
+    answerer.setInterval(20);
+    connect(&answerer, &QTimer::timeout, this, [&] {
+        if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+            if (QAbstractButton* cancel = box->button(QMessageBox::Cancel)) {
+                ++prompts;
+                cancel->click();
+            } else {
+                box->accept();
+            }
+        }
+    });
+    answerer.start();
+    QVERIFY(openAndWait(w, a));
+    const QString b = copyMocap(dir, QStringLiteral("bvh/07_02.bvh"));
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    w.openClip(b);  // nothing unsaved yet: no prompt
+    QCOMPARE(prompts, 0);
+    const int frame = w.document()->keyposes().front();
+    w.seekFrame(frame);
+    w.removeKeypose();  // cannot be stored
+    QVERIFY(QTest::qWaitFor([&] { return !w.isBusy(); }, 60000));
+    QTest::qWait(200);
+    QCOMPARE(prompts, 1);
+    QCOMPARE(w.clipPath(), a);  // Cancel kept the clip and its edit
+    QVERIFY(!w.document()->isKeypose(frame));
+    QVERIFY(w.hasUnsavedEdits());
+}
+
+// The autosave ran inside push() (redo → editsChanged → save → setClean): the clean index was
+// the one before the edit, so the stack said "modified" after the save and "clean" after undo.
+void TestClipWindow::autosaveAfterPushCleanIndexCurrent()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
+    QUndoStack* stack = w.document()->undoStack();
+    QSignalSpy saved(&w, &MainWindow::editsSaved);
+    w.seekFrame(w.document()->keyposes().front());
+    w.removeKeypose();
+    QVERIFY(QTest::qWaitFor([&] { return !saved.isEmpty(); }, 5000));
+    QCOMPARE(stack->index(), 1);
+    QCOMPARE(stack->cleanIndex(), 1);
+    QVERIFY(!w.isWindowModified());
+    stack->undo();
+    QVERIFY(QTest::qWaitFor([&] { return saved.count() == 2; }, 5000));
+    QCOMPARE(stack->cleanIndex(), 0);
+    QVERIFY(loadEdits(w.sidecarFile().toStdString()).empty());
+}
+
+// A failed autosave opened a modal dialog inside push(); its event loop could let a finishing
+// load clear the stack mid-push. Now: no dialog from a command; the edit is kept and shown.
+void TestClipWindow::failedSaveOpensNoDialogInsidePush()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
+    QVERIFY(QDir().mkpath(QString::fromStdString(sidecarPath(a.toStdString()))));
+    MainWindow w;
+    w.setInteractive(true);
+    bool pushing = false, modalInPush = false, modalLater = false;
+    QTimer watcher;
+    watcher.setInterval(10);
+    connect(&watcher, &QTimer::timeout, this, [&] {
+        if (QWidget* modal = QApplication::activeModalWidget()) {
+            (pushing ? modalInPush : modalLater) = true;
+            modal->close();
+        }
+    });
+    watcher.start();
+    QVERIFY(openAndWait(w, a));  // says (modally) that the stored edits could not be read
+    QTest::qWait(100);
+    modalLater = false;
+    const int frame = w.document()->keyposes().front();
+    w.seekFrame(frame);
+    pushing = true;
+    w.removeKeypose();
+    pushing = false;
+    QTest::qWait(300);  // the queued save runs and fails
+    QVERIFY2(!modalInPush, "a modal dialog ran inside QUndoStack::push()");
+    QVERIFY2(!modalLater, "a failed autosave opened a modal dialog");
+    QVERIFY(!w.document()->isKeypose(frame));
+    QVERIFY(w.hasUnsavedEdits());
+    QVERIFY(w.isWindowModified());
+    QVERIFY2(w.lastMessage().contains(QStringLiteral("not")), qPrintable(w.lastMessage()));
+}
+
+// The ranking model's reset cleared the view's selection without a selection signal, so the
+// plots kept ringing the old candidate.
+void TestClipWindow::plotsFollowSelectionAfterReset()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_02.bvh", second);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
+    auto* descent = w.findChild<DescentPlot*>();
+    QVERIFY(descent);
+    auto shown = [&] {
+        const int row = w.rankingView()->selectedRow();
+        return row < 0 ? -1
+                       : w.rankingModel()->index(row, 0).data(RankingModel::CandidateRole).toInt();
+    };
+    // Every pane rings what the table selects.
+    auto consistent = [&] {
+        const int c = shown();
+        return w.speedPlot()->selectedCandidate() == c &&
+               w.scaleSpacePlot()->selectedCandidate() == c && descent->selectedCandidate() == c;
+    };
+    w.rankingView()->selectRow(2);
+    QVERIFY(shown() >= 0);
+    QVERIFY(consistent());
+
+    // Re-analyse with other parameters: the plots show what the table shows.
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    Params p = w.params();
+    p.fmin = 0.3;
+    w.setParams(p);
+    QVERIFY(waitReady(w, ready, failed));
+    QVERIFY2(consistent(), qPrintable(QStringLiteral("table %1, speed %2, scale space %3")
+                                          .arg(shown())
+                                          .arg(w.speedPlot()->selectedCandidate())
+                                          .arg(w.scaleSpacePlot()->selectedCandidate())));
+
+    // Another clip: nothing is selected anywhere.
+    w.rankingView()->selectRow(1);
+    QVERIFY(shown() >= 0);
+    QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_02.bvh"))));
+    QCOMPARE(shown(), -1);
+    QCOMPARE(w.speedPlot()->selectedCandidate(), -1);
+    QCOMPARE(w.scaleSpacePlot()->selectedCandidate(), -1);
+    QCOMPARE(descent->selectedCandidate(), -1);
+}
+
+// Closing the window while a long clip is analysed: the analysis ran to its end in a process
+// without a window. Now the window cancels it (AnalyzeControl::cancel) and the pool is idle at
+// once. Its full analysis takes seconds (about 12,700 frames at 440 scales).
+void TestClipWindow::closingCancelsTheAnalysis()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    const QString longClip = repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 40);
+    QVERIFY(!longClip.isEmpty());
+    auto* w = new MainWindow;
+    w->setInteractive(false);
+    w->setParams(slowParams());
+    w->openClip(longClip);
+    QTest::qWait(300);  // the worker is reading or analysing
+    QVERIFY(w->isBusy());
+    delete w;
+    // The destructor waited for the cancelled job: the pool's thread is only returning.
+    QElapsedTimer clock;
+    clock.start();
+    const bool idle = QThreadPool::globalInstance()->waitForDone(100);
+    QThreadPool::globalInstance()->waitForDone();
+    QVERIFY2(idle, qPrintable(QStringLiteral("the analysis ran on for %1 ms without a window")
+                                  .arg(clock.elapsed())));
+}
+
+// The Save / Discard / Cancel answer is injectable: each answer does what it says.
+void TestClipWindow::discardPromptAnswers()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_02.bvh", second);
+    QTemporaryDir dir;
+    const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
+    const QString blocker = QString::fromStdString(sidecarPath(a.toStdString()));
+    QVERIFY(QDir().mkpath(blocker));  // the sidecar cannot be written
+    const QString b = copyMocap(dir, QStringLiteral("bvh/07_02.bvh"));
+    MainWindow w;
+    w.setInteractive(false);
+    DiscardAnswer answer = DiscardAnswer::Cancel;
+    QStringList asked;
+    w.setDiscardPrompt([&](const QString& clip, const QString& why) {
+        asked << clip + QStringLiteral(": ") + why;
+        return answer;
+    });
+    QVERIFY(openAndWait(w, a));
+    QVERIFY(asked.isEmpty());  // nothing to ask about
+    const int frame = w.document()->keyposes().front();
+    w.seekFrame(frame);
+    w.removeKeypose();
+    QVERIFY(QTest::qWaitFor([&] { return !w.lastMessage().isEmpty(); }, 5000));
+
+    // Cancel: nothing starts, the edit stays.
+    w.openClip(b);
+    QCOMPARE(asked.size(), 1);
+    QVERIFY2(asked.first().startsWith(QStringLiteral("07_01.bvh: ")), qPrintable(asked.first()));
+    QVERIFY(!w.isBusy());
+    QCOMPARE(w.clipPath(), a);
+    QVERIFY(!w.document()->isKeypose(frame));
+
+    // Save while the store still fails: the clip stays (nothing lost).
+    answer = DiscardAnswer::Save;
+    w.openClip(b);
+    QCOMPARE(asked.size(), 2);
+    QVERIFY(!w.isBusy());
+    QCOMPARE(w.clipPath(), a);
+
+    // Once the store can take them, the edits are written before the other clip opens (the
+    // flush before asking succeeds: no question).
+    QVERIFY(QDir(blocker).removeRecursively());
+    QVERIFY(openAndWait(w, b));
+    QCOMPARE(asked.size(), 2);
+    QCOMPARE(loadEdits(blocker.toStdString()).overrides, (std::map<int, bool>{{frame, false}}));
+
+    // Discard: the demo clip's edits (it has no store) go, and the clip opens.
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    w.openDemo();
+    QVERIFY(waitReady(w, ready, failed));
+    QVERIFY(w.clipPath().isEmpty());
+    w.seekFrame(w.document()->keyposes().front());
+    w.removeKeypose();
+    QVERIFY(w.hasUnsavedEdits());
+    answer = DiscardAnswer::Discard;
+    QVERIFY(openAndWait(w, a));
+    QCOMPARE(asked.size(), 3);
+    QCOMPARE(w.clipPath(), a);
+}
+
+// Cancel stops the analysis of a long clip (the pool is idle soon after), the clip shown stays,
+// and the progress seen on the way was real: fractions in [0, 1], never going back.
+void TestClipWindow::progressAndCancel()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    w.setParams(slowParams());
+    QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
+    const QString shown = w.clipPath();
+    QSignalSpy progress(w.clipView()->session(), &ClipSession::progress);
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    w.openClip(repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 40));
+    auto* bar = w.findChild<QProgressBar*>(QStringLiteral("jobProgress"));
+    auto* cancel = w.findChild<QToolButton*>(QStringLiteral("cancelJob"));
+    QVERIFY(bar && cancel);
+    QVERIFY(QTest::qWaitFor([&] {
+        for (const QList<QVariant>& p : progress)
+            if (p.first().toDouble() > 0.0)
+                return true;
+        return false;
+    }, 60000));
+    QVERIFY(!bar->isHidden() && !cancel->isHidden());
+    QCOMPARE(bar->maximum(), 1000);
+    cancel->click();
+    QVERIFY(!w.isBusy());
+    QVERIFY(bar->isHidden());
+    QVERIFY2(QThreadPool::globalInstance()->waitForDone(20000), "the cancelled analysis ran on");
+    QTest::qWait(100);
+    QVERIFY(ready.isEmpty());
+    QCOMPARE(w.clipPath(), shown);
+    double last = -1.0;
+    for (const QList<QVariant>& p : progress) {
+        const double f = p.first().toDouble();
+        QVERIFY(f <= 1.0);
+        if (f >= 0.0) {
+            QVERIFY2(f >= last, qPrintable(QStringLiteral("%1 after %2").arg(f).arg(last)));
+            last = f;
+        }
+    }
+}
+
+// File ▸ Open Recent lists the opened clips, newest first, in a new window too; its entries
+// open the clip.
+void TestClipWindow::recentFilesRoundTrip()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_02.bvh", second);
+    QTemporaryDir dir;
+    const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
+    const QString b = copyMocap(dir, QStringLiteral("bvh/07_02.bvh"));
+    {
+        MainWindow w;
+        w.setInteractive(false);
+        QVERIFY(openAndWait(w, a));
+        QVERIFY(openAndWait(w, b));
+        QVERIFY(openAndWait(w, a));
+    }
+    MainWindow w;
+    w.setInteractive(false);
+    QMenu* recent = nullptr;
+    for (QMenu* m : w.findChildren<QMenu*>())
+        if (m->title().contains(QStringLiteral("Recent")))
+            recent = m;
+    QVERIFY(recent);
+    QStringList listed;
+    for (QAction* x : recent->actions())
+        if (!x->data().toString().isEmpty())
+            listed << x->data().toString();
+    QCOMPARE(listed, (QStringList{QFileInfo(a).absoluteFilePath(), QFileInfo(b).absoluteFilePath()}));
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    recent->actions().at(1)->trigger();
+    QVERIFY(waitReady(w, ready, failed));
+    QCOMPARE(QFileInfo(w.clipPath()).absoluteFilePath(), QFileInfo(b).absoluteFilePath());
+}
+
+// Dropping a clip file opens it; other files are refused at the drag.
+void TestClipWindow::dropOpensAClip()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
+    MainWindow w;
+    w.setInteractive(false);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QMimeData text;
+    text.setUrls({QUrl::fromLocalFile(dir.filePath(QStringLiteral("notes.txt")))});
+    QDragEnterEvent refused(QPoint(10, 10), Qt::CopyAction, &text, Qt::LeftButton, {});
+    QApplication::sendEvent(&w, &refused);
+    QVERIFY(!refused.isAccepted());
+    QMimeData clip;
+    clip.setUrls({QUrl::fromLocalFile(a)});
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &clip, Qt::LeftButton, {});
+    QApplication::sendEvent(&w, &enter);
+    QVERIFY(enter.isAccepted());
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &clip, Qt::LeftButton, {});
+    QApplication::sendEvent(&w, &drop);
+    QVERIFY(waitReady(w, ready, failed));
+    QCOMPARE(w.clipPath(), a);
+}
+
+// What the window keeps in QSettings comes back in a new window; a stored parameter that no
+// longer parses falls back to the default.
+void TestClipWindow::settingsRoundTrip()
+{
+    Params p;
+    p.k = 2.4;
+    p.fmin = 0.25;
+    {
+        MainWindow w;
+        w.setParams(p);
+        w.setPlaybackSpeed(0.5);
+        w.findChild<QAction*>(QStringLiteral("actionLoop"))->setChecked(false);
+        w.findChild<QAction*>(QStringLiteral("actionGhosts"))->setChecked(false);
+        w.findChild<QSplitter*>(QStringLiteral("topSplitter"))->setSizes({700, 300});
+    }
+    {
+        MainWindow w;
+        QCOMPARE(w.params().k, 2.4);
+        QCOMPARE(w.params().fmin, 0.25);
+        QCOMPARE(w.clipView()->playback()->rate(), 0.5);
+        QVERIFY(!w.findChild<QAction*>(QStringLiteral("actionLoop"))->isChecked());
+        QVERIFY(!w.clipView()->playback()->loops());
+        QVERIFY(!w.findChild<QAction*>(QStringLiteral("actionGhosts"))->isChecked());
+        const QList<int> sizes = w.findChild<QSplitter*>(QStringLiteral("topSplitter"))->sizes();
+        QCOMPARE(sizes.size(), 2);
+        QVERIFY2(sizes[0] > sizes[1], "the splitter's proportions came back");
+    }
+    QSettings().setValue(QStringLiteral("params/k"), QStringLiteral("not a number"));
+    MainWindow w;
+    QCOMPARE(w.params().k, Params{}.k);
+    QCOMPARE(w.params().fmin, 0.25);
+}
+
+// A clip whose folder cannot take a sidecar keeps its edits in the per-user store, without a
+// dialog, and gets them back on reopen. (Root ignores permissions: the probe says "read-only".)
+void TestClipWindow::readOnlyFolderUsesThePerUserStore()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir, perUser;
+    const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
+    const QString folder = QFileInfo(a).absolutePath();
+    auto readOnly = [folder](const QString& f) { return f != folder; };
+    std::map<int, bool> expected;
+    {
+        MainWindow w;
+        w.setInteractive(true);
+        w.clipView()->store()->setBackend(
+            std::make_unique<SidecarBackend>(perUser.path(), readOnly));
+        bool modal = false;
+        QTimer watcher;
+        connect(&watcher, &QTimer::timeout, this, [&] {
+            if (QWidget* m = QApplication::activeModalWidget()) {
+                modal = true;
+                m->close();
+            }
+        });
+        watcher.start(10);
+        QVERIFY(openAndWait(w, a));
+        const int frame = w.document()->keyposes().front();
+        w.seekFrame(frame);
+        w.removeKeypose();
+        QVERIFY(QTest::qWaitFor([&] { return !w.hasUnsavedEdits(); }, 5000));
+        QVERIFY(!modal);
+        QVERIFY(!w.isWindowModified());
+        QVERIFY(!w.saveNotice() || !w.saveNotice()->isVisible());
+        QVERIFY(w.sidecarFile().startsWith(perUser.path()));
+        QVERIFY(!QFileInfo::exists(QString::fromStdString(sidecarPath(a.toStdString()))));
+        expected = {{frame, false}};
+        QCOMPARE(loadEdits(w.sidecarFile().toStdString()).overrides, expected);
+    }
+    MainWindow again;
+    again.setInteractive(false);
+    again.clipView()->store()->setBackend(std::make_unique<SidecarBackend>(perUser.path(), readOnly));
+    QVERIFY(openAndWait(again, a));
+    QCOMPARE(again.document()->edits().overrides, expected);
+}
+
+int main(int argc, char** argv)
+{
+#ifdef KEYPOSE_HAVE_RENDER
+    keypose::ui::setDefaultSurfaceFormat();
+#endif
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("KeyposeTest"));
+    QApplication::setApplicationName(QStringLiteral("clip-window"));
+    TestClipWindow test;
+    return QTest::qExec(&test, argc, argv);
+}
+#include "test_clip_window.moc"

@@ -1,0 +1,172 @@
+// The edits store without a window (QT_QPA_PLATFORM=offscreen, label "ui"): where a clip's
+// edits go (beside it, or the per-user store when its folder is not writable, keyed by the
+// absolute path), that saving happens after push() returned and never inside it, and what a
+// failed save does. The document holds a real clip's analysis (bvh/07_01.bvh).
+#include "core/formats/clip_loader.h"
+#include "core/keypose/edits.h"
+#include "core/keypose/extractor.h"
+#include "ui/commands/keypose_commands.h"
+#include "ui/models/keypose_document.h"
+#include "ui/session/edits_store.h"
+#include "tests/qt_test_support.h"
+
+#include <QFile>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QUndoStack>
+#include <QtTest>
+#include <stdexcept>
+
+using namespace keypose;
+using namespace keypose::ui;
+
+namespace {
+
+// A backend that fails while `failing` is set and counts its writes (the library's database
+// backend will plug in the same way).
+class MemoryBackend : public EditsBackend {
+public:
+    QString location(const QString& clip) const override { return "memory:" + clip; }
+    bool isFallback(const QString&) const override { return false; }
+    KeyposeEdits load(const QString& clip) const override { return stored.value(clip); }
+    void save(const QString& clip, const std::string&, const KeyposeEdits& edits) override
+    {
+        ++writes;
+        if (failing)
+            throw std::runtime_error("disk full");
+        stored[clip] = edits;
+    }
+    QMap<QString, KeyposeEdits> stored;
+    bool failing = false;
+    int writes = 0;
+};
+
+}  // namespace
+
+class TestEditsStore : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase();
+    void sidecarBesideAWritableClip();
+    void perUserStoreForAReadOnlyFolder();
+    void savesAfterPushNotInsideIt();
+    void failedSaveKeepsTheEditAndRetries();
+
+private:
+    std::shared_ptr<const Clip> m_clip;
+    std::shared_ptr<const Analysis> m_analysis;
+    QString m_source;
+};
+
+void TestEditsStore::initTestCase()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    m_source = source;
+    m_clip = std::make_shared<Clip>(loadClip(source.toStdString()));
+    m_analysis = std::make_shared<Analysis>(analyze(*m_clip));
+    QVERIFY(m_analysis->keyposes.size() >= 2);
+}
+
+void TestEditsStore::sidecarBesideAWritableClip()
+{
+    QTemporaryDir dir, perUser;
+    const QString clip = dir.filePath("07_01.bvh");
+    SidecarBackend backend(perUser.path(), [](const QString&) { return true; });
+    QCOMPARE(backend.location(clip), QString::fromStdString(sidecarPath(clip.toStdString())));
+    QVERIFY(!backend.isFallback(clip));
+    KeyposeEdits edits;
+    edits.overrides = {{12, true}, {40, false}};
+    backend.save(clip, "07_01.bvh", edits);
+    // Read back by the engine's own reader, not the backend.
+    QCOMPARE(loadEdits(sidecarPath(clip.toStdString())), edits);
+    QCOMPARE(backend.load(clip), edits);
+    QVERIFY(QDir(perUser.path()).isEmpty());
+}
+
+void TestEditsStore::perUserStoreForAReadOnlyFolder()
+{
+    QTemporaryDir dir, perUser;
+    QVERIFY(QDir(dir.path()).mkpath("a") && QDir(dir.path()).mkpath("b"));
+    const QString clipA = dir.filePath("a/walk.bvh"), clipB = dir.filePath("b/walk.bvh");
+    const QString root = perUser.filePath("edits");
+    // Tests run as root, for whom every folder is writable: the probe says which are not.
+    SidecarBackend backend(root, [&](const QString& folder) { return !folder.endsWith("/a") &&
+                                                                     !folder.endsWith("/b"); });
+    QVERIFY(backend.isFallback(clipA));
+    QVERIFY(backend.location(clipA).startsWith(root + "/"));
+    QVERIFY(backend.location(clipA) != backend.location(clipB));  // keyed by the absolute path
+
+    // A sidecar shipped beside the read-only clip is read until the first save.
+    KeyposeEdits shipped;
+    shipped.overrides = {{7, true}};
+    saveEdits(sidecarPath(clipA.toStdString()), "walk.bvh", shipped);
+    QCOMPARE(backend.load(clipA), shipped);
+
+    KeyposeEdits mine;
+    mine.overrides = {{7, true}, {90, false}};
+    backend.save(clipA, "walk.bvh", mine);
+    QCOMPARE(loadEdits(backend.location(clipA).toStdString()), mine);
+    QCOMPARE(loadEdits(sidecarPath(clipA.toStdString())), shipped);  // the clip's folder untouched
+    QCOMPARE(backend.load(clipA), mine);
+    QVERIFY(backend.load(clipB).empty());
+}
+
+void TestEditsStore::savesAfterPushNotInsideIt()
+{
+    KeyposeDocument doc;
+    auto* backend = new MemoryBackend;
+    EditsStore store(&doc);
+    store.setBackend(std::unique_ptr<EditsBackend>(backend));
+    QVERIFY(store.open("clip.bvh", "clip.bvh", nullptr).empty());
+    doc.reset(m_clip, m_analysis, {});
+    QSignalSpy saved(&store, &EditsStore::saved);
+    int writesInPush = -1;
+    QObject::connect(&doc, &KeyposeDocument::editsChanged, &store,
+                     [&] { writesInPush = backend->writes; });
+    const int frame = m_analysis->keyposes.front();
+    doc.undoStack()->push(new SetKeyposeCommand(&doc, frame, false));
+    QCOMPARE(writesInPush, 0);     // nothing written inside redo()
+    QCOMPARE(backend->writes, 0);  // nor before push() returned
+    QVERIFY(store.hasUnsavedEdits());
+    QVERIFY(saved.wait(2000));
+    QCOMPARE(backend->writes, 1);
+    QCOMPARE(backend->stored.value("clip.bvh").overrides, (std::map<int, bool>{{frame, false}}));
+    QCOMPARE(doc.undoStack()->cleanIndex(), doc.undoStack()->index());  // clean is now
+    QVERIFY(!store.hasUnsavedEdits());
+    doc.undoStack()->undo();
+    QVERIFY(saved.wait(2000));
+    QVERIFY(backend->stored.value("clip.bvh").empty());
+    QCOMPARE(doc.undoStack()->cleanIndex(), 0);
+}
+
+void TestEditsStore::failedSaveKeepsTheEditAndRetries()
+{
+    KeyposeDocument doc;
+    auto* backend = new MemoryBackend;
+    EditsStore store(&doc);
+    store.setBackend(std::unique_ptr<EditsBackend>(backend));
+    store.open("clip.bvh", "clip.bvh", nullptr);
+    doc.reset(m_clip, m_analysis, {});
+    QSignalSpy failed(&store, &EditsStore::saveFailed);
+    QSignalSpy saved(&store, &EditsStore::saved);
+    backend->failing = true;
+    const int first = m_analysis->keyposes[0], second = m_analysis->keyposes[1];
+    doc.undoStack()->push(new SetKeyposeCommand(&doc, first, false));
+    QVERIFY(failed.wait(2000));
+    QCOMPARE(failed.first().first().toString(), QStringLiteral("disk full"));
+    QVERIFY(!doc.isKeypose(first));  // kept in memory
+    QVERIFY(store.hasUnsavedEdits());
+    QCOMPARE(store.lastError(), QStringLiteral("disk full"));
+    QVERIFY(!store.flush());  // a close or an open would have to ask
+    // The next edit retries, and once the disk takes it everything is stored.
+    backend->failing = false;
+    doc.undoStack()->push(new SetKeyposeCommand(&doc, second, false));
+    QVERIFY(saved.wait(2000));
+    QCOMPARE(backend->stored.value("clip.bvh").overrides,
+             (std::map<int, bool>{{first, false}, {second, false}}));
+    QVERIFY(store.lastError().isEmpty());
+    QVERIFY(store.flush());
+}
+
+QTEST_MAIN(TestEditsStore)
+#include "test_edits_store.moc"

@@ -1,0 +1,37 @@
+// The clip view's actions (object names "action<Name>" for tests), their texts, icons and
+// shortcuts, and the menus and toolbar they go into. Connections are made by their owners:
+// ClipView (edit, view, clip, playback) and MainWindow (file, help).
+#pragma once
+
+#include <QObject>
+
+class QAction;
+class QMenu;
+class QMenuBar;
+class QToolBar;
+class QUndoStack;
+class QWidget;
+
+namespace keypose::ui {
+
+class ClipActions : public QObject {
+    Q_OBJECT
+public:
+    // Actions are added to `owner` (shortcuts work while it is shown, Qt::WindowShortcut).
+    ClipActions(QWidget* owner, QUndoStack* undo);
+
+    // Menus of a window hosting the clip view; `fileBefore` / `fileAfter` are the host's own
+    // file actions (open, recent … ; quit), the filtered-curves submenu is the view's.
+    void fillMenuBar(QMenuBar* bar, QMenu* filtered) const;
+    void fillFileMenu(QMenu* file) const;  // save, save as, export
+    void fillToolBar(QToolBar* bar) const; // the transport; the host adds the rest
+
+    QAction *save, *saveAs, *exportKeyposes;
+    QAction *undo, *redo, *toggle, *add, *remove, *reset, *settings;
+    QAction *fitAll, *zoomIn, *zoomOut, *frameSkeleton, *ghosts, *follow, *resetLayout;
+    QAction *info, *reanalyse;
+    QAction *play, *stepBack, *stepForward, *previousKeypose, *nextKeypose, *goStart, *goEnd,
+        *faster, *slower, *loop;
+};
+
+}  // namespace keypose::ui

@@ -1,0 +1,196 @@
+#include "ui/session/clip_session.h"
+
+#include "core/formats/clip_loader.h"
+#include "core/keypose/extractor.h"
+#include "core/model/demo_clip.h"
+#include "ui/models/keypose_document.h"
+#include "ui/session/edits_store.h"
+
+#include <QFileInfo>
+#include <QFutureWatcher>
+#include <QtConcurrent/QtConcurrentRun>
+#include <chrono>
+
+namespace keypose::ui {
+
+namespace {
+
+double nowMs()
+{
+    using namespace std::chrono;
+    return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+struct ClipSession::Result {
+    std::shared_ptr<const Clip> clip;
+    std::shared_ptr<const Analysis> analysis;
+    QString error;  // empty on success
+    bool cancelled = false;
+    double milliseconds = 0.0;
+};
+
+ClipSession::ClipSession(KeyposeDocument* document, EditsStore* store, QObject* parent)
+    : QObject(parent), m_document(document), m_store(store)
+{
+}
+
+ClipSession::~ClipSession()
+{
+    for (auto& [future, cancel] : m_live)
+        cancel->store(true);
+    for (auto& [future, cancel] : m_live)
+        future.waitForFinished();
+}
+
+bool ClipSession::hasClip() const { return m_document->clip() != nullptr; }
+
+void ClipSession::open(const QString& path, const QString& asfPath)
+{
+    start(Kind::Open, path, asfPath);
+}
+
+void ClipSession::openDemo() { start(Kind::Demo, {}, {}); }
+
+void ClipSession::setParams(const Params& params)
+{
+    m_params = params;
+    emit paramsChanged();
+    if (isOpening())
+        start(m_job->kind, m_job->path, m_job->asfPath);  // the open goes on, with these
+    else if (hasClip())
+        start(Kind::Reanalyse, m_clipPath, m_asfPath);
+}
+
+void ClipSession::cancel()
+{
+    if (!m_job)
+        return;
+    m_job->cancel->store(true);
+    m_job.reset();  // its result is dropped when it comes
+    emit cancelled();
+    emit finished();
+}
+
+void ClipSession::start(Kind kind, QString path, QString asfPath)
+{
+    if (m_job)
+        m_job->cancel->store(true);  // superseded: stop it at its next step
+    auto job = std::make_unique<Job>();
+    job->id = ++m_lastId;
+    job->kind = kind;
+    job->path = path;
+    job->asfPath = asfPath;
+    job->cancel = std::make_shared<std::atomic<bool>>(false);
+    m_job = std::move(job);
+    const Job jobCopy = *m_job;
+
+    const Params params = m_params;
+    std::shared_ptr<const Clip> shown = m_document->sharedClip();
+    // Progress is called on the worker thread; at most every 50 ms it is queued to this object
+    // (which outlives the worker: the destructor waits).
+    const int id = jobCopy.id;
+    auto report = [this, id](double fraction, const QString& step) {
+        QMetaObject::invokeMethod(
+            this,
+            [this, id, fraction, step] {
+                if (m_job && m_job->id == id)
+                    emit progress(fraction, step);
+            },
+            Qt::QueuedConnection);
+    };
+    auto work = [kind, path, asfPath, params, shown, cancel = jobCopy.cancel, report] {
+        Result r;
+        const double t0 = nowMs();
+        try {
+            std::shared_ptr<const Clip> clip;
+            if (kind == Kind::Reanalyse) {
+                clip = shown;
+            } else if (kind == Kind::Demo) {
+                clip = std::make_shared<Clip>(makeDemoClip());
+            } else {
+                report(-1.0, QObject::tr("Reading"));
+                LoadOptions options;
+                options.asfPath = asfPath.toStdString();
+                clip = std::make_shared<Clip>(loadClip(path.toStdString(), options));
+            }
+            AnalyzeControl control;
+            control.cancel = cancel.get();
+            double lastReport = 0.0;
+            control.progress = [&lastReport, &report](double fraction, const char* step) {
+                const double now = nowMs();
+                if (now - lastReport < 50.0 && fraction < 1.0)
+                    return;  // throttled: the UI needs ~20 updates a second at most
+                lastReport = now;
+                report(fraction, QString::fromUtf8(step));
+            };
+            r.analysis = std::make_shared<Analysis>(analyze(*clip, params, control));
+            r.clip = std::move(clip);
+        } catch (const AnalysisCancelled&) {
+            r.cancelled = true;
+        } catch (const std::exception& e) {
+            r.error = QString::fromStdString(e.what());
+        }
+        r.milliseconds = nowMs() - t0;
+        return r;
+    };
+
+    auto* watcher = new QFutureWatcher<Result>(this);
+    QFuture<Result> future = QtConcurrent::run(std::move(work));
+    m_live.emplace_back(QFuture<void>(future), jobCopy.cancel);
+    connect(watcher, &QFutureWatcher<Result>::finished, this, [this, watcher, jobCopy] {
+        Result r = watcher->result();
+        watcher->deleteLater();
+        std::erase_if(m_live, [&](const auto& live) { return live.second == jobCopy.cancel; });
+        if (!m_job || m_job->id != jobCopy.id)
+            return;  // superseded or cancelled
+        m_job.reset();
+        apply(jobCopy, std::move(r));
+        emit finished();
+    });
+    watcher->setFuture(future);
+
+    const QString name = kind == Kind::Demo ? tr("the demo clip") : QFileInfo(path).fileName();
+    emit started(kind == Kind::Reanalyse ? tr("Re-analysing %1…").arg(name)
+                 : kind == Kind::Demo    ? tr("Generating the demo clip…")
+                                         : tr("Opening %1…").arg(name));
+}
+
+void ClipSession::apply(const Job& job, Result r)
+{
+    const bool reanalysis = job.kind == Kind::Reanalyse;
+    if (r.cancelled) {
+        emit cancelled();
+        return;
+    }
+    if (!r.error.isEmpty()) {
+        emit failed(r.error, reanalysis, job.path);
+        return;
+    }
+    if (reanalysis) {
+        if (m_document->sharedClip() != r.clip)
+            return;  // another clip was shown meanwhile
+        m_document->setAnalysis(r.analysis);
+        emit reanalysed(r.milliseconds);
+        return;
+    }
+    // Edits made while the clip loaded belong to the clip shown: store or confirm them first.
+    // The guard may ask (a nested event loop): a job started meanwhile wins.
+    const int id = m_lastId;
+    if (m_guard && hasClip() && !m_guard()) {
+        emit cancelled();
+        return;
+    }
+    if (id != m_lastId)
+        return;
+    // The stored edits are read now, not by the worker: a re-opened clip gets the last save.
+    QString problem;
+    KeyposeEdits edits = m_store->open(job.path, r.clip->name(), &problem);
+    m_clipPath = job.path;
+    m_asfPath = job.asfPath;
+    m_document->reset(r.clip, r.analysis, std::move(edits));
+    emit opened(r.milliseconds, problem);
+}
+
+}  // namespace keypose::ui

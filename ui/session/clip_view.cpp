@@ -1,0 +1,638 @@
+#include "ui/session/clip_view.h"
+
+#include "core/formats/asf_amc.h"
+#include "ui/commands/keypose_commands.h"
+#include "ui/models/keypose_document.h"
+#include "ui/models/keypose_list_export.h"
+#include "ui/models/ranking_model.h"
+#include "ui/session/clip_actions.h"
+#include "ui/session/clip_session.h"
+#include "ui/session/edits_store.h"
+#include "ui/session/playback_controller.h"
+#include "ui/views/descent_plot.h"
+#include "ui/views/ranking_view.h"
+#include "ui/views/scale_space_plot.h"
+#include "ui/views/speed_plot.h"
+#include "ui/views/timeline.h"
+
+#ifdef KEYPOSE_HAVE_RENDER
+#include "ui/export/thumbnail_renderer.h"
+#include "ui/views/keypose_strip.h"
+#include "ui/views/skeleton_view.h"
+#endif
+
+#include <QAction>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QMenu>
+#include <QMessageBox>
+#include <QPainter>
+#include <QSaveFile>
+#include <QSettings>
+#include <QSplitter>
+#include <QToolButton>
+#include <QUndoStack>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+namespace keypose::ui {
+
+namespace {
+
+// Scales offered as F[V,f] overlays; each maps to the analysis' nearest scale.
+const double kOverlayHz[] = {8.0, 4.0, 2.0, 1.0, 0.5, 0.2};
+
+}  // namespace
+
+ClipView::ClipView(QWidget* parent)
+    : QWidget(parent), m_document(new KeyposeDocument(this)),
+      m_rankingModel(new RankingModel(m_document, this)),
+      m_store(new EditsStore(m_document, this)),
+      m_session(new ClipSession(m_document, m_store, this)),
+      m_playback(new PlaybackController(m_document, this)),
+      m_actions(new ClipActions(this, m_document->undoStack()))
+{
+    m_filteredMenu = new QMenu(tr("Filtered &Curves F[V,f]"), this);
+    buildPanes();
+    connectActions();
+    rebuildFilteredMenu();
+
+    connect(m_document, &KeyposeDocument::clipChanged, this, [this] {
+        m_newClip = true;  // the coming analysisChanged selects nothing
+        m_discarded.reset();
+#ifdef KEYPOSE_HAVE_RENDER
+        m_skeletonView->setClip(m_document->clip());
+        m_strip->setClip(m_document->clip());
+#endif
+    });
+    // After the ranking model's reset (connected first, in its constructor).
+    connect(m_document, &KeyposeDocument::analysisChanged, this, &ClipView::onAnalysisChanged);
+    connect(m_document, &KeyposeDocument::editsChanged, this, &ClipView::onEditsChanged);
+    connect(m_playback, &PlaybackController::frameChanged, this, &ClipView::onFrameChanged);
+    connect(m_playback, &PlaybackController::playingChanged, this, [this](bool on) {
+        m_actions->play->setText(on ? tr("&Pause") : tr("&Play"));
+        m_actions->play->setIcon(
+            style()->standardIcon(on ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+    });
+    // A clip about to replace the one shown: the edits made meanwhile are stored or confirmed.
+    m_session->setReplaceGuard([this] { return confirmDiscardEdits(); });
+    connect(m_session, &ClipSession::opened, this, &ClipView::onOpened);
+    connect(m_session, &ClipSession::reanalysed, this, [this](double ms) {
+        emit statusMessage(tr("Re-analysed in %1 ms").arg(ms, 0, 'f', 0), 4000);
+        applyFilteredScales();
+        emit clipReady();
+    });
+    connect(m_session, &ClipSession::failed, this,
+            [this](const QString& message, bool reanalysis, const QString& path) {
+                // The parser's message as is (file:line:column: error: ...); what was open
+                // stays open.
+                const QString name =
+                    path.isEmpty() ? tr("the demo clip") : QFileInfo(path).fileName();
+                emit notice(reanalysis ? tr("Could not re-analyse") : tr("Could not open %1").arg(name),
+                            message, true);
+                emit loadFailed(message);
+            });
+}
+
+ClipView::~ClipView()
+{
+    // Children go in creation order, the document first: stop the jobs (waiting for them) and
+    // store a queued edit while the document is still there.
+    delete m_session;
+    delete m_store;
+    // The document is a child and outlives this body: disconnect it from the views first.
+    m_document->undoStack()->disconnect(this);
+    m_document->disconnect(this);
+#ifdef KEYPOSE_HAVE_RENDER
+    // The views borrow the clip: detach them before it goes.
+    m_skeletonView->setClip(nullptr);
+    m_strip->setClip(nullptr);
+#endif
+}
+
+bool ClipView::hasRenderer() const { return m_skeletonView != nullptr; }
+
+// ---------------------------------------------------------------------------------------------
+// Panes
+
+void ClipView::buildPanes()
+{
+#ifdef KEYPOSE_HAVE_RENDER
+    m_skeletonView = new SkeletonView;
+    m_viewWidget = m_skeletonView;
+    connect(m_skeletonView, &SkeletonView::frameDrawn, this, [this] {
+        if (m_waitingFirstFrame && m_document->clip()) {
+            m_waitingFirstFrame = false;
+            // Queued: listeners (screenshots, benchmarks) must not run inside paintGL. The strip's
+            // thumbnails were held back so the first frame comes sooner (docs/ui.md).
+            QMetaObject::invokeMethod(this, &ClipView::firstFrameDrawn, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this,
+                [this] {
+                    m_strip->setKeyposes(m_document->keyposes());
+                    m_strip->setCurrentFrame(m_playback->frame());
+                },
+                Qt::QueuedConnection);
+        }
+    });
+    m_strip = new KeyposeStrip;
+    m_stripWidget = m_strip;
+    connect(m_strip, &KeyposeStrip::frameClicked, m_playback, &PlaybackController::seekFrame);
+#else
+    auto* placeholder = new QLabel(tr("3-D view not built (keypose_render missing)"));
+    placeholder->setAlignment(Qt::AlignCenter);
+    m_viewWidget = placeholder;
+    auto* stripPlaceholder = new QLabel(tr("keypose strip not built"));
+    stripPlaceholder->setAlignment(Qt::AlignCenter);
+    m_stripWidget = stripPlaceholder;
+#endif
+    m_viewWidget->setMinimumSize(320, 240);
+    m_stripWidget->setMinimumHeight(112);
+
+    // Ranking panel: header with edit buttons, the table, the selected candidate's u(f).
+    auto* rankingPanel = new QWidget;
+    auto* rankingLayout = new QVBoxLayout(rankingPanel);
+    rankingLayout->setContentsMargins(4, 4, 4, 0);
+    auto* header = new QHBoxLayout;
+    header->addWidget(new QLabel(tr("<b>Ranking</b>")));
+    header->addStretch();
+    for (QAction* a : {m_actions->add, m_actions->remove, m_actions->reset}) {
+        auto* b = new QToolButton;
+        b->setDefaultAction(a);
+        b->setToolButtonStyle(Qt::ToolButtonTextOnly);
+        b->setAutoRaise(true);
+        header->addWidget(b);
+    }
+    rankingLayout->addLayout(header);
+    m_rankingView = new RankingView;
+    m_rankingView->setModel(m_rankingModel);
+    m_rankingView->setObjectName("rankingView");
+    m_descentPlot = new DescentPlot(m_document);
+    m_descentPlot->setMinimumHeight(120);
+    m_rankSplitter = new QSplitter(Qt::Vertical);
+    m_rankSplitter->setObjectName("rankSplitter");
+    m_rankSplitter->addWidget(m_rankingView);
+    m_rankSplitter->addWidget(m_descentPlot);
+    m_rankSplitter->setStretchFactor(0, 3);
+    m_rankSplitter->setStretchFactor(1, 1);
+    rankingLayout->addWidget(m_rankSplitter, 1);
+    connect(m_rankingView, &RankingView::rowSelected, this, &ClipView::onRowSelected);
+    connect(m_rankingView, &QAbstractItemView::clicked, this, [this](const QModelIndex& index) {
+        // A click on the already selected row seeks again (selectionChanged would not fire).
+        m_playback->seekFrame(m_rankingModel->frameAt(index.row()));
+    });
+
+    m_timeAxis = new TimeAxisGroup(this);
+    m_timeline = new Timeline(m_document);
+    m_speedPlot = new SpeedPlot(m_document);
+    m_scalePlot = new ScaleSpacePlot(m_document);
+    m_speedPlot->setMinimumHeight(110);
+    m_scalePlot->setMinimumHeight(130);
+    m_timeAxis->addPlot(m_speedPlot);
+    m_timeAxis->addPlot(m_scalePlot);
+    connect(m_timeAxis, &TimeAxisGroup::rangeChanged, this,
+            [this](const QCPRange& r) { m_timeline->setRange(r.lower, r.upper); });
+    for (TimePlot* plot : {static_cast<TimePlot*>(m_speedPlot), static_cast<TimePlot*>(m_scalePlot)})
+        connect(plot, &TimePlot::seekRequested, m_playback, &PlaybackController::seekTime);
+    connect(m_timeline, &Timeline::seekRequested, m_playback, &PlaybackController::seekTime);
+    connect(m_scalePlot, &ScaleSpacePlot::candidateClicked, this, [this](int candidate) {
+        m_rankingView->selectRow(m_rankingModel->rowOfCandidate(candidate));
+    });
+
+    m_topSplitter = new QSplitter(Qt::Horizontal);
+    m_topSplitter->setObjectName("topSplitter");
+    m_topSplitter->addWidget(m_viewWidget);
+    m_topSplitter->addWidget(rankingPanel);
+    m_topSplitter->setStretchFactor(0, 3);
+    m_topSplitter->setStretchFactor(1, 1);
+
+    m_plotSplitter = new QSplitter(Qt::Vertical);
+    m_plotSplitter->setObjectName("plotSplitter");
+    m_plotSplitter->addWidget(m_speedPlot);
+    m_plotSplitter->addWidget(m_scalePlot);
+    m_plotSplitter->addWidget(m_stripWidget);
+    m_plotSplitter->setStretchFactor(0, 2);
+    m_plotSplitter->setStretchFactor(1, 2);
+    m_plotSplitter->setStretchFactor(2, 1);
+    auto* bottom = new QWidget;
+    auto* bottomLayout = new QVBoxLayout(bottom);
+    bottomLayout->setContentsMargins(0, 0, 0, 0);
+    bottomLayout->setSpacing(0);
+    bottomLayout->addWidget(m_timeline);
+    bottomLayout->addWidget(m_plotSplitter, 1);
+
+    m_mainSplitter = new QSplitter(Qt::Vertical);
+    m_mainSplitter->setObjectName("mainSplitter");
+    m_mainSplitter->addWidget(m_topSplitter);
+    m_mainSplitter->addWidget(bottom);
+    m_mainSplitter->setStretchFactor(0, 5);
+    m_mainSplitter->setStretchFactor(1, 4);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(m_mainSplitter);
+    resetLayout();
+}
+
+void ClipView::resetLayout()
+{
+    m_mainSplitter->setSizes({400, 500});
+    m_topSplitter->setSizes({1000, 420});
+    m_plotSplitter->setSizes({170, 210, 120});
+    m_rankSplitter->setSizes({380, 160});
+}
+
+void ClipView::restoreLayout(QSettings& s)
+{
+    for (QSplitter* sp : {m_mainSplitter, m_topSplitter, m_plotSplitter, m_rankSplitter})
+        sp->restoreState(s.value("window/" + sp->objectName()).toByteArray());
+    m_actions->loop->setChecked(s.value("playback/loop", true).toBool());
+    m_actions->ghosts->setChecked(s.value("view/ghosts", true).toBool());
+    m_actions->follow->setChecked(s.value("view/follow", false).toBool());
+    m_playback->setLoop(m_actions->loop->isChecked());
+#ifdef KEYPOSE_HAVE_RENDER
+    m_skeletonView->setGhostsVisible(m_actions->ghosts->isChecked());
+    m_skeletonView->setFollowRoot(m_actions->follow->isChecked());
+#endif
+    m_playback->setRate(s.value("playback/speed", 1.0).toDouble());
+    rebuildFilteredMenu();
+}
+
+void ClipView::saveLayout(QSettings& s) const
+{
+    for (QSplitter* sp : {m_mainSplitter, m_topSplitter, m_plotSplitter, m_rankSplitter})
+        s.setValue("window/" + sp->objectName(), sp->saveState());
+    s.setValue("playback/loop", m_actions->loop->isChecked());
+    s.setValue("playback/speed", m_playback->rate());
+    s.setValue("view/ghosts", m_actions->ghosts->isChecked());
+    s.setValue("view/follow", m_actions->follow->isChecked());
+}
+
+void ClipView::connectActions()
+{
+    ClipActions* a = m_actions;
+    PlaybackController* p = m_playback;
+    connect(a->toggle, &QAction::triggered, this, &ClipView::toggleKeypose);
+    connect(a->add, &QAction::triggered, this, &ClipView::addKeyposeAtCurrentFrame);
+    connect(a->remove, &QAction::triggered, this, &ClipView::removeKeypose);
+    connect(a->reset, &QAction::triggered, this, &ClipView::resetEdits);
+    connect(a->reanalyse, &QAction::triggered, m_session, &ClipSession::reanalyse);
+    connect(a->fitAll, &QAction::triggered, this, [this] { m_timeAxis->fitAll(); });
+    connect(a->zoomIn, &QAction::triggered, this, [this] { m_timeAxis->zoom(1.5); });
+    connect(a->zoomOut, &QAction::triggered, this, [this] { m_timeAxis->zoom(1 / 1.5); });
+#ifdef KEYPOSE_HAVE_RENDER
+    connect(a->frameSkeleton, &QAction::triggered, m_skeletonView, &SkeletonView::frameSkeleton);
+    connect(a->ghosts, &QAction::toggled, m_skeletonView, &SkeletonView::setGhostsVisible);
+    connect(a->follow, &QAction::toggled, m_skeletonView, &SkeletonView::setFollowRoot);
+#endif
+    connect(a->resetLayout, &QAction::triggered, this, &ClipView::resetLayout);
+    connect(a->play, &QAction::triggered, p, &PlaybackController::togglePlaying);
+    connect(a->stepBack, &QAction::triggered, p, [p] { p->step(-1); });
+    connect(a->stepForward, &QAction::triggered, p, [p] { p->step(1); });
+    connect(a->previousKeypose, &QAction::triggered, p, [p] { p->jumpKeypose(-1); });
+    connect(a->nextKeypose, &QAction::triggered, p, [p] { p->jumpKeypose(1); });
+    connect(a->goStart, &QAction::triggered, p, &PlaybackController::goStart);
+    connect(a->goEnd, &QAction::triggered, p, &PlaybackController::goEnd);
+    connect(a->faster, &QAction::triggered, p, &PlaybackController::faster);
+    connect(a->slower, &QAction::triggered, p, &PlaybackController::slower);
+    connect(a->loop, &QAction::toggled, p, &PlaybackController::setLoop);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Opening
+
+void ClipView::openClip(const QString& path, const QString& asfPath)
+{
+    if (!confirmDiscardEdits())
+        return;
+    QString asf = asfPath;
+    if (asf.isEmpty() && QFileInfo(path).suffix().compare("amc", Qt::CaseInsensitive) == 0) {
+        try {
+            asf = QString::fromStdString(findAsfFor(path.toStdString()));
+        } catch (const ParseError& e) {
+            if (!m_interactive) {
+                emit notice(tr("Could not open clip"), QString::fromStdString(e.what()), true);
+                return;
+            }
+            asf = QFileDialog::getOpenFileName(
+                this, tr("Skeleton for %1").arg(QFileInfo(path).fileName()),
+                QFileInfo(path).absolutePath(), tr("ASF skeleton (*.asf);;All files (*)"));
+            if (asf.isEmpty())
+                return;
+        }
+    }
+    m_session->open(path, asf);
+}
+
+void ClipView::openDemo()
+{
+    if (confirmDiscardEdits())
+        m_session->openDemo();
+}
+
+void ClipView::onOpened(double milliseconds, const QString& editsProblem)
+{
+    const Analysis* a = m_document->analysis();
+    m_playback->resetForNewClip();
+    m_timeAxis->setDuration(std::max(1, a->frames - 1) / a->fps);
+    m_timeAxis->fitAll();
+#ifdef KEYPOSE_HAVE_RENDER
+    m_waitingFirstFrame = true;
+    m_skeletonView->frameSkeleton();
+#endif
+    m_playback->seekFrame(a->firstFrame);
+    applyFilteredScales();
+    emit statusMessage(tr("Opened %1 in %2 ms")
+                           .arg(QString::fromStdString(m_document->clip()->name()))
+                           .arg(milliseconds, 0, 'f', 0),
+                       5000);
+    if (m_store->isFallback())
+        emit statusMessage(tr("The clip's folder is read-only: edits are kept in %1")
+                               .arg(QDir::toNativeSeparators(m_store->location())),
+                           8000);
+    if (!editsProblem.isEmpty())
+        emit notice(tr("Edits not read"),
+                    tr("The saved edits for this clip could not be read and were ignored; "
+                       "the file will be replaced on the next edit.\n\n%1")
+                        .arg(editsProblem),
+                    false);
+    emit clipReady();
+#ifndef KEYPOSE_HAVE_RENDER
+    emit firstFrameDrawn();
+#endif
+}
+
+// ---------------------------------------------------------------------------------------------
+// Selection: the ranking view's selected row is the one selection; the plots show it.
+
+void ClipView::showSelection(int candidate)
+{
+    m_selectedCandidate = candidate;
+    m_speedPlot->setSelectedCandidate(candidate);
+    m_scalePlot->setSelectedCandidate(candidate);
+    m_descentPlot->setSelectedCandidate(candidate);
+}
+
+void ClipView::onRowSelected(int row)
+{
+    const int candidate =
+        row >= 0 ? m_rankingModel->index(row, 0).data(RankingModel::CandidateRole).toInt() : -1;
+    m_selectedFrame = row >= 0 ? m_rankingModel->frameAt(row) : -1;
+    showSelection(candidate);
+    if (row >= 0 && !m_restoringSelection)
+        m_playback->seekFrame(m_rankingModel->frameAt(row));
+}
+
+void ClipView::onAnalysisChanged()
+{
+    // The model was reset, which clears the view's selection without a selection signal. A new
+    // clip selects nothing; a re-analysis keeps the selected frame if it still has a row.
+    const int frame = m_selectedFrame;
+    m_selectedFrame = -1;
+    showSelection(-1);
+    m_rankingView->clearSelection();
+    if (frame >= 0 && !m_newClip) {
+        m_restoringSelection = true;
+        m_rankingView->selectRow(m_rankingModel->rowOfFrame(frame));
+        m_restoringSelection = false;
+    }
+    m_newClip = false;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Edits
+
+void ClipView::toggleKeypose()
+{
+    if (!m_document->analysis())
+        return;
+    const int row = m_rankingView->selectedRow();
+    const int frame = row >= 0 ? m_rankingModel->frameAt(row) : m_playback->frame();
+    m_document->undoStack()->push(
+        new SetKeyposeCommand(m_document, frame, !m_document->isKeypose(frame)));
+}
+
+void ClipView::addKeyposeAtCurrentFrame()
+{
+    if (!m_document->analysis())
+        return;
+    const int frame = m_playback->frame();
+    if (m_document->isKeypose(frame)) {
+        emit statusMessage(tr("Frame %1 is already a keypose").arg(frame), 3000);
+        return;
+    }
+    m_document->undoStack()->push(new SetKeyposeCommand(m_document, frame, true));
+    // Select the new keypose's row so K/Delete act on it next.
+    m_rankingView->selectRow(m_rankingModel->rowOfFrame(frame));
+}
+
+void ClipView::removeKeypose()
+{
+    if (!m_document->analysis())
+        return;
+    const int current = m_playback->frame();
+    const int row = m_rankingView->selectedRow();
+    int frame = row >= 0 ? m_rankingModel->frameAt(row) : current;
+    if (!m_document->isKeypose(frame))
+        frame = current;
+    if (!m_document->isKeypose(frame)) {
+        emit statusMessage(tr("No keypose selected or at frame %1").arg(current), 3000);
+        return;
+    }
+    m_document->undoStack()->push(new SetKeyposeCommand(m_document, frame, false));
+}
+
+void ClipView::resetEdits()
+{
+    if (!m_document->edits().empty())
+        m_document->undoStack()->push(new ResetEditsCommand(m_document));
+}
+
+void ClipView::onEditsChanged()
+{
+#ifdef KEYPOSE_HAVE_RENDER
+    const std::vector<int>& keys = m_document->keyposes();
+    m_skeletonView->setKeyposeFrames(keys);
+    if (!m_waitingFirstFrame)
+        m_strip->setKeyposes(keys);
+#endif
+    m_actions->reset->setEnabled(!m_document->edits().empty());
+}
+
+void ClipView::onFrameChanged(int frame)
+{
+    const double t = m_document->analysis() ? m_document->analysis()->timeOf(frame) : 0.0;
+#ifdef KEYPOSE_HAVE_RENDER
+    m_skeletonView->setFrame(frame);
+    m_strip->setCurrentFrame(frame);
+#endif
+    m_speedPlot->setCursorTime(t);
+    m_scalePlot->setCursorTime(t);
+    m_timeline->setCursorTime(t);
+    // Keep the cursor in sight while playing or stepping in a zoomed-in view: page the range.
+    const QCPRange r = m_timeAxis->range();
+    if (t < r.lower || t > r.upper)
+        m_timeAxis->setRange(QCPRange(t - 0.1 * r.size(), t + 0.9 * r.size()));
+}
+
+DiscardAnswer ClipView::ask(const QString& clipName, const QString& why)
+{
+    if (m_prompt)
+        return m_prompt(clipName, why);
+    if (!m_interactive)
+        return DiscardAnswer::Discard;
+    const auto answer = QMessageBox::warning(
+        this, tr("Unsaved Edits"),
+        tr("The keypose edits of %1 are not saved%2.")
+            .arg(clipName, why.isEmpty() ? QString() : tr(" (%1)").arg(why)),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    return answer == QMessageBox::Save      ? DiscardAnswer::Save
+           : answer == QMessageBox::Discard ? DiscardAnswer::Discard
+                                            : DiscardAnswer::Cancel;
+}
+
+bool ClipView::confirmDiscardEdits()
+{
+    if (!m_document->clip() || m_store->flush())
+        return true;  // nothing open, or everything stored now
+    if (m_discarded && *m_discarded == m_document->edits())
+        return true;
+    switch (ask(QString::fromStdString(m_document->clip()->name()), m_store->lastError())) {
+    case DiscardAnswer::Discard: m_discarded = m_document->edits(); return true;
+    case DiscardAnswer::Cancel: return false;
+    case DiscardAnswer::Save: break;
+    }
+    if (m_store->save())
+        return true;
+    if (!m_interactive)
+        return false;
+    // The usual place cannot take them (or there is none, for the demo clip): ask where.
+    const QString start = m_store->location().isEmpty()
+                              ? QDir::homePath() + "/demo.keypose.json"
+                              : m_store->location();
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save Edits As"), start,
+                                                      tr("Keypose edits (*.json)"));
+    if (path.isEmpty())
+        return false;
+    try {
+        m_store->saveCopy(path);
+        return true;
+    } catch (const std::exception& e) {
+        emit notice(tr("Edits not saved"), tr("Could not write %1: %2").arg(path, e.what()), true);
+        return false;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// F[V,f] overlays
+
+void ClipView::rebuildFilteredMenu()
+{
+    const QStringList checked = QSettings().value("view/filtered").toStringList();
+    m_filteredMenu->clear();
+    for (double hz : kOverlayHz) {
+        QAction* a = m_filteredMenu->addAction(tr("near %1 Hz").arg(hz));
+        a->setCheckable(true);
+        a->setData(hz);
+        a->setChecked(checked.contains(QString::number(hz)));
+        connect(a, &QAction::toggled, this, [this] {
+            QStringList on;
+            for (QAction* x : m_filteredMenu->actions())
+                if (x->isChecked())
+                    on << QString::number(x->data().toDouble());
+            QSettings().setValue("view/filtered", on);
+            applyFilteredScales();
+        });
+    }
+    applyFilteredScales();
+}
+
+void ClipView::applyFilteredScales()
+{
+    const Analysis* a = m_document->analysis();
+    std::vector<double> hz;
+    for (QAction* x : m_filteredMenu->actions()) {
+        if (!x->isChecked() || !a || a->scales.empty())
+            continue;
+        // The analysis' own scale nearest (in log f) to the menu's value.
+        const double want = x->data().toDouble();
+        double best = a->scales.front().hz;
+        for (const ScaleLevel& level : a->scales)
+            if (std::fabs(std::log(level.hz / want)) < std::fabs(std::log(best / want)))
+                best = level.hz;
+        if (std::find(hz.begin(), hz.end(), best) == hz.end())
+            hz.push_back(best);
+    }
+    m_speedPlot->setFilteredScales(hz);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pictures
+
+void ClipView::paintViewInto(QImage& image, QWidget* top) const
+{
+#ifdef KEYPOSE_HAVE_RENDER
+    if (m_skeletonView && m_skeletonView->isVisible()) {
+        const QImage view = m_skeletonView->grabFramebuffer();
+        if (!view.isNull()) {
+            QPainter painter(&image);
+            painter.drawImage(QRect(m_skeletonView->mapTo(top, QPoint(0, 0)), m_skeletonView->size()),
+                              view);
+        }
+    }
+#else
+    Q_UNUSED(image);
+    Q_UNUSED(top);
+#endif
+}
+
+QStringList ClipView::exportKeyposes(const ExportSettings& settings)
+{
+    const Clip* clip = m_document->clip();
+    if (!clip || !m_document->analysis())
+        throw std::runtime_error(tr("No clip is open").toStdString());
+    QDir dir(settings.dir);
+    if (!dir.mkpath(QStringLiteral(".")))
+        throw std::runtime_error(tr("Cannot create the folder %1").arg(settings.dir).toStdString());
+    QStringList written;
+    const std::vector<int>& frames = m_document->keyposes();
+#ifdef KEYPOSE_HAVE_RENDER
+    if (settings.thumbnails && !frames.empty()) {
+        ThumbnailOptions options;
+        options.size = settings.size;
+        options.transparent = settings.transparent;
+        options.background = settings.background;
+        options.sideView = settings.sideView;
+        if (!settings.sideView) {
+            const QMatrix4x4 view = m_skeletonView->viewMatrix();
+            std::copy(view.constData(), view.constData() + 16, options.viewMatrix);
+            options.fovYDegrees = m_skeletonView->fovYDegrees();
+        }
+        written += exportThumbnails(*clip, frames, settings.dir, options, settings.sheet);
+    }
+#else
+    if (settings.thumbnails)
+        throw std::runtime_error(tr("Thumbnails need the 3-D renderer, not in this build")
+                                     .toStdString());
+#endif
+    auto writeText = [&](const QString& name, const QString& text) {
+        QSaveFile file(dir.filePath(name));
+        const QByteArray bytes = text.toUtf8();
+        if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() ||
+            !file.commit())
+            throw std::runtime_error(
+                tr("Cannot write %1: %2").arg(dir.filePath(name), file.errorString()).toStdString());
+        written << dir.filePath(name);
+    };
+    const QString base = QFileInfo(QString::fromStdString(clip->name())).completeBaseName();
+    if (settings.json)
+        writeText(base + QStringLiteral("_keyposes.json"), keyposeListJson(*m_document));
+    if (settings.csv)
+        writeText(base + QStringLiteral("_keyposes.csv"), keyposeListCsv(*m_document));
+    return written;
+}
+
+}  // namespace keypose::ui

@@ -1,0 +1,155 @@
+// The clip view: one clip's panes (3-D view, ranking, u(f), timeline, speed and scale-space
+// plots, keypose strip) in their splitters, with the parts that own its data — the document,
+// the clip session (open / re-analyse / cancel), the edits store and the playback controller —
+// and the actions that act on it. A QWidget component: MainWindow embeds it as its central
+// widget; a library window can host it in a QStackedWidget beside its own pages. Layout:
+// docs/ui.md.
+#pragma once
+
+#include "core/keypose/edits.h"
+#include "core/keypose/params.h"
+#include "ui/dialogs/export_dialog.h"
+
+#include <QImage>
+#include <QWidget>
+#include <functional>
+#include <optional>
+
+class QMenu;
+class QSettings;
+class QSplitter;
+
+namespace keypose::ui {
+
+class ClipActions;
+class ClipSession;
+class DescentPlot;
+class EditsStore;
+class KeyposeDocument;
+class KeyposeStrip;
+class PlaybackController;
+class RankingModel;
+class RankingView;
+class ScaleSpacePlot;
+class SkeletonView;
+class SpeedPlot;
+class TimeAxisGroup;
+class Timeline;
+
+// The answer to "the edits of CLIP are not saved": what to do before the clip is replaced or
+// the window closes.
+enum class DiscardAnswer { Save, Discard, Cancel };
+using DiscardPrompt = std::function<DiscardAnswer(const QString& clipName, const QString& why)>;
+
+class ClipView : public QWidget {
+    Q_OBJECT
+public:
+    explicit ClipView(QWidget* parent = nullptr);
+    ~ClipView() override;
+
+    // Opens `path` in the background (after asking about unsaved edits); an .amc finds its .asf
+    // beside it unless `asfPath` is given (or asks, when interactive). clipReady() or
+    // loadFailed() follows.
+    void openClip(const QString& path, const QString& asfPath = {});
+    void openDemo();
+
+    // Tests, benchmarks and screenshots: no modal dialogs; messages go to notice() only.
+    void setInteractive(bool on) { m_interactive = on; }
+    bool isInteractive() const { return m_interactive; }
+    // The Save / Discard / Cancel question; the default asks with a message box when
+    // interactive and discards otherwise.
+    void setDiscardPrompt(DiscardPrompt prompt) { m_prompt = std::move(prompt); }
+    // Asks about unsaved edits (after one more save attempt); true when the clip may go.
+    bool confirmDiscardEdits();
+
+    KeyposeDocument* document() const { return m_document; }
+    RankingModel* rankingModel() const { return m_rankingModel; }
+    ClipSession* session() const { return m_session; }
+    EditsStore* store() const { return m_store; }
+    PlaybackController* playback() const { return m_playback; }
+    ClipActions* clipActions() const { return m_actions; }
+    QMenu* filteredCurvesMenu() const { return m_filteredMenu; }
+
+    RankingView* rankingView() const { return m_rankingView; }
+    SpeedPlot* speedPlot() const { return m_speedPlot; }
+    ScaleSpacePlot* scaleSpacePlot() const { return m_scalePlot; }
+    QWidget* skeletonWidget() const { return m_viewWidget; }
+    QWidget* stripWidget() const { return m_stripWidget; }
+    int selectedCandidate() const { return m_selectedCandidate; }
+
+    // Draws the 3-D view's own picture over `image` (a grab of `top`): QWidget::grab() leaves
+    // it out when the view is a native child window.
+    void paintViewInto(QImage& image, QWidget* top) const;
+    // Writes what `settings` asks into settings.dir; returns the files written. Throws
+    // std::runtime_error (with a message for a person) on failure.
+    QStringList exportKeyposes(const ExportSettings& settings);
+    bool hasRenderer() const;
+
+    // Splitters, playback and view toggles, F[V,f] overlays (QSettings group of the host).
+    void restoreLayout(QSettings& settings);
+    void saveLayout(QSettings& settings) const;
+    void resetLayout();
+
+public slots:
+    void addKeyposeAtCurrentFrame();
+    void toggleKeypose();  // the selected ranking row, else the current frame
+    void removeKeypose();  // the selected row's keypose, else the one at the current frame
+    void resetEdits();
+
+signals:
+    void clipReady();  // a clip's analysis is applied to every view
+    void loadFailed(const QString& message);
+    void firstFrameDrawn();  // the 3-D view painted the clip for the first time
+    // Something to tell the person: `error` ones are dialogs when interactive (never from a
+    // command), the rest go to the status bar.
+    void notice(const QString& title, const QString& text, bool error);
+    void statusMessage(const QString& text, int milliseconds);
+
+private:
+    void buildPanes();
+    void connectActions();
+    void onOpened(double milliseconds, const QString& editsProblem);
+    void onAnalysisChanged();
+    void onEditsChanged();
+    void onFrameChanged(int frame);
+    void onRowSelected(int row);
+    void showSelection(int candidate);
+    void rebuildFilteredMenu();
+    void applyFilteredScales();
+    DiscardAnswer ask(const QString& clipName, const QString& why);
+
+    KeyposeDocument* m_document;
+    RankingModel* m_rankingModel;
+    EditsStore* m_store;
+    ClipSession* m_session;
+    PlaybackController* m_playback;
+    ClipActions* m_actions;
+    DiscardPrompt m_prompt;
+    // The edits the person chose to discard (asked when the open started): not asked again
+    // when the clip lands, unless they changed meanwhile.
+    std::optional<KeyposeEdits> m_discarded;
+    bool m_interactive = true;
+    bool m_waitingFirstFrame = false;
+    bool m_restoringSelection = false;
+    bool m_newClip = false;
+    int m_selectedCandidate = -1;
+    int m_selectedFrame = -1;  // the selected row's frame, kept across a re-analysis
+
+    QWidget* m_viewWidget = nullptr;
+    QWidget* m_stripWidget = nullptr;
+    SkeletonView* m_skeletonView = nullptr;
+    KeyposeStrip* m_strip = nullptr;
+    RankingView* m_rankingView = nullptr;
+    DescentPlot* m_descentPlot = nullptr;
+    SpeedPlot* m_speedPlot = nullptr;
+    ScaleSpacePlot* m_scalePlot = nullptr;
+    Timeline* m_timeline = nullptr;
+    TimeAxisGroup* m_timeAxis = nullptr;
+    QSplitter* m_mainSplitter = nullptr;
+    QSplitter* m_topSplitter = nullptr;
+    QSplitter* m_plotSplitter = nullptr;
+    QSplitter* m_rankSplitter = nullptr;
+    QMenu* m_filteredMenu = nullptr;
+};
+
+}  // namespace keypose::ui
