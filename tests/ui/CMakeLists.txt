@@ -23,3 +23,15 @@ keypose_ui_test(keypose_ui_model_tests test_ranking_model.cpp ui 120)
 keypose_ui_test(keypose_ui_edits_store_tests test_edits_store.cpp ui 120)
 keypose_ui_test(keypose_ui_window_tests test_main_window.cpp gl 300)
 keypose_ui_test(keypose_ui_clip_window_tests test_clip_window.cpp gl 300)
+
+# The read-only-folder case for real: tests run as root, who writes anywhere, so the store's
+# test runs once more as an unprivileged user (issue 7).
+find_program(SETPRIV setpriv)
+execute_process(COMMAND id -u OUTPUT_VARIABLE KEYPOSE_UID OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(SETPRIV AND KEYPOSE_UID STREQUAL "0")
+  add_test(NAME keypose_ui_edits_store_unprivileged
+    COMMAND ${SETPRIV} --reuid=nobody --regid=nogroup --clear-groups
+      env HOME=/tmp QT_QPA_PLATFORM=offscreen
+      $<TARGET_FILE:keypose_ui_edits_store_tests> realReadOnlyFolder)
+  set_tests_properties(keypose_ui_edits_store_unprivileged PROPERTIES LABELS ui TIMEOUT 120)
+endif()

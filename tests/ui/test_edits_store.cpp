@@ -16,6 +16,7 @@
 #include <QUndoStack>
 #include <QtTest>
 #include <stdexcept>
+#include <unistd.h>
 
 using namespace keypose;
 using namespace keypose::ui;
@@ -49,6 +50,7 @@ private slots:
     void initTestCase();
     void sidecarBesideAWritableClip();
     void perUserStoreForAReadOnlyFolder();
+    void realReadOnlyFolder();
     void savesAfterPushNotInsideIt();
     void failedSaveKeepsTheEditAndRetries();
 
@@ -109,6 +111,36 @@ void TestEditsStore::perUserStoreForAReadOnlyFolder()
     QCOMPARE(loadEdits(sidecarPath(clipA.toStdString())), shipped);  // the clip's folder untouched
     QCOMPARE(backend.load(clipA), mine);
     QVERIFY(backend.load(clipB).empty());
+}
+
+// The same without a probe, on a folder that really is read-only: run as an unprivileged user
+// (root writes anywhere). ctest runs it so, under setpriv, as keypose_ui_edits_store_unprivileged.
+void TestEditsStore::realReadOnlyFolder()
+{
+    if (geteuid() == 0)
+        QSKIP("root ignores permissions; keypose_ui_edits_store_unprivileged runs this as nobody");
+    QTemporaryDir dir, perUser;
+    const QString clip = dir.filePath("07_01.bvh");
+    QVERIFY(QFile::copy(m_source, clip));
+    QVERIFY(QFile::setPermissions(dir.path(), QFile::ReadOwner | QFile::ExeOwner |
+                                                  QFile::ReadOther | QFile::ExeOther));
+    SidecarBackend backend(perUser.filePath("edits"));
+    KeyposeDocument doc;
+    EditsStore store(&doc);
+    store.setBackend(std::make_unique<SidecarBackend>(perUser.filePath("edits")));
+    QVERIFY(store.open(clip, "07_01.bvh", nullptr).empty());
+    doc.reset(m_clip, m_analysis, {});
+    QVERIFY(store.isFallback());
+    QSignalSpy saved(&store, &EditsStore::saved);
+    QSignalSpy failed(&store, &EditsStore::saveFailed);
+    const int frame = m_analysis->keyposes.front();
+    doc.undoStack()->push(new SetKeyposeCommand(&doc, frame, false));
+    QVERIFY(saved.wait(2000));
+    QVERIFY(failed.isEmpty());
+    QVERIFY(!QFileInfo::exists(QString::fromStdString(sidecarPath(clip.toStdString()))));
+    QCOMPARE(loadEdits(backend.perUserPath(clip).toStdString()).overrides,
+             (std::map<int, bool>{{frame, false}}));
+    QFile::setPermissions(dir.path(), QFile::ReadOwner | QFile::WriteOwner | QFile::ExeOwner);
 }
 
 void TestEditsStore::savesAfterPushNotInsideIt()
