@@ -65,6 +65,8 @@ ClipView::ClipView(QWidget* parent)
         m_newClip = true;  // the coming analysisChanged selects nothing
         m_discarded.reset();
 #ifdef KEYPOSE_HAVE_RENDER
+        // The strip's thumbnails wait for the first frame of the new clip (docs/ui.md).
+        m_waitingFirstFrame = m_document->clip() != nullptr;
         m_skeletonView->setClip(m_document->clip());
         m_strip->setClip(m_document->clip());
 #endif
@@ -340,7 +342,6 @@ void ClipView::onOpened(double milliseconds, const QString& editsProblem)
     m_timeAxis->setDuration(std::max(1, a->frames - 1) / a->fps);
     m_timeAxis->fitAll();
 #ifdef KEYPOSE_HAVE_RENDER
-    m_waitingFirstFrame = true;
     m_skeletonView->frameSkeleton();
 #endif
     m_playback->seekFrame(a->firstFrame);
