@@ -1,8 +1,13 @@
 // The window's speed: (1) launch to the first drawn frame of a 2,000-frame clip (process start to
 // the 3-D view's first paint of the clip: Qt start-up, window, load, analysis, plots, paint);
 // (2) one keypose toggle in the ranking until the plots and the 3-D view have repainted, median
-// over 50 toggles. Not a timed test; prints the figures. Targets: (1) ≤ 1 s, (2) ≤ 30 ms.
-//   xvfb-run -a -s "-screen 0 1600x1000x24" build/bench/keypose_bench_gui [clip]
+// over 50 toggles; (3) playback frames painted per second; (4) with a long clip, from the end of
+// the analysis (the worker pool goes idle) to a usable window: the clip's first frame drawn, the
+// strip's thumbnails in view arrived, and the event loop answering (longest stall printed);
+// (5) peak memory (max RSS). Not a timed test; prints the figures. Targets: (1) ≤ 1 s,
+// (2) ≤ 30 ms, (3) ≥ 60 frames/s, (4) ≤ 2 s, (5) ≤ 2× keypose-cli's peak on the same clip.
+//   xvfb-run -a -s "-screen 0 1600x1000x24" build/bench/keypose_bench_gui [clip] [--in-place]
+// --in-place: use the clip where it is (a generated temporary file), not a copy.
 #include "ui/main_window.h"
 #include "ui/models/keypose_document.h"
 #include "ui/models/ranking_model.h"
@@ -10,6 +15,7 @@
 #include "ui/views/scale_space_plot.h"
 #include "ui/views/skeleton_view.h"
 #include "ui/views/speed_plot.h"
+#include "ui/views/keypose_strip.h"
 
 #include <QApplication>
 #include <QElapsedTimer>
@@ -19,8 +25,12 @@
 #include <QFileInfo>
 #include <QTemporaryDir>
 #include <QTimer>
+#include <QThreadPool>
 #include <QWindow>
 #include <algorithm>
+#include <atomic>
+#include <sys/resource.h>
+#include <thread>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -35,6 +45,13 @@ double sinceStartMs()
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
                                                      kProcessStart)
         .count();
+}
+
+double peakRssMb()
+{
+    rusage u {};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_maxrss / 1024.0; // KB on Linux
 }
 
 double percentile(std::vector<double> v, double p)
@@ -66,9 +83,14 @@ int main(int argc, char** argv)
     QApplication::setOrganizationName(QStringLiteral("KeyposeBench"));
     QApplication::setApplicationName(QStringLiteral("keypose"));
     QString path;
-    if (argc > 1) {
-        path = QString::fromLocal8Bit(argv[1]);
-    } else {
+    bool inPlace = false;
+    for (int i = 1; i < argc; ++i) {
+        if (QByteArray(argv[i]) == "--in-place")
+            inPlace = true;
+        else
+            path = QString::fromLocal8Bit(argv[i]);
+    }
+    if (path.isEmpty()) {
         const char* dir = std::getenv("KEYPOSE_MOCAP_DIR");
         path = QString::fromLocal8Bit(dir && *dir ? dir : KEYPOSE_DEFAULT_MOCAP_DIR) +
                QStringLiteral("/bvh/13_10.bvh");
@@ -76,11 +98,29 @@ int main(int argc, char** argv)
     // Toggles save the edits beside the clip: work on a copy, never in the shared data folder.
     QTemporaryDir scratch;
     const QString copy = scratch.filePath(QFileInfo(path).fileName());
-    if (!scratch.isValid() || !QFile::copy(path, copy)) {
-        std::fprintf(stderr, "cannot copy %s to a temporary folder\n", qPrintable(path));
-        return 1;
+    if (!inPlace) {
+        if (!scratch.isValid() || !QFile::copy(path, copy)) {
+            std::fprintf(stderr, "cannot copy %s to a temporary folder\n", qPrintable(path));
+            return 1;
+        }
+        path = copy;
     }
-    path = copy;
+
+    // The end of the analysis: the worker pool (QtConcurrent) going idle after it was busy,
+    // watched from a thread of its own (the GUI thread may be busy right then).
+    std::atomic<bool> watching { true };
+    std::atomic<double> analysisEndMs { -1.0 };
+    std::thread poolWatch([&] {
+        bool busy = false;
+        while (watching) {
+            const int active = QThreadPool::globalInstance()->activeThreadCount();
+            if (active > 0)
+                busy = true;
+            else if (busy && analysisEndMs < 0)
+                analysisEndMs = sinceStartMs();
+            std::this_thread::sleep_for(std::chrono::microseconds(500));
+        }
+    });
 
     const double appMs = sinceStartMs();
     keypose::ui::MainWindow window;
@@ -105,17 +145,49 @@ int main(int argc, char** argv)
     });
     window.openClip(path);  // as the app does: load while the window is being shown
     window.show();
-    QTimer::singleShot(60000, &loop, &QEventLoop::quit);
+    QTimer::singleShot(600000, &loop, &QEventLoop::quit);
     loop.exec();
     if (firstFrameMs < 0) {
+        watching = false;
+        poolWatch.join();
         std::fprintf(stderr, "bench_gui: %s\n",
                      qPrintable(failure.isEmpty() ? QStringLiteral("no frame drawn") : failure));
         return 1;
     }
     const keypose::Analysis* a = window.document()->analysis();
-    std::printf("  phases: QApplication %.0f ms, window built %.0f ms, clip analysed and shown "
-                "%.0f ms, first paint %.0f ms\n",
-                appMs, windowMs, readyMs, firstFrameMs);
+    // Usable: the strip's thumbnails in view have arrived and the event loop answers a 10 ms
+    // timer without a stall for 1 s; the longest stall over the 3 s after the first frame.
+    auto* strip = window.findChild<keypose::ui::KeyposeStrip*>();
+    QElapsedTimer since;
+    since.start();
+    double stripMs = -1, longestStall = 0, lastTick = 0, quietSince = 0, usableMs = -1;
+    while (since.elapsed() < 3000 || (usableMs < 0 && since.elapsed() < 30000)) {
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+        const double now = since.nsecsElapsed() / 1e6;
+        if (now - lastTick > 50)
+            quietSince = now;  // a stall: the window was not answering
+        longestStall = std::max(longestStall, now - lastTick);
+        lastTick = now;
+        if (stripMs < 0 && strip) {
+            bool all = true;
+            for (int f : strip->visibleFrames())
+                all = all && !strip->thumbnail(f).isNull();
+            if (all || !strip->thumbnailsAvailable())
+                stripMs = sinceStartMs();
+        }
+        if (usableMs < 0 && stripMs >= 0 && now - quietSince >= 1000)
+            usableMs = sinceStartMs() - 1000;
+    }
+    watching = false;
+    poolWatch.join();
+    std::printf("  phases: QApplication %.0f ms, window built %.0f ms, analysis ended %.0f ms, "
+                "clip shown (clipReady) %.0f ms, first paint %.0f ms, strip in view %.0f ms\n",
+                appMs, windowMs, analysisEndMs.load(), readyMs, firstFrameMs, stripMs);
+    const double end = analysisEndMs >= 0 ? analysisEndMs.load() : readyMs;
+    std::printf("analysis end to usable window: %.0f ms (first frame +%.0f ms, strip in view "
+                "+%.0f ms; longest event-loop stall after the first frame %.0f ms)  "
+                "[target <= 2000 ms]\n",
+                usableMs - end, firstFrameMs - end, stripMs - end, longestStall);
     std::printf("launch to first drawn frame: %.0f ms (%s, %d frames; analysis %.0f ms)  "
                 "[target <= 1000 ms]\n",
                 firstFrameMs, a->clip.c_str(), a->frames, a->timings.total);
@@ -192,5 +264,8 @@ int main(int argc, char** argv)
                 "in %.1f s (%.0f fps clip)  [target >= 60 frames/s]\n",
                 painted / seconds, window.currentFrame() - startFrame, seconds,
                 a->fps);
+    std::printf("peak memory (max RSS) of the window: %.0f MB  [target <= 2x keypose-cli's "
+                "peak on the same clip]\n",
+                peakRssMb());
     return 0;
 }

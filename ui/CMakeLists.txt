@@ -16,6 +16,7 @@ add_library(keypose_render STATIC
   views/skeleton_view.cpp
   views/keypose_strip.cpp
   export/thumbnail_renderer.cpp
+  export/thumbnail_worker.cpp
 )
 target_link_libraries(keypose_render PUBLIC keypose_core Qt6::Widgets Qt6::OpenGL
   Qt6::OpenGLWidgets)

@@ -18,3 +18,14 @@ if(KEYPOSE_SANITIZE)
   # signal 11"); ASan and UBSan stay on, leak checking stays on for every non-GL test.
   set_property(TEST keypose_gl_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+
+# The plots' detail (min/max per pixel column, chains in view): keypose_ui, no GL, label "ui".
+if(TARGET keypose_ui)
+  add_executable(keypose_plot_tests test_plot_detail.cpp)
+  target_link_libraries(keypose_plot_tests PRIVATE keypose_ui Qt6::Test)
+  target_compile_definitions(keypose_plot_tests PRIVATE
+    KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+  add_test(NAME keypose_plot_tests COMMAND keypose_plot_tests)
+  set_tests_properties(keypose_plot_tests PROPERTIES LABELS ui TIMEOUT 120
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()

@@ -1,5 +1,7 @@
-// GL rendering tests: a reference image, PNG export, the interactive view, degenerate clips.
-// Run under Xvfb. Regenerate the reference image with KEYPOSE_UPDATE_REFERENCE=1.
+// GL rendering tests: a reference image, PNG export, the interactive view, its cached playback
+// path against a full redraw, the ghost window, the keypose strip, degenerate clips.
+// Run under Xvfb. A test run never writes the reference image: `script/update-references`
+// (keypose_gl_tests --update-references) does, on purpose; a missing one fails under CI=true.
 #include "core/formats/clip_loader.h"
 #include "core/keypose/edits.h"
 #include "core/model/demo_clip.h"
@@ -23,9 +25,12 @@
 #include <QScreen>
 #include <QTemporaryDir>
 #include <QVBoxLayout>
+#include <QTimer>
 #include <QWindow>
 #include <QtTest>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 using namespace keypose;
@@ -75,6 +80,23 @@ Difference compare(const QImage& a, const QImage& b)
     return d;
 }
 
+const char* kReferenceName = "07_01_f120_side.png";
+
+QString referencePath()
+{
+    return QStringLiteral(KEYPOSE_GL_REFERENCE_DIR) + "/" + kReferenceName;
+}
+
+// The picture the reference holds: 07_01 frame 120, side view, 256x256.
+QImage renderReferencePicture(const Clip& clip)
+{
+    ThumbnailRenderer renderer;
+    ThumbnailOptions options;
+    options.size = QSize(256, 256);
+    options.sideView = true;
+    return renderer.render(clip, 120, options);
+}
+
 QImage grabAfterDraw(SkeletonView& view)
 {
     QSignalSpy spy(&view, &SkeletonView::frameDrawn);
@@ -91,6 +113,7 @@ class GlTests : public QObject {
 private slots:
     void renderMatchesReference();
     void exportWritesPngs();
+    void exportRunsInTheBackground();
     void viewCameraThumbnailsFrameEachPose();
     void viewDrawsAndInteracts_data();
     void viewDrawsAndInteracts();
@@ -101,6 +124,11 @@ private slots:
     void degenerateClips_data();
     void degenerateClips();
     void stripRendersThumbnails();
+    void stripRendersOnlyWhatIsInView();
+    void stripFollowsThePalette();
+    void cachedPlaybackMatchesFullRedraw_data();
+    void cachedPlaybackMatchesFullRedraw();
+    void ghostsStayNearTheCurrentTime();
     void thumbnailsCommand();
 };
 
@@ -112,16 +140,18 @@ void GlTests::renderMatchesReference()
     ThumbnailOptions options;
     options.size = QSize(256, 256);
     options.sideView = true;
-    const QImage image = renderer.render(clip, 120, options);
+    const QImage image = renderReferencePicture(clip);
     QCOMPARE(image.size(), QSize(256, 256));
-    const QString reference = QStringLiteral(KEYPOSE_GL_REFERENCE_DIR) + "/07_01_f120_side.png";
-    if (qgetenv("KEYPOSE_UPDATE_REFERENCE") == "1") {
-        QVERIFY(image.save(reference));
-        qInfo("wrote %s", qPrintable(reference));
-    }
+    // Never written here: a test that writes its own reference cannot fail.
+    const QString reference = referencePath();
     const QImage expected(reference);
-    QVERIFY2(!expected.isNull(),
-        qPrintable("no reference image " + reference + " (run with KEYPOSE_UPDATE_REFERENCE=1)"));
+    if (expected.isNull()) {
+        const QString why = "no reference image " + reference
+            + " (make it on purpose with script/update-references)";
+        if (keypose::test::inCi())
+            QFAIL(qPrintable(why));
+        QSKIP(qPrintable(why));
+    }
     const Difference d = compare(image, expected);
     qInfo("reference difference: mean %.3f per channel, %.3f%% pixels differ", d.meanAbs,
         100 * d.fractionDiffering);
@@ -174,6 +204,47 @@ void GlTests::exportWritesPngs()
 // "Same camera as the 3-D view": the view's direction and field of view, aimed at each pose.
 // From the front and from above the same frame looks different, and a pose far along the walk
 // is as centred and as large as one near the start.
+// The background export writes the same files as the synchronous one while the event loop
+// keeps running (a timer ticks during it), even after the caller let go of its clip.
+void GlTests::exportRunsInTheBackground()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
+    auto clip = std::make_shared<const Clip>(loadClip(path.toStdString()));
+    QTemporaryDir here, there;
+    ThumbnailOptions options;
+    options.size = QSize(160, 160);
+    const std::vector<int> frames = { 56, 120, 186, 249 };
+    const QStringList expected = exportThumbnails(*clip, frames, here.path(), options, true);
+    int ticks = 0;
+    QTimer timer;
+    QObject::connect(&timer, &QTimer::timeout, [&] { ++ticks; });
+    timer.start(5);
+    std::atomic<int> reported { 0 };
+    QFuture<QStringList> future = exportThumbnailsInBackground(clip, frames, there.path(),
+        options, true, [&](int done, int) {
+            reported = done;
+            return true;
+        });
+    clip.reset(); // the export holds its own reference
+    QTRY_VERIFY_WITH_TIMEOUT(future.isFinished(), 30000);
+    QVERIFY(ticks > 0);
+    QCOMPARE(reported.load(), 4);
+    const QStringList files = future.result();
+    QCOMPARE(files.size(), expected.size());
+    for (int i = 0; i < files.size(); ++i) {
+        QCOMPARE(QFileInfo(files[i]).fileName(), QFileInfo(expected[i]).fileName());
+        QVERIFY(compare(QImage(files[i]), QImage(expected[i])).fractionDiffering < 0.001);
+    }
+    // Cancelled: stops before the next image and reports it.
+    QTemporaryDir third;
+    QFuture<QStringList> cancelled = exportThumbnailsInBackground(
+        std::make_shared<const Clip>(loadClip(path.toStdString())), frames, third.path(), options,
+        false, [](int done, int) { return done < 2; });
+    QTRY_VERIFY_WITH_TIMEOUT(cancelled.isFinished(), 30000);
+    QVERIFY_THROWS_EXCEPTION(std::runtime_error, cancelled.result());
+    QCOMPARE(QDir(third.path()).entryList({ "*.png" }).size(), 2);
+}
+
 void GlTests::viewCameraThumbnailsFrameEachPose()
 {
     KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
@@ -475,8 +546,26 @@ void GlTests::stripRendersThumbnails()
     strip.setCurrentFrame(140);
     strip.show();
     QVERIFY(QTest::qWaitForWindowExposed(&strip));
+    // Images arrive from the worker; the cells in view are placeholders until then.
+    QTRY_VERIFY_WITH_TIMEOUT(!strip.thumbnail(0).isNull(), 10000);
+    QVERIFY(strip.thumbnailsAvailable());
     const QImage shot = strip.grab().toImage();
     QVERIFY(variance(shot) > 20.0);
+    // The worker draws from one motion row and the clip's measurements: the same picture as
+    // the renderer drawing from the clip (a second path through ThumbnailRenderer).
+    bool current = false;
+    const QImage fromWorker = strip.thumbnail(66, &current);
+    QTRY_VERIFY_WITH_TIMEOUT(!strip.thumbnail(66, &current).isNull() && current, 10000);
+    ThumbnailRenderer renderer;
+    ThumbnailOptions options;
+    options.size = strip.thumbnail(66).size();
+    options.background = strip.palette().color(QPalette::Base);
+    const QImage direct = renderer.render(demo, 66, options);
+    const Difference same = compare(strip.thumbnail(66), direct);
+    QVERIFY2(same.fractionDiffering < 0.001, qPrintable(QString::number(same.fractionDiffering)));
+    QVERIFY(compare(strip.thumbnail(66), renderer.render(demo, 132, options)).fractionDiffering
+        > 0.01);
+    Q_UNUSED(fromWorker);
     QSignalSpy clicked(&strip, &KeyposeStrip::frameClicked);
     QTest::mouseClick(&strip, Qt::LeftButton, Qt::NoModifier, QPoint(10, 20));
     QCOMPARE(clicked.count(), 1);
@@ -484,6 +573,201 @@ void GlTests::stripRendersThumbnails()
     strip.setClip(nullptr);
     strip.setKeyposes({ 1, 2 });
     strip.grab();
+}
+
+// A long clip with thousands of keyposes: only the cells in view (and one view's width either
+// side) are rendered, the cache stays within its budget, and scrolling brings new images.
+void GlTests::stripRendersOnlyWhatIsInView()
+{
+    const Clip demo = makeDemoClip(600.0); // 10 minutes at 120 fps
+    std::vector<int> keys;
+    for (int f = 0; f < demo.motion.frameCount(); f += 30)
+        keys.push_back(f); // 2,400 keyposes
+    KeyposeStrip strip;
+    strip.resize(500, strip.sizeHint().height());
+    strip.setClip(&demo);
+    strip.setKeyposes(keys);
+    strip.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&strip));
+    const std::vector<int> inView = strip.visibleFrames();
+    // 500 px of 90 px cells: 5 or 6 in view (an independent count of the layout's pitch).
+    QVERIFY2(inView.size() >= 5 && inView.size() <= 7, qPrintable(QString::number(inView.size())));
+    QCOMPARE(inView.front(), 0);
+    for (int f : inView)
+        QTRY_VERIFY_WITH_TIMEOUT(!strip.thumbnail(f).isNull(), 20000);
+    QTest::qWait(1500); // let the worker finish what it was asked for
+    // In view plus one view's width either side: a few dozen at most, never thousands.
+    const std::vector<int> cached = strip.cachedFrames();
+    QVERIFY2(cached.size() <= 3 * inView.size() + 3, qPrintable(QString::number(cached.size())));
+    QVERIFY(cached.back() < 30 * int(3 * inView.size() + 3));
+    const int rendered = strip.renderedCount();
+    QVERIFY(rendered <= int(cached.size()) + 2);
+
+    // Scroll far right: the new cells are drawn, the budget holds (room for ~12 images).
+    const qint64 one = strip.cacheBytes() / std::max<qint64>(1, cached.size());
+    strip.setCacheBudget(12 * one);
+    QVERIFY(strip.cacheBytes() <= 12 * one);
+    strip.scrollToFrame(36000);
+    const std::vector<int> later = strip.visibleFrames();
+    QVERIFY(!later.empty());
+    QVERIFY(later.front() >= 35000 && later.front() <= 36000);
+    for (int f : later)
+        QTRY_VERIFY_WITH_TIMEOUT(!strip.thumbnail(f).isNull(), 20000);
+    QTest::qWait(1500);
+    QVERIFY2(strip.cacheBytes() <= 12 * one, qPrintable(QString::number(strip.cacheBytes())));
+    for (int f : later)
+        QVERIFY(!strip.thumbnail(f).isNull()); // what is shown is never what was evicted
+    QVERIFY(strip.thumbnail(0).isNull());      // the first screen went (least recently shown)
+}
+
+// The images carry the palette's base colour: a dark palette renders them again (the old ones
+// stay up meanwhile), and their sides are the strip's device pixel ratio times 84.
+void GlTests::stripFollowsThePalette()
+{
+    const Clip demo = makeDemoClip(3.0);
+    KeyposeStrip strip;
+    strip.resize(400, strip.sizeHint().height());
+    strip.setClip(&demo);
+    strip.setKeyposes({ 0, 66, 132 });
+    strip.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&strip));
+    QTRY_VERIFY_WITH_TIMEOUT(!strip.thumbnail(66).isNull(), 10000);
+    const QImage light = strip.thumbnail(66);
+    QCOMPARE(light.width(), qRound(84 * strip.devicePixelRatioF()));
+    QCOMPARE(light.pixelColor(1, 1).rgb(), strip.palette().color(QPalette::Base).rgb());
+    QPalette dark = strip.palette();
+    const QColor base(30, 32, 40);
+    dark.setColor(QPalette::Base, base);
+    dark.setColor(QPalette::Window, QColor(20, 20, 24));
+    strip.setPalette(dark);
+    bool current = true;
+    QVERIFY(!strip.thumbnail(66, &current).isNull());
+    QVERIFY(!current); // stale until its replacement comes
+    QTRY_VERIFY_WITH_TIMEOUT((strip.thumbnail(66, &current), current), 10000);
+    const QImage again = strip.thumbnail(66);
+    QCOMPARE(again.pixelColor(1, 1).rgb(), base.rgb());
+    QVERIFY(compare(light, again).fractionDiffering > 0.5);
+}
+
+void GlTests::cachedPlaybackMatchesFullRedraw_data()
+{
+    addSurfaceRows();
+}
+
+// Playback frames drawn over the cached grid/ghost layer (whole copy on the native window,
+// the previous pose's rectangle on the widget) are the picture a full redraw of the same frame
+// gives, pixel by pixel, at several frames, across a camera move and a keypose change.
+void GlTests::cachedPlaybackMatchesFullRedraw()
+{
+    QFETCH(int, kind);
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
+    const Clip clip = loadClip(path.toStdString());
+    SkeletonView view { SkeletonView::SurfaceKind(kind) };
+    view.resize(480, 360);
+    view.setClip(&clip);
+    view.setKeyposeFrames({ 56, 120, 186, 249 });
+    view.setFrame(40);
+    QSignalSpy drawn(&view, &SkeletonView::frameDrawn);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    QTRY_VERIFY_WITH_TIMEOUT(drawn.count() >= 1, 10000);
+    view.setFrameCapture(true);
+    int compared = 0;
+    double worst = 0;
+    const auto playFrames = [&](int from, int to, int step) {
+        for (int f = from; f < to; f += step) {
+            const int before = drawn.count();
+            const SkeletonView::PathCounts was = view.pathCounts();
+            view.setFrame(f);
+            QTRY_VERIFY_WITH_TIMEOUT(drawn.count() > before, 5000);
+            // The antialiased frame at rest, or a fast frame drawn from scratch (the first
+            // after a camera or ghost change: ghosts drawn over the live pose, as at rest):
+            // not the cached path.
+            if (view.capturedFrameWasStill() || view.pathCounts().direct > was.direct)
+                continue;
+            const QImage shown = view.capturedFrame();
+            const QImage full = view.renderUncached();
+            QVERIFY(!shown.isNull() && !full.isNull());
+            const Difference d = compare(shown, full);
+            worst = std::max(worst, d.fractionDiffering);
+            if (d.fractionDiffering > 0.0005 || d.meanAbs > 0.2) {
+                if (qEnvironmentVariableIsSet("KEYPOSE_KEEP_RENDERS")) {
+                    const QString keep = qEnvironmentVariable("KEYPOSE_KEEP_RENDERS");
+                    shown.save(keep + QStringLiteral("/cached_%1.png").arg(f));
+                    full.save(keep + QStringLiteral("/full_%1.png").arg(f));
+                }
+                QFAIL(qPrintable(QStringLiteral("frame %1: %2% of pixels differ, mean %3")
+                        .arg(f)
+                        .arg(100 * d.fractionDiffering)
+                        .arg(d.meanAbs)));
+            }
+            ++compared;
+        }
+    };
+    playFrames(40, 100, 3);
+    view.orbitBy(40.f, 10.f); // a new camera: the layer is rebuilt
+    playFrames(100, 160, 3);
+    view.setKeyposeFrames({ 56, 186, 249, 300 }); // new ghosts: the layer is rebuilt
+    playFrames(160, 220, 3);
+    const SkeletonView::PathCounts counts = view.pathCounts();
+    qInfo("compared %d frames (worst %.4f%% of pixels): direct %d, built %d, reused %d, "
+          "partial %d",
+        compared, 100 * worst, counts.direct, counts.layerBuilt, counts.layerReused,
+        counts.partialRestores);
+    QVERIFY(compared >= 30);
+    // The cached path was taken (else this test compares the full redraw with itself).
+    QVERIFY(counts.layerBuilt >= 3);
+    QVERIFY(counts.layerReused >= 20);
+    if (kind == int(SkeletonView::SurfaceKind::Widget))
+        QVERIFY(counts.partialRestores >= 20);
+}
+
+// Ghosts are the keyposes within ±10 s of the current time (the centre in 2-s steps), at most
+// 48; on a short clip every keypose.
+void GlTests::ghostsStayNearTheCurrentTime()
+{
+    const Clip demo = makeDemoClip(120.0);
+    const double fps = demo.motion.fps();
+    std::vector<int> keys;
+    for (int f = 0; f < demo.motion.frameCount(); f += 66)
+        keys.push_back(f);
+    SkeletonView view;
+    view.resize(320, 240);
+    view.setClip(&demo);
+    view.setKeyposeFrames(keys);
+    QCOMPARE(view.ghostWindow(), 10.0);
+    for (int frame : { 0, 3000, 7199, 7321, 14000 }) {
+        view.setFrame(frame);
+        const double centre = std::round(frame / fps / 2.0) * 2.0; // seconds
+        std::vector<int> expected;
+        for (int k : keys)
+            if (std::abs(k / fps - centre) <= 10.0 + 1e-9)
+                expected.push_back(k);
+        QVERIFY(expected.size() <= 48); // 20 s / 0.55 s: 37 at most
+        QCOMPARE(view.ghostFrames(), expected);
+    }
+    view.setGhostWindow(0);
+    QCOMPARE(view.ghostFrames(), keys);
+    view.setGhostWindow(10);
+    // A denser clip: the 48 nearest the window's centre.
+    std::vector<int> dense;
+    for (int f = 0; f < demo.motion.frameCount(); f += 12)
+        dense.push_back(f);
+    view.setKeyposeFrames(dense);
+    view.setFrame(6000); // 50 s: centre 50 s = frame 6000
+    const std::vector<int> g = view.ghostFrames();
+    QCOMPARE(int(g.size()), 48);
+    QCOMPARE(g.front(), 6000 - 24 * 12);
+    QCOMPARE(g.back(), 6000 + 23 * 12);
+    view.setGhostsVisible(false);
+    QVERIFY(view.ghostFrames().empty());
+    // The 3-D view shows the ghosts of a short clip as before: all of them.
+    const Clip shortClip = makeDemoClip(6.0);
+    view.setGhostsVisible(true);
+    view.setClip(&shortClip);
+    view.setKeyposeFrames({ 66, 132, 198, 264, 330, 396, 462, 528, 594, 660 });
+    view.setFrame(700);
+    QCOMPARE(int(view.ghostFrames().size()), 10);
 }
 
 void GlTests::thumbnailsCommand()
@@ -523,10 +807,30 @@ void GlTests::thumbnailsCommand()
 #endif
 }
 
+// `keypose_gl_tests --update-references`: writes the reference image and runs no test (what
+// script/update-references calls). The only place that writes it.
+int updateReferences()
+{
+    const QString path = QDir(keypose::test::mocapDir()).filePath("bvh/07_01.bvh");
+    if (!QFileInfo::exists(path)) {
+        std::fprintf(stderr, "update-references: missing %s\n", qPrintable(path));
+        return 1;
+    }
+    const QImage image = renderReferencePicture(loadClip(path.toStdString()));
+    if (image.isNull() || !image.save(referencePath())) {
+        std::fprintf(stderr, "update-references: cannot write %s\n", qPrintable(referencePath()));
+        return 1;
+    }
+    std::printf("wrote %s\n", qPrintable(referencePath()));
+    return 0;
+}
+
 int main(int argc, char** argv)
 {
     setDefaultSurfaceFormat();
     QApplication app(argc, argv);
+    if (argc == 2 && QByteArray(argv[1]) == "--update-references")
+        return updateReferences();
     GlTests tests;
     return QTest::qExec(&tests, argc, argv);
 }

@@ -15,6 +15,7 @@ public:
         QVector<QPointF> points;  // (time s, f Hz)
         QVector<double> u;
         bool keypose = false;
+        double tMin = 0.0, tMax = 0.0; // time extent, to cull chains outside the visible range
     };
 
     ChainPlottable(QCPAxis* key, QCPAxis* value) : QCPAbstractPlottable(key, value)
@@ -69,13 +70,96 @@ public:
         return best;
     }
 
+    bool visible(const Chain& c, const QCPRange& r) const
+    {
+        return c.tMax >= r.lower && c.tMin <= r.upper;
+    }
+    // Dense: more visible chains than a quarter of the pane's pixel columns; they are drawn as
+    // one picture at pixel resolution instead (rasterise), else one by one.
+    bool dense() const
+    {
+        const QCPRange r = keyAxis()->range();
+        const int limit = std::max(1, keyAxis()->axisRect()->width() / 4);
+        int n = 0;
+        for (const Chain& c : chains)
+            if (visible(c, r) && ++n > limit)
+                return true;
+        return false;
+    }
+    bool lastDrawDense = false; // what the last draw did (tests)
+
 protected:
     void draw(QCPPainter* painter) override
     {
         painter->setRenderHint(QPainter::Antialiasing, true);
+        lastDrawDense = dense();
         if (!highlights)
             drawBase(painter);
-        drawChains(painter);
+        if (lastDrawDense)
+            rasterise(painter);
+        else
+            drawChains(painter);
+    }
+
+    // The scale-space picture decimated to the pane's pixels (zoomed out on a long clip): per
+    // pixel the largest u of the chain segments through it (base), or a keypose mask three
+    // pixels wide (highlights); the selected chain is still drawn as a line over it.
+    void rasterise(QCPPainter* painter)
+    {
+        const QRect area = keyAxis()->axisRect()->rect();
+        const int w = area.width(), h = area.height();
+        if (w <= 0 || h <= 0)
+            return;
+        const QCPRange r = keyAxis()->range();
+        std::vector<float> best(size_t(w) * size_t(h), -1.f);
+        const auto plot = [&](int x, int y, float u) {
+            x -= area.left();
+            y -= area.top();
+            if (x < 0 || y < 0 || x >= w || y >= h)
+                return;
+            float& b = best[size_t(y) * size_t(w) + size_t(x)];
+            b = std::max(b, u);
+        };
+        const int half = highlights ? 1 : 0;
+        const auto segment = [&](QPointF a, QPointF b, float u) {
+            const int steps = int(std::ceil(std::max(std::abs(b.x() - a.x()),
+                                                     std::abs(b.y() - a.y())))) + 1;
+            for (int k = 0; k <= steps; ++k) {
+                const QPointF p = a + (b - a) * (double(k) / steps);
+                for (int dx = -half; dx <= half; ++dx)
+                    plot(int(std::floor(p.x())) + dx, int(std::floor(p.y())), u);
+            }
+        };
+        for (const Chain& c : chains) {
+            if (!visible(c, r) || (highlights && (!c.keypose || c.candidate == selected)))
+                continue;
+            QPointF prev = coordsToPixels(c.points[0].x(), c.points[0].y());
+            if (c.points.size() == 1)
+                segment(prev, prev, float(c.u[0]));
+            for (int i = 1; i < c.points.size(); ++i) {
+                const QPointF next = coordsToPixels(c.points[i].x(), c.points[i].y());
+                segment(prev, next, float(0.5 * (c.u[i - 1] + c.u[i])));
+                prev = next;
+            }
+        }
+        QImage image(w, h, QImage::Format_ARGB32_Premultiplied);
+        image.fill(Qt::transparent);
+        const QRgb mark = keyposeColour().rgb();
+        for (int y = 0; y < h; ++y) {
+            QRgb* line = reinterpret_cast<QRgb*>(image.scanLine(y));
+            for (int x = 0; x < w; ++x) {
+                const float u = best[size_t(y) * size_t(w) + size_t(x)];
+                if (u >= 0.f)
+                    line[x] = highlights ? mark : gradient.color(u, uRange);
+            }
+        }
+        painter->setRenderHint(QPainter::Antialiasing, false);
+        painter->drawImage(area.topLeft(), image);
+        painter->setRenderHint(QPainter::Antialiasing, true);
+        if (highlights)
+            for (const Chain& c : chains)
+                if (c.candidate == selected)
+                    drawChain(painter, c);
     }
 
     void drawBase(QCPPainter* painter)
@@ -102,53 +186,70 @@ protected:
         shadeZone(leftEdge, tStart);
         shadeZone(rightEdge, tEnd);
         painter->setBrush(faint);
-        for (const QPointF& p : orphans)
-            painter->drawEllipse(coordsToPixels(p.x(), p.y()), 1.2, 1.2);
+        // Orphans are in time order (per scale): only those in the visible range, one per
+        // pixel (an hour has hundreds of thousands).
+        const QCPRange r = keyAxis()->range();
+        QPoint last(-1, -1);
+        for (const QPointF& p : orphans) {
+            if (p.x() < r.lower || p.x() > r.upper)
+                continue;
+            const QPointF px = coordsToPixels(p.x(), p.y());
+            const QPoint cell = px.toPoint();
+            if (cell == last)
+                continue;
+            last = cell;
+            painter->drawEllipse(px, 1.2, 1.2);
+        }
+    }
+
+    void drawChain(QCPPainter* painter, const Chain& c)
+    {
+        const bool isSelected = highlights && c.candidate == selected;
+        const bool isKeypose = highlights && c.keypose;
+        const double width = isKeypose ? 4.5 : 1.8;
+        QVector<QPointF> px(c.points.size());
+        for (int i = 0; i < c.points.size(); ++i)
+            px[i] = coordsToPixels(c.points[i].x(), c.points[i].y());
+        if (isSelected) {
+            painter->setPen(QPen(selectedColour(), width + 5, Qt::SolidLine, Qt::RoundCap,
+                                 Qt::RoundJoin));
+            painter->drawPolyline(px.constData(), px.size());
+        } else if (isKeypose) {
+            painter->setPen(QPen(keyposeColour(), width + 3, Qt::SolidLine, Qt::RoundCap,
+                                 Qt::RoundJoin));
+            painter->drawPolyline(px.constData(), px.size());
+        }
+        if (px.size() == 1) {
+            painter->setPen(Qt::NoPen);
+            painter->setBrush(QColor(gradient.color(c.u[0], uRange)));
+            painter->drawEllipse(px[0], width, width);
+            return;
+        }
+        for (int i = 0; i + 1 < px.size(); ++i) {
+            const double u = 0.5 * (c.u[i] + c.u[i + 1]);
+            painter->setPen(QPen(QColor(gradient.color(u, uRange)), width, Qt::SolidLine,
+                                 Qt::FlatCap, Qt::RoundJoin));
+            painter->drawLine(px[i], px[i + 1]);
+        }
     }
 
     void drawChains(QCPPainter* painter)
     {
-        // Order: plain chains, then keyposes, then the selected one, so emphasis is on top.
-        auto drawChain = [&](const Chain& c) {
-            const bool isSelected = highlights && c.candidate == selected;
-            const bool isKeypose = highlights && c.keypose;
-            const double width = isKeypose ? 4.5 : 1.8;
-            QVector<QPointF> px(c.points.size());
-            for (int i = 0; i < c.points.size(); ++i)
-                px[i] = coordsToPixels(c.points[i].x(), c.points[i].y());
-            if (isSelected) {
-                painter->setPen(QPen(selectedColour(), width + 5, Qt::SolidLine, Qt::RoundCap,
-                                     Qt::RoundJoin));
-                painter->drawPolyline(px.constData(), px.size());
-            } else if (isKeypose) {
-                painter->setPen(QPen(keyposeColour(), width + 3, Qt::SolidLine, Qt::RoundCap,
-                                     Qt::RoundJoin));
-                painter->drawPolyline(px.constData(), px.size());
-            }
-            if (px.size() == 1) {
-                painter->setPen(Qt::NoPen);
-                painter->setBrush(QColor(gradient.color(c.u[0], uRange)));
-                painter->drawEllipse(px[0], width, width);
-                return;
-            }
-            for (int i = 0; i + 1 < px.size(); ++i) {
-                const double u = 0.5 * (c.u[i] + c.u[i + 1]);
-                painter->setPen(QPen(QColor(gradient.color(u, uRange)), width, Qt::SolidLine,
-                                     Qt::FlatCap, Qt::RoundJoin));
-                painter->drawLine(px[i], px[i + 1]);
-            }
-        };
+        // Only the chains in the visible time range. Order: plain chains, then keyposes, then
+        // the selected one, so emphasis is on top.
+        const QCPRange r = keyAxis()->range();
         if (!highlights) {
             for (const Chain& c : chains)
-                drawChain(c);
+                if (visible(c, r))
+                    drawChain(painter, c);
             return;
         }
         for (const Chain& c : chains)
-            if (c.keypose && c.candidate != selected)
-                drawChain(c);
+            if (c.keypose && c.candidate != selected && visible(c, r))
+                drawChain(painter, c);
         for (const Chain& c : chains)
             if (c.candidate == selected)
-                drawChain(c);
+                drawChain(painter, c);
     }
     void drawLegendIcon(QCPPainter*, const QRectF&) const override {}
 };
@@ -215,8 +316,14 @@ void ScaleSpacePlot::rebuild()
                 chain.u.push_back(link.u);
                 uMax = std::max(uMax, link.u);
             }
-            if (!chain.points.isEmpty())
+            if (!chain.points.isEmpty()) {
+                chain.tMin = chain.tMax = chain.points[0].x();
+                for (const QPointF& p : chain.points) {
+                    chain.tMin = std::min(chain.tMin, p.x());
+                    chain.tMax = std::max(chain.tMax, p.x());
+                }
                 m_chains->chains.push_back(std::move(chain));
+            }
         }
         for (const ScaleLevel& level : a->scales)
             for (size_t j = 0; j < level.minima.size(); ++j)
@@ -263,6 +370,19 @@ void ScaleSpacePlot::setSelectedCandidate(int candidate)
 int ScaleSpacePlot::candidateNear(const QPointF& pos, double pixels) const
 {
     return m_chains->nearest(pos, pixels);
+}
+
+int ScaleSpacePlot::chainsInView() const
+{
+    int n = 0;
+    for (const ChainPlottable::Chain& c : m_chains->chains)
+        n += m_chains->visible(c, xAxis->range());
+    return n;
+}
+
+bool ScaleSpacePlot::lastDrawDecimated() const
+{
+    return m_chains->lastDrawDense;
 }
 
 void ScaleSpacePlot::mousePressEvent(QMouseEvent* event)

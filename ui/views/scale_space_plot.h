@@ -18,6 +18,10 @@ public:
     void setSelectedCandidate(int candidate);
     // The candidate whose chain passes within `pixels` of `pos`, or -1.
     int candidateNear(const QPointF& pos, double pixels = 6.0) const;
+    // Chains in the visible time range, and whether the last replot drew them as one picture
+    // at pixel resolution (more than one chain per 4 pixel columns) rather than line by line.
+    int chainsInView() const;
+    bool lastDrawDecimated() const;
 
 signals:
     void candidateClicked(int candidate);

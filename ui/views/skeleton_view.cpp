@@ -136,7 +136,9 @@ private:
 struct SkeletonView::Impl {
     const Clip* clip = nullptr;
     int frame = 0;
-    std::vector<int> keyframes;
+    std::vector<int> keyframes; // sorted
+    std::vector<int> ghostSet; // the keyframes drawn as ghosts (ghostBatch holds them)
+    double ghostWindow = kGhostWindowSeconds;
     bool ghosts = true;
     bool follow = false;
 
@@ -195,6 +197,24 @@ struct SkeletonView::Impl {
     bool holdsLayer = false;
     GLuint heldTarget = 0;
     QRect liveRect;
+    PathCounts counts;
+    bool capture = false;
+    QImage captured;
+    bool capturedStill = false;
+
+    void captureTarget(QOpenGLExtraFunctions* gl, GLuint target, QSize size, bool still)
+    {
+        if (!capture)
+            return;
+        QImage image(size, QImage::Format_RGBA8888);
+        gl->glBindFramebuffer(GL_READ_FRAMEBUFFER, target);
+        gl->glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        gl->glReadPixels(0, 0, size.width(), size.height(), GL_RGBA, GL_UNSIGNED_BYTE,
+            image.bits());
+        gl->glBindFramebuffer(GL_FRAMEBUFFER, target);
+        captured = image.mirrored();
+        capturedStill = still;
+    }
 
     // Screen rectangle (GL pixels, origin bottom left) that covers the live pose and its
     // shadows, or the whole view when a vertex is behind the camera.
@@ -255,6 +275,30 @@ struct SkeletonView::Impl {
     DrawParams prepare(const RenderTheme& theme, QSize size);
     void drawStill(QOpenGLExtraFunctions* gl, GLuint target, QSize size, const DrawParams& params);
 
+    // The ghost window (docs/rendering.md): keyposes within ±ghostWindow s of the current
+    // time, the centre snapped to kGhostStepSeconds so the set (and the cached layer) changes
+    // once per step of playback, not every frame; at most kMaxGhosts nearest the centre.
+    std::vector<int> ghostsFor(int at) const
+    {
+        if (!clip || ghostWindow <= 0.0)
+            return keyframes;
+        const double fps = clip->motion.fps();
+        const double centre = std::round(at / fps / kGhostStepSeconds) * kGhostStepSeconds;
+        const double lo = std::ceil((centre - ghostWindow) * fps - 1e-9);
+        const double hi = std::floor((centre + ghostWindow) * fps + 1e-9);
+        auto first = std::lower_bound(keyframes.begin(), keyframes.end(), lo);
+        auto last = std::upper_bound(keyframes.begin(), keyframes.end(), hi);
+        std::vector<int> out(first, last);
+        if (int(out.size()) > kMaxGhosts) {
+            const double c = centre * fps;
+            std::stable_sort(out.begin(), out.end(),
+                [c](int a, int b) { return std::abs(a - c) < std::abs(b - c); });
+            out.resize(kMaxGhosts);
+            std::sort(out.begin(), out.end());
+        }
+        return out;
+    }
+
     void rebuildGhosts()
     {
         ghostBatch.clear();
@@ -267,7 +311,7 @@ struct SkeletonView::Impl {
         style.shadow = false;
         style.lowDetail = true;
         Pose p;
-        for (int f : keyframes) {
+        for (int f : ghostSet) {
             if (f < 0 || f >= clip->motion.frameCount())
                 continue;
             computePose(clip->skeleton, clip->motion.values.row(f).data(), p);
@@ -364,6 +408,7 @@ void SkeletonView::setClip(const Clip* clip)
     d.clip = clip;
     d.frame = 0;
     d.keyframes.clear();
+    d.ghostSet.clear();
     if (clip && clip->skeleton.jointCount() > 0) {
         d.metrics = measureClip(*clip);
         d.builder = SkeletonMeshBuilder(clip->skeleton, d.metrics);
@@ -389,8 +434,27 @@ void SkeletonView::setFrame(int frame)
 void SkeletonView::setKeyposeFrames(const std::vector<int>& frames)
 {
     m_impl->keyframes = frames;
+    std::sort(m_impl->keyframes.begin(), m_impl->keyframes.end());
+    m_impl->ghostSet.clear();
     m_impl->ghostsDirty = true;
     changed();
+}
+
+void SkeletonView::setGhostWindow(double seconds)
+{
+    m_impl->ghostWindow = std::max(0.0, seconds);
+    m_impl->ghostsDirty = true;
+    changed();
+}
+
+double SkeletonView::ghostWindow() const
+{
+    return m_impl->ghostWindow;
+}
+
+std::vector<int> SkeletonView::ghostFrames() const
+{
+    return m_impl->ghosts ? m_impl->ghostsFor(m_impl->frame) : std::vector<int> {};
 }
 
 void SkeletonView::setGhostsVisible(bool on)
@@ -510,6 +574,13 @@ DrawParams SkeletonView::Impl::prepare(const RenderTheme& theme, QSize size)
         gridDirty = false;
         layerValid = false;
     }
+    if (ghosts) {
+        std::vector<int> wanted = ghostsFor(frame);
+        if (wanted != ghostSet) {
+            ghostSet = std::move(wanted);
+            ghostsDirty = true;
+        }
+    }
     if (ghostsDirty)
         rebuildGhosts();
 
@@ -590,6 +661,56 @@ QImage SkeletonView::grabFramebuffer()
     return image;
 }
 
+SkeletonView::PathCounts SkeletonView::pathCounts() const
+{
+    return m_impl->counts;
+}
+
+void SkeletonView::setFrameCapture(bool on)
+{
+    m_impl->capture = on;
+    if (!on)
+        m_impl->captured = QImage();
+}
+
+QImage SkeletonView::capturedFrame() const
+{
+    return m_impl->captured;
+}
+
+bool SkeletonView::capturedFrameWasStill() const
+{
+    return m_impl->capturedStill;
+}
+
+QImage SkeletonView::renderUncached()
+{
+    Impl& d = *m_impl;
+    if (!d.renderer.isInitialized() || !d.surface->makeCurrent())
+        return {};
+    const qreal dpr = devicePixelRatioF();
+    const QSize size(qRound(width() * dpr), qRound(height() * dpr));
+    QOpenGLExtraFunctions* gl = d.surface->context()->extraFunctions();
+    const RenderTheme theme = Impl::themeFor(palette());
+    QOpenGLFramebufferObject fbo(size, QOpenGLFramebufferObject::CombinedDepthStencil);
+    fbo.bind();
+    gl->glViewport(0, 0, size.width(), size.height());
+    Impl::clearTarget(gl, theme);
+    DrawParams params = d.prepare(theme, size);
+    params.cullGhostBackFaces = d.progressive;
+    const InstanceBatch* ghosts = d.ghosts ? &d.ghostBatch : nullptr;
+    // The order of a cached frame: grid and ghosts, then the shadow and the live pose.
+    params.parts = kDrawGrid | kDrawGhosts;
+    d.renderer.draw(params, d.live, ghosts);
+    gl->glClear(GL_DEPTH_BUFFER_BIT); // as the cached frame, which copies colour only
+    params.parts = kDrawShadows | kDrawLive;
+    d.renderer.draw(params, d.live, ghosts);
+    QImage image = fbo.toImage(true).convertToFormat(QImage::Format_RGBA8888);
+    fbo.release();
+    d.surface->doneCurrent();
+    return image;
+}
+
 void SkeletonView::paintScene(unsigned target, QSize size, bool preserved)
 {
     Impl& d = *m_impl;
@@ -611,6 +732,8 @@ void SkeletonView::paintScene(unsigned target, QSize size, bool preserved)
     d.holdsLayer = false; // until a cached frame below says otherwise
     if (still) {
         d.drawStill(gl, target, size, params);
+        ++d.counts.still;
+        d.captureTarget(gl, target, size, true);
         emit frameDrawn();
         return;
     }
@@ -635,6 +758,8 @@ void SkeletonView::paintScene(unsigned target, QSize size, bool preserved)
     if (!reuse && !build) {
         clear();
         d.renderer.draw(params, d.live, ghosts);
+        ++d.counts.direct;
+        d.captureTarget(gl, target, size, false);
         emit frameDrawn();
         return;
     }
@@ -675,6 +800,9 @@ void SkeletonView::paintScene(unsigned target, QSize size, bool preserved)
     d.liveRect = d.liveBounds(params.projection * params.view, params.groundY, size);
     d.holdsLayer = true;
     d.heldTarget = target;
+    ++(build ? d.counts.layerBuilt : d.counts.layerReused);
+    d.counts.partialRestores += partial;
+    d.captureTarget(gl, target, size, false);
     emit frameDrawn();
 }
 

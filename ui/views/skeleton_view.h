@@ -39,6 +39,16 @@ public:
     void setClip(const Clip* clip);
     void setFrame(int frame);
     void setKeyposeFrames(const std::vector<int>& frames);  // ghosts are drawn at these
+    // Ghosts are the keyposes within ±seconds of the current time (docs/rendering.md, "Ghost
+    // window"): the window's centre moves in kGhostStepSeconds steps, and at most kMaxGhosts
+    // nearest that centre are drawn. 0 = every keypose (the old behaviour).
+    static constexpr double kGhostWindowSeconds = 10.0;
+    static constexpr double kGhostStepSeconds = 2.0;
+    static constexpr int kMaxGhosts = 48;
+    void setGhostWindow(double seconds);
+    double ghostWindow() const;
+    // The frames drawn as ghosts for the current frame (sorted; empty with ghosts hidden).
+    std::vector<int> ghostFrames() const;
     void setGhostsVisible(bool on);
     void setFollowRoot(bool on);
     bool ghostsVisible() const;
@@ -50,6 +60,24 @@ public:
     // The current picture as the view shows it at rest (antialiased), drawn offscreen at the
     // view's size in device pixels. Null before the view has a GL context (never shown).
     QImage grabFramebuffer();
+
+    // Checking the cached playback path (tests/gl): with capture on, each frame drawn on the
+    // surface is read back right after it was drawn (what the cache composed, before the
+    // swap); renderUncached() draws the current frame from scratch, in the same order (grid and
+    // ghosts, then shadow and live pose) without the layer, offscreen. pathCounts() says which
+    // path the frames took.
+    struct PathCounts {
+        int direct = 0;        // fast frame drawn from scratch
+        int layerBuilt = 0;    // fast frame that (re)built the grid/ghost layer
+        int layerReused = 0;   // fast frame over the cached layer (whole copy or partial)
+        int partialRestores = 0; // of those, restored only the previous pose's rectangle
+        int still = 0;         // antialiased frames at rest
+    };
+    PathCounts pathCounts() const;
+    void setFrameCapture(bool on);
+    QImage capturedFrame() const; // the last frame drawn on the surface (null without capture)
+    bool capturedFrameWasStill() const;
+    QImage renderUncached();
 
     // The camera, for "same camera as the view" exports (ThumbnailOptions::viewMatrix/fovY).
     QMatrix4x4 viewMatrix() const;

@@ -58,6 +58,8 @@ SpeedPlot::SpeedPlot(KeyposeDocument* document, QWidget* parent)
     legend->setBrush(legendBackground);
     axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
 
+    connect(xAxis, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
+            &SpeedPlot::refreshDetail);
     connect(document, &KeyposeDocument::analysisChanged, this, &SpeedPlot::rebuild);
     connect(document, &KeyposeDocument::editsChanged, this, &SpeedPlot::updateMarkers);
 }
@@ -71,20 +73,33 @@ double SpeedPlot::speedAt(int frame) const
     return a->speed[n];
 }
 
-void SpeedPlot::rebuild()
+void SpeedPlot::resizeEvent(QResizeEvent* event)
+{
+    TimePlot::resizeEvent(event);
+    refreshDetail();
+}
+
+void SpeedPlot::refreshDetail()
 {
     const Analysis* a = m_document->analysis();
+    const int columns = std::max(1, width() - kLeftMargin - kRightMargin);
     QVector<double> t, v;
-    if (a) {
-        t.reserve(a->speed.size());
-        v.reserve(a->speed.size());
-        for (int n = 0; n < a->speed.size(); ++n) {
-            t.push_back(a->timeOf(a->firstFrame + n));
-            v.push_back(a->speed[n]);
-        }
-    }
-    m_speed->setData(t, v, true);
-    setFilteredScales(m_filteredHz);  // recomputes overlays, then markers and y range
+    const auto feed = [&](QCPGraph* graph, const double* data, int n) {
+        if (a)
+            decimateMinMax(data, n, a->firstFrame, a->fps, xAxis->range(),
+                           columns, t, v);
+        else
+            t.clear(), v.clear();
+        graph->setData(t, v, true);
+    };
+    feed(m_speed, a ? a->speed.data() : nullptr, a ? int(a->speed.size()) : 0);
+    for (size_t i = 0; i < m_filtered.size() && i < m_filteredData.size(); ++i)
+        feed(m_filtered[i], m_filteredData[i].data(), int(m_filteredData[i].size()));
+}
+
+void SpeedPlot::rebuild()
+{
+    setFilteredScales(m_filteredHz);  // recomputes overlays, the curves, markers and y range
 }
 
 void SpeedPlot::setFilteredScales(const std::vector<double>& hz)
@@ -92,31 +107,31 @@ void SpeedPlot::setFilteredScales(const std::vector<double>& hz)
     for (QCPGraph* g : m_filtered)
         removeGraph(g);
     m_filtered.clear();
+    m_filteredData.clear();
     m_filteredHz = hz;
     const Analysis* a = m_document->analysis();
+    // The y range from every sample, not only the visible ones (it does not jump while panning).
+    QCPRange y(0.0, 1.0);
+    bool any = false;
+    const auto expand = [&](const Eigen::VectorXd& v) {
+        if (v.size() == 0)
+            return;
+        const QCPRange r(v.minCoeff(), v.maxCoeff());
+        y = any ? QCPRange(std::min(y.lower, r.lower), std::max(y.upper, r.upper)) : r;
+        any = true;
+    };
     if (a && a->speed.size() > 0) {
+        expand(a->speed);
         for (size_t i = 0; i < hz.size(); ++i) {
-            const Eigen::VectorXd f = a->filteredSpeed(hz[i]);
-            QVector<double> t, v;
-            for (int n = 0; n < f.size(); ++n) {
-                t.push_back(a->timeOf(a->firstFrame + n));
-                v.push_back(f[n]);
-            }
+            m_filteredData.push_back(a->filteredSpeed(hz[i]));
+            expand(m_filteredData.back());
             QCPGraph* g = addGraph();
             g->setName(tr("F[V, %1 Hz]").arg(hz[i], 0, 'f', 2));
             g->setPen(QPen(kFilteredColours[i % 4], 1.3));
-            g->setData(t, v, true);
             m_filtered.push_back(g);
         }
     }
-    m_speed->rescaleValueAxis(false);
-    QCPRange y = yAxis->range();
-    for (QCPGraph* g : m_filtered) {
-        bool found = false;
-        QCPRange r = g->getValueRange(found);
-        if (found)
-            y.expand(r);
-    }
+    refreshDetail();
     const double pad = 0.08 * std::max(y.size(), 1e-6);
     yAxis->setRange(std::min(0.0, y.lower - pad), y.upper + pad);
     updateMarkers();

@@ -1,9 +1,13 @@
 // The speed pane: V (body heights/s) against time, candidates as hollow circles, keyposes as
 // filled diamonds, the selected candidate ringed, and on request F[V,f] at chosen scales.
+// Curves are drawn at the detail the pane can show: per pixel column the samples, or their
+// minimum and maximum when there are more (decimateMinMax), recomputed when the visible range
+// or the width changes, so zooming in shows every sample.
 #pragma once
 
 #include "ui/views/time_plot.h"
 
+#include <Eigen/Core>
 #include <vector>
 
 namespace keypose::ui {
@@ -20,7 +24,11 @@ public:
     void setFilteredScales(const std::vector<double>& hz);
     const std::vector<double>& filteredScales() const { return m_filteredHz; }
 
+protected:
+    void resizeEvent(QResizeEvent* event) override;
+
 private:
+    void refreshDetail();  // the curves' points for the visible range and width
     void rebuild();        // new analysis
     void updateMarkers();  // edits or selection changed
     double speedAt(int frame) const;
@@ -32,6 +40,7 @@ private:
     QCPGraph* m_selected;
     std::vector<QCPGraph*> m_filtered;
     std::vector<double> m_filteredHz;
+    std::vector<Eigen::VectorXd> m_filteredData; // F[V, hz] per overlay, every sample
     int m_selectedCandidate = -1;
 };
 

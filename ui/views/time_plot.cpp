@@ -2,6 +2,7 @@
 
 #include <QTimer>
 #include <algorithm>
+#include <cmath>
 
 namespace keypose::ui {
 
@@ -180,6 +181,72 @@ void queueReplot(QCustomPlot* plot)
         plot->setProperty(kPending, false);
         plot->replot(QCustomPlot::rpQueuedRefresh);
     });
+}
+
+void decimateMinMax(const double* v, int n, int first, double fps, const QCPRange& range,
+                    int columns, QVector<double>& t, QVector<double>& y)
+{
+    t.clear();
+    y.clear();
+    if (n <= 0 || !(fps > 0) || columns <= 0 || range.size() <= 0)
+        return;
+    const double t0 = first / fps, dt = 1.0 / fps;
+    // One sample either side of the range (the last before it, the first after it), so the
+    // line runs to the edges. Estimated from the times, then settled on the samples' own.
+    const auto time = [&](int i) { return (first + i) / fps; };
+    int n0 = std::clamp(int(std::ceil((range.lower - t0) / dt)) - 1, 0, n - 1);
+    while (n0 > 0 && time(n0) >= range.lower)
+        --n0;
+    while (n0 + 1 < n && time(n0 + 1) < range.lower)
+        ++n0;
+    int n1 = std::clamp(int(std::floor((range.upper - t0) / dt)) + 1, 0, n - 1);
+    while (n1 + 1 < n && time(n1) <= range.upper)
+        ++n1;
+    while (n1 > 0 && time(n1 - 1) > range.upper)
+        --n1;
+    if (n1 < n0)
+        return;
+    const int count = n1 - n0 + 1;
+    if (count <= 2 * columns) {
+        t.reserve(count);
+        y.reserve(count);
+        for (int i = n0; i <= n1; ++i) {
+            t.push_back(time(i));
+            y.push_back(v[i]);
+        }
+        return;
+    }
+    t.reserve(2 * columns + 4);
+    y.reserve(2 * columns + 4);
+    const auto add = [&](int i) {
+        t.push_back(time(i));
+        y.push_back(v[i]);
+    };
+    const double w = range.size() / columns;
+    int i = n0;
+    if (time(i) < range.lower)
+        add(i++); // the one before the range
+    for (int c = 0; c < columns && i <= n1; ++c) {
+        // Samples whose time falls in [lower + c·w, lower + (c+1)·w).
+        const double end = range.lower + (c + 1) * w;
+        int lo = i, hi = i, last = i;
+        for (; i <= n1 && (time(i) < end || c == columns - 1); ++i) {
+            if (time(i) > range.upper)
+                break;
+            if (v[i] < v[lo])
+                lo = i;
+            if (v[i] > v[hi])
+                hi = i;
+            last = i;
+        }
+        if (last < lo || i == lo)
+            continue; // an empty column
+        add(std::min(lo, hi));
+        if (hi != lo)
+            add(std::max(lo, hi));
+    }
+    if (i <= n1)
+        add(i); // the one after the range
 }
 
 QCPColorGradient viridisGradient()

@@ -82,6 +82,13 @@ inline QColor selectedColour() { return QColor(0x00, 0x72, 0xB2); }  // blue
 // the whole window, so edits that touch several panes must share one composition.
 void queueReplot(QCustomPlot* plot);
 
+// A uniformly sampled curve (v[n] at time (first + n) / fps, as Analysis::timeOf) at the detail `columns` pixel columns across
+// `range` can show: the samples themselves when there are at most two per column, else each
+// column's minimum and maximum (in time order, at their own times), so no peak or dip is lost.
+// Columns are equal slices of `range`; samples outside it are left out but one either side.
+void decimateMinMax(const double* v, int n, int first, double fps, const QCPRange& range,
+                    int columns, QVector<double>& t, QVector<double>& y);
+
 // The viridis colour map (perceptually uniform, readable with colour-blindness).
 QCPColorGradient viridisGradient();
 

@@ -6,7 +6,9 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace keypose::ui {
 
@@ -92,16 +94,34 @@ void Timeline::paintEvent(QPaintEvent*)
     if (!a)
         return;
     p.setClipRect(QRect(left - 8, 0, right - left + 16, height()));
+    // At the detail the track can show: outside the visible range nothing is drawn, and one
+    // tick per pixel column (an hour's 20,000 candidates would otherwise be drawn one by one).
+    const int columns = std::max(1, right - left + 17);
+    std::vector<bool> ticked(size_t(columns), false);
     p.setPen(QPen(candidateColour(), 1.2));
     for (const Candidate& c : a->candidates) {
         const double x = xOf(a->timeOf(c.frame));
+        const int column = int(std::floor(x)) - (left - 8);
+        if (column < 0 || column >= columns || ticked[size_t(column)])
+            continue;
+        ticked[size_t(column)] = true;
         p.drawLine(QPointF(x, trackTop + 3), QPointF(x, trackBottom - 3));
     }
-    // Keyposes: filled triangles, so they differ from candidates by shape too.
+    // Keyposes: filled triangles, so they differ from candidates by shape too; those within
+    // 2 px of the previous one drawn are hidden under it anyway (keyposes are in time order).
     p.setPen(QPen(keyposeColour().darker(140), 1));
     p.setBrush(keyposeColour());
-    for (int frame : m_document->keyposes()) {
-        const double x = xOf(a->timeOf(frame));
+    const std::vector<int>& keys = m_document->keyposes();
+    auto first = std::lower_bound(keys.begin(), keys.end(),
+                                  int(std::floor(timeAt(left - 8) * a->fps)));
+    double lastX = -1e9;
+    for (auto it = first; it != keys.end(); ++it) {
+        const double x = xOf(a->timeOf(*it));
+        if (x > right + 8)
+            break;
+        if (x - lastX < 2.0)
+            continue;
+        lastX = x;
         QPainterPath tri;
         tri.moveTo(x, trackTop + 2);
         tri.lineTo(x - 6, trackBottom + 2);
