@@ -690,7 +690,9 @@ void GlTests::cachedPlaybackMatchesFullRedraw()
             QVERIFY(!shown.isNull() && !full.isNull());
             const Difference d = compare(shown, full);
             worst = std::max(worst, d.fractionDiffering);
-            if (d.fractionDiffering > 0.0005 || d.meanAbs > 0.2) {
+            // Same code, same order, same rasteriser: a handful of pixels at most (5 of the
+            // 172,800); a stale layer or a restored rectangle 3 px too small is 16 or more.
+            if (d.fractionDiffering > 0.00003 || d.meanAbs > 0.05) {
                 if (qEnvironmentVariableIsSet("KEYPOSE_KEEP_RENDERS")) {
                     const QString keep = qEnvironmentVariable("KEYPOSE_KEEP_RENDERS");
                     shown.save(keep + QStringLiteral("/cached_%1.png").arg(f));
