@@ -12,6 +12,9 @@ public:
     explicit RankingView(QWidget* parent = nullptr);
     int selectedRow() const;  // -1 if none
     void selectRow(int row);  // scrolls to it; -1 clears
+    // Columns are fitted to their contents when the model is reset (a new analysis), not on
+    // every edit: with an hour's 27,000 rows ResizeToContents measured rows on each toggle.
+    void setModel(QAbstractItemModel* model) override;
 
 signals:
     void rowSelected(int row);  // by the user or selectRow(); -1 when cleared

@@ -2,6 +2,7 @@
 
 #include "ui/models/keypose_document.h"
 
+#include <QHash>
 #include <algorithm>
 #include <cmath>
 
@@ -123,21 +124,32 @@ protected:
         const int half = highlights ? 1 : 0;
         const auto segment = [&](QPointF a, QPointF b, float u) {
             const int steps = int(std::ceil(std::max(std::abs(b.x() - a.x()),
-                                                     std::abs(b.y() - a.y())))) + 1;
-            for (int k = 0; k <= steps; ++k) {
-                const QPointF p = a + (b - a) * (double(k) / steps);
+                                                     std::abs(b.y() - a.y()))));
+            const QPointF step = steps > 0 ? (b - a) / steps : QPointF();
+            QPointF p = a;
+            for (int k = 0; k <= steps; ++k, p += step)
                 for (int dx = -half; dx <= half; ++dx)
                     plot(int(std::floor(p.x())) + dx, int(std::floor(p.y())), u);
-            }
+        };
+        // Pixels without QCPAxis per point: x is linear in time, y depends on the scale only
+        // (one of the analysis' few dozen), so it is looked up once per scale.
+        const double xa = keyAxis()->coordToPixel(0.0);
+        const double xk = keyAxis()->coordToPixel(1.0) - xa;
+        QHash<double, double> yOf;
+        const auto pixel = [&](const QPointF& p) {
+            auto it = yOf.find(p.y());
+            if (it == yOf.end())
+                it = yOf.insert(p.y(), valueAxis()->coordToPixel(p.y()));
+            return QPointF(xa + xk * p.x(), *it);
         };
         for (const Chain& c : chains) {
             if (!visible(c, r) || (highlights && (!c.keypose || c.candidate == selected)))
                 continue;
-            QPointF prev = coordsToPixels(c.points[0].x(), c.points[0].y());
+            QPointF prev = pixel(c.points[0]);
             if (c.points.size() == 1)
                 segment(prev, prev, float(c.u[0]));
             for (int i = 1; i < c.points.size(); ++i) {
-                const QPointF next = coordsToPixels(c.points[i].x(), c.points[i].y());
+                const QPointF next = pixel(c.points[i]);
                 segment(prev, next, float(0.5 * (c.u[i - 1] + c.u[i])));
                 prev = next;
             }

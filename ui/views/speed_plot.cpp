@@ -2,7 +2,9 @@
 
 #include "ui/models/keypose_document.h"
 
+#include <QSet>
 #include <algorithm>
+#include <cmath>
 
 namespace keypose::ui {
 
@@ -75,12 +77,13 @@ double SpeedPlot::speedAt(int frame) const
 
 void SpeedPlot::resizeEvent(QResizeEvent* event)
 {
+    refreshDetail(); // before the base class replots at the new size
     TimePlot::resizeEvent(event);
-    refreshDetail();
 }
 
 void SpeedPlot::refreshDetail()
 {
+    updateMarkersFor(false); // the markers in view too (the whole plot replots after this)
     const Analysis* a = m_document->analysis();
     const int columns = std::max(1, width() - kLeftMargin - kRightMargin);
     QVector<double> t, v;
@@ -146,18 +149,48 @@ void SpeedPlot::setSelectedCandidate(int candidate)
 
 void SpeedPlot::updateMarkers()
 {
+    updateMarkersFor(true);
+}
+
+void SpeedPlot::updateMarkersFor(bool replotLayer)
+{
     const Analysis* a = m_document->analysis();
     QVector<double> ct, cv, kt, kv, st, sv;
     if (a) {
+        // Only the markers in the visible range, one per 2×2-pixel cell (a marker is 8 to 13 px
+        // wide, so the ones left out are hidden under the one drawn): an hour's 27,000
+        // candidates would otherwise be drawn one by one on every edit.
+        const QCPRange xr = xAxis->range(), yr = yAxis->range();
+        const double columns = std::max(1, width() - kLeftMargin - kRightMargin) / 2.0;
+        const double rows = std::max(1, axisRect()->height() > 0 ? axisRect()->height()
+                                                                 : height()) / 2.0;
+        QSet<qint64> ticked, keyTicked;
+        const auto keep = [&](double t, double v, QSet<qint64>& cells) {
+            if (t < xr.lower || t > xr.upper)
+                return false;
+            const qint64 cx = qint64(std::floor((t - xr.lower) / xr.size() * columns));
+            const qint64 cy = qint64(std::floor((v - yr.lower) / std::max(yr.size(), 1e-12) * rows));
+            const qint64 cell = cx * 100003 + cy;
+            if (cells.contains(cell))
+                return false;
+            cells.insert(cell);
+            return true;
+        };
         for (const Candidate& c : a->candidates) {
             if (m_document->isKeypose(c.frame))
                 continue;
-            ct.push_back(a->timeOf(c.frame));
-            cv.push_back(speedAt(c.frame));
+            const double t = a->timeOf(c.frame), v = speedAt(c.frame);
+            if (!keep(t, v, ticked))
+                continue;
+            ct.push_back(t);
+            cv.push_back(v);
         }
         for (int frame : m_document->keyposes()) {
-            kt.push_back(a->timeOf(frame));
-            kv.push_back(speedAt(frame));
+            const double t = a->timeOf(frame), v = speedAt(frame);
+            if (!keep(t, v, keyTicked))
+                continue;
+            kt.push_back(t);
+            kv.push_back(v);
         }
         if (m_selectedCandidate >= 0 && m_selectedCandidate < int(a->candidates.size())) {
             const int frame = a->candidates[m_selectedCandidate].frame;
@@ -165,10 +198,11 @@ void SpeedPlot::updateMarkers()
             sv.push_back(speedAt(frame));
         }
     }
-    m_candidates->setData(ct, cv, true);
+    m_candidates->setData(ct, cv, false);
     m_keyposes->setData(kt, kv, true);
     m_selected->setData(st, sv, true);
-    layer(QStringLiteral("markers"))->replot();
+    if (replotLayer)
+        layer(QStringLiteral("markers"))->replot();
 }
 
 }  // namespace keypose::ui

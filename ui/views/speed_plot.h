@@ -31,6 +31,7 @@ private:
     void refreshDetail();  // the curves' points for the visible range and width
     void rebuild();        // new analysis
     void updateMarkers();  // edits or selection changed
+    void updateMarkersFor(bool replotLayer);
     double speedAt(int frame) const;
 
     KeyposeDocument* m_document;
