@@ -55,6 +55,18 @@ Samples samplesOf(const Analysis& a)
     return s;
 }
 
+// A speed pane 400 px wide showing the analysis.
+struct SpeedPane {
+    KeyposeDocument doc;
+    SpeedPlot plot { &doc };
+    explicit SpeedPane(std::shared_ptr<const Analysis> analysis)
+    {
+        plot.resize(400, 200);
+        plot.show();
+        doc.reset(std::move(analysis));
+    }
+};
+
 Samples graphOf(QCPGraph* g)
 {
     Samples s;
@@ -68,11 +80,8 @@ Samples graphOf(QCPGraph* g)
 
 void PlotDetailTests::speedCurveKeepsEachColumnsExtremes()
 {
-    KeyposeDocument doc;
-    SpeedPlot plot(&doc);
-    plot.resize(400, 200);
-    plot.show();
-    doc.reset(m_analysis);
+    SpeedPane pane(m_analysis);
+    SpeedPlot& plot = pane.plot;
     const Samples raw = samplesOf(*m_analysis);
     const QCPRange range(raw.t.front(), raw.t.back());
     plot.xAxis->setRange(range);
@@ -124,11 +133,8 @@ void PlotDetailTests::speedCurveKeepsEachColumnsExtremes()
 
 void PlotDetailTests::speedCurveZoomedInIsEverySample()
 {
-    KeyposeDocument doc;
-    SpeedPlot plot(&doc);
-    plot.resize(400, 200);
-    plot.show();
-    doc.reset(m_analysis);
+    SpeedPane pane(m_analysis);
+    SpeedPlot& plot = pane.plot;
     const Samples raw = samplesOf(*m_analysis);
     // 1.5 s at 120 fps: 180 samples in 318 columns, so every one is drawn.
     const QCPRange range(8.0, 9.5);

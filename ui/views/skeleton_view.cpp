@@ -202,6 +202,27 @@ struct SkeletonView::Impl {
     QImage captured;
     bool capturedStill = false;
 
+    // Draws with `draw(gl, fbo, size, theme)` into an offscreen framebuffer at the view's size in
+    // device pixels and reads it back (upright); null before the surface has a context.
+    template <class Draw>
+    QImage offscreen(const QWidget* view, Draw draw)
+    {
+        if (!surface->makeCurrent())
+            return {};
+        const qreal dpr = view->devicePixelRatioF();
+        const QSize size(qRound(view->width() * dpr), qRound(view->height() * dpr));
+        QOpenGLExtraFunctions* gl = surface->context()->extraFunctions();
+        const RenderTheme theme = themeFor(view->palette());
+        QOpenGLFramebufferObject fbo(size, QOpenGLFramebufferObject::CombinedDepthStencil);
+        fbo.bind();
+        gl->glViewport(0, 0, size.width(), size.height());
+        draw(gl, fbo.handle(), size, theme);
+        QImage image = fbo.toImage();
+        fbo.release();
+        surface->doneCurrent();
+        return image;
+    }
+
     void captureTarget(QOpenGLExtraFunctions* gl, GLuint target, QSize size, bool still)
     {
         if (!capture)
@@ -640,24 +661,14 @@ void SkeletonView::Impl::drawStill(
 QImage SkeletonView::grabFramebuffer()
 {
     Impl& d = *m_impl;
-    if (!d.surface->makeCurrent())
-        return {};
-    const qreal dpr = devicePixelRatioF();
-    const QSize size(qRound(width() * dpr), qRound(height() * dpr));
-    QOpenGLExtraFunctions* gl = d.surface->context()->extraFunctions();
-    const RenderTheme theme = Impl::themeFor(palette());
-    QOpenGLFramebufferObject fbo(size, QOpenGLFramebufferObject::CombinedDepthStencil);
-    fbo.bind();
-    if (d.renderer.isInitialized()) {
-        d.drawStill(gl, fbo.handle(), size, d.prepare(theme, size));
-    } else {
-        gl->glViewport(0, 0, size.width(), size.height());
-        Impl::clearTarget(gl, theme);
-    }
-    QImage image = fbo.toImage();
-    fbo.release();
-    d.surface->doneCurrent();
-    image.setDevicePixelRatio(dpr);
+    QImage image = d.offscreen(this,
+        [&](QOpenGLExtraFunctions* gl, GLuint target, QSize size, const RenderTheme& theme) {
+            if (d.renderer.isInitialized())
+                d.drawStill(gl, target, size, d.prepare(theme, size));
+            else
+                Impl::clearTarget(gl, theme);
+        });
+    image.setDevicePixelRatio(devicePixelRatioF());
     return image;
 }
 
@@ -686,29 +697,22 @@ bool SkeletonView::capturedFrameWasStill() const
 QImage SkeletonView::renderUncached()
 {
     Impl& d = *m_impl;
-    if (!d.renderer.isInitialized() || !d.surface->makeCurrent())
+    if (!d.renderer.isInitialized())
         return {};
-    const qreal dpr = devicePixelRatioF();
-    const QSize size(qRound(width() * dpr), qRound(height() * dpr));
-    QOpenGLExtraFunctions* gl = d.surface->context()->extraFunctions();
-    const RenderTheme theme = Impl::themeFor(palette());
-    QOpenGLFramebufferObject fbo(size, QOpenGLFramebufferObject::CombinedDepthStencil);
-    fbo.bind();
-    gl->glViewport(0, 0, size.width(), size.height());
-    Impl::clearTarget(gl, theme);
-    DrawParams params = d.prepare(theme, size);
-    params.cullGhostBackFaces = d.progressive;
-    const InstanceBatch* ghosts = d.ghosts ? &d.ghostBatch : nullptr;
-    // The order of a cached frame: grid and ghosts, then the shadow and the live pose.
-    params.parts = kDrawGrid | kDrawGhosts;
-    d.renderer.draw(params, d.live, ghosts);
-    gl->glClear(GL_DEPTH_BUFFER_BIT); // as the cached frame, which copies colour only
-    params.parts = kDrawShadows | kDrawLive;
-    d.renderer.draw(params, d.live, ghosts);
-    QImage image = fbo.toImage(true).convertToFormat(QImage::Format_RGBA8888);
-    fbo.release();
-    d.surface->doneCurrent();
-    return image;
+    return d.offscreen(this,
+        [&](QOpenGLExtraFunctions* gl, GLuint, QSize size, const RenderTheme& theme) {
+            Impl::clearTarget(gl, theme);
+            DrawParams params = d.prepare(theme, size);
+            params.cullGhostBackFaces = d.progressive;
+            const InstanceBatch* ghosts = d.ghosts ? &d.ghostBatch : nullptr;
+            // The order of a cached frame: grid and ghosts, then the shadow and the live pose.
+            params.parts = kDrawGrid | kDrawGhosts;
+            d.renderer.draw(params, d.live, ghosts);
+            gl->glClear(GL_DEPTH_BUFFER_BIT); // as the cached frame, which copies colour only
+            params.parts = kDrawShadows | kDrawLive;
+            d.renderer.draw(params, d.live, ghosts);
+        })
+        .convertToFormat(QImage::Format_RGBA8888);
 }
 
 void SkeletonView::paintScene(unsigned target, QSize size, bool preserved)

@@ -157,13 +157,13 @@ void SpeedPlot::updateMarkersFor(bool replotLayer)
     const Analysis* a = m_document->analysis();
     QVector<double> ct, cv, kt, kv, st, sv;
     if (a) {
-        // Only the markers in the visible range, one per 2×2-pixel cell (a marker is 8 to 13 px
-        // wide, so the ones left out are hidden under the one drawn): an hour's 27,000
-        // candidates would otherwise be drawn one by one on every edit.
+        // Only the markers in the visible range, one per 4×4-pixel cell (a marker is 8 to 13 px
+        // wide, so the ones left out lie under the one drawn): an hour's 27,000 candidates
+        // would otherwise be drawn one by one on every edit.
         const QCPRange xr = xAxis->range(), yr = yAxis->range();
-        const double columns = std::max(1, width() - kLeftMargin - kRightMargin) / 2.0;
+        const double columns = std::max(1, width() - kLeftMargin - kRightMargin) / 4.0;
         const double rows = std::max(1, axisRect()->height() > 0 ? axisRect()->height()
-                                                                 : height()) / 2.0;
+                                                                 : height()) / 4.0;
         QSet<qint64> ticked, keyTicked;
         const auto keep = [&](double t, double v, QSet<qint64>& cells) {
             if (t < xr.lower || t > xr.upper)
