@@ -2,7 +2,9 @@
 
 #include "ui/models/keypose_document.h"
 
+#include <QSet>
 #include <algorithm>
+#include <cmath>
 
 namespace keypose::ui {
 
@@ -58,6 +60,8 @@ SpeedPlot::SpeedPlot(KeyposeDocument* document, QWidget* parent)
     legend->setBrush(legendBackground);
     axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
 
+    connect(xAxis, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
+            &SpeedPlot::refreshDetail);
     connect(document, &KeyposeDocument::analysisChanged, this, &SpeedPlot::rebuild);
     connect(document, &KeyposeDocument::editsChanged, this, &SpeedPlot::updateMarkers);
 }
@@ -71,20 +75,34 @@ double SpeedPlot::speedAt(int frame) const
     return a->speed[n];
 }
 
+void SpeedPlot::resizeEvent(QResizeEvent* event)
+{
+    refreshDetail(); // before the base class replots at the new size
+    TimePlot::resizeEvent(event);
+}
+
+void SpeedPlot::refreshDetail()
+{
+    updateMarkersFor(false); // the markers in view too (the whole plot replots after this)
+    const Analysis* a = m_document->analysis();
+    const int columns = std::max(1, width() - kLeftMargin - kRightMargin);
+    QVector<double> t, v;
+    const auto feed = [&](QCPGraph* graph, const double* data, int n) {
+        if (a)
+            decimateMinMax(data, n, a->firstFrame, a->fps, xAxis->range(),
+                           columns, t, v);
+        else
+            t.clear(), v.clear();
+        graph->setData(t, v, true);
+    };
+    feed(m_speed, a ? a->speed.data() : nullptr, a ? int(a->speed.size()) : 0);
+    for (size_t i = 0; i < m_filtered.size() && i < m_filteredData.size(); ++i)
+        feed(m_filtered[i], m_filteredData[i].data(), int(m_filteredData[i].size()));
+}
+
 void SpeedPlot::rebuild()
 {
-    const Analysis* a = m_document->analysis();
-    QVector<double> t, v;
-    if (a) {
-        t.reserve(a->speed.size());
-        v.reserve(a->speed.size());
-        for (int n = 0; n < a->speed.size(); ++n) {
-            t.push_back(a->timeOf(a->firstFrame + n));
-            v.push_back(a->speed[n]);
-        }
-    }
-    m_speed->setData(t, v, true);
-    setFilteredScales(m_filteredHz);  // recomputes overlays, then markers and y range
+    setFilteredScales(m_filteredHz);  // recomputes overlays, the curves, markers and y range
 }
 
 void SpeedPlot::setFilteredScales(const std::vector<double>& hz)
@@ -92,31 +110,31 @@ void SpeedPlot::setFilteredScales(const std::vector<double>& hz)
     for (QCPGraph* g : m_filtered)
         removeGraph(g);
     m_filtered.clear();
+    m_filteredData.clear();
     m_filteredHz = hz;
     const Analysis* a = m_document->analysis();
+    // The y range from every sample, not only the visible ones (it does not jump while panning).
+    QCPRange y(0.0, 1.0);
+    bool any = false;
+    const auto expand = [&](const Eigen::VectorXd& v) {
+        if (v.size() == 0)
+            return;
+        const QCPRange r(v.minCoeff(), v.maxCoeff());
+        y = any ? QCPRange(std::min(y.lower, r.lower), std::max(y.upper, r.upper)) : r;
+        any = true;
+    };
     if (a && a->speed.size() > 0) {
+        expand(a->speed);
         for (size_t i = 0; i < hz.size(); ++i) {
-            const Eigen::VectorXd f = a->filteredSpeed(hz[i]);
-            QVector<double> t, v;
-            for (int n = 0; n < f.size(); ++n) {
-                t.push_back(a->timeOf(a->firstFrame + n));
-                v.push_back(f[n]);
-            }
+            m_filteredData.push_back(a->filteredSpeed(hz[i]));
+            expand(m_filteredData.back());
             QCPGraph* g = addGraph();
             g->setName(tr("F[V, %1 Hz]").arg(hz[i], 0, 'f', 2));
             g->setPen(QPen(kFilteredColours[i % 4], 1.3));
-            g->setData(t, v, true);
             m_filtered.push_back(g);
         }
     }
-    m_speed->rescaleValueAxis(false);
-    QCPRange y = yAxis->range();
-    for (QCPGraph* g : m_filtered) {
-        bool found = false;
-        QCPRange r = g->getValueRange(found);
-        if (found)
-            y.expand(r);
-    }
+    refreshDetail();
     const double pad = 0.08 * std::max(y.size(), 1e-6);
     yAxis->setRange(std::min(0.0, y.lower - pad), y.upper + pad);
     updateMarkers();
@@ -131,18 +149,48 @@ void SpeedPlot::setSelectedCandidate(int candidate)
 
 void SpeedPlot::updateMarkers()
 {
+    updateMarkersFor(true);
+}
+
+void SpeedPlot::updateMarkersFor(bool replotLayer)
+{
     const Analysis* a = m_document->analysis();
     QVector<double> ct, cv, kt, kv, st, sv;
     if (a) {
+        // Only the markers in the visible range, one per 4×4-pixel cell (a marker is 8 to 13 px
+        // wide, so the ones left out lie under the one drawn): an hour's 27,000 candidates
+        // would otherwise be drawn one by one on every edit.
+        const QCPRange xr = xAxis->range(), yr = yAxis->range();
+        const double columns = std::max(1, width() - kLeftMargin - kRightMargin) / 4.0;
+        const double rows = std::max(1, axisRect()->height() > 0 ? axisRect()->height()
+                                                                 : height()) / 4.0;
+        QSet<qint64> ticked, keyTicked;
+        const auto keep = [&](double t, double v, QSet<qint64>& cells) {
+            if (t < xr.lower || t > xr.upper)
+                return false;
+            const qint64 cx = qint64(std::floor((t - xr.lower) / xr.size() * columns));
+            const qint64 cy = qint64(std::floor((v - yr.lower) / std::max(yr.size(), 1e-12) * rows));
+            const qint64 cell = cx * 100003 + cy;
+            if (cells.contains(cell))
+                return false;
+            cells.insert(cell);
+            return true;
+        };
         for (const Candidate& c : a->candidates) {
             if (m_document->isKeypose(c.frame))
                 continue;
-            ct.push_back(a->timeOf(c.frame));
-            cv.push_back(speedAt(c.frame));
+            const double t = a->timeOf(c.frame), v = speedAt(c.frame);
+            if (!keep(t, v, ticked))
+                continue;
+            ct.push_back(t);
+            cv.push_back(v);
         }
         for (int frame : m_document->keyposes()) {
-            kt.push_back(a->timeOf(frame));
-            kv.push_back(speedAt(frame));
+            const double t = a->timeOf(frame), v = speedAt(frame);
+            if (!keep(t, v, keyTicked))
+                continue;
+            kt.push_back(t);
+            kv.push_back(v);
         }
         if (m_selectedCandidate >= 0 && m_selectedCandidate < int(a->candidates.size())) {
             const int frame = a->candidates[m_selectedCandidate].frame;
@@ -150,10 +198,11 @@ void SpeedPlot::updateMarkers()
             sv.push_back(speedAt(frame));
         }
     }
-    m_candidates->setData(ct, cv, true);
+    m_candidates->setData(ct, cv, false);
     m_keyposes->setData(kt, kv, true);
     m_selected->setData(st, sv, true);
-    layer(QStringLiteral("markers"))->replot();
+    if (replotLayer)
+        layer(QStringLiteral("markers"))->replot();
 }
 
 }  // namespace keypose::ui
