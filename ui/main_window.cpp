@@ -30,7 +30,10 @@
 #include <cmath>
 
 // Resources of a static library must be registered by hand (outside any namespace).
-static void initKeyposeResources() { Q_INIT_RESOURCE(keypose); }
+static void initKeyposeResources()
+{
+    Q_INIT_RESOURCE(keypose);
+}
 
 namespace keypose::ui {
 
@@ -44,9 +47,11 @@ bool isClipFile(const QString& path)
     return suffix == QLatin1String("bvh") || suffix == QLatin1String("amc");
 }
 
-}  // namespace
+} // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_view(new ClipView(this))
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent)
+    , m_view(new ClipView(this))
 {
     initKeyposeResources();
     setWindowIcon(QIcon(QStringLiteral(":/keypose/keypose.svg")));
@@ -96,8 +101,8 @@ void MainWindow::buildActions()
     m_openAction->setToolTip(tr("Open a BVH or ASF/AMC clip (Ctrl+O)"));
     connect(m_openAction, &QAction::triggered, this, [this] {
         QSettings settings;
-        const QString path = QFileDialog::getOpenFileName(
-            this, tr("Open Motion Clip"), settings.value("lastDir").toString(),
+        const QString path = QFileDialog::getOpenFileName(this, tr("Open Motion Clip"),
+            settings.value("lastDir").toString(),
             tr("Motion clips (*.bvh *.amc);;BVH (*.bvh);;ASF/AMC (*.amc);;All files (*)"));
         if (!path.isEmpty()) {
             settings.setValue("lastDir", QFileInfo(path).absolutePath());
@@ -113,8 +118,7 @@ void MainWindow::buildActions()
     m_aboutAction = make("About", tr("&About Keypose"), none);
     m_aboutAction->setMenuRole(QAction::AboutRole);
     connect(m_aboutAction, &QAction::triggered, this, [this] {
-        QMessageBox::about(
-            this, tr("About Keypose"),
+        QMessageBox::about(this, tr("About Keypose"),
             tr("<h3>Keypose %1</h3><p>A browser for motion-capture clips built around an "
                "adaptive keypose extractor: candidates are minima of the body's speed, rated by "
                "how far they persist across a bank of smoothing scales.</p>"
@@ -124,7 +128,7 @@ void MainWindow::buildActions()
     m_aboutQtAction = make("AboutQt", tr("About &Qt"), none);
     m_aboutQtAction->setMenuRole(QAction::AboutQtRole);
     connect(m_aboutQtAction, &QAction::triggered, qApp, &QApplication::aboutQt);
-    addActions({m_openAction, m_demoAction, m_quitAction});
+    addActions({ m_openAction, m_demoAction, m_quitAction });
 
     ClipActions* a = m_view->clipActions();
     connect(a->save, &QAction::triggered, this, &MainWindow::saveEdits);
@@ -170,9 +174,9 @@ void MainWindow::buildToolBar()
         m_speedCombo->addItem(QStringLiteral("%1×").arg(s), s);
     m_speedCombo->setCurrentIndex(3);
     connect(m_speedCombo, &QComboBox::activated, this,
-            [this](int i) { setPlaybackSpeed(m_speedCombo->itemData(i).toDouble()); });
+        [this](int i) { setPlaybackSpeed(m_speedCombo->itemData(i).toDouble()); });
     bar->addWidget(m_speedCombo);
-    for (QAction* t : {a->loop, a->follow, a->ghosts}) {
+    for (QAction* t : { a->loop, a->follow, a->ghosts }) {
         bar->addAction(t);
         if (auto* button = qobject_cast<QToolButton*>(bar->widgetForAction(t)))
             button->setToolButtonStyle(Qt::ToolButtonTextOnly);
@@ -190,7 +194,7 @@ void MainWindow::buildStatusBar()
 {
     m_progress = new QProgressBar;
     m_progress->setObjectName("jobProgress");
-    m_progress->setRange(0, 0);  // busy until the analysis reports a fraction
+    m_progress->setRange(0, 0); // busy until the analysis reports a fraction
     m_progress->setMaximumWidth(200);
     m_progress->hide();
     m_cancelButton = new QToolButton;
@@ -223,7 +227,7 @@ void MainWindow::connectView()
     connect(m_view, &ClipView::firstFrameDrawn, this, &MainWindow::firstFrameDrawn);
     connect(m_view, &ClipView::notice, this, &MainWindow::showMessage);
     connect(m_view, &ClipView::statusMessage, this,
-            [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
+        [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
 
     connect(session, &ClipSession::started, this, [this](const QString& what) {
         m_progress->setRange(0, 0);
@@ -246,7 +250,7 @@ void MainWindow::connectView()
         m_cancelButton->hide();
     });
     connect(session, &ClipSession::cancelled, this,
-            [this] { statusBar()->showMessage(tr("Cancelled"), 3000); });
+        [this] { statusBar()->showMessage(tr("Cancelled"), 3000); });
     connect(session, &ClipSession::opened, this, [this] {
         if (!clipPath().isEmpty())
             addRecentFile(clipPath());
@@ -266,8 +270,8 @@ void MainWindow::connectView()
     connect(playback, &PlaybackController::rateChanged, this, [this](double rate) {
         int best = 0;
         for (int i = 0; i < m_speedCombo->count(); ++i)
-            if (std::fabs(m_speedCombo->itemData(i).toDouble() - rate) <
-                std::fabs(m_speedCombo->itemData(best).toDouble() - rate))
+            if (std::fabs(m_speedCombo->itemData(i).toDouble() - rate)
+                < std::fabs(m_speedCombo->itemData(best).toDouble() - rate))
                 best = i;
         m_speedCombo->setCurrentIndex(best);
         updateFrameLabel();
@@ -295,9 +299,9 @@ void MainWindow::restoreSettings()
     try {
         params.validate();
     } catch (const std::exception&) {
-        params = Params{};
+        params = Params {};
     }
-    m_view->session()->setParams(params);  // nothing open yet: only stored
+    m_view->session()->setParams(params); // nothing open yet: only stored
     m_exportSettings.dir = s.value("export/dir").toString();
     m_exportSettings.size = s.value("export/size", QSize(320, 320)).toSize();
     m_exportSettings.transparent = s.value("export/transparent", false).toBool();
@@ -331,9 +335,18 @@ void MainWindow::openClip(const QString& path, const QString& asfPath)
     m_view->openClip(path, asfPath);
 }
 
-void MainWindow::openDemo() { m_view->openDemo(); }
-bool MainWindow::isBusy() const { return m_view->session()->isBusy(); }
-void MainWindow::cancelJob() { m_view->session()->cancel(); }
+void MainWindow::openDemo()
+{
+    m_view->openDemo();
+}
+bool MainWindow::isBusy() const
+{
+    return m_view->session()->isBusy();
+}
+void MainWindow::cancelJob()
+{
+    m_view->session()->cancel();
+}
 
 void MainWindow::setInteractive(bool on)
 {
@@ -341,13 +354,34 @@ void MainWindow::setInteractive(bool on)
     m_view->setInteractive(on);
 }
 
-const Clip* MainWindow::clip() const { return m_view->document()->clip(); }
-QString MainWindow::clipPath() const { return m_view->session()->clipPath(); }
-QString MainWindow::sidecarFile() const { return m_view->store()->location(); }
-int MainWindow::currentFrame() const { return m_view->playback()->frame(); }
-bool MainWindow::isPlaying() const { return m_view->playback()->isPlaying(); }
-bool MainWindow::hasUnsavedEdits() const { return clip() && m_view->store()->hasUnsavedEdits(); }
-const Params& MainWindow::params() const { return m_view->session()->params(); }
+const Clip* MainWindow::clip() const
+{
+    return m_view->document()->clip();
+}
+QString MainWindow::clipPath() const
+{
+    return m_view->session()->clipPath();
+}
+QString MainWindow::sidecarFile() const
+{
+    return m_view->store()->location();
+}
+int MainWindow::currentFrame() const
+{
+    return m_view->playback()->frame();
+}
+bool MainWindow::isPlaying() const
+{
+    return m_view->playback()->isPlaying();
+}
+bool MainWindow::hasUnsavedEdits() const
+{
+    return clip() && m_view->store()->hasUnsavedEdits();
+}
+const Params& MainWindow::params() const
+{
+    return m_view->session()->params();
+}
 
 void MainWindow::setParams(const Params& params)
 {
@@ -355,11 +389,26 @@ void MainWindow::setParams(const Params& params)
     saveSettings();
 }
 
-void MainWindow::seekFrame(int frame) { m_view->playback()->seekFrame(frame); }
-void MainWindow::seekTime(double seconds) { m_view->playback()->seekTime(seconds); }
-void MainWindow::setPlaying(bool on) { m_view->playback()->setPlaying(on); }
-void MainWindow::togglePlaying() { m_view->playback()->togglePlaying(); }
-void MainWindow::setPlaybackSpeed(double factor) { m_view->playback()->setRate(factor); }
+void MainWindow::seekFrame(int frame)
+{
+    m_view->playback()->seekFrame(frame);
+}
+void MainWindow::seekTime(double seconds)
+{
+    m_view->playback()->seekTime(seconds);
+}
+void MainWindow::setPlaying(bool on)
+{
+    m_view->playback()->setPlaying(on);
+}
+void MainWindow::togglePlaying()
+{
+    m_view->playback()->togglePlaying();
+}
+void MainWindow::setPlaybackSpeed(double factor)
+{
+    m_view->playback()->setRate(factor);
+}
 
 QStringList MainWindow::exportKeyposes(const ExportSettings& settings)
 {
@@ -402,8 +451,8 @@ void MainWindow::onSaveFailed(const QString& error)
         return;
     m_saveFailureShown = true;
     if (!m_saveNotice) {
-        m_saveNotice = new QMessageBox(QMessageBox::Warning, tr("Edits not saved"), {},
-                                       QMessageBox::Close, this);
+        m_saveNotice = new QMessageBox(
+            QMessageBox::Warning, tr("Edits not saved"), {}, QMessageBox::Close, this);
         m_saveNotice->setObjectName("saveNotice");
         m_saveNotice->setModal(false);
         m_saveNotice->setWindowModality(Qt::NonModal);
@@ -437,10 +486,10 @@ bool MainWindow::saveEditsAs()
 {
     if (!clip())
         return false;
-    const QString start = clipPath().isEmpty() ? QDir::homePath() + "/demo.keypose.json"
-                                               : sidecarFile();
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save Edits As"), start,
-                                                      tr("Keypose edits (*.json)"));
+    const QString start
+        = clipPath().isEmpty() ? QDir::homePath() + "/demo.keypose.json" : sidecarFile();
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Save Edits As"), start, tr("Keypose edits (*.json)"));
     if (path.isEmpty())
         return false;
     try {
@@ -465,8 +514,8 @@ void MainWindow::showExportDialog()
     const QString path = clipPath();
     if (initial.dir.isEmpty())
         initial.dir = path.isEmpty() ? QDir::homePath() + "/keyposes"
-                                     : QFileInfo(path).absolutePath() + "/" +
-                                           QFileInfo(path).completeBaseName() + "_keyposes";
+                                     : QFileInfo(path).absolutePath() + "/"
+                + QFileInfo(path).completeBaseName() + "_keyposes";
     ExportDialog dialog(initial, int(document()->keyposes().size()), m_view->hasRenderer(), this);
     if (dialog.exec() != QDialog::Accepted)
         return;
@@ -518,22 +567,27 @@ void MainWindow::showClipInfo()
     row(tr("File"), path.isEmpty() ? tr("generated") : path.toHtmlEscaped());
     if (!m_view->session()->asfPath().isEmpty())
         row(tr("Skeleton"), m_view->session()->asfPath().toHtmlEscaped());
-    row(tr("Frames"), tr("%1 at %2 fps (%3 s)").arg(a->frames).arg(a->fps)
-                          .arg((a->frames - 1) / a->fps, 0, 'f', 2));
+    row(tr("Frames"),
+        tr("%1 at %2 fps (%3 s)")
+            .arg(a->frames)
+            .arg(a->fps)
+            .arg((a->frames - 1) / a->fps, 0, 'f', 2));
     row(tr("Analysed"), tr("frames %1–%2").arg(a->firstFrame).arg(a->lastFrame));
     row(tr("Joints"), QString::number(c->skeleton.jointCount()));
-    row(tr("Scales"), tr("%1 from %2 to %3 Hz").arg(a->scales.size()).arg(a->params.fmax)
-                          .arg(a->params.fmin));
+    row(tr("Scales"),
+        tr("%1 from %2 to %3 Hz").arg(a->scales.size()).arg(a->params.fmax).arg(a->params.fmin));
     row(tr("Candidates"), QString::number(a->candidates.size()));
     row(tr("Clusters"), QString::number(a->clustering.count));
-    row(tr("Keyposes"), tr("%1 automatic, %2 after edits").arg(a->keyposes.size())
-                            .arg(document()->keyposes().size()));
+    row(tr("Keyposes"),
+        tr("%1 automatic, %2 after edits")
+            .arg(a->keyposes.size())
+            .arg(document()->keyposes().size()));
     row(tr("Edits file"),
         path.isEmpty() ? tr("none (generated clip)")
-                       : sidecarFile().toHtmlEscaped() +
-                             (m_view->store()->isFallback() ? tr(" (per-user: the clip's folder "
-                                                                 "is read-only)")
-                                                            : QString()));
+                       : sidecarFile().toHtmlEscaped()
+                + (m_view->store()->isFallback() ? tr(" (per-user: the clip's folder "
+                                                      "is read-only)")
+                                                 : QString()));
     html += QStringLiteral("</table>");
     Warnings all = c->warnings;
     all.insert(all.end(), a->warnings.begin(), a->warnings.end());
@@ -542,7 +596,7 @@ void MainWindow::showClipInfo()
         for (const Warning& w : all)
             html += QStringLiteral("<li>%1%2</li>")
                         .arg(w.line > 0 ? tr("line %1: ").arg(w.line) : QString(),
-                             QString::fromStdString(w.message).toHtmlEscaped());
+                            QString::fromStdString(w.message).toHtmlEscaped());
         html += QStringLiteral("</ul>");
     }
     QMessageBox box(QMessageBox::Information, tr("Clip Information"), html, QMessageBox::Ok, this);
@@ -563,7 +617,7 @@ void MainWindow::updateTitle()
     setWindowTitle(name + QStringLiteral("[*] — Keypose"));
     setWindowModified(hasUnsavedEdits());
     ClipActions* a = m_view->clipActions();
-    for (QAction* x : {a->save, a->saveAs, a->exportKeyposes})
+    for (QAction* x : { a->save, a->saveAs, a->exportKeyposes })
         x->setEnabled(c != nullptr);
 }
 
@@ -574,8 +628,8 @@ void MainWindow::updateClipInfo()
         m_clipInfo->setText(tr("no clip"));
         return;
     }
-    const QString name =
-        clipPath().isEmpty() ? tr("demo walk") : QString::fromStdString(clip()->name());
+    const QString name
+        = clipPath().isEmpty() ? tr("demo walk") : QString::fromStdString(clip()->name());
     m_clipInfo->setText(tr("%1 · %2 fps · %3 fr · %4 kp")
                             .arg(name)
                             .arg(a->fps, 0, 'g', 4)
@@ -671,4 +725,4 @@ void MainWindow::dropEvent(QDropEvent* event)
         }
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -42,7 +42,7 @@ public:
     void openClip(const QString& path, const QString& asfPath = {});
     void openDemo();
     bool isBusy() const;
-    void cancelJob();  // the running open or re-analysis; what was shown stays
+    void cancelJob(); // the running open or re-analysis; what was shown stays
 
     // Tests and benchmarks: no modal message boxes; messages go to lastMessage() and signals.
     void setInteractive(bool on);
@@ -61,13 +61,13 @@ public:
     QImage snapshot();
     const Clip* clip() const;
     QString clipPath() const;
-    QString sidecarFile() const;  // where the edits are stored; empty for the demo clip
+    QString sidecarFile() const; // where the edits are stored; empty for the demo clip
     int currentFrame() const;
     bool isPlaying() const;
     bool hasUnsavedEdits() const;
     const Params& params() const;
-    void setParams(const Params& params);  // re-analyses the open (or opening) clip
-    QMessageBox* saveNotice() const { return m_saveNotice; }  // the non-modal failed-save notice
+    void setParams(const Params& params); // re-analyses the open (or opening) clip
+    QMessageBox* saveNotice() const { return m_saveNotice; } // the non-modal failed-save notice
 
     // Writes what `settings` asks into settings.dir; returns the files written. Throws
     // std::runtime_error (with a message for a person) on failure.
@@ -78,20 +78,20 @@ public slots:
     void seekTime(double seconds);
     void setPlaying(bool on);
     void togglePlaying();
-    void setPlaybackSpeed(double factor);  // 0.1–4
+    void setPlaybackSpeed(double factor); // 0.1–4
     void addKeyposeAtCurrentFrame() { m_view->addKeyposeAtCurrentFrame(); }
     void toggleKeypose() { m_view->toggleKeypose(); }
     void removeKeypose() { m_view->removeKeypose(); }
     void resetEdits() { m_view->resetEdits(); }
-    bool saveEdits();  // to the edits store; false (and says why) if it cannot be written
+    bool saveEdits(); // to the edits store; false (and says why) if it cannot be written
     bool saveEditsAs();
     void showExportDialog();
     void showSettingsDialog();
 
 signals:
-    void clipReady();  // a clip's analysis is applied to every view
+    void clipReady(); // a clip's analysis is applied to every view
     void loadFailed(const QString& message);
-    void firstFrameDrawn();  // the 3-D view painted the clip for the first time
+    void firstFrameDrawn(); // the 3-D view painted the clip for the first time
     void editsSaved(const QString& path);
 
 protected:
@@ -122,7 +122,7 @@ private:
     QString m_lastMessage;
     ExportSettings m_exportSettings;
     QByteArray m_defaultLayout;
-    bool m_saveFailureShown = false;  // the notice comes once per clip, the status bar each time
+    bool m_saveFailureShown = false; // the notice comes once per clip, the status bar each time
     QPointer<QMessageBox> m_saveNotice;
 
     QLabel* m_clipInfo = nullptr;
@@ -141,4 +141,4 @@ private:
     QAction* m_aboutQtAction;
 };
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -5,6 +5,7 @@
 // clips (bvh/07_01.bvh, bvh/07_02.bvh) copied into temporary folders; long variants are made at
 // test time by repeating a clip's frames. Needs a GL context: run under Xvfb (label "gl").
 #include "core/keypose/edits.h"
+#include "tests/qt_test_support.h"
 #include "ui/main_window.h"
 #include "ui/models/keypose_document.h"
 #include "ui/models/ranking_model.h"
@@ -16,7 +17,6 @@
 #include "ui/views/ranking_view.h"
 #include "ui/views/scale_space_plot.h"
 #include "ui/views/speed_plot.h"
-#include "tests/qt_test_support.h"
 
 #ifdef KEYPOSE_HAVE_RENDER
 #include "ui/render/gl_format.h"
@@ -29,14 +29,14 @@
 #include <QMessageBox>
 #include <QMimeData>
 #include <QProgressBar>
-#include <QSplitter>
-#include <QToolButton>
 #include <QSignalSpy>
+#include <QSplitter>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QThread>
 #include <QThreadPool>
 #include <QTimer>
+#include <QToolButton>
 #include <QUndoStack>
 #include <QtTest>
 
@@ -70,7 +70,7 @@ QString repeatedClip(const QTemporaryDir& dir, const QString& relative, int time
                 ++frames;
             }
         } else if (line.startsWith("Frames:")) {
-            head += "Frames: " + QByteArray::number(frames) + '\n';  // patched below
+            head += "Frames: " + QByteArray::number(frames) + '\n'; // patched below
         } else {
             head += line + '\n';
             inMotion = line.startsWith("Frame Time:");
@@ -99,8 +99,8 @@ Params slowParams()
 
 bool waitReady(MainWindow& w, QSignalSpy& ready, QSignalSpy& failed, int ms = 60000)
 {
-    return QTest::qWaitFor([&] { return !ready.isEmpty() || !failed.isEmpty(); }, ms) &&
-           !ready.isEmpty() && !w.isBusy();
+    return QTest::qWaitFor([&] { return !ready.isEmpty() || !failed.isEmpty(); }, ms)
+        && !ready.isEmpty() && !w.isBusy();
 }
 
 bool openAndWait(MainWindow& w, const QString& path)
@@ -144,7 +144,7 @@ int otherKeypose(const KeyposeDocument& doc, int notThis)
     return -1;
 }
 
-}  // namespace
+} // namespace
 
 class TestClipWindow : public QObject {
     Q_OBJECT
@@ -159,6 +159,7 @@ private slots:
     void failedSaveOpensNoDialogInsidePush();
     void plotsFollowSelectionAfterReset();
     void closingCancelsTheAnalysis();
+    void openWhileLoadingSupersedes();
     void discardPromptAnswers();
     void progressAndCancel();
     void recentFilesRoundTrip();
@@ -178,15 +179,15 @@ void TestClipWindow::paramsWhileOpeningKeepTheOpen()
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     const QString b = openSecondWhileFirstShown(w, dir);
     QVERIFY(!b.isEmpty());
-    ready.clear();  // the first clip's
+    ready.clear(); // the first clip's
     Params p = w.params();
-    p.k = 2.0;  // Mojena's constant, kept in Analysis::params
+    p.k = 2.0; // Mojena's constant, kept in Analysis::params
     w.setParams(p);
     QVERIFY(waitReady(w, ready, failed));
     QCOMPARE(w.clipPath(), b);
     QCOMPARE(w.document()->analysis()->params.k, 2.0);
     QCOMPARE(QFileInfo(QString::fromStdString(w.clip()->name())).fileName(),
-             QStringLiteral("07_02.bvh"));
+        QStringLiteral("07_02.bvh"));
 }
 
 void TestClipWindow::reanalyseWhileOpeningKeepsTheOpen()
@@ -199,7 +200,7 @@ void TestClipWindow::reanalyseWhileOpeningKeepsTheOpen()
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     const QString b = openSecondWhileFirstShown(w, dir);
     QVERIFY(!b.isEmpty());
-    ready.clear();  // the first clip's
+    ready.clear(); // the first clip's
     auto* reanalyse = w.findChild<QAction*>(QStringLiteral("actionReanalyse"));
     QVERIFY(reanalyse);
     reanalyse->trigger();
@@ -231,9 +232,9 @@ void TestClipWindow::reopenReadsTheSidecarWhenApplied()
     const int second = otherKeypose(*doc, first);
     QVERIFY(second >= 0);
     w.seekFrame(second);
-    w.removeKeypose();  // made while the re-open's result waits to be applied
+    w.removeKeypose(); // made while the re-open's result waits to be applied
     QVERIFY(waitReady(w, ready, failed));
-    const std::map<int, bool> both{{first, false}, {second, false}};
+    const std::map<int, bool> both { { first, false }, { second, false } };
     QCOMPARE(doc->edits().overrides, both);
     QVERIFY(QTest::qWaitFor([&] { return !w.hasUnsavedEdits(); }, 5000));
     QCOMPARE(loadEdits(w.sidecarFile().toStdString()).overrides, both);
@@ -268,15 +269,15 @@ void TestClipWindow::editsWhileLoadingAreNotLostSilently()
     const QString b = copyMocap(dir, QStringLiteral("bvh/07_02.bvh"));
     QSignalSpy ready(&w, &MainWindow::clipReady);
     QSignalSpy failed(&w, &MainWindow::loadFailed);
-    w.openClip(b);  // nothing unsaved yet: no prompt
+    w.openClip(b); // nothing unsaved yet: no prompt
     QCOMPARE(prompts, 0);
     const int frame = w.document()->keyposes().front();
     w.seekFrame(frame);
-    w.removeKeypose();  // cannot be stored
+    w.removeKeypose(); // cannot be stored
     QVERIFY(QTest::qWaitFor([&] { return !w.isBusy(); }, 60000));
     QTest::qWait(200);
     QCOMPARE(prompts, 1);
-    QCOMPARE(w.clipPath(), a);  // Cancel kept the clip and its edit
+    QCOMPARE(w.clipPath(), a); // Cancel kept the clip and its edit
     QVERIFY(!w.document()->isKeypose(frame));
     QVERIFY(w.hasUnsavedEdits());
 }
@@ -324,7 +325,7 @@ void TestClipWindow::failedSaveOpensNoDialogInsidePush()
         }
     });
     watcher.start();
-    QVERIFY(openAndWait(w, a));  // says (modally) that the stored edits could not be read
+    QVERIFY(openAndWait(w, a)); // says (modally) that the stored edits could not be read
     QTest::qWait(100);
     modalLater = false;
     const int frame = w.document()->keyposes().front();
@@ -332,7 +333,7 @@ void TestClipWindow::failedSaveOpensNoDialogInsidePush()
     pushing = true;
     w.removeKeypose();
     pushing = false;
-    QTest::qWait(300);  // the queued save runs and fails
+    QTest::qWait(300); // the queued save runs and fails
     QVERIFY2(!modalInPush, "a modal dialog ran inside QUndoStack::push()");
     QVERIFY2(!modalLater, "a failed autosave opened a modal dialog");
     QVERIFY(!w.document()->isKeypose(frame));
@@ -360,8 +361,8 @@ void TestClipWindow::plotsFollowSelectionAfterReset()
     // Every pane rings what the table selects.
     auto consistent = [&] {
         const int c = shown();
-        return w.speedPlot()->selectedCandidate() == c &&
-               w.scaleSpacePlot()->selectedCandidate() == c && descent->selectedCandidate() == c;
+        return w.speedPlot()->selectedCandidate() == c
+            && w.scaleSpacePlot()->selectedCandidate() == c && descent->selectedCandidate() == c;
     };
     w.rankingView()->selectRow(2);
     QVERIFY(shown() >= 0);
@@ -374,10 +375,11 @@ void TestClipWindow::plotsFollowSelectionAfterReset()
     p.fmin = 0.3;
     w.setParams(p);
     QVERIFY(waitReady(w, ready, failed));
-    QVERIFY2(consistent(), qPrintable(QStringLiteral("table %1, speed %2, scale space %3")
-                                          .arg(shown())
-                                          .arg(w.speedPlot()->selectedCandidate())
-                                          .arg(w.scaleSpacePlot()->selectedCandidate())));
+    QVERIFY2(consistent(),
+        qPrintable(QStringLiteral("table %1, speed %2, scale space %3")
+                       .arg(shown())
+                       .arg(w.speedPlot()->selectedCandidate())
+                       .arg(w.scaleSpacePlot()->selectedCandidate())));
 
     // Another clip: nothing is selected anywhere.
     w.rankingView()->selectRow(1);
@@ -402,7 +404,7 @@ void TestClipWindow::closingCancelsTheAnalysis()
     w->setInteractive(false);
     w->setParams(slowParams());
     w->openClip(longClip);
-    QTest::qWait(300);  // the worker is reading or analysing
+    QTest::qWait(300); // the worker is reading or analysing
     QVERIFY(w->isBusy());
     delete w;
     // The destructor waited for the cancelled job: the pool's thread is only returning.
@@ -410,8 +412,33 @@ void TestClipWindow::closingCancelsTheAnalysis()
     clock.start();
     const bool idle = QThreadPool::globalInstance()->waitForDone(100);
     QThreadPool::globalInstance()->waitForDone();
-    QVERIFY2(idle, qPrintable(QStringLiteral("the analysis ran on for %1 ms without a window")
-                                  .arg(clock.elapsed())));
+    QVERIFY2(idle,
+        qPrintable(
+            QStringLiteral("the analysis ran on for %1 ms without a window").arg(clock.elapsed())));
+}
+
+// Opening a clip while another still loads: the later one is shown, the earlier one's analysis
+// is cancelled (never applied, the pool soon idle).
+void TestClipWindow::openWhileLoadingSupersedes()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    w.setParams(slowParams());
+    QSignalSpy ready(&w, &MainWindow::clipReady);
+    QSignalSpy failed(&w, &MainWindow::loadFailed);
+    w.openClip(repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 40));
+    QTest::qWait(200);
+    const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
+    w.openClip(a);
+    QVERIFY(waitReady(w, ready, failed));
+    QCOMPARE(w.clipPath(), a);
+    QVERIFY2(QThreadPool::globalInstance()->waitForDone(20000), "the superseded analysis ran on");
+    QTest::qWait(100);
+    QCOMPARE(ready.count(), 1);
+    QCOMPARE(w.clipPath(), a);
+    QCOMPARE(w.document()->analysis()->frames, int(w.clip()->motion.frameCount()));
 }
 
 // The Save / Discard / Cancel answer is injectable: each answer does what it says.
@@ -421,7 +448,7 @@ void TestClipWindow::discardPromptAnswers()
     QTemporaryDir dir;
     const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
     const QString blocker = QString::fromStdString(sidecarPath(a.toStdString()));
-    QVERIFY(QDir().mkpath(blocker));  // the sidecar cannot be written
+    QVERIFY(QDir().mkpath(blocker)); // the sidecar cannot be written
     const QString b = copyMocap(dir, QStringLiteral("bvh/07_02.bvh"));
     MainWindow w;
     w.setInteractive(false);
@@ -432,7 +459,7 @@ void TestClipWindow::discardPromptAnswers()
         return answer;
     });
     QVERIFY(openAndWait(w, a));
-    QVERIFY(asked.isEmpty());  // nothing to ask about
+    QVERIFY(asked.isEmpty()); // nothing to ask about
     const int frame = w.document()->keyposes().front();
     w.seekFrame(frame);
     w.removeKeypose();
@@ -458,7 +485,8 @@ void TestClipWindow::discardPromptAnswers()
     QVERIFY(QDir(blocker).removeRecursively());
     QVERIFY(openAndWait(w, b));
     QCOMPARE(asked.size(), 2);
-    QCOMPARE(loadEdits(blocker.toStdString()).overrides, (std::map<int, bool>{{frame, false}}));
+    QCOMPARE(
+        loadEdits(blocker.toStdString()).overrides, (std::map<int, bool> { { frame, false } }));
 
     // Discard: the demo clip's edits (it has no store) go, and the clip opens.
     QSignalSpy ready(&w, &MainWindow::clipReady);
@@ -492,12 +520,14 @@ void TestClipWindow::progressAndCancel()
     auto* bar = w.findChild<QProgressBar*>(QStringLiteral("jobProgress"));
     auto* cancel = w.findChild<QToolButton*>(QStringLiteral("cancelJob"));
     QVERIFY(bar && cancel);
-    QVERIFY(QTest::qWaitFor([&] {
-        for (const QList<QVariant>& p : progress)
-            if (p.first().toDouble() > 0.0)
-                return true;
-        return false;
-    }, 60000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+            for (const QList<QVariant>& p : progress)
+                if (p.first().toDouble() > 0.0)
+                    return true;
+            return false;
+        },
+        60000));
     QVERIFY(!bar->isHidden() && !cancel->isHidden());
     QCOMPARE(bar->maximum(), 1000);
     cancel->click();
@@ -544,7 +574,8 @@ void TestClipWindow::recentFilesRoundTrip()
     for (QAction* x : recent->actions())
         if (!x->data().toString().isEmpty())
             listed << x->data().toString();
-    QCOMPARE(listed, (QStringList{QFileInfo(a).absoluteFilePath(), QFileInfo(b).absoluteFilePath()}));
+    QCOMPARE(
+        listed, (QStringList { QFileInfo(a).absoluteFilePath(), QFileInfo(b).absoluteFilePath() }));
     QSignalSpy ready(&w, &MainWindow::clipReady);
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     recent->actions().at(1)->trigger();
@@ -563,12 +594,12 @@ void TestClipWindow::dropOpensAClip()
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QMimeData text;
-    text.setUrls({QUrl::fromLocalFile(dir.filePath(QStringLiteral("notes.txt")))});
+    text.setUrls({ QUrl::fromLocalFile(dir.filePath(QStringLiteral("notes.txt"))) });
     QDragEnterEvent refused(QPoint(10, 10), Qt::CopyAction, &text, Qt::LeftButton, {});
     QApplication::sendEvent(&w, &refused);
     QVERIFY(!refused.isAccepted());
     QMimeData clip;
-    clip.setUrls({QUrl::fromLocalFile(a)});
+    clip.setUrls({ QUrl::fromLocalFile(a) });
     QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &clip, Qt::LeftButton, {});
     QApplication::sendEvent(&w, &enter);
     QVERIFY(enter.isAccepted());
@@ -593,7 +624,7 @@ void TestClipWindow::settingsRoundTrip()
         w.setPlaybackSpeed(0.5);
         w.findChild<QAction*>(QStringLiteral("actionLoop"))->setChecked(false);
         w.findChild<QAction*>(QStringLiteral("actionGhosts"))->setChecked(false);
-        w.findChild<QSplitter*>(QStringLiteral("topSplitter"))->setSizes({700, 300});
+        w.findChild<QSplitter*>(QStringLiteral("topSplitter"))->setSizes({ 700, 300 });
     }
     {
         MainWindow w;
@@ -609,7 +640,7 @@ void TestClipWindow::settingsRoundTrip()
     }
     QSettings().setValue(QStringLiteral("params/k"), QStringLiteral("not a number"));
     MainWindow w;
-    QCOMPARE(w.params().k, Params{}.k);
+    QCOMPARE(w.params().k, Params {}.k);
     QCOMPARE(w.params().fmin, 0.25);
 }
 
@@ -647,12 +678,13 @@ void TestClipWindow::readOnlyFolderUsesThePerUserStore()
         QVERIFY(!w.saveNotice() || !w.saveNotice()->isVisible());
         QVERIFY(w.sidecarFile().startsWith(perUser.path()));
         QVERIFY(!QFileInfo::exists(QString::fromStdString(sidecarPath(a.toStdString()))));
-        expected = {{frame, false}};
+        expected = { { frame, false } };
         QCOMPARE(loadEdits(w.sidecarFile().toStdString()).overrides, expected);
     }
     MainWindow again;
     again.setInteractive(false);
-    again.clipView()->store()->setBackend(std::make_unique<SidecarBackend>(perUser.path(), readOnly));
+    again.clipView()->store()->setBackend(
+        std::make_unique<SidecarBackend>(perUser.path(), readOnly));
     QVERIFY(openAndWait(again, a));
     QCOMPARE(again.document()->edits().overrides, expected);
 }

@@ -5,10 +5,10 @@
 #include "core/formats/clip_loader.h"
 #include "core/keypose/edits.h"
 #include "core/keypose/extractor.h"
+#include "tests/qt_test_support.h"
 #include "ui/commands/keypose_commands.h"
 #include "ui/models/keypose_document.h"
 #include "ui/session/edits_store.h"
-#include "tests/qt_test_support.h"
 
 #include <QFile>
 #include <QSignalSpy>
@@ -42,7 +42,7 @@ public:
     int writes = 0;
 };
 
-}  // namespace
+} // namespace
 
 class TestEditsStore : public QObject {
     Q_OBJECT
@@ -77,7 +77,7 @@ void TestEditsStore::sidecarBesideAWritableClip()
     QCOMPARE(backend.location(clip), QString::fromStdString(sidecarPath(clip.toStdString())));
     QVERIFY(!backend.isFallback(clip));
     KeyposeEdits edits;
-    edits.overrides = {{12, true}, {40, false}};
+    edits.overrides = { { 12, true }, { 40, false } };
     backend.save(clip, "07_01.bvh", edits);
     // Read back by the engine's own reader, not the backend.
     QCOMPARE(loadEdits(sidecarPath(clip.toStdString())), edits);
@@ -92,23 +92,23 @@ void TestEditsStore::perUserStoreForAReadOnlyFolder()
     const QString clipA = dir.filePath("a/walk.bvh"), clipB = dir.filePath("b/walk.bvh");
     const QString root = perUser.filePath("edits");
     // Tests run as root, for whom every folder is writable: the probe says which are not.
-    SidecarBackend backend(root, [&](const QString& folder) { return !folder.endsWith("/a") &&
-                                                                     !folder.endsWith("/b"); });
+    SidecarBackend backend(root,
+        [&](const QString& folder) { return !folder.endsWith("/a") && !folder.endsWith("/b"); });
     QVERIFY(backend.isFallback(clipA));
     QVERIFY(backend.location(clipA).startsWith(root + "/"));
-    QVERIFY(backend.location(clipA) != backend.location(clipB));  // keyed by the absolute path
+    QVERIFY(backend.location(clipA) != backend.location(clipB)); // keyed by the absolute path
 
     // A sidecar shipped beside the read-only clip is read until the first save.
     KeyposeEdits shipped;
-    shipped.overrides = {{7, true}};
+    shipped.overrides = { { 7, true } };
     saveEdits(sidecarPath(clipA.toStdString()), "walk.bvh", shipped);
     QCOMPARE(backend.load(clipA), shipped);
 
     KeyposeEdits mine;
-    mine.overrides = {{7, true}, {90, false}};
+    mine.overrides = { { 7, true }, { 90, false } };
     backend.save(clipA, "walk.bvh", mine);
     QCOMPARE(loadEdits(backend.location(clipA).toStdString()), mine);
-    QCOMPARE(loadEdits(sidecarPath(clipA.toStdString())), shipped);  // the clip's folder untouched
+    QCOMPARE(loadEdits(sidecarPath(clipA.toStdString())), shipped); // the clip's folder untouched
     QCOMPARE(backend.load(clipA), mine);
     QVERIFY(backend.load(clipB).empty());
 }
@@ -122,8 +122,8 @@ void TestEditsStore::realReadOnlyFolder()
     QTemporaryDir dir, perUser;
     const QString clip = dir.filePath("07_01.bvh");
     QVERIFY(QFile::copy(m_source, clip));
-    QVERIFY(QFile::setPermissions(dir.path(), QFile::ReadOwner | QFile::ExeOwner |
-                                                  QFile::ReadOther | QFile::ExeOther));
+    QVERIFY(QFile::setPermissions(
+        dir.path(), QFile::ReadOwner | QFile::ExeOwner | QFile::ReadOther | QFile::ExeOther));
     SidecarBackend backend(perUser.filePath("edits"));
     KeyposeDocument doc;
     EditsStore store(&doc);
@@ -139,7 +139,7 @@ void TestEditsStore::realReadOnlyFolder()
     QVERIFY(failed.isEmpty());
     QVERIFY(!QFileInfo::exists(QString::fromStdString(sidecarPath(clip.toStdString()))));
     QCOMPARE(loadEdits(backend.perUserPath(clip).toStdString()).overrides,
-             (std::map<int, bool>{{frame, false}}));
+        (std::map<int, bool> { { frame, false } }));
     QFile::setPermissions(dir.path(), QFile::ReadOwner | QFile::WriteOwner | QFile::ExeOwner);
 }
 
@@ -153,17 +153,18 @@ void TestEditsStore::savesAfterPushNotInsideIt()
     doc.reset(m_clip, m_analysis, {});
     QSignalSpy saved(&store, &EditsStore::saved);
     int writesInPush = -1;
-    QObject::connect(&doc, &KeyposeDocument::editsChanged, &store,
-                     [&] { writesInPush = backend->writes; });
+    QObject::connect(
+        &doc, &KeyposeDocument::editsChanged, &store, [&] { writesInPush = backend->writes; });
     const int frame = m_analysis->keyposes.front();
     doc.undoStack()->push(new SetKeyposeCommand(&doc, frame, false));
-    QCOMPARE(writesInPush, 0);     // nothing written inside redo()
-    QCOMPARE(backend->writes, 0);  // nor before push() returned
+    QCOMPARE(writesInPush, 0); // nothing written inside redo()
+    QCOMPARE(backend->writes, 0); // nor before push() returned
     QVERIFY(store.hasUnsavedEdits());
     QVERIFY(saved.wait(2000));
     QCOMPARE(backend->writes, 1);
-    QCOMPARE(backend->stored.value("clip.bvh").overrides, (std::map<int, bool>{{frame, false}}));
-    QCOMPARE(doc.undoStack()->cleanIndex(), doc.undoStack()->index());  // clean is now
+    QCOMPARE(
+        backend->stored.value("clip.bvh").overrides, (std::map<int, bool> { { frame, false } }));
+    QCOMPARE(doc.undoStack()->cleanIndex(), doc.undoStack()->index()); // clean is now
     QVERIFY(!store.hasUnsavedEdits());
     doc.undoStack()->undo();
     QVERIFY(saved.wait(2000));
@@ -186,16 +187,16 @@ void TestEditsStore::failedSaveKeepsTheEditAndRetries()
     doc.undoStack()->push(new SetKeyposeCommand(&doc, first, false));
     QVERIFY(failed.wait(2000));
     QCOMPARE(failed.first().first().toString(), QStringLiteral("disk full"));
-    QVERIFY(!doc.isKeypose(first));  // kept in memory
+    QVERIFY(!doc.isKeypose(first)); // kept in memory
     QVERIFY(store.hasUnsavedEdits());
     QCOMPARE(store.lastError(), QStringLiteral("disk full"));
-    QVERIFY(!store.flush());  // a close or an open would have to ask
+    QVERIFY(!store.flush()); // a close or an open would have to ask
     // The next edit retries, and once the disk takes it everything is stored.
     backend->failing = false;
     doc.undoStack()->push(new SetKeyposeCommand(&doc, second, false));
     QVERIFY(saved.wait(2000));
     QCOMPARE(backend->stored.value("clip.bvh").overrides,
-             (std::map<int, bool>{{first, false}, {second, false}}));
+        (std::map<int, bool> { { first, false }, { second, false } }));
     QVERIFY(store.lastError().isEmpty());
     QVERIFY(store.flush());
 }

@@ -12,11 +12,12 @@
 
 namespace keypose::ui {
 
-ClipActions::ClipActions(QWidget* owner, QUndoStack* undoStack) : QObject(owner)
+ClipActions::ClipActions(QWidget* owner, QUndoStack* undoStack)
+    : QObject(owner)
 {
     const auto none = QStyle::StandardPixmap(-1);
     auto make = [owner](const char* name, const QString& text, QStyle::StandardPixmap icon,
-                        QList<QKeySequence> keys, const QString& tip = {}) {
+                    QList<QKeySequence> keys, const QString& tip = {}) {
         auto* a = new QAction(text, owner);
         a->setObjectName(QStringLiteral("action") + QLatin1String(name));
         if (icon != QStyle::StandardPixmap(-1))
@@ -26,71 +27,73 @@ ClipActions::ClipActions(QWidget* owner, QUndoStack* undoStack) : QObject(owner)
             a->setToolTip(tip);
         return a;
     };
-    save = make("Save", tr("&Save Edits"), QStyle::SP_DialogSaveButton, {QKeySequence::Save});
-    saveAs = make("SaveAs", tr("Save Edits &As…"), none, {QKeySequence::SaveAs});
-    exportKeyposes = make("Export", tr("&Export Keyposes…"), none,
-                          {QKeySequence(Qt::CTRL | Qt::Key_E)});
+    save = make("Save", tr("&Save Edits"), QStyle::SP_DialogSaveButton, { QKeySequence::Save });
+    saveAs = make("SaveAs", tr("Save Edits &As…"), none, { QKeySequence::SaveAs });
+    exportKeyposes
+        = make("Export", tr("&Export Keyposes…"), none, { QKeySequence(Qt::CTRL | Qt::Key_E) });
 
     undo = undoStack->createUndoAction(owner, tr("&Undo"));
     undo->setObjectName("actionUndo");
     undo->setShortcut(QKeySequence::Undo);
     redo = undoStack->createRedoAction(owner, tr("&Redo"));
     redo->setObjectName("actionRedo");
-    redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z),
-                        QKeySequence(Qt::CTRL | Qt::Key_Y)});
-    toggle = make("ToggleKeypose", tr("&Toggle Keypose"), none, {Qt::Key_K},
-                  tr("Toggle the keypose of the selected candidate (K)"));
+    redo->setShortcuts(
+        { QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y) });
+    toggle = make("ToggleKeypose", tr("&Toggle Keypose"), none, { Qt::Key_K },
+        tr("Toggle the keypose of the selected candidate (K)"));
     add = make("AddKeypose", tr("&Add Keypose at Current Frame"), none,
-               {QKeySequence(Qt::Key_A), QKeySequence(Qt::Key_Insert)},
-               tr("Make the current frame a keypose (A)"));
+        { QKeySequence(Qt::Key_A), QKeySequence(Qt::Key_Insert) },
+        tr("Make the current frame a keypose (A)"));
     add->setIconText(tr("Add"));
     remove = make("RemoveKeypose", tr("&Remove Keypose"), none,
-                  {QKeySequence(QKeySequence::Delete), QKeySequence(Qt::Key_Backspace)},
-                  tr("Remove the selected keypose (Delete)"));
+        { QKeySequence(QKeySequence::Delete), QKeySequence(Qt::Key_Backspace) },
+        tr("Remove the selected keypose (Delete)"));
     remove->setIconText(tr("Remove"));
     reset = make("ResetEdits", tr("Re&set to Automatic Keyposes"), none,
-                 {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R)},
-                 tr("Drop every edit: back to the method's keyposes (undoable)"));
+        { QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R) },
+        tr("Drop every edit: back to the method's keyposes (undoable)"));
     reset->setIconText(tr("Reset"));
     settings = make("Settings", tr("&Method Parameters…"), none,
-                    {QKeySequence(QKeySequence::Preferences), QKeySequence(Qt::CTRL | Qt::Key_Comma)});
+        { QKeySequence(QKeySequence::Preferences), QKeySequence(Qt::CTRL | Qt::Key_Comma) });
     settings->setMenuRole(QAction::PreferencesRole);
 
-    fitAll = make("FitAll", tr("&Fit All"), none, {QKeySequence(Qt::CTRL | Qt::Key_0)});
-    zoomIn = make("ZoomIn", tr("Zoom &In Time"), none, QKeySequence::keyBindings(QKeySequence::ZoomIn));
-    zoomOut = make("ZoomOut", tr("Zoom &Out Time"), none,
-                   QKeySequence::keyBindings(QKeySequence::ZoomOut));
-    frameSkeleton = make("FrameSkeleton", tr("Frame &Skeleton"), none, {Qt::Key_F});
-    ghosts = make("Ghosts", tr("Keypose &Ghosts"), none, {Qt::Key_G},
-                  tr("Show faint keypose ghosts in the 3-D view (G)"));
+    fitAll = make("FitAll", tr("&Fit All"), none, { QKeySequence(Qt::CTRL | Qt::Key_0) });
+    zoomIn = make(
+        "ZoomIn", tr("Zoom &In Time"), none, QKeySequence::keyBindings(QKeySequence::ZoomIn));
+    zoomOut = make(
+        "ZoomOut", tr("Zoom &Out Time"), none, QKeySequence::keyBindings(QKeySequence::ZoomOut));
+    frameSkeleton = make("FrameSkeleton", tr("Frame &Skeleton"), none, { Qt::Key_F });
+    ghosts = make("Ghosts", tr("Keypose &Ghosts"), none, { Qt::Key_G },
+        tr("Show faint keypose ghosts in the 3-D view (G)"));
     ghosts->setCheckable(true);
     ghosts->setChecked(true);
-    follow = make("Follow", tr("&Follow Root"), none, {QKeySequence(Qt::SHIFT | Qt::Key_F)},
-                  tr("The camera follows the character (Shift+F)"));
+    follow = make("Follow", tr("&Follow Root"), none, { QKeySequence(Qt::SHIFT | Qt::Key_F) },
+        tr("The camera follows the character (Shift+F)"));
     follow->setCheckable(true);
     resetLayout = make("ResetLayout", tr("Reset &Layout"), none, {});
 
     info = make("ClipInfo", tr("Clip &Information…"), QStyle::SP_MessageBoxInformation,
-                {QKeySequence(Qt::CTRL | Qt::Key_I)});
-    reanalyse = make("Reanalyse", tr("&Re-analyse"), QStyle::SP_BrowserReload,
-                     {QKeySequence::Refresh});
+        { QKeySequence(Qt::CTRL | Qt::Key_I) });
+    reanalyse
+        = make("Reanalyse", tr("&Re-analyse"), QStyle::SP_BrowserReload, { QKeySequence::Refresh });
 
-    play = make("Play", tr("&Play"), QStyle::SP_MediaPlay, {Qt::Key_Space}, tr("Play / pause (Space)"));
-    stepBack = make("StepBack", tr("Step &Back"), QStyle::SP_MediaSeekBackward, {Qt::Key_Left},
-                    tr("Previous frame (Left)"));
+    play = make(
+        "Play", tr("&Play"), QStyle::SP_MediaPlay, { Qt::Key_Space }, tr("Play / pause (Space)"));
+    stepBack = make("StepBack", tr("Step &Back"), QStyle::SP_MediaSeekBackward, { Qt::Key_Left },
+        tr("Previous frame (Left)"));
     stepForward = make("StepForward", tr("Step &Forward"), QStyle::SP_MediaSeekForward,
-                       {Qt::Key_Right}, tr("Next frame (Right)"));
+        { Qt::Key_Right }, tr("Next frame (Right)"));
     previousKeypose = make("PreviousKeypose", tr("Pre&vious Keypose"), QStyle::SP_MediaSkipBackward,
-                           {QKeySequence(Qt::CTRL | Qt::Key_Left), QKeySequence(Qt::Key_PageUp)},
-                           tr("Previous keypose (Ctrl+Left, PgUp)"));
+        { QKeySequence(Qt::CTRL | Qt::Key_Left), QKeySequence(Qt::Key_PageUp) },
+        tr("Previous keypose (Ctrl+Left, PgUp)"));
     nextKeypose = make("NextKeypose", tr("&Next Keypose"), QStyle::SP_MediaSkipForward,
-                       {QKeySequence(Qt::CTRL | Qt::Key_Right), QKeySequence(Qt::Key_PageDown)},
-                       tr("Next keypose (Ctrl+Right, PgDn)"));
-    goStart = make("GoStart", tr("Go to &Start"), none, {Qt::Key_Home});
-    goEnd = make("GoEnd", tr("Go to &End"), none, {Qt::Key_End});
-    faster = make("Faster", tr("F&aster"), none, {Qt::Key_BracketRight});
-    slower = make("Slower", tr("S&lower"), none, {Qt::Key_BracketLeft});
-    loop = make("Loop", tr("&Loop"), none, {Qt::Key_L}, tr("Loop playback (L)"));
+        { QKeySequence(Qt::CTRL | Qt::Key_Right), QKeySequence(Qt::Key_PageDown) },
+        tr("Next keypose (Ctrl+Right, PgDn)"));
+    goStart = make("GoStart", tr("Go to &Start"), none, { Qt::Key_Home });
+    goEnd = make("GoEnd", tr("Go to &End"), none, { Qt::Key_End });
+    faster = make("Faster", tr("F&aster"), none, { Qt::Key_BracketRight });
+    slower = make("Slower", tr("S&lower"), none, { Qt::Key_BracketLeft });
+    loop = make("Loop", tr("&Loop"), none, { Qt::Key_L }, tr("Loop playback (L)"));
     loop->setCheckable(true);
     loop->setChecked(true);
 
@@ -110,32 +113,33 @@ void ClipActions::fillFileMenu(QMenu* file) const
 void ClipActions::fillMenuBar(QMenuBar* bar, QMenu* filtered) const
 {
     QMenu* edit = bar->addMenu(tr("&Edit"));
-    edit->addActions({undo, redo});
+    edit->addActions({ undo, redo });
     edit->addSeparator();
-    edit->addActions({toggle, add, remove, reset});
+    edit->addActions({ toggle, add, remove, reset });
     edit->addSeparator();
     edit->addAction(settings);
 
     QMenu* view = bar->addMenu(tr("&View"));
-    view->addActions({fitAll, zoomIn, zoomOut});
+    view->addActions({ fitAll, zoomIn, zoomOut });
     view->addMenu(filtered);
     view->addSeparator();
-    view->addActions({frameSkeleton, ghosts, follow});
+    view->addActions({ frameSkeleton, ghosts, follow });
     view->addSeparator();
     view->addAction(resetLayout);
 
     QMenu* clip = bar->addMenu(tr("&Clip"));
-    clip->addActions({info, reanalyse, settings});
+    clip->addActions({ info, reanalyse, settings });
 
     QMenu* playback = bar->addMenu(tr("&Playback"));
-    playback->addActions({play, stepBack, stepForward, previousKeypose, nextKeypose, goStart, goEnd});
+    playback->addActions(
+        { play, stepBack, stepForward, previousKeypose, nextKeypose, goStart, goEnd });
     playback->addSeparator();
-    playback->addActions({slower, faster, loop});
+    playback->addActions({ slower, faster, loop });
 }
 
 void ClipActions::fillToolBar(QToolBar* bar) const
 {
-    bar->addActions({previousKeypose, stepBack, play, stepForward, nextKeypose});
+    bar->addActions({ previousKeypose, stepBack, play, stepForward, nextKeypose });
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

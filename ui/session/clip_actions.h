@@ -23,7 +23,7 @@ public:
     // Menus of a window hosting the clip view; `fileBefore` / `fileAfter` are the host's own
     // file actions (open, recent … ; quit), the filtered-curves submenu is the view's.
     void fillMenuBar(QMenuBar* bar, QMenu* filtered) const;
-    void fillFileMenu(QMenu* file) const;  // save, save as, export
+    void fillFileMenu(QMenu* file) const; // save, save as, export
     void fillToolBar(QToolBar* bar) const; // the transport; the host adds the rest
 
     QAction *save, *saveAs, *exportKeyposes;
@@ -34,4 +34,4 @@ public:
         *faster, *slower, *loop;
 };
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

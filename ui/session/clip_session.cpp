@@ -21,18 +21,20 @@ double nowMs()
     return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
 }
 
-}  // namespace
+} // namespace
 
 struct ClipSession::Result {
     std::shared_ptr<const Clip> clip;
     std::shared_ptr<const Analysis> analysis;
-    QString error;  // empty on success
+    QString error; // empty on success
     bool cancelled = false;
     double milliseconds = 0.0;
 };
 
 ClipSession::ClipSession(KeyposeDocument* document, EditsStore* store, QObject* parent)
-    : QObject(parent), m_document(document), m_store(store)
+    : QObject(parent)
+    , m_document(document)
+    , m_store(store)
 {
 }
 
@@ -44,21 +46,27 @@ ClipSession::~ClipSession()
         future.waitForFinished();
 }
 
-bool ClipSession::hasClip() const { return m_document->clip() != nullptr; }
+bool ClipSession::hasClip() const
+{
+    return m_document->clip() != nullptr;
+}
 
 void ClipSession::open(const QString& path, const QString& asfPath)
 {
     start(Kind::Open, path, asfPath);
 }
 
-void ClipSession::openDemo() { start(Kind::Demo, {}, {}); }
+void ClipSession::openDemo()
+{
+    start(Kind::Demo, {}, {});
+}
 
 void ClipSession::setParams(const Params& params)
 {
     m_params = params;
     emit paramsChanged();
     if (isOpening())
-        start(m_job->kind, m_job->path, m_job->asfPath);  // the open goes on, with these
+        start(m_job->kind, m_job->path, m_job->asfPath); // the open goes on, with these
     else if (hasClip())
         start(Kind::Reanalyse, m_clipPath, m_asfPath);
 }
@@ -68,7 +76,7 @@ void ClipSession::cancel()
     if (!m_job)
         return;
     m_job->cancel->store(true);
-    m_job.reset();  // its result is dropped when it comes
+    m_job.reset(); // its result is dropped when it comes
     emit cancelled();
     emit finished();
 }
@@ -76,7 +84,7 @@ void ClipSession::cancel()
 void ClipSession::start(Kind kind, QString path, QString asfPath)
 {
     if (m_job)
-        m_job->cancel->store(true);  // superseded: stop it at its next step
+        m_job->cancel->store(true); // superseded: stop it at its next step
     auto job = std::make_unique<Job>();
     job->id = ++m_lastId;
     job->kind = kind;
@@ -121,7 +129,7 @@ void ClipSession::start(Kind kind, QString path, QString asfPath)
             control.progress = [&lastReport, &report](double fraction, const char* step) {
                 const double now = nowMs();
                 if (now - lastReport < 50.0 && fraction < 1.0)
-                    return;  // throttled: the UI needs ~20 updates a second at most
+                    return; // throttled: the UI needs ~20 updates a second at most
                 lastReport = now;
                 report(fraction, QString::fromUtf8(step));
             };
@@ -144,7 +152,7 @@ void ClipSession::start(Kind kind, QString path, QString asfPath)
         watcher->deleteLater();
         std::erase_if(m_live, [&](const auto& live) { return live.second == jobCopy.cancel; });
         if (!m_job || m_job->id != jobCopy.id)
-            return;  // superseded or cancelled
+            return; // superseded or cancelled
         m_job.reset();
         apply(jobCopy, std::move(r));
         emit finished();
@@ -153,7 +161,7 @@ void ClipSession::start(Kind kind, QString path, QString asfPath)
 
     const QString name = kind == Kind::Demo ? tr("the demo clip") : QFileInfo(path).fileName();
     emit started(kind == Kind::Reanalyse ? tr("Re-analysing %1…").arg(name)
-                 : kind == Kind::Demo    ? tr("Generating the demo clip…")
+            : kind == Kind::Demo         ? tr("Generating the demo clip…")
                                          : tr("Opening %1…").arg(name));
 }
 
@@ -170,7 +178,7 @@ void ClipSession::apply(const Job& job, Result r)
     }
     if (reanalysis) {
         if (m_document->sharedClip() != r.clip)
-            return;  // another clip was shown meanwhile
+            return; // another clip was shown meanwhile
         m_document->setAnalysis(r.analysis);
         emit reanalysed(r.milliseconds);
         return;
@@ -193,4 +201,4 @@ void ClipSession::apply(const Job& job, Result r)
     emit opened(r.milliseconds, problem);
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

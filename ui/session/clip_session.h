@@ -46,7 +46,7 @@ public:
     const Params& params() const { return m_params; }
     bool isBusy() const { return m_job != nullptr; }
     bool isOpening() const { return m_job && m_job->kind != Kind::Reanalyse; }
-    QString clipPath() const { return m_clipPath; }  // empty for the demo clip
+    QString clipPath() const { return m_clipPath; } // empty for the demo clip
     QString asfPath() const { return m_asfPath; }
     bool hasClip() const;
 
@@ -58,7 +58,7 @@ signals:
     void started(const QString& what);
     // fraction in [0, 1] of the analysis, or < 0 while the file is read.
     void progress(double fraction, const QString& step);
-    void finished();  // the job ended, however; isBusy() is false
+    void finished(); // the job ended, however; isBusy() is false
     void opened(double milliseconds, const QString& editsProblem);
     void reanalysed(double milliseconds);
     void failed(const QString& message, bool reanalysis, const QString& path);
@@ -74,7 +74,7 @@ private:
         QString path, asfPath;
         std::shared_ptr<std::atomic<bool>> cancel;
     };
-    void start(Kind kind, QString path, QString asfPath);  // by value: may be m_job's
+    void start(Kind kind, QString path, QString asfPath); // by value: may be m_job's
     void apply(const Job& job, Result result);
 
     KeyposeDocument* m_document;
@@ -82,11 +82,11 @@ private:
     Params m_params;
     QString m_clipPath;
     QString m_asfPath;
-    std::unique_ptr<Job> m_job;  // the job whose result will be shown
+    std::unique_ptr<Job> m_job; // the job whose result will be shown
     int m_lastId = 0;
     // Every job not yet finished, superseded ones included (cancelled, awaited on destruction).
     std::vector<std::pair<QFuture<void>, std::shared_ptr<std::atomic<bool>>>> m_live;
     std::function<bool()> m_guard;
 };
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -44,17 +44,18 @@ namespace keypose::ui {
 namespace {
 
 // Scales offered as F[V,f] overlays; each maps to the analysis' nearest scale.
-const double kOverlayHz[] = {8.0, 4.0, 2.0, 1.0, 0.5, 0.2};
+const double kOverlayHz[] = { 8.0, 4.0, 2.0, 1.0, 0.5, 0.2 };
 
-}  // namespace
+} // namespace
 
 ClipView::ClipView(QWidget* parent)
-    : QWidget(parent), m_document(new KeyposeDocument(this)),
-      m_rankingModel(new RankingModel(m_document, this)),
-      m_store(new EditsStore(m_document, this)),
-      m_session(new ClipSession(m_document, m_store, this)),
-      m_playback(new PlaybackController(m_document, this)),
-      m_actions(new ClipActions(this, m_document->undoStack()))
+    : QWidget(parent)
+    , m_document(new KeyposeDocument(this))
+    , m_rankingModel(new RankingModel(m_document, this))
+    , m_store(new EditsStore(m_document, this))
+    , m_session(new ClipSession(m_document, m_store, this))
+    , m_playback(new PlaybackController(m_document, this))
+    , m_actions(new ClipActions(this, m_document->undoStack()))
 {
     m_filteredMenu = new QMenu(tr("Filtered &Curves F[V,f]"), this);
     buildPanes();
@@ -62,7 +63,7 @@ ClipView::ClipView(QWidget* parent)
     rebuildFilteredMenu();
 
     connect(m_document, &KeyposeDocument::clipChanged, this, [this] {
-        m_newClip = true;  // the coming analysisChanged selects nothing
+        m_newClip = true; // the coming analysisChanged selects nothing
         m_discarded.reset();
 #ifdef KEYPOSE_HAVE_RENDER
         // The strip's thumbnails wait for the first frame of the new clip (docs/ui.md).
@@ -89,15 +90,14 @@ ClipView::ClipView(QWidget* parent)
         emit clipReady();
     });
     connect(m_session, &ClipSession::failed, this,
-            [this](const QString& message, bool reanalysis, const QString& path) {
-                // The parser's message as is (file:line:column: error: ...); what was open
-                // stays open.
-                const QString name =
-                    path.isEmpty() ? tr("the demo clip") : QFileInfo(path).fileName();
-                emit notice(reanalysis ? tr("Could not re-analyse") : tr("Could not open %1").arg(name),
-                            message, true);
-                emit loadFailed(message);
-            });
+        [this](const QString& message, bool reanalysis, const QString& path) {
+            // The parser's message as is (file:line:column: error: ...); what was open
+            // stays open.
+            const QString name = path.isEmpty() ? tr("the demo clip") : QFileInfo(path).fileName();
+            emit notice(reanalysis ? tr("Could not re-analyse") : tr("Could not open %1").arg(name),
+                message, true);
+            emit loadFailed(message);
+        });
 }
 
 ClipView::~ClipView()
@@ -116,7 +116,10 @@ ClipView::~ClipView()
 #endif
 }
 
-bool ClipView::hasRenderer() const { return m_skeletonView != nullptr; }
+bool ClipView::hasRenderer() const
+{
+    return m_skeletonView != nullptr;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Panes
@@ -162,7 +165,7 @@ void ClipView::buildPanes()
     auto* header = new QHBoxLayout;
     header->addWidget(new QLabel(tr("<b>Ranking</b>")));
     header->addStretch();
-    for (QAction* a : {m_actions->add, m_actions->remove, m_actions->reset}) {
+    for (QAction* a : { m_actions->add, m_actions->remove, m_actions->reset }) {
         auto* b = new QToolButton;
         b->setDefaultAction(a);
         b->setToolButtonStyle(Qt::ToolButtonTextOnly);
@@ -197,8 +200,9 @@ void ClipView::buildPanes()
     m_timeAxis->addPlot(m_speedPlot);
     m_timeAxis->addPlot(m_scalePlot);
     connect(m_timeAxis, &TimeAxisGroup::rangeChanged, this,
-            [this](const QCPRange& r) { m_timeline->setRange(r.lower, r.upper); });
-    for (TimePlot* plot : {static_cast<TimePlot*>(m_speedPlot), static_cast<TimePlot*>(m_scalePlot)})
+        [this](const QCPRange& r) { m_timeline->setRange(r.lower, r.upper); });
+    for (TimePlot* plot :
+        { static_cast<TimePlot*>(m_speedPlot), static_cast<TimePlot*>(m_scalePlot) })
         connect(plot, &TimePlot::seekRequested, m_playback, &PlaybackController::seekTime);
     connect(m_timeline, &Timeline::seekRequested, m_playback, &PlaybackController::seekTime);
     connect(m_scalePlot, &ScaleSpacePlot::candidateClicked, this, [this](int candidate) {
@@ -241,15 +245,15 @@ void ClipView::buildPanes()
 
 void ClipView::resetLayout()
 {
-    m_mainSplitter->setSizes({400, 500});
-    m_topSplitter->setSizes({1000, 420});
-    m_plotSplitter->setSizes({170, 210, 120});
-    m_rankSplitter->setSizes({380, 160});
+    m_mainSplitter->setSizes({ 400, 500 });
+    m_topSplitter->setSizes({ 1000, 420 });
+    m_plotSplitter->setSizes({ 170, 210, 120 });
+    m_rankSplitter->setSizes({ 380, 160 });
 }
 
 void ClipView::restoreLayout(QSettings& s)
 {
-    for (QSplitter* sp : {m_mainSplitter, m_topSplitter, m_plotSplitter, m_rankSplitter})
+    for (QSplitter* sp : { m_mainSplitter, m_topSplitter, m_plotSplitter, m_rankSplitter })
         sp->restoreState(s.value("window/" + sp->objectName()).toByteArray());
     m_actions->loop->setChecked(s.value("playback/loop", true).toBool());
     m_actions->ghosts->setChecked(s.value("view/ghosts", true).toBool());
@@ -265,7 +269,7 @@ void ClipView::restoreLayout(QSettings& s)
 
 void ClipView::saveLayout(QSettings& s) const
 {
-    for (QSplitter* sp : {m_mainSplitter, m_topSplitter, m_plotSplitter, m_rankSplitter})
+    for (QSplitter* sp : { m_mainSplitter, m_topSplitter, m_plotSplitter, m_rankSplitter })
         s.setValue("window/" + sp->objectName(), sp->saveState());
     s.setValue("playback/loop", m_actions->loop->isChecked());
     s.setValue("playback/speed", m_playback->rate());
@@ -319,8 +323,8 @@ void ClipView::openClip(const QString& path, const QString& asfPath)
                 emit notice(tr("Could not open clip"), QString::fromStdString(e.what()), true);
                 return;
             }
-            asf = QFileDialog::getOpenFileName(
-                this, tr("Skeleton for %1").arg(QFileInfo(path).fileName()),
+            asf = QFileDialog::getOpenFileName(this,
+                tr("Skeleton for %1").arg(QFileInfo(path).fileName()),
                 QFileInfo(path).absolutePath(), tr("ASF skeleton (*.asf);;All files (*)"));
             if (asf.isEmpty())
                 return;
@@ -349,17 +353,17 @@ void ClipView::onOpened(double milliseconds, const QString& editsProblem)
     emit statusMessage(tr("Opened %1 in %2 ms")
                            .arg(QString::fromStdString(m_document->clip()->name()))
                            .arg(milliseconds, 0, 'f', 0),
-                       5000);
+        5000);
     if (m_store->isFallback())
         emit statusMessage(tr("The clip's folder is read-only: edits are kept in %1")
                                .arg(QDir::toNativeSeparators(m_store->location())),
-                           8000);
+            8000);
     if (!editsProblem.isEmpty())
         emit notice(tr("Edits not read"),
-                    tr("The saved edits for this clip could not be read and were ignored; "
-                       "the file will be replaced on the next edit.\n\n%1")
-                        .arg(editsProblem),
-                    false);
+            tr("The saved edits for this clip could not be read and were ignored; "
+               "the file will be replaced on the next edit.\n\n%1")
+                .arg(editsProblem),
+            false);
     emit clipReady();
 #ifndef KEYPOSE_HAVE_RENDER
     emit firstFrameDrawn();
@@ -379,8 +383,8 @@ void ClipView::showSelection(int candidate)
 
 void ClipView::onRowSelected(int row)
 {
-    const int candidate =
-        row >= 0 ? m_rankingModel->index(row, 0).data(RankingModel::CandidateRole).toInt() : -1;
+    const int candidate
+        = row >= 0 ? m_rankingModel->index(row, 0).data(RankingModel::CandidateRole).toInt() : -1;
     m_selectedFrame = row >= 0 ? m_rankingModel->frameAt(row) : -1;
     showSelection(candidate);
     if (row >= 0 && !m_restoringSelection)
@@ -485,37 +489,39 @@ DiscardAnswer ClipView::ask(const QString& clipName, const QString& why)
         return m_prompt(clipName, why);
     if (!m_interactive)
         return DiscardAnswer::Discard;
-    const auto answer = QMessageBox::warning(
-        this, tr("Unsaved Edits"),
+    const auto answer = QMessageBox::warning(this, tr("Unsaved Edits"),
         tr("The keypose edits of %1 are not saved%2.")
             .arg(clipName, why.isEmpty() ? QString() : tr(" (%1)").arg(why)),
         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
-    return answer == QMessageBox::Save      ? DiscardAnswer::Save
-           : answer == QMessageBox::Discard ? DiscardAnswer::Discard
-                                            : DiscardAnswer::Cancel;
+    return answer == QMessageBox::Save   ? DiscardAnswer::Save
+        : answer == QMessageBox::Discard ? DiscardAnswer::Discard
+                                         : DiscardAnswer::Cancel;
 }
 
 bool ClipView::confirmDiscardEdits()
 {
     if (!m_document->clip() || m_store->flush())
-        return true;  // nothing open, or everything stored now
+        return true; // nothing open, or everything stored now
     if (m_discarded && *m_discarded == m_document->edits())
         return true;
     switch (ask(QString::fromStdString(m_document->clip()->name()), m_store->lastError())) {
-    case DiscardAnswer::Discard: m_discarded = m_document->edits(); return true;
-    case DiscardAnswer::Cancel: return false;
-    case DiscardAnswer::Save: break;
+    case DiscardAnswer::Discard:
+        m_discarded = m_document->edits();
+        return true;
+    case DiscardAnswer::Cancel:
+        return false;
+    case DiscardAnswer::Save:
+        break;
     }
     if (m_store->save())
         return true;
     if (!m_interactive)
         return false;
     // The usual place cannot take them (or there is none, for the demo clip): ask where.
-    const QString start = m_store->location().isEmpty()
-                              ? QDir::homePath() + "/demo.keypose.json"
-                              : m_store->location();
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save Edits As"), start,
-                                                      tr("Keypose edits (*.json)"));
+    const QString start = m_store->location().isEmpty() ? QDir::homePath() + "/demo.keypose.json"
+                                                        : m_store->location();
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Save Edits As"), start, tr("Keypose edits (*.json)"));
     if (path.isEmpty())
         return false;
     try {
@@ -580,8 +586,8 @@ void ClipView::paintViewInto(QImage& image, QWidget* top) const
         const QImage view = m_skeletonView->grabFramebuffer();
         if (!view.isNull()) {
             QPainter painter(&image);
-            painter.drawImage(QRect(m_skeletonView->mapTo(top, QPoint(0, 0)), m_skeletonView->size()),
-                              view);
+            painter.drawImage(
+                QRect(m_skeletonView->mapTo(top, QPoint(0, 0)), m_skeletonView->size()), view);
         }
     }
 #else
@@ -616,16 +622,16 @@ QStringList ClipView::exportKeyposes(const ExportSettings& settings)
     }
 #else
     if (settings.thumbnails)
-        throw std::runtime_error(tr("Thumbnails need the 3-D renderer, not in this build")
-                                     .toStdString());
+        throw std::runtime_error(
+            tr("Thumbnails need the 3-D renderer, not in this build").toStdString());
 #endif
     auto writeText = [&](const QString& name, const QString& text) {
         QSaveFile file(dir.filePath(name));
         const QByteArray bytes = text.toUtf8();
-        if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() ||
-            !file.commit())
-            throw std::runtime_error(
-                tr("Cannot write %1: %2").arg(dir.filePath(name), file.errorString()).toStdString());
+        if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit())
+            throw std::runtime_error(tr("Cannot write %1: %2")
+                                         .arg(dir.filePath(name), file.errorString())
+                                         .toStdString());
         written << dir.filePath(name);
     };
     const QString base = QFileInfo(QString::fromStdString(clip->name())).completeBaseName();
@@ -636,4 +642,4 @@ QStringList ClipView::exportKeyposes(const ExportSettings& settings)
     return written;
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -92,14 +92,14 @@ public:
 
 public slots:
     void addKeyposeAtCurrentFrame();
-    void toggleKeypose();  // the selected ranking row, else the current frame
-    void removeKeypose();  // the selected row's keypose, else the one at the current frame
+    void toggleKeypose(); // the selected ranking row, else the current frame
+    void removeKeypose(); // the selected row's keypose, else the one at the current frame
     void resetEdits();
 
 signals:
-    void clipReady();  // a clip's analysis is applied to every view
+    void clipReady(); // a clip's analysis is applied to every view
     void loadFailed(const QString& message);
-    void firstFrameDrawn();  // the 3-D view painted the clip for the first time
+    void firstFrameDrawn(); // the 3-D view painted the clip for the first time
     // Something to tell the person: `error` ones are dialogs when interactive (never from a
     // command), the rest go to the status bar.
     void notice(const QString& title, const QString& text, bool error);
@@ -133,7 +133,7 @@ private:
     bool m_restoringSelection = false;
     bool m_newClip = false;
     int m_selectedCandidate = -1;
-    int m_selectedFrame = -1;  // the selected row's frame, kept across a re-analysis
+    int m_selectedFrame = -1; // the selected row's frame, kept across a re-analysis
 
     QWidget* m_viewWidget = nullptr;
     QWidget* m_stripWidget = nullptr;
@@ -152,4 +152,4 @@ private:
     QMenu* m_filteredMenu = nullptr;
 };
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -26,10 +26,11 @@ void writeAtomically(const QString& path, const QByteArray& bytes)
     }
 }
 
-}  // namespace
+} // namespace
 
 SidecarBackend::SidecarBackend(QString perUserRoot, FolderProbe writable)
-    : m_root(std::move(perUserRoot)), m_writable(std::move(writable))
+    : m_root(std::move(perUserRoot))
+    , m_writable(std::move(writable))
 {
     if (m_root.isEmpty())
         m_root = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/edits";
@@ -46,10 +47,10 @@ QString SidecarBackend::perUserPath(const QString& clipPath) const
 {
     // Keyed by the absolute path; the clip's name in front keeps the folder readable.
     const QString absolute = QFileInfo(clipPath).absoluteFilePath();
-    const QByteArray hash =
-        QCryptographicHash::hash(absolute.toUtf8(), QCryptographicHash::Sha1).toHex().left(16);
-    return QDir(m_root).filePath(QFileInfo(clipPath).fileName() + "-" + QString::fromLatin1(hash) +
-                                 ".keypose.json");
+    const QByteArray hash
+        = QCryptographicHash::hash(absolute.toUtf8(), QCryptographicHash::Sha1).toHex().left(16);
+    return QDir(m_root).filePath(
+        QFileInfo(clipPath).fileName() + "-" + QString::fromLatin1(hash) + ".keypose.json");
 }
 
 bool SidecarBackend::isFallback(const QString& clipPath) const
@@ -66,12 +67,12 @@ KeyposeEdits SidecarBackend::load(const QString& clipPath) const
 {
     QString path = location(clipPath);
     if (!QFileInfo::exists(path) && isFallback(clipPath))
-        path = besidePath(clipPath);  // shipped with a read-only clip
-    return QFileInfo::exists(path) ? loadEdits(path.toStdString()) : KeyposeEdits{};
+        path = besidePath(clipPath); // shipped with a read-only clip
+    return QFileInfo::exists(path) ? loadEdits(path.toStdString()) : KeyposeEdits {};
 }
 
-void SidecarBackend::save(const QString& clipPath, const std::string& clipName,
-                          const KeyposeEdits& edits)
+void SidecarBackend::save(
+    const QString& clipPath, const std::string& clipName, const KeyposeEdits& edits)
 {
     const QString path = location(clipPath);
     if (isFallback(clipPath) && !QDir().mkpath(m_root))
@@ -80,7 +81,9 @@ void SidecarBackend::save(const QString& clipPath, const std::string& clipName,
 }
 
 EditsStore::EditsStore(KeyposeDocument* document, QObject* parent)
-    : QObject(parent), m_document(document), m_backend(std::make_unique<SidecarBackend>())
+    : QObject(parent)
+    , m_document(document)
+    , m_backend(std::make_unique<SidecarBackend>())
 {
     // Saving is queued after the stack's index changed: push() has returned, the clean index is
     // the current one, and nothing here runs inside a command.
@@ -117,8 +120,8 @@ void EditsStore::schedule()
     m_pending.start();
 }
 
-KeyposeEdits EditsStore::open(const QString& clipPath, const std::string& clipName,
-                              QString* problem)
+KeyposeEdits EditsStore::open(
+    const QString& clipPath, const std::string& clipName, QString* problem)
 {
     m_pending.stop();
     m_clipPath = clipPath;
@@ -146,7 +149,10 @@ bool EditsStore::isFallback() const
     return !m_clipPath.isEmpty() && m_backend->isFallback(m_clipPath);
 }
 
-bool EditsStore::hasUnsavedEdits() const { return m_document->edits() != m_stored; }
+bool EditsStore::hasUnsavedEdits() const
+{
+    return m_document->edits() != m_stored;
+}
 
 bool EditsStore::flush()
 {
@@ -180,9 +186,9 @@ bool EditsStore::save()
 
 void EditsStore::saveCopy(const QString& path)
 {
-    writeAtomically(path, QByteArray::fromStdString(
-                              editsToJsonText(m_clipName.empty() ? "demo" : m_clipName,
-                                              m_document->edits())));
+    writeAtomically(path,
+        QByteArray::fromStdString(
+            editsToJsonText(m_clipName.empty() ? "demo" : m_clipName, m_document->edits())));
     if (m_clipPath.isEmpty() || path == location()) {
         m_stored = m_document->edits();
         m_error.clear();
@@ -191,4 +197,4 @@ void EditsStore::saveCopy(const QString& path)
     }
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -29,8 +29,9 @@ public:
     // The stored edits; empty when there are none yet.
     virtual KeyposeEdits load(const QString& clipPath) const = 0;
     // Stores `edits` atomically (all or nothing).
-    virtual void save(const QString& clipPath, const std::string& clipName,
-                      const KeyposeEdits& edits) = 0;
+    virtual void save(
+        const QString& clipPath, const std::string& clipName, const KeyposeEdits& edits)
+        = 0;
 };
 
 // `<clip>.keypose.json` beside the clip; when the clip's folder is not writable, a file in the
@@ -45,8 +46,8 @@ public:
     QString location(const QString& clipPath) const override;
     bool isFallback(const QString& clipPath) const override;
     KeyposeEdits load(const QString& clipPath) const override;
-    void save(const QString& clipPath, const std::string& clipName,
-              const KeyposeEdits& edits) override;
+    void save(
+        const QString& clipPath, const std::string& clipName, const KeyposeEdits& edits) override;
 
     QString besidePath(const QString& clipPath) const;
     QString perUserPath(const QString& clipPath) const;
@@ -73,7 +74,7 @@ public:
     KeyposeEdits open(const QString& clipPath, const std::string& clipName, QString* problem);
 
     QString clipPath() const { return m_clipPath; }
-    QString location() const;   // empty for the demo clip
+    QString location() const; // empty for the demo clip
     bool isFallback() const;
     bool hasUnsavedEdits() const;
     QString lastError() const { return m_error; }
@@ -89,7 +90,7 @@ public:
 signals:
     void saved(const QString& location);
     void saveFailed(const QString& error);
-    void stateChanged();  // hasUnsavedEdits() or lastError() may have changed
+    void stateChanged(); // hasUnsavedEdits() or lastError() may have changed
 
 private:
     void schedule();
@@ -98,9 +99,9 @@ private:
     std::unique_ptr<EditsBackend> m_backend;
     QString m_clipPath;
     std::string m_clipName;
-    KeyposeEdits m_stored;  // what the backend holds for the open clip
+    KeyposeEdits m_stored; // what the backend holds for the open clip
     QString m_error;
-    QTimer m_pending;       // the queued autosave
+    QTimer m_pending; // the queued autosave
 };
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

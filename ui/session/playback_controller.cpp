@@ -9,10 +9,11 @@
 namespace keypose::ui {
 
 PlaybackController::PlaybackController(KeyposeDocument* document, QObject* parent)
-    : QObject(parent), m_document(document)
+    : QObject(parent)
+    , m_document(document)
 {
     m_timer.setTimerType(Qt::PreciseTimer);
-    m_timer.setInterval(8);  // redraw rate only; the position comes from the wall clock
+    m_timer.setInterval(8); // redraw rate only; the position comes from the wall clock
     connect(&m_timer, &QTimer::timeout, this, &PlaybackController::tick);
 }
 
@@ -77,7 +78,7 @@ void PlaybackController::setPlaying(bool on)
 void PlaybackController::setRate(double factor)
 {
     factor = std::clamp(factor, 0.1, 4.0);
-    if (m_timer.isActive())  // rebase so the position does not jump when the rate changes
+    if (m_timer.isActive()) // rebase so the position does not jump when the rate changes
         m_origin += m_clock.restart() / 1000.0 * fps() * m_rate;
     m_rate = factor;
     emit rateChanged(factor);
@@ -103,7 +104,10 @@ void PlaybackController::step(int frames)
     seekFrame(m_frame + frames);
 }
 
-void PlaybackController::goEnd() { seekFrame(lastFrame()); }
+void PlaybackController::goEnd()
+{
+    seekFrame(lastFrame());
+}
 
 void PlaybackController::jumpKeypose(int direction)
 {
@@ -137,9 +141,9 @@ void PlaybackController::tick()
             return;
         }
     }
-    m_ticking = true;  // the clock is the source of truth: seekFrame must not rebase it
+    m_ticking = true; // the clock is the source of truth: seekFrame must not rebase it
     seekFrame(int(std::floor(position)));
     m_ticking = false;
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

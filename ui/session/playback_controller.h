@@ -14,7 +14,7 @@ class KeyposeDocument;
 class PlaybackController : public QObject {
     Q_OBJECT
 public:
-    static constexpr double kRates[] = {0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 4.0};
+    static constexpr double kRates[] = { 0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 4.0 };
 
     explicit PlaybackController(KeyposeDocument* document, QObject* parent = nullptr);
 
@@ -30,11 +30,11 @@ public slots:
     void seekTime(double seconds);
     void setPlaying(bool on);
     void togglePlaying() { setPlaying(!isPlaying()); }
-    void setRate(double factor);  // clamped to 0.1–4
+    void setRate(double factor); // clamped to 0.1–4
     void faster();
     void slower();
     void setLoop(bool on) { m_loop = on; }
-    void step(int frames);        // stops, then moves
+    void step(int frames); // stops, then moves
     void jumpKeypose(int direction);
     void goStart() { seekFrame(0); }
     void goEnd();
@@ -52,11 +52,11 @@ private:
     KeyposeDocument* m_document;
     QTimer m_timer;
     QElapsedTimer m_clock;
-    double m_origin = 0.0;  // fractional frame at m_clock's start
+    double m_origin = 0.0; // fractional frame at m_clock's start
     double m_rate = 1.0;
     bool m_loop = true;
     bool m_ticking = false;
     int m_frame = 0;
 };
 
-}  // namespace keypose::ui
+} // namespace keypose::ui
