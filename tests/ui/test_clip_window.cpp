@@ -340,6 +340,21 @@ void TestClipWindow::failedSaveOpensNoDialogInsidePush()
     QVERIFY(w.hasUnsavedEdits());
     QVERIFY(w.isWindowModified());
     QVERIFY2(w.lastMessage().contains(QStringLiteral("not")), qPrintable(w.lastMessage()));
+    // The notice does not block, and its Retry stores the edit once the folder is free.
+    QMessageBox* notice = w.saveNotice();
+    QVERIFY(notice && notice->isVisible() && !notice->isModal());
+    QVERIFY(QDir(QString::fromStdString(sidecarPath(a.toStdString()))).removeRecursively());
+    QSignalSpy saved(&w, &MainWindow::editsSaved);
+    QAbstractButton* retry = nullptr;
+    for (QAbstractButton* b : notice->buttons())
+        if (b->text().remove('&') == QStringLiteral("Retry"))
+            retry = b;
+    QVERIFY(retry);
+    retry->click();
+    QVERIFY(saved.wait(5000));
+    QVERIFY(!w.isWindowModified());
+    QCOMPARE(loadEdits(sidecarPath(a.toStdString())).overrides,
+        (std::map<int, bool> { { frame, false } }));
 }
 
 // The ranking model's reset cleared the view's selection without a selection signal, so the
