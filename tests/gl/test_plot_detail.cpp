@@ -210,6 +210,34 @@ void PlotDetailTests::scaleSpaceDrawsTheChainsInView()
         }
     QVERIFY2(coloured > 50, qPrintable(QString::number(coloured)));
     Q_UNUSED(lines);
+
+    // Edits update the kept keypose mask chain by chain: after two edits (one keypose removed,
+    // one candidate added) the picture is the one a new pane draws with those edits from scratch.
+    KeyposeEdits edits;
+    const int removed = doc.keyposes().front();
+    int added = -1;
+    for (const Candidate& c : a.candidates)
+        if (!doc.isKeypose(c.frame) && !c.chain.empty())
+            added = c.frame;
+    QVERIFY(added >= 0);
+    edits.overrides[removed] = false;
+    doc.setEdits(edits);
+    plot.replot(QCustomPlot::rpImmediateRefresh);
+    edits.overrides[added] = true;
+    doc.setEdits(edits);
+    plot.replot(QCustomPlot::rpImmediateRefresh);
+    QVERIFY(plot.lastDrawDecimated());
+    const QImage edited = plot.toPixmap(120, 220).toImage();
+    KeyposeDocument fresh;
+    ScaleSpacePlot again(&fresh);
+    again.resize(120, 220);
+    again.show();
+    fresh.reset(m_analysis, edits);
+    again.xAxis->setRange(0, duration);
+    again.replot(QCustomPlot::rpImmediateRefresh);
+    const QImage expected = again.toPixmap(120, 220).toImage();
+    QCOMPARE(edited, expected);
+    QVERIFY(edited != picture); // the edits show
 }
 
 int main(int argc, char** argv)

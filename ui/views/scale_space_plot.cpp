@@ -112,25 +112,6 @@ protected:
         if (w <= 0 || h <= 0)
             return;
         const QCPRange r = keyAxis()->range();
-        std::vector<float> best(size_t(w) * size_t(h), -1.f);
-        const auto plot = [&](int x, int y, float u) {
-            x -= area.left();
-            y -= area.top();
-            if (x < 0 || y < 0 || x >= w || y >= h)
-                return;
-            float& b = best[size_t(y) * size_t(w) + size_t(x)];
-            b = std::max(b, u);
-        };
-        const int half = highlights ? 1 : 0;
-        const auto segment = [&](QPointF a, QPointF b, float u) {
-            const int steps = int(std::ceil(std::max(std::abs(b.x() - a.x()),
-                                                     std::abs(b.y() - a.y()))));
-            const QPointF step = steps > 0 ? (b - a) / steps : QPointF();
-            QPointF p = a;
-            for (int k = 0; k <= steps; ++k, p += step)
-                for (int dx = -half; dx <= half; ++dx)
-                    plot(int(std::floor(p.x())) + dx, int(std::floor(p.y())), u);
-        };
         // Pixels without QCPAxis per point: x is linear in time, y depends on the scale only
         // (one of the analysis' few dozen), so it is looked up once per scale.
         const double xa = keyAxis()->coordToPixel(0.0);
@@ -142,9 +123,26 @@ protected:
                 it = yOf.insert(p.y(), valueAxis()->coordToPixel(p.y()));
             return QPointF(xa + xk * p.x(), *it);
         };
-        for (const Chain& c : chains) {
-            if (!visible(c, r) || (highlights && (!c.keypose || c.candidate == selected)))
-                continue;
+        // Walks a chain's segments pixel by pixel (`half` pixels either side across), calling
+        // visit(index into the pane's pixels, u of the segment).
+        const int half = highlights ? 1 : 0;
+        const auto trace = [&](const Chain& c, auto&& visit) {
+            const auto segment = [&](QPointF a, QPointF b, float u) {
+                const int steps = int(std::ceil(std::max(std::abs(b.x() - a.x()),
+                                                         std::abs(b.y() - a.y()))));
+                const QPointF step = steps > 0 ? (b - a) / steps : QPointF();
+                QPointF p = a;
+                for (int k = 0; k <= steps; ++k, p += step) {
+                    const int y = int(std::floor(p.y())) - area.top();
+                    if (y < 0 || y >= h)
+                        continue;
+                    for (int dx = -half; dx <= half; ++dx) {
+                        const int x = int(std::floor(p.x())) + dx - area.left();
+                        if (x >= 0 && x < w)
+                            visit(size_t(y) * size_t(w) + size_t(x), u);
+                    }
+                }
+            };
             QPointF prev = pixel(c.points[0]);
             if (c.points.size() == 1)
                 segment(prev, prev, float(c.u[0]));
@@ -153,17 +151,40 @@ protected:
                 segment(prev, next, float(0.5 * (c.u[i - 1] + c.u[i])));
                 prev = next;
             }
-        }
+        };
         QImage image(w, h, QImage::Format_ARGB32_Premultiplied);
         image.fill(Qt::transparent);
-        const QRgb mark = keyposeColour().rgb();
-        for (int y = 0; y < h; ++y) {
-            QRgb* line = reinterpret_cast<QRgb*>(image.scanLine(y));
-            for (int x = 0; x < w; ++x) {
-                const float u = best[size_t(y) * size_t(w) + size_t(x)];
-                if (u >= 0.f)
-                    line[x] = highlights ? mark : gradient.color(u, uRange);
+        QRgb* pixels = reinterpret_cast<QRgb*>(image.bits()); // w * 4 bytes a line: no padding
+        if (!highlights) {
+            std::vector<float> best(size_t(w) * size_t(h), -1.f);
+            for (const Chain& c : chains)
+                if (visible(c, r))
+                    trace(c, [&](size_t i, float u) { best[i] = std::max(best[i], u); });
+            for (size_t i = 0; i < best.size(); ++i)
+                if (best[i] >= 0.f)
+                    pixels[i] = gradient.color(best[i], uRange);
+        } else {
+            // The keypose mask is kept between draws as a per-pixel count of the chains over
+            // it: an edit adds or removes one chain instead of tracing all of them again.
+            MaskKey key { area, r, valueAxis()->range() };
+            if (!(key == maskKey) || maskDrawn.size() != size_t(chains.size())) {
+                maskKey = key;
+                maskCount.assign(size_t(w) * size_t(h), 0);
+                maskDrawn.assign(size_t(chains.size()), false);
             }
+            for (int n = 0; n < chains.size(); ++n) {
+                const Chain& c = chains[n];
+                const bool want = c.keypose && c.candidate != selected && visible(c, r);
+                if (want == bool(maskDrawn[size_t(n)]))
+                    continue;
+                const int delta = want ? 1 : -1;
+                trace(c, [&](size_t i, float) { maskCount[i] += delta; });
+                maskDrawn[size_t(n)] = want;
+            }
+            const QRgb mark = keyposeColour().rgb();
+            for (size_t i = 0; i < maskCount.size(); ++i)
+                if (maskCount[i] > 0)
+                    pixels[i] = mark;
         }
         painter->setRenderHint(QPainter::Antialiasing, false);
         painter->drawImage(area.topLeft(), image);
@@ -174,6 +195,24 @@ protected:
                     drawChain(painter, c);
     }
 
+public:
+    // What the keypose mask was traced for; another pane rectangle or range starts it again.
+    struct MaskKey {
+        QRect area;
+        QCPRange key, value;
+        bool operator==(const MaskKey& o) const
+        {
+            return area == o.area && key == o.key && value == o.value;
+        }
+    };
+    void invalidateMask() { maskDrawn.clear(); }
+
+private:
+    MaskKey maskKey;
+    std::vector<int> maskCount;
+    std::vector<char> maskDrawn; // per chain: traced into maskCount
+
+protected:
     void drawBase(QCPPainter* painter)
     {
         const QColor text = parentPlot()->palette().color(QPalette::Text);
@@ -359,6 +398,7 @@ void ScaleSpacePlot::rebuild()
     m_chains->uRange = QCPRange(0.0, uMax > 0 ? uMax : 1.0);
     m_colorScale->setDataRange(m_chains->uRange);
     m_highlights->chains = m_chains->chains;
+    m_highlights->invalidateMask();
     m_highlights->uRange = m_chains->uRange;
     updateHighlights();
     queueReplot(this);  // the base layer changed too

@@ -48,8 +48,13 @@ SpeedPlot::SpeedPlot(KeyposeDocument* document, QWidget* parent)
     m_selected->setScatterStyle(
         QCPScatterStyle(QCPScatterStyle::ssCircle, QPen(selectedColour(), 2.5), Qt::NoBrush, 20));
     m_selected->removeFromLegend();
-    for (QCPGraph* g : {m_candidates, m_keyposes, m_selected})
+    for (QCPGraph* g : {m_keyposes, m_selected})
         g->setLayer(QStringLiteral("markers"));
+    // Candidates on a buffered layer of their own, under the keyposes: every candidate is drawn
+    // (a keypose's diamond covers its circle), so an edit does not touch this layer.
+    addLayer(QStringLiteral("candidates"), layer(QStringLiteral("markers")), QCustomPlot::limBelow);
+    layer(QStringLiteral("candidates"))->setMode(QCPLayer::lmBuffered);
+    m_candidates->setLayer(QStringLiteral("candidates"));
 
     legend->setVisible(true);
     legend->setFont(QFont(font().family(), std::max(7, font().pointSize() - 1)));
@@ -137,7 +142,7 @@ void SpeedPlot::setFilteredScales(const std::vector<double>& hz)
     refreshDetail();
     const double pad = 0.08 * std::max(y.size(), 1e-6);
     yAxis->setRange(std::min(0.0, y.lower - pad), y.upper + pad);
-    updateMarkers();
+    updateMarkersFor(false); // with the new y range
     queueReplot(this);  // the curves changed: every layer
 }
 
@@ -156,49 +161,56 @@ void SpeedPlot::updateMarkersFor(bool replotLayer)
 {
     const Analysis* a = m_document->analysis();
     QVector<double> ct, cv, kt, kv, st, sv;
-    if (a) {
-        // Only the markers in the visible range, one per 4×4-pixel cell (a marker is 8 to 13 px
-        // wide, so the ones left out lie under the one drawn): an hour's 27,000 candidates
-        // would otherwise be drawn one by one on every edit.
-        const QCPRange xr = xAxis->range(), yr = yAxis->range();
-        const double columns = std::max(1, width() - kLeftMargin - kRightMargin) / 4.0;
-        const double rows = std::max(1, axisRect()->height() > 0 ? axisRect()->height()
-                                                                 : height()) / 4.0;
-        QSet<qint64> ticked, keyTicked;
-        const auto keep = [&](double t, double v, QSet<qint64>& cells) {
+    // Only the markers in the visible range, one per 4×4-pixel cell (a marker is 8 to 13 px
+    // wide, so the ones left out lie under the one drawn): an hour's 27,000 candidates would
+    // otherwise be drawn one by one.
+    const QCPRange xr = xAxis->range(), yr = yAxis->range();
+    const double columns = std::max(1, width() - kLeftMargin - kRightMargin) / 4.0;
+    const double rows
+        = std::max(1, axisRect()->height() > 0 ? axisRect()->height() : height()) / 4.0;
+    const auto keeper = [&](QSet<qint64>& cells) {
+        return [&, cells = &cells](double t, double v) {
             if (t < xr.lower || t > xr.upper)
                 return false;
             const qint64 cx = qint64(std::floor((t - xr.lower) / xr.size() * columns));
-            const qint64 cy = qint64(std::floor((v - yr.lower) / std::max(yr.size(), 1e-12) * rows));
+            const qint64 cy
+                = qint64(std::floor((v - yr.lower) / std::max(yr.size(), 1e-12) * rows));
             const qint64 cell = cx * 100003 + cy;
-            if (cells.contains(cell))
+            if (cells->contains(cell))
                 return false;
-            cells.insert(cell);
+            cells->insert(cell);
             return true;
         };
+    };
+    QSet<qint64> candidateCells, keyCells;
+    if (a && !replotLayer) { // the candidates depend on the range and size only, not on edits
+        const auto keep = keeper(candidateCells);
         for (const Candidate& c : a->candidates) {
-            if (m_document->isKeypose(c.frame))
-                continue;
             const double t = a->timeOf(c.frame), v = speedAt(c.frame);
-            if (!keep(t, v, ticked))
-                continue;
-            ct.push_back(t);
-            cv.push_back(v);
+            if (keep(t, v)) {
+                ct.push_back(t);
+                cv.push_back(v);
+            }
         }
+        m_candidates->setData(ct, cv, false);
+    }
+    if (a) {
+        const auto keep = keeper(keyCells);
         for (int frame : m_document->keyposes()) {
             const double t = a->timeOf(frame), v = speedAt(frame);
-            if (!keep(t, v, keyTicked))
-                continue;
-            kt.push_back(t);
-            kv.push_back(v);
+            if (keep(t, v)) {
+                kt.push_back(t);
+                kv.push_back(v);
+            }
         }
         if (m_selectedCandidate >= 0 && m_selectedCandidate < int(a->candidates.size())) {
             const int frame = a->candidates[m_selectedCandidate].frame;
             st.push_back(a->timeOf(frame));
             sv.push_back(speedAt(frame));
         }
+    } else {
+        m_candidates->setData(ct, cv, true);
     }
-    m_candidates->setData(ct, cv, false);
     m_keyposes->setData(kt, kv, true);
     m_selected->setData(st, sv, true);
     if (replotLayer)
