@@ -103,6 +103,7 @@ std::vector<FileStat> scan(const std::string& root)
 {
     std::vector<FileStat> out;
     std::error_code ec;
+    const std::string rootPrefix = fs::path(root).generic_string() + "/";
     fs::recursive_directory_iterator it(root, fs::directory_options::skip_permission_denied, ec);
     if (ec)
         throw LibraryError(root + ": error: cannot list the folder: " + ec.message());
@@ -122,7 +123,8 @@ std::vector<FileStat> scan(const std::string& root)
         if (ext != ".bvh" && ext != ".amc")
             continue;
         FileStat f;
-        f.relPath = fs::relative(p, root, ec).generic_string();
+        // The walk yields root/…: strip the prefix (fs::relative resolves symlinks per file).
+        f.relPath = p.generic_string().substr(rootPrefix.size());
         f.format = ext == ".bvh" ? "bvh" : "asf-amc";
         if (statFile(p.string(), f.size, f.mtimeNs))
             out.push_back(std::move(f));

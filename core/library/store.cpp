@@ -312,14 +312,20 @@ void Store::openCache(const std::string& path)
             return false;
         sqlite3* c = nullptr;
         bool ok = sqlite3_open_v2(path.c_str(), &c, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK;
+        // Not quick_check: it reads every page (60 MB for 2,500 clips, most of a re-index).
+        // A foreign file fails on the first read; a truncated one has fewer bytes than its
+        // header's page count says (with no WAL that could hold the rest).
         if (ok) {
             sqlite3_busy_timeout(c, 30000);
-            ok = quickCheck(c, "main") == "ok";
-        }
-        if (ok) {
             try {
                 Stmt v(c, "PRAGMA user_version");
                 ok = v.step() && v.i32(0) == kCacheVersion;
+                Stmt pages(c, "PRAGMA page_count");
+                Stmt pageSize(c, "PRAGMA page_size");
+                std::error_code ec;
+                if (ok && pages.step() && pageSize.step() && !fs::exists(path + "-wal", ec))
+                    ok = pages.i64(0) * pageSize.i64(0) <=
+                         static_cast<std::int64_t>(fs::file_size(path, ec));
             } catch (const LibraryError&) {
                 ok = false;
             }
