@@ -20,7 +20,7 @@ if(KEYPOSE_GUI)
   # Qt's imported targets are directory-scoped (ui/ is configured after app/): find them here.
   find_package(Qt6 6.4 REQUIRED COMPONENTS Gui Widgets OpenGL OpenGLWidgets)
   add_library(keypose_thumbnails_cmd STATIC thumbnails_command.cpp)
-  target_link_libraries(keypose_thumbnails_cmd PUBLIC keypose_render keypose_core)
+  target_link_libraries(keypose_thumbnails_cmd PUBLIC keypose_render keypose_core keypose_library)
 endif()
 
 # ---- keypose-cli (owner: lead) — keep this block last: it links the thumbnail command if built ----

@@ -148,6 +148,7 @@ int runIndex(const LibraryOptions& o)
         std::signal(SIGTERM, onInterrupt);
         library::IndexOptions options;
         options.jobs = o.jobs;
+        options.lowPriority = o.nice;
         options.cancel = &g_cancel;
         const bool bar = o.progress && isatty(2);
         std::mutex barMutex;

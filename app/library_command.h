@@ -12,6 +12,7 @@ struct LibraryOptions {
     std::string db;                   // --db: where library.db / cache.db live
     int jobs = 0;                     // index: 0 = one per core
     bool progress = true;             // index: bar on a terminal
+    bool nice = true;                 // index: workers at nice +10
     std::vector<std::string> params;  // index: NAME=VALUE stored as the library's parameters
     std::string json;                 // list/similar: "" none, "-" stdout
     // edit

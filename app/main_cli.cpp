@@ -51,6 +51,7 @@ int main(int argc, char** argv)
         ->check(CLI::Range(1, 256));
     ix->add_option("--param", lib.params, "Library parameter NAME=VALUE, stored for later runs");
     ix->add_flag("!--no-progress", lib.progress, "No progress bar");
+    ix->add_flag("!--no-nice", lib.nice, "Workers at normal priority (default: nice +10)");
     CLI::App* ls = app.add_subcommand("list", "Every clip of a library with its keyposes and problems");
     addDb(ls);
     ls->add_option("--json", lib.json, "Write the list as JSON to FILE ('-' = stdout)");
@@ -80,7 +81,12 @@ int main(int argc, char** argv)
     std::string thumbClip, outDir, size = "320x320";
     bool sheet = false;
     CLI::App* th = app.add_subcommand("thumbnails", "Render the keyposes of a clip as PNG images");
-    th->add_option("clip", thumbClip, "BVH or AMC clip")->required()->check(CLI::ExistingFile);
+    std::string thumbLibrary, thumbDb;
+    th->add_option("clip", thumbClip, "BVH or AMC clip")->check(CLI::ExistingFile);
+    th->add_option("--library", thumbLibrary,
+                   "An indexed library: a folder per clip in OUT, keyposes after edits")
+        ->check(CLI::ExistingDirectory);
+    th->add_option("--db", thumbDb, "With --library: folder of its library.db and cache.db");
     th->add_option("--out", outDir, "Output folder")->required();
     th->add_option("--size", size, "Image size WxH")->capture_default_str();
     th->add_flag("--sheet", sheet, "Also write DIR/sheet.png, a contact sheet of all keyposes");
@@ -131,6 +137,12 @@ int main(int argc, char** argv)
                          size.c_str());
             return 2;
         }
+        if (thumbClip.empty() == thumbLibrary.empty()) {
+            std::fprintf(stderr, "keypose-cli: error: thumbnails needs a CLIP or --library DIR\n");
+            return 2;
+        }
+        if (!thumbLibrary.empty())
+            return keypose::runLibraryThumbnailsCommand(thumbLibrary, thumbDb, outDir, w, h, sheet);
         return runThumbnailsCommand(thumbClip, outDir, w, h, sheet, analyze.load, analyze.params);
     }
 #endif

@@ -2,27 +2,36 @@
 
 #include "core/keypose/edits.h"
 #include "core/keypose/extractor.h"
+#include "core/library/library.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "ui/render/gl_format.h"
 
 #include <QGuiApplication>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 namespace keypose {
+namespace {
+
+// A GUI application object is needed for GL; made for the CLI if nobody has.
+std::unique_ptr<QGuiApplication> ensureGuiApplication()
+{
+    if (QCoreApplication::instance())
+        return {};
+    ui::setDefaultSurfaceFormat();
+    static int argc = 1;
+    static char name[] = "keypose-cli";
+    static char* argv[] = { name, nullptr };
+    return std::make_unique<QGuiApplication>(argc, argv);
+}
+
+} // namespace
 
 int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir, int width,
     int height, bool sheet, const LoadOptions& loadOptions, const Params& params)
 {
-    // A GUI application object is needed for GL; make one for the CLI if nobody has.
-    std::unique_ptr<QGuiApplication> app;
-    if (!QCoreApplication::instance()) {
-        ui::setDefaultSurfaceFormat();
-        static int argc = 1;
-        static char name[] = "keypose-cli";
-        static char* argv[] = { name, nullptr };
-        app = std::make_unique<QGuiApplication>(argc, argv);
-    }
+    const std::unique_ptr<QGuiApplication> app = ensureGuiApplication();
     if (width <= 0 || height <= 0 || width > 8192 || height > 8192) {
         std::cerr << clipPath << ": error: thumbnail size " << width << "x" << height
                   << " is out of range (1..8192)\n";
@@ -46,6 +55,47 @@ int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir,
         std::cerr << clipPath << ": error: " << e.what() << '\n';
     }
     return 1;
+}
+
+int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string& dbDir,
+    const std::string& outDir, int width, int height, bool sheet)
+{
+    const std::unique_ptr<QGuiApplication> app = ensureGuiApplication();
+    std::unique_ptr<library::Library> lib;
+    try {
+        lib = library::Library::open(libraryDir, dbDir);
+    } catch (const std::exception& e) {
+        std::cerr << "keypose-cli: " << e.what() << '\n';
+        return 2;
+    }
+    ui::ThumbnailOptions options;
+    options.size = QSize(width, height);
+    int failures = 0;
+    for (const library::ClipRow& row : lib->clips()) {
+        if (row.missing || !row.analysed) {
+            std::cerr << row.relPath << ": skipped: "
+                      << (row.missing ? "missing" : row.problem.empty() ? "not analysed yet (run keypose-cli index)" : row.problem)
+                      << '\n';
+            continue;
+        }
+        try {
+            const Params params = lib->clipParams(row.id);
+            LoadOptions load;
+            if (params.fps > 0)
+                load.fps = params.fps;
+            const Clip clip = loadClip(lib->absolutePath(row), load);
+            const std::filesystem::path dir
+                = std::filesystem::path(outDir) / std::filesystem::path(row.relPath).replace_extension();
+            const QStringList written = ui::exportThumbnails(
+                clip, row.keyposes, QString::fromStdString(dir.string()), options, sheet);
+            for (const QString& f : written)
+                std::cout << f.toStdString() << '\n';
+        } catch (const std::exception& e) {
+            std::cerr << row.relPath << ": error: " << e.what() << '\n';
+            ++failures;
+        }
+    }
+    return failures ? 1 : 0;
 }
 
 } // namespace keypose

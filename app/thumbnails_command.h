@@ -15,4 +15,11 @@ namespace keypose {
 int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir, int width,
     int height, bool sheet, const LoadOptions& loadOptions, const Params& params);
 
+// `keypose-cli thumbnails --library DIR --out OUT`: every analysed clip of an indexed library
+// (its keyposes after the library's edits) into OUT/<clip's relative path without extension>/.
+// Clips that are missing, failed or not analysed yet are listed on stderr and skipped; returns
+// 0 when every analysed clip was rendered, 1 when one failed, 2 when the library is unusable.
+int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string& dbDir,
+    const std::string& outDir, int width, int height, bool sheet);
+
 } // namespace keypose

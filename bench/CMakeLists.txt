@@ -10,6 +10,10 @@ target_compile_definitions(keypose_bench_core PRIVATE KEYPOSE_DEFAULT_MOCAP_DIR=
 add_executable(keypose_bench_signal bench_signal.cpp)
 target_link_libraries(keypose_bench_signal PRIVATE keypose_core benchmark::benchmark)
 
+# Library: pose search, listing, opening, on KEYPOSE_BENCH_LIBRARY (owner: libcore).
+add_executable(keypose_bench_library bench_library.cpp)
+target_link_libraries(keypose_bench_library PRIVATE keypose_library benchmark::benchmark)
+
 # Playback benchmark of the 3-D view (an executable, run under Xvfb; owner: rendering).
 if(KEYPOSE_GUI)
   # Qt's imported targets are directory-scoped: find them here too.

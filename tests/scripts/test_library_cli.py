@@ -120,6 +120,24 @@ try:
     r = run("similar", lib, "bvh/07_01.bvh:x")
     check("bad CLIP:FRAME: exit 2", r.returncode == 2, r.stderr)
 
+    # Thumbnails of a library (GUI builds only): a folder per clip, one PNG per keypose after edits.
+    if "thumbnails" in run("--help").stdout:
+        small = os.path.join(tmp, "small")
+        os.makedirs(os.path.join(small, "walks"))
+        for rel in ("bvh/07_01.bvh", "bvh/05_20.bvh"):
+            shutil.copy(os.path.join(lib, rel), os.path.join(small, "walks"))
+        run("index", small)
+        run("edit", small, "07_01.bvh", "--add", "10")
+        kp = listed(small)["walks/07_01.bvh"]["keyposes"]
+        out = os.path.join(tmp, "thumbs")
+        xvfb = () if os.environ.get("DISPLAY") else ("xvfb-run", "-a", "-s", "-screen 0 1600x1000x24")
+        r = run("thumbnails", "--library", small, "--out", out, "--size", "64x64", "--sheet", prefix=xvfb)
+        check("thumbnails --library exits 0", r.returncode == 0, r.stderr)
+        check("a folder per clip", sorted(os.listdir(os.path.join(out, "walks"))) == ["05_20", "07_01"])
+        pngs = sorted(f for f in os.listdir(os.path.join(out, "walks", "07_01")) if f != "sheet.png")
+        check("one PNG per keypose after edits", [int(f.split("_")[-1][:-4]) for f in pngs] == kp, str(pngs))
+        check("contact sheet", os.path.exists(os.path.join(out, "walks", "07_01", "sheet.png")))
+
     # Delete one: missing, forget drops it.
     os.remove(os.path.join(lib, "bvh/02_01.bvh"))
     s = summary(run("index", lib).stdout)
