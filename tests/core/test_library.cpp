@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <regex>
 
@@ -145,6 +146,41 @@ TEST_F(LibraryTest, ReindexingUnchangedAnalysesNothing)
     const IndexSummary t = lib->index();
     EXPECT_EQ(t.analysed, 0);
     EXPECT_EQ(t.unchanged, 5);
+}
+
+TEST_F(LibraryTest, CancelledIndexingResumesWhereItStopped)
+{
+    copyClips(kSmall);
+    auto lib = Library::open(root.string());
+    std::atomic<bool> cancel{false};
+    IndexOptions options;
+    options.jobs = 1;
+    options.cancel = &cancel;
+    std::vector<std::string> first;
+    options.clipDone = [&](const ClipRow& r) {
+        first.push_back(r.relPath);
+        cancel = true;  // stop after the first clip
+    };
+    std::vector<IndexProgress> progress;
+    options.progress = [&](const IndexProgress& p) { progress.push_back(p); };
+    const IndexSummary s = lib->index(options);
+    EXPECT_TRUE(s.cancelled);
+    EXPECT_GE(s.analysed, 1);
+    EXPECT_LT(s.analysed, 5);
+    ASSERT_FALSE(progress.empty());
+    EXPECT_EQ(progress.front().total, 5);
+    EXPECT_FALSE(progress.front().current.empty());
+    // The next run analyses exactly the clips the first did not finish.
+    std::vector<std::string> second;
+    IndexOptions again;
+    again.clipDone = [&](const ClipRow& r) { second.push_back(r.relPath); };
+    const IndexSummary t = lib->index(again);
+    EXPECT_FALSE(t.cancelled);
+    EXPECT_EQ(s.analysed + t.analysed, 5);
+    for (const std::string& p : second)
+        EXPECT_EQ(std::count(first.begin(), first.end(), p), 0) << p;
+    for (const ClipRow& r : lib->clips())
+        EXPECT_TRUE(r.analysed) << r.relPath;
 }
 
 // The clip without its last `n` frames: "Frames:" lowered and the rows dropped.
