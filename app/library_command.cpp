@@ -3,14 +3,13 @@
 #include "core/library/library.h"
 #include "core/model/error.h"
 
-#include <nlohmann/json.hpp>
-
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <unistd.h>
 
@@ -22,9 +21,12 @@ namespace {
 using library::ClipRow;
 using library::Library;
 
-std::atomic<bool> g_cancel{false};
+std::atomic<bool> g_cancel { false };
 
-void onInterrupt(int) { g_cancel = true; }
+void onInterrupt(int)
+{
+    g_cancel = true;
+}
 
 // Finds a clip by relative path, by a path to the file, or by a file name that is unique.
 ClipRow resolveClip(const Library& lib, const std::string& text)
@@ -33,8 +35,8 @@ ClipRow resolveClip(const Library& lib, const std::string& text)
         return *row;
     std::error_code ec;
     if (fs::exists(text, ec)) {
-        const fs::path rel =
-            fs::relative(fs::weakly_canonical(fs::absolute(text), ec), lib.location().root, ec);
+        const fs::path rel
+            = fs::relative(fs::weakly_canonical(fs::absolute(text), ec), lib.location().root, ec);
         if (auto row = lib.clipByPath(rel.generic_string()))
             return *row;
     }
@@ -45,11 +47,11 @@ ClipRow resolveClip(const Library& lib, const std::string& text)
     if (named.size() == 1)
         return named.front();
     if (named.empty())
-        throw library::LibraryError(text + ": error: no such clip in the library (run 'keypose-cli "
-                                           "index' first?)");
-    throw library::LibraryError(text + ": error: several clips have that name (" +
-                                named[0].relPath + ", " + named[1].relPath +
-                                ", …): give the path relative to the library");
+        throw library::LibraryError(text
+            + ": error: no such clip in the library (run 'keypose-cli "
+              "index' first?)");
+    throw library::LibraryError(text + ": error: several clips have that name (" + named[0].relPath
+        + ", " + named[1].relPath + ", …): give the path relative to the library");
 }
 
 std::string timeText(double seconds)
@@ -81,28 +83,16 @@ nlohmann::json clipJson(const ClipRow& r, const KeyposeEdits& edits)
     nlohmann::json added = nlohmann::json::array(), removed = nlohmann::json::array();
     for (const auto& [frame, on] : edits.overrides)
         (on ? added : removed).push_back(frame);
-    return {{"id", r.id},
-            {"path", r.relPath},
-            {"format", r.format},
-            {"size", r.size},
-            {"mtime_ns", r.mtimeNs},
-            {"frames", r.frames},
-            {"fps", r.fps},
-            {"duration", r.duration},
-            {"joints", r.joints},
-            {"layout", r.layout},
-            {"analysed", r.analysed},
-            {"keyposes", r.keyposes},
-            {"automatic_keyposes", r.automaticKeyposes},
-            {"edited", r.edited},
-            {"edits", {{"added", added}, {"removed", removed}}},
-            {"missing", r.missing},
-            {"problem", r.problem},
-            {"note", r.note}};
+    return { { "id", r.id }, { "path", r.relPath }, { "format", r.format }, { "size", r.size },
+        { "mtime_ns", r.mtimeNs }, { "frames", r.frames }, { "fps", r.fps },
+        { "duration", r.duration }, { "joints", r.joints }, { "layout", r.layout },
+        { "analysed", r.analysed }, { "keyposes", r.keyposes },
+        { "automatic_keyposes", r.automaticKeyposes }, { "edited", r.edited },
+        { "edits", { { "added", added }, { "removed", removed } } }, { "missing", r.missing },
+        { "problem", r.problem }, { "note", r.note } };
 }
 
-template <class F>
-int guarded(F&& body)
+template <class F> int guarded(F&& body)
 {
     try {
         return body();
@@ -119,8 +109,8 @@ int guarded(F&& body)
 void applyEdit(KeyposeEdits& edits, const ClipRow& row, int frame, bool on)
 {
     if (frame < 0 || (row.analysed && row.frames > 0 && frame >= row.frames))
-        throw library::LibraryError(row.relPath + ": error: frame " + std::to_string(frame) +
-                                    " is outside the clip (0–" + std::to_string(row.frames - 1) + ")");
+        throw library::LibraryError(row.relPath + ": error: frame " + std::to_string(frame)
+            + " is outside the clip (0–" + std::to_string(row.frames - 1) + ")");
     if (!row.analysed) {
         edits.overrides[frame] = on;
         return;
@@ -128,7 +118,7 @@ void applyEdit(KeyposeEdits& edits, const ClipRow& row, int frame, bool on)
     setKeypose(edits, row.automatic, frame, on);
 }
 
-}  // namespace
+} // namespace
 
 int runIndex(const LibraryOptions& o)
 {
@@ -158,21 +148,21 @@ int runIndex(const LibraryOptions& o)
                 constexpr int kWidth = 30;
                 const int filled = p.total ? p.done * kWidth / p.total : kWidth;
                 std::fprintf(stderr, "\r[%.*s%*s] %d/%d %-28.28s %s left", filled,
-                             "##############################", kWidth - filled, "", p.done,
-                             p.total, p.current.c_str(), timeText(p.secondsLeft).c_str());
+                    "##############################", kWidth - filled, "", p.done, p.total,
+                    p.current.c_str(), timeText(p.secondsLeft).c_str());
                 std::fflush(stderr);
             };
         const auto t0 = std::chrono::steady_clock::now();
         const library::IndexSummary s = lib->index(options);
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double seconds
+            = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (bar)
             std::fprintf(stderr, "\r%*s\r", 90, "");
         const auto& loc = lib->location();
         std::printf("%s: %d new, %d changed, %d unchanged, %d moved, %d missing, %d failed; "
                     "%d analysed in %.2f s%s\n",
-                    loc.root.c_str(), s.added, s.changed, s.unchanged, s.moved, s.missing,
-                    s.failed, s.analysed, seconds, s.cancelled ? " (cancelled: run again to resume)" : "");
+            loc.root.c_str(), s.added, s.changed, s.unchanged, s.moved, s.missing, s.failed,
+            s.analysed, seconds, s.cancelled ? " (cancelled: run again to resume)" : "");
         if (loc.fallback)
             std::printf("the folder is not writable: the index is in %s\n", loc.dbDir.c_str());
         for (const auto& [path, error] : s.failures)
@@ -190,9 +180,9 @@ int runList(const LibraryOptions& o)
             nlohmann::json clips = nlohmann::json::array();
             for (const ClipRow& r : rows)
                 clips.push_back(clipJson(r, lib->edits(r.id)));
-            const nlohmann::json doc = {{"format", "keypose-library"}, {"version", 1},
-                                        {"root", lib->location().root},
-                                        {"db", lib->location().dbDir}, {"clips", clips}};
+            const nlohmann::json doc = { { "format", "keypose-library" }, { "version", 1 },
+                { "root", lib->location().root }, { "db", lib->location().dbDir },
+                { "clips", clips } };
             if (!writeOutput(o.json, doc.dump(2) + "\n")) {
                 std::fprintf(stderr, "%s: error: cannot write the JSON output\n", o.json.c_str());
                 return 1;
@@ -205,7 +195,7 @@ int runList(const LibraryOptions& o)
             if (r.edited)
                 state += " edited";
             std::printf("%s\t%s\t%d frames\t%.4g fps\t%.2f s\t%zu keyposes:", r.relPath.c_str(),
-                        r.format.c_str(), r.frames, r.fps, r.duration, r.keyposes.size());
+                r.format.c_str(), r.frames, r.fps, r.duration, r.keyposes.size());
             for (int f : r.keyposes)
                 std::printf(" %d", f);
             std::printf("%s\n", state.c_str());
@@ -239,8 +229,8 @@ int runEdit(const LibraryOptions& o)
                 else if ((op[0] == '+' || op[0] == '-') && op.size() > 1)
                     applyEdit(e, row, std::stoi(op.substr(1)), op[0] == '+');
                 else
-                    throw library::LibraryError(o.script + ":" + std::to_string(n) +
-                                                ": error: expected 'CLIP +FRAME|-FRAME|reset'");
+                    throw library::LibraryError(o.script + ":" + std::to_string(n)
+                        + ": error: expected 'CLIP +FRAME|-FRAME|reset'");
                 lib->setEdits(row.id, e);
                 std::printf("ok %d\n", n);
                 std::fflush(stdout);
@@ -248,7 +238,7 @@ int runEdit(const LibraryOptions& o)
             return 0;
         }
         const ClipRow row = resolveClip(*lib, o.clip);
-        KeyposeEdits e = o.reset ? KeyposeEdits{} : lib->edits(row.id);
+        KeyposeEdits e = o.reset ? KeyposeEdits {} : lib->edits(row.id);
         for (int f : o.add)
             applyEdit(e, row, f, true);
         for (int f : o.remove)
@@ -290,10 +280,11 @@ int runSimilar(const LibraryOptions& o)
         if (!o.json.empty()) {
             nlohmann::json out = nlohmann::json::array();
             for (const auto& m : matches)
-                out.push_back({{"clip", paths[m.clip]}, {"id", m.clip}, {"frame", m.frame},
-                               {"distance", m.distance}, {"mirrored", m.mirrored}});
-            const nlohmann::json doc = {{"query", {{"clip", row.relPath}, {"frame", frame}}},
-                                        {"mirror", o.mirror}, {"matches", out}};
+                out.push_back({ { "clip", paths[m.clip] }, { "id", m.clip }, { "frame", m.frame },
+                    { "distance", m.distance }, { "mirrored", m.mirrored } });
+            const nlohmann::json doc
+                = { { "query", { { "clip", row.relPath }, { "frame", frame } } },
+                      { "mirror", o.mirror }, { "matches", out } };
             if (!writeOutput(o.json, doc.dump(2) + "\n"))
                 return 1;
             if (o.json == "-")
@@ -302,7 +293,7 @@ int runSimilar(const LibraryOptions& o)
         int rank = 0;
         for (const auto& m : matches)
             std::printf("%3d  %.4f  %s:%d%s\n", ++rank, m.distance, paths[m.clip].c_str(), m.frame,
-                        m.mirrored ? "  (mirrored)" : "");
+                m.mirrored ? "  (mirrored)" : "");
         return 0;
     });
 }
@@ -324,8 +315,10 @@ int runForget(const LibraryOptions& o)
             if (lib->forget(r.id)) {
                 std::printf("forgot %s\n", r.relPath.c_str());
             } else {
-                std::fprintf(stderr, "%s: error: the file is still there; only missing clips "
-                                     "are forgotten\n", r.relPath.c_str());
+                std::fprintf(stderr,
+                    "%s: error: the file is still there; only missing clips "
+                    "are forgotten\n",
+                    r.relPath.c_str());
                 ++refused;
             }
         }
@@ -333,4 +326,4 @@ int runForget(const LibraryOptions& o)
     });
 }
 
-}  // namespace keypose::cli
+} // namespace keypose::cli

@@ -8,21 +8,21 @@
 namespace keypose::cli {
 
 struct LibraryOptions {
-    std::string dir;                  // the library folder
-    std::string db;                   // --db: where library.db / cache.db live
-    int jobs = 0;                     // index: 0 = one per core
-    bool progress = true;             // index: bar on a terminal
-    bool nice = true;                 // index: workers at nice +10
-    std::vector<std::string> params;  // index: NAME=VALUE stored as the library's parameters
-    std::string json;                 // list/similar: "" none, "-" stdout
+    std::string dir; // the library folder
+    std::string db; // --db: where library.db / cache.db live
+    int jobs = 0; // index: 0 = one per core
+    bool progress = true; // index: bar on a terminal
+    bool nice = true; // index: workers at nice +10
+    std::vector<std::string> params; // index: NAME=VALUE stored as the library's parameters
+    std::string json; // list/similar: "" none, "-" stdout
     // edit
     std::string clip;
     std::vector<int> add, remove;
     bool reset = false;
-    std::string exportPath;           // "-" = beside the clip
-    std::string script;               // lines "CLIP +F|-F|reset", one transaction each
+    std::string exportPath; // "-" = beside the clip
+    std::string script; // lines "CLIP +F|-F|reset", one transaction each
     // similar
-    std::string query;                // CLIP:FRAME
+    std::string query; // CLIP:FRAME
     int top = 20;
     bool mirror = false;
     // forget
@@ -36,4 +36,4 @@ int runEdit(const LibraryOptions& o);
 int runSimilar(const LibraryOptions& o);
 int runForget(const LibraryOptions& o);
 
-}  // namespace keypose::cli
+} // namespace keypose::cli

@@ -41,18 +41,22 @@ int main(int argc, char** argv)
     // ---- the library (docs/library.md) ----
     keypose::cli::LibraryOptions lib;
     auto addDb = [&](CLI::App* cmd) {
-        cmd->add_option("dir", lib.dir, "The library folder")->required()->check(CLI::ExistingDirectory);
+        cmd->add_option("dir", lib.dir, "The library folder")
+            ->required()
+            ->check(CLI::ExistingDirectory);
         cmd->add_option("--db", lib.db, "Folder of library.db and cache.db (default: DIR/.keypose, "
                                         "or a per-user folder when DIR is read-only)");
     };
-    CLI::App* ix = app.add_subcommand("index", "Index a folder of clips: analyse what is new or changed");
+    CLI::App* ix =
+        app.add_subcommand("index", "Index a folder of clips: analyse what is new or changed");
     addDb(ix);
     ix->add_option("--jobs,-j", lib.jobs, "Clips analysed in parallel (default: one per core)")
         ->check(CLI::Range(1, 256));
     ix->add_option("--param", lib.params, "Library parameter NAME=VALUE, stored for later runs");
     ix->add_flag("!--no-progress", lib.progress, "No progress bar");
     ix->add_flag("!--no-nice", lib.nice, "Workers at normal priority (default: nice +10)");
-    CLI::App* ls = app.add_subcommand("list", "Every clip of a library with its keyposes and problems");
+    CLI::App* ls =
+        app.add_subcommand("list", "Every clip of a library with its keyposes and problems");
     addDb(ls);
     ls->add_option("--json", lib.json, "Write the list as JSON to FILE ('-' = stdout)");
     CLI::App* ed = app.add_subcommand("edit", "Add or remove keyposes of a library clip");
@@ -62,17 +66,22 @@ int main(int argc, char** argv)
     ed->add_option("--remove", lib.remove, "Frames to make not keyposes")->expected(1, -1);
     ed->add_flag("--reset", lib.reset, "Drop every edit of the clip first");
     ed->add_option("--export", lib.exportPath,
-                   "Write the clip's edits to a sidecar FILE ('-' = <clip>.keypose.json beside it)");
+                   "Write the clip's edits to a sidecar FILE ('-' = <clip>.keypose.json beside "
+                   "it)");
     ed->add_option("--script", lib.script,
                    "Edits from FILE ('-' = stdin), lines 'CLIP +FRAME|-FRAME|reset', one "
                    "transaction each, 'ok N' printed when line N is stored");
-    CLI::App* si = app.add_subcommand("similar", "Rank every keypose of a library by pose distance");
+    CLI::App* si =
+        app.add_subcommand("similar", "Rank every keypose of a library by pose distance");
     addDb(si);
     si->add_option("query", lib.query, "CLIP:FRAME")->required();
-    si->add_option("--top", lib.top, "How many matches")->check(CLI::Range(1, 1000000))->capture_default_str();
+    si->add_option("--top", lib.top, "How many matches")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
     si->add_flag("--mirror", lib.mirror, "Also match the left-right mirrored pose");
     si->add_option("--json", lib.json, "Write the matches as JSON to FILE ('-' = stdout)");
-    CLI::App* fg = app.add_subcommand("forget", "Drop missing clips and their edits from a library");
+    CLI::App* fg =
+        app.add_subcommand("forget", "Drop missing clips and their edits from a library");
     addDb(fg);
     fg->add_option("clips", lib.clips, "Missing clips to drop");
     fg->add_flag("--all-missing", lib.allMissing, "Drop every missing clip");

@@ -73,9 +73,10 @@ int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string
     int failures = 0;
     for (const library::ClipRow& row : lib->clips()) {
         if (row.missing || !row.analysed) {
-            std::cerr << row.relPath << ": skipped: "
-                      << (row.missing ? "missing" : row.problem.empty() ? "not analysed yet (run keypose-cli index)" : row.problem)
-                      << '\n';
+            const std::string why = row.missing ? "missing"
+                : row.problem.empty()           ? "not analysed yet (run keypose-cli index)"
+                                                : row.problem;
+            std::cerr << row.relPath << ": skipped: " << why << '\n';
             continue;
         }
         try {
@@ -84,8 +85,8 @@ int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string
             if (params.fps > 0)
                 load.fps = params.fps;
             const Clip clip = loadClip(lib->absolutePath(row), load);
-            const std::filesystem::path dir
-                = std::filesystem::path(outDir) / std::filesystem::path(row.relPath).replace_extension();
+            namespace fs = std::filesystem;
+            const fs::path dir = fs::path(outDir) / fs::path(row.relPath).replace_extension();
             const QStringList written = ui::exportThumbnails(
                 clip, row.keyposes, QString::fromStdString(dir.string()), options, sheet);
             for (const QString& f : written)

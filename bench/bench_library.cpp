@@ -3,7 +3,6 @@
 #include "core/library/library.h"
 
 #include <benchmark/benchmark.h>
-
 #include <cstdio>
 #include <cstdlib>
 
@@ -24,12 +23,12 @@ const char* libraryDir()
 // The first clip with a keypose: the query.
 std::pair<std::int64_t, int> query(const Library& lib, int& keyposes)
 {
-    std::pair<std::int64_t, int> q{0, -1};
+    std::pair<std::int64_t, int> q { 0, -1 };
     keyposes = 0;
     for (const auto& row : lib.clips()) {
         keyposes += static_cast<int>(row.keyposes.size());
         if (q.second < 0 && !row.keyposes.empty())
-            q = {row.id, row.keyposes.front()};
+            q = { row.id, row.keyposes.front() };
     }
     return q;
 }
@@ -78,6 +77,6 @@ void BM_Open(benchmark::State& state)
 }
 BENCHMARK(BM_Open)->Unit(benchmark::kMillisecond);
 
-}  // namespace
+} // namespace
 
 BENCHMARK_MAIN();

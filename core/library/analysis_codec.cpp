@@ -9,8 +9,8 @@ using nlohmann::json;
 
 json toJ(const Params& p)
 {
-    return {p.fc, p.fmax, p.fmin, p.rf, p.k, p.leadIn, p.leadOut, p.heightNormalise, p.fps,
-            p.roleMap};
+    return { p.fc, p.fmax, p.fmin, p.rf, p.k, p.leadIn, p.leadOut, p.heightNormalise, p.fps,
+        p.roleMap };
 }
 
 Params paramsFrom(const json& j)
@@ -35,36 +35,46 @@ json binary(const void* data, size_t bytes)
     return json::binary(std::vector<std::uint8_t>(p, p + bytes));
 }
 
-}  // namespace
+} // namespace
 
 std::vector<std::uint8_t> encodeAnalysis(const Analysis& a)
 {
     json scales = json::array();
     for (const ScaleLevel& s : a.scales)
-        scales.push_back({s.hz, s.minima, s.u, s.candidate, s.edgeZone});
+        scales.push_back({ s.hz, s.minima, s.u, s.candidate, s.edgeZone });
     json candidates = json::array();
     for (const Candidate& c : a.candidates) {
         json chain = json::array();
         for (const ChainLink& l : c.chain)
-            chain.push_back({l.scale, l.hz, l.frame, l.u});
-        candidates.push_back({c.frame, c.intensity, c.rank, c.cluster, c.keypose, chain});
+            chain.push_back({ l.scale, l.hz, l.frame, l.u });
+        candidates.push_back({ c.frame, c.intensity, c.rank, c.cluster, c.keypose, chain });
     }
     const Clustering& cl = a.clustering;
     json warnings = json::array();
     for (const Warning& w : a.warnings)
-        warnings.push_back({w.code, w.message, w.line});
+        warnings.push_back({ w.code, w.message, w.line });
     const Timings& t = a.timings;
     const json doc = {
-        a.clip, a.fps, a.frames, a.firstFrame, a.lastFrame, a.leadIn, a.leadOut,
+        a.clip,
+        a.fps,
+        a.frames,
+        a.firstFrame,
+        a.lastFrame,
+        a.leadIn,
+        a.leadOut,
         a.frameConvention,
-        {a.roles.scheme, a.roles.joints, a.roles.pelvis, a.roles.notes},
-        a.roleJoints, a.bodyHeight, toJ(a.params),
+        { a.roles.scheme, a.roles.joints, a.roles.pelvis, a.roles.notes },
+        a.roleJoints,
+        a.bodyHeight,
+        toJ(a.params),
         binary(a.speed.data(), a.speed.size() * sizeof(double)),
-        scales, candidates,
-        {cl.fusionLevels, cl.threshold, cl.count, cl.stopStage, cl.deletedCluster, cl.sizes,
-         cl.means, cl.note},
-        a.keyposes, warnings,
-        {t.load, t.kinematics, t.filter, t.matching, t.clustering, t.total},
+        scales,
+        candidates,
+        { cl.fusionLevels, cl.threshold, cl.count, cl.stopStage, cl.deletedCluster, cl.sizes,
+            cl.means, cl.note },
+        a.keyposes,
+        warnings,
+        { t.load, t.kinematics, t.filter, t.matching, t.clustering, t.total },
     };
     return json::to_msgpack(doc);
 }
@@ -94,24 +104,24 @@ Analysis decodeAnalysis(const std::vector<std::uint8_t>& bytes)
     a.speed.resize(static_cast<Eigen::Index>(speed.size() / sizeof(double)));
     std::memcpy(a.speed.data(), speed.data(), a.speed.size() * sizeof(double));
     for (const json& s : j[13])
-        a.scales.push_back({s[0], s[1].get<std::vector<int>>(), s[2].get<std::vector<double>>(),
-                            s[3].get<std::vector<int>>(), s[4]});
+        a.scales.push_back({ s[0], s[1].get<std::vector<int>>(), s[2].get<std::vector<double>>(),
+            s[3].get<std::vector<int>>(), s[4] });
     for (const json& c : j[14]) {
-        Candidate cand{c[0], c[1], c[2], c[3], c[4], {}};
+        Candidate cand { c[0], c[1], c[2], c[3], c[4], {} };
         for (const json& l : c[5])
-            cand.chain.push_back({l[0], l[1], l[2], l[3]});
+            cand.chain.push_back({ l[0], l[1], l[2], l[3] });
         a.candidates.push_back(std::move(cand));
     }
     const json& cl = j[15];
-    a.clustering = {cl[0].get<std::vector<double>>(), cl[1].is_null() ? NAN : cl[1].get<double>(),
-                    cl[2], cl[3], cl[4], cl[5].get<std::vector<int>>(),
-                    cl[6].get<std::vector<double>>(), cl[7]};
+    a.clustering = { cl[0].get<std::vector<double>>(), cl[1].is_null() ? NAN : cl[1].get<double>(),
+        cl[2], cl[3], cl[4], cl[5].get<std::vector<int>>(), cl[6].get<std::vector<double>>(),
+        cl[7] };
     a.keyposes = j[16].get<std::vector<int>>();
     for (const json& w : j[17])
-        a.warnings.push_back({w[0], w[1], w[2]});
+        a.warnings.push_back({ w[0], w[1], w[2] });
     const json& t = j[18];
-    a.timings = {t[0], t[1], t[2], t[3], t[4], t[5]};
+    a.timings = { t[0], t[1], t[2], t[3], t[4], t[5] };
     return a;
 }
 
-}  // namespace keypose::library
+} // namespace keypose::library

@@ -13,4 +13,4 @@ std::vector<std::uint8_t> encodeAnalysis(const Analysis& a);
 // Throws std::runtime_error on bytes it did not write.
 Analysis decodeAnalysis(const std::vector<std::uint8_t>& bytes);
 
-}  // namespace keypose::library
+} // namespace keypose::library

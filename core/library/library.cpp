@@ -7,13 +7,6 @@
 #include "core/library/pose_descriptor.h"
 #include "core/library/store.h"
 
-#include <sqlite3.h>
-#include <sys/resource.h>
-#include <sys/stat.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-#include <xxhash.h>
-
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -22,8 +15,14 @@
 #include <filesystem>
 #include <mutex>
 #include <set>
+#include <sqlite3.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
 #include <thread>
+#include <unistd.h>
 #include <unordered_map>
+#include <xxhash.h>
 
 namespace fs = std::filesystem;
 
@@ -48,7 +47,7 @@ std::string hex(const void* data, size_t bytes)
 std::string hashText(const std::string& text)
 {
     const XXH128_hash_t h = XXH3_128bits(text.data(), text.size());
-    const unsigned long long parts[2] = {h.high64, h.low64};
+    const unsigned long long parts[2] = { h.high64, h.low64 };
     return hex(parts, sizeof parts);
 }
 
@@ -70,7 +69,7 @@ std::string hashFile(const std::string& path)
     XXH3_freeState(state);
     if (bad)
         throw LibraryError(path + ": error: read error");
-    const unsigned long long parts[2] = {h.high64, h.low64};
+    const unsigned long long parts[2] = { h.high64, h.low64 };
     return hex(parts, sizeof parts);
 }
 
@@ -83,7 +82,7 @@ struct FileStat {
 
 bool statFile(const std::string& path, std::int64_t& size, std::int64_t& mtimeNs)
 {
-    struct stat st{};
+    struct stat st { };
     if (::stat(path.c_str(), &st) != 0)
         return false;
     size = st.st_size;
@@ -129,9 +128,8 @@ std::vector<FileStat> scan(const std::string& root)
         if (statFile(p.string(), f.size, f.mtimeNs))
             out.push_back(std::move(f));
     }
-    std::sort(out.begin(), out.end(), [](const FileStat& a, const FileStat& b) {
-        return a.relPath < b.relPath;
-    });
+    std::sort(out.begin(), out.end(),
+        [](const FileStat& a, const FileStat& b) { return a.relPath < b.relPath; });
     return out;
 }
 
@@ -163,8 +161,8 @@ std::string skeletonStamp(const std::string& absPath, const std::string& format)
         const std::string asf = findAsfFor(absPath);
         std::int64_t size = 0, mtime = 0;
         statFile(asf, size, mtime);
-        return fs::path(asf).filename().string() + ":" + std::to_string(size) + ":" +
-               std::to_string(mtime);
+        return fs::path(asf).filename().string() + ":" + std::to_string(size) + ":"
+            + std::to_string(mtime);
     } catch (const std::exception&) {
         return "no-skeleton";
     }
@@ -172,7 +170,8 @@ std::string skeletonStamp(const std::string& absPath, const std::string& format)
 
 std::string inputKey(const StoredClip& c, const Params& p, const std::string& skeleton)
 {
-    std::string text = "v" + std::to_string(kAnalysisVersion) + "|" + c.contentHash + "|" + skeleton;
+    std::string text
+        = "v" + std::to_string(kAnalysisVersion) + "|" + c.contentHash + "|" + skeleton;
     for (const auto& [n, v] : paramsToValues(p))
         text += "|" + n + "=" + v;
     return hashText(text);
@@ -220,7 +219,7 @@ Result analyseClip(const std::string& root, const Work& w, const std::atomic<boo
         r.entry.frames = clip.motion.frameCount();
         r.entry.fps = clip.motion.fps();
         r.entry.joints = clip.skeleton.jointCount();
-        const Analysis a = analyze(clip, w.params, AnalyzeControl{cancel, {}});
+        const Analysis a = analyze(clip, w.params, AnalyzeControl { cancel, {} });
         r.entry.layout = a.roles.scheme;
         r.entry.automatic = a.keyposes;
         r.blob = encodeAnalysis(a);
@@ -250,7 +249,7 @@ Result analyseClip(const std::string& root, const Work& w, const std::atomic<boo
     return r;
 }
 
-}  // namespace
+} // namespace
 
 Location locate(const std::string& root, const std::string& dbDirOverride)
 {
@@ -265,9 +264,8 @@ Location locate(const std::string& root, const std::string& dbDirOverride)
         return loc;
     }
     const fs::path local = abs / ".keypose";
-    const bool localOk = fs::is_directory(local, ec)
-                             ? ::access(local.c_str(), W_OK | X_OK) == 0
-                             : ::access(abs.c_str(), W_OK | X_OK) == 0;
+    const bool localOk = fs::is_directory(local, ec) ? ::access(local.c_str(), W_OK | X_OK) == 0
+                                                     : ::access(abs.c_str(), W_OK | X_OK) == 0;
     if (localOk) {
         loc.dbDir = local.string();
         return loc;
@@ -289,19 +287,25 @@ Location locate(const std::string& root, const std::string& dbDirOverride)
 
 struct Library::Impl {
     Location location;
-    mutable std::mutex mutex;  // guards `store` (the connection of the calling threads)
+    mutable std::mutex mutex; // guards `store` (the connection of the calling threads)
     std::unique_ptr<Store> store;
 
     // Pose search data, reloaded when cache.db changed (PRAGMA data_version, any connection).
-    struct Entry { std::int64_t clip; int frame; };
+    struct Entry {
+        std::int64_t clip;
+        int frame;
+    };
     mutable std::vector<Entry> entries;
     mutable std::vector<float> values;
     mutable std::unordered_map<std::int64_t, std::vector<int>> automatic;
     mutable std::int64_t loadedVersion = -1;
-    mutable std::atomic<int> localWrites{0};
+    mutable std::atomic<int> localWrites { 0 };
     mutable int loadedLocalWrites = -1;
 
-    std::string abs(const std::string& rel) const { return (fs::path(location.root) / rel).string(); }
+    std::string abs(const std::string& rel) const
+    {
+        return (fs::path(location.root) / rel).string();
+    }
 
     Params paramsFor(const Store& s, std::int64_t id) const
     {
@@ -343,9 +347,9 @@ struct Library::Impl {
     {
         sqlite3_stmt* st = nullptr;
         std::int64_t version = 0;
-        if (sqlite3_prepare_v2(store->handle(), "PRAGMA cache.data_version", -1, &st, nullptr) ==
-                SQLITE_OK &&
-            sqlite3_step(st) == SQLITE_ROW)
+        if (sqlite3_prepare_v2(store->handle(), "PRAGMA cache.data_version", -1, &st, nullptr)
+                == SQLITE_OK
+            && sqlite3_step(st) == SQLITE_ROW)
             version = sqlite3_column_int64(st, 0);
         sqlite3_finalize(st);
         if (version == loadedVersion && localWrites == loadedLocalWrites)
@@ -357,7 +361,7 @@ struct Library::Impl {
             if (d.values.size() != d.frames.size() * kDescriptorSize)
                 continue;
             for (int f : d.frames)
-                entries.push_back({d.clipId, f});
+                entries.push_back({ d.clipId, f });
             values.insert(values.end(), d.values.begin(), d.values.end());
         }
         for (auto& [id, e] : store->cacheEntries())
@@ -367,7 +371,10 @@ struct Library::Impl {
     }
 };
 
-Library::Library() : m(std::make_unique<Impl>()) {}
+Library::Library()
+    : m(std::make_unique<Impl>())
+{
+}
 Library::~Library() = default;
 
 std::unique_ptr<Library> Library::open(const std::string& root, const std::string& dbDir)
@@ -380,15 +387,18 @@ std::unique_ptr<Library> Library::open(const std::string& root, const std::strin
     std::error_code ec;
     fs::create_directories(loc.dbDir, ec);
     if (ec || ::access(loc.dbDir.c_str(), W_OK | X_OK) != 0)
-        throw LibraryError(loc.dbDir + ": error: cannot create the library's database folder" +
-                           (ec ? ": " + ec.message() : std::string()));
+        throw LibraryError(loc.dbDir + ": error: cannot create the library's database folder"
+            + (ec ? ": " + ec.message() : std::string()));
     lib->m->store = std::make_unique<Store>(loc.dbDir);
     if (lib->m->store->meta("root").empty())
         lib->m->store->setMeta("root", loc.root);
     return lib;
 }
 
-const Location& Library::location() const { return m->location; }
+const Location& Library::location() const
+{
+    return m->location;
+}
 
 IndexSummary Library::index(const IndexOptions& options)
 {
@@ -396,12 +406,12 @@ IndexSummary Library::index(const IndexOptions& options)
     const std::string& root = m->location.root;
     // The indexer's own connection: the callers' connection stays free for the UI meanwhile.
     Store store(m->location.dbDir);
-    const int jobs = std::max(1, options.jobs > 0 ? options.jobs
-                                                  : static_cast<int>(std::thread::hardware_concurrency()));
+    const int jobs = std::max(
+        1, options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency()));
     auto cancelled = [&] { return options.cancel && options.cancel->load(); };
 
     auto runPool = [&](int count, const std::function<void(int)>& task) {
-        std::atomic<int> next{0};
+        std::atomic<int> next { 0 };
         auto worker = [&] {
             if (options.lowPriority)
                 lowerThreadPriority();
@@ -419,7 +429,7 @@ IndexSummary Library::index(const IndexOptions& options)
     std::unordered_map<std::string, size_t> byPath;
     for (size_t i = 0; i < stored.size(); ++i)
         byPath[stored[i].relPath] = i;
-    std::vector<size_t> toHash;  // indices into files
+    std::vector<size_t> toHash; // indices into files
     std::vector<std::string> hashes(files.size());
     std::vector<bool> present(stored.size(), false);
     for (size_t i = 0; i < files.size(); ++i) {
@@ -517,7 +527,7 @@ IndexSummary Library::index(const IndexOptions& options)
                 ++summary.moved;
                 continue;
             }
-            StoredClip s{0, f.relPath, f.format, f.size, f.mtimeNs, hashes[i], false, ""};
+            StoredClip s { 0, f.relPath, f.format, f.size, f.mtimeNs, hashes[i], false, "" };
             s.id = store.insertClip(s);
             added.push_back(s.id);
             ++summary.added;
@@ -560,7 +570,7 @@ IndexSummary Library::index(const IndexOptions& options)
             }
             continue;
         }
-        work.push_back({c, p, key});
+        work.push_back({ c, p, key });
     }
     std::vector<std::int64_t> keep;
     for (const StoredClip& c : stored)
@@ -589,8 +599,9 @@ IndexSummary Library::index(const IndexOptions& options)
                     std::lock_guard lock(mutex);
                     pr.done = finished;
                 }
-                const double elapsed =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                const double elapsed
+                    = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                          .count();
                 if (pr.done > 0)
                     pr.secondsLeft = elapsed / pr.done * (total - pr.done);
                 options.progress(pr);
@@ -617,7 +628,7 @@ IndexSummary Library::index(const IndexOptions& options)
         {
             std::unique_lock lock(mutex);
             ready.wait_for(lock, std::chrono::milliseconds(250),
-                           [&] { return poolDone || results.size() >= 32; });
+                [&] { return poolDone || results.size() >= 32; });
             batch.swap(results);
             last = poolDone;
         }
@@ -645,7 +656,7 @@ IndexSummary Library::index(const IndexOptions& options)
     }
     producer.join();
     if (options.progress && !cancelled())
-        options.progress({total, total, "", 0});
+        options.progress({ total, total, "", 0 });
     summary.cancelled = cancelled() && summary.analysed < total;
     std::sort(summary.failures.begin(), summary.failures.end());
     return summary;
@@ -660,8 +671,8 @@ std::vector<ClipRow> Library::clips() const
     for (const StoredClip& c : m->store->clips()) {
         auto e = cache.find(c.id);
         auto ed = edits.find(c.id);
-        out.push_back(m->row(c, e == cache.end() ? nullptr : &e->second,
-                             ed == edits.end() ? nullptr : &ed->second));
+        out.push_back(m->row(
+            c, e == cache.end() ? nullptr : &e->second, ed == edits.end() ? nullptr : &ed->second));
     }
     return out;
 }
@@ -690,7 +701,10 @@ std::optional<ClipRow> Library::clipByPath(const std::string& relPath) const
     return id ? clip(id) : std::nullopt;
 }
 
-std::string Library::absolutePath(const ClipRow& row) const { return m->abs(row.relPath); }
+std::string Library::absolutePath(const ClipRow& row) const
+{
+    return m->abs(row.relPath);
+}
 
 std::optional<Analysis> Library::analysis(std::int64_t id) const
 {
@@ -706,7 +720,7 @@ std::optional<Analysis> Library::analysis(std::int64_t id) const
     try {
         return decodeAnalysis(*blob);
     } catch (const std::exception&) {
-        return std::nullopt;  // a cache entry of another layout: as if not analysed
+        return std::nullopt; // a cache entry of another layout: as if not analysed
     }
 }
 
@@ -786,7 +800,7 @@ Params Library::clipParams(std::int64_t id) const
 void Library::setClipOverrides(std::int64_t id, const NameValues& o)
 {
     Params check = clipParams(id);
-    applyValues(check, o);  // throws AnalysisError on a bad name or value
+    applyValues(check, o); // throws AnalysisError on a bad name or value
     check.validate();
     std::lock_guard lock(m->mutex);
     Store::Transaction tx(*m->store);
@@ -794,20 +808,22 @@ void Library::setClipOverrides(std::int64_t id, const NameValues& o)
     tx.commit();
 }
 
-std::optional<std::vector<unsigned char>> Library::thumbnail(std::int64_t id, int frame, int size) const
+std::optional<std::vector<unsigned char>> Library::thumbnail(
+    std::int64_t id, int frame, int size) const
 {
     std::lock_guard lock(m->mutex);
     return m->store->thumbnail(id, frame, size);
 }
 
-void Library::storeThumbnail(std::int64_t id, int frame, int size, const std::vector<unsigned char>& png)
+void Library::storeThumbnail(
+    std::int64_t id, int frame, int size, const std::vector<unsigned char>& png)
 {
     std::lock_guard lock(m->mutex);
     m->store->storeThumbnail(id, frame, size, png);
 }
 
-std::vector<Library::Match> Library::similar(std::int64_t clipId, int frame, int top,
-                                             bool mirror) const
+std::vector<Library::Match> Library::similar(
+    std::int64_t clipId, int frame, int top, bool mirror) const
 {
     std::unique_lock lock(m->mutex);
     m->loadSearchData();
@@ -818,7 +834,7 @@ std::vector<Library::Match> Library::similar(std::int64_t clipId, int frame, int
             missing.insert(c.id);
 
     // The query: a stored descriptor, or computed from the file for any other frame.
-    Descriptor query{};
+    Descriptor query {};
     bool found = false;
     for (size_t i = 0; i < m->entries.size(); ++i)
         if (m->entries[i].clip == clipId && m->entries[i].frame == frame) {
@@ -837,9 +853,8 @@ std::vector<Library::Match> Library::similar(std::int64_t clipId, int frame, int
             load.fps = p.fps;
         const Clip clip = loadClip(m->abs(c->relPath), load);
         if (frame < 0 || frame >= clip.motion.frameCount())
-            throw LibraryError(c->relPath + ": error: frame " + std::to_string(frame) +
-                               " is outside the clip (0–" +
-                               std::to_string(clip.motion.frameCount() - 1) + ")");
+            throw LibraryError(c->relPath + ": error: frame " + std::to_string(frame)
+                + " is outside the clip (0–" + std::to_string(clip.motion.frameCount() - 1) + ")");
         const RoleMap roles = findRoles(clip.skeleton, p.roleMap);
         Pose pose;
         computePose(clip.skeleton, clip.motion.values.row(frame).data(), pose);
@@ -862,8 +877,8 @@ std::vector<Library::Match> Library::similar(std::int64_t clipId, int frame, int
             if (!missing.count(e.clip)) {
                 const auto& automatic = m->automatic[e.clip];
                 auto ed = edits.find(e.clip);
-                const std::vector<int> k =
-                    ed == edits.end() ? automatic : applyEdits(automatic, ed->second);
+                const std::vector<int> k
+                    = ed == edits.end() ? automatic : applyEdits(automatic, ed->second);
                 keyposes.insert(k.begin(), k.end());
             }
         }
@@ -871,11 +886,11 @@ std::vector<Library::Match> Library::similar(std::int64_t clipId, int frame, int
             continue;
         const float* v = m->values.data() + i * kDescriptorSize;
         const double d = descriptorDistance(query.data(), v);
-        Match match{e.clip, e.frame, d, false};
+        Match match { e.clip, e.frame, d, false };
         if (mirror) {
             const double dm = descriptorDistance(queryMirrored.data(), v);
             if (dm < d)
-                match = {e.clip, e.frame, dm, true};
+                match = { e.clip, e.frame, dm, true };
         }
         out.push_back(match);
     }
@@ -889,4 +904,4 @@ std::vector<Library::Match> Library::similar(std::int64_t clipId, int frame, int
     return out;
 }
 
-}  // namespace keypose::library
+} // namespace keypose::library

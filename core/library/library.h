@@ -31,50 +31,55 @@ public:
 // Where a library's two databases live: <root>/.keypose/ when writable, else a per-user data
 // folder keyed by the root's absolute path; `dbDir` overrides.
 struct Location {
-    std::string root;      // absolute library folder
-    std::string dbDir;     // folder holding library.db (user data) and cache.db (disposable)
+    std::string root; // absolute library folder
+    std::string dbDir; // folder holding library.db (user data) and cache.db (disposable)
     bool fallback = false; // true when the root was not writable
 };
 // Does not create anything. Per-user folder: $XDG_DATA_HOME/keypose/libraries/<16 hex digits of
 // XXH3-64 of the absolute root>/, else ~/.local/share/keypose/libraries/<…>/.
 Location locate(const std::string& root, const std::string& dbDirOverride = {});
 
-struct ClipRow {                 // one clip as the UI lists it (plain value; cheap to copy)
-    std::int64_t id = 0;         // stable clip id (survives rename/move via content hash)
-    std::string relPath;         // relative to root, '/' separated
-    std::string format;          // "bvh", "asf-amc"
+struct ClipRow { // one clip as the UI lists it (plain value; cheap to copy)
+    std::int64_t id = 0; // stable clip id (survives rename/move via content hash)
+    std::string relPath; // relative to root, '/' separated
+    std::string format; // "bvh", "asf-amc"
     std::int64_t size = 0;
     std::int64_t mtimeNs = 0;
     int frames = 0;
     double fps = 0;
-    double duration = 0;         // seconds
+    double duration = 0; // seconds
     int joints = 0;
-    std::string layout;          // skeleton layout / role scheme, e.g. "cmu-cgspeed-mb"
-    std::vector<int> keyposes;   // after edits, time order (empty until analysed)
+    std::string layout; // skeleton layout / role scheme, e.g. "cmu-cgspeed-mb"
+    std::vector<int> keyposes; // after edits, time order (empty until analysed)
     int automaticKeyposes = 0;
-    std::vector<int> automatic;  // the automatic keyposes (before edits), time order
+    std::vector<int> automatic; // the automatic keyposes (before edits), time order
     bool edited = false;
-    bool missing = false;        // file gone; edits kept
+    bool missing = false; // file gone; edits kept
     bool analysed = false;
-    std::string problem;         // error text for a bad file ("file:line: error: …"), else empty
-    std::string note;            // the user's note (library.db)
+    std::string problem; // error text for a bad file ("file:line: error: …"), else empty
+    std::string note; // the user's note (library.db)
 };
 
-struct IndexProgress { int done = 0; int total = 0; std::string current; double secondsLeft = -1; };
+struct IndexProgress {
+    int done = 0;
+    int total = 0;
+    std::string current;
+    double secondsLeft = -1;
+};
 
 struct IndexSummary {
     int added = 0, changed = 0, unchanged = 0, moved = 0, missing = 0, failed = 0;
-    int analysed = 0;  // clips (re)analysed by this run (new, changed, stale or resumed)
-    std::vector<std::pair<std::string, std::string>> failures;  // relPath, error
+    int analysed = 0; // clips (re)analysed by this run (new, changed, stale or resumed)
+    std::vector<std::pair<std::string, std::string>> failures; // relPath, error
     bool cancelled = false;
 };
 
 struct IndexOptions {
-    int jobs = 0;                                  // 0 = all cores
+    int jobs = 0; // 0 = all cores
     const std::atomic<bool>* cancel = nullptr;
-    std::function<void(const IndexProgress&)> progress;  // from worker threads; must be cheap
-    std::function<void(const ClipRow&)> clipDone;        // a clip was (re)analysed or failed
-    bool lowPriority = true;                       // workers run at nice +10
+    std::function<void(const IndexProgress&)> progress; // from worker threads; must be cheap
+    std::function<void(const ClipRow&)> clipDone; // a clip was (re)analysed or failed
+    bool lowPriority = true; // workers run at nice +10
 };
 
 class Library {
@@ -91,7 +96,7 @@ public:
     // Scan + analyse what is new/changed (resumable: a killed run continues where it stopped).
     // Thread-safe against the other methods (one connection per call site, WAL).
     IndexSummary index(const IndexOptions& options = {});
-    std::vector<ClipRow> clips() const;          // every clip, by relPath
+    std::vector<ClipRow> clips() const; // every clip, by relPath
     std::optional<ClipRow> clip(std::int64_t id) const;
     std::optional<ClipRow> clipByPath(const std::string& relPath) const;
     std::string absolutePath(const ClipRow& row) const;
@@ -111,17 +116,25 @@ public:
     // Parameters per library and per clip (override), stored with each result.
     Params libraryParams() const;
     void setLibraryParams(const Params& p);
-    Params clipParams(std::int64_t id) const;  // library params + the clip's overrides
+    Params clipParams(std::int64_t id) const; // library params + the clip's overrides
     // The clip's overrides as NAME=VALUE pairs (Params::set names); empty = none.
-    void setClipOverrides(std::int64_t id, const std::vector<std::pair<std::string, std::string>>& o);
+    void setClipOverrides(
+        std::int64_t id, const std::vector<std::pair<std::string, std::string>>& o);
 
     // Thumbnails cache (PNG bytes), keyed by clip, frame, size; the GUI renders them.
     std::optional<std::vector<unsigned char>> thumbnail(std::int64_t id, int frame, int size) const;
-    void storeThumbnail(std::int64_t id, int frame, int size, const std::vector<unsigned char>& png);
+    void storeThumbnail(
+        std::int64_t id, int frame, int size, const std::vector<unsigned char>& png);
 
     // Pose search (docs/library.md): every keypose of the library ranked by pose distance.
-    struct Match { std::int64_t clip; int frame; double distance; bool mirrored; };
-    std::vector<Match> similar(std::int64_t clip, int frame, int top = 50, bool mirror = false) const;
+    struct Match {
+        std::int64_t clip;
+        int frame;
+        double distance;
+        bool mirrored;
+    };
+    std::vector<Match> similar(
+        std::int64_t clip, int frame, int top = 50, bool mirror = false) const;
 
 private:
     Library();
@@ -129,4 +142,4 @@ private:
     std::unique_ptr<Impl> m;
 };
 
-}  // namespace keypose::library
+} // namespace keypose::library

@@ -11,8 +11,8 @@ Descriptor poseDescriptor(const Pose& pose, const RoleMap& roles, double height)
     };
     // Facing removed with a rotation about the vertical only (the body's lean is part of the
     // pose): shoulders and knees give the left→right direction even when one pair is twisted.
-    const Eigen::Vector3d across =
-        (at(Role::RShoulder) - at(Role::LShoulder)) + (at(Role::RKnee) - at(Role::LKnee));
+    const Eigen::Vector3d across
+        = (at(Role::RShoulder) - at(Role::LShoulder)) + (at(Role::RKnee) - at(Role::LKnee));
     double c = 1, s = 0;
     const double horizontal = std::hypot(across.x(), across.z());
     if (horizontal > 1e-12) {
@@ -21,7 +21,7 @@ Descriptor poseDescriptor(const Pose& pose, const RoleMap& roles, double height)
     }
     const Eigen::Vector3d& root = pose.positions[roles.pelvis];
     const double scale = height > 0 ? 1.0 / height : 1.0;
-    Descriptor d{};
+    Descriptor d {};
     for (int r = 0; r < kRoleCount; ++r) {
         const Eigen::Vector3d p = pose.positions[roles.joints[r]] - root;
         // Rotation about Y taking (c, ·, s) to (1, ·, 0).
@@ -35,7 +35,7 @@ Descriptor poseDescriptor(const Pose& pose, const RoleMap& roles, double height)
 Descriptor mirrored(const Descriptor& d)
 {
     // Roles come in left/right pairs (LShoulder, RShoulder, …) up to Neck and Head.
-    Descriptor m{};
+    Descriptor m {};
     for (int r = 0; r < kRoleCount; ++r) {
         const int from = r < static_cast<int>(Role::Neck) ? (r ^ 1) : r;
         m[3 * r + 0] = -d[3 * from + 0];
@@ -55,4 +55,4 @@ double descriptorDistance(const float* a, const float* b)
     return std::sqrt(sum / kRoleCount);
 }
 
-}  // namespace keypose::library
+} // namespace keypose::library

@@ -20,4 +20,4 @@ Descriptor mirrored(const Descriptor& d);
 // Root-mean-square joint distance, body heights.
 double descriptorDistance(const float* a, const float* b);
 
-}  // namespace keypose::library
+} // namespace keypose::library

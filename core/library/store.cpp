@@ -2,16 +2,15 @@
 
 #include "core/library/library.h"
 
-#include <fcntl.h>
-#include <sqlite3.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <ctime>
+#include <fcntl.h>
 #include <filesystem>
+#include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -77,15 +76,28 @@ PRAGMA cache.user_version = 1;
 // One prepared statement; columns and parameters 0-based / 1-based as in SQLite.
 class Stmt {
 public:
-    Stmt(sqlite3* db, const char* sql) : m_db(db)
+    Stmt(sqlite3* db, const char* sql)
+        : m_db(db)
     {
         if (sqlite3_prepare_v2(db, sql, -1, &m_stmt, nullptr) != SQLITE_OK)
             fail(db, std::string("cannot prepare '") + sql + "'");
     }
     ~Stmt() { sqlite3_finalize(m_stmt); }
-    Stmt& bind(int i, std::int64_t v) { sqlite3_bind_int64(m_stmt, i, v); return *this; }
-    Stmt& bind(int i, int v) { sqlite3_bind_int(m_stmt, i, v); return *this; }
-    Stmt& bind(int i, double v) { sqlite3_bind_double(m_stmt, i, v); return *this; }
+    Stmt& bind(int i, std::int64_t v)
+    {
+        sqlite3_bind_int64(m_stmt, i, v);
+        return *this;
+    }
+    Stmt& bind(int i, int v)
+    {
+        sqlite3_bind_int(m_stmt, i, v);
+        return *this;
+    }
+    Stmt& bind(int i, double v)
+    {
+        sqlite3_bind_double(m_stmt, i, v);
+        return *this;
+    }
     Stmt& bind(int i, const std::string& v)
     {
         sqlite3_bind_text(m_stmt, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
@@ -96,7 +108,7 @@ public:
         sqlite3_bind_blob64(m_stmt, i, bytes ? data : "", bytes, SQLITE_TRANSIENT);
         return *this;
     }
-    bool step()  // true: a row is ready
+    bool step() // true: a row is ready
     {
         const int rc = sqlite3_step(m_stmt);
         if (rc == SQLITE_ROW)
@@ -116,7 +128,8 @@ public:
     std::string text(int c) const
     {
         const auto* p = sqlite3_column_text(m_stmt, c);
-        return p ? std::string(reinterpret_cast<const char*>(p), sqlite3_column_bytes(m_stmt, c)) : "";
+        return p ? std::string(reinterpret_cast<const char*>(p), sqlite3_column_bytes(m_stmt, c))
+                 : "";
     }
     template <class T> std::vector<T> blob(int c) const
     {
@@ -180,23 +193,26 @@ std::string quickCheck(sqlite3* db, const char* schema)
 void removeDbFiles(const std::string& path)
 {
     std::error_code ec;
-    for (const char* suffix : {"", "-wal", "-shm"})
+    for (const char* suffix : { "", "-wal", "-shm" })
         fs::remove(path + suffix, ec);
 }
 
 std::string timestamp()
 {
     const std::time_t t = std::time(nullptr);
-    std::tm tm{};
+    std::tm tm {};
     gmtime_r(&t, &tm);
     char buf[32];
     std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
     return buf;
 }
 
-}  // namespace
+} // namespace
 
-const char* Store::libraryDdlV1() { return kLibraryV1; }
+const char* Store::libraryDdlV1()
+{
+    return kLibraryV1;
+}
 
 // Held while a process checks, creates, migrates or repairs the files, so that two processes
 // opening one library at once never take each other's half-made file for a damaged one.
@@ -206,13 +222,12 @@ public:
         : m_fd(::open((fs::path(dbDir) / "open.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644))
     {
         if (m_fd >= 0)
-            while (::flock(m_fd, LOCK_EX) != 0 && errno == EINTR) {
-            }
+            while (::flock(m_fd, LOCK_EX) != 0 && errno == EINTR) { }
     }
     ~OpenLock()
     {
         if (m_fd >= 0)
-            ::close(m_fd);  // releases the lock
+            ::close(m_fd); // releases the lock
     }
 
 private:
@@ -232,7 +247,10 @@ Store::Store(const std::string& dbDir)
     }
 }
 
-Store::~Store() { sqlite3_close_v2(m_db); }
+Store::~Store()
+{
+    sqlite3_close_v2(m_db);
+}
 
 void Store::openLibrary(const std::string& path)
 {
@@ -243,8 +261,9 @@ void Store::openLibrary(const std::string& path)
     if (existed && !looksLikeSqlite(path))
         problem = "the file is empty";
     if (problem.empty()) {
-        if (sqlite3_open_v2(path.c_str(), &m_db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE |
-                                                     SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
+        if (sqlite3_open_v2(path.c_str(), &m_db,
+                SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr)
+            != SQLITE_OK) {
             const std::string msg = m_db ? sqlite3_errmsg(m_db) : "out of memory";
             sqlite3_close_v2(m_db);
             m_db = nullptr;
@@ -262,12 +281,12 @@ void Store::openLibrary(const std::string& path)
         m_db = nullptr;
         const std::string aside = path + ".damaged-" + timestamp();
         fs::rename(path, aside, ec);
-        for (const char* suffix : {"-wal", "-shm"})
+        for (const char* suffix : { "-wal", "-shm" })
             if (fs::exists(path + suffix))
                 fs::rename(path + suffix, aside + suffix, ec);
-        throw LibraryError(path + ": error: the library database is damaged (" + problem +
-                           "); it was moved to " + aside +
-                           " and a new, empty library will be made on the next open");
+        throw LibraryError(path + ": error: the library database is damaged (" + problem
+            + "); it was moved to " + aside
+            + " and a new, empty library will be made on the next open");
     }
     try {
         configure(m_db, "main");
@@ -276,8 +295,8 @@ void Store::openLibrary(const std::string& path)
         v.step();
         const int version = v.i32(0);
         if (version > kLibraryVersion)
-            throw LibraryError("made by a newer Keypose (schema " + std::to_string(version) +
-                               ", this one reads up to " + std::to_string(kLibraryVersion) + ")");
+            throw LibraryError("made by a newer Keypose (schema " + std::to_string(version)
+                + ", this one reads up to " + std::to_string(kLibraryVersion) + ")");
         if (version < kLibraryVersion) {
             execOn(m_db, "BEGIN IMMEDIATE");
             try {
@@ -324,8 +343,8 @@ void Store::openCache(const std::string& path)
                 Stmt pageSize(c, "PRAGMA page_size");
                 std::error_code ec;
                 if (ok && pages.step() && pageSize.step() && !fs::exists(path + "-wal", ec))
-                    ok = pages.i64(0) * pageSize.i64(0) <=
-                         static_cast<std::int64_t>(fs::file_size(path, ec));
+                    ok = pages.i64(0) * pageSize.i64(0)
+                        <= static_cast<std::int64_t>(fs::file_size(path, ec));
             } catch (const LibraryError&) {
                 ok = false;
             }
@@ -349,9 +368,16 @@ void Store::openCache(const std::string& path)
     }
 }
 
-void Store::exec(const char* sql) { execOn(m_db, sql); }
+void Store::exec(const char* sql)
+{
+    execOn(m_db, sql);
+}
 
-Store::Transaction::Transaction(Store& store) : m_store(store) { store.exec("BEGIN IMMEDIATE"); }
+Store::Transaction::Transaction(Store& store)
+    : m_store(store)
+{
+    store.exec("BEGIN IMMEDIATE");
+}
 
 Store::Transaction::~Transaction()
 {
@@ -374,18 +400,22 @@ std::string Store::meta(const std::string& key) const
 
 void Store::setMeta(const std::string& key, const std::string& value)
 {
-    Stmt(m_db, "INSERT OR REPLACE INTO meta(key, value) VALUES(?1, ?2)").bind(1, key).bind(2, value).run();
+    Stmt(m_db, "INSERT OR REPLACE INTO meta(key, value) VALUES(?1, ?2)")
+        .bind(1, key)
+        .bind(2, value)
+        .run();
 }
 
 namespace {
-constexpr const char* kClipColumns =
-    "SELECT id, rel_path, format, size, mtime_ns, content_hash, missing, note FROM clips";
+constexpr const char* kClipColumns
+    = "SELECT id, rel_path, format, size, mtime_ns, content_hash, missing, note FROM clips";
 
 StoredClip readClip(const Stmt& s)
 {
-    return {s.i64(0), s.text(1), s.text(2), s.i64(3), s.i64(4), s.text(5), s.i32(6) != 0, s.text(7)};
+    return { s.i64(0), s.text(1), s.text(2), s.i64(3), s.i64(4), s.text(5), s.i32(6) != 0,
+        s.text(7) };
 }
-}  // namespace
+} // namespace
 
 std::vector<StoredClip> Store::clips() const
 {
@@ -407,24 +437,41 @@ std::optional<StoredClip> Store::clip(std::int64_t id) const
 
 std::int64_t Store::insertClip(const StoredClip& c)
 {
-    Stmt(m_db, "INSERT INTO clips(rel_path, format, size, mtime_ns, content_hash, missing, note) "
-               "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)")
-        .bind(1, c.relPath).bind(2, c.format).bind(3, c.size).bind(4, c.mtimeNs)
-        .bind(5, c.contentHash).bind(6, c.missing ? 1 : 0).bind(7, c.note).run();
+    Stmt(m_db,
+        "INSERT INTO clips(rel_path, format, size, mtime_ns, content_hash, missing, note) "
+        "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)")
+        .bind(1, c.relPath)
+        .bind(2, c.format)
+        .bind(3, c.size)
+        .bind(4, c.mtimeNs)
+        .bind(5, c.contentHash)
+        .bind(6, c.missing ? 1 : 0)
+        .bind(7, c.note)
+        .run();
     return sqlite3_last_insert_rowid(m_db);
 }
 
 void Store::updateClip(const StoredClip& c)
 {
-    Stmt(m_db, "UPDATE clips SET rel_path = ?2, format = ?3, size = ?4, mtime_ns = ?5, "
-               "content_hash = ?6, missing = ?7 WHERE id = ?1")
-        .bind(1, c.id).bind(2, c.relPath).bind(3, c.format).bind(4, c.size).bind(5, c.mtimeNs)
-        .bind(6, c.contentHash).bind(7, c.missing ? 1 : 0).run();
+    Stmt(m_db,
+        "UPDATE clips SET rel_path = ?2, format = ?3, size = ?4, mtime_ns = ?5, "
+        "content_hash = ?6, missing = ?7 WHERE id = ?1")
+        .bind(1, c.id)
+        .bind(2, c.relPath)
+        .bind(3, c.format)
+        .bind(4, c.size)
+        .bind(5, c.mtimeNs)
+        .bind(6, c.contentHash)
+        .bind(7, c.missing ? 1 : 0)
+        .run();
 }
 
 void Store::setMissing(std::int64_t id, bool missing)
 {
-    Stmt(m_db, "UPDATE clips SET missing = ?2 WHERE id = ?1").bind(1, id).bind(2, missing ? 1 : 0).run();
+    Stmt(m_db, "UPDATE clips SET missing = ?2 WHERE id = ?1")
+        .bind(1, id)
+        .bind(2, missing ? 1 : 0)
+        .run();
 }
 
 void Store::setNote(std::int64_t id, const std::string& note)
@@ -502,37 +549,49 @@ void Store::setClipOverrides(std::int64_t id, const NameValues& values)
 
 std::map<std::int64_t, CacheEntry> Store::cacheEntries() const
 {
-    Stmt s(m_db, "SELECT clip_id, input_key, frames, fps, joints, layout, automatic, problem "
-                 "FROM cache.results");
+    Stmt s(m_db,
+        "SELECT clip_id, input_key, frames, fps, joints, layout, automatic, problem "
+        "FROM cache.results");
     std::map<std::int64_t, CacheEntry> out;
     while (s.step())
-        out[s.i64(0)] = {s.i64(0), s.text(1), s.i32(2), s.f64(3), s.i32(4), s.text(5),
-                         s.blob<int>(6), s.text(7)};
+        out[s.i64(0)] = { s.i64(0), s.text(1), s.i32(2), s.f64(3), s.i32(4), s.text(5),
+            s.blob<int>(6), s.text(7) };
     return out;
 }
 
-void Store::storeResult(const CacheEntry& e, const std::vector<std::uint8_t>& analysisBlob,
-                        const StoredDescriptors& d)
+void Store::storeResult(
+    const CacheEntry& e, const std::vector<std::uint8_t>& analysisBlob, const StoredDescriptors& d)
 {
-    Stmt(m_db, "INSERT OR REPLACE INTO cache.results(clip_id, input_key, frames, fps, joints, "
-               "layout, automatic, problem, analysis) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)")
-        .bind(1, e.clipId).bind(2, e.inputKey).bind(3, e.frames).bind(4, e.fps).bind(5, e.joints)
-        .bind(6, e.layout).bindBlob(7, e.automatic.data(), e.automatic.size() * sizeof(int))
-        .bind(8, e.problem).bindBlob(9, analysisBlob.data(), analysisBlob.size()).run();
+    Stmt(m_db,
+        "INSERT OR REPLACE INTO cache.results(clip_id, input_key, frames, fps, joints, "
+        "layout, automatic, problem, analysis) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)")
+        .bind(1, e.clipId)
+        .bind(2, e.inputKey)
+        .bind(3, e.frames)
+        .bind(4, e.fps)
+        .bind(5, e.joints)
+        .bind(6, e.layout)
+        .bindBlob(7, e.automatic.data(), e.automatic.size() * sizeof(int))
+        .bind(8, e.problem)
+        .bindBlob(9, analysisBlob.data(), analysisBlob.size())
+        .run();
     Stmt(m_db, "DELETE FROM cache.descriptors WHERE clip_id = ?1").bind(1, e.clipId).run();
     if (!d.frames.empty())
         Stmt(m_db, "INSERT INTO cache.descriptors(clip_id, frames, vals) VALUES(?1, ?2, ?3)")
-            .bind(1, e.clipId).bindBlob(2, d.frames.data(), d.frames.size() * sizeof(int))
-            .bindBlob(3, d.values.data(), d.values.size() * sizeof(float)).run();
+            .bind(1, e.clipId)
+            .bindBlob(2, d.frames.data(), d.frames.size() * sizeof(int))
+            .bindBlob(3, d.values.data(), d.values.size() * sizeof(float))
+            .run();
     // Thumbnails of an older analysis may show frames that are no longer keyposes: drop them.
     Stmt(m_db, "DELETE FROM cache.thumbnails WHERE clip_id = ?1").bind(1, e.clipId).run();
 }
 
-std::optional<std::vector<std::uint8_t>> Store::analysisBlob(std::int64_t id,
-                                                             const std::string& inputKey) const
+std::optional<std::vector<std::uint8_t>> Store::analysisBlob(
+    std::int64_t id, const std::string& inputKey) const
 {
-    Stmt s(m_db, "SELECT analysis FROM cache.results WHERE clip_id = ?1 AND input_key = ?2 "
-                 "AND problem = '' AND analysis IS NOT NULL");
+    Stmt s(m_db,
+        "SELECT analysis FROM cache.results WHERE clip_id = ?1 AND input_key = ?2 "
+        "AND problem = '' AND analysis IS NOT NULL");
     s.bind(1, id).bind(2, inputKey);
     if (!s.step())
         return std::nullopt;
@@ -544,15 +603,15 @@ std::vector<StoredDescriptors> Store::descriptors() const
     Stmt s(m_db, "SELECT clip_id, frames, vals FROM cache.descriptors");
     std::vector<StoredDescriptors> out;
     while (s.step())
-        out.push_back({s.i64(0), s.blob<int>(1), s.blob<float>(2)});
+        out.push_back({ s.i64(0), s.blob<int>(1), s.blob<float>(2) });
     return out;
 }
 
 void Store::dropCache(std::int64_t id)
 {
-    for (const char* sql : {"DELETE FROM cache.results WHERE clip_id = ?1",
-                            "DELETE FROM cache.descriptors WHERE clip_id = ?1",
-                            "DELETE FROM cache.thumbnails WHERE clip_id = ?1"})
+    for (const char* sql : { "DELETE FROM cache.results WHERE clip_id = ?1",
+             "DELETE FROM cache.descriptors WHERE clip_id = ?1",
+             "DELETE FROM cache.thumbnails WHERE clip_id = ?1" })
         Stmt(m_db, sql).bind(1, id).run();
 }
 
@@ -567,20 +626,28 @@ void Store::dropCacheExcept(const std::vector<std::int64_t>& keep)
          "DELETE FROM cache.thumbnails WHERE clip_id NOT IN (SELECT id FROM keep_ids);");
 }
 
-std::optional<std::vector<unsigned char>> Store::thumbnail(std::int64_t id, int frame, int size) const
+std::optional<std::vector<unsigned char>> Store::thumbnail(
+    std::int64_t id, int frame, int size) const
 {
-    Stmt s(m_db, "SELECT png FROM cache.thumbnails WHERE clip_id = ?1 AND frame = ?2 AND size = ?3");
+    Stmt s(
+        m_db, "SELECT png FROM cache.thumbnails WHERE clip_id = ?1 AND frame = ?2 AND size = ?3");
     s.bind(1, id).bind(2, frame).bind(3, size);
     if (!s.step())
         return std::nullopt;
     return s.blob<unsigned char>(0);
 }
 
-void Store::storeThumbnail(std::int64_t id, int frame, int size, const std::vector<unsigned char>& png)
+void Store::storeThumbnail(
+    std::int64_t id, int frame, int size, const std::vector<unsigned char>& png)
 {
-    Stmt(m_db, "INSERT OR REPLACE INTO cache.thumbnails(clip_id, frame, size, png) "
-               "VALUES(?1, ?2, ?3, ?4)")
-        .bind(1, id).bind(2, frame).bind(3, size).bindBlob(4, png.data(), png.size()).run();
+    Stmt(m_db,
+        "INSERT OR REPLACE INTO cache.thumbnails(clip_id, frame, size, png) "
+        "VALUES(?1, ?2, ?3, ?4)")
+        .bind(1, id)
+        .bind(2, frame)
+        .bind(3, size)
+        .bindBlob(4, png.data(), png.size())
+        .run();
 }
 
-}  // namespace keypose::library
+} // namespace keypose::library

@@ -18,38 +18,38 @@ namespace keypose::library {
 
 using NameValues = std::vector<std::pair<std::string, std::string>>;
 
-struct StoredClip {  // library.db: one clip's identity
+struct StoredClip { // library.db: one clip's identity
     std::int64_t id = 0;
     std::string relPath;
     std::string format;
     std::int64_t size = 0;
     std::int64_t mtimeNs = 0;
-    std::string contentHash;  // 32 hex digits, XXH3-128 of the whole motion file
+    std::string contentHash; // 32 hex digits, XXH3-128 of the whole motion file
     bool missing = false;
     std::string note;
 };
 
-struct CacheEntry {  // cache.db: what the last analysis of a clip found
+struct CacheEntry { // cache.db: what the last analysis of a clip found
     std::int64_t clipId = 0;
-    std::string inputKey;  // content hash + skeleton file + parameters + analysis version
+    std::string inputKey; // content hash + skeleton file + parameters + analysis version
     int frames = 0;
     double fps = 0;
     int joints = 0;
     std::string layout;
-    std::vector<int> automatic;  // automatic keyposes
-    std::string problem;         // non-empty: the clip failed with this error
+    std::vector<int> automatic; // automatic keyposes
+    std::string problem; // non-empty: the clip failed with this error
 };
 
-struct StoredDescriptors {  // cache.db: pose descriptors of one clip's candidate frames
+struct StoredDescriptors { // cache.db: pose descriptors of one clip's candidate frames
     std::int64_t clipId = 0;
     std::vector<int> frames;
-    std::vector<float> values;  // kDescriptorSize floats per frame
+    std::vector<float> values; // kDescriptorSize floats per frame
 };
 
 class Store {
 public:
-    static constexpr int kLibraryVersion = 2;  // library.db schema (PRAGMA user_version)
-    static constexpr int kCacheVersion = 1;    // cache.db schema; another value: rebuilt
+    static constexpr int kLibraryVersion = 2; // library.db schema (PRAGMA user_version)
+    static constexpr int kCacheVersion = 1; // cache.db schema; another value: rebuilt
 
     // Opens library.db and cache.db in `dbDir` (which must exist). library.db damaged: renamed
     // aside, LibraryError thrown. cache.db damaged, missing or of another version: rebuilt.
@@ -76,17 +76,18 @@ public:
     std::string meta(const std::string& key) const;
     void setMeta(const std::string& key, const std::string& value);
 
-    std::vector<StoredClip> clips() const;  // by relPath
+    std::vector<StoredClip> clips() const; // by relPath
     std::optional<StoredClip> clip(std::int64_t id) const;
     std::int64_t insertClip(const StoredClip& c);
-    void updateClip(const StoredClip& c);  // every column but note
+    void updateClip(const StoredClip& c); // every column but note
     void setMissing(std::int64_t id, bool missing);
     void setNote(std::int64_t id, const std::string& note);
-    void deleteClip(std::int64_t id);  // edits and overrides go with it (foreign keys)
+    void deleteClip(std::int64_t id); // edits and overrides go with it (foreign keys)
 
     KeyposeEdits edits(std::int64_t id) const;
     std::map<std::int64_t, KeyposeEdits> allEdits() const;
-    void replaceEdits(std::int64_t id, const KeyposeEdits& edits);  // within the caller's transaction
+    void replaceEdits(
+        std::int64_t id, const KeyposeEdits& edits); // within the caller's transaction
 
     NameValues libraryParams() const;
     void setLibraryParams(const NameValues& values);
@@ -95,16 +96,17 @@ public:
 
     std::map<std::int64_t, CacheEntry> cacheEntries() const;
     void storeResult(const CacheEntry& entry, const std::vector<std::uint8_t>& analysisBlob,
-                     const StoredDescriptors& descriptors);
+        const StoredDescriptors& descriptors);
     // The serialised Analysis when the entry's key matches, else nullopt.
-    std::optional<std::vector<std::uint8_t>> analysisBlob(std::int64_t id,
-                                                          const std::string& inputKey) const;
+    std::optional<std::vector<std::uint8_t>> analysisBlob(
+        std::int64_t id, const std::string& inputKey) const;
     std::vector<StoredDescriptors> descriptors() const;
     void dropCache(std::int64_t id);
     void dropCacheExcept(const std::vector<std::int64_t>& keep);
 
     std::optional<std::vector<unsigned char>> thumbnail(std::int64_t id, int frame, int size) const;
-    void storeThumbnail(std::int64_t id, int frame, int size, const std::vector<unsigned char>& png);
+    void storeThumbnail(
+        std::int64_t id, int frame, int size, const std::vector<unsigned char>& png);
 
     sqlite3* handle() const { return m_db; }
 
@@ -117,4 +119,4 @@ private:
     std::string m_libraryPath;
 };
 
-}  // namespace keypose::library
+} // namespace keypose::library

@@ -8,13 +8,12 @@
 #include "core/library/store.h"
 #include "test_support.h"
 
-#include <sqlite3.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <regex>
+#include <sqlite3.h>
 
 namespace keypose::library {
 namespace {
@@ -44,9 +43,8 @@ struct TempDir {
 };
 
 // A few real clips of every layout: CMU BVH (two namings), ASF/AMC, Bandai Namco.
-const std::vector<std::string> kSmall = {
-    "bvh/07_01.bvh", "bvh/05_20.bvh", "bvh/07_02.bvh", "asf-amc/07.asf", "asf-amc/07_02.amc",
-    "bvh-other/bandainamco_dataset-1_walk_normal_001.bvh"};
+const std::vector<std::string> kSmall = { "bvh/07_01.bvh", "bvh/05_20.bvh", "bvh/07_02.bvh",
+    "asf-amc/07.asf", "asf-amc/07_02.amc", "bvh-other/bandainamco_dataset-1_walk_normal_001.bvh" };
 
 class LibraryTest : public ::testing::Test {
 protected:
@@ -67,8 +65,8 @@ protected:
         for (const std::string& r : rel) {
             fs::create_directories((root / r).parent_path());
             fs::copy_file(test::mocapDir() / r, root / r);
-            fs::permissions(root / r, fs::perms::owner_read | fs::perms::owner_write,
-                            fs::perm_options::add);
+            fs::permissions(
+                root / r, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::add);
         }
     }
     fs::path db() const { return root / ".keypose"; }
@@ -87,9 +85,8 @@ TEST_F(LibraryTest, IndexesEveryClipOfTheSharedFolderLikeAnalyzeDoes)
         if (e.is_regular_file())
             all.push_back(fs::relative(e.path(), test::mocapDir()).generic_string());
     copyClips(all);
-    const int clipFiles = static_cast<int>(std::count_if(all.begin(), all.end(), [](auto& p) {
-        return p.ends_with(".bvh") || p.ends_with(".amc");
-    }));
+    const int clipFiles = static_cast<int>(std::count_if(all.begin(), all.end(),
+        [](auto& p) { return p.ends_with(".bvh") || p.ends_with(".amc"); }));
     auto lib = Library::open(root.string());
     EXPECT_EQ(lib->location().dbDir, (root / ".keypose").string());
     EXPECT_FALSE(lib->location().fallback);
@@ -103,8 +100,8 @@ TEST_F(LibraryTest, IndexesEveryClipOfTheSharedFolderLikeAnalyzeDoes)
     EXPECT_EQ(done, clipFiles);
     const auto rows = lib->clips();
     ASSERT_EQ(clipCount(rows), clipFiles);
-    EXPECT_TRUE(std::is_sorted(rows.begin(), rows.end(),
-                               [](auto& a, auto& b) { return a.relPath < b.relPath; }));
+    EXPECT_TRUE(std::is_sorted(
+        rows.begin(), rows.end(), [](auto& a, auto& b) { return a.relPath < b.relPath; }));
     // Second path: the engine run directly on each file gives the same keyposes.
     for (const ClipRow& r : rows) {
         SCOPED_TRACE(r.relPath);
@@ -113,7 +110,7 @@ TEST_F(LibraryTest, IndexesEveryClipOfTheSharedFolderLikeAnalyzeDoes)
         EXPECT_EQ(r.joints, clip.skeleton.jointCount());
         EXPECT_EQ(r.format, r.relPath.ends_with(".amc") ? "asf-amc" : "bvh");
         if (!r.problem.empty())
-            continue;  // checked in the CLI test: the same clips fail in `keypose-cli analyze`
+            continue; // checked in the CLI test: the same clips fail in `keypose-cli analyze`
         const Analysis a = analyze(clip);
         EXPECT_EQ(r.keyposes, a.keyposes);
         EXPECT_EQ(r.layout, a.roles.scheme);
@@ -142,7 +139,8 @@ TEST_F(LibraryTest, ReindexingUnchangedAnalysesNothing)
     EXPECT_EQ(s.added + s.changed + s.moved + s.missing + s.failed, 0);
     EXPECT_EQ(done, 0);
     // A touched file (new time, same bytes) is hashed again and still unchanged.
-    fs::last_write_time(root / kSmall[0], fs::last_write_time(root / kSmall[0]) + std::chrono::hours(1));
+    fs::last_write_time(
+        root / kSmall[0], fs::last_write_time(root / kSmall[0]) + std::chrono::hours(1));
     const IndexSummary t = lib->index();
     EXPECT_EQ(t.analysed, 0);
     EXPECT_EQ(t.unchanged, 5);
@@ -157,16 +155,18 @@ TEST_F(LibraryTest, CancelledIndexingResumesWhereItStopped)
     options.jobs = 1;
     options.cancel = &cancel;
     std::vector<std::string> first;
-    options.clipDone = [&](const ClipRow& r) {
-        first.push_back(r.relPath);
-        cancel = true;  // stop after the first clip
-    };
+    options.clipDone = [&](const ClipRow& r) { first.push_back(r.relPath); };
+    // Progress comes before each clip: cancel as the second one starts.
     std::vector<IndexProgress> progress;
-    options.progress = [&](const IndexProgress& p) { progress.push_back(p); };
+    options.progress = [&](const IndexProgress& p) {
+        progress.push_back(p);
+        if (progress.size() == 2)
+            cancel = true;
+    };
     const IndexSummary s = lib->index(options);
     EXPECT_TRUE(s.cancelled);
-    EXPECT_GE(s.analysed, 1);
-    EXPECT_LT(s.analysed, 5);
+    EXPECT_EQ(s.analysed, 1);
+    EXPECT_EQ(first.size(), 1u);
     ASSERT_FALSE(progress.empty());
     EXPECT_EQ(progress.front().total, 5);
     EXPECT_FALSE(progress.front().current.empty());
@@ -219,7 +219,7 @@ TEST_F(LibraryTest, ChangedContentReanalysesExactlyThatClipAndKeepsItsEdits)
     EXPECT_EQ(s.changed, 1);
     EXPECT_EQ(s.unchanged, 4);
     EXPECT_EQ(s.analysed, 1);
-    EXPECT_EQ(redone, std::vector<std::string>{kSmall[0]});
+    EXPECT_EQ(redone, std::vector<std::string> { kSmall[0] });
     const ClipRow after = *lib->clipByPath(kSmall[0]);
     EXPECT_EQ(after.id, before.id);
     EXPECT_EQ(after.frames, before.frames - 17);
@@ -242,7 +242,7 @@ TEST_F(LibraryTest, RenamedAndMovedFileKeepsItsIdAndEdits)
     EXPECT_EQ(s.moved, 1);
     EXPECT_EQ(s.added, 0);
     EXPECT_EQ(s.missing, 0);
-    EXPECT_EQ(s.analysed, 0);  // same content, same parameters: the cached result still holds
+    EXPECT_EQ(s.analysed, 0); // same content, same parameters: the cached result still holds
     EXPECT_FALSE(lib->clipByPath(kSmall[0]));
     const auto after = lib->clipByPath("walks/deeper/renamed.bvh");
     ASSERT_TRUE(after);
@@ -260,7 +260,7 @@ TEST_F(LibraryTest, DeletedFileIsMarkedMissingAndKeepsEditsUntilForgotten)
     KeyposeEdits e;
     e.overrides[7] = true;
     lib->setEdits(row.id, e);
-    EXPECT_FALSE(lib->forget(row.id));  // still there
+    EXPECT_FALSE(lib->forget(row.id)); // still there
     fs::remove(root / kSmall[1]);
     const IndexSummary s = lib->index();
     EXPECT_EQ(s.missing, 1);
@@ -269,9 +269,9 @@ TEST_F(LibraryTest, DeletedFileIsMarkedMissingAndKeepsEditsUntilForgotten)
     ASSERT_TRUE(gone);
     EXPECT_TRUE(gone->missing);
     EXPECT_EQ(lib->edits(row.id), e);
-    EXPECT_EQ(lib->index().missing, 1);  // stays missing, counted again
+    EXPECT_EQ(lib->index().missing, 1); // stays missing, counted again
     // Back again: the same clip, no longer missing, edits there.
-    copyClips({kSmall[1]});
+    copyClips({ kSmall[1] });
     EXPECT_EQ(lib->index().missing, 0);
     EXPECT_FALSE(lib->clip(row.id)->missing);
     EXPECT_EQ(lib->edits(row.id), e);
@@ -296,7 +296,8 @@ TEST_F(LibraryTest, BadFileIsListedWithItsErrorAndTheOthersAreIndexed)
     EXPECT_EQ(s.failures[0].first, "bvh/cut.bvh");
     EXPECT_EQ(s.failures[1].first, "bvh/notes.bvh");
     // "file:line:column: error: …", as the reader reports it.
-    EXPECT_TRUE(std::regex_search(s.failures[0].second, std::regex("cut\\.bvh:\\d+(:\\d+)?: error: ")))
+    EXPECT_TRUE(
+        std::regex_search(s.failures[0].second, std::regex("cut\\.bvh:\\d+(:\\d+)?: error: ")))
         << s.failures[0].second;
     int good = 0;
     for (const ClipRow& r : lib->clips()) {
@@ -327,8 +328,8 @@ void expectDamagedKeptAside(const fs::path& root, const fs::path& dbDir, const s
     EXPECT_FALSE(fs::exists(dbDir / "library.db"));
     int aside = 0;
     for (const auto& f : fs::directory_iterator(dbDir))
-        if (f.path().filename().string().rfind("library.db.damaged-", 0) == 0 &&
-            f.path().extension() != ".db-wal") {
+        if (f.path().filename().string().rfind("library.db.damaged-", 0) == 0
+            && f.path().extension() != ".db-wal") {
             if (readFile(f.path()) == damaged)
                 ++aside;
         }
@@ -404,7 +405,7 @@ TEST_F(LibraryTest, DeletedOrDamagedCacheIsRebuiltSilently)
     // A truncated cache (half of it) also counts as damaged.
     const std::string whole = readFile(db() / "cache.db");
     {
-        auto lib = Library::open(root.string());  // checkpoint on close makes cache.db whole
+        auto lib = Library::open(root.string()); // checkpoint on close makes cache.db whole
     }
     const std::string full = readFile(db() / "cache.db");
     writeFile(db() / "cache.db", full.substr(0, full.size() / 2));
@@ -424,10 +425,10 @@ TEST_F(LibraryTest, OpensAVersion1DatabaseAndMigratesIt)
     sqlite3* raw = nullptr;
     ASSERT_EQ(sqlite3_open((db() / "library.db").c_str(), &raw), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(raw, Store::libraryDdlV1(), nullptr, nullptr, nullptr), SQLITE_OK);
-    const std::string insert =
-        "INSERT INTO clips(id, rel_path, format, size, mtime_ns, content_hash) VALUES(42, '" +
-        kSmall[0] + "', 'bvh', 1, 1, '" + hashOf07_01 +
-        "'); INSERT INTO edits(clip_id, frame, keypose) VALUES(42, 11, 1), (42, 56, 0);";
+    const std::string insert
+        = "INSERT INTO clips(id, rel_path, format, size, mtime_ns, content_hash) VALUES(42, '"
+        + kSmall[0] + "', 'bvh', 1, 1, '" + hashOf07_01
+        + "'); INSERT INTO edits(clip_id, frame, keypose) VALUES(42, 11, 1), (42, 56, 0);";
     ASSERT_EQ(sqlite3_exec(raw, insert.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
     sqlite3_close(raw);
 
@@ -437,13 +438,13 @@ TEST_F(LibraryTest, OpensAVersion1DatabaseAndMigratesIt)
     EXPECT_EQ(row->relPath, kSmall[0]);
     EXPECT_EQ(row->note, "");
     KeyposeEdits expected;
-    expected.overrides = {{11, true}, {56, false}};
+    expected.overrides = { { 11, true }, { 56, false } };
     EXPECT_EQ(lib->edits(42), expected);
     const IndexSummary s = lib->index();
-    EXPECT_EQ(s.changed, 1);  // new content hash, same clip
+    EXPECT_EQ(s.changed, 1); // new content hash, same clip
     EXPECT_EQ(s.added, 4);
     lib->setNote(42, "heel strikes");
-    lib->setLibraryParams(Params{});
+    lib->setLibraryParams(Params {});
     EXPECT_EQ(lib->clip(42)->note, "heel strikes");
     EXPECT_EQ(lib->clip(42)->keyposes, applyEdits(lib->clip(42)->automatic, expected));
     lib.reset();
@@ -466,11 +467,11 @@ TEST_F(LibraryTest, ParametersPerLibraryAndPerClipAreStoredWithEachResult)
     lib->setLibraryParams(p);
     EXPECT_EQ(lib->libraryParams().k, 1.5);
     const std::int64_t id = lib->clipByPath(kSmall[0])->id;
-    lib->setClipOverrides(id, {{"fmin", "0.5"}});
+    lib->setClipOverrides(id, { { "fmin", "0.5" } });
     EXPECT_EQ(lib->clipParams(id).fmin, 0.5);
     EXPECT_EQ(lib->clipParams(id).k, 1.5);
-    EXPECT_THROW(lib->setClipOverrides(id, {{"nonsense", "1"}}), AnalysisError);
-    EXPECT_FALSE(lib->analysis(id));  // stale: the parameters changed
+    EXPECT_THROW(lib->setClipOverrides(id, { { "nonsense", "1" } }), AnalysisError);
+    EXPECT_FALSE(lib->analysis(id)); // stale: the parameters changed
     EXPECT_EQ(lib->index().analysed, 5);
     const auto a = lib->analysis(id);
     ASSERT_TRUE(a);
@@ -486,7 +487,7 @@ TEST_F(LibraryTest, SidecarEditsAreImportedAndCanBeExported)
 {
     copyClips(kSmall);
     KeyposeEdits e;
-    e.overrides = {{4, true}, {9, true}};
+    e.overrides = { { 4, true }, { 9, true } };
     saveEdits(sidecarPath((root / kSmall[2]).string()), "07_02.bvh", e);
     auto lib = Library::open(root.string());
     lib->index();
@@ -500,10 +501,10 @@ TEST_F(LibraryTest, SidecarEditsAreImportedAndCanBeExported)
 
 TEST_F(LibraryTest, ThumbnailsAreCachedPerClipFrameAndSize)
 {
-    copyClips({kSmall[0]});
+    copyClips({ kSmall[0] });
     auto lib = Library::open(root.string());
     lib->index();
-    const std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', 0, 1, 2};
+    const std::vector<unsigned char> png = { 0x89, 'P', 'N', 'G', 0, 1, 2 };
     lib->storeThumbnail(1, 56, 160, png);
     EXPECT_EQ(lib->thumbnail(1, 56, 160), png);
     EXPECT_FALSE(lib->thumbnail(1, 56, 320));
@@ -518,11 +519,12 @@ TEST_F(LibraryTest, ReadOnlyFolderFallsBackToThePerUserFolder)
     EXPECT_TRUE(loc.fallback);
     setenv("XDG_DATA_HOME", (tmp.path / "xdg").c_str(), 1);
     const Location again = locate("/proc/self", "");
-    EXPECT_EQ(again.dbDir.rfind((tmp.path / "xdg/keypose/libraries/").string(), 0), 0u) << again.dbDir;
+    EXPECT_EQ(again.dbDir.rfind((tmp.path / "xdg/keypose/libraries/").string(), 0), 0u)
+        << again.dbDir;
     EXPECT_EQ(fs::path(again.dbDir).filename().string().size(), 16u);
     unsetenv("XDG_DATA_HOME");
     EXPECT_EQ(locate(root.string(), (tmp.path / "elsewhere").string()).dbDir,
-              (tmp.path / "elsewhere").string());
+        (tmp.path / "elsewhere").string());
 }
 
 // ---- pose descriptors and search ----
@@ -538,7 +540,8 @@ TEST(PoseDescriptor, IgnoresFacingPositionAndScaleButNotThePose)
     const Descriptor d = poseDescriptor(pose, roles, height);
     // The same pose turned 73° about the vertical, moved and twice as large (height doubled).
     Pose moved = pose;
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(73 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
+    const Eigen::Matrix3d turn
+        = Eigen::AngleAxisd(73 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
     for (auto& p : moved.positions)
         p = 2.0 * (turn * p) + Eigen::Vector3d(300, 4, -120);
     const Descriptor dm = poseDescriptor(moved, roles, 2 * height);
@@ -563,14 +566,15 @@ std::string mirrorBvh(const std::string& text)
 {
     std::istringstream in(text);
     std::string out;
-    std::vector<bool> negate;  // per channel column
+    std::vector<bool> negate; // per channel column
     bool motion = false;
     int header = 0;
     auto swapName = [](std::string n) {
         const std::string a = std::regex_replace(n, std::regex("Left"), "\x01");
         std::string b = std::regex_replace(a, std::regex("Right"), "Left");
         b = std::regex_replace(b, std::regex("\x01"), "Right");
-        if (b.size() > 1 && (b[0] == 'L' || b[0] == 'R') && std::isupper(static_cast<unsigned char>(b[1])))
+        if (b.size() > 1 && (b[0] == 'L' || b[0] == 'R')
+            && std::isupper(static_cast<unsigned char>(b[1])))
             b[0] = b[0] == 'L' ? 'R' : 'L';
         return b;
     };
@@ -590,8 +594,8 @@ std::string mirrorBvh(const std::string& text)
             } else if (w == "OFFSET") {
                 double x, y, z;
                 words >> x >> y >> z;
-                line = line.substr(0, line.find(w)) + "OFFSET " + std::to_string(-x) + " " +
-                       std::to_string(y) + " " + std::to_string(z);
+                line = line.substr(0, line.find(w)) + "OFFSET " + std::to_string(-x) + " "
+                    + std::to_string(y) + " " + std::to_string(z);
             } else if (w == "CHANNELS") {
                 int n;
                 words >> n;
@@ -629,7 +633,7 @@ TEST_F(LibraryTest, SimilarPosesOwnPoseFirstAndMirroredClipWithMirror)
             ASSERT_FALSE(m.empty());
             EXPECT_NEAR(m[0].distance, 0.0, 1e-9) << r.relPath << ":" << f;
             const bool self = m[0].clip == r.id && m[0].frame == f;
-            const bool twin = m.size() > 1 && m[1].distance < 1e-9;  // an identical pose elsewhere
+            const bool twin = m.size() > 1 && m[1].distance < 1e-9; // an identical pose elsewhere
             EXPECT_TRUE(self || twin) << r.relPath << ":" << f;
             ++checked;
         }
@@ -650,9 +654,9 @@ TEST_F(LibraryTest, SimilarPosesOwnPoseFirstAndMirroredClipWithMirror)
         const auto with = rank(lib->similar(orig.id, f, 1000, true));
         const auto without = rank(lib->similar(orig.id, f, 1000, false));
         ASSERT_GE(with.first, 0);
-        EXPECT_LE(with.first, 1) << "frame " << f;  // itself and its mirror image come first
+        EXPECT_LE(with.first, 1) << "frame " << f; // itself and its mirror image come first
         EXPECT_TRUE(with.second.mirrored);
-        EXPECT_LT(with.second.distance, 1e-3);  // text round trip of 6 decimals
+        EXPECT_LT(with.second.distance, 1e-3); // text round trip of 6 decimals
         ASSERT_GE(without.first, 0);
         better += without.second.distance > 10 * with.second.distance + 1e-3;
     }
@@ -665,7 +669,7 @@ TEST_F(LibraryTest, SimilarForAFrameThatIsNotStoredReadsTheClip)
     auto lib = Library::open(root.string());
     lib->index();
     const ClipRow r = *lib->clipByPath(kSmall[0]);
-    const int f = r.keyposes[1] + 1;  // next to a keypose: the nearest is that keypose or its twin
+    const int f = r.keyposes[1] + 1; // next to a keypose: the nearest is that keypose or its twin
     const auto m = lib->similar(r.id, f, 5);
     ASSERT_FALSE(m.empty());
     EXPECT_GT(m[0].distance, 0);
@@ -673,5 +677,5 @@ TEST_F(LibraryTest, SimilarForAFrameThatIsNotStoredReadsTheClip)
     EXPECT_THROW(lib->similar(r.id, 1 << 24, 5), LibraryError);
 }
 
-}  // namespace
-}  // namespace keypose::library
+} // namespace
+} // namespace keypose::library
