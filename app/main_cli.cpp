@@ -44,17 +44,22 @@ int main(int argc, char** argv)
     // ---- the library (docs/library.md) ----
     keypose::cli::LibraryOptions lib;
     auto addDb = [&](CLI::App* cmd) {
-        cmd->add_option("dir", lib.dir, "The library folder")->required()->check(CLI::ExistingDirectory);
+        cmd->add_option("dir", lib.dir, "The library folder")
+            ->required()
+            ->check(CLI::ExistingDirectory);
         cmd->add_option("--db", lib.db, "Folder of library.db and cache.db (default: DIR/.keypose, "
                                         "or a per-user folder when DIR is read-only)");
     };
-    CLI::App* ix = app.add_subcommand("index", "Index a folder of clips: analyse what is new or changed");
+    CLI::App* ix =
+        app.add_subcommand("index", "Index a folder of clips: analyse what is new or changed");
     addDb(ix);
     ix->add_option("--jobs,-j", lib.jobs, "Clips analysed in parallel (default: one per core)")
         ->check(CLI::Range(1, 256));
     ix->add_option("--param", lib.params, "Library parameter NAME=VALUE, stored for later runs");
     ix->add_flag("!--no-progress", lib.progress, "No progress bar");
-    CLI::App* ls = app.add_subcommand("list", "Every clip of a library with its keyposes and problems");
+    ix->add_flag("!--no-nice", lib.nice, "Workers at normal priority (default: nice +10)");
+    CLI::App* ls =
+        app.add_subcommand("list", "Every clip of a library with its keyposes and problems");
     addDb(ls);
     ls->add_option("--json", lib.json, "Write the list as JSON to FILE ('-' = stdout)");
     CLI::App* ed = app.add_subcommand("edit", "Add or remove keyposes of a library clip");
@@ -64,17 +69,22 @@ int main(int argc, char** argv)
     ed->add_option("--remove", lib.remove, "Frames to make not keyposes")->expected(1, -1);
     ed->add_flag("--reset", lib.reset, "Drop every edit of the clip first");
     ed->add_option("--export", lib.exportPath,
-                   "Write the clip's edits to a sidecar FILE ('-' = <clip>.keypose.json beside it)");
+                   "Write the clip's edits to a sidecar FILE ('-' = <clip>.keypose.json beside "
+                   "it)");
     ed->add_option("--script", lib.script,
                    "Edits from FILE ('-' = stdin), lines 'CLIP +FRAME|-FRAME|reset', one "
                    "transaction each, 'ok N' printed when line N is stored");
-    CLI::App* si = app.add_subcommand("similar", "Rank every keypose of a library by pose distance");
+    CLI::App* si =
+        app.add_subcommand("similar", "Rank every keypose of a library by pose distance");
     addDb(si);
     si->add_option("query", lib.query, "CLIP:FRAME")->required();
-    si->add_option("--top", lib.top, "How many matches")->check(CLI::Range(1, 1000000))->capture_default_str();
+    si->add_option("--top", lib.top, "How many matches")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
     si->add_flag("--mirror", lib.mirror, "Also match the left-right mirrored pose");
     si->add_option("--json", lib.json, "Write the matches as JSON to FILE ('-' = stdout)");
-    CLI::App* fg = app.add_subcommand("forget", "Drop missing clips and their edits from a library");
+    CLI::App* fg =
+        app.add_subcommand("forget", "Drop missing clips and their edits from a library");
     addDb(fg);
     fg->add_option("clips", lib.clips, "Missing clips to drop");
     fg->add_flag("--all-missing", lib.allMissing, "Drop every missing clip");
@@ -83,7 +93,12 @@ int main(int argc, char** argv)
     std::string thumbClip, outDir, size = "320x320";
     bool sheet = false;
     CLI::App* th = app.add_subcommand("thumbnails", "Render the keyposes of a clip as PNG images");
-    th->add_option("clip", thumbClip, "BVH or AMC clip")->required()->check(CLI::ExistingFile);
+    std::string thumbLibrary, thumbDb;
+    th->add_option("clip", thumbClip, "BVH or AMC clip")->check(CLI::ExistingFile);
+    th->add_option("--library", thumbLibrary,
+                   "An indexed library: a folder per clip in OUT, keyposes after edits")
+        ->check(CLI::ExistingDirectory);
+    th->add_option("--db", thumbDb, "With --library: folder of its library.db and cache.db");
     th->add_option("--out", outDir, "Output folder")->required();
     th->add_option("--size", size, "Image size WxH")->capture_default_str();
     th->add_flag("--sheet", sheet, "Also write DIR/sheet.png, a contact sheet of all keyposes");
@@ -134,6 +149,12 @@ int main(int argc, char** argv)
                          size.c_str());
             return 2;
         }
+        if (thumbClip.empty() == thumbLibrary.empty()) {
+            std::fprintf(stderr, "keypose-cli: error: thumbnails needs a CLIP or --library DIR\n");
+            return 2;
+        }
+        if (!thumbLibrary.empty())
+            return keypose::runLibraryThumbnailsCommand(thumbLibrary, thumbDb, outDir, w, h, sheet);
         return runThumbnailsCommand(thumbClip, outDir, w, h, sheet, analyze.load, analyze.params);
     }
 #endif

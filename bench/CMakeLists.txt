@@ -14,6 +14,9 @@ target_link_libraries(keypose_bench_signal PRIVATE keypose_core benchmark::bench
 add_executable(keypose_bench_roles bench_roles.cpp)
 target_link_libraries(keypose_bench_roles PRIVATE keypose_core benchmark::benchmark)
 target_compile_definitions(keypose_bench_roles PRIVATE KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+# Library: pose search, listing, opening, on KEYPOSE_BENCH_LIBRARY (owner: libcore).
+add_executable(keypose_bench_library bench_library.cpp)
+target_link_libraries(keypose_bench_library PRIVATE keypose_library benchmark::benchmark)
 
 # Playback benchmark of the 3-D view (an executable, run under Xvfb; owner: rendering).
 if(KEYPOSE_GUI)
