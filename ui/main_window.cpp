@@ -1,6 +1,8 @@
 #include "ui/main_window.h"
 
 #include "core/keypose/analysis.h"
+#include "core/kinematics/role_mapping_store.h"
+#include "ui/dialogs/clip_health_dialog.h"
 #include "ui/dialogs/settings_dialog.h"
 #include "ui/models/keypose_document.h"
 #include "ui/session/clip_actions.h"
@@ -22,6 +24,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QStyle>
 #include <QToolBar>
@@ -57,6 +60,10 @@ MainWindow::MainWindow(QWidget* parent)
     setWindowIcon(QIcon(QStringLiteral(":/keypose/keypose.svg")));
     setAcceptDrops(true);
     setCentralWidget(m_view);
+    // Role mappings set in Clip ▸ Info, remembered per skeleton in the per-user data folder.
+    m_mappings = std::make_shared<RoleMappingStore>(
+        QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString());
+    m_view->session()->setMappingStore(m_mappings);
 
     buildActions();
     buildMenus();
@@ -427,8 +434,12 @@ void MainWindow::onClipReady()
     const Clip* c = clip();
     const Analysis* a = document()->analysis();
     const size_t warnings = c->warnings.size() + a->warnings.size();
-    m_warningsButton->setVisible(warnings > 0);
-    m_warningsButton->setText(tr("%n warning(s)", nullptr, int(warnings)));
+    // The badge also shows when roles were guessed (stand-ins, by structure, generic mode).
+    const bool guessed = clipHealthNeedsAttention(*a);
+    m_warningsButton->setVisible(warnings > 0 || guessed);
+    m_warningsButton->setText(warnings > 0 ? tr("%n warning(s)", nullptr, int(warnings))
+                                           : tr("Roles guessed"));
+    m_warningsButton->setToolTip(tr("Clip information: how Keypose read this clip (Ctrl+I)"));
     updateClipInfo();
     updateTitle();
     updateFrameLabel();
@@ -560,48 +571,48 @@ void MainWindow::showClipInfo()
     if (!c || !a)
         return;
     const QString path = clipPath();
-    QString html = tr("<h3>%1</h3><table>").arg(QString::fromStdString(c->name()).toHtmlEscaped());
-    auto row = [&html](const QString& k, const QString& v) {
-        html += QStringLiteral("<tr><td><b>%1</b>&nbsp;</td><td>%2</td></tr>").arg(k, v);
-    };
-    row(tr("File"), path.isEmpty() ? tr("generated") : path.toHtmlEscaped());
+    ClipFacts facts;
+    facts.append({tr("File"), path.isEmpty() ? tr("generated") : path});
     if (!m_view->session()->asfPath().isEmpty())
-        row(tr("Skeleton"), m_view->session()->asfPath().toHtmlEscaped());
-    row(tr("Frames"),
-        tr("%1 at %2 fps (%3 s)")
-            .arg(a->frames)
-            .arg(a->fps)
-            .arg((a->frames - 1) / a->fps, 0, 'f', 2));
-    row(tr("Analysed"), tr("frames %1–%2").arg(a->firstFrame).arg(a->lastFrame));
-    row(tr("Joints"), QString::number(c->skeleton.jointCount()));
-    row(tr("Scales"),
-        tr("%1 from %2 to %3 Hz").arg(a->scales.size()).arg(a->params.fmax).arg(a->params.fmin));
-    row(tr("Candidates"), QString::number(a->candidates.size()));
-    row(tr("Clusters"), QString::number(a->clustering.count));
-    row(tr("Keyposes"),
-        tr("%1 automatic, %2 after edits")
-            .arg(a->keyposes.size())
-            .arg(document()->keyposes().size()));
-    row(tr("Edits file"),
-        path.isEmpty() ? tr("none (generated clip)")
-                       : sidecarFile().toHtmlEscaped()
-                + (m_view->store()->isFallback() ? tr(" (per-user: the clip's folder "
-                                                      "is read-only)")
-                                                 : QString()));
-    html += QStringLiteral("</table>");
-    Warnings all = c->warnings;
-    all.insert(all.end(), a->warnings.begin(), a->warnings.end());
-    if (!all.empty()) {
-        html += tr("<h4>Warnings</h4><ul>");
-        for (const Warning& w : all)
-            html += QStringLiteral("<li>%1%2</li>")
-                        .arg(w.line > 0 ? tr("line %1: ").arg(w.line) : QString(),
-                            QString::fromStdString(w.message).toHtmlEscaped());
-        html += QStringLiteral("</ul>");
+        facts.append({tr("Skeleton file"), m_view->session()->asfPath()});
+    facts.append({tr("Frames"), tr("%1 at %2 fps (%3 s), analysed %4–%5")
+                                    .arg(a->frames)
+                                    .arg(a->fps)
+                                    .arg((a->frames - 1) / a->fps, 0, 'f', 2)
+                                    .arg(a->firstFrame)
+                                    .arg(a->lastFrame)});
+    facts.append({tr("Joints"), QString::number(c->skeleton.jointCount())});
+    facts.append({tr("Keyposes"), tr("%1 automatic of %2 candidates (%3 clusters), %4 after edits")
+                                      .arg(a->keyposes.size())
+                                      .arg(a->candidates.size())
+                                      .arg(a->clustering.count)
+                                      .arg(document()->keyposes().size())});
+    facts.append({tr("Edits file"),
+                  path.isEmpty() ? tr("none (generated clip)")
+                                 : sidecarFile() + (m_view->store()->isFallback()
+                                                        ? tr(" (per-user: the clip's folder is read-only)")
+                                                        : QString())});
+    // The dialog is closed before the mapping is stored and the clip re-analysed: nothing is
+    // saved behind a modal dialog.
+    showClipHealth(
+        this, *c, *a,
+        [this](const RoleMapping& mapping) { applyRoleMapping(mapping); }, facts);
+}
+
+void MainWindow::applyRoleMapping(const RoleMapping& mapping)
+{
+    const Clip* c = clip();
+    if (!c)
+        return;
+    try {
+        m_mappings->remember(skeletonSignature(c->skeleton), mapping);
+    } catch (const std::exception& e) {
+        showMessage(tr("Role mapping not saved"),
+                    tr("The mapping applies to this clip only: %1").arg(QString::fromUtf8(e.what())),
+                    true);
     }
-    QMessageBox box(QMessageBox::Information, tr("Clip Information"), html, QMessageBox::Ok, this);
-    box.setTextFormat(Qt::RichText);
-    box.exec();
+    // The session looks the mapping up for every clip of this skeleton, this one included.
+    m_view->session()->reanalyse();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -12,6 +12,9 @@
 #include <QMainWindow>
 #include <QMessageBox>
 #include <QPointer>
+#include <map>
+#include <memory>
+#include <string>
 
 class QAction;
 class QComboBox;
@@ -20,6 +23,10 @@ class QMenu;
 
 class QProgressBar;
 class QToolButton;
+
+namespace keypose {
+class RoleMappingStore;
+}
 
 namespace keypose::ui {
 
@@ -116,8 +123,10 @@ private:
     void addRecentFile(const QString& path);
     void showMessage(const QString& title, const QString& text, bool error);
     void showClipInfo();
+    void applyRoleMapping(const std::map<std::string, std::string>& mapping);
 
     ClipView* m_view;
+    std::shared_ptr<RoleMappingStore> m_mappings;
     bool m_interactive = true;
     QString m_lastMessage;
     ExportSettings m_exportSettings;

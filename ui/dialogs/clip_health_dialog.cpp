@@ -131,7 +131,8 @@ ClipHealthFacts clipHealthFacts(const Clip& clip, const Analysis& a)
     return f;
 }
 
-ClipHealthDialog::ClipHealthDialog(const Clip& clip, const Analysis& a, QWidget* parent)
+ClipHealthDialog::ClipHealthDialog(const Clip& clip, const Analysis& a, QWidget* parent,
+                                   const ClipFacts& facts)
     : QDialog(parent), m_initial(a.params.roleMap)
 {
     setWindowTitle(tr("Clip Information — %1").arg(QString::fromStdString(clip.name())));
@@ -147,6 +148,8 @@ ClipHealthDialog::ClipHealthDialog(const Clip& clip, const Analysis& a, QWidget*
         value->setAccessibleName(label);
         form->addRow(label + ":", value);
     };
+    for (const auto& [label, text] : facts)
+        add(label, text, "fact");
     add(tr("Joint roles"), f.scheme, "scheme");
     add(tr("Up axis"), f.upAxis, "upAxis");
     add(tr("Length unit"), f.unit, "unit");
@@ -257,9 +260,10 @@ void ClipHealthDialog::updateApply()
 }
 
 void showClipHealth(QWidget* parent, const Clip& clip, const Analysis& analysis,
-                    const std::function<void(const RoleMapping&)>& onMapping)
+                    const std::function<void(const RoleMapping&)>& onMapping,
+                    const ClipFacts& facts)
 {
-    ClipHealthDialog dialog(clip, analysis, parent);
+    ClipHealthDialog dialog(clip, analysis, parent, facts);
     RoleMapping chosen;
     bool applied = false;
     QObject::connect(&dialog, &ClipHealthDialog::mappingChosen, &dialog, [&](const RoleMapping& m) {

@@ -8,6 +8,8 @@
 #include "core/model/clip.h"
 
 #include <QDialog>
+#include <QList>
+#include <QPair>
 #include <functional>
 #include <map>
 #include <string>
@@ -21,6 +23,8 @@ class QTableWidget;
 namespace keypose::ui {
 
 using RoleMapping = std::map<std::string, std::string>;  // role name -> joint name
+// Rows the window adds above the clip's health (file, frames, keyposes, where edits live).
+using ClipFacts = QList<QPair<QString, QString>>;
 
 // The facts the dialog shows, as plain text lines (also what a test or the badge tooltip reads).
 struct ClipHealthFacts {
@@ -35,7 +39,8 @@ bool clipHealthNeedsAttention(const Analysis& analysis);
 class ClipHealthDialog : public QDialog {
     Q_OBJECT
 public:
-    ClipHealthDialog(const Clip& clip, const Analysis& analysis, QWidget* parent = nullptr);
+    ClipHealthDialog(const Clip& clip, const Analysis& analysis, QWidget* parent = nullptr,
+                     const ClipFacts& facts = {});
 
     // The mapping as chosen in the dialog: every role set by the user before or in the dialog.
     RoleMapping mapping() const;
@@ -59,6 +64,7 @@ private:
 
 // Shows the dialog (modal); `onMapping` is called with a mapping the user applied.
 void showClipHealth(QWidget* parent, const Clip& clip, const Analysis& analysis,
-                    const std::function<void(const RoleMapping&)>& onMapping);
+                    const std::function<void(const RoleMapping&)>& onMapping,
+                    const ClipFacts& facts = {});
 
 }  // namespace keypose::ui

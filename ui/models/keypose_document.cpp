@@ -1,5 +1,7 @@
 #include "ui/models/keypose_document.h"
 
+#include "core/kinematics/upright.h"
+
 #include <algorithm>
 #include <numeric>
 #include <utility>
@@ -18,7 +20,10 @@ void KeyposeDocument::reset(std::shared_ptr<const Clip> clip,
     m_undo.clear();
     // Released at the end, after every view has switched to the new clip.
     std::shared_ptr<const Clip> previous = std::exchange(m_clip, std::move(clip));
+    std::shared_ptr<const Clip> previousDraw = std::exchange(m_drawClip, m_clip);
     m_analysis = std::move(analysis);
+    if (m_clip && m_analysis && (m_analysis->roles.up.axis != 1 || m_analysis->roles.up.sign != 1))
+        m_drawClip = std::make_shared<const Clip>(uprightClip(*m_clip, m_analysis->roles.up));
     m_edits = std::move(edits);
     refresh();
     emit clipChanged();

@@ -33,6 +33,11 @@ public:
 
     const Clip* clip() const { return m_clip.get(); }
     std::shared_ptr<const Clip> sharedClip() const { return m_clip; }
+    // The clip as the 3-D view, the strip and exports draw it: turned so that the rest pose's
+    // up axis (analysis()->roles.up) is +Y (issue 10, "upright and to scale"); the clip itself
+    // when it already is. Keyposes are the same either way (Eq. 1 is in the pelvis frame).
+    const Clip* drawClip() const { return m_drawClip.get(); }
+    std::shared_ptr<const Clip> sharedDrawClip() const { return m_drawClip; }
     const Analysis* analysis() const { return m_analysis.get(); }
     std::shared_ptr<const Analysis> sharedAnalysis() const { return m_analysis; }
     const KeyposeEdits& edits() const { return m_edits; }
@@ -59,6 +64,7 @@ private:
     void refresh();
 
     std::shared_ptr<const Clip> m_clip;
+    std::shared_ptr<const Clip> m_drawClip;
     std::shared_ptr<const Analysis> m_analysis;
     KeyposeEdits m_edits;
     std::vector<int> m_keyposes;

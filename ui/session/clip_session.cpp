@@ -1,5 +1,7 @@
 #include "ui/session/clip_session.h"
 
+#include "core/kinematics/role_mapping_store.h"
+
 #include "core/formats/clip_loader.h"
 #include "core/keypose/extractor.h"
 #include "core/model/demo_clip.h"
@@ -108,7 +110,8 @@ void ClipSession::start(Kind kind, QString path, QString asfPath)
             },
             Qt::QueuedConnection);
     };
-    auto work = [kind, path, asfPath, params, shown, cancel = jobCopy.cancel, report] {
+    auto work = [kind, path, asfPath, params, shown, cancel = jobCopy.cancel, report,
+                    mappings = m_mappings] {
         Result r;
         const double t0 = nowMs();
         try {
@@ -133,7 +136,17 @@ void ClipSession::start(Kind kind, QString path, QString asfPath)
                 lastReport = now;
                 report(fraction, QString::fromUtf8(step));
             };
-            r.analysis = std::make_shared<Analysis>(analyze(*clip, params, control));
+            Params used = params;
+            if (mappings && used.roleMap.empty()) {
+                // A mapping the user set for this skeleton (same joint names and hierarchy).
+                // An unreadable store is not this clip's problem: analyse without it.
+                try {
+                    if (auto m = mappings->lookup(skeletonSignature(clip->skeleton)))
+                        used.roleMap = *m;
+                } catch (const std::exception&) {
+                }
+            }
+            r.analysis = std::make_shared<Analysis>(analyze(*clip, used, control));
             r.clip = std::move(clip);
         } catch (const AnalysisCancelled&) {
             r.cancelled = true;

@@ -19,6 +19,10 @@ namespace keypose {
 struct Analysis;
 }
 
+namespace keypose {
+class RoleMappingStore;
+}
+
 namespace keypose::ui {
 
 class EditsStore;
@@ -53,6 +57,10 @@ public:
     // Asked on the UI thread when a loaded clip is about to replace the one shown (edits made
     // meanwhile are then flushed or confirmed); false keeps the shown clip.
     void setReplaceGuard(std::function<bool()> guard) { m_guard = std::move(guard); }
+    // Role mappings remembered per skeleton (issue 10): a clip whose skeleton has one is
+    // analysed with it, unless the parameters carry a mapping of their own. Null: none.
+    void setMappingStore(std::shared_ptr<RoleMappingStore> store) { m_mappings = std::move(store); }
+    RoleMappingStore* mappingStore() const { return m_mappings.get(); }
 
 signals:
     void started(const QString& what);
@@ -87,6 +95,7 @@ private:
     // Every job not yet finished, superseded ones included (cancelled, awaited on destruction).
     std::vector<std::pair<QFuture<void>, std::shared_ptr<std::atomic<bool>>>> m_live;
     std::function<bool()> m_guard;
+    std::shared_ptr<RoleMappingStore> m_mappings;
 };
 
 } // namespace keypose::ui

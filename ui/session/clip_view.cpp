@@ -68,8 +68,8 @@ ClipView::ClipView(QWidget* parent)
 #ifdef KEYPOSE_HAVE_RENDER
         // The strip's thumbnails wait for the first frame of the new clip (docs/ui.md).
         m_waitingFirstFrame = m_document->clip() != nullptr;
-        m_skeletonView->setClip(m_document->clip());
-        m_strip->setClip(m_document->clip());
+        m_skeletonView->setClip(m_document->drawClip());
+        m_strip->setClip(m_document->drawClip());
 #endif
     });
     // After the ranking model's reset (connected first, in its constructor).
@@ -598,7 +598,7 @@ void ClipView::paintViewInto(QImage& image, QWidget* top) const
 
 QStringList ClipView::exportKeyposes(const ExportSettings& settings)
 {
-    const Clip* clip = m_document->clip();
+    const Clip* clip = m_document->drawClip();
     if (!clip || !m_document->analysis())
         throw std::runtime_error(tr("No clip is open").toStdString());
     QDir dir(settings.dir);
