@@ -1,5 +1,7 @@
-// keypose: the desktop app. `keypose CLIP` opens a clip; with no argument the built-in demo walk.
+// keypose: the desktop app. `keypose CLIP` opens a clip, `keypose DIR` opens a folder as a library
+// (ui/library); with no argument the built-in demo walk.
 // --screenshot FILE grabs the window once the clip is drawn (for docs and visual checks).
+#include "ui/library/library_window.h"
 #include "ui/main_window.h"
 #include "ui/views/ranking_view.h"
 
@@ -46,8 +48,20 @@ int main(int argc, char** argv)
     QCommandLineOption select(QStringLiteral("select"),
                               QStringLiteral("Select this ranking row (1 = strongest)."),
                               QStringLiteral("rank"));
-    parser.addOptions({asf, screenshot, size, frame, select});
+    QCommandLineOption db(QStringLiteral("db"),
+                          QStringLiteral("With a folder: keep its library databases in DIR."),
+                          QStringLiteral("dir"));
+    parser.addOptions({asf, screenshot, size, frame, select, db});
     parser.process(app);
+
+    // A folder is a library (docs/library.md).
+    const QStringList positional = parser.positionalArguments();
+    if (!positional.isEmpty() && QFileInfo(positional.first()).isDir()) {
+        keypose::ui::LibraryWindow library;
+        library.openLibrary(QFileInfo(positional.first()).absoluteFilePath(), parser.value(db));
+        library.show();
+        return app.exec();
+    }
 
     keypose::ui::MainWindow window;
     if (parser.isSet(size)) {

@@ -32,3 +32,13 @@ if(KEYPOSE_GUI)
   target_compile_definitions(keypose_bench_gui PRIVATE
     KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
 endif()
+
+# The library window: re-open to first screen, scroll stall, thumbnails/s, memory (an executable,
+# run under Xvfb; owner: libui).
+if(KEYPOSE_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Concurrent Test)
+  add_executable(keypose_bench_library_gui bench_library_gui.cpp)
+  target_link_libraries(keypose_bench_library_gui PRIVATE keypose_library_ui Qt6::Test)
+  target_compile_definitions(keypose_bench_library_gui PRIVATE
+    KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+endif()

@@ -56,3 +56,6 @@ if(TARGET keypose_render)
   target_link_libraries(keypose_ui PUBLIC keypose_render)
   target_compile_definitions(keypose_ui PUBLIC KEYPOSE_HAVE_RENDER=1)
 endif()
+
+# The library window (ui/library/CMakeLists.txt, owner: libui).
+add_subdirectory(library)

@@ -19,3 +19,6 @@ if(KEYPOSE_SANITIZE)
   # As in tests/gl: LeakSanitizer cannot trace Mesa llvmpipe's threads; ASan and UBSan stay on.
   set_property(TEST keypose_ui_window_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+
+# The library window (owner: libui).
+include(test_library.cmake)

@@ -1,0 +1,197 @@
+// The library window's speed and memory (issue 7), under Xvfb; prints the figures:
+//   (1) re-open: openLibrary() to the grid's first paint with its tiles (target ≤ 300 ms);
+//   (2) scrolling the whole grid a page per 16 ms while thumbnails arrive: the longest stall
+//       of the UI thread's event loop (target ≤ 50 ms), measured by a zero-timer heartbeat;
+//   (3) thumbnails per second at 160 px through the scheduler's worker (load clip, render,
+//       PNG-encode; no database), software GL (target ≥ 200/s);
+//   (4) the process's peak memory (VmHWM) with the library open and scrolled (target ≤ 500 MB).
+//   xvfb-run -a -s "-screen 0 1600x1000x24" build/bench/keypose_bench_library_gui [LIBRARY_DIR]
+// LIBRARY_DIR should be indexed already (keypose-cli index DIR); without it a temporary copy of
+// the shared clips is indexed first (opened twice: the figure is for the second opening).
+#include "ui/library/library_grid.h"
+#include "ui/library/library_model.h"
+#include "ui/library/library_window.h"
+#include "ui/library/thumbnail_scheduler.h"
+#include "ui/render/gl_format.h"
+
+#include <QApplication>
+#include <QDirIterator>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QScrollBar>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+
+using namespace keypose;
+using namespace keypose::ui;
+
+namespace {
+
+long peakRssKb()
+{
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    while (std::getline(status, line))
+        if (line.rfind("VmHWM:", 0) == 0)
+            return std::stol(line.substr(6));
+    return -1;
+}
+
+// Sets `painted` on the first paint of the watched widget once `ready` holds.
+class FirstPaint : public QObject {
+public:
+    std::function<bool()> ready;
+    qint64 at = -1;
+    QElapsedTimer* clock = nullptr;
+    bool eventFilter(QObject* o, QEvent* e) override
+    {
+        if (e->type() == QEvent::Paint && at < 0 && ready && ready())
+            at = clock->nsecsElapsed();
+        return QObject::eventFilter(o, e);
+    }
+};
+
+QString copyShared(const QTemporaryDir& dir)
+{
+    const QByteArray env = qgetenv("KEYPOSE_MOCAP_DIR");
+    const QString from = env.isEmpty() ? QStringLiteral(KEYPOSE_DEFAULT_MOCAP_DIR)
+                                       : QString::fromLocal8Bit(env);
+    const QString to = dir.filePath(QStringLiteral("mocap"));
+    QDirIterator it(from, QDir::Files, QDirIterator::Subdirectories);
+    while (it.hasNext()) {
+        const QString source = it.next();
+        const QString target = QDir(to).filePath(QDir(from).relativeFilePath(source));
+        QDir().mkpath(QFileInfo(target).absolutePath());
+        QFile::copy(source, target);
+    }
+    return to;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    setDefaultSurfaceFormat();
+    QApplication app(argc, argv);
+    QStandardPaths::setTestModeEnabled(true);
+    QTemporaryDir temp;
+    QString root = argc > 1 ? QFileInfo(QString::fromLocal8Bit(argv[1])).absoluteFilePath()
+                            : QString();
+    if (root.isEmpty()) {
+        root = copyShared(temp);
+        LibraryWindow first;
+        first.setInteractive(false);
+        QSignalSpy indexed(&first, &LibraryWindow::indexingFinished);
+        first.openLibrary(root);
+        if (!QTest::qWaitFor([&] { return !indexed.isEmpty(); }, 600000)) {
+            std::fprintf(stderr, "indexing did not finish\n");
+            return 1;
+        }
+    }
+
+    // (1) Re-open to the first painted screen of tiles.
+    QElapsedTimer clock;
+    auto window = std::make_unique<LibraryWindow>();
+    LibraryWindow& w = *window;
+    w.setInteractive(false);
+    w.resize(1600, 1000);
+    FirstPaint watch;
+    watch.clock = &clock;
+    watch.ready = [&] { return w.filterModel()->rowCount() > 0; };
+    w.grid()->viewport()->installEventFilter(&watch);
+    QSignalSpy opened(&w, &LibraryWindow::libraryOpened);
+    clock.start();
+    w.openLibrary(root);
+    w.show();
+    QTest::qWaitFor([&] { return watch.at >= 0; }, 60000);
+    const double firstScreenMs = watch.at / 1e6;
+    const int clips = w.model()->rowCount();
+    std::printf("library: %s, %d clips\n", qPrintable(root), clips);
+    std::printf("(1) re-open to the first screen of tiles: %.0f ms (target <= 300)\n",
+                firstScreenMs);
+
+    // (2) The whole grid, a page per 16 ms, while thumbnails arrive: the longest stall.
+    QTest::qWait(200);
+    QScrollBar* bar = w.grid()->verticalScrollBar();
+    qint64 last = clock.nsecsElapsed(), worst = 0;
+    QTimer heartbeat;
+    heartbeat.setInterval(0);
+    QObject::connect(&heartbeat, &QTimer::timeout, [&] {
+        const qint64 now = clock.nsecsElapsed();
+        worst = std::max(worst, now - last);
+        last = now;
+    });
+    bool done = false;
+    QTimer scroller;
+    scroller.setInterval(16);
+    QObject::connect(&scroller, &QTimer::timeout, [&] {
+        if (bar->value() >= bar->maximum()) {
+            done = true;
+            return;
+        }
+        bar->setValue(bar->value() + bar->pageStep());
+    });
+    const qint64 scrollStart = clock.nsecsElapsed();
+    const int renderedBefore = w.thumbnails()->renderedCount();
+    const int cachedBefore = w.thumbnails()->cachedCount();
+    last = clock.nsecsElapsed();
+    heartbeat.start();
+    scroller.start();
+    QTest::qWaitFor([&] { return done; }, 600000);
+    heartbeat.stop();
+    scroller.stop();
+    const double scrollSeconds = (clock.nsecsElapsed() - scrollStart) / 1e9;
+    std::printf("(2) scrolled %d px in %.1f s: longest UI stall %.1f ms (target <= 50); "
+                "meanwhile %d thumbnails rendered, %d read from cache.db\n",
+                bar->maximum(), scrollSeconds, worst / 1e6,
+                w.thumbnails()->renderedCount() - renderedBefore,
+                w.thumbnails()->cachedCount() - cachedBefore);
+    std::printf("(4) peak memory with the library open and scrolled: %.0f MB (target <= 500)\n",
+                peakRssKb() / 1024.0);
+
+    // (3) Thumbnails per second through the worker alone (no database), 160 px.
+    std::vector<library::ClipRow> rows = w.model()->clips();
+    std::vector<ThumbnailKey> keys;
+    std::map<std::int64_t, QString> paths;
+    for (const library::ClipRow& c : rows) {
+        if (!c.problem.empty() || c.missing)
+            continue;
+        paths[c.id] = QDir(root).filePath(QString::fromStdString(c.relPath));
+        for (int f : c.keyposes)
+            keys.push_back({c.id, f});
+        if (keys.size() >= 600)
+            break;
+    }
+    window.reset();
+    ThumbnailScheduler::Source source;
+    source.clipPath = [paths](std::int64_t id) {
+        const auto it = paths.find(id);
+        return it == paths.end() ? QString() : it->second;
+    };
+    source.store = [](std::int64_t, int, int, const QByteArray&) {};
+    ThumbnailScheduler scheduler(source, 160, QSize(TileLayout::kThumb, TileLayout::kThumb), 1.0);
+    // Warm-up (GL context, shaders) on one thumbnail, then the timed batch.
+    QSignalSpy idle(&scheduler, &ThumbnailScheduler::idle);
+    scheduler.request({keys.front()});
+    QTest::qWaitFor([&] { return !idle.isEmpty(); }, 60000);
+    idle.clear();
+    QElapsedTimer t;
+    t.start();
+    std::vector<ThumbnailKey> batch(keys.begin() + 1, keys.end());
+    scheduler.request(batch);
+    QTest::qWaitFor([&] { return !idle.isEmpty(); }, 600000);
+    const double seconds = t.nsecsElapsed() / 1e9;
+    std::printf("(3) thumbnails at 160 px (read clip + render + PNG, one worker): %d in %.2f s = "
+                "%.0f/s (target >= 200)\n",
+                scheduler.renderedCount() - 1, seconds, (scheduler.renderedCount() - 1) / seconds);
+    return 0;
+}

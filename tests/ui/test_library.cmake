@@ -1,0 +1,21 @@
+# The library window's tests (owner: libui), included from tests/ui/CMakeLists.txt.
+# test_library_model: models, filters, folder tree; offscreen, label "ui".
+add_executable(keypose_library_model_tests test_library_model.cpp)
+target_link_libraries(keypose_library_model_tests PRIVATE keypose_library_ui Qt6::Test)
+target_compile_definitions(keypose_library_model_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+add_test(NAME keypose_library_model_tests COMMAND keypose_library_model_tests)
+set_tests_properties(keypose_library_model_tests PROPERTIES LABELS ui TIMEOUT 120
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+# test_library_window: the library window on a temporary copy of the shared clips; needs a GL
+# context (Xvfb), label "gl".
+add_executable(keypose_library_window_tests test_library_window.cpp)
+target_link_libraries(keypose_library_window_tests PRIVATE keypose_library_ui Qt6::Test)
+target_compile_definitions(keypose_library_window_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+add_test(NAME keypose_library_window_tests COMMAND keypose_library_window_tests)
+set_tests_properties(keypose_library_window_tests PROPERTIES LABELS gl TIMEOUT 600)
+if(KEYPOSE_SANITIZE)
+  set_property(TEST keypose_library_window_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()

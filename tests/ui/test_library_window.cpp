@@ -1,0 +1,316 @@
+// The library window on a temporary copy of the shared clips (../shared/mocap): open and index,
+// every clip in the grid, thumbnails rendered off the UI thread and cached, filter, open a clip,
+// edit it, go back (the tile's count has changed), next clip, the edit kept on re-open, a bad
+// file under the problems filter after Rescan, and "find similar poses". Needs a GL context:
+// run under Xvfb (label "gl").
+#include "core/formats/clip_loader.h"
+#include "core/keypose/extractor.h"
+#include "tests/qt_test_support.h"
+#include "ui/library/index_progress.h"
+#include "ui/library/library_grid.h"
+#include "ui/library/library_model.h"
+#include "ui/library/library_window.h"
+#include "ui/library/similar_view.h"
+#include "ui/library/thumbnail_scheduler.h"
+#include "ui/main_window.h"
+#include "ui/models/keypose_document.h"
+
+#ifdef KEYPOSE_HAVE_RENDER
+#include "ui/render/gl_format.h"
+#endif
+
+#include <QAction>
+#include <QApplication>
+#include <QDirIterator>
+#include <QFile>
+#include <QImage>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace keypose;
+using namespace keypose::ui;
+
+namespace {
+
+// Copies every file under `from` into `to`, keeping folders.
+bool copyTree(const QString& from, const QString& to)
+{
+    QDirIterator it(from, QDir::Files, QDirIterator::Subdirectories);
+    while (it.hasNext()) {
+        const QString source = it.next();
+        const QString target = QDir(to).filePath(QDir(from).relativeFilePath(source));
+        QDir().mkpath(QFileInfo(target).absolutePath());
+        if (!QFile::copy(source, target))
+            return false;
+    }
+    return true;
+}
+
+QStringList clipsOnDisk(const QString& root)
+{
+    QStringList files;
+    QDirIterator it(root, {QStringLiteral("*.bvh"), QStringLiteral("*.amc")}, QDir::Files,
+                    QDirIterator::Subdirectories);
+    while (it.hasNext())
+        files << QDir(root).relativeFilePath(it.next());
+    files.sort();
+    return files;
+}
+
+bool waitFor(QSignalSpy& spy, int ms)
+{
+    return QTest::qWaitFor([&] { return !spy.isEmpty(); }, ms);
+}
+
+}  // namespace
+
+class TestLibraryWindow : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase();
+    void browseEditBackAndNext();
+    void editKeptOnReopen();
+    void badFileShowsUnderProblemsAfterRescan();
+    void similarPosesOpenTheClipAtTheFrame();
+
+private:
+    bool openAndIndex(LibraryWindow& w);
+    QTemporaryDir m_dir;
+    QString m_root;
+    qint64 m_editedClip = -1;
+    int m_editedCount = -1;
+};
+
+void TestLibraryWindow::initTestCase()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", probe);
+    QStandardPaths::setTestModeEnabled(true);
+    QVERIFY(m_dir.isValid());
+    m_root = m_dir.filePath(QStringLiteral("mocap"));
+    QVERIFY(copyTree(keypose::test::mocapDir(), m_root));
+}
+
+bool TestLibraryWindow::openAndIndex(LibraryWindow& w)
+{
+    QSignalSpy opened(&w, &LibraryWindow::libraryOpened);
+    QSignalSpy indexed(&w, &LibraryWindow::indexingFinished);
+    w.openLibrary(m_root);
+    return waitFor(opened, 30000) && waitFor(indexed, 300000);
+}
+
+void TestLibraryWindow::browseEditBackAndNext()
+{
+    LibraryWindow w;
+    w.setInteractive(false);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(openAndIndex(w));
+
+    // Every clip on disk is a tile, none with a problem, each analysed.
+    const QStringList files = clipsOnDisk(m_root);
+    QVERIFY(files.size() >= 30);
+    QCOMPARE(w.model()->rowCount(), files.size());
+    QCOMPARE(w.filterModel()->rowCount(), files.size());
+    QStringList shown;
+    for (const library::ClipRow& c : w.model()->clips()) {
+        shown << QString::fromStdString(c.relPath);
+        QVERIFY2(c.problem.empty(), c.problem.c_str());
+        QVERIFY(c.analysed);
+    }
+    shown.sort();
+    QCOMPARE(shown, files);
+    QVERIFY(!w.grid()->visibleRows().empty());
+
+    // A tile's keyposes are the engine's for that clip (read and analysed here directly).
+    const library::ClipRow* walk = nullptr;
+    for (const library::ClipRow& c : w.model()->clips())
+        if (c.relPath == "bvh/07_01.bvh")
+            walk = &c;
+    QVERIFY(walk);
+    const Clip clip = loadClip(QDir(m_root).filePath(QStringLiteral("bvh/07_01.bvh")).toStdString());
+    QCOMPARE(walk->keyposes, analyze(clip).keyposes);
+
+    // Thumbnails of the visible tiles arrive (rendered off the UI thread) and are cached.
+    const int firstRow = w.grid()->visibleRows().front();
+    const library::ClipRow* first = w.filterModel()->clipAt(firstRow);
+    QVERIFY(first && !first->keyposes.empty());
+    const ThumbnailKey key {first->id, first->keyposes.front()};
+    QVERIFY(QTest::qWaitFor([&] { return w.thumbnails()->find(key) != nullptr; }, 60000));
+    QVERIFY(w.thumbnails()->available());
+    const auto png = w.library()->thumbnail(key.clip, key.frame, 160);
+    QVERIFY(png.has_value());
+    QImage stored;
+    QVERIFY(stored.loadFromData(png->data(), int(png->size()), "PNG"));
+    QCOMPARE(stored.size(), QSize(160, 160));
+    // Not a blank placeholder: the pose covers pixels unlike the background (the corner).
+    const int background = qGray(stored.pixel(0, 0));
+    int drawn = 0;
+    for (int y = 0; y < stored.height(); ++y)
+        for (int x = 0; x < stored.width(); ++x)
+            drawn += std::abs(qGray(stored.pixel(x, y)) - background) > 40;
+    QVERIFY(drawn > 100);
+
+    // Filter by text: exactly the files whose path contains "07_".
+    LibraryFilter f;
+    f.text = QStringLiteral("07_");
+    w.setFilter(f);
+    QCOMPARE(w.filterModel()->rowCount(), int(files.filter(QStringLiteral("07_")).size()));
+
+    // Open the first shown clip with Enter.
+    const QModelIndex index = w.filterModel()->index(0, 0);
+    const qint64 id = w.filterModel()->idAt(0);
+    const library::ClipRow before = *w.model()->clipById(id);
+    QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
+    w.grid()->setFocus();
+    w.grid()->setCurrentIndex(index);
+    QTest::keyClick(w.grid(), Qt::Key_Return);
+    QVERIFY(waitFor(clipOpened, 60000));
+    QCOMPARE(clipOpened.takeFirst().at(0).toLongLong(), id);
+    QVERIFY(w.isShowingClip());
+    QVERIFY(w.clipWindow()->clipPath().endsWith(QString::fromStdString(before.relPath)));
+    QCOMPARE(w.clipWindow()->document()->keyposes(), before.keyposes);
+
+    // Edit: a keypose at a frame between two of them.
+    QVERIFY(before.keyposes.size() >= 2);
+    const int frame = (before.keyposes[0] + before.keyposes[1]) / 2;
+    QSignalSpy stored2(&w, &LibraryWindow::editsStored);
+    w.clipWindow()->seekFrame(frame);
+    w.clipWindow()->addKeyposeAtCurrentFrame();
+    QVERIFY(waitFor(stored2, 10000));
+    QCOMPARE(w.library()->edits(id).overrides.count(frame), size_t(1));
+
+    // Back: the library again, the tile's count one more, marked edited, and still selected.
+    QAction* back = w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"));
+    QVERIFY(back);
+    back->trigger();
+    QVERIFY(!w.isShowingClip());
+    const QModelIndex tile = w.filterModel()->indexOfId(id);
+    QCOMPARE(tile.data(LibraryModel::KeyposeCountRole).toInt(), int(before.keyposes.size()) + 1);
+    QVERIFY(tile.data(LibraryModel::EditedRole).toBool());
+    QCOMPARE(w.grid()->currentIndex().row(), tile.row());
+    m_editedClip = id;
+    m_editedCount = int(before.keyposes.size()) + 1;
+
+    // Next clip walks the shown order (sorted by path, filtered by "07_").
+    w.openClip(id);
+    QVERIFY(waitFor(clipOpened, 60000));
+    clipOpened.clear();
+    const qint64 expectedNext = w.filterModel()->idAt(tile.row() + 1);
+    QVERIFY(expectedNext >= 0);
+    QAction* next = w.findChild<QAction*>(QStringLiteral("actionNextClip"));
+    QVERIFY(next && next->isEnabled());
+    next->trigger();
+    QVERIFY(waitFor(clipOpened, 60000));
+    QCOMPARE(w.currentClip(), expectedNext);
+    QVERIFY(w.clipWindow()->clipPath().endsWith(
+        QString::fromStdString(w.model()->clipById(expectedNext)->relPath)));
+    QAction* previous = w.findChild<QAction*>(QStringLiteral("actionPreviousClip"));
+    clipOpened.clear();
+    previous->trigger();
+    QVERIFY(waitFor(clipOpened, 60000));
+    QCOMPARE(w.currentClip(), id);
+    // The edit is there when the clip comes back.
+    QCOMPARE(int(w.clipWindow()->document()->keyposes().size()), m_editedCount);
+    back->trigger();
+}
+
+void TestLibraryWindow::editKeptOnReopen()
+{
+    QVERIFY(m_editedClip >= 0);
+    // A second path: the library database itself, opened afresh.
+    auto lib = library::Library::open(m_root.toStdString());
+    const auto row = lib->clip(m_editedClip);
+    QVERIFY(row.has_value());
+    QVERIFY(row->edited);
+    QCOMPARE(int(row->keyposes.size()), m_editedCount);
+    lib.reset();
+    // And the window shows it on re-open, before indexing anything.
+    LibraryWindow w;
+    w.setInteractive(false);
+    w.setAutoIndex(false);
+    QSignalSpy opened(&w, &LibraryWindow::libraryOpened);
+    w.openLibrary(m_root);
+    QVERIFY(waitFor(opened, 30000));
+    const library::ClipRow* shown = w.model()->clipById(m_editedClip);
+    QVERIFY(shown);
+    QVERIFY(shown->edited);
+    QCOMPARE(int(shown->keyposes.size()), m_editedCount);
+}
+
+void TestLibraryWindow::badFileShowsUnderProblemsAfterRescan()
+{
+    LibraryWindow w;
+    w.setInteractive(false);
+    QVERIFY(openAndIndex(w));
+    const int before = w.model()->rowCount();
+    QFile bad(QDir(m_root).filePath(QStringLiteral("bvh/zz_broken.bvh")));
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 zero 0\n");
+    bad.close();
+    QSignalSpy indexed(&w, &LibraryWindow::indexingFinished);
+    w.rescan();
+    QVERIFY(waitFor(indexed, 120000));
+    QCOMPARE(w.model()->rowCount(), before + 1);
+    LibraryFilter f;
+    f.problemsOnly = true;
+    w.setFilter(f);
+    QCOMPARE(w.filterModel()->rowCount(), 1);
+    const QModelIndex problem = w.filterModel()->index(0, LibraryModel::ProblemsColumn);
+    QVERIFY(problem.data().toString().contains(QStringLiteral("zz_broken.bvh")));
+    QVERIFY(problem.data().toString().contains(QStringLiteral("error")));
+    QFile::remove(bad.fileName());
+}
+
+void TestLibraryWindow::similarPosesOpenTheClipAtTheFrame()
+{
+    LibraryWindow w;
+    w.setInteractive(false);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(openAndIndex(w));
+    const library::ClipRow* walk = nullptr;
+    for (const library::ClipRow& c : w.model()->clips())
+        if (c.relPath == "bvh/07_01.bvh")
+            walk = &c;
+    QVERIFY(walk && walk->keyposes.size() >= 2);
+    const qint64 id = walk->id;
+    const int frame = walk->keyposes[1];
+    w.findSimilar(id, frame, false);
+    SimilarModel* results = w.similarView()->resultModel();
+    QVERIFY(results->rowCount() > 1);
+    // The pose itself ranks first, at distance ~0; the rest in distance order.
+    QCOMPARE(results->index(0).data(SimilarModel::ClipIdRole).toLongLong(), id);
+    QCOMPARE(results->index(0).data(SimilarModel::FrameRole).toInt(), frame);
+    for (int r = 1; r < results->rowCount(); ++r)
+        QVERIFY(results->index(r - 1).data(SimilarModel::DistanceRole).toDouble()
+                <= results->index(r).data(SimilarModel::DistanceRole).toDouble());
+    // A click on the second result opens that clip at that frame.
+    const QModelIndex second = results->index(1);
+    const qint64 otherClip = second.data(SimilarModel::ClipIdRole).toLongLong();
+    const int otherFrame = second.data(SimilarModel::FrameRole).toInt();
+    QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
+    QTest::qWait(50);
+    const QRect r = w.similarView()->visualRect(second);
+    QTest::mouseClick(w.similarView()->viewport(), Qt::LeftButton, {}, r.center());
+    QVERIFY(waitFor(clipOpened, 60000));
+    QCOMPARE(w.currentClip(), otherClip);
+    QCOMPARE(w.clipWindow()->currentFrame(), otherFrame);
+}
+
+int main(int argc, char** argv)
+{
+#ifdef KEYPOSE_HAVE_RENDER
+    keypose::ui::setDefaultSurfaceFormat();
+#endif
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("KeyposeTest"));
+    QApplication::setApplicationName(QStringLiteral("keypose-library-test"));
+    TestLibraryWindow test;
+    return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_library_window.moc"

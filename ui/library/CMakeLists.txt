@@ -1,0 +1,16 @@
+# ---- keypose_library_ui (owner: libui) ----
+# The library window: models of plain ClipRows, filters, the tile grid and table, the folder tree,
+# the thumbnail scheduler (off the UI thread through export/thumbnail_renderer), pose search
+# results, and the window that hosts the clip view.
+add_library(keypose_library_ui STATIC
+  library_model.cpp
+  library_filter.cpp
+  folder_tree.cpp
+  thumbnail_scheduler.cpp
+  library_grid.cpp
+  index_progress.cpp
+  similar_view.cpp
+  library_window.cpp
+)
+target_link_libraries(keypose_library_ui PUBLIC keypose_library keypose_ui keypose_render Qt6::Widgets
+  Qt6::Concurrent)

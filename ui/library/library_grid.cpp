@@ -1,0 +1,330 @@
+#include "ui/library/library_grid.h"
+
+#include "ui/library/library_filter.h"
+#include "ui/library/library_model.h"
+
+#include <QContextMenuEvent>
+#include <QMenu>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QScrollBar>
+#include <algorithm>
+
+namespace keypose::ui {
+
+std::vector<int> TileLayout::stripFrames(const std::vector<int>& keyposes, int hover)
+{
+    const int n = int(keyposes.size());
+    const int shown = std::min(n, kStripCount);
+    int first = 0;
+    if (hover >= 0 && n > shown)
+        first = std::clamp(hover - shown / 2, 0, n - shown);
+    return std::vector<int>(keyposes.begin() + first, keyposes.begin() + first + shown);
+}
+
+// ---- grid ----
+
+LibraryGridView::LibraryGridView(QWidget* parent)
+    : QListView(parent)
+{
+    setViewMode(IconMode);
+    setUniformItemSizes(true);
+    setMovement(Static);
+    setResizeMode(Adjust);
+    setWrapping(true);
+    setFlow(LeftToRight);
+    setSpacing(0);
+    setGridSize(QSize(TileLayout::kWidth + TileLayout::kSpacing,
+                      TileLayout::kHeight + TileLayout::kSpacing));
+    setSelectionMode(SingleSelection);
+    setMouseTracking(true);
+    setVerticalScrollMode(ScrollPerPixel);
+    verticalScrollBar()->setSingleStep(24);
+    setContextMenuPolicy(Qt::DefaultContextMenu);
+    setObjectName(QStringLiteral("libraryGrid"));
+    m_requestTimer.setSingleShot(true);
+    m_requestTimer.setInterval(0);
+    connect(&m_requestTimer, &QTimer::timeout, this, &LibraryGridView::requestThumbnailsNow);
+    connect(this, &QAbstractItemView::activated, this, [this](const QModelIndex& index) {
+        if (const library::ClipRow* c = clipAtRow(index.row()))
+            emit openRequested(c->id, highlightedFrame(index.row()));
+    });
+}
+
+void LibraryGridView::setScheduler(ThumbnailScheduler* scheduler)
+{
+    m_scheduler = scheduler;
+    connect(scheduler, &ThumbnailScheduler::ready, this, &LibraryGridView::onThumbnailReady);
+    scheduleThumbnails();
+}
+
+void LibraryGridView::setModel(QAbstractItemModel* model)
+{
+    QListView::setModel(model);
+    connect(model, &QAbstractItemModel::modelReset, this, &LibraryGridView::scheduleThumbnails);
+    connect(model, &QAbstractItemModel::layoutChanged, this, &LibraryGridView::scheduleThumbnails);
+    connect(model, &QAbstractItemModel::rowsInserted, this, &LibraryGridView::scheduleThumbnails);
+    connect(model, &QAbstractItemModel::rowsRemoved, this, &LibraryGridView::scheduleThumbnails);
+    connect(model, &QAbstractItemModel::dataChanged, this, &LibraryGridView::scheduleThumbnails);
+}
+
+const library::ClipRow* LibraryGridView::clipAtRow(int row) const
+{
+    const auto* proxy = qobject_cast<const LibraryFilterModel*>(model());
+    return proxy ? proxy->clipAt(row) : nullptr;
+}
+
+std::vector<int> LibraryGridView::visibleRows() const
+{
+    std::vector<int> rows;
+    if (!model() || model()->rowCount() == 0)
+        return rows;
+    // Uniform tiles: the first visible tile is the one at the viewport's top-left grid cell;
+    // rows follow in order until a tile starts below the viewport.
+    const QRect view = viewport()->rect();
+    QModelIndex first = indexAt(QPoint(gridSize().width() / 2, 1));
+    if (!first.isValid())
+        first = indexAt(QPoint(gridSize().width() / 2, gridSize().height() / 2));
+    int row = first.isValid() ? first.row() : 0;
+    for (const int n = model()->rowCount(); row < n; ++row) {
+        const QRect r = visualRect(model()->index(row, 0));
+        if (r.top() > view.bottom())
+            break;
+        if (r.intersects(view))
+            rows.push_back(row);
+    }
+    return rows;
+}
+
+int LibraryGridView::highlightedFrame(int row) const
+{
+    const library::ClipRow* c = clipAtRow(row);
+    if (!c || row != m_hoverRow || m_hoverKeypose < 0 || m_hoverKeypose >= int(c->keyposes.size()))
+        return -1;
+    return c->keyposes[m_hoverKeypose];
+}
+
+void LibraryGridView::scheduleThumbnails()
+{
+    if (!m_requestTimer.isActive())
+        m_requestTimer.start();
+}
+
+void LibraryGridView::requestThumbnailsNow()
+{
+    if (!m_scheduler || !model())
+        return;
+    std::vector<ThumbnailKey> wanted;
+    const std::vector<int> visible = visibleRows();
+    auto add = [&](int row, bool hovered) {
+        const library::ClipRow* c = clipAtRow(row);
+        if (!c || c->missing)
+            return;
+        const std::vector<int> frames = hovered
+            ? c->keyposes  // the hovered tile: every keypose, the mouse is stepping through them
+            : TileLayout::stripFrames(c->keyposes, -1);
+        for (int f : frames)
+            wanted.push_back({c->id, f});
+    };
+    if (m_hoverRow >= 0)
+        add(m_hoverRow, true);
+    for (int row : visible)
+        add(row, false);
+    // Then the next two pages, then the page before (Dolphin reads ahead the same way).
+    const int page = std::max<int>(int(visible.size()), 1);
+    const int last = visible.empty() ? -1 : visible.back();
+    const int first = visible.empty() ? 0 : visible.front();
+    for (int row = last + 1; row <= last + 2 * page && row < model()->rowCount(); ++row)
+        add(row, false);
+    for (int row = first - 1; row >= 0 && row >= first - page; --row)
+        add(row, false);
+    m_lastRequest = wanted;
+    m_scheduler->request(wanted);
+}
+
+void LibraryGridView::onThumbnailReady(qint64 clip, int frame)
+{
+    const auto* proxy = qobject_cast<const LibraryFilterModel*>(model());
+    if (!proxy)
+        return;
+    const QModelIndex index = proxy->indexOfId(clip);
+    if (!index.isValid())
+        return;
+    const QRect r = visualRect(index);
+    if (r.intersects(viewport()->rect()))
+        viewport()->update(r);
+}
+
+void LibraryGridView::hoverAt(int row, double fraction)
+{
+    const library::ClipRow* c = clipAtRow(row);
+    int keypose = -1;
+    if (c && !c->keyposes.empty())
+        keypose = std::clamp(int(fraction * double(c->keyposes.size())), 0,
+                             int(c->keyposes.size()) - 1);
+    if (row == m_hoverRow && keypose == m_hoverKeypose)
+        return;
+    const int oldRow = m_hoverRow;
+    m_hoverRow = c ? row : -1;
+    m_hoverKeypose = c ? keypose : -1;
+    if (oldRow >= 0 && model() && oldRow < model()->rowCount())
+        viewport()->update(visualRect(model()->index(oldRow, 0)));
+    if (m_hoverRow >= 0) {
+        viewport()->update(visualRect(model()->index(m_hoverRow, 0)));
+        if (oldRow != m_hoverRow)
+            scheduleThumbnails();  // the hovered tile's other keyposes come first
+    }
+}
+
+void LibraryGridView::mouseMoveEvent(QMouseEvent* event)
+{
+    QListView::mouseMoveEvent(event);
+    const QPoint pos = event->position().toPoint();
+    const QModelIndex index = indexAt(pos);
+    if (!index.isValid()) {
+        hoverAt(-1, 0);
+        return;
+    }
+    const QRect r = visualRect(index);
+    hoverAt(index.row(), double(pos.x() - r.left()) / std::max(1, r.width()));
+}
+
+void LibraryGridView::leaveEvent(QEvent* event)
+{
+    QListView::leaveEvent(event);
+    hoverAt(-1, 0);
+}
+
+void LibraryGridView::resizeEvent(QResizeEvent* event)
+{
+    QListView::resizeEvent(event);
+    scheduleThumbnails();
+}
+
+void LibraryGridView::scrollContentsBy(int dx, int dy)
+{
+    QListView::scrollContentsBy(dx, dy);
+    scheduleThumbnails();
+}
+
+void LibraryGridView::contextMenuEvent(QContextMenuEvent* event)
+{
+    const QModelIndex index = indexAt(event->pos());
+    const library::ClipRow* c = clipAtRow(index.row());
+    if (!c)
+        return;
+    const QRect r = visualRect(index);
+    hoverAt(index.row(), double(event->pos().x() - r.left()) / std::max(1, r.width()));
+    const qint64 id = c->id;
+    const int frame = highlightedFrame(index.row());
+    QMenu menu(this);
+    menu.addAction(tr("Open"), this, [this, id, frame] { emit openRequested(id, frame); });
+    QAction* similar = menu.addAction(
+        frame >= 0 ? tr("Find Similar Poses to Frame %1").arg(frame) : tr("Find Similar Poses"),
+        this, [this, id, frame] { emit similarRequested(id, frame, false); });
+    QAction* mirrored = menu.addAction(tr("Find Similar Poses, Mirrored Too"), this,
+                                       [this, id, frame] { emit similarRequested(id, frame, true); });
+    similar->setEnabled(frame >= 0);
+    mirrored->setEnabled(frame >= 0);
+    menu.exec(event->globalPos());
+}
+
+// ---- delegate ----
+
+TileDelegate::TileDelegate(LibraryGridView* grid, ThumbnailScheduler* scheduler, QObject* parent)
+    : QStyledItemDelegate(parent)
+    , m_grid(grid)
+    , m_scheduler(scheduler)
+{
+}
+
+QSize TileDelegate::sizeHint(const QStyleOptionViewItem&, const QModelIndex&) const
+{
+    return {TileLayout::kWidth + TileLayout::kSpacing, TileLayout::kHeight + TileLayout::kSpacing};
+}
+
+void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
+                         const QModelIndex& index) const
+{
+    const auto* proxy = qobject_cast<const LibraryFilterModel*>(index.model());
+    const library::ClipRow* c = proxy ? proxy->clipAt(index.row()) : nullptr;
+    if (!c)
+        return;
+    using L = TileLayout;
+    p->save();
+    p->setRenderHint(QPainter::Antialiasing, true);
+    const QRect tile = QRect(option.rect.topLeft() + QPoint(L::kSpacing / 2, L::kSpacing / 2),
+                             QSize(L::kWidth, L::kHeight));
+    const QPalette& pal = option.palette;
+    const bool selected = option.state & QStyle::State_Selected;
+    const bool hovered = index.row() == m_grid->hoveredRow();
+    QPainterPath frame;
+    frame.addRoundedRect(QRectF(tile).adjusted(0.5, 0.5, -0.5, -0.5), 6, 6);
+    p->fillPath(frame, selected ? pal.highlight().color().lighter(160) : pal.base().color());
+    p->setPen(QPen(selected ? pal.highlight().color() : hovered ? pal.mid().color()
+                                                                 : pal.midlight().color(), 1));
+    p->drawPath(frame);
+
+    // The strip: as many keyposes as fit, in time order; the hovered one outlined.
+    const QRect strip(tile.left() + L::kPadding, tile.top() + L::kPadding,
+                      tile.width() - 2 * L::kPadding, L::kThumb);
+    const int hover = hovered ? m_grid->hoveredKeypose() : -1;
+    const int hoverFrame = hover >= 0 && hover < int(c->keyposes.size()) ? c->keyposes[hover] : -1;
+    const std::vector<int> frames = L::stripFrames(c->keyposes, hover);
+    const QColor placeholder = pal.window().color().darker(104);
+    if (!c->problem.empty() || c->missing || !c->analysed || frames.empty()) {
+        p->fillRect(strip, placeholder);
+        QString text = c->missing ? tr("⚠ file missing") : !c->problem.empty()
+            ? QStringLiteral("⚠ ") + QString::fromStdString(c->problem)
+            : !c->analysed ? tr("not indexed yet…") : tr("no keyposes");
+        p->setPen(c->problem.empty() && !c->missing ? pal.placeholderText().color()
+                                                    : QColor(180, 40, 30));
+        p->drawText(strip.adjusted(6, 4, -6, -4), Qt::AlignCenter | Qt::TextWordWrap, text);
+    } else {
+        for (int i = 0; i < int(frames.size()); ++i) {
+            const QRect cell(strip.left() + i * (L::kThumb + L::kGap), strip.top(), L::kThumb,
+                             L::kThumb);
+            const QPixmap* pixmap = m_scheduler ? m_scheduler->find({c->id, frames[i]}) : nullptr;
+            if (pixmap)
+                p->drawPixmap(cell, *pixmap);
+            else
+                p->fillRect(cell, placeholder);  // until the thumbnail is ready
+            if (frames[i] == hoverFrame) {
+                p->setPen(QPen(pal.highlight().color(), 2));
+                p->drawRect(QRectF(cell).adjusted(1, 1, -1, -1));
+            }
+        }
+    }
+
+    // Name, then duration · keyposes (· frame of the hovered keypose) and the marks.
+    QFont bold = option.font;
+    bold.setBold(true);
+    const int textTop = strip.bottom() + 4;
+    const QRect nameRect(tile.left() + L::kPadding + 2, textTop, tile.width() - 2 * L::kPadding - 4,
+                         QFontMetrics(bold).height());
+    QString marks;
+    if (c->edited)
+        marks += QStringLiteral(" ✎");
+    if (!c->problem.empty() || c->missing)
+        marks += QStringLiteral(" ⚠");
+    p->setFont(bold);
+    p->setPen(pal.text().color());
+    const QString name = LibraryModel::nameOf(*c);
+    p->drawText(nameRect, Qt::AlignLeft | Qt::AlignVCenter,
+                QFontMetrics(bold).elidedText(name, Qt::ElideMiddle,
+                                              nameRect.width() - QFontMetrics(bold).horizontalAdvance(marks)) + marks);
+    p->setFont(option.font);
+    p->setPen(pal.placeholderText().color());
+    const QRect infoRect(nameRect.left(), nameRect.bottom() + 1, nameRect.width(),
+                         QFontMetrics(option.font).height());
+    QString info = QStringLiteral("%1 s · %2").arg(c->duration, 0, 'f', 1)
+                       .arg(c->analysed ? tr("%n keypose(s)", nullptr, int(c->keyposes.size()))
+                                        : tr("– keyposes"));
+    if (hoverFrame >= 0)
+        info += tr(" · frame %1").arg(hoverFrame);
+    p->drawText(infoRect, Qt::AlignLeft | Qt::AlignVCenter, info);
+    p->restore();
+}
+
+}  // namespace keypose::ui

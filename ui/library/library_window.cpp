@@ -1,0 +1,840 @@
+#include "ui/library/library_window.h"
+
+#include "ui/library/folder_tree.h"
+#include "ui/library/index_progress.h"
+#include "ui/library/library_grid.h"
+#include "ui/library/library_model.h"
+#include "ui/library/similar_view.h"
+#include "ui/library/thumbnail_scheduler.h"
+#include "ui/main_window.h"
+#include "ui/models/keypose_document.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QDragEnterEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFileSystemWatcher>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QPushButton>
+#include <QScreen>
+#include <QSettings>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QStackedWidget>
+#include <QStatusBar>
+#include <QTableView>
+#include <QToolBar>
+#include <QToolButton>
+#include <QTreeView>
+#include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace keypose::ui {
+
+namespace {
+
+constexpr int kThumbnailRenderSize = 160;
+constexpr int kMaxRecent = 10;
+const char* const kRecentKey = "library/recent";
+
+QString dirOfUrls(const QMimeData* mime)
+{
+    if (!mime || !mime->hasUrls())
+        return {};
+    for (const QUrl& url : mime->urls())
+        if (url.isLocalFile() && QFileInfo(url.toLocalFile()).isDir())
+            return url.toLocalFile();
+    return {};
+}
+
+}  // namespace
+
+// The thumbnail worker's Library, replaced when another library is opened.
+struct LibraryWindow::SharedLibrary {
+    std::shared_ptr<library::Library> get()
+    {
+        std::lock_guard lock(mutex);
+        return lib;
+    }
+    void set(std::shared_ptr<library::Library> l)
+    {
+        std::lock_guard lock(mutex);
+        lib = std::move(l);
+    }
+    std::mutex mutex;
+    std::shared_ptr<library::Library> lib;
+};
+
+// What the opening job hands to the UI thread.
+struct LibraryWindow::Opened {
+    QString root;
+    std::shared_ptr<library::Library> lib;
+    std::shared_ptr<library::Library> thumbLib;
+    std::vector<library::ClipRow> clips;
+    QString error;
+};
+
+LibraryWindow::LibraryWindow(QWidget* parent)
+    : QMainWindow(parent)
+    , m_thumbLib(std::make_shared<SharedLibrary>())
+    , m_model(new LibraryModel(this))
+    , m_proxy(new LibraryFilterModel(this))
+{
+    setObjectName(QStringLiteral("libraryWindow"));
+    setWindowTitle(tr("Keypose Library"));
+    setAcceptDrops(true);
+    m_proxy->setSourceModel(m_model);
+    m_proxy->sort(LibraryModel::PathColumn, Qt::AscendingOrder);
+
+    // The thumbnail worker reads and writes the cache database through its own Library
+    // connection, and reads clips from the root; both are set once a library is open.
+    ThumbnailScheduler::Source source;
+    auto holder = m_thumbLib;
+    source.clipPath = [holder](std::int64_t id) -> QString {
+        std::shared_ptr<library::Library> lib = holder->get();
+        if (!lib)
+            return {};
+        const std::optional<library::ClipRow> row = lib->clip(id);
+        return row ? QString::fromStdString(lib->absolutePath(*row)) : QString();
+    };
+    source.load = [holder](std::int64_t id, int frame, int size) -> std::optional<QByteArray> {
+        std::shared_ptr<library::Library> lib = holder->get();
+        if (!lib)
+            return std::nullopt;
+        const auto png = lib->thumbnail(id, frame, size);
+        if (!png)
+            return std::nullopt;
+        return QByteArray(reinterpret_cast<const char*>(png->data()), qsizetype(png->size()));
+    };
+    source.store = [holder](std::int64_t id, int frame, int size, const QByteArray& png) {
+        std::shared_ptr<library::Library> lib = holder->get();
+        if (lib)
+            lib->storeThumbnail(id, frame, size,
+                                std::vector<unsigned char>(png.begin(), png.end()));
+    };
+    const qreal dpr = qApp->primaryScreen() ? qApp->primaryScreen()->devicePixelRatio() : 1.0;
+    m_thumbnails = std::make_unique<ThumbnailScheduler>(
+        std::move(source), kThumbnailRenderSize, QSize(TileLayout::kThumb, TileLayout::kThumb), dpr);
+
+    m_pages = new QStackedWidget(this);
+    setCentralWidget(m_pages);
+    buildLibraryPage();
+    buildClipPage();
+    buildMenus();
+
+    m_drainTimer.setInterval(100);
+    connect(&m_drainTimer, &QTimer::timeout, this, &LibraryWindow::drainIndexing);
+    connect(&m_indexing, &QFutureWatcher<library::IndexSummary>::finished, this,
+            &LibraryWindow::onIndexingFinished);
+    connect(&m_opening, &QFutureWatcher<std::shared_ptr<Opened>>::finished, this,
+            [this] { applyOpened(m_opening.result()); });
+    m_watchTimer.setSingleShot(true);
+    m_watchTimer.setInterval(1500);
+    connect(&m_watchTimer, &QTimer::timeout, this, &LibraryWindow::rescan);
+    resize(1280, 860);
+}
+
+LibraryWindow::~LibraryWindow()
+{
+    m_cancel = true;
+    m_opening.waitForFinished();
+    m_indexing.waitForFinished();
+    m_thumbnails.reset();  // stops the worker before the libraries go
+}
+
+void LibraryWindow::setInteractive(bool on)
+{
+    m_interactive = on;
+    m_clipWindow->setInteractive(on);
+}
+
+// ---- building ----
+
+void LibraryWindow::buildLibraryPage()
+{
+    auto* page = new QWidget(m_pages);
+    auto* layout = new QVBoxLayout(page);
+    layout->setContentsMargins(4, 4, 4, 0);
+
+    // Filter bar.
+    auto* bar = new QHBoxLayout;
+    m_text = new QLineEdit(page);
+    m_text->setObjectName(QStringLiteral("libraryFilterText"));
+    m_text->setPlaceholderText(tr("Filter by name or path"));
+    m_text->setClearButtonEnabled(true);
+    m_minDuration = new QDoubleSpinBox(page);
+    m_maxDuration = new QDoubleSpinBox(page);
+    for (QDoubleSpinBox* box : {m_minDuration, m_maxDuration}) {
+        box->setRange(0, 100000);
+        box->setDecimals(1);
+        box->setSuffix(tr(" s"));
+    }
+    m_maxDuration->setSpecialValueText(tr("∞"));  // 0 shown as no limit
+    m_minKeyposes = new QSpinBox(page);
+    m_maxKeyposes = new QSpinBox(page);
+    for (QSpinBox* box : {m_minKeyposes, m_maxKeyposes})
+        box->setRange(0, 100000);
+    m_maxKeyposes->setSpecialValueText(tr("∞"));
+    m_format = new QComboBox(page);
+    m_format->addItem(tr("All formats"), QString());
+    m_format->addItem(QStringLiteral("BVH"), QStringLiteral("bvh"));
+    m_format->addItem(QStringLiteral("ASF/AMC"), QStringLiteral("asf-amc"));
+    m_editedOnly = new QCheckBox(tr("Edited"), page);
+    m_problemsOnly = new QCheckBox(tr("Problems"), page);
+    m_sortColumn = new QComboBox(page);
+    for (int c = 0; c < LibraryModel::ColumnCount; ++c)
+        m_sortColumn->addItem(tr("Sort: %1").arg(m_model->headerData(c, Qt::Horizontal,
+                                                                      Qt::DisplayRole).toString()));
+    m_sortOrder = new QToolButton(page);
+    m_sortOrder->setCheckable(true);
+    m_sortOrder->setText(QStringLiteral("↑"));
+    m_sortOrder->setToolTip(tr("Ascending / descending"));
+    m_counts = new QLabel(page);
+    m_counts->setObjectName(QStringLiteral("libraryCounts"));
+    bar->addWidget(m_text, 2);
+    bar->addWidget(new QLabel(tr("Duration"), page));
+    bar->addWidget(m_minDuration);
+    bar->addWidget(new QLabel(QStringLiteral("–"), page));
+    bar->addWidget(m_maxDuration);
+    bar->addWidget(new QLabel(tr("Keyposes"), page));
+    bar->addWidget(m_minKeyposes);
+    bar->addWidget(new QLabel(QStringLiteral("–"), page));
+    bar->addWidget(m_maxKeyposes);
+    bar->addWidget(m_format);
+    bar->addWidget(m_editedOnly);
+    bar->addWidget(m_problemsOnly);
+    bar->addWidget(m_sortColumn);
+    bar->addWidget(m_sortOrder);
+    bar->addStretch(1);
+    bar->addWidget(m_counts);
+    layout->addLayout(bar);
+
+    connect(m_text, &QLineEdit::textChanged, this, &LibraryWindow::readFilterWidgets);
+    for (QDoubleSpinBox* box : {m_minDuration, m_maxDuration})
+        connect(box, &QDoubleSpinBox::valueChanged, this, &LibraryWindow::readFilterWidgets);
+    for (QSpinBox* box : {m_minKeyposes, m_maxKeyposes})
+        connect(box, &QSpinBox::valueChanged, this, &LibraryWindow::readFilterWidgets);
+    connect(m_format, &QComboBox::currentIndexChanged, this, &LibraryWindow::readFilterWidgets);
+    connect(m_editedOnly, &QCheckBox::toggled, this, &LibraryWindow::readFilterWidgets);
+    connect(m_problemsOnly, &QCheckBox::toggled, this, &LibraryWindow::readFilterWidgets);
+    auto sort = [this] {
+        const Qt::SortOrder order = m_sortOrder->isChecked() ? Qt::DescendingOrder
+                                                             : Qt::AscendingOrder;
+        m_sortOrder->setText(order == Qt::AscendingOrder ? QStringLiteral("↑") : QStringLiteral("↓"));
+        m_table->horizontalHeader()->setSortIndicator(m_sortColumn->currentIndex(), order);
+    };
+    connect(m_sortColumn, &QComboBox::currentIndexChanged, this, sort);
+    connect(m_sortOrder, &QToolButton::toggled, this, sort);
+
+    // Folder tree | grid / table / similar poses.
+    auto* split = new QSplitter(Qt::Horizontal, page);
+    m_folders = new FolderTreeModel(m_model, tr("Library"), this);
+    m_tree = new QTreeView(split);
+    m_tree->setObjectName(QStringLiteral("libraryFolders"));
+    m_tree->setModel(m_folders);
+    m_tree->setHeaderHidden(true);
+    m_tree->setMinimumWidth(160);
+    connect(m_folders, &QAbstractItemModel::modelReset, m_tree, &QTreeView::expandAll);
+    connect(m_tree, &QTreeView::clicked, this, [this] { readFilterWidgets(); });
+
+    m_views = new QStackedWidget(split);
+    m_grid = new LibraryGridView(m_views);
+    m_grid->setModel(m_proxy);
+    m_grid->setItemDelegate(new TileDelegate(m_grid, m_thumbnails.get(), m_grid));
+    m_grid->setScheduler(m_thumbnails.get());
+    m_table = new QTableView(m_views);
+    m_table->setObjectName(QStringLiteral("libraryTable"));
+    m_table->setModel(m_proxy);
+    m_table->setSelectionModel(m_grid->selectionModel());  // one selection, two views
+    m_table->setSortingEnabled(true);
+    m_table->setSelectionBehavior(QAbstractItemView::SelectRows);
+    m_table->setSelectionMode(QAbstractItemView::SingleSelection);
+    m_table->verticalHeader()->hide();
+    m_table->verticalHeader()->setDefaultSectionSize(m_table->fontMetrics().height() + 6);
+    m_table->horizontalHeader()->setSectionResizeMode(LibraryModel::PathColumn,
+                                                      QHeaderView::Stretch);
+    m_table->horizontalHeader()->setSortIndicator(LibraryModel::PathColumn, Qt::AscendingOrder);
+    connect(m_table->horizontalHeader(), &QHeaderView::sortIndicatorChanged, this,
+            [this](int column, Qt::SortOrder order) {
+                const QSignalBlocker a(m_sortColumn), b(m_sortOrder);
+                m_sortColumn->setCurrentIndex(column);
+                m_sortOrder->setChecked(order == Qt::DescendingOrder);
+                m_sortOrder->setText(order == Qt::AscendingOrder ? QStringLiteral("↑")
+                                                                 : QStringLiteral("↓"));
+            });
+    connect(m_table, &QAbstractItemView::activated, this, [this](const QModelIndex& index) {
+        openClip(m_proxy->idAt(index.row()));
+    });
+    connect(m_grid, &LibraryGridView::openRequested, this,
+            [this](qint64 clip, int frame) { openClip(clip, frame); });
+    connect(m_grid, &LibraryGridView::similarRequested, this, &LibraryWindow::findSimilar);
+
+    auto* similarPage = new QWidget(m_views);
+    auto* similarLayout = new QVBoxLayout(similarPage);
+    similarLayout->setContentsMargins(0, 0, 0, 0);
+    auto* similarBar = new QHBoxLayout;
+    auto* similarBack = new QPushButton(tr("◀ Clips"), similarPage);
+    m_similarTitle = new QLabel(similarPage);
+    similarBar->addWidget(similarBack);
+    similarBar->addWidget(m_similarTitle, 1);
+    similarLayout->addLayout(similarBar);
+    m_similar = new SimilarView(similarPage);
+    m_similar->setScheduler(m_thumbnails.get());
+    similarLayout->addWidget(m_similar, 1);
+    connect(similarBack, &QPushButton::clicked, this,
+            [this] { setGridMode(!m_tableAction || !m_tableAction->isChecked()); });
+    connect(m_similar, &SimilarView::openRequested, this,
+            [this](qint64 clip, int frame) { openClip(clip, frame); });
+
+    m_views->addWidget(m_grid);
+    m_views->addWidget(m_table);
+    m_views->addWidget(similarPage);
+    split->addWidget(m_tree);
+    split->addWidget(m_views);
+    split->setStretchFactor(1, 1);
+    split->setSizes({200, 1000});
+    layout->addWidget(split, 1);
+    m_pages->addWidget(page);
+
+    m_progress = new IndexProgressWidget(this);
+    m_progress->hide();
+    statusBar()->addPermanentWidget(m_progress, 1);
+    connect(m_progress, &IndexProgressWidget::cancelRequested, this, &LibraryWindow::cancelIndexing);
+    connect(m_proxy, &QAbstractItemModel::modelReset, this, &LibraryWindow::updateCounts);
+    connect(m_proxy, &QAbstractItemModel::layoutChanged, this, &LibraryWindow::updateCounts);
+    connect(m_proxy, &QAbstractItemModel::rowsInserted, this, &LibraryWindow::updateCounts);
+    connect(m_proxy, &QAbstractItemModel::rowsRemoved, this, &LibraryWindow::updateCounts);
+}
+
+void LibraryWindow::buildClipPage()
+{
+    auto* page = new QWidget(m_pages);
+    auto* layout = new QVBoxLayout(page);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(0);
+    auto* bar = new QToolBar(page);
+    bar->setObjectName(QStringLiteral("clipNavigation"));
+    m_backAction = bar->addAction(tr("◀ Back to Library"), this, &LibraryWindow::showLibrary);
+    m_backAction->setObjectName(QStringLiteral("actionBackToLibrary"));
+    m_backAction->setShortcuts({QKeySequence(Qt::Key_Escape), QKeySequence(Qt::ALT | Qt::Key_Up)});
+    m_previousAction = bar->addAction(tr("Previous Clip"), this, &LibraryWindow::previousClip);
+    m_previousAction->setObjectName(QStringLiteral("actionPreviousClip"));
+    m_previousAction->setShortcuts({QKeySequence(Qt::ALT | Qt::Key_Left),
+                                    QKeySequence(Qt::ALT | Qt::Key_PageUp)});
+    m_nextAction = bar->addAction(tr("Next Clip"), this, &LibraryWindow::nextClip);
+    m_nextAction->setObjectName(QStringLiteral("actionNextClip"));
+    m_nextAction->setShortcuts({QKeySequence(Qt::ALT | Qt::Key_Right),
+                                QKeySequence(Qt::ALT | Qt::Key_PageDown)});
+    m_similarAction = bar->addAction(tr("Find Similar Poses"), this, [this] {
+        // The keypose at or before the current frame (pose search covers keyposes).
+        const std::vector<int>& keys = m_clipWindow->document()->keyposes();
+        const int at = m_clipWindow->currentFrame();
+        int frame = keys.empty() ? -1 : keys.front();
+        for (int k : keys)
+            if (k <= at)
+                frame = k;
+        if (frame >= 0)
+            findSimilar(m_currentClip, frame, false);
+    });
+    m_similarAction->setObjectName(QStringLiteral("actionFindSimilarPoses"));
+    for (QAction* a : {m_backAction, m_previousAction, m_nextAction, m_similarAction})
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    page->addActions({m_backAction, m_previousAction, m_nextAction});
+    m_clipTitle = new QLabel(bar);
+    bar->addSeparator();
+    bar->addWidget(m_clipTitle);
+    layout->addWidget(bar);
+
+    // Until the window branch offers a clip-view component, the clip window itself is hosted.
+    m_clipWindow = new MainWindow(page);
+    m_clipWindow->setWindowFlags(Qt::Widget);
+    layout->addWidget(m_clipWindow, 1);
+    connect(m_clipWindow, &MainWindow::clipReady, this, &LibraryWindow::onClipReady);
+    // Queued: the edit is stored after the undo command returns, never from inside it.
+    connect(m_clipWindow->document(), &KeyposeDocument::editsChanged, this,
+            &LibraryWindow::onEditsChanged, Qt::QueuedConnection);
+    m_pages->addWidget(page);
+}
+
+void LibraryWindow::buildMenus()
+{
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* open = file->addAction(tr("Open &Folder…"), this, &LibraryWindow::showOpenFolderDialog);
+    open->setObjectName(QStringLiteral("actionOpenFolder"));
+    open->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
+    m_recentMenu = file->addMenu(tr("Recent &Libraries"));
+    updateRecentMenu();
+    m_rescanAction = file->addAction(tr("&Rescan"), this, &LibraryWindow::rescan);
+    m_rescanAction->setObjectName(QStringLiteral("actionRescan"));
+    m_rescanAction->setShortcut(QKeySequence(Qt::Key_F5));
+    m_rescanAction->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    m_pages->widget(0)->addAction(m_rescanAction);  // F5 in the clip view re-analyses the clip
+    file->addSeparator();
+    file->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::closeAllWindows);
+
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    m_gridAction = view->addAction(tr("&Grid"), this, [this] { setGridMode(true); });
+    m_gridAction->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_1));
+    m_tableAction = view->addAction(tr("&Table"), this, [this] { setGridMode(false); });
+    m_tableAction->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_2));
+    m_gridAction->setObjectName(QStringLiteral("actionGrid"));
+    m_tableAction->setObjectName(QStringLiteral("actionTable"));
+    for (QAction* a : {m_gridAction, m_tableAction}) {
+        a->setCheckable(true);
+        m_pages->widget(0)->addAction(a);
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    }
+    m_gridAction->setChecked(true);
+
+    QMenu* clip = menuBar()->addMenu(tr("&Clip"));
+    clip->addActions({m_backAction, m_previousAction, m_nextAction, m_similarAction});
+}
+
+// ---- opening ----
+
+void LibraryWindow::openLibrary(const QString& dir, const QString& dbDir)
+{
+    cancelIndexing();
+    m_indexing.waitForFinished();
+    m_opening.waitForFinished();
+    const QString root = QFileInfo(dir).absoluteFilePath();
+    statusBar()->showMessage(tr("Opening %1…").arg(QDir::toNativeSeparators(root)));
+    m_opening.setFuture(QtConcurrent::run([root, dbDir] {
+        auto o = std::make_shared<Opened>();
+        o->root = root;
+        try {
+            o->lib = std::shared_ptr<library::Library>(
+                library::Library::open(root.toStdString(), dbDir.toStdString()));
+            o->thumbLib = std::shared_ptr<library::Library>(
+                library::Library::open(root.toStdString(), dbDir.toStdString()));
+            o->clips = o->lib->clips();
+        } catch (const std::exception& e) {
+            o->error = QString::fromUtf8(e.what());
+        }
+        return o;
+    }));
+}
+
+void LibraryWindow::applyOpened(const std::shared_ptr<Opened>& o)
+{
+    if (!o->error.isEmpty()) {
+        statusBar()->showMessage(tr("Could not open the library: %1").arg(o->error));
+        showMessage(tr("Cannot open the library"), o->error);
+        emit openFailed(o->error);
+        return;
+    }
+    showLibrary();
+    m_root = o->root;
+    m_lib = o->lib;
+    m_thumbLib->set(o->thumbLib);
+    m_currentClip = -1;
+    m_model->setClips(std::move(o->clips));
+    setWindowTitle(tr("%1 — Keypose Library").arg(QDir::toNativeSeparators(m_root)));
+    addRecent(m_root);
+    statusBar()->showMessage(m_lib->location().fallback
+                                 ? tr("The folder is read-only: the index is kept in %1")
+                                       .arg(QString::fromStdString(m_lib->location().dbDir))
+                                 : QString(), 8000);
+    updateCounts();
+    watchFolders();
+    emit libraryOpened();
+    if (m_autoIndex)
+        startIndexing();
+}
+
+void LibraryWindow::showOpenFolderDialog()
+{
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open Folder as Library"),
+                                                          m_root);
+    if (!dir.isEmpty())
+        openLibrary(dir);
+}
+
+void LibraryWindow::addRecent(const QString& dir)
+{
+    QSettings settings;
+    QStringList recent = settings.value(QLatin1String(kRecentKey)).toStringList();
+    recent.removeAll(dir);
+    recent.prepend(dir);
+    while (recent.size() > kMaxRecent)
+        recent.removeLast();
+    settings.setValue(QLatin1String(kRecentKey), recent);
+    updateRecentMenu();
+}
+
+void LibraryWindow::updateRecentMenu()
+{
+    m_recentMenu->clear();
+    const QStringList recent = QSettings().value(QLatin1String(kRecentKey)).toStringList();
+    for (const QString& dir : recent)
+        m_recentMenu->addAction(QDir::toNativeSeparators(dir), this,
+                                [this, dir] { openLibrary(dir); });
+    m_recentMenu->setEnabled(!recent.isEmpty());
+}
+
+// ---- indexing ----
+
+void LibraryWindow::startIndexing()
+{
+    if (!m_lib)
+        return;
+    if (m_indexing.isRunning()) {
+        m_rescanPending = true;
+        return;
+    }
+    m_cancel = false;
+    m_progress->setProgress({});
+    m_progress->show();
+    std::shared_ptr<library::Library> lib = m_lib;
+    library::IndexOptions options;
+    options.cancel = &m_cancel;
+    options.progress = [this](const library::IndexProgress& p) {
+        std::lock_guard lock(m_sharedMutex);
+        m_sharedProgress = p;
+    };
+    options.clipDone = [this](const library::ClipRow& row) {
+        std::lock_guard lock(m_sharedMutex);
+        m_sharedRows.push_back(row);
+    };
+    m_indexing.setFuture(QtConcurrent::run([lib, options] { return lib->index(options); }));
+    m_drainTimer.start();
+}
+
+void LibraryWindow::drainIndexing()
+{
+    library::IndexProgress progress;
+    std::vector<library::ClipRow> rows;
+    {
+        std::lock_guard lock(m_sharedMutex);
+        progress = m_sharedProgress;
+        rows.swap(m_sharedRows);
+    }
+    m_progress->setProgress(progress);
+    for (const library::ClipRow& row : rows) {
+        m_thumbnails->forget(row.id);  // re-analysed: its keyposes (and pictures) may differ
+        m_model->upsertClip(row);
+    }
+    if (!rows.empty())
+        updateCounts();
+}
+
+void LibraryWindow::onIndexingFinished()
+{
+    m_drainTimer.stop();
+    drainIndexing();
+    m_progress->hide();
+    library::IndexSummary summary;
+    try {
+        summary = m_indexing.result();
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("Indexing failed: %1").arg(QString::fromUtf8(e.what())));
+    }
+    // The index knows what was removed, moved or went missing: bring every row up to date
+    // without a reset (the grid keeps its place).
+    if (m_lib) {
+        std::vector<library::ClipRow> clips = m_lib->clips();
+        std::set<std::int64_t> ids;
+        for (const library::ClipRow& c : clips) {
+            ids.insert(c.id);
+            const library::ClipRow* shown = m_model->clipById(c.id);
+            if (!shown || shown->relPath != c.relPath || shown->missing != c.missing
+                || shown->keyposes != c.keyposes || shown->problem != c.problem
+                || shown->analysed != c.analysed || shown->edited != c.edited)
+                m_model->upsertClip(c);
+        }
+        std::vector<std::int64_t> gone;
+        for (const library::ClipRow& c : m_model->clips())
+            if (!ids.count(c.id))
+                gone.push_back(c.id);
+        for (std::int64_t id : gone)
+            m_model->removeClip(id);
+        watchFolders();
+    }
+    statusBar()->showMessage(
+        summary.cancelled
+            ? tr("Indexing cancelled; it resumes on the next rescan")
+            : tr("Indexed: %1 new, %2 changed, %3 unchanged, %4 moved, %5 missing, %6 failed")
+                  .arg(summary.added).arg(summary.changed).arg(summary.unchanged)
+                  .arg(summary.moved).arg(summary.missing).arg(summary.failed),
+        15000);
+    updateCounts();
+    emit indexingFinished(summary);
+    if (m_rescanPending) {
+        m_rescanPending = false;
+        startIndexing();
+    }
+}
+
+void LibraryWindow::rescan() { startIndexing(); }
+
+void LibraryWindow::cancelIndexing()
+{
+    m_cancel = true;
+    m_rescanPending = false;
+}
+
+void LibraryWindow::watchFolders()
+{
+    // New, changed and removed files show up as changes of their folder; a change starts a
+    // rescan once the folder has been quiet for a moment.
+    if (!m_watcher) {
+        m_watcher = new QFileSystemWatcher(this);
+        connect(m_watcher, &QFileSystemWatcher::directoryChanged, this,
+                [this] { m_watchTimer.start(); });
+    }
+    if (!m_watcher->directories().isEmpty())
+        m_watcher->removePaths(m_watcher->directories());
+    QStringList dirs {m_root};
+    std::set<QString> seen;
+    for (const library::ClipRow& c : m_model->clips()) {
+        QString folder = LibraryModel::folderOf(c);
+        if (!folder.isEmpty() && seen.insert(folder).second)
+            dirs << QDir(m_root).filePath(folder);
+    }
+    m_watcher->addPaths(dirs);
+}
+
+// ---- filters ----
+
+void LibraryWindow::readFilterWidgets()
+{
+    LibraryFilter f;
+    f.text = m_text->text().trimmed();
+    f.minDuration = m_minDuration->value();
+    if (m_maxDuration->value() > 0)
+        f.maxDuration = m_maxDuration->value();
+    f.minKeyposes = m_minKeyposes->value();
+    if (m_maxKeyposes->value() > 0)
+        f.maxKeyposes = m_maxKeyposes->value();
+    f.format = m_format->currentData().toString();
+    f.editedOnly = m_editedOnly->isChecked();
+    f.problemsOnly = m_problemsOnly->isChecked();
+    const QModelIndex folder = m_tree->currentIndex();
+    f.folder = folder.isValid() ? folder.data(FolderTreeModel::FolderRole).toString() : QString();
+    m_proxy->setFilter(f);
+    updateCounts();
+    m_grid->scheduleThumbnails();
+}
+
+void LibraryWindow::setFilter(const LibraryFilter& f)
+{
+    {
+        const QSignalBlocker b1(m_text), b2(m_minDuration), b3(m_maxDuration), b4(m_minKeyposes),
+            b5(m_maxKeyposes), b6(m_format), b7(m_editedOnly), b8(m_problemsOnly);
+        m_text->setText(f.text);
+        m_minDuration->setValue(f.minDuration);
+        m_maxDuration->setValue(std::isfinite(f.maxDuration) ? f.maxDuration : 0);
+        m_minKeyposes->setValue(f.minKeyposes);
+        m_maxKeyposes->setValue(f.maxKeyposes == std::numeric_limits<int>::max() ? 0
+                                                                                  : f.maxKeyposes);
+        m_format->setCurrentIndex(std::max(0, m_format->findData(f.format)));
+        m_editedOnly->setChecked(f.editedOnly);
+        m_problemsOnly->setChecked(f.problemsOnly);
+        const QModelIndex folder = m_folders->indexOfFolder(f.folder);
+        m_tree->setCurrentIndex(f.folder.isEmpty() ? QModelIndex() : folder);
+    }
+    readFilterWidgets();
+}
+
+void LibraryWindow::updateCounts()
+{
+    const QLocale locale;
+    int problems = 0;
+    for (const library::ClipRow& c : m_model->clips())
+        problems += !c.problem.empty() || c.missing;
+    QString text = tr("%1 clips · %2 shown").arg(locale.toString(m_model->rowCount()),
+                                                 locale.toString(m_proxy->rowCount()));
+    if (problems > 0)
+        text += tr(" · %n problem(s)", nullptr, problems);
+    m_counts->setText(text);
+}
+
+void LibraryWindow::setGridMode(bool grid)
+{
+    m_views->setCurrentIndex(grid ? 0 : 1);
+    m_gridAction->setChecked(grid);
+    m_tableAction->setChecked(!grid);
+    if (grid)
+        m_grid->scheduleThumbnails();
+}
+
+bool LibraryWindow::isGridMode() const { return m_views->currentIndex() == 0; }
+
+// ---- the clip view ----
+
+bool LibraryWindow::isShowingClip() const { return m_pages->currentIndex() == 1; }
+
+void LibraryWindow::openClip(qint64 clip, int frame)
+{
+    const library::ClipRow* row = m_model->clipById(clip);
+    if (!row || !m_lib)
+        return;
+    if (!row->problem.empty() || row->missing) {
+        statusBar()->showMessage(row->missing ? tr("%1 is missing").arg(QString::fromStdString(row->relPath))
+                                              : QString::fromStdString(row->problem), 10000);
+        return;
+    }
+    m_currentClip = clip;
+    m_pendingFrame = frame;
+    m_clipLoaded = false;
+    m_clipTitle->setText(QStringLiteral("  %1").arg(QString::fromStdString(row->relPath)));
+    const QModelIndex index = m_proxy->indexOfId(clip);
+    m_previousAction->setEnabled(m_proxy->neighbour(clip, -1) >= 0);
+    m_nextAction->setEnabled(m_proxy->neighbour(clip, +1) >= 0);
+    if (index.isValid())
+        m_grid->setCurrentIndex(index);
+    m_pages->setCurrentIndex(1);
+    m_clipWindow->setFocus();
+    m_currentPath = QString::fromStdString(m_lib->absolutePath(*row));
+    m_clipWindow->openClip(m_currentPath);
+}
+
+bool LibraryWindow::showsCurrentClip() const
+{
+    // The hosted clip window can open other files itself (its File menu, a drop): edits of
+    // those are not this library clip's.
+    return m_currentClip >= 0 && m_lib
+        && QFileInfo(m_clipWindow->clipPath()) == QFileInfo(m_currentPath);
+}
+
+void LibraryWindow::onClipReady()
+{
+    if (!showsCurrentClip())
+        return;
+    // The library holds this clip's edits (docs/library.md): they replace whatever the clip
+    // window found beside the file.
+    KeyposeDocument* doc = m_clipWindow->document();
+    if (!m_clipLoaded) {
+        const KeyposeEdits edits = m_lib->edits(m_currentClip);
+        if (edits != doc->edits()) {
+            m_applyingEdits = true;
+            doc->reset(doc->sharedAnalysis(), edits);
+            m_applyingEdits = false;
+        }
+        m_clipLoaded = true;
+        if (m_pendingFrame >= 0)
+            m_clipWindow->seekFrame(m_pendingFrame);
+        m_pendingFrame = -1;
+        m_model->setKeyposes(m_currentClip, doc->keyposes(), !doc->edits().empty());
+        emit clipOpened(m_currentClip);
+    }
+}
+
+void LibraryWindow::onEditsChanged()
+{
+    if (m_applyingEdits || !m_clipLoaded || !showsCurrentClip())
+        return;
+    KeyposeDocument* doc = m_clipWindow->document();
+    try {
+        if (m_lib->edits(m_currentClip) != doc->edits())
+            m_lib->setEdits(m_currentClip, doc->edits());  // one transaction
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("Edits NOT stored: %1").arg(QString::fromUtf8(e.what())));
+        return;
+    }
+    // The tile shows the edit at once.
+    m_model->setKeyposes(m_currentClip, doc->keyposes(), !doc->edits().empty());
+    emit editsStored(m_currentClip);
+}
+
+void LibraryWindow::showLibrary()
+{
+    m_pages->setCurrentIndex(0);
+    // The library as it was left: same scroll position; the clip last shown is selected and,
+    // if next / previous walked off the screen, scrolled into view.
+    const QModelIndex index = m_proxy->indexOfId(m_currentClip);
+    if (index.isValid()) {
+        m_grid->setCurrentIndex(index);
+        m_grid->scrollTo(index, QAbstractItemView::EnsureVisible);
+        m_table->scrollTo(index, QAbstractItemView::EnsureVisible);
+    }
+    (m_views->currentIndex() == 1 ? static_cast<QWidget*>(m_table) : m_grid)->setFocus();
+    m_grid->scheduleThumbnails();
+}
+
+void LibraryWindow::walk(int steps)
+{
+    const qint64 next = m_proxy->neighbour(m_currentClip, steps);
+    if (next >= 0)
+        openClip(next);
+}
+
+void LibraryWindow::nextClip() { walk(+1); }
+void LibraryWindow::previousClip() { walk(-1); }
+
+// ---- pose search ----
+
+void LibraryWindow::findSimilar(qint64 clip, int frame, bool mirror)
+{
+    if (!m_lib || frame < 0)
+        return;
+    std::vector<library::Library::Match> matches;
+    try {
+        matches = m_lib->similar(clip, frame, 60, mirror);
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("Pose search failed: %1").arg(QString::fromUtf8(e.what())));
+        return;
+    }
+    std::vector<SimilarModel::Result> results;
+    for (const auto& m : matches) {
+        const library::ClipRow* row = m_model->clipById(m.clip);
+        results.push_back({m, row ? QString::fromStdString(row->relPath) : QString::number(m.clip)});
+    }
+    const library::ClipRow* source = m_model->clipById(clip);
+    m_similarTitle->setText(tr("Poses like %1, frame %2%3 — %n result(s)", nullptr,
+                               int(results.size()))
+                                .arg(source ? QString::fromStdString(source->relPath) : QString())
+                                .arg(frame)
+                                .arg(mirror ? tr(" (mirrored too)") : QString()));
+    m_pages->setCurrentIndex(0);
+    m_views->setCurrentIndex(2);
+    m_similar->showResults(std::move(results));
+}
+
+// ---- window ----
+
+void LibraryWindow::showMessage(const QString& title, const QString& text)
+{
+    m_lastMessage = text;
+    if (m_interactive)
+        QMessageBox::warning(this, title, text);
+}
+
+void LibraryWindow::closeEvent(QCloseEvent* event)
+{
+    m_clipWindow->close();  // lets the clip window keep its settings
+    cancelIndexing();
+    event->accept();
+}
+
+void LibraryWindow::dragEnterEvent(QDragEnterEvent* event)
+{
+    if (!dirOfUrls(event->mimeData()).isEmpty())
+        event->acceptProposedAction();
+}
+
+void LibraryWindow::dropEvent(QDropEvent* event)
+{
+    const QString dir = dirOfUrls(event->mimeData());
+    if (dir.isEmpty())
+        return;
+    event->acceptProposedAction();
+    openLibrary(dir);
+}
+
+}  // namespace keypose::ui

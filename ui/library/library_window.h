@@ -1,0 +1,181 @@
+// The library window: a folder of clips as a grid of keypose tiles or a table, with filters, the
+// folder tree, indexing in the background (progress, Cancel, Rescan F5, a file watcher), pose
+// search results, and the clip view for one clip (Back, previous / next clip in the shown
+// order). Edits made in the clip view go to the library database, one transaction each.
+#pragma once
+
+#include "core/library/library.h"
+#include "ui/library/library_filter.h"
+
+#include <QFutureWatcher>
+#include <QMainWindow>
+#include <QTimer>
+#include <atomic>
+#include <memory>
+#include <mutex>
+
+class QAction;
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QFileSystemWatcher;
+class QLabel;
+class QLineEdit;
+class QMenu;
+class QSpinBox;
+class QStackedWidget;
+class QTableView;
+class QToolButton;
+class QTreeView;
+
+namespace keypose::ui {
+
+class FolderTreeModel;
+class IndexProgressWidget;
+class LibraryGridView;
+class LibraryModel;
+class MainWindow;
+class SimilarView;
+class ThumbnailScheduler;
+
+class LibraryWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    explicit LibraryWindow(QWidget* parent = nullptr);
+    ~LibraryWindow() override;  // cancels indexing and waits for it
+
+    // Opens `dir` in the background: libraryOpened() (the clips known so far are shown) or
+    // openFailed() follows, then indexing starts. `dbDir` overrides where the databases live.
+    void openLibrary(const QString& dir, const QString& dbDir = {});
+    // Tests and benchmarks: no modal message boxes, no automatic indexing after open.
+    void setInteractive(bool on);
+    void setAutoIndex(bool on) { m_autoIndex = on; }
+
+    library::Library* library() const { return m_lib.get(); }
+    QString root() const { return m_root; }
+    LibraryModel* model() const { return m_model; }
+    LibraryFilterModel* filterModel() const { return m_proxy; }
+    LibraryGridView* grid() const { return m_grid; }
+    QTableView* table() const { return m_table; }
+    SimilarView* similarView() const { return m_similar; }
+    ThumbnailScheduler* thumbnails() const { return m_thumbnails.get(); }
+    MainWindow* clipWindow() const { return m_clipWindow; }
+    IndexProgressWidget* indexProgress() const { return m_progress; }
+    bool isIndexing() const { return m_indexing.isRunning(); }
+    bool isShowingClip() const;
+    qint64 currentClip() const { return m_currentClip; }
+    QString lastMessage() const { return m_lastMessage; }
+
+    void setFilter(const LibraryFilter& filter);  // the filter widgets follow
+    void setGridMode(bool grid);
+    bool isGridMode() const;
+
+public slots:
+    void openClip(qint64 clip, int frame = -1);  // in the clip view, with its edits
+    void showLibrary();                          // Back: the library at the same place
+    void nextClip();
+    void previousClip();
+    void rescan();
+    void cancelIndexing();
+    void findSimilar(qint64 clip, int frame, bool mirror);
+    void showOpenFolderDialog();
+
+signals:
+    void libraryOpened();
+    void openFailed(const QString& message);
+    void indexingFinished(const library::IndexSummary& summary);
+    void clipOpened(qint64 clip);  // the clip view shows it with the library's edits
+    void editsStored(qint64 clip);  // an edit reached the library database
+
+protected:
+    void closeEvent(QCloseEvent* event) override;
+    void dragEnterEvent(QDragEnterEvent* event) override;
+    void dropEvent(QDropEvent* event) override;
+
+private:
+    struct Opened;
+    void buildLibraryPage();
+    void buildClipPage();
+    void buildMenus();
+    void applyOpened(const std::shared_ptr<Opened>& opened);
+    void startIndexing();
+    void drainIndexing();
+    void onIndexingFinished();
+    void onClipReady();
+    void onEditsChanged();
+    void readFilterWidgets();
+    void updateCounts();
+    void updateRecentMenu();
+    void addRecent(const QString& dir);
+    void watchFolders();
+    void walk(int steps);
+    bool showsCurrentClip() const;
+    void showMessage(const QString& title, const QString& text);
+
+    // Library state.
+    QString m_root;
+    std::shared_ptr<library::Library> m_lib;       // UI thread and the indexer
+    struct SharedLibrary;
+    std::shared_ptr<SharedLibrary> m_thumbLib;     // the thumbnail worker's own connection
+    bool m_interactive = true;
+    bool m_autoIndex = true;
+    QString m_lastMessage;
+    QFutureWatcher<std::shared_ptr<Opened>> m_opening;
+
+    // Indexing: workers hand progress and finished rows over under m_shared; a timer drains.
+    QFutureWatcher<library::IndexSummary> m_indexing;
+    std::atomic<bool> m_cancel {false};
+    std::mutex m_sharedMutex;
+    library::IndexProgress m_sharedProgress;
+    std::vector<library::ClipRow> m_sharedRows;
+    QTimer m_drainTimer;
+    bool m_rescanPending = false;
+    QFileSystemWatcher* m_watcher = nullptr;
+    QTimer m_watchTimer;
+
+    // The clip view.
+    qint64 m_currentClip = -1;
+    QString m_currentPath;
+    int m_pendingFrame = -1;
+    bool m_applyingEdits = false;
+    bool m_clipLoaded = false;
+
+    // Models.
+    LibraryModel* m_model;
+    LibraryFilterModel* m_proxy;
+    FolderTreeModel* m_folders = nullptr;
+    std::unique_ptr<ThumbnailScheduler> m_thumbnails;
+
+    // Widgets.
+    QStackedWidget* m_pages = nullptr;  // library page, clip page
+    QStackedWidget* m_views = nullptr;  // grid, table, similar poses
+    LibraryGridView* m_grid = nullptr;
+    QTableView* m_table = nullptr;
+    SimilarView* m_similar = nullptr;
+    QLabel* m_similarTitle = nullptr;
+    QTreeView* m_tree = nullptr;
+    QLineEdit* m_text = nullptr;
+    QDoubleSpinBox* m_minDuration = nullptr;
+    QDoubleSpinBox* m_maxDuration = nullptr;
+    QSpinBox* m_minKeyposes = nullptr;
+    QSpinBox* m_maxKeyposes = nullptr;
+    QComboBox* m_format = nullptr;
+    QCheckBox* m_editedOnly = nullptr;
+    QCheckBox* m_problemsOnly = nullptr;
+    QComboBox* m_sortColumn = nullptr;
+    QToolButton* m_sortOrder = nullptr;
+    QLabel* m_counts = nullptr;
+    IndexProgressWidget* m_progress = nullptr;
+    MainWindow* m_clipWindow = nullptr;
+    QLabel* m_clipTitle = nullptr;
+    QMenu* m_recentMenu = nullptr;
+    QAction* m_gridAction = nullptr;
+    QAction* m_tableAction = nullptr;
+    QAction* m_backAction = nullptr;
+    QAction* m_nextAction = nullptr;
+    QAction* m_previousAction = nullptr;
+    QAction* m_rescanAction = nullptr;
+    QAction* m_similarAction = nullptr;
+};
+
+}  // namespace keypose::ui

@@ -1,0 +1,79 @@
+// Keypose thumbnails for the library grid, made off the UI thread: one worker thread owns a
+// ThumbnailRenderer (offscreen GL) and works through a queue that the grid replaces as it
+// scrolls — the visible tiles first, then the next pages (Dolphin's order). Each thumbnail is
+// looked up in the cache database first, else the clip is read and the pose rendered and the
+// PNG stored back. The UI thread keeps a bounded in-memory cache of display-size pixmaps.
+#pragma once
+
+#include <QCache>
+#include <QImage>
+#include <QObject>
+#include <QPixmap>
+#include <QSet>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace keypose::ui {
+
+struct ThumbnailKey {
+    std::int64_t clip = 0;
+    int frame = 0;
+    bool operator==(const ThumbnailKey&) const = default;
+};
+
+class ThumbnailScheduler : public QObject {
+    Q_OBJECT
+public:
+    // Where thumbnails come from and go; every function is called on the worker thread.
+    struct Source {
+        std::function<QString(std::int64_t clip)> clipPath;  // absolute; empty: unknown clip
+        std::function<std::optional<QByteArray>(std::int64_t clip, int frame, int size)> load;
+        std::function<void(std::int64_t clip, int frame, int size, const QByteArray& png)> store;
+    };
+
+    // `renderSize`: the stored (and rendered) size in pixels; `displaySize`: what tiles draw.
+    ThumbnailScheduler(Source source, int renderSize, QSize displaySize, qreal devicePixelRatio,
+                       QObject* parent = nullptr);
+    ~ThumbnailScheduler() override;  // stops the worker after its current thumbnail
+
+    // What is wanted now, most urgent first; replaces what is still queued. Thumbnails already
+    // in memory or known to fail are left out.
+    void request(const std::vector<ThumbnailKey>& wanted);
+    // The display pixmap, or nullptr until it is ready (the tile draws a placeholder).
+    const QPixmap* find(ThumbnailKey key) const;
+    bool failed(std::int64_t clip) const { return m_failedClips.contains(clip); }
+    // The clip changed on disk (re-analysed): its pixmaps are dropped from memory.
+    void forget(std::int64_t clip);
+
+    int renderSize() const { return m_renderSize; }
+    QSize displaySize() const { return m_displaySize; }
+    // False once the worker found no offscreen GL; tiles keep their placeholders.
+    bool available() const { return m_available; }
+    int queued() const;
+    // Worker counters, for the benchmark: thumbnails rendered / taken from the cache database.
+    int renderedCount() const;
+    int cachedCount() const;
+
+signals:
+    void ready(qint64 clip, int frame);
+    void idle();  // the queue ran empty
+
+private:
+    struct Worker;
+    void deliver(qint64 clip, int frame, const QImage& image);
+    void clipFailed(qint64 clip, const QString& error);
+    void unavailable(const QString& error);
+
+    int m_renderSize;
+    QSize m_displaySize;
+    qreal m_dpr;
+    bool m_available = true;
+    QCache<quint64, QPixmap> m_pixmaps;  // cost: kilobytes
+    QSet<qint64> m_failedClips;
+    std::unique_ptr<Worker> m_worker;
+};
+
+}  // namespace keypose::ui
