@@ -6,6 +6,7 @@
 #include "tests/qt_test_support.h"
 #include "tests/ui/test_library_support.h"
 #include "ui/library/folder_tree.h"
+#include "ui/library/library_grid.h"
 #include "ui/library/library_filter.h"
 #include "ui/library/library_model.h"
 
@@ -31,6 +32,7 @@ private slots:
     void numericColumnsSortAsNumbers();
     void neighbourWalksTheShownOrder();
     void folderTreeCountsTheFilesOnDisk();
+    void tileStripFollowsTheHoveredKeypose();
 
 private:
     QString m_root;
@@ -293,6 +295,20 @@ void TestLibraryModel::folderTreeCountsTheFilesOnDisk()
     QVERIFY(takes.isValid());
     QCOMPARE(takes.parent(), tree.indexOfFolder(QStringLiteral("bvh")));
     QCOMPARE(tree.index(0, 0).data(FolderTreeModel::ClipCountRole).toInt(), int(m_rows.size()) + 1);
+}
+
+void TestLibraryModel::tileStripFollowsTheHoveredKeypose()
+{
+    // Hand-worked with 4 thumbnails per tile: the window of 4 keeps the hovered one inside,
+    // centred where it can be, and never runs past either end.
+    QCOMPARE(TileLayout::kStripCount, 4);
+    const std::vector<int> keys {10, 20, 30, 40, 50, 60};
+    QCOMPARE(TileLayout::stripFrames(keys, -1), (std::vector<int> {10, 20, 30, 40}));
+    QCOMPARE(TileLayout::stripFrames(keys, 0), (std::vector<int> {10, 20, 30, 40}));
+    QCOMPARE(TileLayout::stripFrames(keys, 3), (std::vector<int> {20, 30, 40, 50}));
+    QCOMPARE(TileLayout::stripFrames(keys, 5), (std::vector<int> {30, 40, 50, 60}));
+    QCOMPARE(TileLayout::stripFrames({7, 9}, 1), (std::vector<int> {7, 9}));
+    QCOMPARE(TileLayout::stripFrames({}, -1), std::vector<int> {});
 }
 
 QTEST_MAIN(TestLibraryModel)

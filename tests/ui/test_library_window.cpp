@@ -24,6 +24,8 @@
 #include <QDirIterator>
 #include <QFile>
 #include <QImage>
+#include <QMouseEvent>
+#include <QScrollBar>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTableView>
@@ -153,6 +155,49 @@ void TestLibraryWindow::browseEditBackAndNext()
         for (int x = 0; x < stored.width(); ++x)
             drawn += std::abs(qGray(stored.pixel(x, y)) - background) > 40;
     QVERIFY(drawn > 100);
+
+    // Moving the mouse across a tile steps through its keyposes, each once, in time order.
+    {
+        const library::ClipRow* tileClip = w.filterModel()->clipAt(firstRow);
+        const QRect r = w.grid()->visualRect(w.filterModel()->index(firstRow, 0));
+        std::vector<int> seen;
+        for (int x = r.left() + 1; x < r.right(); x += 3) {
+            // Sent directly: QTest::mouseMove goes through the X server and arrives late.
+            const QPoint at(x, r.center().y());
+            QMouseEvent move(QEvent::MouseMove, at, w.grid()->viewport()->mapToGlobal(at),
+                             Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+            QApplication::sendEvent(w.grid()->viewport(), &move);
+            const int f = w.grid()->highlightedFrame(firstRow);
+            if (f >= 0 && (seen.empty() || seen.back() != f))
+                seen.push_back(f);
+        }
+        QCOMPARE(seen, tileClip->keyposes);
+    }
+
+    // Thumbnails are asked for the visible tiles first, then the pages after them.
+    {
+        QScrollBar* bar = w.grid()->verticalScrollBar();
+        w.grid()->hoverAt(-1, 0);
+        bar->setValue(bar->maximum() / 3);
+        w.grid()->requestThumbnailsNow();
+        const std::vector<int> visible = w.grid()->visibleRows();
+        QVERIFY(!visible.empty() && visible.front() > 0);
+        const std::vector<ThumbnailKey>& asked = w.grid()->lastRequest();
+        std::vector<int> rowsAsked;
+        for (const ThumbnailKey& k : asked) {
+            const int row = w.filterModel()->indexOfId(k.clip).row();
+            if (rowsAsked.empty() || rowsAsked.back() != row)
+                rowsAsked.push_back(row);
+        }
+        // Visible rows that still lack a thumbnail come first, in order, then later rows.
+        size_t i = 0;
+        while (i < rowsAsked.size() && std::find(visible.begin(), visible.end(), rowsAsked[i])
+                                           != visible.end())
+            ++i;
+        QVERIFY(i < rowsAsked.size());
+        QVERIFY(rowsAsked[i] > visible.back());
+        bar->setValue(0);
+    }
 
     // Filter by text: exactly the files whose path contains "07_".
     LibraryFilter f;

@@ -78,6 +78,7 @@ void FolderTreeModel::rebuild()
         items[folder] = item;
     }
     m_counts = std::move(counts);
+    emit rebuilt();
 }
 
 QModelIndex FolderTreeModel::indexOfFolder(const QString& folder) const

@@ -22,6 +22,9 @@ public:
     QModelIndex indexOfFolder(const QString& folder) const;  // invalid when unknown
     void rebuild();  // now, without waiting for the event loop
 
+signals:
+    void rebuilt();  // the folders changed (items were recreated)
+
 private:
     QTimer m_pending;
 

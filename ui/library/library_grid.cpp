@@ -319,8 +319,9 @@ void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
     const QRect infoRect(nameRect.left(), nameRect.bottom() + 1, nameRect.width(),
                          QFontMetrics(option.font).height());
     QString info = QStringLiteral("%1 s · %2").arg(c->duration, 0, 'f', 1)
-                       .arg(c->analysed ? tr("%n keypose(s)", nullptr, int(c->keyposes.size()))
-                                        : tr("– keyposes"));
+                       .arg(!c->analysed ? tr("– keyposes")
+                                : c->keyposes.size() == 1 ? tr("1 keypose")
+                                : tr("%1 keyposes").arg(c->keyposes.size()));
     if (hoverFrame >= 0)
         info += tr(" · frame %1").arg(hoverFrame);
     p->drawText(infoRect, Qt::AlignLeft | Qt::AlignVCenter, info);

@@ -249,7 +249,7 @@ void LibraryWindow::buildLibraryPage()
     m_tree->setModel(m_folders);
     m_tree->setHeaderHidden(true);
     m_tree->setMinimumWidth(160);
-    connect(m_folders, &QAbstractItemModel::modelReset, m_tree, &QTreeView::expandAll);
+    connect(m_folders, &FolderTreeModel::rebuilt, m_tree, &QTreeView::expandAll);
     connect(m_tree, &QTreeView::clicked, this, [this] { readFilterWidgets(); });
 
     m_views = new QStackedWidget(split);
@@ -660,7 +660,7 @@ void LibraryWindow::updateCounts()
     QString text = tr("%1 clips · %2 shown").arg(locale.toString(m_model->rowCount()),
                                                  locale.toString(m_proxy->rowCount()));
     if (problems > 0)
-        text += tr(" · %n problem(s)", nullptr, problems);
+        text += problems == 1 ? tr(" · 1 problem") : tr(" · %1 problems").arg(problems);
     m_counts->setText(text);
 }
 
@@ -796,11 +796,11 @@ void LibraryWindow::findSimilar(qint64 clip, int frame, bool mirror)
         results.push_back({m, row ? QString::fromStdString(row->relPath) : QString::number(m.clip)});
     }
     const library::ClipRow* source = m_model->clipById(clip);
-    m_similarTitle->setText(tr("Poses like %1, frame %2%3 — %n result(s)", nullptr,
-                               int(results.size()))
+    m_similarTitle->setText(tr("Poses like %1, frame %2%3 — %4 results")
                                 .arg(source ? QString::fromStdString(source->relPath) : QString())
                                 .arg(frame)
-                                .arg(mirror ? tr(" (mirrored too)") : QString()));
+                                .arg(mirror ? tr(" (mirrored too)") : QString())
+                                .arg(results.size()));
     m_pages->setCurrentIndex(0);
     m_views->setCurrentIndex(2);
     m_similar->showResults(std::move(results));
