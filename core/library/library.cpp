@@ -103,6 +103,7 @@ std::vector<FileStat> scan(const std::string& root)
 {
     std::vector<FileStat> out;
     std::error_code ec;
+    const std::string rootPrefix = fs::path(root).generic_string() + "/";
     fs::recursive_directory_iterator it(root, fs::directory_options::skip_permission_denied, ec);
     if (ec)
         throw LibraryError(root + ": error: cannot list the folder: " + ec.message());
@@ -122,7 +123,8 @@ std::vector<FileStat> scan(const std::string& root)
         if (ext != ".bvh" && ext != ".amc")
             continue;
         FileStat f;
-        f.relPath = fs::relative(p, root, ec).generic_string();
+        // The walk yields root/…: strip the prefix (fs::relative resolves symlinks per file).
+        f.relPath = p.generic_string().substr(rootPrefix.size());
         f.format = ext == ".bvh" ? "bvh" : "asf-amc";
         if (statFile(p.string(), f.size, f.mtimeNs))
             out.push_back(std::move(f));
@@ -136,6 +138,10 @@ std::vector<FileStat> scan(const std::string& root)
 NameValues paramsToValues(const Params& p)
 {
     NameValues v = p.list();
+    // list() shows fps 0 as "clip", which set() does not read back.
+    for (auto& [name, value] : v)
+        if (name == "fps" && p.fps <= 0)
+            value = "0";
     for (const auto& [role, joint] : p.roleMap)
         v.emplace_back("map." + role, joint);
     return v;
@@ -444,7 +450,31 @@ IndexSummary Library::index(const IndexOptions& options)
 
     std::vector<std::int64_t> added;
     {
+        // Compared again under the write lock: another process may have indexed meanwhile.
         Store::Transaction tx(store);
+        stored = store.clips();
+        byPath.clear();
+        for (size_t i = 0; i < stored.size(); ++i)
+            byPath[stored[i].relPath] = i;
+        present.assign(stored.size(), false);
+        for (size_t i = 0; i < files.size(); ++i) {
+            auto it = byPath.find(files[i].relPath);
+            if (it == byPath.end())
+                continue;
+            present[it->second] = true;
+            const StoredClip& sc = stored[it->second];
+            if (hashes[i].empty() && hashErrors[i].empty()) {
+                if (sc.size == files[i].size && sc.mtimeNs == files[i].mtimeNs) {
+                    hashes[i] = sc.contentHash;
+                } else {
+                    try {
+                        hashes[i] = hashFile(m->abs(files[i].relPath));
+                    } catch (const std::exception& e) {
+                        hashErrors[i] = e.what();
+                    }
+                }
+            }
+        }
         // Clips whose file is gone, by content hash: a new path with that hash is a move.
         std::unordered_multimap<std::string, size_t> gone;
         for (size_t i = 0; i < stored.size(); ++i)
