@@ -108,7 +108,8 @@ int main(int argc, char** argv)
     watch.clock = &clock;
     watch.ready = [&] { return w.filterModel()->rowCount() > 0; };
     w.grid()->viewport()->installEventFilter(&watch);
-    QSignalSpy opened(&w, &LibraryWindow::libraryOpened);
+    qint64 openedAt = -1;
+    QObject::connect(&w, &LibraryWindow::libraryOpened, [&] { openedAt = clock.nsecsElapsed(); });
     clock.start();
     w.openLibrary(root);
     w.show();
@@ -116,8 +117,9 @@ int main(int argc, char** argv)
     const double firstScreenMs = watch.at / 1e6;
     const int clips = w.model()->rowCount();
     std::printf("library: %s, %d clips\n", qPrintable(root), clips);
-    std::printf("(1) re-open to the first screen of tiles: %.0f ms (target <= 300)\n",
-                firstScreenMs);
+    std::printf("(1) re-open to the first screen of tiles: %.0f ms (target <= 300; databases "
+                "open and rows read after %.0f ms)\n",
+                firstScreenMs, openedAt / 1e6);
 
     // (2) The whole grid, a page per 16 ms, while thumbnails arrive: the longest stall.
     QTest::qWait(200);

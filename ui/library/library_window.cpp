@@ -64,19 +64,32 @@ QString dirOfUrls(const QMimeData* mime)
 
 }  // namespace
 
-// The thumbnail worker's Library, replaced when another library is opened.
+// The thumbnail worker's own Library connection, opened by the worker on its first thumbnail
+// (not on the way to the first screen), replaced when another library is opened.
 struct LibraryWindow::SharedLibrary {
     std::shared_ptr<library::Library> get()
     {
         std::lock_guard lock(mutex);
+        if (!lib && !failed && !root.empty()) {
+            try {
+                lib = std::shared_ptr<library::Library>(library::Library::open(root, dbDir));
+            } catch (const std::exception&) {
+                failed = true;  // the UI's own connection reports what is wrong
+            }
+        }
         return lib;
     }
-    void set(std::shared_ptr<library::Library> l)
+    void set(const std::string& r, const std::string& d)
     {
         std::lock_guard lock(mutex);
-        lib = std::move(l);
+        lib.reset();
+        failed = false;
+        root = r;
+        dbDir = d;
     }
     std::mutex mutex;
+    std::string root, dbDir;
+    bool failed = false;
     std::shared_ptr<library::Library> lib;
 };
 
@@ -84,7 +97,7 @@ struct LibraryWindow::SharedLibrary {
 struct LibraryWindow::Opened {
     QString root;
     std::shared_ptr<library::Library> lib;
-    std::shared_ptr<library::Library> thumbLib;
+    QString dbDir;
     std::vector<library::ClipRow> clips;
     QString error;
 };
@@ -139,7 +152,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
 
     m_drainTimer.setInterval(100);
     connect(&m_drainTimer, &QTimer::timeout, this, &LibraryWindow::drainIndexing);
-    connect(&m_indexing, &QFutureWatcher<library::IndexSummary>::finished, this,
+    connect(&m_indexing, &QFutureWatcher<Indexed>::finished, this,
             &LibraryWindow::onIndexingFinished);
     connect(&m_opening, &QFutureWatcher<std::shared_ptr<Opened>>::finished, this,
             [this] { applyOpened(m_opening.result()); });
@@ -417,10 +430,9 @@ void LibraryWindow::openLibrary(const QString& dir, const QString& dbDir)
     m_opening.setFuture(QtConcurrent::run([root, dbDir] {
         auto o = std::make_shared<Opened>();
         o->root = root;
+        o->dbDir = dbDir;
         try {
             o->lib = std::shared_ptr<library::Library>(
-                library::Library::open(root.toStdString(), dbDir.toStdString()));
-            o->thumbLib = std::shared_ptr<library::Library>(
                 library::Library::open(root.toStdString(), dbDir.toStdString()));
             o->clips = o->lib->clips();
         } catch (const std::exception& e) {
@@ -441,7 +453,7 @@ void LibraryWindow::applyOpened(const std::shared_ptr<Opened>& o)
     showLibrary();
     m_root = o->root;
     m_lib = o->lib;
-    m_thumbLib->set(o->thumbLib);
+    m_thumbLib->set(o->root.toStdString(), o->dbDir.toStdString());
     m_currentClip = -1;
     m_model->setClips(std::move(o->clips));
     setWindowTitle(tr("%1 — Keypose Library").arg(QDir::toNativeSeparators(m_root)));
@@ -511,7 +523,16 @@ void LibraryWindow::startIndexing()
         std::lock_guard lock(m_sharedMutex);
         m_sharedRows.push_back(row);
     };
-    m_indexing.setFuture(QtConcurrent::run([lib, options] { return lib->index(options); }));
+    m_indexing.setFuture(QtConcurrent::run([lib, options] {
+        Indexed r;
+        try {
+            r.summary = lib->index(options);
+            r.clips = lib->clips();
+        } catch (const std::exception& e) {
+            r.error = QString::fromUtf8(e.what());
+        }
+        return r;
+    }));
     m_drainTimer.start();
 }
 
@@ -538,16 +559,14 @@ void LibraryWindow::onIndexingFinished()
     m_drainTimer.stop();
     drainIndexing();
     m_progress->hide();
-    library::IndexSummary summary;
-    try {
-        summary = m_indexing.result();
-    } catch (const std::exception& e) {
-        statusBar()->showMessage(tr("Indexing failed: %1").arg(QString::fromUtf8(e.what())));
-    }
-    // The index knows what was removed, moved or went missing: bring every row up to date
-    // without a reset (the grid keeps its place).
-    if (m_lib) {
-        std::vector<library::ClipRow> clips = m_lib->clips();
+    Indexed result = m_indexing.result();
+    const library::IndexSummary& summary = result.summary;
+    if (!result.error.isEmpty()) {
+        statusBar()->showMessage(tr("Indexing failed: %1").arg(result.error));
+    } else if (m_lib) {
+        // The index knows what was removed, moved or went missing: bring every row up to date
+        // without a reset (the grid keeps its place).
+        const std::vector<library::ClipRow>& clips = result.clips;
         std::set<std::int64_t> ids;
         for (const library::ClipRow& c : clips) {
             ids.insert(c.id);
@@ -565,13 +584,14 @@ void LibraryWindow::onIndexingFinished()
             m_model->removeClip(id);
         watchFolders();
     }
-    statusBar()->showMessage(
-        summary.cancelled
-            ? tr("Indexing cancelled; it resumes on the next rescan")
-            : tr("Indexed: %1 new, %2 changed, %3 unchanged, %4 moved, %5 missing, %6 failed")
-                  .arg(summary.added).arg(summary.changed).arg(summary.unchanged)
-                  .arg(summary.moved).arg(summary.missing).arg(summary.failed),
-        15000);
+    if (result.error.isEmpty())
+        statusBar()->showMessage(
+            summary.cancelled
+                ? tr("Indexing cancelled; it resumes on the next rescan")
+                : tr("Indexed: %1 new, %2 changed, %3 unchanged, %4 moved, %5 missing, %6 failed")
+                      .arg(summary.added).arg(summary.changed).arg(summary.unchanged)
+                      .arg(summary.moved).arg(summary.missing).arg(summary.failed),
+            15000);
     updateCounts();
     emit indexingFinished(summary);
     if (m_rescanPending) {

@@ -123,7 +123,12 @@ private:
     QFutureWatcher<std::shared_ptr<Opened>> m_opening;
 
     // Indexing: workers hand progress and finished rows over under m_shared; a timer drains.
-    QFutureWatcher<library::IndexSummary> m_indexing;
+    struct Indexed {
+        library::IndexSummary summary;
+        std::vector<library::ClipRow> clips;  // read on the worker too, after the run
+        QString error;
+    };
+    QFutureWatcher<Indexed> m_indexing;
     std::atomic<bool> m_cancel {false};
     std::mutex m_sharedMutex;
     library::IndexProgress m_sharedProgress;
