@@ -12,7 +12,9 @@
 #include "ui/library/library_window.h"
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
-#include "ui/main_window.h"
+#include "ui/session/clip_view.h"
+#include "ui/session/edits_store.h"
+#include "ui/session/playback_controller.h"
 #include "ui/models/keypose_document.h"
 
 #ifdef KEYPOSE_HAVE_RENDER
@@ -216,17 +218,19 @@ void TestLibraryWindow::browseEditBackAndNext()
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(clipOpened.takeFirst().at(0).toLongLong(), id);
     QVERIFY(w.isShowingClip());
-    QVERIFY(w.clipWindow()->clipPath().endsWith(QString::fromStdString(before.relPath)));
-    QCOMPARE(w.clipWindow()->document()->keyposes(), before.keyposes);
+    QVERIFY(w.clipView()->store()->clipPath().endsWith(QString::fromStdString(before.relPath)));
+    QCOMPARE(w.clipView()->document()->keyposes(), before.keyposes);
 
     // Edit: a keypose at a frame between two of them.
     QVERIFY(before.keyposes.size() >= 2);
     const int frame = (before.keyposes[0] + before.keyposes[1]) / 2;
     QSignalSpy stored2(&w, &LibraryWindow::editsStored);
-    w.clipWindow()->seekFrame(frame);
-    w.clipWindow()->addKeyposeAtCurrentFrame();
+    w.clipView()->playback()->seekFrame(frame);
+    w.clipView()->addKeyposeAtCurrentFrame();
     QVERIFY(waitFor(stored2, 10000));
     QCOMPARE(w.library()->edits(id).overrides.count(frame), size_t(1));
+    // The library database is the one place: no sidecar beside the clip.
+    QVERIFY(!QFileInfo::exists(w.clipView()->store()->clipPath() + QStringLiteral(".keypose.json")));
 
     // Back: the library again, the tile's count one more, marked edited, and still selected.
     QAction* back = w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"));
@@ -251,7 +255,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     next->trigger();
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), expectedNext);
-    QVERIFY(w.clipWindow()->clipPath().endsWith(
+    QVERIFY(w.clipView()->store()->clipPath().endsWith(
         QString::fromStdString(w.model()->clipById(expectedNext)->relPath)));
     QAction* previous = w.findChild<QAction*>(QStringLiteral("actionPreviousClip"));
     clipOpened.clear();
@@ -259,7 +263,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), id);
     // The edit is there when the clip comes back.
-    QCOMPARE(int(w.clipWindow()->document()->keyposes().size()), m_editedCount);
+    QCOMPARE(int(w.clipView()->document()->keyposes().size()), m_editedCount);
     back->trigger();
 }
 
@@ -343,7 +347,7 @@ void TestLibraryWindow::similarPosesOpenTheClipAtTheFrame()
     QTest::mouseClick(w.similarView()->viewport(), Qt::LeftButton, {}, r.center());
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), otherClip);
-    QCOMPARE(w.clipWindow()->currentFrame(), otherFrame);
+    QCOMPARE(w.clipView()->playback()->frame(), otherFrame);
 }
 
 int main(int argc, char** argv)

@@ -6,8 +6,12 @@
 #include "ui/library/library_model.h"
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
-#include "ui/main_window.h"
+#include "ui/library/library_edits_backend.h"
 #include "ui/models/keypose_document.h"
+#include "ui/session/clip_actions.h"
+#include "ui/session/clip_view.h"
+#include "ui/session/edits_store.h"
+#include "ui/session/playback_controller.h"
 
 #include <QAction>
 #include <QApplication>
@@ -173,7 +177,7 @@ LibraryWindow::~LibraryWindow()
 void LibraryWindow::setInteractive(bool on)
 {
     m_interactive = on;
-    m_clipWindow->setInteractive(on);
+    m_clipView->setInteractive(on);
 }
 
 // ---- building ----
@@ -355,8 +359,8 @@ void LibraryWindow::buildClipPage()
                                 QKeySequence(Qt::ALT | Qt::Key_PageDown)});
     m_similarAction = bar->addAction(tr("Find Similar Poses"), this, [this] {
         // The keypose at or before the current frame (pose search covers keyposes).
-        const std::vector<int>& keys = m_clipWindow->document()->keyposes();
-        const int at = m_clipWindow->currentFrame();
+        const std::vector<int>& keys = m_clipView->document()->keyposes();
+        const int at = m_clipView->playback()->frame();
         int frame = keys.empty() ? -1 : keys.front();
         for (int k : keys)
             if (k <= at)
@@ -369,18 +373,39 @@ void LibraryWindow::buildClipPage()
         a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     page->addActions({m_backAction, m_previousAction, m_nextAction});
     m_clipTitle = new QLabel(bar);
-    bar->addSeparator();
-    bar->addWidget(m_clipTitle);
     layout->addWidget(bar);
 
-    // Until the window branch offers a clip-view component, the clip window itself is hosted.
-    m_clipWindow = new MainWindow(page);
-    m_clipWindow->setWindowFlags(Qt::Widget);
-    layout->addWidget(m_clipWindow, 1);
-    connect(m_clipWindow, &MainWindow::clipReady, this, &LibraryWindow::onClipReady);
-    // Queued: the edit is stored after the undo command returns, never from inside it.
-    connect(m_clipWindow->document(), &KeyposeDocument::editsChanged, this,
-            &LibraryWindow::onEditsChanged, Qt::QueuedConnection);
+    // The clip view component; its edits go to the library database through the edits
+    // backend set when a library opens (EditsStore saves from a queued slot, never inside an
+    // undo command).
+    m_clipView = new ClipView(page);
+    layout->addWidget(m_clipView, 1);
+    bar->addSeparator();
+    ClipActions* actions = m_clipView->clipActions();
+    bar->addActions({actions->undo, actions->redo, actions->toggle});
+    bar->addSeparator();
+    actions->fillToolBar(bar);
+    bar->addSeparator();
+    bar->addWidget(m_clipTitle);
+    connect(m_clipView, &ClipView::clipReady, this, &LibraryWindow::onClipReady);
+    connect(m_clipView->document(), &KeyposeDocument::editsChanged, this,
+            &LibraryWindow::onEditsChanged);
+    connect(m_clipView->store(), &EditsStore::saved, this, &LibraryWindow::onEditsSaved);
+    connect(m_clipView->store(), &EditsStore::saveFailed, this, [this](const QString& error) {
+        statusBar()->showMessage(tr("Edits NOT stored: %1").arg(error));
+    });
+    connect(m_clipView, &ClipView::statusMessage, this,
+            [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
+    connect(m_clipView, &ClipView::notice, this,
+            [this](const QString& title, const QString& text, bool error) {
+                if (error)
+                    showMessage(title, text);
+                else
+                    statusBar()->showMessage(text, 10000);
+            });
+    connect(m_clipView, &ClipView::loadFailed, this, [this](const QString& message) {
+        statusBar()->showMessage(message, 15000);
+    });
     m_pages->addWidget(page);
 }
 
@@ -454,6 +479,7 @@ void LibraryWindow::applyOpened(const std::shared_ptr<Opened>& o)
     m_root = o->root;
     m_lib = o->lib;
     m_thumbLib->set(o->root.toStdString(), o->dbDir.toStdString());
+    m_clipView->store()->setBackend(std::make_unique<LibraryEditsBackend>(m_lib, m_root));
     m_currentClip = -1;
     m_model->setClips(std::move(o->clips));
     setWindowTitle(tr("%1 — Keypose Library").arg(QDir::toNativeSeparators(m_root)));
@@ -719,36 +745,27 @@ void LibraryWindow::openClip(qint64 clip, int frame)
     if (index.isValid())
         m_grid->setCurrentIndex(index);
     m_pages->setCurrentIndex(1);
-    m_clipWindow->setFocus();
+    m_clipView->setFocus();
     m_currentPath = QString::fromStdString(m_lib->absolutePath(*row));
-    m_clipWindow->openClip(m_currentPath);
+    m_clipView->openClip(m_currentPath);
 }
 
 bool LibraryWindow::showsCurrentClip() const
 {
-    // The hosted clip window can open other files itself (its File menu, a drop): edits of
-    // those are not this library clip's.
     return m_currentClip >= 0 && m_lib
-        && QFileInfo(m_clipWindow->clipPath()) == QFileInfo(m_currentPath);
+        && QFileInfo(m_clipView->store()->clipPath()) == QFileInfo(m_currentPath);
 }
 
 void LibraryWindow::onClipReady()
 {
     if (!showsCurrentClip())
         return;
-    // The library holds this clip's edits (docs/library.md): they replace whatever the clip
-    // window found beside the file.
-    KeyposeDocument* doc = m_clipWindow->document();
+    // The edits came from the library database (LibraryEditsBackend) with the clip.
+    KeyposeDocument* doc = m_clipView->document();
     if (!m_clipLoaded) {
-        const KeyposeEdits edits = m_lib->edits(m_currentClip);
-        if (edits != doc->edits()) {
-            m_applyingEdits = true;
-            doc->reset(doc->sharedAnalysis(), edits);
-            m_applyingEdits = false;
-        }
         m_clipLoaded = true;
         if (m_pendingFrame >= 0)
-            m_clipWindow->seekFrame(m_pendingFrame);
+            m_clipView->playback()->seekFrame(m_pendingFrame);
         m_pendingFrame = -1;
         m_model->setKeyposes(m_currentClip, doc->keyposes(), !doc->edits().empty());
         emit clipOpened(m_currentClip);
@@ -757,19 +774,17 @@ void LibraryWindow::onClipReady()
 
 void LibraryWindow::onEditsChanged()
 {
-    if (m_applyingEdits || !m_clipLoaded || !showsCurrentClip())
+    if (!m_clipLoaded || !showsCurrentClip())
         return;
-    KeyposeDocument* doc = m_clipWindow->document();
-    try {
-        if (m_lib->edits(m_currentClip) != doc->edits())
-            m_lib->setEdits(m_currentClip, doc->edits());  // one transaction
-    } catch (const std::exception& e) {
-        statusBar()->showMessage(tr("Edits NOT stored: %1").arg(QString::fromUtf8(e.what())));
-        return;
-    }
-    // The tile shows the edit at once.
+    // The tile shows the edit at once; the store writes it to the database right after.
+    KeyposeDocument* doc = m_clipView->document();
     m_model->setKeyposes(m_currentClip, doc->keyposes(), !doc->edits().empty());
-    emit editsStored(m_currentClip);
+}
+
+void LibraryWindow::onEditsSaved()
+{
+    if (m_clipLoaded && showsCurrentClip())
+        emit editsStored(m_currentClip);
 }
 
 void LibraryWindow::showLibrary()
@@ -837,7 +852,7 @@ void LibraryWindow::showMessage(const QString& title, const QString& text)
 
 void LibraryWindow::closeEvent(QCloseEvent* event)
 {
-    m_clipWindow->close();  // lets the clip window keep its settings
+    m_clipView->store()->flush();
     cancelIndexing();
     event->accept();
 }

@@ -34,7 +34,7 @@ class FolderTreeModel;
 class IndexProgressWidget;
 class LibraryGridView;
 class LibraryModel;
-class MainWindow;
+class ClipView;
 class SimilarView;
 class ThumbnailScheduler;
 
@@ -59,7 +59,7 @@ public:
     QTableView* table() const { return m_table; }
     SimilarView* similarView() const { return m_similar; }
     ThumbnailScheduler* thumbnails() const { return m_thumbnails.get(); }
-    MainWindow* clipWindow() const { return m_clipWindow; }
+    ClipView* clipView() const { return m_clipView; }
     IndexProgressWidget* indexProgress() const { return m_progress; }
     bool isIndexing() const { return m_indexing.isRunning(); }
     bool isShowingClip() const;
@@ -103,6 +103,7 @@ private:
     void onIndexingFinished();
     void onClipReady();
     void onEditsChanged();
+    void onEditsSaved();
     void readFilterWidgets();
     void updateCounts();
     void updateRecentMenu();
@@ -142,7 +143,6 @@ private:
     qint64 m_currentClip = -1;
     QString m_currentPath;
     int m_pendingFrame = -1;
-    bool m_applyingEdits = false;
     bool m_clipLoaded = false;
 
     // Models.
@@ -171,7 +171,7 @@ private:
     QToolButton* m_sortOrder = nullptr;
     QLabel* m_counts = nullptr;
     IndexProgressWidget* m_progress = nullptr;
-    MainWindow* m_clipWindow = nullptr;
+    ClipView* m_clipView = nullptr;
     QLabel* m_clipTitle = nullptr;
     QMenu* m_recentMenu = nullptr;
     QAction* m_gridAction = nullptr;
