@@ -125,11 +125,13 @@ int main(int argc, char** argv)
     QTest::qWait(200);
     QScrollBar* bar = w.grid()->verticalScrollBar();
     qint64 last = clock.nsecsElapsed(), worst = 0;
+    std::vector<qint64> gaps;
     QTimer heartbeat;
     heartbeat.setInterval(0);
     QObject::connect(&heartbeat, &QTimer::timeout, [&] {
         const qint64 now = clock.nsecsElapsed();
         worst = std::max(worst, now - last);
+        gaps.push_back(now - last);
         last = now;
     });
     bool done = false;
@@ -152,9 +154,14 @@ int main(int argc, char** argv)
     heartbeat.stop();
     scroller.stop();
     const double scrollSeconds = (clock.nsecsElapsed() - scrollStart) / 1e9;
-    std::printf("(2) scrolled %d px in %.1f s: longest UI stall %.1f ms (target <= 50); "
-                "meanwhile %d thumbnails rendered, %d read from cache.db\n",
+    std::sort(gaps.begin(), gaps.end());
+    const auto over50 = std::count_if(gaps.begin(), gaps.end(), [](qint64 g) { return g > 50e6; });
+    std::printf("(2) scrolled %d px in %.1f s: longest UI stall %.1f ms (target <= 50), 99th "
+                "percentile %.1f ms, %d stalls over 50 ms; meanwhile %d thumbnails rendered, %d "
+                "read from cache.db\n",
                 bar->maximum(), scrollSeconds, worst / 1e6,
+                gaps.empty() ? 0.0 : gaps[size_t(0.99 * double(gaps.size() - 1))] / 1e6,
+                int(over50),
                 w.thumbnails()->renderedCount() - renderedBefore,
                 w.thumbnails()->cachedCount() - cachedBefore);
     std::printf("(4) peak memory with the library open and scrolled: %.0f MB (target <= 500)\n",

@@ -495,6 +495,20 @@ void LibraryWindow::applyOpened(const std::shared_ptr<Opened>& o)
         startIndexing();
 }
 
+LibraryWindow* LibraryWindow::openInNewWindow(const QString& dir, const QString& dbDir)
+{
+    auto* w = new LibraryWindow;
+    w->setAttribute(Qt::WA_DeleteOnClose);
+    w->openLibrary(dir, dbDir);
+    w->show();
+    return w;
+}
+
+QStringList LibraryWindow::recentLibraries()
+{
+    return QSettings().value(QLatin1String(kRecentKey)).toStringList();
+}
+
 void LibraryWindow::showOpenFolderDialog()
 {
     const QString dir = QFileDialog::getExistingDirectory(this, tr("Open Folder as Library"),
@@ -518,7 +532,7 @@ void LibraryWindow::addRecent(const QString& dir)
 void LibraryWindow::updateRecentMenu()
 {
     m_recentMenu->clear();
-    const QStringList recent = QSettings().value(QLatin1String(kRecentKey)).toStringList();
+    const QStringList recent = recentLibraries();
     for (const QString& dir : recent)
         m_recentMenu->addAction(QDir::toNativeSeparators(dir), this,
                                 [this, dir] { openLibrary(dir); });

@@ -47,6 +47,12 @@ public:
     // Opens `dir` in the background: libraryOpened() (the clips known so far are shown) or
     // openFailed() follows, then indexing starts. `dbDir` overrides where the databases live.
     void openLibrary(const QString& dir, const QString& dbDir = {});
+    // A new window (deleted when closed) opening `dir`: for File ▸ Open Folder…, a dropped
+    // folder and Recent Libraries of any window.
+    static LibraryWindow* openInNewWindow(const QString& dir, const QString& dbDir = {});
+    // The libraries opened last, newest first (QSettings "library/recent").
+    static QStringList recentLibraries();
+
     // Tests and benchmarks: no modal message boxes, no automatic indexing after open.
     void setInteractive(bool on);
     void setAutoIndex(bool on) { m_autoIndex = on; }
