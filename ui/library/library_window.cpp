@@ -803,6 +803,9 @@ void LibraryWindow::onEditsSaved()
 
 void LibraryWindow::showLibrary()
 {
+    // Leaving the clip view: its edits are stored first (or the person says what to do).
+    if (isShowingClip() && !m_clipView->confirmDiscardEdits())
+        return;
     m_pages->setCurrentIndex(0);
     // The library as it was left: same scroll position; the clip last shown is selected and,
     // if next / previous walked off the screen, scrolled into view.
