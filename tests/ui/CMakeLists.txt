@@ -47,3 +47,6 @@ target_compile_definitions(keypose_ui_health_tests PRIVATE
 add_test(NAME keypose_ui_health_tests COMMAND keypose_ui_health_tests)
 set_tests_properties(keypose_ui_health_tests PROPERTIES LABELS ui TIMEOUT 120
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+# The library window (owner: libui).
+include(test_library.cmake)
