@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <unordered_map>
 
@@ -26,6 +28,14 @@ struct Tok {
     int line = 0;
     int column = 0;
 };
+// A token of in-memory text, viewed in place: the .amc frame loop reads ~30 lines per frame,
+// and copying every token into a std::string cost ~5 % of indexing time.
+struct TokView {
+    std::string_view text;
+    int line = 0;
+    int column = 0;
+};
+
 
 std::string lower(std::string_view s)
 {
@@ -37,7 +47,9 @@ std::string lower(std::string_view s)
 }
 
 // The tokens of the next non-blank line, '#' comments removed. False at end of input.
-bool readLine(TextReader& in, std::vector<Tok>& toks)
+// TokView only over in-memory text (a view must outlive the next line).
+template <class T>
+bool readLine(TextReader& in, std::vector<T>& toks)
 {
     toks.clear();
     for (;;) {
@@ -50,7 +62,7 @@ bool readLine(TextReader& in, std::vector<Tok>& toks)
                 in.skipRestOfLine();
                 break;
             }
-            toks.push_back({ std::string(t), in.tokenLine(), in.tokenColumn() });
+            toks.push_back({ decltype(T::text)(t), in.tokenLine(), in.tokenColumn() });
             in.skipBlanks();
         }
         if (!toks.empty())
@@ -58,7 +70,8 @@ bool readLine(TextReader& in, std::vector<Tok>& toks)
     }
 }
 
-[[noreturn]] void failAt(const TextReader& in, const Tok& t, const std::string& expected)
+template <class T>
+[[noreturn]] void failAt(const TextReader& in, const T& t, const std::string& expected)
 {
     in.fail(t.line, t.column, "expected " + expected + ", found " + TextReader::quote(t.text));
 }
@@ -71,7 +84,8 @@ bool readLine(TextReader& in, std::vector<Tok>& toks)
         "expected " + expected + ", found end of line");
 }
 
-double numberAt(const TextReader& in, const Tok& t, const char* what)
+template <class T>
+double numberAt(const TextReader& in, const T& t, const char* what)
 {
     double v = 0.0;
     if (!TextReader::toDouble(t.text, v))
@@ -490,12 +504,24 @@ private:
 
 std::string readWholeFile(const std::string& path)
 {
-    std::ifstream f(path, std::ios::binary);
-    if (!f)
+    // One fread into a string of the file's size: an ostringstream copied every byte twice and
+    // grew by doubling (15 % of indexing time on the shared clips, mostly page faults).
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
+                                                        &std::fclose);
+    if (!file)
         throw ParseError(path, 0, 0, "expected a readable file, could not open it");
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    std::string text;
+    if (!ec)
+        text.resize(static_cast<std::size_t>(size));
+    std::size_t filled = std::fread(text.data(), 1, text.size(), file.get());
+    text.resize(filled);
+    // The size may be stale (or unknown, e.g. a pipe): read on until the end.
+    char more[1 << 16];
+    for (std::size_t got; (got = std::fread(more, 1, sizeof more, file.get())) > 0;)
+        text.append(more, got);
+    return text;  // as before: a read error leaves what was read for the parser to judge
 }
 
 } // namespace
@@ -541,9 +567,13 @@ Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton&
                     missingFirst[i] = static_cast<int>(lastNumber);
             }
     };
-    std::vector<Tok> toks;
+    // Bones come in the same order every frame: the previous frame's order predicts each line's
+    // bone, checked by one comparison, before the hash lookup.
+    using Entry = const std::pair<const std::string, int>*;
+    std::vector<Entry> order, lastOrder;
+    std::vector<TokView> toks;
     while (readLine(in, toks)) {
-        const Tok& first = toks[0];
+        const TokView& first = toks[0];
         if (first.text[0] == ':') {
             const std::string h = lower(first.text);
             if (h == ":degrees")
@@ -563,7 +593,7 @@ Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton&
                 if (number != lastNumber + 1)
                     in.fail(first.line, first.column,
                         "expected frame number " + std::to_string(lastNumber + 1)
-                            + " (frames must be consecutive), found " + first.text);
+                            + " (frames must be consecutive), found " + std::string(first.text));
             } else {
                 firstNumber = number;
             }
@@ -575,26 +605,36 @@ Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton&
                         + " values (ParseLimits::maxValues), found more frames");
             data.resize(data.size() + static_cast<std::size_t>(nch), 0.0f);
             std::fill(seen.begin(), seen.end(), 0);
+            lastOrder.swap(order);
+            order.clear();
             continue;
         }
-        const auto it = byName.find(first.text);
-        if (it == byName.end())
+        const std::size_t at = order.size();
+        Entry it = at < lastOrder.size() && lastOrder[at]->first == first.text ? lastOrder[at]
+                                                                               : nullptr;
+        if (!it) {
+            const auto found = byName.find(std::string(first.text));
+            it = found == byName.end() ? nullptr : &*found;
+        }
+        if (frames > 0)
+            order.push_back(it);
+        if (!it)
             failAt(in, first,
                 frames == 0 ? "a frame number" : "a frame number or a bone named in the .asf");
         if (frames == 0)
             failAt(in, first, "a frame number before the first bone line");
         const std::size_t want = it->second < 0 ? 0 : asf.dofs[it->second].columns.size();
         if (toks.size() - 1 != want) {
-            const Tok& at = toks.size() - 1 > want ? toks[want + 1] : toks.back();
-            in.fail(at.line, at.column,
-                "expected " + std::to_string(want) + " values for bone '" + first.text
+            const TokView& bad = toks.size() - 1 > want ? toks[want + 1] : toks.back();
+            in.fail(bad.line, bad.column,
+                "expected " + std::to_string(want) + " values for bone '" + std::string(first.text)
                     + "' (its dof count), found " + std::to_string(toks.size() - 1));
         }
         if (it->second < 0)
             continue;
         if (seen[it->second])
             failAt(in, first,
-                "each bone once per frame ('" + first.text + "' appears twice in frame "
+                "each bone once per frame ('" + std::string(first.text) + "' appears twice in frame "
                     + std::to_string(lastNumber) + ")");
         seen[it->second] = 1;
         const AsfDofMap& map = asf.dofs[it->second];

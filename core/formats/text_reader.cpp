@@ -17,12 +17,18 @@ TextReader::TextReader(std::string_view text, std::string name)
 TextReader::TextReader(std::FILE* file, std::int64_t size, std::string name, std::size_t chunkBytes)
     : m_name(std::move(name))
     , m_file(file)
-    , m_chunk(chunkBytes < 4 * kMaxToken ? 4 * kMaxToken : chunkBytes)
     , m_eof(false)
     , m_size(size)
 {
-    m_buf.resize(m_chunk + kMaxToken);
-    m_bufStart = m_p = m_end = m_buf.data();
+    // No larger than the file (plus the look-ahead): a 1 MB zero-filled buffer per clip cost
+    // 8 % of indexing time on the shared clips (fresh pages from mmap, then memset). The
+    // buffer is not zeroed; only bytes fread wrote are read. A file that grew since `size`
+    // is still read whole, in more refills.
+    const std::size_t want = size > 0 ? static_cast<std::size_t>(size) : 0;
+    const std::size_t chunk = chunkBytes < 4 * kMaxToken ? 4 * kMaxToken : chunkBytes;
+    m_bufSize = (want < chunk ? (want < 4 * kMaxToken ? 4 * kMaxToken : want) : chunk) + kMaxToken;
+    m_buf.reset(new char[m_bufSize]);
+    m_bufStart = m_p = m_end = m_buf.get();
     refill();
 }
 
@@ -32,13 +38,13 @@ bool TextReader::refill()
         return m_p != m_end;
     const std::size_t keep = static_cast<std::size_t>(m_end - m_p);
     m_base += m_p - m_bufStart;
-    if (keep > 0 && m_p != m_buf.data())
-        std::memmove(m_buf.data(), m_p, keep);
-    char* data = m_buf.data();
+    if (keep > 0 && m_p != m_buf.get())
+        std::memmove(m_buf.get(), m_p, keep);
+    char* data = m_buf.get();
     std::size_t filled = keep;
     // Read until the buffer is full or the file ends (fread may return short counts).
-    while (filled < m_buf.size()) {
-        const std::size_t got = std::fread(data + filled, 1, m_buf.size() - filled, m_file);
+    while (filled < m_bufSize) {
+        const std::size_t got = std::fread(data + filled, 1, m_bufSize - filled, m_file);
         if (got == 0) {
             m_eof = true;
             break;

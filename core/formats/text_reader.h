@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -165,8 +166,8 @@ private:
 
     std::string m_name;
     std::FILE* m_file = nullptr;
-    std::string m_buf;
-    std::size_t m_chunk = 0;
+    std::unique_ptr<char[]> m_buf;  // file input only
+    std::size_t m_bufSize = 0;
     const char* m_bufStart = nullptr;
     const char* m_p = nullptr;
     const char* m_end = nullptr;

@@ -63,6 +63,20 @@ TEST(AsfAmc, EveryRealAmcLoadsWithItsAsf)
     EXPECT_EQ(seen, 14);
 }
 
+TEST(AsfAmc, LoadingFromFilesEqualsParsingTheTextReadByTheTest)
+{
+    // loadAsfAmc reads each file whole in one fread; the test reads them with an ifstream.
+    KEYPOSE_REQUIRE_MOCAP("asf-amc/13_17.amc", amc);
+    const std::filesystem::path asf = amc.parent_path() / "13.asf";
+    const Clip loaded = loadAsfAmc(asf.string(), amc.string());
+    const AsfSkeleton skeleton = parseAsf(readFile(asf), asf.string());
+    const Clip parsed = parseAmc(readFile(amc), amc.string(), skeleton, 120.0);
+    EXPECT_EQ(loaded.skeleton.names, parsed.skeleton.names);
+    EXPECT_EQ(loaded.skeleton.offsets, parsed.skeleton.offsets);
+    ASSERT_EQ(loaded.motion.frameCount(), 4840);
+    EXPECT_EQ(loaded.motion.values, parsed.motion.values);
+}
+
 TEST(AsfAmc, TinySkeletonIsBuiltAsTheHeaderSays)
 {
     const AsfSkeleton asf = loadAsf(tiny("tiny.asf").string());

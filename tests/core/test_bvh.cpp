@@ -193,6 +193,38 @@ TEST(Bvh, StreamingEqualsInMemoryAcrossChunkBoundaries)
     }
 }
 
+TEST(Bvh, StreamingReadsPastAStaleSmallerFileSize)
+{
+    // The reader's buffer is sized from the size it is given: a file that grew since (the size
+    // is stale) must still be read to its end, in more refills.
+    KEYPOSE_REQUIRE_MOCAP("bvh/05_20.bvh", path);
+    const std::string text = readFile(path);
+    std::size_t expectTokens = 0, expectBytes = 0;
+    std::istringstream ss(text);
+    for (std::string t; ss >> t;) {
+        ++expectTokens;
+        expectBytes += t.size();
+    }
+    for (const std::int64_t stated : { std::int64_t(0), std::int64_t(100), std::int64_t(70000) }) {
+        std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(
+            std::fopen(path.c_str(), "rb"), &std::fclose);
+        ASSERT_TRUE(f);
+        detail::TextReader in(f.get(), stated, "05_20.bvh");
+        std::size_t tokens = 0, bytes = 0;
+        for (;;) {
+            in.skipWhitespace();
+            const std::string_view t = in.token();
+            if (t.empty())
+                break;
+            ++tokens;
+            bytes += t.size();
+        }
+        EXPECT_EQ(tokens, expectTokens) << stated;
+        EXPECT_EQ(bytes, expectBytes) << stated;
+        EXPECT_EQ(in.offset(), static_cast<std::int64_t>(text.size())) << stated;
+    }
+}
+
 TEST(Bvh, LineEndingsBomTabsAndCaseGiveTheSameClip)
 {
     const Clip ref = loadBvh(fixture("tabs_lf.bvh").string());
