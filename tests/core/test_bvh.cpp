@@ -159,6 +159,32 @@ TEST(Bvh, FirstValuesOfARealClipAreReadExactly)
             c.motion.values(0, static_cast<Eigen::Index>(k)), static_cast<float>(expected[k]));
 }
 
+// Tokens and their total bytes as the reader sees them, and (independently) as an istream does.
+std::pair<std::size_t, std::size_t> countTokens(detail::TextReader& in)
+{
+    std::size_t tokens = 0, bytes = 0;
+    for (;;) {
+        in.skipWhitespace();
+        const std::string_view t = in.token();
+        if (t.empty())
+            break;
+        ++tokens;
+        bytes += t.size();
+    }
+    return { tokens, bytes };
+}
+
+std::pair<std::size_t, std::size_t> countTokens(const std::string& text)
+{
+    std::size_t tokens = 0, bytes = 0;
+    std::istringstream ss(text);
+    for (std::string t; ss >> t;) {
+        ++tokens;
+        bytes += t.size();
+    }
+    return { tokens, bytes };
+}
+
 TEST(Bvh, StreamingEqualsInMemoryAcrossChunkBoundaries)
 {
     KEYPOSE_REQUIRE_MOCAP("bvh/05_20.bvh", path);
@@ -173,21 +199,8 @@ TEST(Bvh, StreamingEqualsInMemoryAcrossChunkBoundaries)
             std::fopen(path.c_str(), "rb"), &std::fclose);
         ASSERT_TRUE(f);
         detail::TextReader in(f.get(), static_cast<std::int64_t>(text.size()), "05_20.bvh", chunk);
-        std::size_t tokens = 0, bytes = 0;
-        for (;;) {
-            in.skipWhitespace();
-            const std::string_view t = in.token();
-            if (t.empty())
-                break;
-            ++tokens;
-            bytes += t.size();
-        }
-        std::size_t expectTokens = 0, expectBytes = 0;
-        std::istringstream ss(text);
-        for (std::string t; ss >> t;) {
-            ++expectTokens;
-            expectBytes += t.size();
-        }
+        const auto [tokens, bytes] = countTokens(in);
+        const auto [expectTokens, expectBytes] = countTokens(text);
         EXPECT_EQ(tokens, expectTokens) << chunk;
         EXPECT_EQ(bytes, expectBytes) << chunk;
     }
@@ -199,26 +212,13 @@ TEST(Bvh, StreamingReadsPastAStaleSmallerFileSize)
     // is stale) must still be read to its end, in more refills.
     KEYPOSE_REQUIRE_MOCAP("bvh/05_20.bvh", path);
     const std::string text = readFile(path);
-    std::size_t expectTokens = 0, expectBytes = 0;
-    std::istringstream ss(text);
-    for (std::string t; ss >> t;) {
-        ++expectTokens;
-        expectBytes += t.size();
-    }
+    const auto [expectTokens, expectBytes] = countTokens(text);
     for (const std::int64_t stated : { std::int64_t(0), std::int64_t(100), std::int64_t(70000) }) {
         std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(
             std::fopen(path.c_str(), "rb"), &std::fclose);
         ASSERT_TRUE(f);
         detail::TextReader in(f.get(), stated, "05_20.bvh");
-        std::size_t tokens = 0, bytes = 0;
-        for (;;) {
-            in.skipWhitespace();
-            const std::string_view t = in.token();
-            if (t.empty())
-                break;
-            ++tokens;
-            bytes += t.size();
-        }
+        const auto [tokens, bytes] = countTokens(in);
         EXPECT_EQ(tokens, expectTokens) << stated;
         EXPECT_EQ(bytes, expectBytes) << stated;
         EXPECT_EQ(in.offset(), static_cast<std::int64_t>(text.size())) << stated;
