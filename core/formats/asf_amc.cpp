@@ -560,6 +560,7 @@ Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton&
     std::vector<int> missingCount(asf.dofs.size(), 0), missingFirst(asf.dofs.size(), 0);
     std::int64_t frames = 0;
     std::int64_t firstNumber = 1, lastNumber = 0;
+    std::int64_t firstFrameAt = 0;  // input offset after the first frame number
     const auto closeFrame = [&]() {
         for (std::size_t i = 0; i < seen.size(); ++i)
             if (!seen[i]) {
@@ -603,6 +604,16 @@ Clip parseAmc(std::string_view text, const std::string& name, const AsfSkeleton&
                 in.fail(first.line, first.column,
                     "expected at most " + std::to_string(limits.maxValues)
                         + " values (ParseLimits::maxValues), found more frames");
+            if (frames == 2 && std::all_of(seen.begin(), seen.end(), [](char b) { return b; })) {
+                // A complete first frame's bytes estimate the frame count: reserve once
+                // (+10 %) rather than grow by doubling and copying. Bounded by maxValues.
+                const std::int64_t perFrame = std::max<std::int64_t>(1, in.offset() - firstFrameAt);
+                const std::int64_t estimate = (in.bytesLeft() / perFrame + 2) * 11 / 10 + 1;
+                data.reserve(static_cast<std::size_t>(
+                    std::min<std::int64_t>(estimate * nch, limits.maxValues) + nch));
+            }
+            if (frames == 1)
+                firstFrameAt = in.offset();
             data.resize(data.size() + static_cast<std::size_t>(nch), 0.0f);
             std::fill(seen.begin(), seen.end(), 0);
             lastOrder.swap(order);

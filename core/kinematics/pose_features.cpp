@@ -162,6 +162,11 @@ Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int
                                        std::move(channels), clip.skeleton.endSite[j]);
         reduced.axes.back() = clip.skeleton.axes[j];
     }
+    // No joint with an axis frame (every BVH): computePose then skips its per-joint identity
+    // test (a 3×3 comparison per joint and frame); the identity path is the same arithmetic.
+    if (std::all_of(reduced.axes.begin(), reduced.axes.end(),
+                    [](const Eigen::Matrix3d& a) { return a == Eigen::Matrix3d::Identity(); }))
+        reduced.axes.clear();
     RoleMap local;
     for (int j : roles.featureJoints)
         local.featureJoints.push_back(newIndex[j]);
