@@ -1,5 +1,6 @@
 // keypose-cli: the command line, a thin shell over keypose_core (and keypose_render for thumbnails).
 #include "app/analyze_command.h"
+#include "app/eval_command.h"
 #include "app/library_command.h"
 #include "core/kinematics/joint_roles.h"
 #include "core/model/error.h"
@@ -79,6 +80,17 @@ int main(int argc, char** argv)
     fg->add_option("clips", lib.clips, "Missing clips to drop");
     fg->add_flag("--all-missing", lib.allMissing, "Drop every missing clip");
 
+    // ---- evaluation against ground truth (docs/formats.md "Ground truth", "Evaluation") ----
+    keypose::cli::EvalOptions evalOpts;
+    CLI::App* ev = app.add_subcommand("eval", "Score each clip's keyposes against its ground truth "
+                                              "(precision, recall, F as in the paper's section 4.4)");
+    ev->add_option("clips", evalOpts.clips, "BVH or AMC clips")->required()->check(CLI::ExistingFile);
+    ev->add_option("--truth", evalOpts.truthDir,
+                   "Folder of <clip>.truth.json files (default: beside each clip)")
+        ->check(CLI::ExistingDirectory);
+    ev->add_option("--json", evalOpts.jsonPath, "Write the scores as JSON to FILE ('-' = stdout)");
+    addCommon(ev);
+
 #ifdef KEYPOSE_HAVE_THUMBNAILS
     std::string thumbClip, outDir, size = "320x320";
     bool sheet = false;
@@ -109,6 +121,11 @@ int main(int argc, char** argv)
         return 2;
     }
 
+    if (ev->parsed()) {
+        evalOpts.load = analyze.load;
+        evalOpts.params = analyze.params;
+        return keypose::cli::runEval(evalOpts);
+    }
     if (an->parsed())
         return keypose::cli::runAnalyze(analyze);
     if (ix->parsed())

@@ -23,6 +23,8 @@ add_library(keypose_core STATIC
   keypose/selection.cpp
   keypose/edits.cpp
   io/analysis_json.cpp
+  evaluation/fmeasure.cpp
+  evaluation/truth.cpp
   signal/hp_filter.cpp
   signal/extrema.cpp
   signal/scales.cpp

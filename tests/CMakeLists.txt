@@ -20,6 +20,8 @@ add_executable(keypose_core_tests
   core/test_extractor.cpp
   core/test_steps.cpp
   core/test_engine_edges.cpp
+  core/test_evaluation.cpp
+  core/test_evaluation_truth.cpp
 )
 target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)
 target_compile_definitions(keypose_core_tests PRIVATE
@@ -69,3 +71,10 @@ add_test(NAME cli_library
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_library_cli.py $<TARGET_FILE:keypose-cli>)
 set_tests_properties(cli_library PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+
+# keypose-cli eval end to end on the shared walks with tests/data/truth, scored a second way by
+# the reference's fmeasure.py; also that script/derive-truth still derives the shipped truth.
+add_test(NAME cli_eval
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_eval_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_eval PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")

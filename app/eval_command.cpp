@@ -1,0 +1,128 @@
+#include "app/eval_command.h"
+
+#include "core/evaluation/fmeasure.h"
+#include "core/evaluation/truth.h"
+#include "core/keypose/extractor.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+namespace keypose::cli {
+namespace {
+
+struct Row {
+    std::string clip;
+    std::string truthPath;
+    std::optional<GroundTruth> truth;
+    std::optional<Score> score;
+    std::string error;
+};
+
+Row evalOne(const std::string& path, const EvalOptions& options)
+{
+    Row row;
+    row.clip = path;
+    row.truthPath = truthPathFor(path, options.truthDir);
+    try {
+        if (!std::filesystem::exists(row.truthPath))
+            throw std::runtime_error(row.truthPath + ": error: no ground truth for " + path);
+        row.truth = loadTruth(row.truthPath);
+        const Analysis a = analyze(loadClip(path, options.load), options.params);
+        row.score = scoreKeyposes(a.keyposes, row.truth->frames, row.truth->scoreOptions());
+    } catch (const ParseError& e) {
+        row.error = e.what();
+    } catch (const AnalysisError& e) {
+        row.error = path + ": error: " + e.what();
+    } catch (const std::exception& e) {
+        row.error = e.what();
+    }
+    return row;
+}
+
+nlohmann::json rowJson(const Row& r)
+{
+    nlohmann::json j{{"clip", r.clip}, {"truth_file", r.truthPath}};
+    if (!r.score) {
+        j["error"] = r.error;
+        return j;
+    }
+    const Score& s = *r.score;
+    nlohmann::json pairs = nlohmann::json::array();
+    for (auto [d, t] : s.pairs)
+        pairs.push_back({d, t});
+    j.update({{"category", r.truth->category}, {"method", "adaptive"},
+              {"precision", s.precision}, {"recall", s.recall}, {"f", s.f},
+              {"correct", s.correct}, {"detected", s.detected},
+              {"detected_in_span", s.detectedInSpan}, {"truth", s.truth},
+              {"tolerance", s.tolerance}, {"span", {s.span.first, s.span.last}}, {"pairs", pairs}});
+    return j;
+}
+
+}  // namespace
+
+int runEval(const EvalOptions& options)
+{
+    std::vector<Row> rows;
+    for (const std::string& clip : options.clips)
+        rows.push_back(evalOne(clip, options));
+
+    FILE* table = options.jsonPath == "-" ? stderr : stdout;
+    int width = 4;
+    for (const Row& r : rows)
+        width = std::max(width, int(std::filesystem::path(r.clip).filename().string().size()));
+    std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5s %5s %5s\n", width, "clip", "category", "truth",
+                 "found", "right", "tol", "P", "R", "F");
+    double sumP = 0, sumR = 0, sumF = 0;
+    int scored = 0, failures = 0;
+    for (const Row& r : rows) {
+        const std::string name = std::filesystem::path(r.clip).filename().string();
+        if (!r.score) {
+            std::fprintf(stderr, "%s\n", r.error.c_str());
+            std::fprintf(table, "%-*s %s\n", width, name.c_str(), "(not scored)");
+            ++failures;
+            continue;
+        }
+        const Score& s = *r.score;
+        std::fprintf(table, "%-*s %-11s %5d %5d %5d %6.2f  %5.3f %5.3f %5.3f\n", width, name.c_str(),
+                     r.truth->category.c_str(), s.truth, s.detectedInSpan, s.correct, s.tolerance,
+                     s.precision, s.recall, s.f);
+        if (r.truth->clip != name)
+            std::fprintf(stderr, "%s: warning: the ground truth names clip '%s', not '%s'\n",
+                         r.truthPath.c_str(), r.truth->clip.c_str(), name.c_str());
+        sumP += s.precision, sumR += s.recall, sumF += s.f;
+        ++scored;
+    }
+    // The mean of the per-clip values (as Fig. 9 averages clips), not a pooled count.
+    if (scored > 0)
+        std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5.3f %5.3f %5.3f\n", width, "mean", "", "", "", "",
+                     "", sumP / scored, sumR / scored, sumF / scored);
+
+    if (!options.jsonPath.empty()) {
+        nlohmann::json doc{{"format", "keypose-eval"}, {"version", 1}, {"method", "adaptive"},
+                           {"clips", nlohmann::json::array()}};
+        for (const Row& r : rows)
+            doc["clips"].push_back(rowJson(r));
+        if (scored > 0)
+            doc["mean"] = {{"precision", sumP / scored}, {"recall", sumR / scored},
+                           {"f", sumF / scored}, {"clips", scored}};
+        std::ofstream file;
+        if (options.jsonPath != "-")
+            file.open(options.jsonPath, std::ios::binary | std::ios::trunc);
+        std::ostream& out = options.jsonPath == "-" ? std::cout : file;
+        out << doc.dump(1) << "\n";
+        out.flush();
+        if (!out) {
+            std::fprintf(stderr, "%s: error: cannot write the JSON output\n", options.jsonPath.c_str());
+            return 1;
+        }
+    }
+    return failures ? 1 : 0;
+}
+
+}  // namespace keypose::cli
