@@ -1,5 +1,6 @@
 #include "app/eval_command.h"
 
+#include "core/evaluation/curve_simplification.h"
 #include "core/evaluation/fmeasure.h"
 #include "core/evaluation/truth.h"
 #include "core/keypose/extractor.h"
@@ -21,20 +22,26 @@ struct Row {
     std::string truthPath;
     std::optional<GroundTruth> truth;
     std::optional<Score> score;
+    std::string method;
     std::string error;
 };
 
 Row evalOne(const std::string& path, const EvalOptions& options)
 {
     Row row;
+    row.method = options.method;
     row.clip = path;
     row.truthPath = truthPathFor(path, options.truthDir);
     try {
         if (!std::filesystem::exists(row.truthPath))
             throw std::runtime_error(row.truthPath + ": error: no ground truth for " + path);
         row.truth = loadTruth(row.truthPath);
-        const Analysis a = analyze(loadClip(path, options.load), options.params);
-        row.score = scoreKeyposes(a.keyposes, row.truth->frames, row.truth->scoreOptions());
+        const Clip clip = loadClip(path, options.load);
+        const Analysis a = analyze(clip, options.params);
+        const std::vector<int> keyposes = options.method == "curve-simplification"
+                                              ? curveSimplificationKeyposes(clip, a, {options.de})
+                                              : a.keyposes;
+        row.score = scoreKeyposes(keyposes, row.truth->frames, row.truth->scoreOptions());
     } catch (const ParseError& e) {
         row.error = e.what();
     } catch (const AnalysisError& e) {
@@ -56,7 +63,7 @@ nlohmann::json rowJson(const Row& r)
     nlohmann::json pairs = nlohmann::json::array();
     for (auto [d, t] : s.pairs)
         pairs.push_back({d, t});
-    j.update({{"category", r.truth->category}, {"method", "adaptive"},
+    j.update({{"category", r.truth->category}, {"method", r.method},
               {"precision", s.precision}, {"recall", s.recall}, {"f", s.f},
               {"correct", s.correct}, {"detected", s.detected},
               {"detected_in_span", s.detectedInSpan}, {"truth", s.truth},
@@ -104,7 +111,7 @@ int runEval(const EvalOptions& options)
                      "", sumP / scored, sumR / scored, sumF / scored);
 
     if (!options.jsonPath.empty()) {
-        nlohmann::json doc{{"format", "keypose-eval"}, {"version", 1}, {"method", "adaptive"},
+        nlohmann::json doc{{"format", "keypose-eval"}, {"version", 1}, {"method", options.method},
                            {"clips", nlohmann::json::array()}};
         for (const Row& r : rows)
             doc["clips"].push_back(rowJson(r));

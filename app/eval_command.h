@@ -13,6 +13,8 @@ struct EvalOptions {
     std::vector<std::string> clips;
     std::string truthDir;  // "" = "<clip>.truth.json" beside each clip
     std::string jsonPath;  // "" none, "-" stdout (the table then goes to stderr)
+    std::string method = "adaptive";  // "adaptive" (the paper's) or "curve-simplification"
+    double de = 0.5;                  // curve simplification's d_e (docs/method.md)
     LoadOptions load;
     Params params;
 };

@@ -89,6 +89,12 @@ int main(int argc, char** argv)
                    "Folder of <clip>.truth.json files (default: beside each clip)")
         ->check(CLI::ExistingDirectory);
     ev->add_option("--json", evalOpts.jsonPath, "Write the scores as JSON to FILE ('-' = stdout)");
+    ev->add_option("--method", evalOpts.method, "Keyposes by: adaptive (the paper's, default) or "
+                                                "curve-simplification (Lim & Thalmann)")
+        ->check(CLI::IsMember({"adaptive", "curve-simplification"}))->capture_default_str();
+    ev->add_option("--de", evalOpts.de, "Curve simplification's error margin d_e (pose curve / "
+                                        "body height)")
+        ->check(CLI::NonNegativeNumber)->capture_default_str();
     addCommon(ev);
 
 #ifdef KEYPOSE_HAVE_THUMBNAILS

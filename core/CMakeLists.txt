@@ -25,6 +25,7 @@ add_library(keypose_core STATIC
   io/analysis_json.cpp
   evaluation/fmeasure.cpp
   evaluation/truth.cpp
+  evaluation/curve_simplification.cpp
   signal/hp_filter.cpp
   signal/extrema.cpp
   signal/scales.cpp

@@ -75,6 +75,21 @@ try:
     fs = [row["f"] for row in doc["clips"]]
     check("mean F is the mean of the rows", abs(doc["mean"]["f"] - sum(fs) / len(fs)) < 1e-12)
 
+    # The comparison method: a smaller error margin d_e keeps more keyposes (a superset).
+    runs = {}
+    for de in ("0.2", "0.5"):
+        r = run("eval", *clips, "--truth", TRUTH, "--json", "-", "--method", "curve-simplification",
+                "--de", de)
+        check("curve simplification d_e %s exits 0" % de, r.returncode == 0, r.stderr)
+        runs[de] = json.loads(r.stdout)
+        check("curve simplification named in the JSON", runs[de]["method"] == "curve-simplification")
+    check("smaller d_e, more keyposes",
+          all(a["detected"] > b["detected"] for a, b in zip(runs["0.2"]["clips"], runs["0.5"]["clips"])))
+    check("smaller d_e, lower precision on the walks",
+          runs["0.2"]["mean"]["precision"] < runs["0.5"]["mean"]["precision"])
+    r = run("eval", clips[0], "--truth", TRUTH, "--method", "nonsense")
+    check("unknown method refused", r.returncode != 0)
+
     # Truth beside the clip (no --truth): a symlinked clip in a temp folder with its truth file.
     walk = clip("bvh/07_01.bvh")
     os.symlink(walk, os.path.join(tmp, "07_01.bvh"))
