@@ -5,13 +5,12 @@
 #include "core/evaluation/truth.h"
 #include "core/keypose/extractor.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 namespace keypose::cli {
@@ -39,8 +38,8 @@ Row evalOne(const std::string& path, const EvalOptions& options)
         const Clip clip = loadClip(path, options.load);
         const Analysis a = analyze(clip, options.params);
         const std::vector<int> keyposes = options.method == "curve-simplification"
-                                              ? curveSimplificationKeyposes(clip, a, {options.de})
-                                              : a.keyposes;
+            ? curveSimplificationKeyposes(clip, a, { options.de })
+            : a.keyposes;
         row.score = scoreKeyposes(keyposes, row.truth->frames, row.truth->scoreOptions());
     } catch (const ParseError& e) {
         row.error = e.what();
@@ -54,7 +53,7 @@ Row evalOne(const std::string& path, const EvalOptions& options)
 
 nlohmann::json rowJson(const Row& r)
 {
-    nlohmann::json j{{"clip", r.clip}, {"truth_file", r.truthPath}};
+    nlohmann::json j { { "clip", r.clip }, { "truth_file", r.truthPath } };
     if (!r.score) {
         j["error"] = r.error;
         return j;
@@ -62,16 +61,17 @@ nlohmann::json rowJson(const Row& r)
     const Score& s = *r.score;
     nlohmann::json pairs = nlohmann::json::array();
     for (auto [d, t] : s.pairs)
-        pairs.push_back({d, t});
-    j.update({{"category", r.truth->category}, {"method", r.method},
-              {"precision", s.precision}, {"recall", s.recall}, {"f", s.f},
-              {"correct", s.correct}, {"detected", s.detected},
-              {"detected_in_span", s.detectedInSpan}, {"truth", s.truth},
-              {"tolerance", s.tolerance}, {"span", {s.span.first, s.span.last}}, {"pairs", pairs}});
+        pairs.push_back({ d, t });
+    j.update(
+        { { "category", r.truth->category }, { "method", r.method }, { "precision", s.precision },
+            { "recall", s.recall }, { "f", s.f }, { "correct", s.correct },
+            { "detected", s.detected }, { "detected_in_span", s.detectedInSpan },
+            { "truth", s.truth }, { "tolerance", s.tolerance },
+            { "span", { s.span.first, s.span.last } }, { "pairs", pairs } });
     return j;
 }
 
-}  // namespace
+} // namespace
 
 int runEval(const EvalOptions& options)
 {
@@ -83,8 +83,8 @@ int runEval(const EvalOptions& options)
     int width = 4;
     for (const Row& r : rows)
         width = std::max(width, int(std::filesystem::path(r.clip).filename().string().size()));
-    std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5s %5s %5s\n", width, "clip", "category", "truth",
-                 "found", "right", "tol", "P", "R", "F");
+    std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5s %5s %5s\n", width, "clip", "category",
+        "truth", "found", "right", "tol", "P", "R", "F");
     double sumP = 0, sumR = 0, sumF = 0;
     int scored = 0, failures = 0;
     for (const Row& r : rows) {
@@ -96,28 +96,28 @@ int runEval(const EvalOptions& options)
             continue;
         }
         const Score& s = *r.score;
-        std::fprintf(table, "%-*s %-11s %5d %5d %5d %6.2f  %5.3f %5.3f %5.3f\n", width, name.c_str(),
-                     r.truth->category.c_str(), s.truth, s.detectedInSpan, s.correct, s.tolerance,
-                     s.precision, s.recall, s.f);
+        std::fprintf(table, "%-*s %-11s %5d %5d %5d %6.2f  %5.3f %5.3f %5.3f\n", width,
+            name.c_str(), r.truth->category.c_str(), s.truth, s.detectedInSpan, s.correct,
+            s.tolerance, s.precision, s.recall, s.f);
         if (r.truth->clip != name)
             std::fprintf(stderr, "%s: warning: the ground truth names clip '%s', not '%s'\n",
-                         r.truthPath.c_str(), r.truth->clip.c_str(), name.c_str());
+                r.truthPath.c_str(), r.truth->clip.c_str(), name.c_str());
         sumP += s.precision, sumR += s.recall, sumF += s.f;
         ++scored;
     }
     // The mean of the per-clip values (as Fig. 9 averages clips), not a pooled count.
     if (scored > 0)
-        std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5.3f %5.3f %5.3f\n", width, "mean", "", "", "", "",
-                     "", sumP / scored, sumR / scored, sumF / scored);
+        std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5.3f %5.3f %5.3f\n", width, "mean", "",
+            "", "", "", "", sumP / scored, sumR / scored, sumF / scored);
 
     if (!options.jsonPath.empty()) {
-        nlohmann::json doc{{"format", "keypose-eval"}, {"version", 1}, {"method", options.method},
-                           {"clips", nlohmann::json::array()}};
+        nlohmann::json doc { { "format", "keypose-eval" }, { "version", 1 },
+            { "method", options.method }, { "clips", nlohmann::json::array() } };
         for (const Row& r : rows)
             doc["clips"].push_back(rowJson(r));
         if (scored > 0)
-            doc["mean"] = {{"precision", sumP / scored}, {"recall", sumR / scored},
-                           {"f", sumF / scored}, {"clips", scored}};
+            doc["mean"] = { { "precision", sumP / scored }, { "recall", sumR / scored },
+                { "f", sumF / scored }, { "clips", scored } };
         std::ofstream file;
         if (options.jsonPath != "-")
             file.open(options.jsonPath, std::ios::binary | std::ios::trunc);
@@ -125,11 +125,12 @@ int runEval(const EvalOptions& options)
         out << doc.dump(1) << "\n";
         out.flush();
         if (!out) {
-            std::fprintf(stderr, "%s: error: cannot write the JSON output\n", options.jsonPath.c_str());
+            std::fprintf(
+                stderr, "%s: error: cannot write the JSON output\n", options.jsonPath.c_str());
             return 1;
         }
     }
     return failures ? 1 : 0;
 }
 
-}  // namespace keypose::cli
+} // namespace keypose::cli

@@ -11,10 +11,10 @@ namespace keypose::cli {
 
 struct EvalOptions {
     std::vector<std::string> clips;
-    std::string truthDir;  // "" = "<clip>.truth.json" beside each clip
-    std::string jsonPath;  // "" none, "-" stdout (the table then goes to stderr)
-    std::string method = "adaptive";  // "adaptive" (the paper's) or "curve-simplification"
-    double de = 0.5;                  // curve simplification's d_e (docs/method.md)
+    std::string truthDir; // "" = "<clip>.truth.json" beside each clip
+    std::string jsonPath; // "" none, "-" stdout (the table then goes to stderr)
+    std::string method = "adaptive"; // "adaptive" (the paper's) or "curve-simplification"
+    double de = 0.5; // curve simplification's d_e (docs/method.md)
     LoadOptions load;
     Params params;
 };
@@ -23,4 +23,4 @@ struct EvalOptions {
 // 1 when one failed (no ground truth, unreadable clip: "file:line: error: …" on stderr).
 int runEval(const EvalOptions& options);
 
-}  // namespace keypose::cli
+} // namespace keypose::cli

@@ -17,9 +17,10 @@ std::vector<int> simplifyCurve(const Eigen::MatrixXd& curve, double de)
     if (n == 0)
         return {};
     if (n == 1)
-        return {0};
-    std::vector<int> keys{0, n - 1};
-    std::vector<std::pair<int, int>> todo{{0, n - 1}};  // segments still to check (no recursion)
+        return { 0 };
+    std::vector<int> keys { 0, n - 1 };
+    std::vector<std::pair<int, int>> todo { { 0,
+        n - 1 } }; // segments still to check (no recursion)
     while (!todo.empty()) {
         const auto [a, b] = todo.back();
         todo.pop_back();
@@ -29,7 +30,7 @@ std::vector<int> simplifyCurve(const Eigen::MatrixXd& curve, double de)
             // Lim & Thalmann's error: the pose against the chord's pose at the same time.
             const double t = double(f - a) / double(b - a);
             const double e = (curve.row(f) - ((1 - t) * curve.row(a) + t * curve.row(b))).norm();
-            if (e > worstError) {  // strictly: ties keep the earlier row
+            if (e > worstError) { // strictly: ties keep the earlier row
                 worstError = e;
                 worst = f;
             }
@@ -44,15 +45,15 @@ std::vector<int> simplifyCurve(const Eigen::MatrixXd& curve, double de)
     return keys;
 }
 
-std::vector<int> curveSimplificationKeyposes(const Clip& clip, const Analysis& analysis,
-                                             const CurveSimplificationParams& params)
+std::vector<int> curveSimplificationKeyposes(
+    const Clip& clip, const Analysis& analysis, const CurveSimplificationParams& params)
 {
-    const Eigen::MatrixXd curve = principalJointSeries(clip, analysis.roles, analysis.firstFrame,
-                                                       analysis.lastFrame, analysis.bodyHeight);
+    const Eigen::MatrixXd curve = principalJointSeries(
+        clip, analysis.roles, analysis.firstFrame, analysis.lastFrame, analysis.bodyHeight);
     std::vector<int> frames = simplifyCurve(curve, params.de);
     for (int& f : frames)
         f += analysis.firstFrame;
     return frames;
 }
 
-}  // namespace keypose
+} // namespace keypose

@@ -24,7 +24,7 @@ std::vector<int> simplifyCurve(const Eigen::MatrixXd& curve, double de);
 
 // Keyposes of the clip by curve simplification, file frames, over the frames the analysis used
 // (its roles, lead-in and body height).
-std::vector<int> curveSimplificationKeyposes(const Clip& clip, const Analysis& analysis,
-                                             const CurveSimplificationParams& params = {});
+std::vector<int> curveSimplificationKeyposes(
+    const Clip& clip, const Analysis& analysis, const CurveSimplificationParams& params = {});
 
-}  // namespace keypose
+} // namespace keypose

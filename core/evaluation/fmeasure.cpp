@@ -35,7 +35,7 @@ Score scoreKeyposes(std::vector<int> detected, std::vector<int> truth, const Sco
     if (options.span) {
         s.span = *options.span;
     } else if (!truth.empty()) {
-        s.span = {truth.front() - s.tolerance, truth.back() + s.tolerance};
+        s.span = { truth.front() - s.tolerance, truth.back() + s.tolerance };
     } else {
         throw AnalysisError("the F-measure needs a scored span when there is no ground truth");
     }
@@ -55,26 +55,33 @@ Score scoreKeyposes(std::vector<int> detected, std::vector<int> truth, const Sco
     struct Cell {
         int count = 0;
         std::int64_t cost = 0;
-        bool better(const Cell& o) const { return count != o.count ? count > o.count : cost < o.cost; }
+        bool better(const Cell& o) const
+        {
+            return count != o.count ? count > o.count : cost < o.cost;
+        }
     };
+    // Keypose counts are tens; a frame list of a whole clip on both sides would need gigabytes.
+    if (double(n + 1) * double(m + 1) > 4e7)
+        throw AnalysisError("the F-measure matches at most ~6,000 × 6,000 keyposes");
     std::vector<Cell> best((n + 1) * (m + 1));
     auto at = [&](size_t i, size_t j) -> Cell& { return best[i * (m + 1) + j]; };
-    auto matchable = [&](size_t i, size_t j) { return std::abs(double(in[i] - truth[j])) < s.tolerance; };
+    auto matchable
+        = [&](size_t i, size_t j) { return std::abs(double(in[i] - truth[j])) < s.tolerance; };
     for (size_t i = n; i-- > 0;)
         for (size_t j = m; j-- > 0;) {
-            Cell c = at(i + 1, j);                                 // detection i unmatched
-            if (at(i, j + 1).better(c))                            // truth j unmatched
+            Cell c = at(i + 1, j); // detection i unmatched
+            if (at(i, j + 1).better(c)) // truth j unmatched
                 c = at(i, j + 1);
             if (matchable(i, j)) {
                 Cell take = at(i + 1, j + 1);
                 ++take.count;
                 take.cost += std::abs(in[i] - truth[j]);
-                if (!c.better(take))                               // ties: match the earlier one
+                if (!c.better(take)) // ties: match the earlier one
                     c = take;
             }
             at(i, j) = c;
         }
-    for (size_t i = 0, j = 0; i < n && j < m;) {  // walk the same choices forward
+    for (size_t i = 0, j = 0; i < n && j < m;) { // walk the same choices forward
         const Cell& here = at(i, j);
         if (matchable(i, j)) {
             Cell take = at(i + 1, j + 1);
@@ -98,4 +105,4 @@ Score scoreKeyposes(std::vector<int> detected, std::vector<int> truth, const Sco
     return s;
 }
 
-}  // namespace keypose
+} // namespace keypose

@@ -2,13 +2,12 @@
 
 #include "core/model/error.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 namespace keypose {
@@ -34,7 +33,7 @@ struct Locator {
                 ++column;
             }
         }
-        return {line, column};
+        return { line, column };
     }
     // Offset of the value of top-level key `key` (npos if absent).
     size_t valueOf(const std::string& key) const
@@ -49,8 +48,8 @@ struct Locator {
                     ++i;
                 else if (c == '"') {
                     inString = false;
-                    if (depth == 1 && text.compare(stringStart + 1, i - stringStart - 1, key) == 0 &&
-                        i - stringStart - 1 == key.size()) {
+                    if (depth == 1 && text.compare(stringStart + 1, i - stringStart - 1, key) == 0
+                        && i - stringStart - 1 == key.size()) {
                         size_t j = text.find_first_not_of(" \t\r\n", i + 1);
                         if (j != std::string::npos && text[j] == ':')
                             return text.find_first_not_of(" \t\r\n", j + 1);
@@ -100,7 +99,7 @@ struct Locator {
     }
     [[noreturn]] void fail(size_t at, const std::string& message) const
     {
-        const auto [line, column] = at == std::string::npos ? std::pair{1, 1} : lineColumn(at);
+        const auto [line, column] = at == std::string::npos ? std::pair { 1, 1 } : lineColumn(at);
         throw ParseError(name, line, column, message);
     }
     [[noreturn]] void failKey(const std::string& key, const std::string& message) const
@@ -109,7 +108,7 @@ struct Locator {
     }
 };
 
-}  // namespace
+} // namespace
 
 std::string truthPathFor(const std::string& clipPath, const std::string& dir)
 {
@@ -126,9 +125,9 @@ std::string truthToJsonText(const GroundTruth& truth)
     doc["version"] = kVersion;
     doc["clip"] = truth.clip;
     doc["category"] = truth.category;
-    doc["frames"] = "@frames@";  // written on one line below: short, diff-friendly
+    doc["frames"] = "@frames@"; // written on one line below: short, diff-friendly
     if (truth.span)
-        doc["span"] = {truth.span->first, truth.span->last};
+        doc["span"] = { truth.span->first, truth.span->last };
     if (truth.tolerance)
         doc["tolerance"] = *truth.tolerance;
     doc["made_by"] = truth.madeBy;
@@ -142,7 +141,7 @@ std::string truthToJsonText(const GroundTruth& truth)
 
 GroundTruth truthFromJsonText(const std::string& text, const std::string& name)
 {
-    const Locator loc{text, name};
+    const Locator loc { text, name };
     nlohmann::json doc;
     try {
         doc = nlohmann::json::parse(text);
@@ -153,7 +152,8 @@ GroundTruth truthFromJsonText(const std::string& text, const std::string& name)
         loc.fail(0, "expected an object with \"format\": \"keypose-truth\"");
     if (!doc.contains("format") || doc["format"] != kFormat)
         loc.failKey("format", "expected \"format\": \"keypose-truth\"");
-    if (!doc.contains("version") || !doc["version"].is_number_integer() || doc["version"] != kVersion)
+    if (!doc.contains("version") || !doc["version"].is_number_integer()
+        || doc["version"] != kVersion)
         loc.failKey("version", "expected \"version\": 1 (this program reads version 1)");
     GroundTruth t;
     auto text_ = [&](const char* key, bool required) -> std::string {
@@ -189,11 +189,12 @@ GroundTruth truthFromJsonText(const std::string& text, const std::string& name)
     }
     if (doc.contains("span")) {
         const auto& s = doc["span"];
-        if (!s.is_array() || s.size() != 2 || !s[0].is_number() || !s[1].is_number() ||
-            !(s[0].get<double>() <= s[1].get<double>()))
+        if (!s.is_array() || s.size() != 2 || !s[0].is_number() || !s[1].is_number()
+            || !(s[0].get<double>() <= s[1].get<double>()))
             loc.failKey("span", "expected \"span\": [FIRST, LAST] with FIRST ≤ LAST");
-        t.span = FrameSpan{s[0].get<double>(), s[1].get<double>()};
-        if (!t.frames.empty() && (t.frames.front() < t.span->first || t.frames.back() > t.span->last))
+        t.span = FrameSpan { s[0].get<double>(), s[1].get<double>() };
+        if (!t.frames.empty()
+            && (t.frames.front() < t.span->first || t.frames.back() > t.span->last))
             loc.failKey("span", "the scored span must hold every ground-truth frame");
     }
     if (doc.contains("tolerance")) {
@@ -235,4 +236,4 @@ void saveTruth(const std::string& path, const GroundTruth& truth)
         throw std::runtime_error(path + ": cannot write the ground truth: " + ec.message());
 }
 
-}  // namespace keypose
+} // namespace keypose

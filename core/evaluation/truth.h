@@ -10,15 +10,15 @@
 namespace keypose {
 
 struct GroundTruth {
-    std::string clip;                 // file name of the clip it belongs to
-    std::string category;             // e.g. "walk", "punch", "charleston"
-    std::vector<int> frames;          // 0-based file frames, ascending, distinct
-    std::optional<FrameSpan> span;    // scored span, inclusive file frames; default: METHOD.md's
-    std::optional<double> tolerance;  // frames; default 1/4 of the mean interval
-    std::string madeBy;               // who or what made it ("script/derive-truth 1", a name)
-    std::string method;               // how, one sentence ("heel strikes of the left foot", …)
+    std::string clip; // file name of the clip it belongs to
+    std::string category; // e.g. "walk", "punch", "charleston"
+    std::vector<int> frames; // 0-based file frames, ascending, distinct
+    std::optional<FrameSpan> span; // scored span, inclusive file frames; default: METHOD.md's
+    std::optional<double> tolerance; // frames; default 1/4 of the mean interval
+    std::string madeBy; // who or what made it ("script/derive-truth 1", a name)
+    std::string method; // how, one sentence ("heel strikes of the left foot", …)
 
-    ScoreOptions scoreOptions() const { return {tolerance, span}; }
+    ScoreOptions scoreOptions() const { return { tolerance, span }; }
 };
 
 // "<clip>.truth.json" for CLIP in `dir`, or beside the clip when `dir` is empty.
@@ -31,4 +31,4 @@ GroundTruth loadTruth(const std::string& path);
 // Atomic (temp file + rename). Throws std::runtime_error on I/O failure.
 void saveTruth(const std::string& path, const GroundTruth& truth);
 
-}  // namespace keypose
+} // namespace keypose

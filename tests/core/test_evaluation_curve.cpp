@@ -7,9 +7,8 @@
 #include "core/model/error.h"
 #include "test_support.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
+#include <gtest/gtest.h>
 
 namespace keypose {
 namespace {
@@ -17,8 +16,8 @@ namespace {
 // A 2-D polyline through (0,0)@0, (3,0)@30, (3,4)@60, (0,4)@100, sampled at every frame.
 Eigen::MatrixXd corners()
 {
-    const int at[] = {0, 30, 60, 100};
-    const double xy[][2] = {{0, 0}, {3, 0}, {3, 4}, {0, 4}};
+    const int at[] = { 0, 30, 60, 100 };
+    const double xy[][2] = { { 0, 0 }, { 3, 0 }, { 3, 4 }, { 0, 4 } };
     Eigen::MatrixXd c(101, 2);
     for (int k = 0; k < 3; ++k)
         for (int f = at[k]; f <= at[k + 1]; ++f) {
@@ -37,18 +36,18 @@ TEST(CurveSimplification, HandWorkedPolyline)
     // Chord 0–60 runs (0,0) → (3,4): at 30 it is (1.5, 2), against (3,0) → 2.5.
     // Chord 60–100 is the curve itself: 0.
     const Eigen::MatrixXd c = corners();
-    EXPECT_EQ(simplifyCurve(c, 1.0), (std::vector<int>{0, 30, 60, 100}));
-    EXPECT_EQ(simplifyCurve(c, 2.49), (std::vector<int>{0, 30, 60, 100}));
-    EXPECT_EQ(simplifyCurve(c, 2.51), (std::vector<int>{0, 60, 100}));
-    EXPECT_EQ(simplifyCurve(c, 3.39), (std::vector<int>{0, 60, 100}));
-    EXPECT_EQ(simplifyCurve(c, 3.41), (std::vector<int>{0, 100}));
+    EXPECT_EQ(simplifyCurve(c, 1.0), (std::vector<int> { 0, 30, 60, 100 }));
+    EXPECT_EQ(simplifyCurve(c, 2.49), (std::vector<int> { 0, 30, 60, 100 }));
+    EXPECT_EQ(simplifyCurve(c, 2.51), (std::vector<int> { 0, 60, 100 }));
+    EXPECT_EQ(simplifyCurve(c, 3.39), (std::vector<int> { 0, 60, 100 }));
+    EXPECT_EQ(simplifyCurve(c, 3.41), (std::vector<int> { 0, 100 }));
 }
 
 TEST(CurveSimplification, EdgeCases)
 {
     EXPECT_TRUE(simplifyCurve(Eigen::MatrixXd(0, 3), 1.0).empty());
-    EXPECT_EQ(simplifyCurve(Eigen::MatrixXd::Zero(1, 3), 1.0), (std::vector<int>{0}));
-    EXPECT_EQ(simplifyCurve(Eigen::MatrixXd::Zero(50, 3), 0.0), (std::vector<int>{0, 49}));
+    EXPECT_EQ(simplifyCurve(Eigen::MatrixXd::Zero(1, 3), 1.0), (std::vector<int> { 0 }));
+    EXPECT_EQ(simplifyCurve(Eigen::MatrixXd::Zero(50, 3), 0.0), (std::vector<int> { 0, 49 }));
     EXPECT_THROW(simplifyCurve(Eigen::MatrixXd::Zero(5, 3), -1.0), AnalysisError);
 }
 
@@ -59,7 +58,8 @@ double worstError(const Eigen::MatrixXd& c, const std::vector<int>& keys)
     for (size_t k = 0; k + 1 < keys.size(); ++k)
         for (int f = keys[k]; f <= keys[k + 1]; ++f) {
             const double t = double(f - keys[k]) / std::max(1, keys[k + 1] - keys[k]);
-            worst = std::max(worst, (c.row(f) - (1 - t) * c.row(keys[k]) - t * c.row(keys[k + 1])).norm());
+            worst = std::max(
+                worst, (c.row(f) - (1 - t) * c.row(keys[k]) - t * c.row(keys[k + 1])).norm());
         }
     return worst;
 }
@@ -70,15 +70,15 @@ TEST(CurveSimplification, RealWalkWithinTheMarginAndNested)
     const Clip clip = loadClip(path.string());
     const Analysis a = analyze(clip);
     std::vector<int> previous;
-    for (double de : {1.0, 0.5, 0.3, 0.2, 0.1}) {
-        const std::vector<int> keys = curveSimplificationKeyposes(clip, a, {de});
+    for (double de : { 1.0, 0.5, 0.3, 0.2, 0.1 }) {
+        const std::vector<int> keys = curveSimplificationKeyposes(clip, a, { de });
         ASSERT_GE(keys.size(), 2u);
         EXPECT_EQ(keys.front(), a.firstFrame);
         EXPECT_EQ(keys.back(), a.lastFrame);
         EXPECT_TRUE(std::is_sorted(keys.begin(), keys.end()));
         // Every pose within d_e of the simplified curve (the method's promise).
-        const Eigen::MatrixXd c =
-            principalJointSeries(clip, a.roles, a.firstFrame, a.lastFrame, a.bodyHeight);
+        const Eigen::MatrixXd c
+            = principalJointSeries(clip, a.roles, a.firstFrame, a.lastFrame, a.bodyHeight);
         std::vector<int> rows = keys;
         for (int& r : rows)
             r -= a.firstFrame;
@@ -91,5 +91,5 @@ TEST(CurveSimplification, RealWalkWithinTheMarginAndNested)
     }
 }
 
-}  // namespace
-}  // namespace keypose
+} // namespace
+} // namespace keypose

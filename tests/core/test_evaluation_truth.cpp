@@ -4,9 +4,8 @@
 #include "core/model/error.h"
 #include "test_support.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
+#include <gtest/gtest.h>
 
 namespace keypose {
 namespace {
@@ -27,7 +26,7 @@ TEST(GroundTruthFile, ReadsAHandWrittenFile)
     const GroundTruth t = truthFromJsonText(kGood, "x.truth.json");
     EXPECT_EQ(t.clip, "07_01.bvh");
     EXPECT_EQ(t.category, "walk");
-    EXPECT_EQ(t.frames, (std::vector<int>{40, 95, 151}));
+    EXPECT_EQ(t.frames, (std::vector<int> { 40, 95, 151 }));
     ASSERT_TRUE(t.span);
     EXPECT_EQ(t.span->first, 30);
     EXPECT_EQ(t.span->last, 160);
@@ -41,8 +40,8 @@ TEST(GroundTruthFile, RoundTripsThroughAFile)
     GroundTruth t;
     t.clip = "a.bvh";
     t.category = "punch";
-    t.frames = {3, 9, 27};
-    t.span = FrameSpan{0, 40};
+    t.frames = { 3, 9, 27 };
+    t.span = FrameSpan { 0, 40 };
     t.tolerance = 2.5;
     t.madeBy = "test";
     const auto path = std::filesystem::temp_directory_path() / "keypose_truth_roundtrip.truth.json";
@@ -67,7 +66,7 @@ struct Bad {
     const char* what;
     std::string text;
     int line, column;
-    const char* message;  // a piece of the message
+    const char* message; // a piece of the message
 };
 
 std::string replaced(std::string text, const std::string& from, const std::string& to)
@@ -83,20 +82,24 @@ TEST(GroundTruthFile, MalformedFilesNameTheirLine)
     // 8 made_by, 9 method, 10 "}". Columns count from 1; the value of "frames" is at column 12.
     const std::vector<Bad> cases = {
         // nlohmann reports a syntax error at the end of the token it did not expect.
-        {"not JSON", replaced(good, "\"walk\",", "\"walk\""), 6, 9, "expected JSON"},
-        {"wrong format", replaced(good, "keypose-truth", "keypose-edits"), 2, 12, "format"},
-        {"newer version", replaced(good, "\"version\": 1", "\"version\": 2"), 3, 13, "version"},
-        {"category not a string", replaced(good, "\"walk\"", "7"), 5, 14, "category"},
-        {"frames not a list", replaced(good, "[40, 95, 151]", "40"), 6, 12, "list"},
-        {"a negative frame", replaced(good, "95", "-95"), 6, 17, "frame number"},
-        {"a fractional frame", replaced(good, "151", "151.5"), 6, 21, "frame number"},
-        {"frames out of order", replaced(good, "[40, 95, 151]", "[40, 151, 95]"), 6, 22, "ascending"},
-        {"span reversed", replaced(good, "[30, 160]", "[160, 30]"), 7, 10, "FIRST"},
-        {"span misses a frame", replaced(good, "[30, 160]", "[50, 160]"), 7, 10, "every"},
-        {"one frame, no tolerance", replaced(good, "[40, 95, 151]", "[40]"), 6, 12, "two or more"},
-        {"zero tolerance", replaced(good, "\"span\"", "\"tolerance\": 0, \"span\""), 7, 15, "positive"},
-        {"anonymous", replaced(good, "\"a person\"", "\"\""), 8, 13, "made_by"},
-        {"no category", replaced(good, " \"category\": \"walk\",\n", ""), 1, 1, "missing \"category\""},
+        { "not JSON", replaced(good, "\"walk\",", "\"walk\""), 6, 9, "expected JSON" },
+        { "wrong format", replaced(good, "keypose-truth", "keypose-edits"), 2, 12, "format" },
+        { "newer version", replaced(good, "\"version\": 1", "\"version\": 2"), 3, 13, "version" },
+        { "category not a string", replaced(good, "\"walk\"", "7"), 5, 14, "category" },
+        { "frames not a list", replaced(good, "[40, 95, 151]", "40"), 6, 12, "list" },
+        { "a negative frame", replaced(good, "95", "-95"), 6, 17, "frame number" },
+        { "a fractional frame", replaced(good, "151", "151.5"), 6, 21, "frame number" },
+        { "frames out of order", replaced(good, "[40, 95, 151]", "[40, 151, 95]"), 6, 22,
+            "ascending" },
+        { "span reversed", replaced(good, "[30, 160]", "[160, 30]"), 7, 10, "FIRST" },
+        { "span misses a frame", replaced(good, "[30, 160]", "[50, 160]"), 7, 10, "every" },
+        { "one frame, no tolerance", replaced(good, "[40, 95, 151]", "[40]"), 6, 12,
+            "two or more" },
+        { "zero tolerance", replaced(good, "\"span\"", "\"tolerance\": 0, \"span\""), 7, 15,
+            "positive" },
+        { "anonymous", replaced(good, "\"a person\"", "\"\""), 8, 13, "made_by" },
+        { "no category", replaced(good, " \"category\": \"walk\",\n", ""), 1, 1,
+            "missing \"category\"" },
     };
     for (const Bad& b : cases) {
         try {
@@ -116,5 +119,5 @@ TEST(GroundTruthFile, MissingFileIsAnError)
     EXPECT_THROW(loadTruth("/nonexistent/x.truth.json"), std::runtime_error);
 }
 
-}  // namespace
-}  // namespace keypose
+} // namespace
+} // namespace keypose
