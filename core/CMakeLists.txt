@@ -23,6 +23,9 @@ add_library(keypose_core STATIC
   keypose/selection.cpp
   keypose/edits.cpp
   io/analysis_json.cpp
+  evaluation/fmeasure.cpp
+  evaluation/truth.cpp
+  evaluation/curve_simplification.cpp
   signal/hp_filter.cpp
   signal/extrema.cpp
   signal/scales.cpp
