@@ -64,6 +64,8 @@ int main(int argc, char** argv)
     }
 
     keypose::ui::MainWindow window;
+    window.setFolderOpener(
+        [](const QString& dir) { keypose::ui::LibraryWindow::openInNewWindow(dir); });
     if (parser.isSet(size)) {
         const QStringList wh = parser.value(size).split('x');
         if (wh.size() == 2)

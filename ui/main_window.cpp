@@ -150,6 +150,14 @@ void MainWindow::buildMenus()
 {
     QMenu* file = menuBar()->addMenu(tr("&File"));
     file->addAction(m_openAction);
+    m_openFolderAction = file->addAction(tr("Open &Folder as Library…"), this, [this] {
+        const QString dir = QFileDialog::getExistingDirectory(this, tr("Open Folder as Library"));
+        if (!dir.isEmpty() && m_openFolder)
+            m_openFolder(dir);
+    });
+    m_openFolderAction->setObjectName("actionOpenFolder");
+    m_openFolderAction->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
+    m_openFolderAction->setVisible(false);  // until setFolderOpener()
     m_recentMenu = file->addMenu(tr("Open &Recent"));
     file->addAction(m_demoAction);
     file->addSeparator();
@@ -695,7 +703,18 @@ void MainWindow::updateRecentMenu()
         a->setData(path);
         a->setEnabled(QFileInfo::exists(path));
     }
-    if (recent.isEmpty())
+    // Libraries next to files; the key is the one the library window writes.
+    const QStringList libraries =
+        m_openFolder ? QSettings().value("library/recent").toStringList() : QStringList();
+    if (!libraries.isEmpty())
+        m_recentMenu->addSection(tr("Libraries"));
+    for (const QString& dir : libraries) {
+        QAction* a = m_recentMenu->addAction(QDir::toNativeSeparators(dir), this,
+                                             [this, dir] { m_openFolder(dir); });
+        a->setData(dir);
+        a->setEnabled(QFileInfo(dir).isDir());
+    }
+    if (recent.isEmpty() && libraries.isEmpty())
         m_recentMenu->addAction(tr("(none)"))->setEnabled(false);
     m_recentMenu->addSeparator();
     m_recentMenu->addAction(tr("&Clear List"), this, [this] {
@@ -720,7 +739,8 @@ void MainWindow::dragEnterEvent(QDragEnterEvent* event)
 {
     if (event->mimeData()->hasUrls())
         for (const QUrl& url : event->mimeData()->urls())
-            if (url.isLocalFile() && isClipFile(url.toLocalFile())) {
+            if (url.isLocalFile() && (isClipFile(url.toLocalFile()) ||
+                                      (m_openFolder && QFileInfo(url.toLocalFile()).isDir()))) {
                 event->acceptProposedAction();
                 return;
             }
@@ -728,12 +748,25 @@ void MainWindow::dragEnterEvent(QDragEnterEvent* event)
 
 void MainWindow::dropEvent(QDropEvent* event)
 {
-    for (const QUrl& url : event->mimeData()->urls())
+    for (const QUrl& url : event->mimeData()->urls()) {
+        if (url.isLocalFile() && m_openFolder && QFileInfo(url.toLocalFile()).isDir()) {
+            event->acceptProposedAction();
+            m_openFolder(url.toLocalFile());
+            return;
+        }
         if (url.isLocalFile() && isClipFile(url.toLocalFile())) {
             event->acceptProposedAction();
             openClip(url.toLocalFile());
             return;
         }
+    }
+}
+
+void MainWindow::setFolderOpener(std::function<void(const QString&)> opener)
+{
+    m_openFolder = std::move(opener);
+    m_openFolderAction->setVisible(m_openFolder != nullptr);
+    updateRecentMenu();
 }
 
 } // namespace keypose::ui

@@ -12,6 +12,7 @@
 #include <QMainWindow>
 #include <QMessageBox>
 #include <QPointer>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -43,6 +44,9 @@ public:
     ~MainWindow() override;
 
     ClipView* clipView() const { return m_view; }
+    // How File ▸ Open Folder…, Open Recent's libraries and a dropped folder open a library
+    // (keypose_ui cannot link the library window: app/main_gui.cpp sets it). Unset: no such items.
+    void setFolderOpener(std::function<void(const QString&)> opener);
 
     // Starts loading + analysing `path` in the background; clipReady() or loadFailed() follows.
     // An .amc finds its .asf beside it unless `asfPath` is given (or asks, when interactive).
@@ -127,6 +131,8 @@ private:
 
     ClipView* m_view;
     std::shared_ptr<RoleMappingStore> m_mappings;
+    std::function<void(const QString&)> m_openFolder;
+    QAction* m_openFolderAction = nullptr;
     bool m_interactive = true;
     QString m_lastMessage;
     ExportSettings m_exportSettings;
