@@ -85,6 +85,9 @@ public:
     QStringList exportKeyposes(const ExportSettings& settings);
 
 public slots:
+    // A role mapping chosen in Clip ▸ Info: remembered for the open clip's skeleton (same joint
+    // names and hierarchy) and used for it and every later clip of that skeleton; re-analyses.
+    void applyRoleMapping(const std::map<std::string, std::string>& mapping);
     void seekFrame(int frame);
     void seekTime(double seconds);
     void setPlaying(bool on);
@@ -127,7 +130,6 @@ private:
     void addRecentFile(const QString& path);
     void showMessage(const QString& title, const QString& text, bool error);
     void showClipInfo();
-    void applyRoleMapping(const std::map<std::string, std::string>& mapping);
 
     ClipView* m_view;
     std::shared_ptr<RoleMappingStore> m_mappings;

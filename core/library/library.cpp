@@ -3,6 +3,7 @@
 #include "core/formats/asf_amc.h"
 #include "core/formats/clip_loader.h"
 #include "core/keypose/extractor.h"
+#include "core/kinematics/role_mapping_store.h"
 #include "core/library/analysis_codec.h"
 #include "core/library/pose_descriptor.h"
 #include "core/library/store.h"
@@ -13,6 +14,8 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 #include <set>
 #include <sqlite3.h>
@@ -168,6 +171,18 @@ std::string skeletonStamp(const std::string& absPath, const std::string& format)
     }
 }
 
+// Role mappings set for a skeleton apply library-wide (issue 10); which clips have that skeleton
+// is known only after parsing, so a change of the mapping file re-analyses every clip (rare: a
+// person sets a mapping once per rig).
+std::string mappingStamp(const std::string& dbDir)
+{
+    std::ifstream in(fs::path(dbDir) / "role_mappings.json", std::ios::binary);
+    if (!in)
+        return {};
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return "|mappings:" + hashText(text);
+}
+
 std::string inputKey(const StoredClip& c, const Params& p, const std::string& skeleton)
 {
     std::string text
@@ -204,7 +219,8 @@ struct Result {
 };
 
 // Loads and analyses one clip; a failure becomes the entry's problem, never an exception.
-Result analyseClip(const std::string& root, const Work& w, const std::atomic<bool>* cancel)
+Result analyseClip(const std::string& root, const Work& w, const std::atomic<bool>* cancel,
+                   const RoleMappingStore* mappings)
 {
     Result r;
     r.entry.clipId = w.clip.id;
@@ -219,7 +235,15 @@ Result analyseClip(const std::string& root, const Work& w, const std::atomic<boo
         r.entry.frames = clip.motion.frameCount();
         r.entry.fps = clip.motion.fps();
         r.entry.joints = clip.skeleton.jointCount();
-        const Analysis a = analyze(clip, w.params, AnalyzeControl { cancel, {} });
+        Params params = w.params;
+        if (mappings && params.roleMap.empty()) {
+            try {  // an unreadable mapping file is not this clip's problem
+                if (auto m = mappings->lookup(skeletonSignature(clip.skeleton)))
+                    params.roleMap = *m;
+            } catch (const std::exception&) {
+            }
+        }
+        const Analysis a = analyze(clip, params, AnalyzeControl { cancel, {} });
         r.entry.layout = a.roles.scheme;
         r.entry.automatic = a.keyposes;
         r.blob = encodeAnalysis(a);
@@ -289,6 +313,7 @@ struct Library::Impl {
     Location location;
     mutable std::mutex mutex; // guards `store` (the connection of the calling threads)
     std::unique_ptr<Store> store;
+    std::shared_ptr<RoleMappingStore> mappings; // role_mappings.json beside library.db
 
     // Pose search data, reloaded when cache.db changed (PRAGMA data_version, any connection).
     struct Entry {
@@ -390,9 +415,15 @@ std::unique_ptr<Library> Library::open(const std::string& root, const std::strin
         throw LibraryError(loc.dbDir + ": error: cannot create the library's database folder"
             + (ec ? ": " + ec.message() : std::string()));
     lib->m->store = std::make_unique<Store>(loc.dbDir);
+    lib->m->mappings = std::make_shared<RoleMappingStore>(loc.dbDir);
     if (lib->m->store->meta("root").empty())
         lib->m->store->setMeta("root", loc.root);
     return lib;
+}
+
+std::shared_ptr<RoleMappingStore> Library::roleMappings() const
+{
+    return m->mappings;
 }
 
 const Location& Library::location() const
@@ -553,6 +584,7 @@ IndexSummary Library::index(const IndexOptions& options)
     const std::map<std::int64_t, CacheEntry> cache = store.cacheEntries();
     Params libParams;
     applyValues(libParams, store.libraryParams());
+    const std::string mappings = mappingStamp(m->location.dbDir);
     std::vector<Work> work;
     for (const StoredClip& c : stored) {
         if (c.missing) {
@@ -561,7 +593,8 @@ IndexSummary Library::index(const IndexOptions& options)
         }
         Params p = libParams;
         applyValues(p, store.clipOverrides(c.id));
-        const std::string key = inputKey(c, p, skeletonStamp(m->abs(c.relPath), c.format));
+        const std::string key
+            = inputKey(c, p, skeletonStamp(m->abs(c.relPath), c.format) + mappings);
         auto e = cache.find(c.id);
         if (e != cache.end() && e->second.inputKey == key) {
             if (!e->second.problem.empty()) {
@@ -607,7 +640,7 @@ IndexSummary Library::index(const IndexOptions& options)
                 options.progress(pr);
             }
             try {
-                Result r = analyseClip(root, work[i], options.cancel);
+                Result r = analyseClip(root, work[i], options.cancel, m->mappings.get());
                 std::lock_guard lock(mutex);
                 ++finished;
                 results.push_back(std::move(r));
@@ -713,7 +746,8 @@ std::optional<Analysis> Library::analysis(std::int64_t id) const
     if (!c || c->missing)
         return std::nullopt;
     const Params p = m->paramsFor(*m->store, id);
-    const std::string key = inputKey(*c, p, skeletonStamp(m->abs(c->relPath), c->format));
+    const std::string key = inputKey(
+        *c, p, skeletonStamp(m->abs(c->relPath), c->format) + mappingStamp(m->location.dbDir));
     const auto blob = m->store->analysisBlob(id, key);
     if (!blob)
         return std::nullopt;

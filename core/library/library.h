@@ -82,12 +82,22 @@ struct IndexOptions {
     bool lowPriority = true; // workers run at nice +10
 };
 
+}  // namespace keypose::library
+namespace keypose {
+class RoleMappingStore;
+}
+namespace keypose::library {
+
 class Library {
 public:
     // Opens (creating when needed) both databases. A damaged library.db: throws LibraryError with
     // a clear message, the damaged file renamed aside, never replaced silently. A damaged or
     // missing cache.db: rebuilt silently.
     static std::unique_ptr<Library> open(const std::string& root, const std::string& dbDir = {});
+    // Role mappings set per skeleton, library-wide (role_mappings.json beside library.db): the
+    // indexer analyses every clip of a mapped skeleton with its mapping, and the library
+    // window's clip view uses the same store.
+    std::shared_ptr<RoleMappingStore> roleMappings() const;
     ~Library();
     Library(const Library&) = delete;
     Library& operator=(const Library&) = delete;

@@ -3,6 +3,7 @@
 #include "core/formats/clip_loader.h"
 #include "core/keypose/extractor.h"
 #include "core/kinematics/forward_kinematics.h"
+#include "core/kinematics/role_mapping_store.h"
 #include "core/library/library.h"
 #include "core/library/pose_descriptor.h"
 #include "core/library/store.h"
@@ -480,6 +481,37 @@ TEST_F(LibraryTest, ParametersPerLibraryAndPerClipAreStoredWithEachResult)
     Params direct = p;
     direct.fmin = 0.5;
     EXPECT_EQ(a->keyposes, analyze(loadClip((root / kSmall[0]).string()), direct).keyposes);
+    EXPECT_EQ(lib->index().analysed, 0);
+}
+
+// Issue 10: a role mapping set for a skeleton applies library-wide — to every clip with that
+// skeleton and to no other — and setting it re-analyses; an unchanged mapping does not.
+TEST_F(LibraryTest, RoleMappingForASkeletonAppliesToEveryClipOfItLibraryWide)
+{
+    copyClips(kSmall);
+    auto lib = Library::open(root.string());
+    ASSERT_EQ(lib->index().analysed, 5);
+    const std::map<std::string, std::string> mapping { { "LFinger", "lMid1" },
+        { "RFinger", "rMid1" } };
+    const Clip first = loadClip((root / "bvh/07_01.bvh").string());
+    lib->roleMappings()->remember(skeletonSignature(first.skeleton), mapping);
+
+    EXPECT_EQ(lib->index().analysed, 5); // the mapping file changed: every result is stale
+    const int finger = static_cast<int>(Role::LFinger);
+    for (const char* rel : { "bvh/07_01.bvh", "bvh/07_02.bvh" }) {
+        const auto a = lib->analysis(lib->clipByPath(rel)->id);
+        ASSERT_TRUE(a) << rel;
+        EXPECT_EQ(a->roleJoints[finger], "lMid1") << rel;
+        Params direct;
+        direct.roleMap = mapping;
+        EXPECT_EQ(a->keyposes, analyze(loadClip((root / rel).string()), direct).keyposes) << rel;
+    }
+    // Another skeleton (CMU MotionBuilder names, Bandai Namco) keeps its own roles.
+    for (const std::string& rel : { std::string("bvh/05_20.bvh"), kSmall[5] }) {
+        const auto a = lib->analysis(lib->clipByPath(rel)->id);
+        ASSERT_TRUE(a) << rel;
+        EXPECT_EQ(a->roleJoints, analyze(loadClip((root / rel).string())).roleJoints) << rel;
+    }
     EXPECT_EQ(lib->index().analysed, 0);
 }
 

@@ -5,6 +5,7 @@
 // clips (bvh/07_01.bvh, bvh/07_02.bvh) copied into temporary folders; long variants are made at
 // test time by repeating a clip's frames. Needs a GL context: run under Xvfb (label "gl").
 #include "core/keypose/edits.h"
+#include "core/kinematics/role_mapping_store.h"
 #include "tests/qt_test_support.h"
 #include "ui/main_window.h"
 #include "ui/models/keypose_document.h"
@@ -29,6 +30,7 @@
 #include <QMessageBox>
 #include <QMimeData>
 #include <QProgressBar>
+#include <QScopeGuard>
 #include <QSignalSpy>
 #include <QSplitter>
 #include <QStandardPaths>
@@ -166,6 +168,8 @@ private slots:
     void dropOpensAClip();
     void settingsRoundTrip();
     void readOnlyFolderUsesThePerUserStore();
+    void roleMappingSetOnceAppliesToTheSameSkeleton();
+    void droppedFolderOpensALibrary();
 };
 
 // setParams() captured the open clip and superseded the open that was still loading.
@@ -702,6 +706,68 @@ void TestClipWindow::readOnlyFolderUsesThePerUserStore()
         std::make_unique<SidecarBackend>(perUser.path(), readOnly));
     QVERIFY(openAndWait(again, a));
     QCOMPARE(again.document()->edits().overrides, expected);
+}
+
+// Issue 10: a mapping set for one clip (Clip ▸ Info) is remembered for its skeleton and applied
+// to a second clip of the same skeleton, and not to a clip of another skeleton.
+void TestClipWindow::roleMappingSetOnceAppliesToTheSameSkeleton()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    w.show();
+    QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
+    const int finger = static_cast<int>(Role::LFinger);
+    const std::string before = w.document()->analysis()->roleJoints[finger];
+    QCOMPARE(before, std::string("lIndex1"));
+    // The store lives in the (test-mode) per-user folder: forget the mapping whatever happens.
+    RoleMappingStore store(
+        QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString());
+    const std::string signature = skeletonSignature(w.document()->clip()->skeleton);
+    auto forget = qScopeGuard([&] { store.remember(signature, {}); });
+
+    w.applyRoleMapping({ { "LFinger", "lMid1" } });
+    QTRY_COMPARE_WITH_TIMEOUT(w.document()->analysis()->roleJoints[finger], std::string("lMid1"),
+                              20000);
+    QVERIFY(store.lookup(signature).has_value());
+
+    QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_02.bvh"))));
+    QCOMPARE(w.document()->analysis()->roleJoints[finger], std::string("lMid1"));
+    QCOMPARE(w.document()->analysis()->roles.source[finger], RoleSource::User);
+
+    // 05_20 has another skeleton (MotionBuilder names): its own roles.
+    QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/05_20.bvh"))));
+    QVERIFY(w.document()->analysis()->roles.source[finger] != RoleSource::User);
+}
+
+// With a folder opener set (app/main_gui.cpp sets the library window's), a dropped folder and
+// File ▸ Open Folder open a library; without one the window refuses folders.
+void TestClipWindow::droppedFolderOpensALibrary()
+{
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QMimeData folder;
+    folder.setUrls({ QUrl::fromLocalFile(dir.path()) });
+    QDragEnterEvent refused(QPoint(10, 10), Qt::CopyAction, &folder, Qt::LeftButton, {});
+    QApplication::sendEvent(&w, &refused);
+    QVERIFY(!refused.isAccepted());
+    auto* openFolder = w.findChild<QAction*>(QStringLiteral("actionOpenFolder"));
+    QVERIFY(openFolder);
+    QVERIFY(!openFolder->isVisible());
+
+    QStringList opened;
+    w.setFolderOpener([&](const QString& d) { opened << d; });
+    QVERIFY(openFolder->isVisible());
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &folder, Qt::LeftButton, {});
+    QApplication::sendEvent(&w, &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &folder, Qt::LeftButton, {});
+    QApplication::sendEvent(&w, &drop);
+    QCOMPARE(opened, QStringList { dir.path() });
 }
 
 int main(int argc, char** argv)

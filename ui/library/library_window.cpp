@@ -1,5 +1,9 @@
 #include "ui/library/library_window.h"
 
+#include "core/kinematics/role_mapping_store.h"
+#include "ui/dialogs/clip_health_dialog.h"
+#include "ui/session/clip_session.h"
+
 #include "ui/library/folder_tree.h"
 #include "ui/library/index_progress.h"
 #include "ui/library/library_grid.h"
@@ -383,6 +387,28 @@ void LibraryWindow::buildClipPage()
     bar->addSeparator();
     ClipActions* actions = m_clipView->clipActions();
     bar->addActions({actions->undo, actions->redo, actions->toggle});
+    // Clip ▸ Info: the clip-health dialog; a mapping chosen there is stored for the library's
+    // skeleton and the clip re-analysed (after the dialog has closed).
+    bar->addAction(actions->info);
+    connect(actions->info, &QAction::triggered, this, [this] {
+        const KeyposeDocument* doc = m_clipView->document();
+        if (!doc->clip() || !doc->analysis() || !m_lib)
+            return;
+        showClipHealth(this, *doc->clip(), *doc->analysis(), [this](const RoleMapping& mapping) {
+            const KeyposeDocument* d = m_clipView->document();
+            if (!d->clip())
+                return;
+            try {
+                m_lib->roleMappings()->remember(skeletonSignature(d->clip()->skeleton), mapping);
+            } catch (const std::exception& e) {
+                showMessage(tr("Role mapping not saved"), QString::fromUtf8(e.what()));
+                return;
+            }
+            m_clipView->session()->reanalyse();
+            statusBar()->showMessage(
+                tr("Mapping stored for this skeleton; Rescan (F5) re-analyses the library"), 10000);
+        });
+    });
     bar->addSeparator();
     actions->fillToolBar(bar);
     bar->addSeparator();
@@ -480,6 +506,8 @@ void LibraryWindow::applyOpened(const std::shared_ptr<Opened>& o)
     m_lib = o->lib;
     m_thumbLib->set(o->root.toStdString(), o->dbDir.toStdString());
     m_clipView->store()->setBackend(std::make_unique<LibraryEditsBackend>(m_lib, m_root));
+    // Role mappings are library-wide: the clip view and the indexer read the same store.
+    m_clipView->session()->setMappingStore(m_lib->roleMappings());
     m_currentClip = -1;
     m_model->setClips(std::move(o->clips));
     setWindowTitle(tr("%1 — Keypose Library").arg(QDir::toNativeSeparators(m_root)));
