@@ -3,6 +3,7 @@
 #include "core/keypose/edits.h"
 #include "core/keypose/extractor.h"
 #include "core/library/library.h"
+#include "core/kinematics/upright.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "ui/render/gl_format.h"
 
@@ -45,7 +46,8 @@ int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir,
         ui::ThumbnailOptions options;
         options.size = QSize(width, height);
         const QStringList written
-            = ui::exportThumbnails(clip, frames, QString::fromStdString(outDir), options, sheet);
+            = ui::exportThumbnails(uprightForDrawing(clip), frames, QString::fromStdString(outDir),
+                                   options, sheet);
         for (const QString& f : written)
             std::cout << f.toStdString() << '\n';
         return 0;
@@ -84,7 +86,7 @@ int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string
             LoadOptions load;
             if (params.fps > 0)
                 load.fps = params.fps;
-            const Clip clip = loadClip(lib->absolutePath(row), load);
+            const Clip clip = uprightForDrawing(loadClip(lib->absolutePath(row), load));
             namespace fs = std::filesystem;
             const fs::path dir = fs::path(outDir) / fs::path(row.relPath).replace_extension();
             const QStringList written = ui::exportThumbnails(

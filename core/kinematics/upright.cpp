@@ -1,5 +1,7 @@
 #include "core/kinematics/upright.h"
 
+#include "core/kinematics/joint_roles.h"
+
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -47,6 +49,14 @@ Clip uprightClip(const Clip& clip, const UpAxis& up)
         }
     }
     return out;
+}
+
+Clip uprightForDrawing(Clip clip)
+{
+    const UpAxis up = findRoles(clip.skeleton).up;
+    if (up.axis == 1 && up.sign == 1)
+        return clip;
+    return uprightClip(clip, up);
 }
 
 }  // namespace keypose

@@ -17,4 +17,9 @@ Eigen::Matrix3d uprightRotation(const UpAxis& up);
 // frames and channel order are kept; a channel's axis and sign may change (Zrotation → Yrotation).
 Clip uprightClip(const Clip& clip, const UpAxis& up);
 
+// The clip as every picture draws it: turned upright when its rest pose's up axis (as findRoles
+// detects it) is not +Y, else returned unchanged. For callers without an Analysis at hand
+// (thumbnail workers, the command line's library thumbnails).
+Clip uprightForDrawing(Clip clip);
+
 }  // namespace keypose

@@ -3,6 +3,7 @@
 // mode, overrides and the mapping file.
 #include "core/formats/clip_loader.h"
 #include "core/keypose/extractor.h"
+#include "core/kinematics/forward_kinematics.h"
 #include "core/kinematics/joint_roles.h"
 #include "core/kinematics/upright.h"
 #include "test_support.h"
@@ -345,6 +346,38 @@ TEST(WildFiles, EveryFileOpensAndAnalyses)
         EXPECT_NO_THROW(analyze(loadClip(e.path().string()))) << e.path();
     }
     EXPECT_GE(files, 8);
+}
+
+}  // namespace
+}  // namespace keypose
+
+namespace keypose {
+namespace {
+
+// What thumbnails and the command line draw (uprightForDrawing): a Z-up file's head ends up
+// above its feet along +Y — read off the rest pose's joint positions, not off the detector —
+// and a Y-up clip is returned with exactly its own values.
+TEST(UprightForDrawing, ZUpFileStandsOnYAndYUpClipIsUntouched)
+{
+    KEYPOSE_REQUIRE_WILD("fair-animdraw__dab.bvh", dab);
+    const Clip original = loadClip(dab.string());
+    const Clip drawn = uprightForDrawing(original);
+    const RoleMap roles = findRoles(original.skeleton);
+    const int head = roles.joints[static_cast<int>(Role::Head)];
+    const int foot = roles.joints[static_cast<int>(Role::LAnkle)];
+    const Pose before = restPose(original.skeleton);
+    const Pose after = restPose(drawn.skeleton);
+    // In the file the body stands along Z; drawn, along Y, with the same length.
+    const Eigen::Vector3d fileSpan = before.positions[head] - before.positions[foot];
+    const Eigen::Vector3d drawnSpan = after.positions[head] - after.positions[foot];
+    EXPECT_GT(std::abs(fileSpan.z()), 2 * std::abs(fileSpan.y()));
+    EXPECT_GT(drawnSpan.y(), 0.8 * drawnSpan.norm());
+    EXPECT_NEAR(drawnSpan.norm(), fileSpan.norm(), 1e-9 * fileSpan.norm());
+
+    const Clip walk = loadClip((test::mocapDir() / "bvh/07_01.bvh").string());
+    const Clip same = uprightForDrawing(walk);
+    EXPECT_TRUE(same.motion.values == walk.motion.values);
+    EXPECT_EQ(same.skeleton.offsets, walk.skeleton.offsets);
 }
 
 }  // namespace

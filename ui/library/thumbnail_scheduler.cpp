@@ -1,6 +1,7 @@
 #include "ui/library/thumbnail_scheduler.h"
 
 #include "core/formats/clip_loader.h"
+#include "core/kinematics/upright.h"
 #include "ui/export/thumbnail_renderer.h"
 
 #include <QBuffer>
@@ -101,7 +102,7 @@ struct ThumbnailScheduler::Worker {
                 const QString path = source.clipPath ? source.clipPath(key.clip) : QString();
                 if (path.isEmpty())
                     throw std::runtime_error("unknown clip");
-                clip = std::make_shared<Clip>(loadClip(path.toStdString()));
+                clip = std::make_shared<Clip>(uprightForDrawing(loadClip(path.toStdString())));
             } catch (const std::exception& e) {
                 QMetaObject::invokeMethod(owner, [o = owner, c = key.clip,
                                                   m = QString::fromUtf8(e.what())] {
