@@ -15,8 +15,8 @@
 
 namespace keypose::test {
 
-// Every .bvh and .amc under `root` (sorted by relative path), ids 1, 2, …
-inline std::vector<library::ClipRow> rowsFromFolder(const QString& root, bool analyse = true)
+// Every .bvh and .amc under `root`, as relative paths in sorted order.
+inline QStringList clipsOnDisk(const QString& root)
 {
     QStringList files;
     QDirIterator it(root, {QStringLiteral("*.bvh"), QStringLiteral("*.amc")}, QDir::Files,
@@ -24,6 +24,13 @@ inline std::vector<library::ClipRow> rowsFromFolder(const QString& root, bool an
     while (it.hasNext())
         files << QDir(root).relativeFilePath(it.next());
     files.sort();
+    return files;
+}
+
+// Every .bvh and .amc under `root` (sorted by relative path), ids 1, 2, …
+inline std::vector<library::ClipRow> rowsFromFolder(const QString& root, bool analyse = true)
+{
+    const QStringList files = clipsOnDisk(root);
     std::vector<library::ClipRow> rows;
     for (const QString& rel : files) {
         library::ClipRow r;

@@ -6,6 +6,7 @@
 #include "core/formats/clip_loader.h"
 #include "core/keypose/extractor.h"
 #include "tests/qt_test_support.h"
+#include "tests/ui/test_library_support.h"
 #include "ui/library/index_progress.h"
 #include "ui/library/library_grid.h"
 #include "ui/library/library_model.h"
@@ -36,6 +37,7 @@
 
 using namespace keypose;
 using namespace keypose::ui;
+using keypose::test::clipsOnDisk;
 
 namespace {
 
@@ -51,17 +53,6 @@ bool copyTree(const QString& from, const QString& to)
             return false;
     }
     return true;
-}
-
-QStringList clipsOnDisk(const QString& root)
-{
-    QStringList files;
-    QDirIterator it(root, {QStringLiteral("*.bvh"), QStringLiteral("*.amc")}, QDir::Files,
-                    QDirIterator::Subdirectories);
-    while (it.hasNext())
-        files << QDir(root).relativeFilePath(it.next());
-    files.sort();
-    return files;
 }
 
 bool waitFor(QSignalSpy& spy, int ms)
