@@ -72,6 +72,12 @@ add_test(NAME cli_library
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_library_cli.py $<TARGET_FILE:keypose-cli>)
 set_tests_properties(cli_library PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+if(KEYPOSE_SANITIZE)
+  # `thumbnails --library` renders with Mesa llvmpipe, whose allocations LeakSanitizer cannot
+  # trace (as in tests/gl); ASan and UBSan stay on, and keypose_library_tests keep leak checks.
+  set_property(TEST cli_library APPEND PROPERTY ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
 
 # keypose-cli eval end to end on the shared walks with tests/data/truth, scored a second way by
 # the reference's fmeasure.py; also that script/derive-truth still derives the shipped truth.

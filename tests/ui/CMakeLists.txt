@@ -22,6 +22,9 @@ endfunction()
 keypose_ui_test(keypose_ui_model_tests test_ranking_model.cpp ui 120)
 keypose_ui_test(keypose_ui_edits_store_tests test_edits_store.cpp ui 120)
 keypose_ui_test(keypose_ui_window_tests test_main_window.cpp gl 300)
+# It compares the screen with a snapshot: alone, so that parallel GL tests on a loaded (or
+# sanitized) build cannot starve the X server between the two reads.
+set_tests_properties(keypose_ui_window_tests PROPERTIES RUN_SERIAL TRUE)
 keypose_ui_test(keypose_ui_clip_window_tests test_clip_window.cpp gl 300)
 
 # The read-only-folder case for real: tests run as root, who writes anywhere, so the store's

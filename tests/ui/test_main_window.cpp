@@ -382,7 +382,14 @@ void TestMainWindow::viewTakesClicksAndKeepsShortcuts()
     // 300 ms alone did not prove that the still frame had come (CI saw the fast one).
     QTRY_VERIFY_WITH_TIMEOUT(viewDrawn.count() >= 2, 20000);
     QTRY_VERIFY_WITH_TIMEOUT(view->pathCounts().still > stillBefore, 20000);
-    keypose::test::waitUntilViewRests(viewDrawn);
+    // At rest means: no frame for a while and the last one was the still picture (a late fast
+    // frame, e.g. a deferred ghost-layer change, is followed by another still one).
+    for (int round = 0; round < 10; ++round) {
+        keypose::test::waitUntilViewRests(viewDrawn);
+        if (view->lastFrameWasStill())
+            break;
+    }
+    QVERIFY(view->lastFrameWasStill());
     const QImage shot = w.snapshot().convertToFormat(QImage::Format_RGB32);
     const QRect area(view->mapTo(&w, QPoint(0, 0)) * shot.devicePixelRatio(),
         view->size() * shot.devicePixelRatio());

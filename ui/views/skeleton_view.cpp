@@ -694,6 +694,11 @@ bool SkeletonView::capturedFrameWasStill() const
     return m_impl->capturedStill;
 }
 
+bool SkeletonView::lastFrameWasStill() const
+{
+    return m_impl->lastWasStill;
+}
+
 QImage SkeletonView::renderUncached()
 {
     Impl& d = *m_impl;

@@ -77,6 +77,9 @@ public:
     void setFrameCapture(bool on);
     QImage capturedFrame() const; // the last frame drawn on the surface (null without capture)
     bool capturedFrameWasStill() const;
+    // Whether the last frame drawn on the surface was the antialiased picture at rest (what
+    // grabFramebuffer() draws), for tests comparing the screen with a snapshot.
+    bool lastFrameWasStill() const;
     QImage renderUncached();
 
     // The camera, for "same camera as the view" exports (ThumbnailOptions::viewMatrix/fovY).
