@@ -10,33 +10,12 @@ import shutil
 import subprocess
 import sys
 import tempfile
+from cli_check import check, clip, configure, finish, run  # noqa: E402
 
 CLI = sys.argv[1]
 MOCAP = os.environ.get("KEYPOSE_MOCAP_DIR") or os.path.join(
     os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "mocap")
-passed = 0
-
-
-def run(*args):
-    return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300)
-
-
-def check(name, cond, detail=""):
-    global passed
-    if not cond:
-        print("FAIL:", name, detail)
-        print("0 passed, 1 failed" if passed == 0 else "%d passed, 1 failed" % passed)
-        sys.exit(1)
-    passed += 1
-    print("ok:", name)
-
-
-def clip(rel):
-    p = os.path.join(MOCAP, rel)
-    if not os.path.exists(p):
-        print("missing real clip", p)
-        sys.exit(1)  # never a skip: the data is part of the test
-    return p
+configure(CLI, MOCAP)
 
 
 tmp = tempfile.mkdtemp(prefix="keypose-cli-test-")
@@ -145,4 +124,4 @@ try:
 finally:
     shutil.rmtree(tmp)
 
-print("%d passed, 0 failed" % passed)
+finish()

@@ -21,29 +21,9 @@ MOCAP = os.environ.get("KEYPOSE_MOCAP_DIR") or os.path.join(ROOT, "..", "shared"
 REFERENCE = os.environ.get("KEYPOSE_REFERENCE_DIR") or os.path.join(ROOT, "..", "shared", "reference")
 sys.path.insert(0, REFERENCE)
 import fmeasure  # noqa: E402  (the reference's scorer)
+from cli_check import check, clip, configure, finish, run  # noqa: E402
 
-passed = 0
-
-
-def run(*args):
-    return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300)
-
-
-def check(name, cond, detail=""):
-    global passed
-    if not cond:
-        print("FAIL:", name, detail)
-        sys.exit(1)
-    passed += 1
-    print("ok:", name)
-
-
-def clip(rel):
-    p = os.path.join(MOCAP, rel)
-    if not os.path.exists(p):
-        print("missing real clip", p)
-        sys.exit(1)  # never a skip: the data is part of the test
-    return p
+configure(CLI, MOCAP)
 
 
 WALKS = ["bvh/07_01.bvh", "bvh/07_02.bvh", "bvh/07_03.bvh", "bvh/07_06.bvh", "asf-amc/07_02.amc",
@@ -119,4 +99,4 @@ try:
     check("derive-truth --check", d.returncode == 0, d.stderr)
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
-print("%d passed, 0 failed" % passed)
+finish()

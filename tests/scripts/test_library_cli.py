@@ -15,27 +15,13 @@ import sqlite3
 import subprocess
 import sys
 import tempfile
+from cli_check import check, clip, configure, finish, run  # noqa: E402
 
 CLI = os.path.abspath(sys.argv[1])
 MOCAP = os.environ.get("KEYPOSE_MOCAP_DIR") or os.path.join(
     os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "mocap")
+configure(CLI, MOCAP)
 NOBODY = 65534
-passed = 0
-
-
-def run(*args, env=None, prefix=()):
-    return subprocess.run([*prefix, CLI, *args], capture_output=True, text=True, timeout=300,
-                          env=env)
-
-
-def check(name, cond, detail=""):
-    global passed
-    if not cond:
-        print("FAIL:", name, detail)
-        print("%d passed, 1 failed" % passed)
-        sys.exit(1)
-    passed += 1
-    print("ok:", name)
 
 
 def summary(text):
@@ -249,4 +235,4 @@ try:
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 
-print("%d passed, 0 failed" % passed)
+finish()
