@@ -46,7 +46,7 @@ int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir,
         ui::ThumbnailOptions options;
         options.size = QSize(width, height);
         const QStringList written
-            = ui::exportThumbnails(uprightForDrawing(clip), frames, QString::fromStdString(outDir),
+            = ui::exportThumbnails(uprightForDrawing(clip, analysis.roles.up), frames, QString::fromStdString(outDir),
                                    options, sheet);
         for (const QString& f : written)
             std::cout << f.toStdString() << '\n';

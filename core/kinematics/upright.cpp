@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <utility>
 
 namespace keypose {
 
@@ -54,6 +55,11 @@ Clip uprightClip(const Clip& clip, const UpAxis& up)
 Clip uprightForDrawing(Clip clip)
 {
     const UpAxis up = findRoles(clip.skeleton).up;
+    return uprightForDrawing(std::move(clip), up);
+}
+
+Clip uprightForDrawing(Clip clip, const UpAxis& up)
+{
     if (up.axis == 1 && up.sign == 1)
         return clip;
     return uprightClip(clip, up);

@@ -21,5 +21,7 @@ Clip uprightClip(const Clip& clip, const UpAxis& up);
 // detects it) is not +Y, else returned unchanged. For callers without an Analysis at hand
 // (thumbnail workers, the command line's library thumbnails).
 Clip uprightForDrawing(Clip clip);
+// The same with the up axis already known (an Analysis's roles.up).
+Clip uprightForDrawing(Clip clip, const UpAxis& up);
 
 }  // namespace keypose

@@ -23,7 +23,7 @@ void KeyposeDocument::reset(std::shared_ptr<const Clip> clip,
     std::shared_ptr<const Clip> previousDraw = std::exchange(m_drawClip, m_clip);
     m_analysis = std::move(analysis);
     if (m_clip && m_analysis && (m_analysis->roles.up.axis != 1 || m_analysis->roles.up.sign != 1))
-        m_drawClip = std::make_shared<const Clip>(uprightClip(*m_clip, m_analysis->roles.up));
+        m_drawClip = std::make_shared<const Clip>(uprightForDrawing(*m_clip, m_analysis->roles.up));
     m_edits = std::move(edits);
     refresh();
     emit clipChanged();
