@@ -27,6 +27,7 @@ add_executable(keypose_core_tests
   core/test_directional.cpp
   core/test_comparison_methods.cpp
   core/test_presets.cpp
+  core/test_edit_merge.cpp
 )
 target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)
 target_compile_definitions(keypose_core_tests PRIVATE

@@ -1,5 +1,6 @@
 #include "core/evaluation/truth.h"
 
+#include "core/keypose/edits.h"
 #include "core/model/error.h"
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -208,6 +210,34 @@ GroundTruth truthFromJsonText(const std::string& text, const std::string& name)
     if (t.frames.empty() && !t.span)
         loc.failKey("frames", "no frames: a \"span\" is needed to score anything");
     return t;
+}
+
+namespace {
+bool sameFields(const GroundTruth& a, const GroundTruth& b)
+{
+    const auto spanOf = [](const GroundTruth& t) {
+        return t.span ? std::optional(std::pair(t.span->first, t.span->last)) : std::nullopt;
+    };
+    return a.clip == b.clip && a.category == b.category && spanOf(a) == spanOf(b)
+        && a.tolerance == b.tolerance && a.madeBy == b.madeBy && a.method == b.method;
+}
+std::set<int> framesOf(const std::optional<GroundTruth>& t)
+{
+    return t ? std::set<int>(t->frames.begin(), t->frames.end()) : std::set<int> {};
+}
+} // namespace
+
+std::optional<GroundTruth> mergeTruth(const std::optional<GroundTruth>& base,
+                                      const std::optional<GroundTruth>& local,
+                                      const std::optional<GroundTruth>& stored)
+{
+    const std::set<int> frames = mergeFrames(framesOf(base), framesOf(local), framesOf(stored));
+    if (frames.empty())
+        return std::nullopt;
+    const bool localFields = local && (!base || !sameFields(*base, *local));
+    GroundTruth out = localFields || !stored ? *local : *stored;
+    out.frames.assign(frames.begin(), frames.end());
+    return out;
 }
 
 GroundTruth loadTruth(const std::string& path)

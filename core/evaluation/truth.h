@@ -28,6 +28,15 @@ std::string truthToJsonText(const GroundTruth& truth);
 GroundTruth truthFromJsonText(const std::string& text, const std::string& name);
 // Missing or unreadable file: std::runtime_error; malformed: ParseError.
 GroundTruth loadTruth(const std::string& path);
+// Three-way merge of another writer's changes to a clip's truth (as mergeEdits for keyposes):
+// `base` is what this writer last read or stored, `local` what it holds now, `stored` what the
+// store holds now. Marks added or removed here since `base` win; every other mark is the stored
+// one; the other fields are this writer's when it changed any of them, else the stored ones.
+// No marks left: nullopt (the clip has no ground truth).
+std::optional<GroundTruth> mergeTruth(const std::optional<GroundTruth>& base,
+                                      const std::optional<GroundTruth>& local,
+                                      const std::optional<GroundTruth>& stored);
+
 // Atomic (temp file + rename). Throws std::runtime_error on I/O failure.
 void saveTruth(const std::string& path, const GroundTruth& truth);
 

@@ -32,6 +32,53 @@ void setKeypose(KeyposeEdits& edits, const std::vector<int>& automatic, int fram
         edits.overrides[frame] = keypose;
 }
 
+EditChanges editChanges(const KeyposeEdits& from, const KeyposeEdits& to)
+{
+    EditChanges out;
+    for (const auto& [frame, on] : from.overrides) {
+        const auto it = to.overrides.find(frame);
+        if (it == to.overrides.end())
+            out[frame] = std::nullopt;
+        else if (it->second != on)
+            out[frame] = it->second;
+    }
+    for (const auto& [frame, on] : to.overrides)
+        if (!from.overrides.count(frame))
+            out[frame] = on;
+    return out;
+}
+
+void applyChanges(KeyposeEdits& edits, const EditChanges& changes)
+{
+    for (const auto& [frame, value] : changes) {
+        if (value)
+            edits.overrides[frame] = *value;
+        else
+            edits.overrides.erase(frame);
+    }
+}
+
+KeyposeEdits mergeEdits(const KeyposeEdits& base, const KeyposeEdits& local,
+                        const KeyposeEdits& stored)
+{
+    KeyposeEdits out = stored;
+    applyChanges(out, editChanges(base, local)); // this writer's own changes win
+    return out;
+}
+
+std::set<int> mergeFrames(const std::set<int>& base, const std::set<int>& local,
+                          const std::set<int>& stored)
+{
+    std::set<int> out = stored;
+    for (int f : base)
+        if (!local.count(f))
+            out.erase(f); // removed here
+    for (int f : local)
+        if (!base.count(f))
+            out.insert(f); // added here
+    return out;
+}
+
 std::string sidecarPath(const std::string& clipPath)
 {
     return clipPath + ".keypose.json";

@@ -5,6 +5,8 @@
 #include "core/keypose/analysis.h"
 
 #include <map>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,22 @@ struct KeyposeEdits {
 std::vector<int> applyEdits(const std::vector<int>& automatic, const KeyposeEdits& edits);
 // Sets `frame` to `keypose`; drops the override when it equals the automatic state.
 void setKeypose(KeyposeEdits& edits, const std::vector<int>& automatic, int frame, bool keypose);
+
+// Changes of single frames' overrides: true / false = that override, nullopt = back to automatic.
+// What a store writes, one row (or one key) per frame — never "replace the whole set" (issue 14).
+using EditChanges = std::map<int, std::optional<bool>>;
+// The per-frame changes that turn `from` into `to`.
+EditChanges editChanges(const KeyposeEdits& from, const KeyposeEdits& to);
+void applyChanges(KeyposeEdits& edits, const EditChanges& changes);
+// Three-way merge of another writer's changes (docs/library.md, "Concurrent writers"): `base` is
+// what this writer last read or stored, `local` what it holds now, `stored` what the store holds
+// now. A frame this writer changed since `base` keeps its value (it is written next: the last
+// writer wins); every other frame takes the stored value.
+KeyposeEdits mergeEdits(const KeyposeEdits& base, const KeyposeEdits& local,
+                        const KeyposeEdits& stored);
+// The same rule for a set of marked frames (ground truth).
+std::set<int> mergeFrames(const std::set<int>& base, const std::set<int>& local,
+                          const std::set<int>& stored);
 
 // Sidecar file "<clip>.keypose.json" next to the clip (docs/formats.md).
 std::string sidecarPath(const std::string& clipPath);

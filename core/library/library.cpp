@@ -923,6 +923,32 @@ void Library::setTruth(std::int64_t id, const std::optional<GroundTruth>& truth)
     tx.commit();
 }
 
+void Library::changeTruth(std::int64_t id, const std::optional<GroundTruth>& base,
+                          const std::optional<GroundTruth>& local)
+{
+    const std::string name = "ground truth of clip " + std::to_string(id);
+    std::lock_guard lock(m->mutex);
+    // BEGIN IMMEDIATE before the read: no other writer can come between it and the write.
+    Store::Transaction tx(*m->store);
+    std::optional<GroundTruth> now;
+    if (const auto document = m->store->truthDocument(id)) {
+        try {
+            now = truthFromJsonText(*document, name);
+        } catch (const ParseError&) { // unreadable: replaced by this writer's truth
+        }
+    }
+    const std::optional<GroundTruth> merged = mergeTruth(base, local, now);
+    std::optional<std::string> document;
+    if (merged) {
+        document = truthToJsonText(*merged);
+        truthFromJsonText(*document, name); // must read back (ParseError)
+        if (!m->store->clip(id))
+            throw LibraryError("no clip with id " + std::to_string(id));
+    }
+    m->store->replaceTruth(id, document);
+    tx.commit();
+}
+
 void Library::setNote(std::int64_t id, const std::string& note)
 {
     std::lock_guard lock(m->mutex);

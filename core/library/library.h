@@ -126,6 +126,11 @@ public:
     // with nullopt deletes it).
     std::optional<GroundTruth> truth(std::int64_t id) const;
     void setTruth(std::int64_t id, const std::optional<GroundTruth>& truth);
+    // The change from `base` (what the caller last read or stored) to `local`, applied to the
+    // stored truth in one write transaction (mergeTruth): marks another writer added or removed
+    // meanwhile are kept. ParseError when the merged truth would not read back.
+    void changeTruth(std::int64_t id, const std::optional<GroundTruth>& base,
+                     const std::optional<GroundTruth>& local);
     // Drops a missing clip and its edits for good (`keypose-cli forget`). False if not missing.
     bool forget(std::int64_t id);
 

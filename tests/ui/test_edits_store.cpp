@@ -30,13 +30,15 @@ public:
     QString location(const QString& clip) const override { return "memory:" + clip; }
     bool isFallback(const QString&) const override { return false; }
     KeyposeEdits load(const QString& clip) const override { return stored.value(clip); }
-    void save(const QString& clip, const std::string&, const KeyposeEdits& edits) override
+    void save(const QString& clip, const std::string&, const EditChanges& changes) override
     {
         ++writes;
         if (failing)
             throw std::runtime_error("disk full");
-        stored[clip] = edits;
+        applyChanges(stored[clip], changes);
+        lastChanges = changes;
     }
+    EditChanges lastChanges;
     QMap<QString, KeyposeEdits> stored;
     bool failing = false;
     int writes = 0;
@@ -53,6 +55,9 @@ private slots:
     void realReadOnlyFolder();
     void savesAfterPushNotInsideIt();
     void failedSaveKeepsTheEditAndRetries();
+    void savesOnlyTheChangedFrames();
+    void outsideChangesMergedNotErased();
+    void sidecarKeepsAnotherWritersFrames();
 
 private:
     std::shared_ptr<const Clip> m_clip;
@@ -78,7 +83,7 @@ void TestEditsStore::sidecarBesideAWritableClip()
     QVERIFY(!backend.isFallback(clip));
     KeyposeEdits edits;
     edits.overrides = { { 12, true }, { 40, false } };
-    backend.save(clip, "07_01.bvh", edits);
+    backend.save(clip, "07_01.bvh", editChanges({}, edits));
     // Read back by the engine's own reader, not the backend.
     QCOMPARE(loadEdits(sidecarPath(clip.toStdString())), edits);
     QCOMPARE(backend.load(clip), edits);
@@ -106,7 +111,7 @@ void TestEditsStore::perUserStoreForAReadOnlyFolder()
 
     KeyposeEdits mine;
     mine.overrides = { { 7, true }, { 90, false } };
-    backend.save(clipA, "walk.bvh", mine);
+    backend.save(clipA, "walk.bvh", editChanges(shipped, mine));
     QCOMPARE(loadEdits(backend.location(clipA).toStdString()), mine);
     QCOMPARE(loadEdits(sidecarPath(clipA.toStdString())), shipped); // the clip's folder untouched
     QCOMPARE(backend.load(clipA), mine);
@@ -199,6 +204,86 @@ void TestEditsStore::failedSaveKeepsTheEditAndRetries()
         (std::map<int, bool> { { first, false }, { second, false } }));
     QVERIFY(store.lastError().isEmpty());
     QVERIFY(store.flush());
+}
+
+// Issue 14: what is written is the frames this store changed, never the whole set.
+void TestEditsStore::savesOnlyTheChangedFrames()
+{
+    KeyposeDocument doc;
+    auto* backend = new MemoryBackend;
+    EditsStore store(&doc);
+    store.setBackend(std::unique_ptr<EditsBackend>(backend));
+    store.open("clip.bvh", "clip.bvh", nullptr);
+    doc.reset(m_clip, m_analysis, {});
+    QSignalSpy saved(&store, &EditsStore::saved);
+    const int first = m_analysis->keyposes[0], second = m_analysis->keyposes[1];
+    doc.undoStack()->push(new SetKeyposeCommand(&doc, first, false));
+    QVERIFY(saved.wait(2000));
+    doc.undoStack()->push(new SetKeyposeCommand(&doc, second, false));
+    QVERIFY(saved.wait(2000));
+    QCOMPARE(backend->lastChanges, (EditChanges { { second, false } }));
+    doc.undoStack()->undo();
+    QVERIFY(saved.wait(2000));
+    QCOMPARE(backend->lastChanges, (EditChanges { { second, std::nullopt } }));
+}
+
+// Another writer changes the stored edits: mergeOutside brings its frames into the document,
+// keeps this store's unsaved ones, and the next save does not erase the other writer's.
+void TestEditsStore::outsideChangesMergedNotErased()
+{
+    KeyposeDocument doc;
+    auto* backend = new MemoryBackend;
+    EditsStore store(&doc);
+    store.setBackend(std::unique_ptr<EditsBackend>(backend));
+    store.open("clip.bvh", "clip.bvh", nullptr);
+    doc.reset(m_clip, m_analysis, {});
+    QSignalSpy saved(&store, &EditsStore::saved);
+    const std::vector<int>& k = m_analysis->keyposes;
+    QVERIFY(k.size() >= 3);
+    // `both`: not a keypose; added outside and here (a two-state frame can only agree or be
+    // undone — the last writer wins, docs/library.md).
+    const int mine = k[0], theirs = k[1], both = (k[1] + k[2]) / 2;
+    doc.undoStack()->push(new SetKeyposeCommand(&doc, mine, false));
+    QVERIFY(saved.wait(2000));
+    // Outside: removes `theirs`, adds `both`; this store adds `both` too, not yet saved (its
+    // save is queued on a 0 ms timer: the merge comes first, as a poll tick may).
+    applyChanges(backend->stored["clip.bvh"], { { theirs, false }, { both, true } });
+    doc.undoStack()->push(new SetKeyposeCommand(&doc, both, true));
+    const std::set<int> changed = store.mergeOutside();
+    QCOMPARE(changed, (std::set<int> { theirs })); // `both` keeps this store's value
+    QVERIFY(!doc.isKeypose(mine) && !doc.isKeypose(theirs) && doc.isKeypose(both));
+    QVERIFY(store.hasUnsavedEdits()); // `both` is still to be written
+    QVERIFY(store.flush());
+    // Stored: this store's two frames and the other writer's one; `both` by the last writer.
+    KeyposeEdits expected;
+    setKeypose(expected, k, mine, false);
+    setKeypose(expected, k, theirs, false);
+    setKeypose(expected, k, both, true);
+    QCOMPARE(backend->stored.value("clip.bvh"), expected);
+    // Undo of this store's first edit brings `mine` back and leaves `theirs` alone.
+    doc.undoStack()->undo();
+    doc.undoStack()->undo();
+    QVERIFY(store.flush());
+    QVERIFY(doc.isKeypose(mine) && !doc.isKeypose(theirs));
+    QCOMPARE(backend->stored.value("clip.bvh").overrides,
+        (std::map<int, bool> { { theirs, false } }));
+    QVERIFY(store.mergeOutside().empty()); // nothing new outside
+}
+
+// The sidecar backend reads the file as it is now before writing its changes.
+void TestEditsStore::sidecarKeepsAnotherWritersFrames()
+{
+    QTemporaryDir dir, perUser;
+    const QString clip = dir.filePath("07_01.bvh");
+    SidecarBackend backend(perUser.path(), [](const QString&) { return true; });
+    backend.save(clip, "07_01.bvh", { { 12, true } });
+    // Another writer (a second window) adds 30 to the file.
+    KeyposeEdits other = loadEdits(sidecarPath(clip.toStdString()));
+    other.overrides[30] = false;
+    saveEdits(sidecarPath(clip.toStdString()), "07_01.bvh", other);
+    backend.save(clip, "07_01.bvh", { { 40, true }, { 12, std::nullopt } });
+    QCOMPARE(loadEdits(sidecarPath(clip.toStdString())).overrides,
+        (std::map<int, bool> { { 30, false }, { 40, true } }));
 }
 
 QTEST_MAIN(TestEditsStore)

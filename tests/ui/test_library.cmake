@@ -23,3 +23,15 @@ endif()
 # test_thumbnail_scheduler: the scheduler's workers on real clips; GL (Xvfb), label "gl".
 keypose_ui_test(keypose_thumbnail_scheduler_tests test_thumbnail_scheduler.cpp gl 300)
 target_link_libraries(keypose_thumbnail_scheduler_tests PRIVATE keypose_library_ui)
+
+# test_library_outside: the library window while a second writer changes the same library
+# (issue 14: merged, never erased); GL (Xvfb), label "gl".
+add_executable(keypose_library_outside_tests test_library_outside.cpp)
+target_link_libraries(keypose_library_outside_tests PRIVATE keypose_library_ui Qt6::Test)
+target_compile_definitions(keypose_library_outside_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+add_test(NAME keypose_library_outside_tests COMMAND keypose_library_outside_tests)
+set_tests_properties(keypose_library_outside_tests PROPERTIES LABELS gl TIMEOUT 300)
+if(KEYPOSE_SANITIZE)
+  set_property(TEST keypose_library_outside_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()

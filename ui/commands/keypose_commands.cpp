@@ -51,6 +51,14 @@ void ResetEditsCommand::redo()
     m_document->setEdits({});
 }
 
-void ResetEditsCommand::undo() { m_document->setEdits(m_previous); }
+void ResetEditsCommand::undo()
+{
+    // Only the overrides this reset cleared come back: a frame another writer changed since
+    // (merged by EditsStore::mergeOutside) keeps its value.
+    KeyposeEdits edits = m_document->edits();
+    for (const auto& [frame, on] : m_previous.overrides)
+        edits.overrides[frame] = on;
+    m_document->setEdits(edits);
+}
 
 }  // namespace keypose::ui

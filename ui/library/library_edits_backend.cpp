@@ -36,9 +36,10 @@ KeyposeEdits LibraryEditsBackend::load(const QString& clipPath) const
 }
 
 void LibraryEditsBackend::save(const QString& clipPath, const std::string&,
-                               const KeyposeEdits& edits)
+                               const EditChanges& changes)
 {
-    m_library->setEdits(clipId(clipPath), edits);  // one transaction
+    // One transaction, one row per changed frame: another writer's frames stay (issue 14).
+    m_library->changeOverrides(clipId(clipPath), changes);
 }
 
 }  // namespace keypose::ui

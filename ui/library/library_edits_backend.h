@@ -18,7 +18,7 @@ public:
     bool isFallback(const QString&) const override { return false; }
     KeyposeEdits load(const QString& clipPath) const override;
     void save(const QString& clipPath, const std::string& clipName,
-              const KeyposeEdits& edits) override;
+              const EditChanges& changes) override;
 
     // The library clip at `clipPath`; throws std::runtime_error when the library has none.
     std::int64_t clipId(const QString& clipPath) const;

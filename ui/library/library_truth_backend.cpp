@@ -17,9 +17,10 @@ std::optional<GroundTruth> LibraryTruthBackend::load(const QString& clipPath) co
     return m_library->truth(m_clips.clipId(clipPath));
 }
 
-void LibraryTruthBackend::save(const QString& clipPath, const std::optional<GroundTruth>& truth)
+void LibraryTruthBackend::save(const QString& clipPath, const std::optional<GroundTruth>& base,
+                               const std::optional<GroundTruth>& truth)
 {
-    m_library->setTruth(m_clips.clipId(clipPath), truth); // one transaction
+    m_library->changeTruth(m_clips.clipId(clipPath), base, truth); // one transaction
 }
 
 } // namespace keypose::ui

@@ -15,7 +15,9 @@ public:
     QString location(const QString& clipPath) const override;
     bool isFallback(const QString&) const override { return false; }
     std::optional<GroundTruth> load(const QString& clipPath) const override;
-    void save(const QString& clipPath, const std::optional<GroundTruth>& truth) override;
+    // Library::changeTruth: the merge with another writer's marks in one write transaction.
+    void save(const QString& clipPath, const std::optional<GroundTruth>& base,
+              const std::optional<GroundTruth>& truth) override;
 
 private:
     std::shared_ptr<library::Library> m_library;

@@ -169,12 +169,38 @@ LibraryWindow::LibraryWindow(QWidget* parent)
     m_watchTimer.setSingleShot(true);
     m_watchTimer.setInterval(1500);
     connect(&m_watchTimer, &QTimer::timeout, this, &LibraryWindow::rescan);
+    // Outside changes: a cheap stamp read each second (one indexed SELECT), more only when it
+    // moved.
+    m_outsideTimer.setInterval(1000);
+    connect(&m_outsideTimer, &QTimer::timeout, this, &LibraryWindow::checkOutsideChanges);
+    connect(&m_outsideRows, &QFutureWatcher<std::vector<library::ClipRow>>::finished, this,
+            [this] {
+                const std::vector<library::ClipRow> rows = m_outsideRows.result();
+                for (const library::ClipRow& row : rows) {
+                    const library::ClipRow* shown = m_model->clipById(row.id);
+                    if (!shown)
+                        continue; // new clips come with the indexer's rows
+                    if (row.id == m_currentClip && m_clipLoaded && showsCurrentClip()) {
+                        // The open clip's tile follows its document (merged already).
+                        const KeyposeDocument* doc = m_clipView->document();
+                        m_model->setKeyposes(row.id, doc->keyposes(), !doc->edits().empty());
+                        continue;
+                    }
+                    if (shown->keyposes != row.keyposes || shown->edited != row.edited
+                        || shown->note != row.note || shown->missing != row.missing)
+                        m_model->upsertClip(row);
+                }
+                updateCounts();
+                emit tilesRefreshed();
+            });
     resize(1280, 860);
 }
 
 LibraryWindow::~LibraryWindow()
 {
     m_cancel = true;
+    m_outsideTimer.stop();
+    m_outsideRows.waitForFinished();
     m_opening.waitForFinished();
     m_indexing.waitForFinished();
     m_searchWarmup.waitForFinished();
@@ -531,6 +557,12 @@ void LibraryWindow::applyOpened(const std::shared_ptr<Opened>& o)
                                  : QString(), 8000);
     updateCounts();
     watchFolders();
+    try {
+        m_userStamp = m_lib->userDataStamp();
+    } catch (const std::exception&) {
+        m_userStamp = 0;
+    }
+    m_outsideTimer.start();
     emit libraryOpened();
     // Pose search's data (every descriptor, ~120 ms for 2,500 clips) loaded off the UI thread
     // now, so that the first "Find Similar Poses" answers as fast as the next ones.
@@ -914,6 +946,54 @@ void LibraryWindow::showMessage(const QString& title, const QString& text)
     m_lastMessage = text;
     if (m_interactive)
         QMessageBox::warning(this, title, text);
+}
+
+void LibraryWindow::checkOutsideChanges()
+{
+    if (!m_lib || m_outsideRows.isRunning())
+        return;
+    std::uint64_t stamp = 0;
+    try {
+        stamp = m_lib->userDataStamp();
+    } catch (const std::exception&) {
+        return; // busy: the next tick asks again
+    }
+    if (stamp == m_userStamp)
+        return;
+    m_userStamp = stamp;
+    int frames = 0;
+    if (m_clipLoaded && showsCurrentClip()) {
+        // Merged from here, outside any undo command: the stores read the database again.
+        const std::set<int> changed = m_clipView->store()->mergeOutside();
+        const bool truth = m_clipView->truthStore()->mergeOutside();
+        frames = int(changed.size());
+        if (!changed.empty() || truth) {
+            QStringList list;
+            for (int f : changed)
+                list << QString::number(f);
+            statusBar()->showMessage(
+                changed.empty()
+                    ? tr("Ground truth changed by another Keypose or a script: merged")
+                    : tr("Keyposes changed by another Keypose or a script: frame %1 merged")
+                          .arg(list.join(QStringLiteral(", "))),
+                8000);
+        }
+    }
+    emit outsideChangesMerged(m_currentClip, frames);
+    m_outsideRows.setFuture(QtConcurrent::run([lib = m_lib] {
+        try {
+            return lib->clips();
+        } catch (const std::exception&) {
+            return std::vector<library::ClipRow> {};
+        }
+    }));
+}
+
+void LibraryWindow::changeEvent(QEvent* event)
+{
+    QMainWindow::changeEvent(event);
+    if (event->type() == QEvent::ActivationChange && isActiveWindow())
+        checkOutsideChanges();
 }
 
 void LibraryWindow::closeEvent(QCloseEvent* event)

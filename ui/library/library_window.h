@@ -85,6 +85,11 @@ public slots:
     void cancelIndexing();
     void findSimilar(qint64 clip, int frame, bool mirror);
     void showOpenFolderDialog();
+    // Another process (a script, another window) may have changed the library's user data:
+    // when Library::userDataStamp() moved, the open clip's edits and ground truth are merged
+    // into its document (EditsStore/TruthStore::mergeOutside) and the tiles re-read off the UI
+    // thread. Runs every second and when the window is activated (issue 14).
+    void checkOutsideChanges();
 
 signals:
     void libraryOpened();
@@ -92,9 +97,14 @@ signals:
     void indexingFinished(const library::IndexSummary& summary);
     void clipOpened(qint64 clip);  // the clip view shows it with the library's edits
     void editsStored(qint64 clip);  // an edit reached the library database
+    // Outside changes were merged: `frames` of the open clip changed (may be 0), the tiles
+    // re-read (tilesRefreshed follows when they are in).
+    void outsideChangesMerged(qint64 clip, int frames);
+    void tilesRefreshed();
 
 protected:
     void closeEvent(QCloseEvent* event) override;
+    void changeEvent(QEvent* event) override;
     void dragEnterEvent(QDragEnterEvent* event) override;
     void dropEvent(QDropEvent* event) override;
 
@@ -145,6 +155,10 @@ private:
     bool m_rescanPending = false;
     QFileSystemWatcher* m_watcher = nullptr;
     QTimer m_watchTimer;
+    // Outside changes (checkOutsideChanges).
+    QTimer m_outsideTimer;
+    std::uint64_t m_userStamp = 0;
+    QFutureWatcher<std::vector<library::ClipRow>> m_outsideRows;
 
     // The clip view.
     qint64 m_currentClip = -1;

@@ -72,11 +72,19 @@ KeyposeEdits SidecarBackend::load(const QString& clipPath) const
 }
 
 void SidecarBackend::save(
-    const QString& clipPath, const std::string& clipName, const KeyposeEdits& edits)
+    const QString& clipPath, const std::string& clipName, const EditChanges& changes)
 {
     const QString path = location(clipPath);
     if (isFallback(clipPath) && !QDir().mkpath(m_root))
         throw std::runtime_error(QObject::tr("cannot create %1").arg(m_root).toStdString());
+    // The file as it is now (another window or a script may have written it since it was read):
+    // only the changed frames are replaced. A file that no longer parses is replaced whole.
+    KeyposeEdits edits;
+    try {
+        edits = load(clipPath);
+    } catch (const std::exception&) {
+    }
+    applyChanges(edits, changes);
     writeAtomically(path, QByteArray::fromStdString(editsToJsonText(clipName, edits)));
 }
 
@@ -103,7 +111,7 @@ EditsStore::~EditsStore()
     // Last chance for an edit still queued (the window closes before the timer fired).
     if (m_pending.isActive() && !m_clipPath.isEmpty() && hasUnsavedEdits()) {
         try {
-            m_backend->save(m_clipPath, m_clipName, m_document->edits());
+            m_backend->save(m_clipPath, m_clipName, editChanges(m_stored, m_document->edits()));
         } catch (const std::exception&) {
             // Nowhere left to say it; the close prompt already asked.
         }
@@ -169,7 +177,7 @@ bool EditsStore::save()
         return false;
     const KeyposeEdits edits = m_document->edits();
     try {
-        m_backend->save(m_clipPath, m_clipName, edits);
+        m_backend->save(m_clipPath, m_clipName, editChanges(m_stored, edits));
     } catch (const std::exception& e) {
         m_error = QString::fromStdString(e.what());
         emit saveFailed(m_error);
@@ -182,6 +190,36 @@ bool EditsStore::save()
     emit saved(location());
     emit stateChanged();
     return true;
+}
+
+std::set<int> EditsStore::mergeOutside()
+{
+    if (m_clipPath.isEmpty())
+        return {};
+    KeyposeEdits stored;
+    try {
+        stored = m_backend->load(m_clipPath);
+    } catch (const std::exception&) {
+        return {}; // unreadable now (busy, being replaced): the next check tries again
+    }
+    if (stored == m_stored)
+        return {};
+    const KeyposeEdits local = m_document->edits();
+    const KeyposeEdits merged = mergeEdits(m_stored, local, stored);
+    m_stored = stored;
+    std::set<int> changed;
+    for (const auto& [frame, value] : editChanges(local, merged)) {
+        (void)value;
+        changed.insert(frame);
+    }
+    if (!changed.empty())
+        m_document->setEdits(merged);
+    if (hasUnsavedEdits())
+        schedule(); // this window's own changes that are not stored yet
+    else
+        m_document->undoStack()->setClean();
+    emit stateChanged();
+    return changed;
 }
 
 void EditsStore::saveCopy(const QString& path)

@@ -1,7 +1,8 @@
 // Where a clip's keypose edits are kept, when they are written, and what a failed write does.
-// EditsBackend is the place (a sidecar file now; the library's database later); EditsStore
-// decides when: after each change of the document's undo stack, from a queued slot — never
-// inside an undo command, never behind a dialog (docs/ui.md, "Edits").
+// EditsBackend is the place (a sidecar file, or the library's database); EditsStore decides
+// when: after each change of the document's undo stack, from a queued slot — never inside an
+// undo command, never behind a dialog (docs/ui.md, "Edits"). What is written is the frames that
+// changed, never the whole set, and another writer's changes are merged in (issue 14).
 #pragma once
 
 #include "core/keypose/edits.h"
@@ -11,6 +12,7 @@
 #include <QTimer>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 
 namespace keypose::ui {
@@ -28,9 +30,10 @@ public:
     virtual bool isFallback(const QString& clipPath) const = 0;
     // The stored edits; empty when there are none yet.
     virtual KeyposeEdits load(const QString& clipPath) const = 0;
-    // Stores `edits` atomically (all or nothing).
+    // Stores these per-frame changes on top of what is stored now, atomically (all or nothing);
+    // frames not named keep whatever another writer stored for them.
     virtual void save(
-        const QString& clipPath, const std::string& clipName, const KeyposeEdits& edits)
+        const QString& clipPath, const std::string& clipName, const EditChanges& changes)
         = 0;
 };
 
@@ -46,8 +49,9 @@ public:
     QString location(const QString& clipPath) const override;
     bool isFallback(const QString& clipPath) const override;
     KeyposeEdits load(const QString& clipPath) const override;
+    // Reads the file as it is now, applies the changes, writes it again (QSaveFile).
     void save(
-        const QString& clipPath, const std::string& clipName, const KeyposeEdits& edits) override;
+        const QString& clipPath, const std::string& clipName, const EditChanges& changes) override;
 
     QString besidePath(const QString& clipPath) const;
     QString perUserPath(const QString& clipPath) const;
@@ -86,6 +90,13 @@ public:
     // A copy of the edits at `path` (sidecar format); throws on failure. For the demo clip the
     // copy is the only store, so it counts as saved.
     void saveCopy(const QString& path);
+
+    // Another writer (a script, another window) may have changed the stored edits: reads them
+    // again and merges them into the document (mergeEdits: frames changed here and not yet
+    // stored keep this window's value, every other frame takes the stored one), without an undo
+    // step — the undo history keeps undoing this window's own changes, frame by frame. Returns
+    // the frames whose keypose state changed in the document. Never called inside a command.
+    std::set<int> mergeOutside();
 
 signals:
     void saved(const QString& location);

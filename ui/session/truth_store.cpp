@@ -92,9 +92,21 @@ std::optional<GroundTruth> TruthFileBackend::load(const QString& clipPath) const
     return loadTruth(path.toStdString());
 }
 
-void TruthFileBackend::save(const QString& clipPath, const std::optional<GroundTruth>& truth)
+void TruthFileBackend::save(const QString& clipPath, const std::optional<GroundTruth>& base,
+                            const std::optional<GroundTruth>& local)
 {
     const QString path = location(clipPath);
+    // The file as it is now: another window or a script may have marked frames since.
+    std::optional<GroundTruth> now = base;
+    try {
+        now = load(clipPath);
+    } catch (const std::exception&) { // no longer parses: replaced by this writer's truth
+    }
+    const std::optional<GroundTruth> truth = mergeTruth(base, local, now);
+    if (truth) {
+        if (const QString why = unstorable(*truth); !why.isEmpty())
+            throw std::runtime_error(why.toStdString());
+    }
     if (!truth) {
         if (QFileInfo::exists(path) && !QFile::remove(path))
             throw std::runtime_error(QObject::tr("cannot remove %1").arg(path).toStdString());
@@ -138,7 +150,7 @@ TruthStore::~TruthStore()
     if (m_pending.isActive() && !m_clipPath.isEmpty() && hasUnsavedTruth()
         && (!m_document->truth() || unstorable(*m_document->truth()).isEmpty())) {
         try {
-            m_backend->save(m_clipPath, m_document->truth());
+            m_backend->save(m_clipPath, m_stored, m_document->truth());
         } catch (const std::exception&) {
             // Nowhere left to say it.
         }
@@ -202,7 +214,7 @@ bool TruthStore::save()
     QString error = truth ? unstorable(*truth) : QString();
     if (error.isEmpty()) {
         try {
-            m_backend->save(m_clipPath, truth);
+            m_backend->save(m_clipPath, m_stored, truth);
         } catch (const std::exception& e) {
             error = QString::fromStdString(e.what());
         }
@@ -218,6 +230,30 @@ bool TruthStore::save()
     emit saved(location());
     emit stateChanged();
     return true;
+}
+
+bool TruthStore::mergeOutside()
+{
+    if (m_clipPath.isEmpty())
+        return false;
+    std::optional<GroundTruth> stored;
+    try {
+        stored = m_backend->load(m_clipPath);
+    } catch (const std::exception&) {
+        return false; // unreadable now: the next check tries again
+    }
+    if (sameTruth(stored, m_stored))
+        return false;
+    const std::optional<GroundTruth> local = m_document->truth();
+    const std::optional<GroundTruth> merged = mergeTruth(m_stored, local, stored);
+    m_stored = stored;
+    const bool changed = !sameTruth(merged, local);
+    if (changed)
+        m_document->setTruth(merged);
+    if (hasUnsavedTruth())
+        m_pending.start(); // this window's own marks that are not stored yet
+    emit stateChanged();
+    return changed;
 }
 
 } // namespace keypose::ui

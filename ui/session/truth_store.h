@@ -26,8 +26,12 @@ public:
     virtual bool isFallback(const QString& clipPath) const = 0;
     // The stored truth, or nullopt when the clip has none.
     virtual std::optional<GroundTruth> load(const QString& clipPath) const = 0;
-    // Stores `truth` atomically; nullopt removes the stored one (every mark was removed).
-    virtual void save(const QString& clipPath, const std::optional<GroundTruth>& truth) = 0;
+    // Stores the change from `base` (what this writer last read or stored) to `truth` on top of
+    // what is stored now (mergeTruth: another writer's marks are kept), atomically; no marks
+    // left removes the stored truth.
+    virtual void save(const QString& clipPath, const std::optional<GroundTruth>& base,
+                      const std::optional<GroundTruth>& truth)
+        = 0;
 };
 
 // `<clip>.truth.json` beside the clip (truthPathFor, written by saveTruth: temp + rename); when
@@ -41,7 +45,8 @@ public:
     QString location(const QString& clipPath) const override;
     bool isFallback(const QString& clipPath) const override;
     std::optional<GroundTruth> load(const QString& clipPath) const override;
-    void save(const QString& clipPath, const std::optional<GroundTruth>& truth) override;
+    void save(const QString& clipPath, const std::optional<GroundTruth>& base,
+              const std::optional<GroundTruth>& truth) override;
 
     QString besidePath(const QString& clipPath) const;
     QString perUserPath(const QString& clipPath) const;
@@ -76,6 +81,9 @@ public:
 
     bool flush(); // writes now if anything is not stored; true when all is stored afterwards
     bool save(); // writes now; false and saveFailed() when it cannot
+    // Another writer's changes to the stored truth merged into the document (mergeTruth), as
+    // EditsStore::mergeOutside does for edits; true when the document changed.
+    bool mergeOutside();
 
 signals:
     void saved(const QString& location);
