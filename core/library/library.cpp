@@ -878,6 +878,62 @@ void Library::setEdits(std::int64_t id, const KeyposeEdits& edits)
     tx.commit();
 }
 
+namespace {
+std::int64_t nowMs()
+{
+    return std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+} // namespace
+
+void Library::setOverride(std::int64_t id, int frame, std::optional<bool> keypose)
+{
+    changeOverrides(id, { { frame, keypose } });
+}
+
+void Library::changeOverrides(std::int64_t id, const std::map<int, std::optional<bool>>& changes)
+{
+    if (changes.empty())
+        return;
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    if (!m->store->clip(id))
+        throw LibraryError("no clip with id " + std::to_string(id));
+    const std::int64_t now = nowMs();
+    for (const auto& [frame, keypose] : changes)
+        m->store->setOverride(id, frame, keypose, now);
+    tx.commit();
+}
+
+void Library::resetEdits(std::int64_t id)
+{
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    m->store->clearEdits(id);
+    tx.commit();
+}
+
+// The generation counter of library.db (triggers on every user table, any connection) and the
+// identity of role_mappings.json (rewritten by rename: a new inode and time on every change).
+std::uint64_t Library::userDataStamp() const
+{
+    std::int64_t generation = 0;
+    {
+        std::lock_guard lock(m->mutex);
+        generation = m->store->generation();
+    }
+    struct stat st { };
+    std::int64_t parts[4] = { generation, 0, 0, 0 };
+    if (::stat((fs::path(m->location.dbDir) / "role_mappings.json").c_str(), &st) == 0) {
+        parts[1] = static_cast<std::int64_t>(st.st_ino);
+        parts[2] = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000
+            + st.st_mtim.tv_nsec;
+        parts[3] = st.st_size;
+    }
+    return XXH3_64bits(parts, sizeof parts);
+}
+
 void Library::exportEdits(std::int64_t id, const std::string& sidecar) const
 {
     std::optional<StoredClip> c;
@@ -923,6 +979,34 @@ void Library::setTruth(std::int64_t id, const std::optional<GroundTruth>& truth)
     tx.commit();
 }
 
+void Library::changeTruthMarks(
+    std::int64_t id, const std::vector<int>& add, const std::vector<int>& remove)
+{
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store); // BEGIN IMMEDIATE: nobody writes between read and write
+    const auto c = m->store->clip(id);
+    if (!c)
+        throw LibraryError("no clip with id " + std::to_string(id));
+    GroundTruth t;
+    if (const auto document = m->store->truthDocument(id))
+        t = truthFromJsonText(*document,
+            (fs::path(m->location.dbDir) / "library.db").string() + " (truth of clip "
+                + std::to_string(id) + ")");
+    else {
+        t.clip = fs::path(c->relPath).filename().string();
+        t.madeBy = "by hand (Keypose library)";
+    }
+    std::set<int> frames(t.frames.begin(), t.frames.end());
+    frames.insert(add.begin(), add.end());
+    for (int f : remove)
+        frames.erase(f);
+    t.frames.assign(frames.begin(), frames.end());
+    const std::string document = truthToJsonText(t);
+    truthFromJsonText(document, "ground truth of clip " + std::to_string(id));
+    m->store->replaceTruth(id, document);
+    tx.commit();
+}
+
 void Library::setNote(std::int64_t id, const std::string& note)
 {
     std::lock_guard lock(m->mutex);
@@ -958,6 +1042,17 @@ void Library::setLibraryParams(const Params& p)
     std::lock_guard lock(m->mutex);
     Store::Transaction tx(*m->store);
     m->store->setLibraryParams(paramsToValues(p));
+    tx.commit();
+}
+
+void Library::setLibraryParam(const std::string& name, const std::string& value)
+{
+    Params check = libraryParams();
+    check.set(name, value); // throws AnalysisError on a bad name or value
+    check.validate();
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    m->store->setLibraryParam(name, value);
     tx.commit();
 }
 

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -115,9 +116,22 @@ public:
     // The stored automatic result for a clip (cache), or nullopt when not analysed/stale.
     std::optional<Analysis> analysis(std::int64_t id) const;
 
-    // Edits: one transaction each.
+    // Edits: one transaction each, each override its own row (docs/library.md, "Guarantees").
     KeyposeEdits edits(std::int64_t id) const;
+    // Replaces the clip's whole set: a second writer's edits in between are lost. Only for
+    // importing a sidecar into a new clip (and the library window until it saves per frame);
+    // every other edit goes through setOverride / changeOverrides / resetEdits.
     void setEdits(std::int64_t id, const KeyposeEdits& edits);
+    // One frame's override, stored as that row alone (insert, update or delete) in one
+    // transaction; nullopt = back to automatic. Last writer wins per frame.
+    void setOverride(std::int64_t id, int frame, std::optional<bool> keypose);
+    // Several single-frame changes in one transaction, one row each (the window's save).
+    void changeOverrides(std::int64_t id, const std::map<int, std::optional<bool>>& changes);
+    // Every override of the clip dropped, in one statement ("reset").
+    void resetEdits(std::int64_t id);
+    // Changes whenever any connection of any process commits user data to library.db (edits,
+    // truth, notes, parameters, clip rows, role mappings); cheap (no scan): polled on a timer.
+    std::uint64_t userDataStamp() const;
     // Writes the clip's edits to a sidecar (default: "<clip>.keypose.json" beside it).
     void exportEdits(std::int64_t id, const std::string& sidecar = {}) const;
     void setNote(std::int64_t id, const std::string& note);
@@ -126,12 +140,21 @@ public:
     // with nullopt deletes it).
     std::optional<GroundTruth> truth(std::int64_t id) const;
     void setTruth(std::int64_t id, const std::optional<GroundTruth>& truth);
+    // Marks added and removed, applied to the document stored now inside one write transaction,
+    // so that two writers adding different marks both keep theirs. No truth yet: a new one for
+    // the clip. ParseError (nothing stored) when the result would not read back.
+    void changeTruthMarks(
+        std::int64_t id, const std::vector<int>& add, const std::vector<int>& remove);
     // Drops a missing clip and its edits for good (`keypose-cli forget`). False if not missing.
     bool forget(std::int64_t id);
 
     // Parameters per library and per clip (override), stored with each result.
     Params libraryParams() const;
+    // Replaces every stored parameter with `p`'s: a concurrent change of another parameter is
+    // lost; setLibraryParam changes one.
     void setLibraryParams(const Params& p);
+    // One NAME=VALUE (Params::set names) stored as that row alone; AnalysisError when invalid.
+    void setLibraryParam(const std::string& name, const std::string& value);
     Params clipParams(std::int64_t id) const; // library params + the clip's overrides
     // The clip's overrides as NAME=VALUE pairs (Params::set names); empty = none.
     void setClipOverrides(

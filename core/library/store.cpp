@@ -59,6 +59,41 @@ CREATE TABLE truth(
 PRAGMA user_version = 3;
 )sql";
 
+// Version 4: each override's time of change (per-frame last writer wins, docs/library.md), a
+// `generation` counter bumped by triggers on every user table (Library::userDataStamp: one
+// indexed read tells a window that another connection or process changed user data), the
+// application id and a `format` meta row that tell a Keypose library from any other SQLite file.
+constexpr const char* kMigrateV3toV4 = R"sql(
+ALTER TABLE edits ADD COLUMN changed_at INTEGER NOT NULL DEFAULT 0;
+CREATE TABLE generation(id INTEGER PRIMARY KEY CHECK(id = 1), value INTEGER NOT NULL);
+INSERT INTO generation(id, value) VALUES(1, 0);
+CREATE TRIGGER edits_insert AFTER INSERT ON edits BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER edits_update AFTER UPDATE ON edits BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER edits_delete AFTER DELETE ON edits BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER truth_insert AFTER INSERT ON truth BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER truth_update AFTER UPDATE ON truth BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER truth_delete AFTER DELETE ON truth BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER clips_insert AFTER INSERT ON clips BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER clips_update AFTER UPDATE ON clips BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER clips_delete AFTER DELETE ON clips BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER library_params_insert AFTER INSERT ON library_params
+  BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER library_params_update AFTER UPDATE ON library_params
+  BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER library_params_delete AFTER DELETE ON library_params
+  BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER clip_params_insert AFTER INSERT ON clip_params
+  BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER clip_params_update AFTER UPDATE ON clip_params
+  BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER clip_params_delete AFTER DELETE ON clip_params
+  BEGIN UPDATE generation SET value = value + 1; END;
+INSERT OR REPLACE INTO meta(key, value) VALUES('format', 'keypose-library');
+PRAGMA application_id = 1263555397;
+PRAGMA user_version = 4;
+)sql";
+static_assert(Store::kLibraryApplicationId == 1263555397);
+
 // The cache has no migrations: another version is dropped and rebuilt.
 constexpr const char* kCacheDdl = R"sql(
 CREATE TABLE cache.results(
@@ -229,6 +264,11 @@ const char* Store::libraryMigrationV1toV2()
     return kMigrateV1toV2;
 }
 
+const char* Store::libraryMigrationV2toV3()
+{
+    return kMigrateV2toV3;
+}
+
 // Held while a process checks, creates, migrates or repairs the files, so that two processes
 // opening one library at once never take each other's half-made file for a damaged one.
 class OpenLock {
@@ -325,6 +365,8 @@ void Store::openLibrary(const std::string& path)
                     execOn(m_db, kMigrateV1toV2);
                 if (now <= 2)
                     execOn(m_db, kMigrateV2toV3);
+                if (now <= 3)
+                    execOn(m_db, kMigrateV3toV4);
                 execOn(m_db, "COMMIT");
             } catch (...) {
                 sqlite3_exec(m_db, "ROLLBACK", nullptr, nullptr, nullptr);
@@ -523,10 +565,45 @@ std::map<std::int64_t, KeyposeEdits> Store::allEdits() const
 
 void Store::replaceEdits(std::int64_t id, const KeyposeEdits& edits)
 {
+    const std::int64_t now = std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::chrono::system_clock::now().time_since_epoch())
+                                 .count();
     Stmt(m_db, "DELETE FROM edits WHERE clip_id = ?1").bind(1, id).run();
-    Stmt ins(m_db, "INSERT INTO edits(clip_id, frame, keypose) VALUES(?1, ?2, ?3)");
+    Stmt ins(m_db, "INSERT INTO edits(clip_id, frame, keypose, changed_at) VALUES(?1, ?2, ?3, ?4)");
     for (const auto& [frame, on] : edits.overrides)
-        ins.bind(1, id).bind(2, frame).bind(3, on ? 1 : 0).run();
+        ins.bind(1, id).bind(2, frame).bind(3, on ? 1 : 0).bind(4, now).run();
+}
+
+void Store::setOverride(
+    std::int64_t id, int frame, std::optional<bool> keypose, std::int64_t changedAtMs)
+{
+    if (!keypose) {
+        Stmt(m_db, "DELETE FROM edits WHERE clip_id = ?1 AND frame = ?2")
+            .bind(1, id)
+            .bind(2, frame)
+            .run();
+        return;
+    }
+    Stmt(m_db,
+        "INSERT INTO edits(clip_id, frame, keypose, changed_at) VALUES(?1, ?2, ?3, ?4) "
+        "ON CONFLICT(clip_id, frame) DO UPDATE SET keypose = excluded.keypose, "
+        "changed_at = excluded.changed_at")
+        .bind(1, id)
+        .bind(2, frame)
+        .bind(3, *keypose ? 1 : 0)
+        .bind(4, changedAtMs)
+        .run();
+}
+
+void Store::clearEdits(std::int64_t id)
+{
+    Stmt(m_db, "DELETE FROM edits WHERE clip_id = ?1").bind(1, id).run();
+}
+
+std::int64_t Store::generation() const
+{
+    Stmt s(m_db, "SELECT value FROM generation WHERE id = 1");
+    return s.step() ? s.i64(0) : 0;
 }
 
 NameValues Store::libraryParams() const
@@ -544,6 +621,14 @@ void Store::setLibraryParams(const NameValues& values)
     Stmt ins(m_db, "INSERT OR REPLACE INTO library_params(name, value) VALUES(?1, ?2)");
     for (const auto& [n, v] : values)
         ins.bind(1, n).bind(2, v).run();
+}
+
+void Store::setLibraryParam(const std::string& name, const std::string& value)
+{
+    Stmt(m_db, "INSERT OR REPLACE INTO library_params(name, value) VALUES(?1, ?2)")
+        .bind(1, name)
+        .bind(2, value)
+        .run();
 }
 
 NameValues Store::clipOverrides(std::int64_t id) const

@@ -48,8 +48,13 @@ struct StoredDescriptors { // cache.db: pose descriptors of one clip's candidate
 
 class Store {
 public:
-    static constexpr int kLibraryVersion = 3; // library.db schema (PRAGMA user_version)
+    static constexpr int kLibraryVersion = 4; // library.db schema (PRAGMA user_version)
     static constexpr int kCacheVersion = 1; // cache.db schema; another value: rebuilt
+    // PRAGMA application_id of library.db: 'KPSE'. A file with another id is not ours and is
+    // never written; id 0 with our `meta` and `clips` tables is a Keypose file from before v4.
+    static constexpr std::int32_t kLibraryApplicationId = 0x4B505345;
+    // PRAGMA application_id of cache.db: 'KPSC' (id 0 with our tables: a cache before v4).
+    static constexpr std::int32_t kCacheApplicationId = 0x4B505343;
 
     // Opens library.db and cache.db in `dbDir` (which must exist). library.db damaged: renamed
     // aside, LibraryError thrown. cache.db damaged, missing or of another version: rebuilt.
@@ -62,6 +67,8 @@ public:
     static const char* libraryDdlV1();
     // The v1→v2 migration, kept as history; tests build a v2 file with both.
     static const char* libraryMigrationV1toV2();
+    // The v2→v3 migration, kept as history; tests build a v3 file with the three.
+    static const char* libraryMigrationV2toV3();
 
     // BEGIN IMMEDIATE … COMMIT over both files; rolled back when destroyed uncommitted.
     class Transaction {
@@ -88,11 +95,20 @@ public:
 
     KeyposeEdits edits(std::int64_t id) const;
     std::map<std::int64_t, KeyposeEdits> allEdits() const;
-    void replaceEdits(
-        std::int64_t id, const KeyposeEdits& edits); // within the caller's transaction
+    // Replaces the whole set: only for a sidecar imported into a new clip (within the caller's
+    // transaction). Every other edit is setOverride / clearEdits.
+    void replaceEdits(std::int64_t id, const KeyposeEdits& edits);
+    // One frame's override as that row alone (upsert or delete), stamped `changedAtMs` (ms
+    // since 1970 UTC); within the caller's transaction.
+    void setOverride(
+        std::int64_t id, int frame, std::optional<bool> keypose, std::int64_t changedAtMs);
+    void clearEdits(std::int64_t id); // one statement
+    // Bumped by triggers on every user table (schema 4): changes with any commit of user data.
+    std::int64_t generation() const;
 
     NameValues libraryParams() const;
-    void setLibraryParams(const NameValues& values);
+    void setLibraryParams(const NameValues& values); // replaces the set
+    void setLibraryParam(const std::string& name, const std::string& value); // one row
     NameValues clipOverrides(std::int64_t id) const;
     void setClipOverrides(std::int64_t id, const NameValues& values);
 

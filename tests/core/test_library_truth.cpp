@@ -101,8 +101,9 @@ TEST_F(TruthLibraryTest, Version2DatabaseMigratesKeepingEditsAndNotesAndStoresTr
         EXPECT_FALSE(lib->truth(7)); // none yet
         lib->setTruth(7, truth);
     }
-    EXPECT_EQ(scalar("PRAGMA user_version"), "3");
-    EXPECT_EQ(Store::kLibraryVersion, 3);
+    // Migrated through v3 (truth) to the current schema (v4 since issue 14).
+    EXPECT_EQ(scalar("PRAGMA user_version"), std::to_string(Store::kLibraryVersion));
+    EXPECT_GE(Store::kLibraryVersion, 3);
     // The row holds the file format's document: the format's own reader reads it.
     const std::string document = scalar("SELECT document FROM truth WHERE clip_id = 7");
     expectSameTruth(truthFromJsonText(document, "row"), truth);

@@ -1,0 +1,275 @@
+// library.db and cache.db under concurrent use and faults (issue 14): single-frame edits, the
+// user-data stamp, schema 4, busy and foreign databases, corruption set aside under a unique
+// name, a damaged cache rebuilt. Temporary copies of the shared clips; nothing is kept.
+#include "core/kinematics/role_mapping_store.h"
+#include "core/library/library.h"
+#include "core/library/store.h"
+#include "test_support.h"
+
+#include <chrono>
+#include <optional>
+#include <set>
+#include <sqlite3.h>
+#include <thread>
+#include <unistd.h>
+
+namespace keypose::library {
+namespace {
+
+namespace fs = std::filesystem;
+using test::readFile;
+
+void writeFile(const fs::path& p, const std::string& bytes)
+{
+    std::ofstream f(p, std::ios::binary | std::ios::trunc);
+    f << bytes;
+}
+
+struct TempDir {
+    fs::path path;
+    TempDir()
+    {
+        std::string tmpl = (fs::temp_directory_path() / "keypose-store-XXXXXX").string();
+        path = ::mkdtemp(tmpl.data());
+    }
+    ~TempDir()
+    {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+};
+
+const std::vector<std::string> kClips = { "bvh/07_01.bvh", "bvh/05_20.bvh" };
+
+// A raw SQLite connection for the tests' own reads and writes (an independent view).
+struct Raw {
+    sqlite3* db = nullptr;
+    explicit Raw(const fs::path& p, int flags = SQLITE_OPEN_READWRITE)
+    {
+        if (sqlite3_open_v2(p.c_str(), &db, flags, nullptr) != SQLITE_OK)
+            ADD_FAILURE() << "cannot open " << p;
+        sqlite3_busy_timeout(db, 10000);
+    }
+    ~Raw() { sqlite3_close_v2(db); }
+    int exec(const std::string& sql) { return sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr); }
+    std::vector<std::vector<std::string>> rows(const std::string& sql)
+    {
+        std::vector<std::vector<std::string>> out;
+        sqlite3_stmt* st = nullptr;
+        if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
+            ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db);
+            return out;
+        }
+        while (sqlite3_step(st) == SQLITE_ROW) {
+            std::vector<std::string> r;
+            for (int c = 0; c < sqlite3_column_count(st); ++c) {
+                const auto* t = sqlite3_column_text(st, c);
+                r.push_back(t ? reinterpret_cast<const char*>(t) : "");
+            }
+            out.push_back(r);
+        }
+        sqlite3_finalize(st);
+        return out;
+    }
+    std::string one(const std::string& sql)
+    {
+        const auto r = rows(sql);
+        return r.empty() || r[0].empty() ? "" : r[0][0];
+    }
+};
+
+class StoreTest : public ::testing::Test {
+protected:
+    TempDir tmp;
+    fs::path root;
+
+    void SetUp() override
+    {
+        if (!fs::exists(test::mocapDir() / kClips[0])) {
+            if (test::inCi())
+                FAIL() << "missing real clips in " << test::mocapDir() << " (CI=true)";
+            GTEST_SKIP() << "missing real clips in " << test::mocapDir();
+        }
+        root = tmp.path / "lib";
+        for (const std::string& r : kClips) {
+            fs::create_directories((root / r).parent_path());
+            fs::copy_file(test::mocapDir() / r, root / r);
+            fs::permissions(root / r, fs::perms::owner_read | fs::perms::owner_write,
+                fs::perm_options::add);
+        }
+    }
+    fs::path db() const { return root / ".keypose"; }
+    // Files in the database folder whose name contains `part`.
+    std::vector<std::string> filesWith(const std::string& part) const
+    {
+        std::vector<std::string> out;
+        for (const auto& f : fs::directory_iterator(db()))
+            if (f.path().filename().string().find(part) != std::string::npos)
+                out.push_back(f.path().filename().string());
+        std::sort(out.begin(), out.end());
+        return out;
+    }
+};
+
+TEST_F(StoreTest, SetOverrideAndChangeOverridesStoreExactlyTheseFrames)
+{
+    auto lib = Library::open(root.string());
+    lib->index();
+    const std::int64_t id = lib->clipByPath(kClips[0])->id;
+    KeyposeEdits start;
+    start.overrides = { { 5, true }, { 9, false } };
+    lib->setEdits(id, start);
+    const auto before = std::chrono::system_clock::now();
+    lib->setOverride(id, 12, true);
+    lib->setOverride(id, 5, std::nullopt);
+    lib->setOverride(id, 9, true);
+    lib->changeOverrides(id, { { 20, false }, { 12, std::nullopt }, { 30, true } });
+    const auto after = std::chrono::system_clock::now();
+    // By hand: {5+, 9-} → +12 → 5 automatic → 9+ → 20-, 12 automatic, 30+.
+    KeyposeEdits expected;
+    expected.overrides = { { 9, true }, { 20, false }, { 30, true } };
+    EXPECT_EQ(lib->edits(id), expected);
+    // A second object (another window, another process) writing other frames in between:
+    // nothing of either is lost, unlike reading the set and writing it back.
+    auto other = Library::open(root.string());
+    other->setOverride(id, 40, true);
+    lib->setOverride(id, 41, false);
+    expected.overrides[40] = true;
+    expected.overrides[41] = false;
+    EXPECT_EQ(other->edits(id), expected);
+    lib->resetEdits(id);
+    EXPECT_TRUE(other->edits(id).empty());
+    lib->changeOverrides(id, { { 7, true } });
+    // Each row carries the time of its change (ms since 1970 UTC).
+    lib.reset();
+    other.reset();
+    Raw raw(db() / "library.db");
+    const std::int64_t at = std::stoll(raw.one("SELECT changed_at FROM edits WHERE frame = 7"));
+    const auto ms = [](auto t) {
+        return std::chrono::duration_cast<std::chrono::milliseconds>(t.time_since_epoch()).count();
+    };
+    EXPECT_GE(at, ms(before));
+    EXPECT_LE(at, ms(std::chrono::system_clock::now()));
+    (void)after;
+    EXPECT_THROW(Library::open(root.string())->setOverride(999, 1, true), LibraryError);
+}
+
+TEST_F(StoreTest, UserDataStampChangesForWritesOfAnotherLibraryObject)
+{
+    auto lib = Library::open(root.string());
+    lib->index();
+    const std::int64_t id = lib->clipByPath(kClips[0])->id;
+    auto other = Library::open(root.string()); // its own connection, as another process
+    std::uint64_t stamp = lib->userDataStamp();
+    EXPECT_EQ(lib->userDataStamp(), stamp); // nothing written: the same
+    // Cache writes are not user data.
+    other->storeThumbnail(id, 0, 64, { 1, 2, 3 });
+    EXPECT_EQ(lib->userDataStamp(), stamp);
+    const std::vector<std::function<void()>> writes = {
+        [&] { other->setOverride(id, 3, true); },
+        [&] { other->setOverride(id, 3, false); },
+        [&] { other->changeOverrides(id, { { 3, std::nullopt } }); },
+        [&] { other->setNote(id, "a note"); },
+        [&] { other->setLibraryParam("k", "1.25"); },
+        [&] { other->changeTruthMarks(id, { 10, 50 }, {}); },
+        [&] { other->setClipOverrides(id, { { "fc", "5" } }); },
+        [&] { other->roleMappings()->remember("0123456789abcdef", { { "head", "Head" } }); },
+    };
+    for (size_t i = 0; i < writes.size(); ++i) {
+        SCOPED_TRACE("write " + std::to_string(i));
+        writes[i]();
+        const std::uint64_t now = lib->userDataStamp();
+        EXPECT_NE(now, stamp);
+        stamp = now;
+    }
+}
+
+TEST_F(StoreTest, ChangeTruthMarksKeepsMarksOfAnotherWriter)
+{
+    auto a = Library::open(root.string());
+    a->index();
+    const std::int64_t id = a->clipByPath(kClips[0])->id;
+    auto b = Library::open(root.string());
+    GroundTruth t;
+    t.clip = "07_01.bvh";
+    t.frames = { 10, 40, 70 };
+    t.category = "walk";
+    t.madeBy = "a test";
+    a->setTruth(id, t);
+    a->changeTruthMarks(id, { 25 }, { 40 });
+    b->changeTruthMarks(id, { 90, 10 }, {});
+    const auto stored = a->truth(id);
+    ASSERT_TRUE(stored);
+    EXPECT_EQ(stored->frames, (std::vector<int> { 10, 25, 70, 90 }));
+    EXPECT_EQ(stored->category, "walk");
+    // A clip with no truth yet gets one naming it.
+    const std::int64_t id2 = a->clipByPath(kClips[1])->id;
+    b->changeTruthMarks(id2, { 4, 8 }, {});
+    EXPECT_EQ(a->truth(id2)->frames, (std::vector<int> { 4, 8 }));
+    EXPECT_EQ(a->truth(id2)->clip, "05_20.bvh");
+}
+
+TEST_F(StoreTest, SetLibraryParamChangesOneRowAndKeepsAnotherWritersParameter)
+{
+    auto a = Library::open(root.string());
+    auto b = Library::open(root.string());
+    a->setLibraryParam("k", "1.5");
+    b->setLibraryParam("fc", "4");
+    EXPECT_EQ(a->libraryParams().k, 1.5);
+    EXPECT_EQ(a->libraryParams().fc, 4);
+    EXPECT_THROW(a->setLibraryParam("no_such_param", "1"), std::exception);
+    Raw raw(db() / "library.db");
+    EXPECT_EQ(raw.one("SELECT count(*) FROM library_params"), "2");
+}
+
+TEST_F(StoreTest, OpensAVersion3DatabaseAndMigratesItToVersion4)
+{
+    fs::create_directories(db());
+    GroundTruth truth;
+    truth.clip = "07_01.bvh";
+    truth.category = "walk";
+    truth.madeBy = "a test";
+    truth.frames = { 3, 30 };
+    std::string document = truthToJsonText(truth);
+    for (size_t at = 0; (at = document.find('\'', at)) != std::string::npos; at += 2)
+        document.insert(at, "'");
+    {
+        Raw raw(db() / "library.db", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+        ASSERT_EQ(raw.exec(Store::libraryDdlV1()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(Store::libraryMigrationV1toV2()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(Store::libraryMigrationV2toV3()), SQLITE_OK);
+        ASSERT_EQ(raw.exec("INSERT INTO clips(id, rel_path, format, size, mtime_ns, content_hash, "
+                           "note) VALUES(7, '" + kClips[0] + "', 'bvh', 1, 1, '"
+                      + std::string(32, '0') + "', 'kept');"
+                           "INSERT INTO edits(clip_id, frame, keypose) VALUES(7, 11, 1), (7, 56, 0);"
+                           "INSERT INTO library_params(name, value) VALUES('k', '1.75');"
+                           "INSERT INTO truth(clip_id, document) VALUES(7, '" + document + "')"),
+            SQLITE_OK);
+        EXPECT_EQ(raw.one("PRAGMA user_version"), "3");
+        EXPECT_EQ(raw.one("PRAGMA application_id"), "0");
+    }
+    auto lib = Library::open(root.string());
+    const auto row = lib->clip(7);
+    ASSERT_TRUE(row);
+    EXPECT_EQ(row->note, "kept");
+    KeyposeEdits expected;
+    expected.overrides = { { 11, true }, { 56, false } };
+    EXPECT_EQ(lib->edits(7), expected);
+    EXPECT_EQ(lib->libraryParams().k, 1.75);
+    ASSERT_TRUE(lib->truth(7));
+    EXPECT_EQ(lib->truth(7)->frames, (std::vector<int> { 3, 30 }));
+    const std::uint64_t stamp = lib->userDataStamp();
+    lib->setOverride(7, 12, true);
+    EXPECT_NE(lib->userDataStamp(), stamp);
+    lib.reset();
+    Raw raw(db() / "library.db");
+    EXPECT_EQ(raw.one("PRAGMA user_version"), "4");
+    EXPECT_EQ(raw.one("PRAGMA application_id"), std::to_string(Store::kLibraryApplicationId));
+    EXPECT_EQ(raw.one("SELECT value FROM meta WHERE key = 'format'"), "keypose-library");
+    // Rows from before v4 have no time of change (0); the new one has.
+    EXPECT_EQ(raw.one("SELECT changed_at FROM edits WHERE frame = 11"), "0");
+    EXPECT_NE(raw.one("SELECT changed_at FROM edits WHERE frame = 12"), "0");
+}
+
+} // namespace
+} // namespace keypose::library
