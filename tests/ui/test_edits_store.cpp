@@ -252,7 +252,8 @@ void TestEditsStore::outsideChangesMergedNotErased()
     const std::set<int> changed = store.mergeOutside();
     QCOMPARE(changed, (std::set<int> { theirs })); // `both` keeps this store's value
     QVERIFY(!doc.isKeypose(mine) && !doc.isKeypose(theirs) && doc.isKeypose(both));
-    QVERIFY(store.hasUnsavedEdits()); // `both` is still to be written
+    // `both` is stored already, with this store's value: nothing left to write.
+    QVERIFY(!store.hasUnsavedEdits());
     QVERIFY(store.flush());
     // Stored: this store's two frames and the other writer's one; `both` by the last writer.
     KeyposeEdits expected;
