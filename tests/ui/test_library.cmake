@@ -29,7 +29,8 @@ target_link_libraries(keypose_thumbnail_scheduler_tests PRIVATE keypose_library_
 add_executable(keypose_library_outside_tests test_library_outside.cpp)
 target_link_libraries(keypose_library_outside_tests PRIVATE keypose_library_ui Qt6::Test)
 target_compile_definitions(keypose_library_outside_tests PRIVATE
-  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}" KEYPOSE_CLI="$<TARGET_FILE:keypose-cli>")
+add_dependencies(keypose_library_outside_tests keypose-cli)
 add_test(NAME keypose_library_outside_tests COMMAND keypose_library_outside_tests)
 set_tests_properties(keypose_library_outside_tests PROPERTIES LABELS gl TIMEOUT 300)
 if(KEYPOSE_SANITIZE)

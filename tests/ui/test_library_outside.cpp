@@ -5,6 +5,7 @@
 // frame by frame, and tiles of other clips follow. On a temporary copy of two real clips; needs
 // a GL context (Xvfb), label "gl".
 #include "tests/qt_test_support.h"
+#include "ui/commands/keypose_commands.h"
 #include "ui/library/library_model.h"
 #include "ui/library/library_window.h"
 #include "ui/models/keypose_document.h"
@@ -13,7 +14,11 @@
 #include "ui/session/playback_controller.h"
 #include "ui/session/truth_store.h"
 
+#include <QDirIterator>
+#include <QElapsedTimer>
 #include <QFile>
+#include <QProcess>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -44,6 +49,7 @@ private slots:
     void outsideEditsMergedAndKept();
     void outsideTruthMergedAndKept();
     void otherClipsTilesFollow();
+    void windowAndScriptsSoak();
 
 private:
     bool openClip(LibraryWindow& w, qint64 id);
@@ -165,7 +171,8 @@ void TestLibraryOutside::outsideTruthMergedAndKept()
 {
     LibraryWindow& w = *m_window;
     const qint64 id = idOf(*w.library(), "07_01.bvh");
-    QVERIFY(w.isShowingClip());
+    if (!w.isShowingClip())
+        QVERIFY(openClip(w, id));
     KeyposeDocument* doc = w.clipView()->document();
     const int n = doc->clip()->motion.frameCount();
 
@@ -215,11 +222,150 @@ void TestLibraryOutside::otherClipsTilesFollow()
         auto other = library::Library::open(m_root.toStdString());
         other->setOverride(id, frame, true);
     }
-    QVERIFY(waitFor(refreshed, 5000));
+    // (A refresh started before this write may end first: wait for the row itself.)
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+            const library::ClipRow* r = w.model()->clipById(id);
+            return r && r->edited;
+        },
+        5000));
+    QVERIFY(!refreshed.isEmpty());
     const library::ClipRow* after = w.model()->clipById(id);
-    QVERIFY(after->edited);
     QVERIFY(has(after->keyposes, frame));
     QCOMPARE(after->keyposes.size(), before.keyposes.size() + 1);
+}
+
+// A soak (bounded: KEYPOSE_SOAK_SECONDS, default 60 under CI=true, 15 otherwise): the window
+// edits one clip frame after frame while a `keypose-cli edit --script` process edits the same
+// clip and `keypose-cli list` processes read the library in a loop. Afterwards every edit the
+// script acknowledged ("ok N") and every edit the window made is in library.db, the window's
+// document equals what is stored, and nothing was set aside as damaged.
+void TestLibraryOutside::windowAndScriptsSoak()
+{
+    LibraryWindow& w = *m_window;
+    const qint64 id = idOf(*w.library(), "07_01.bvh");
+    if (!w.isShowingClip())
+        QVERIFY(openClip(w, id));
+    KeyposeDocument* doc = w.clipView()->document();
+    const int frames = doc->clip()->motion.frameCount();
+    const std::vector<int> automatic = doc->automaticKeyposes();
+    const auto isAutomatic = [&](int f) { return has(automatic, f); };
+    const int seconds = qEnvironmentVariableIsSet("KEYPOSE_SOAK_SECONDS")
+        ? qEnvironmentVariableIntValue("KEYPOSE_SOAK_SECONDS")
+        : (keypose::test::inCi() ? 60 : 15);
+
+    // The script's frames (≡ 1 mod 4) and the window's (≡ 3 mod 4): disjoint, none automatic,
+    // none marked by the earlier cases.
+    const KeyposeEdits before = w.library()->edits(id);
+    std::vector<int> scriptFrames, windowFrames;
+    for (int f = 1; f < frames; ++f) {
+        if (isAutomatic(f) || before.overrides.count(f) || doc->isKeypose(f))
+            continue;
+        if (f % 4 == 1)
+            scriptFrames.push_back(f);
+        else if (f % 4 == 3)
+            windowFrames.push_back(f);
+    }
+    QVERIFY(scriptFrames.size() > 50 && windowFrames.size() > 50);
+    // The script adds its frames, the next run removes them, and so on; the window does the
+    // same with its own frames, one undoable edit each.
+    QTemporaryDir tmp;
+    const auto writeScript = [&](const QString& name, char op) {
+        QFile script(tmp.filePath(name));
+        if (!script.open(QIODevice::WriteOnly))
+            return QString();
+        for (int f : scriptFrames)
+            script.write(QStringLiteral("07_01.bvh %1%2\n").arg(QChar(op)).arg(f).toUtf8());
+        return script.fileName();
+    };
+    const QString addScript = writeScript(QStringLiteral("add.txt"), '+');
+    const QString removeScript = writeScript(QStringLiteral("remove.txt"), '-');
+    QVERIFY(!addScript.isEmpty() && !removeScript.isEmpty());
+
+    const QString cli = QStringLiteral(KEYPOSE_CLI);
+    QProcess writer;
+    int writerRuns = 0, acknowledged = 0;
+    QString writerError;
+    const auto startWriter = [&] {
+        writer.start(cli, {QStringLiteral("edit"), m_root, QStringLiteral("--script"),
+                           writerRuns % 2 == 0 ? addScript : removeScript});
+        ++writerRuns;
+    };
+    const auto collectWriter = [&] {
+        if (writer.exitCode() != 0)
+            writerError = QString::fromUtf8(writer.readAllStandardError());
+        acknowledged += int(QString::fromUtf8(writer.readAllStandardOutput())
+                                .split('\n')
+                                .filter(QRegularExpression(QStringLiteral("^ok ")))
+                                .size());
+    };
+    startWriter();
+    QVERIFY(writer.waitForStarted());
+    std::vector<std::unique_ptr<QProcess>> readers;
+    int listRuns = 0, listFailures = 0;
+    QString listError;
+    auto startReader = [&] {
+        auto p = std::make_unique<QProcess>();
+        QProcess* raw = p.get();
+        connect(raw, &QProcess::finished, this, [&, raw](int code, QProcess::ExitStatus) {
+            ++listRuns;
+            if (code != 0) {
+                ++listFailures;
+                listError = QString::fromUtf8(raw->readAllStandardError());
+            }
+        });
+        raw->start(cli, {QStringLiteral("list"), m_root, QStringLiteral("--json"),
+                         QStringLiteral("-")});
+        readers.push_back(std::move(p));
+    };
+
+    QElapsedTimer clock;
+    clock.start();
+    size_t step = 0;
+    std::map<int, bool> windowState; // frame → keypose, as the window last set it
+    while (clock.elapsed() < seconds * 1000) {
+        int running = 0; // two readers at a time, restarted as they end
+        for (const auto& r : readers)
+            running += r->state() != QProcess::NotRunning;
+        while (running++ < 2)
+            startReader();
+        if (writer.state() == QProcess::NotRunning) {
+            collectWriter();
+            startWriter();
+        }
+        const int f = windowFrames[step % windowFrames.size()];
+        const bool on = (step / windowFrames.size()) % 2 == 0;
+        ++step;
+        doc->undoStack()->push(new SetKeyposeCommand(doc, f, on));
+        windowState[f] = on;
+        QTest::qWait(40);
+    }
+    QVERIFY(writer.state() == QProcess::NotRunning || writer.waitForFinished(120000));
+    collectWriter();
+    for (const auto& r : readers)
+        QVERIFY(r->state() == QProcess::NotRunning || r->waitForFinished(60000));
+    QTest::qWait(50);
+    QVERIFY2(writerError.isEmpty(), qPrintable(writerError));
+    QCOMPARE(acknowledged, writerRuns * int(scriptFrames.size()));
+    QVERIFY2(listFailures == 0, qPrintable(listError));
+    QVERIFY(listRuns >= 2);
+    QVERIFY(w.clipView()->store()->flush());
+    const bool scriptOn = writerRuns % 2 == 1; // the last run added
+
+    // Everything acknowledged is stored; the window shows it once it has merged.
+    const KeyposeEdits db = w.library()->edits(id);
+    for (int f : scriptFrames) // not automatic keyposes: on = an override, off = none
+        QVERIFY2(db.overrides.count(f) == (scriptOn ? 1u : 0u), qPrintable(QString::number(f)));
+    for (const auto& [f, on] : windowState)
+        QVERIFY2(db.overrides.count(f) == (on ? 1u : 0u), qPrintable(QString::number(f)));
+    w.checkOutsideChanges();
+    QVERIFY(QTest::qWaitFor([&] { return doc->edits() == w.library()->edits(id); }, 5000));
+    QCOMPARE(w.library()->clip(id)->keyposes, doc->keyposes());
+    QDirIterator aside(m_root, {QStringLiteral("*damaged*")}, QDir::Files | QDir::Hidden,
+                       QDirIterator::Subdirectories);
+    QVERIFY2(!aside.hasNext(), qPrintable(aside.hasNext() ? aside.next() : QString()));
+    qInfo("soak: %d s, %zu window edits, %d script edits in %d runs, %d list runs", seconds,
+          step, acknowledged, writerRuns, listRuns);
 }
 
 QTEST_MAIN(TestLibraryOutside)
