@@ -1,4 +1,7 @@
 #include "ui/main_window.h"
+#include <set>
+
+#include "ui/session/truth_store.h"
 
 #include "core/keypose/analysis.h"
 #include "core/kinematics/role_mapping_store.h"
@@ -9,6 +12,7 @@
 #include "ui/session/clip_session.h"
 #include "ui/session/edits_store.h"
 #include "ui/session/playback_controller.h"
+#include "ui/session/truth_store.h"
 
 #include <QAction>
 #include <QApplication>
@@ -787,6 +791,22 @@ void MainWindow::updateRecentMenu()
         QSettings().remove("recentFiles");
         updateRecentMenu();
     });
+}
+
+bool MainWindow::mergeOutsideChanges()
+{
+    const std::set<int> frames = m_view->store()->mergeOutside();
+    const bool truth = m_view->truthStore()->mergeOutside();
+    if (!frames.empty() || truth)
+        statusBar()->showMessage(tr("Changes made outside this window were merged"), 8000);
+    return !frames.empty() || truth;
+}
+
+void MainWindow::changeEvent(QEvent* event)
+{
+    QMainWindow::changeEvent(event);
+    if (event->type() == QEvent::ActivationChange && isActiveWindow())
+        mergeOutsideChanges();
 }
 
 void MainWindow::closeEvent(QCloseEvent* event)

@@ -106,6 +106,10 @@ public slots:
     bool saveEditsAs();
     void showExportDialog();
     void showSettingsDialog();
+    // The sidecar and truth file may have been changed by a script or another window: merged
+    // into the document (EditsStore/TruthStore::mergeOutside). Runs when the window is
+    // activated; true when the document changed.
+    bool mergeOutsideChanges();
 
 signals:
     void clipReady(); // a clip's analysis is applied to every view
@@ -115,6 +119,7 @@ signals:
 
 protected:
     void closeEvent(QCloseEvent* event) override;
+    void changeEvent(QEvent* event) override;
     void dragEnterEvent(QDragEnterEvent* event) override;
     void dropEvent(QDropEvent* event) override;
 

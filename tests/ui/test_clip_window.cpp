@@ -182,6 +182,7 @@ private slots:
     void exportToARealReadOnlyFolder();
     void closingDuringAnExportStopsIt();
     void speedLegendHidesNoData();
+    void sidecarChangedOutsideIsMergedNotErased();
 };
 
 // setParams() captured the open clip and superseded the open that was still loading.
@@ -1009,6 +1010,41 @@ void TestClipWindow::speedLegendHidesNoData()
                        .arg(curves.x()).arg(curves.y()).arg(curves.width()).arg(curves.height())));
     QVERIFY(plot->rect().contains(legend));
     QCOMPARE(plot->legend->itemCount(), 5);
+}
+
+// Issue 14: a script (or a second window) writes the clip's sidecar while the window has it open.
+// On activation the window merges it; its next edit stores only its own frame, so the outside
+// frame is not erased (on main the whole set was written back).
+void TestClipWindow::sidecarChangedOutsideIsMergedNotErased()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
+    QTemporaryDir dir;
+    MainWindow w;
+    w.setInteractive(false);
+    QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
+    const std::vector<int> k = w.document()->keyposes();
+    QVERIFY(k.size() >= 3);
+    QSignalSpy saved(&w, &MainWindow::editsSaved);
+    w.seekFrame(k[0]);
+    w.removeKeypose();
+    QVERIFY(QTest::qWaitFor([&] { return saved.count() == 1; }, 5000));
+    // Outside: another writer removes k[1] in the sidecar.
+    const std::string sidecar = w.sidecarFile().toStdString();
+    KeyposeEdits outside = loadEdits(sidecar);
+    outside.overrides[k[1]] = false;
+    saveEdits(sidecar, "07_01.bvh", outside);
+    // The window's next edit, before any merge: the outside frame survives in the file.
+    w.seekFrame(k[2]);
+    w.removeKeypose();
+    QVERIFY(QTest::qWaitFor([&] { return saved.count() == 2; }, 5000));
+    QCOMPARE(loadEdits(sidecar).overrides,
+        (std::map<int, bool> { { k[0], false }, { k[1], false }, { k[2], false } }));
+    // And the window shows it once merged (activation does the same).
+    QVERIFY(w.document()->isKeypose(k[1]));
+    QVERIFY(w.mergeOutsideChanges());
+    QVERIFY(!w.document()->isKeypose(k[1]));
+    QCOMPARE(w.document()->undoStack()->count(), 2); // the merge is not an undo step
+    QVERIFY(!w.isWindowModified());
 }
 
 int main(int argc, char** argv)
