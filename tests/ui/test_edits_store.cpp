@@ -44,6 +44,20 @@ public:
     int writes = 0;
 };
 
+// A document on a real clip whose store writes to a MemoryBackend.
+struct MemoryFixture {
+    MemoryFixture(std::shared_ptr<const Clip> clip, std::shared_ptr<const Analysis> analysis)
+        : store(&doc)
+    {
+        store.setBackend(std::unique_ptr<EditsBackend>(backend));
+        store.open("clip.bvh", "clip.bvh", nullptr);
+        doc.reset(std::move(clip), std::move(analysis), {});
+    }
+    KeyposeDocument doc;
+    MemoryBackend* backend = new MemoryBackend; // owned by the store
+    EditsStore store;
+};
+
 } // namespace
 
 class TestEditsStore : public QObject {
@@ -179,12 +193,10 @@ void TestEditsStore::savesAfterPushNotInsideIt()
 
 void TestEditsStore::failedSaveKeepsTheEditAndRetries()
 {
-    KeyposeDocument doc;
-    auto* backend = new MemoryBackend;
-    EditsStore store(&doc);
-    store.setBackend(std::unique_ptr<EditsBackend>(backend));
-    store.open("clip.bvh", "clip.bvh", nullptr);
-    doc.reset(m_clip, m_analysis, {});
+    MemoryFixture f(m_clip, m_analysis);
+    KeyposeDocument& doc = f.doc;
+    MemoryBackend* backend = f.backend;
+    EditsStore& store = f.store;
     QSignalSpy failed(&store, &EditsStore::saveFailed);
     QSignalSpy saved(&store, &EditsStore::saved);
     backend->failing = true;
@@ -209,12 +221,10 @@ void TestEditsStore::failedSaveKeepsTheEditAndRetries()
 // Issue 14: what is written is the frames this store changed, never the whole set.
 void TestEditsStore::savesOnlyTheChangedFrames()
 {
-    KeyposeDocument doc;
-    auto* backend = new MemoryBackend;
-    EditsStore store(&doc);
-    store.setBackend(std::unique_ptr<EditsBackend>(backend));
-    store.open("clip.bvh", "clip.bvh", nullptr);
-    doc.reset(m_clip, m_analysis, {});
+    MemoryFixture f(m_clip, m_analysis);
+    KeyposeDocument& doc = f.doc;
+    MemoryBackend* backend = f.backend;
+    EditsStore& store = f.store;
     QSignalSpy saved(&store, &EditsStore::saved);
     const int first = m_analysis->keyposes[0], second = m_analysis->keyposes[1];
     doc.undoStack()->push(new SetKeyposeCommand(&doc, first, false));
@@ -231,12 +241,10 @@ void TestEditsStore::savesOnlyTheChangedFrames()
 // keeps this store's unsaved ones, and the next save does not erase the other writer's.
 void TestEditsStore::outsideChangesMergedNotErased()
 {
-    KeyposeDocument doc;
-    auto* backend = new MemoryBackend;
-    EditsStore store(&doc);
-    store.setBackend(std::unique_ptr<EditsBackend>(backend));
-    store.open("clip.bvh", "clip.bvh", nullptr);
-    doc.reset(m_clip, m_analysis, {});
+    MemoryFixture f(m_clip, m_analysis);
+    KeyposeDocument& doc = f.doc;
+    MemoryBackend* backend = f.backend;
+    EditsStore& store = f.store;
     QSignalSpy saved(&store, &EditsStore::saved);
     const std::vector<int>& k = m_analysis->keyposes;
     QVERIFY(k.size() >= 3);
