@@ -1,6 +1,7 @@
 // keypose-cli: the command line, a thin shell over keypose_core (and keypose_render for thumbnails).
 #include "app/analyze_command.h"
 #include "app/compare_command.h"
+#include "app/demo_command.h"
 #include "app/eval_command.h"
 #include "app/library_command.h"
 #include "core/kinematics/joint_roles.h"
@@ -179,6 +180,15 @@ int main(int argc, char** argv)
         ->capture_default_str();
     addCommon(cm);
 
+    // ---- the generated demo library (core/demo) ----
+    std::string demoDir;
+    bool demoIfStale = false;
+    CLI::App* dl = app.add_subcommand("demo-library", "Write the generated demo library: ~24 "
+                                                      "clips with their exact ground truth");
+    dl->add_option("out", demoDir, "Output folder (created)")->required();
+    dl->add_flag("--if-stale", demoIfStale,
+                 "Only when OUT is not a demo library of this generator version");
+
 #ifdef KEYPOSE_HAVE_THUMBNAILS
     std::string thumbClip, outDir, size = "320x320";
     bool sheet = false;
@@ -214,6 +224,8 @@ int main(int argc, char** argv)
         return 2;
     }
 
+    if (dl->parsed())
+        return keypose::cli::runDemoLibrary(demoDir, demoIfStale);
     if (ev->parsed()) {
         evalOpts.load = analyze.load;
         evalOpts.params = analyze.params;

@@ -4,6 +4,9 @@ add_library(keypose_core STATIC
   model/skeleton.cpp
   model/clip.cpp
   model/demo_clip.cpp
+  demo/demo_rig.cpp
+  demo/demo_library.cpp
+  formats/clip_writer.cpp
   kinematics/joint_roles.cpp
   kinematics/skeleton_structure.cpp
   kinematics/role_mapping_store.cpp
