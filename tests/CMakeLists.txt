@@ -15,6 +15,7 @@ add_executable(keypose_core_tests
   core/test_matching.cpp
   core/test_ward_mojena.cpp
   core/test_demo_clip.cpp
+  core/test_demo_library.cpp
   core/test_roles.cpp
   core/test_roles_variants.cpp
   core/test_role_mapping_store.cpp

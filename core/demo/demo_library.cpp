@@ -642,7 +642,7 @@ std::vector<DemoClip> makeDemoClips()
                              "footfalls of the hind feet, as the gait generator placed them",
                              fourLeggedClip(creature, g, { 0.25, 0.75, 0.0, 0.5 }, 7.0, fps,
                                             "creature_walk.bvh")));
-        Gait t = walkGait(0.7, 0.6, 0.55);
+        Gait t = walkGait(0.7, 0.5, 0.55);
         t.pelvis = creature.standingPelvis;
         t.bob = 0.012;
         t.footLift = 0.08;

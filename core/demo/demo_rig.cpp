@@ -287,7 +287,7 @@ Rig fourLeggedRig()
     b.rig.ankleHeight = 0.03;
     b.rig.hipHalfWidth = 0.12;
     b.rig.legLength = 0.48;
-    b.rig.standingPelvis = 0.03 + 0.05 + 0.96 * 0.48;
+    b.rig.standingPelvis = 0.03 + 0.05 + 0.88 * 0.48;
     return b.rig;
 }
 
