@@ -1,6 +1,10 @@
 // keypose: the desktop app. `keypose CLIP` opens a clip, `keypose DIR` opens a folder as a library
-// (ui/library); with no argument the built-in demo walk.
-// --screenshot FILE grabs the window once the clip is drawn (for docs and visual checks).
+// (ui/library); with no argument the last library, or on the first run the generated demo
+// library (ui/library/demo_banner.h); `--demo` the demo library, `--demo-clip` the built-in walk.
+// --screenshot FILE grabs the window once the clip is drawn, or once the library is indexed and
+// its visible tiles are drawn (for docs and visual checks).
+#include "ui/library/demo_banner.h"
+#include "ui/library/library_drawn.h"
 #include "ui/library/library_window.h"
 #include "ui/main_window.h"
 #include "ui/views/ranking_view.h"
@@ -51,19 +55,44 @@ int main(int argc, char** argv)
     QCommandLineOption db(QStringLiteral("db"),
                           QStringLiteral("With a folder: keep its library databases in DIR."),
                           QStringLiteral("dir"));
-    parser.addOptions({asf, screenshot, size, frame, select, db});
+    QCommandLineOption demo(QStringLiteral("demo"),
+                            QStringLiteral("Open the demo library (generated clips with exact "
+                                           "ground truth, written once per user)."));
+    QCommandLineOption demoClip(QStringLiteral("demo-clip"),
+                                QStringLiteral("Open the built-in demo walk in the clip window."));
+    parser.addOptions({asf, screenshot, size, frame, select, db, demo, demoClip});
     parser.process(app);
 
-    // A folder is a library (docs/library.md).
+    // A folder is a library (docs/library.md); no argument: the last library, else the demo one.
     const QStringList positional = parser.positionalArguments();
-    if (!positional.isEmpty() && QFileInfo(positional.first()).isDir()) {
+    QString libraryDir;
+    QString demoError;
+    if (!positional.isEmpty() && QFileInfo(positional.first()).isDir())
+        libraryDir = QFileInfo(positional.first()).absoluteFilePath();
+    else if (parser.isSet(demo))
+        libraryDir = keypose::ui::prepareDemoLibrary(&demoError);
+    else if (positional.isEmpty() && !parser.isSet(demoClip))
+        libraryDir = keypose::ui::startupLibrary(&demoError);
+    if (!demoError.isEmpty())
+        std::fprintf(stderr, "keypose: %s\n", qPrintable(demoError));
+    if (!libraryDir.isEmpty()) {
         keypose::ui::LibraryWindow library;
         if (parser.isSet(size)) {
             const QStringList wh = parser.value(size).split('x');
             if (wh.size() == 2)
                 library.resize(wh[0].toInt(), wh[1].toInt());
         }
-        library.openLibrary(QFileInfo(positional.first()).absoluteFilePath(), parser.value(db));
+        if (parser.isSet(screenshot)) {
+            library.setInteractive(false);
+            const QString file = parser.value(screenshot);
+            keypose::ui::whenLibraryDrawn(&library, [&library, file] {
+                const bool ok = library.grab().save(file);
+                std::fprintf(ok ? stdout : stderr, "%s %s\n", ok ? "wrote" : "could not write",
+                             qPrintable(file));
+                QApplication::exit(ok ? 0 : 1);
+            });
+        }
+        library.openLibrary(libraryDir, parser.value(db));
         library.show();
         return app.exec();
     }

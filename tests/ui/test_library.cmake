@@ -23,3 +23,16 @@ endif()
 # test_thumbnail_scheduler: the scheduler's workers on real clips; GL (Xvfb), label "gl".
 keypose_ui_test(keypose_thumbnail_scheduler_tests test_thumbnail_scheduler.cpp gl 300)
 target_link_libraries(keypose_thumbnail_scheduler_tests PRIVATE keypose_library_ui)
+
+# test_demo_library_window: the first run's demo library (issue 21), in this process and through
+# the real `keypose` binary with a temporary HOME; GL (Xvfb), label "gl".
+add_executable(keypose_demo_library_window_tests test_demo_library_window.cpp)
+target_link_libraries(keypose_demo_library_window_tests PRIVATE keypose_library_ui Qt6::Test)
+target_compile_definitions(keypose_demo_library_window_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}" KEYPOSE_APP="$<TARGET_FILE:keypose>")
+add_dependencies(keypose_demo_library_window_tests keypose)
+add_test(NAME keypose_demo_library_window_tests COMMAND keypose_demo_library_window_tests)
+set_tests_properties(keypose_demo_library_window_tests PROPERTIES LABELS gl TIMEOUT 600)
+if(KEYPOSE_SANITIZE)
+  set_property(TEST keypose_demo_library_window_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()

@@ -13,6 +13,8 @@ add_library(keypose_library_ui STATIC
   library_edits_backend.cpp
   library_truth_backend.cpp
   library_window.cpp
+  demo_banner.cpp
+  library_drawn.cpp
 )
 target_link_libraries(keypose_library_ui PUBLIC keypose_library keypose_ui keypose_render Qt6::Widgets
   Qt6::Concurrent)

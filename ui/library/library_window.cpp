@@ -4,6 +4,7 @@
 #include "ui/dialogs/clip_health_dialog.h"
 #include "ui/session/clip_session.h"
 
+#include "ui/library/demo_banner.h"
 #include "ui/library/folder_tree.h"
 #include "ui/library/index_progress.h"
 #include "ui/library/library_grid.h"
@@ -159,6 +160,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
     buildLibraryPage();
     buildClipPage();
     buildMenus();
+    attachDemoBanner(this);  // shown while the demo library is open (issue 21)
 
     m_drainTimer.setInterval(100);
     connect(&m_drainTimer, &QTimer::timeout, this, &LibraryWindow::drainIndexing);
@@ -455,6 +457,14 @@ void LibraryWindow::buildMenus()
     open->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
     m_recentMenu = file->addMenu(tr("Recent &Libraries"));
     updateRecentMenu();
+    file->addAction(tr("Open &Demo Library"), this, [this] {
+        QString error;
+        const QString dir = prepareDemoLibrary(&error);
+        if (dir.isEmpty())
+            showMessage(tr("Cannot open the demo library"), error);
+        else
+            openLibrary(dir);
+    })->setObjectName(QStringLiteral("actionOpenDemoLibrary"));
     m_rescanAction = file->addAction(tr("&Rescan"), this, &LibraryWindow::rescan);
     m_rescanAction->setObjectName(QStringLiteral("actionRescan"));
     m_rescanAction->setShortcut(QKeySequence(Qt::Key_F5));
