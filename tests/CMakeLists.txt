@@ -93,6 +93,11 @@ add_test(NAME cli_eval
 set_tests_properties(cli_eval PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")
 
+# keypose-cli demo-library end to end, and eval on the generated library (issue 21). Label "cli".
+add_test(NAME cli_demo_library
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_demo_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_demo_library PROPERTIES LABELS cli TIMEOUT 300)
+
 # keypose-cli compare end to end on the shared walks: every cell against eval --method M --preset
 # walk, category means, missing truth, the paper-count line, --plot (with the GUI). Label "cli".
 add_test(NAME cli_compare
