@@ -3,6 +3,8 @@
 // banner; a second start reopens the last library; --demo opens the demo library on demand.
 // Both through the functions main_gui.cpp calls (startupLibrary, prepareDemoLibrary) in this
 // process, and through the real `keypose` binary with HOME and the XDG folders in a temp dir.
+#include "core/evaluation/truth.h"
+#include "core/library/library.h"
 #include "tests/qt_test_support.h"
 #include "ui/library/demo_banner.h"
 #include "ui/library/library_grid.h"
@@ -112,6 +114,15 @@ void TestDemoLibraryWindow::firstRunOpensTheDemoLibraryWithTilesAndBanner()
         QVERIFY(!c.keyposes.empty());
     }
     QVERIFY(!w.grid()->visibleRows().empty());
+    // The generator's truth is the library's truth: each clip's, read back from library.db,
+    // is its truth file's.
+    for (const keypose::library::ClipRow& c : w.model()->clips()) {
+        const auto stored = w.library()->truth(c.id);
+        QVERIFY2(stored, c.relPath.c_str());
+        const keypose::GroundTruth file =
+            keypose::loadTruth(keypose::truthPathFor(w.library()->absolutePath(c)));
+        QCOMPARE(stored->frames, file.frames);
+    }
     // The banner: shown, saying it is a demo and how to open one's own folder.
     QToolBar* bar = bannerBar(w);
     QVERIFY(bar);

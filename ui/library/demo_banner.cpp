@@ -1,6 +1,8 @@
 #include "ui/library/demo_banner.h"
 
 #include "core/demo/demo_library.h"
+#include "core/evaluation/truth.h"
+#include "core/library/library.h"
 #include "ui/library/library_window.h"
 
 #include <QDir>
@@ -12,6 +14,7 @@
 #include <QToolBar>
 #include <QToolButton>
 #include <exception>
+#include <filesystem>
 
 namespace keypose::ui {
 
@@ -56,12 +59,11 @@ DemoBanner::DemoBanner(QWidget* parent)
     : QWidget(parent)
 {
     setObjectName(QStringLiteral("demoBanner"));
-    setAutoFillBackground(true);
-    QPalette p = palette();
-    // An information strip: pale yellow with dark text, whatever the style's colours.
-    p.setColor(QPalette::Window, QColor(255, 244, 200));
-    p.setColor(QPalette::WindowText, QColor(51, 43, 20));
-    setPalette(p);
+    // An information strip: pale yellow with dark text and a rule below, whatever the style's
+    // colours (a tool bar's style would otherwise paint over a palette).
+    setAttribute(Qt::WA_StyledBackground);
+    setStyleSheet(QStringLiteral("#demoBanner { background: #fff3c4; border: 1px solid #e6d38a; "
+                                 "border-radius: 3px; } #demoBanner QLabel { color: #3a3014; }"));
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(10, 3, 4, 3);
     m_label = new QLabel(this);
@@ -93,6 +95,24 @@ QString DemoBanner::text() const
     return m_label->text();
 }
 
+int importDemoTruth(library::Library& lib)
+{
+    int stored = 0;
+    for (const library::ClipRow& row : lib.clips()) {
+        try {
+            if (lib.truth(row.id))
+                continue; // the person's own marks win
+            const std::string file = truthPathFor(lib.absolutePath(row));
+            if (!std::filesystem::exists(file))
+                continue;
+            lib.setTruth(row.id, loadTruth(file));
+            ++stored;
+        } catch (const std::exception&) { // a damaged file or a busy database: skip it
+        }
+    }
+    return stored;
+}
+
 DemoBanner* attachDemoBanner(LibraryWindow* window)
 {
     // A fixed tool bar: above the pages without a hunk in the window's own layout.
@@ -110,6 +130,11 @@ DemoBanner* attachDemoBanner(LibraryWindow* window)
                      &LibraryWindow::showOpenFolderDialog);
     QObject::connect(window, &LibraryWindow::libraryOpened, bar,
                      [window, bar] { bar->setVisible(isDemoLibraryDir(window->root())); });
+    // The generator's truth, so that the clip view scores each demo clip at once.
+    QObject::connect(window, &LibraryWindow::indexingFinished, bar, [window] {
+        if (window->library() && isDemoLibraryDir(window->root()))
+            importDemoTruth(*window->library());
+    });
     return banner;
 }
 

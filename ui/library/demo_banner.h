@@ -8,6 +8,10 @@
 
 class QLabel;
 
+namespace keypose::library {
+class Library;
+}
+
 namespace keypose::ui {
 
 class LibraryWindow;
@@ -37,8 +41,13 @@ private:
     QLabel* m_label = nullptr;
 };
 
+// Stores each clip's "<clip>.truth.json" (beside it) as its truth in library.db when the clip
+// has none there yet (one transaction each). Returns how many were stored.
+int importDemoTruth(library::Library& lib);
+
 // Gives `window` a DemoBanner above its pages, shown whenever the library it opens is the demo
-// library and hidden otherwise. Returns the banner.
+// library and hidden otherwise; after indexing the demo library, importDemoTruth. Returns the
+// banner.
 DemoBanner* attachDemoBanner(LibraryWindow* window);
 
 }  // namespace keypose::ui
