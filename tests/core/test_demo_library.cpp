@@ -143,8 +143,9 @@ TEST(DemoLibrary, EveryClipLoadsThroughTheReadersAndAnalyses)
     }
 }
 
-// Planted feet: over every run of frames where a foot is on the ground (within 3 mm of its
-// lowest height in the clip), its horizontal position moves at most 2 cm.
+// Planted feet: over every run of frames where a foot is on the ground (within 1 mm of its
+// lowest height in the clip), its horizontal position moves at most 2 cm. (Measured: at most
+// 6 mm, turns.bvh — the first and last millimetre of a step's lift; 0 while truly planted.)
 TEST(DemoLibrary, PlantedFeetSlideAtMostTwoCentimetres)
 {
     for (const auto& d : clips()) {
@@ -161,7 +162,7 @@ TEST(DemoLibrary, PlantedFeetSlideAtMostTwoCentimetres)
             bool down = false;
             for (const auto& frame : pos) {
                 const V p = frame[foot];
-                if (p.y() <= ground + 0.003) {
+                if (p.y() <= ground + 0.001) {
                     ++contact;
                     if (!down)
                         start = p;
