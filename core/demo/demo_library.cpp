@@ -9,6 +9,7 @@
 #include "core/demo/demo_library.h"
 
 #include "core/demo/demo_rig.h"
+#include "core/formats/asf_amc.h"
 #include "core/formats/clip_writer.h"
 
 #include <Eigen/Geometry>
@@ -669,22 +670,21 @@ std::string firstLine(const fs::path& file)
     return line;
 }
 
-std::vector<std::string> expectedFiles(const std::vector<DemoClip>& clips)
+// The clip files README.txt lists ("FILE  description" lines after the header).
+std::vector<std::string> listedClips(const fs::path& readme)
 {
     std::vector<std::string> files;
-    for (const DemoClip& c : clips) {
-        files.push_back(c.file);
-        files.push_back(c.file + ".truth.json");
-        if (!c.skeletonFile.empty())
-            files.push_back(c.skeletonFile);
+    std::ifstream in(readme);
+    std::string line;
+    while (std::getline(in, line)) {
+        const auto gap = line.find("  ");
+        if (gap == std::string::npos || gap == 0)
+            continue;
+        const std::string file = line.substr(0, gap);
+        if (file.find('/') == std::string::npos
+            && (file.ends_with(".bvh") || file.ends_with(".amc")))
+            files.push_back(file);
     }
-    return files;
-}
-
-// The file list without generating the clips: names only.
-const std::vector<std::string>& currentFiles()
-{
-    static const std::vector<std::string> files = expectedFiles(makeDemoClips());
     return files;
 }
 
@@ -725,11 +725,26 @@ bool isDemoLibrary(const std::string& dir)
 
 bool isCurrentDemoLibrary(const std::string& dir)
 {
-    if (firstLine(fs::path(dir) / "README.txt") != readmeFirstLine())
+    // This generator version wrote README.txt last, listing every clip: its list is the version's
+    // (checking it costs no generation, so a start with the demo library stays instant).
+    const fs::path readme = fs::path(dir) / "README.txt";
+    if (firstLine(readme) != readmeFirstLine())
         return false;
-    for (const std::string& f : currentFiles())
-        if (!fs::exists(fs::path(dir) / f))
+    const std::vector<std::string> clips = listedClips(readme);
+    if (clips.empty())
+        return false;
+    for (const std::string& f : clips) {
+        const fs::path clip = fs::path(dir) / f;
+        if (!fs::exists(clip) || !fs::exists(truthPathFor(clip.string())))
             return false;
+        if (f.ends_with(".amc")) {
+            try {
+                findAsfFor(clip.string());
+            } catch (const std::exception&) {
+                return false;
+            }
+        }
+    }
     return true;
 }
 

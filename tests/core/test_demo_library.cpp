@@ -348,10 +348,18 @@ TEST(DemoLibrary, ItIsRewrittenWhenMissingOrOfAnotherVersion)
     EXPECT_TRUE(demo::isCurrentDemoLibrary(dir));
     EXPECT_TRUE(demo::isDemoLibrary(dir));
     EXPECT_FALSE(demo::ensureDemoLibrary(dir)); // current: left alone
-    fs::remove(fs::path(dir) / "wave.bvh");
-    EXPECT_FALSE(demo::isCurrentDemoLibrary(dir));
-    EXPECT_TRUE(demo::ensureDemoLibrary(dir));
-    EXPECT_TRUE(fs::exists(fs::path(dir) / "wave.bvh"));
+    // Any clip, truth or skeleton file missing: rewritten.
+    for (const char* f : { "wave.bvh", "jumps.bvh.truth.json", "cmu.asf" }) {
+        fs::remove(fs::path(dir) / f);
+        EXPECT_FALSE(demo::isCurrentDemoLibrary(dir)) << f;
+        EXPECT_TRUE(demo::ensureDemoLibrary(dir)) << f;
+        EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
+    }
+    // README.txt lists every clip.
+    std::ifstream readme(fs::path(dir) / "README.txt");
+    const std::string text((std::istreambuf_iterator<char>(readme)), {});
+    for (const auto& d : clips())
+        EXPECT_NE(text.find("\n" + d.file + "  "), std::string::npos) << d.file;
     {
         std::ofstream old(fs::path(dir) / "README.txt");
         old << "Keypose demo library, generator version 0\n";
