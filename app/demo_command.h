@@ -9,4 +9,4 @@ namespace keypose::cli {
 // `onlyIfStale`). Prints what it did; returns the exit code (0, or 1 on an I/O error).
 int runDemoLibrary(const std::string& dir, bool onlyIfStale);
 
-}  // namespace keypose::cli
+} // namespace keypose::cli

@@ -27,24 +27,33 @@ namespace fs = std::filesystem;
 using V = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
 
-double smootherStep(double s) { return s * s * s * (s * (6.0 * s - 15.0) + 10.0); }
-double smoothStep(double s) { return s * s * (3.0 - 2.0 * s); }
+double smootherStep(double s)
+{
+    return s * s * s * (s * (6.0 * s - 15.0) + 10.0);
+}
+double smoothStep(double s)
+{
+    return s * s * (3.0 - 2.0 * s);
+}
 
-std::string madeBy() { return "keypose demo-library " + std::to_string(kGeneratorVersion); }
+std::string madeBy()
+{
+    return "keypose demo-library " + std::to_string(kGeneratorVersion);
+}
 
 // ---- gaits ----
 
 struct Gait {
-    double cycle = 1.1;   // s per two steps
+    double cycle = 1.1; // s per two steps
     double stride = 1.13; // m per cycle
-    double stance = 0.6;  // fraction of the cycle a foot is planted
+    double stance = 0.6; // fraction of the cycle a foot is planted
     double pelvis = 0.914;
     double bob = 0.025;
     double sway = 0.02;
     double yawAmp = 0.10;
     double lean = 0.05;
     double headPitch = -0.03;
-    double armFlex = 0.0;   // mean forward raise of the arms
+    double armFlex = 0.0; // mean forward raise of the arms
     double armSwing = 0.35; // amplitude
     double elbow = 0.25;
     double elbowSwing = 0.35;
@@ -54,8 +63,8 @@ struct Gait {
 
 // The ankle of a foot at gait phase `phase` (0 = its heel strike at time `strike`): planted for
 // the stance, then swung to the next footprint with an ease-in/ease-out profile.
-FootTarget ankleAt(const Gait& g, double x, double zOffset, double ankleHeight, double phase,
-                   double strike)
+FootTarget ankleAt(
+    const Gait& g, double x, double zOffset, double ankleHeight, double phase, double strike)
 {
     FootTarget t;
     const double plantZ = g.speed() * strike + 0.5 * g.stance * g.stride + zOffset;
@@ -65,12 +74,15 @@ FootTarget ankleAt(const Gait& g, double x, double zOffset, double ankleHeight, 
     }
     const double s = (phase - g.stance) / (1.0 - g.stance);
     t.ankle = V(x, ankleHeight + g.footLift * std::pow(std::sin(kPi * s), 2),
-                plantZ + g.stride * smoothStep(s));
+        plantZ + g.stride * smoothStep(s));
     t.pitch = 0.35 * std::sin(2.0 * kPi * s) * std::sin(kPi * s);
     return t;
 }
 
-double frac(double x) { return x - std::floor(x); }
+double frac(double x)
+{
+    return x - std::floor(x);
+}
 
 BodyPose gaitPose(const Rig& rig, const Gait& g, double tau)
 {
@@ -134,7 +146,8 @@ std::vector<int> strikeFrames(const std::vector<double>& tauOfFrame, double cycl
     return frames;
 }
 
-Generated walkClip(const Rig& rig, const Gait& g, double seconds, double fps, const std::string& name)
+Generated walkClip(
+    const Rig& rig, const Gait& g, double seconds, double fps, const std::string& name)
 {
     const int n = static_cast<int>(std::lround(seconds * fps));
     std::vector<BodyPose> poses;
@@ -155,7 +168,7 @@ Generated startWalkStop(const Rig& rig, const Gait& g, double fps, const std::st
     const double before = 1.2, ramp = 0.9, after = 1.3;
     const double cycles = 4.0;
     const double tau0 = 0.5 * (g.stance - 0.5) * g.cycle; // mid double support
-    const double steady = cycles * g.cycle - ramp;         // two half ramps add `ramp`
+    const double steady = cycles * g.cycle - ramp; // two half ramps add `ramp`
     const double total = before + 2 * ramp + steady + after;
     const int n = static_cast<int>(std::lround(total * fps));
     std::vector<BodyPose> poses;
@@ -192,7 +205,7 @@ Generated startWalkStop(const Rig& rig, const Gait& g, double fps, const std::st
 
 // A four-legged gait: the feet in `offsets` (phase of each foot slot 0 FL, 1 FR, 2 HL, 3 HR).
 Generated fourLeggedClip(const Rig& rig, const Gait& g, const std::array<double, 4>& offsets,
-                         double seconds, double fps, const std::string& name)
+    double seconds, double fps, const std::string& name)
 {
     const int n = static_cast<int>(std::lround(seconds * fps));
     std::vector<BodyPose> poses;
@@ -210,7 +223,8 @@ Generated fourLeggedClip(const Rig& rig, const Gait& g, const std::array<double,
             const double c = tau / g.cycle - offsets[k];
             const double x = (k % 2 == 0 ? 1.0 : -1.0) * rig.hipHalfWidth;
             const double z = k < 2 ? 0.5 : 0.0; // the chest is 0.5 m ahead of the body
-            p.feet[k] = ankleAt(g, x, z, rig.ankleHeight, frac(c), (std::floor(c) + offsets[k]) * g.cycle);
+            p.feet[k] = ankleAt(
+                g, x, z, rig.ankleHeight, frac(c), (std::floor(c) + offsets[k]) * g.cycle);
         }
         poses.push_back(p);
     }
@@ -240,22 +254,25 @@ struct Key {
     BodyPose pose;
     double seconds = 0.5; // to reach it from the previous key
     Ease ease = Ease::InOut;
-    double hold = 0;      // seconds held still after arriving
-    double lift = 0.10;   // step height of a foot that moves on the ground
+    double hold = 0; // seconds held still after arriving
+    double lift = 0.10; // step height of a foot that moves on the ground
 };
 
 double eased(Ease e, double s)
 {
     switch (e) {
-    case Ease::InOut: return smootherStep(s);
-    case Ease::In: return s * s;
-    case Ease::Out: return 1.0 - (1.0 - s) * (1.0 - s);
+    case Ease::InOut:
+        return smootherStep(s);
+    case Ease::In:
+        return s * s;
+    case Ease::Out:
+        return 1.0 - (1.0 - s) * (1.0 - s);
     }
     return s;
 }
 
 Generated keyframed(const Rig& rig, const BodyPose& start, double startHold,
-                    const std::vector<Key>& keys, double fps, const std::string& name)
+    const std::vector<Key>& keys, double fps, const std::string& name)
 {
     std::vector<BodyPose> poses;
     std::vector<int> truth;
@@ -286,8 +303,7 @@ Generated keyframed(const Rig& rig, const BodyPose& start, double startHold,
         // A key is at rest when it is reached and left with zero velocity; the last key is the
         // clip's end, not a keypose of its own.
         const bool arrivesAtRest = k.ease != Ease::In;
-        const bool leavesAtRest = hold > 0 || i + 1 == keys.size()
-            || keys[i + 1].ease != Ease::Out;
+        const bool leavesAtRest = hold > 0 || i + 1 == keys.size() || keys[i + 1].ease != Ease::Out;
         if (arrivesAtRest && leavesAtRest && i + 1 < keys.size())
             truth.push_back(arrival + hold / 2);
         prev = k.pose;
@@ -367,7 +383,7 @@ std::vector<Key> sitToStandKeys(const Rig& rig)
     for (int k = 0; k < 2; ++k)
         lean.arms[k] = { 1.2, 0.2, 0.0, 0.3, 0.0 };
     return { { seated, 1.1, Ease::InOut, 0.3 }, { lean, 0.5 }, { stand, 0.8 },
-             { seated, 1.1, Ease::InOut, 0.3 }, { lean, 0.5 }, { stand, 0.8, Ease::InOut, 0.8 } };
+        { seated, 1.1, Ease::InOut, 0.3 }, { lean, 0.5 }, { stand, 0.8, Ease::InOut, 0.8 } };
 }
 
 std::vector<Key> jumpKeys(const Rig& rig)
@@ -471,8 +487,8 @@ std::vector<Key> idleKeys(const Rig& rig)
     fold.arms[1] = { 0.6, -0.05, 0.0, 1.8, 0.0 };
     fold.pelvis.y() -= 0.005;
     return { { shift(1), 1.2, Ease::InOut, 0.8 }, { shift(-1), 1.6, Ease::InOut, 0.8 },
-             { fold, 1.2, Ease::InOut, 1.0 }, { shift(1), 1.4, Ease::InOut, 0.8 },
-             { stand, 1.2, Ease::InOut, 0.8 } };
+        { fold, 1.2, Ease::InOut, 1.0 }, { shift(1), 1.4, Ease::InOut, 0.8 },
+        { stand, 1.2, Ease::InOut, 0.8 } };
 }
 
 BodyPose tPose(const Rig& rig)
@@ -526,7 +542,7 @@ Gait runGait()
 }
 
 DemoClip make(const std::string& file, const std::string& layout, const std::string& category,
-              const std::string& description, const std::string& method, Generated g)
+    const std::string& description, const std::string& method, Generated g)
 {
     DemoClip d;
     d.file = file;
@@ -557,46 +573,54 @@ std::vector<DemoClip> makeDemoClips()
     std::vector<DemoClip> clips;
     auto walk = [&](const std::string& file, const Rig& rig, const Gait& g, double seconds,
                     double rate, const std::string& what) {
-        clips.push_back(make(file, rig.layout, "walk", what, kStrikes,
-                             walkClip(rig, g, seconds, rate, file)));
+        clips.push_back(
+            make(file, rig.layout, "walk", what, kStrikes, walkClip(rig, g, seconds, rate, file)));
     };
     auto keys = [&](const std::string& file, const Rig& rig, const std::string& category,
                     const std::vector<Key>& k, double rate, const std::string& what,
                     const BodyPose* start = nullptr, double hold = 0.6) {
         clips.push_back(make(file, rig.layout, category, what, kRests,
-                             keyframed(rig, start ? *start : standingPose(rig), hold, k, rate, file)));
+            keyframed(rig, start ? *start : standingPose(rig), hold, k, rate, file)));
     };
 
     walk("walk_slow.bvh", cmu, walkGait(1.3, 1.0), 8.0, fps, "Walk, slow (0.77 m/s)");
     walk("walk.bvh", cmu, walkGait(1.1, 1.13), 7.0, fps, "Walk (1.03 m/s)");
-    walk("walk_fast.bvh", cmu, [] { Gait g = walkGait(0.9, 1.34, 0.58); g.pelvis = 0.89;
-             g.bob = 0.02; g.armSwing = 0.5; return g; }(), 6.0, fps, "Walk, fast (1.49 m/s)");
+    walk(
+        "walk_fast.bvh", cmu,
+        [] {
+            Gait g = walkGait(0.9, 1.34, 0.58);
+            g.pelvis = 0.89;
+            g.bob = 0.02;
+            g.armSwing = 0.5;
+            return g;
+        }(),
+        6.0, fps, "Walk, fast (1.49 m/s)");
     walk("sneak.bvh", cmu, sneakGait(1.4, 0.8), 8.0, fps, "Sneaking walk, crouched (0.57 m/s)");
     walk("sneak_fast.bvh", cmu, sneakGait(1.1, 0.95), 7.0, fps,
-         "Sneaking walk, crouched, faster (0.86 m/s)");
+        "Sneaking walk, crouched, faster (0.86 m/s)");
     clips.push_back(make("run.bvh", "cmu", "walk", "Run (2.8 m/s), flight between the steps",
-                         "foot strikes of both feet, as the gait generator placed them",
-                         walkClip(cmu, runGait(), 5.0, fps, "run.bvh")));
-    clips.push_back(make("start_walk_stop.bvh", "cmu", "walk",
-                         "Standing, four gait cycles, standing again", kStrikes,
-                         startWalkStop(cmu, walkGait(1.1, 1.13), fps, "start_walk_stop.bvh")));
+        "foot strikes of both feet, as the gait generator placed them",
+        walkClip(cmu, runGait(), 5.0, fps, "run.bvh")));
+    clips.push_back(
+        make("start_walk_stop.bvh", "cmu", "walk", "Standing, four gait cycles, standing again",
+            kStrikes, startWalkStop(cmu, walkGait(1.1, 1.13), fps, "start_walk_stop.bvh")));
     keys("jumps.bvh", cmu, "jump", jumpKeys(cmu), fps,
-         "Two jumps in place and one forward: crouch, apex, landing");
+        "Two jumps in place and one forward: crouch, apex, landing");
     keys("wave.bvh", cmu, "wave", waveKeys(cmu), fps, "Waving with the right hand");
     keys("punches.bvh", cmu, "punch", punchKeys(cmu, "LRLLRRLR"), fps,
-         "Punches from a guard: jabs (left) and crosses (right)");
+        "Punches from a guard: jabs (left) and crosses (right)");
     {
         DemoClip m = make("punches_mirrored.bvh", "cmu", "punch",
-                          "The punches mirrored left to right (for mirrored pose search)", kRests,
-                          { mirroredClip(clips.back().clip), clips.back().truth.frames });
+            "The punches mirrored left to right (for mirrored pose search)", kRests,
+            { mirroredClip(clips.back().clip), clips.back().truth.frames });
         clips.push_back(std::move(m));
     }
     keys("turns.bvh", cmu, "turn", turnKeys(cmu), fps,
-         "Turning on the spot: 180° left in steps, then back");
+        "Turning on the spot: 180° left in steps, then back");
     keys("sit_to_stand.bvh", cmu, "sit-to-stand", sitToStandKeys(cmu), fps,
-         "Sitting down and standing up, twice");
+        "Sitting down and standing up, twice");
     keys("idle.bvh", cmu, "idle", idleKeys(cmu), fps,
-         "Standing idle: weight shifts and folded arms, held");
+        "Standing idle: weight shifts and folded arms, held");
     {
         const BodyPose t = tPose(cmu);
         std::vector<Key> k = { { standingPose(cmu), 0.9 } };
@@ -606,61 +630,67 @@ std::vector<DemoClip> makeDemoClips()
         // The T-pose and the way out of it are the lead-in, not keyposes.
         g.truth.erase(g.truth.begin());
         clips.push_back(make("tpose_punches.bvh", "cmu", "punch",
-                             "A CMU-style T-pose lead-in, then punches", kRests, std::move(g)));
+            "A CMU-style T-pose lead-in, then punches", kRests, std::move(g)));
     }
     {
         const DemoClip& base = clips[1]; // walk.bvh
-        clips.push_back(make("walk_z_up.bvh", "cmu", "walk", "The walk in a Z-up frame",
-                             kStrikes, { zUpClip(base.clip), base.truth.frames }));
+        clips.push_back(make("walk_z_up.bvh", "cmu", "walk", "The walk in a Z-up frame", kStrikes,
+            { zUpClip(base.clip), base.truth.frames }));
         clips.push_back(make("walk_x100.bvh", "cmu", "walk",
-                             "The walk with every length × 100 (units of 0.56 mm)", kStrikes,
-                             { scaledClip(base.clip, 100.0), base.truth.frames }));
+            "The walk with every length × 100 (units of 0.56 mm)", kStrikes,
+            { scaledClip(base.clip, 100.0), base.truth.frames }));
     }
     {
         DemoClip d = make("cmu_walk.amc", "cmu-asf", "walk", "A walk as a CMU ASF/AMC pair",
-                          kStrikes, walkClip(asf, walkGait(1.2, 1.1), 7.0, fps, "cmu_walk.amc"));
+            kStrikes, walkClip(asf, walkGait(1.2, 1.1), 7.0, fps, "cmu_walk.amc"));
         d.skeletonFile = "cmu.asf";
         clips.push_back(std::move(d));
     }
-    walk("mixamo_walk.bvh", mixamo, [] { Gait g = walkGait(1.05, 1.2); g.armSwing = 0.45;
-             g.lean = 0.02; return g; }(), 7.0, 60.0,
-         "Walk on a Mixamo-style rig (T-pose rest, centimetres, 60 fps)");
-    clips.push_back(make("mixamo_run.bvh", "mixamo", "walk",
-                         "Run on a Mixamo-style rig (60 fps)",
-                         "foot strikes of both feet, as the gait generator placed them",
-                         walkClip(mixamo, runGait(), 5.0, 60.0, "mixamo_run.bvh")));
+    walk(
+        "mixamo_walk.bvh", mixamo,
+        [] {
+            Gait g = walkGait(1.05, 1.2);
+            g.armSwing = 0.45;
+            g.lean = 0.02;
+            return g;
+        }(),
+        7.0, 60.0, "Walk on a Mixamo-style rig (T-pose rest, centimetres, 60 fps)");
+    clips.push_back(make("mixamo_run.bvh", "mixamo", "walk", "Run on a Mixamo-style rig (60 fps)",
+        "foot strikes of both feet, as the gait generator placed them",
+        walkClip(mixamo, runGait(), 5.0, 60.0, "mixamo_run.bvh")));
     keys("mixamo_wave.bvh", mixamo, "wave", waveKeys(mixamo), 60.0,
-         "Waving on a Mixamo-style rig (60 fps)");
+        "Waving on a Mixamo-style rig (60 fps)");
     keys("mixamo_sit_to_stand.bvh", mixamo, "sit-to-stand", sitToStandKeys(mixamo), 60.0,
-         "Sitting down and standing up on a Mixamo-style rig (60 fps)");
+        "Sitting down and standing up on a Mixamo-style rig (60 fps)");
     {
         Gait g = walkGait(1.0, 0.45, 0.7);
         g.pelvis = creature.standingPelvis;
         g.bob = 0.008;
         g.footLift = 0.06;
         clips.push_back(make("creature_walk.bvh", "four-legged", "walk",
-                             "A four-legged creature walking (a generic, non-human rig)",
-                             "footfalls of the hind feet, as the gait generator placed them",
-                             fourLeggedClip(creature, g, { 0.25, 0.75, 0.0, 0.5 }, 7.0, fps,
-                                            "creature_walk.bvh")));
+            "A four-legged creature walking (a generic, non-human rig)",
+            "footfalls of the hind feet, as the gait generator placed them",
+            fourLeggedClip(creature, g, { 0.25, 0.75, 0.0, 0.5 }, 7.0, fps, "creature_walk.bvh")));
         Gait t = walkGait(0.7, 0.5, 0.55);
         t.pelvis = creature.standingPelvis;
         t.bob = 0.012;
         t.footLift = 0.08;
         clips.push_back(make("creature_trot.bvh", "four-legged", "walk",
-                             "A four-legged creature trotting (diagonal pairs)",
-                             "footfalls of the hind feet, as the gait generator placed them",
-                             fourLeggedClip(creature, t, { 0.0, 0.5, 0.5, 0.0 }, 6.0, fps,
-                                            "creature_trot.bvh")));
+            "A four-legged creature trotting (diagonal pairs)",
+            "footfalls of the hind feet, as the gait generator placed them",
+            fourLeggedClip(creature, t, { 0.0, 0.5, 0.5, 0.0 }, 6.0, fps, "creature_trot.bvh")));
     }
     std::sort(clips.begin(), clips.end(),
-              [](const DemoClip& a, const DemoClip& b) { return a.file < b.file; });
+        [](const DemoClip& a, const DemoClip& b) { return a.file < b.file; });
     return clips;
 }
 
 namespace {
 
-std::string readmeFirstLine() { return "Keypose demo library, generator version " + std::to_string(kGeneratorVersion); }
+std::string readmeFirstLine()
+{
+    return "Keypose demo library, generator version " + std::to_string(kGeneratorVersion);
+}
 
 std::string firstLine(const fs::path& file)
 {
@@ -697,11 +727,13 @@ int writeDemoLibrary(const std::string& dir)
     if (ec)
         throw std::runtime_error(dir + ": could not create the folder (" + ec.message() + ")");
     const std::vector<DemoClip> clips = makeDemoClips();
-    std::string readme = readmeFirstLine() + "\n\n"
-        "Generated by Keypose (keypose-cli demo-library, or the app's first run); no captured\n"
-        "data. Each clip has its exact ground truth beside it (<clip>.truth.json). Open your own\n"
-        "folder with File > Open Folder as Library..., by dropping it onto the window, or with\n"
-        "`keypose DIR`.\n\n";
+    std::string readme = readmeFirstLine()
+        + "\n\n"
+          "Generated by Keypose (keypose-cli demo-library, or the app's first run); no captured\n"
+          "data. Each clip has its exact ground truth beside it (<clip>.truth.json). Open your "
+          "own\n"
+          "folder with File > Open Folder as Library..., by dropping it onto the window, or with\n"
+          "`keypose DIR`.\n\n";
     for (const DemoClip& c : clips) {
         const fs::path path = fs::path(dir) / c.file;
         if (!c.skeletonFile.empty()) {

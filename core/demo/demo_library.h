@@ -21,11 +21,11 @@ namespace keypose::demo {
 constexpr int kGeneratorVersion = 1;
 
 struct DemoClip {
-    std::string file;         // "walk.bvh", "cmu_walk.amc"
+    std::string file; // "walk.bvh", "cmu_walk.amc"
     std::string skeletonFile; // the .asf beside an .amc, else empty
-    std::string layout;       // the rig: "cmu", "mixamo", "cmu-asf", "four-legged"
-    std::string description;  // one line
-    Clip clip;                // as generated (ClipFormat::Generated; lengthUnitToMetres exact)
+    std::string layout; // the rig: "cmu", "mixamo", "cmu-asf", "four-legged"
+    std::string description; // one line
+    Clip clip; // as generated (ClipFormat::Generated; lengthUnitToMetres exact)
     GroundTruth truth;
 };
 
@@ -46,4 +46,4 @@ bool isDemoLibrary(const std::string& dir);
 // Writes the library unless it is current. Returns true when it wrote.
 bool ensureDemoLibrary(const std::string& dir);
 
-}  // namespace keypose::demo
+} // namespace keypose::demo

@@ -24,9 +24,18 @@ constexpr double kAnkle = 1.1 * kCmuUnit;
 using V = Eigen::Vector3d;
 using M3 = Eigen::Matrix3d;
 
-M3 rotX(double a) { return Eigen::AngleAxisd(a, V::UnitX()).matrix(); }
-M3 rotY(double a) { return Eigen::AngleAxisd(a, V::UnitY()).matrix(); }
-M3 rotZ(double a) { return Eigen::AngleAxisd(a, V::UnitZ()).matrix(); }
+M3 rotX(double a)
+{
+    return Eigen::AngleAxisd(a, V::UnitX()).matrix();
+}
+M3 rotY(double a)
+{
+    return Eigen::AngleAxisd(a, V::UnitY()).matrix();
+}
+M3 rotZ(double a)
+{
+    return Eigen::AngleAxisd(a, V::UnitZ()).matrix();
+}
 
 // R = Rz(z) Ry(y) Rx(x) → (z, y, x) in degrees, the channel order Z Y X.
 V zyxDegrees(const M3& r)
@@ -50,19 +59,19 @@ const std::vector<Channel> kRootChannels = { Channel::Xposition, Channel::Yposit
 struct Builder {
     Rig rig;
     int add(const std::string& name, int parent, const V& metres, Segment seg = Segment::Fixed,
-            int index = 0, double fraction = 1.0, bool rotates = true)
+        int index = 0, double fraction = 1.0, bool rotates = true)
     {
         const V offset = metres / rig.unitToMetres;
-        const int j = parent < 0 ? rig.skeleton.addJoint(name, -1, offset, kRootChannels)
-                                 : rig.skeleton.addJoint(name, parent, offset,
-                                                         rotates ? kZyx : std::vector<Channel> {});
+        const int j = parent < 0
+            ? rig.skeleton.addJoint(name, -1, offset, kRootChannels)
+            : rig.skeleton.addJoint(name, parent, offset, rotates ? kZyx : std::vector<Channel> {});
         rig.joints.push_back({ seg, index, fraction, M3::Identity() });
         return j;
     }
     int end(int parent, const V& metres)
     {
-        const int j = rig.skeleton.addJoint(rig.skeleton.names[parent] + "_End", parent,
-                                            metres / rig.unitToMetres, {}, true);
+        const int j = rig.skeleton.addJoint(
+            rig.skeleton.names[parent] + "_End", parent, metres / rig.unitToMetres, {}, true);
         rig.joints.push_back({});
         return j;
     }
@@ -80,7 +89,7 @@ void setHuman(Rig& rig)
 // towards +forward (sign +1) or backward (−1), forward = axis × up. Returns world rotations whose
 // −Y runs along each bone and whose X is the hinge axis.
 void solveLeg(const V& hip, const V& ankle, double l1, double l2, const V& hingeAxis, double sign,
-              M3& thigh, M3& shin)
+    M3& thigh, M3& shin)
 {
     const V d = ankle - hip;
     const double reach = std::clamp(d.norm(), 1e-6, 0.9999 * (l1 + l2));
@@ -105,7 +114,10 @@ void solveLeg(const V& hip, const V& ankle, double l1, double l2, const V& hinge
     shin = frame(shinDir);
 }
 
-double lerp(double a, double b, double w) { return a + w * (b - a); }
+double lerp(double a, double b, double w)
+{
+    return a + w * (b - a);
+}
 
 } // namespace
 
@@ -208,7 +220,8 @@ Rig mixamoRig()
     for (int side : { 0, 1 }) {
         const double s = side == 0 ? 1.0 : -1.0;
         const std::string L = p + (side == 0 ? "Left" : "Right");
-        const int up = b.add(L + "UpLeg", hips, V(s * kHipHalf, -kHipDrop, 0), Segment::Thigh, side);
+        const int up
+            = b.add(L + "UpLeg", hips, V(s * kHipHalf, -kHipDrop, 0), Segment::Thigh, side);
         const int kn = b.add(L + "Leg", up, V(0, -kThigh, 0), Segment::Shin, side);
         const int an = b.add(L + "Foot", kn, V(0, -kShin, 0), Segment::Foot, side);
         const int to = b.add(L + "ToeBase", an, V(0, -1.0 * u, 2.2 * u));
@@ -249,7 +262,8 @@ Rig cmuAsfRig()
         const double s = side == 0 ? 1.0 : -1.0;
         const std::string l = side == 0 ? "l" : "r";
         const int cl = b.add(l + "clavicle", th, thoraxTip);
-        const int hu = b.add(l + "humerus", cl, V(s * 3.4 * u, 2.0 * u, 0.1 * u), Segment::UpperArm, side);
+        const int hu
+            = b.add(l + "humerus", cl, V(s * 3.4 * u, 2.0 * u, 0.1 * u), Segment::UpperArm, side);
         const int ra = b.add(l + "radius", hu, V(0, -5.4 * u, 0), Segment::Forearm, side);
         const int wr = b.add(l + "wrist", ra, V(0, -4.6 * u, 0), Segment::Hand, side);
         const int ha = b.add(l + "hand", wr, V(0, -0.9 * u, 0));
@@ -267,8 +281,8 @@ Rig fourLeggedRig()
     const int body = b.add("body", -1, V(0, 0, 0), Segment::Pelvis);
     auto leg = [&](int parent, const std::string& where, int slot, double s) {
         const std::string side = s > 0 ? "_l" : "_r";
-        const int up = b.add(where + "_leg_upper" + side, parent, V(s * 0.12, -0.05, 0),
-                             Segment::Thigh, slot);
+        const int up = b.add(
+            where + "_leg_upper" + side, parent, V(s * 0.12, -0.05, 0), Segment::Thigh, slot);
         const int lo = b.add(where + "_leg_lower" + side, up, V(0, -0.24, 0), Segment::Shin, slot);
         const int ft = b.add(where + "_paw" + side, lo, V(0, -0.24, 0), Segment::Foot, slot);
         b.end(ft, V(0, -0.03, 0.07));
@@ -324,18 +338,28 @@ void posePose(const Rig& rig, const BodyPose& pose, float* row)
     for (int j = 0; j < n; ++j) {
         const int p = s.parents[j];
         const RigJoint& rj = rig.joints[j];
-        position[j] = p < 0 ? V(pose.pelvis / rig.unitToMetres)
-                            : V(position[p] + world[p] * s.offsets[j]);
+        position[j]
+            = p < 0 ? V(pose.pelvis / rig.unitToMetres) : V(position[p] + world[p] * s.offsets[j]);
         M3 w = M3::Identity();
         switch (rj.segment) {
-        case Segment::Fixed: w = p < 0 ? M3::Identity() : world[p]; break;
-        case Segment::Pelvis: w = pelvis; break;
-        case Segment::Spine: w = spineAt(rj.fraction); break;
+        case Segment::Fixed:
+            w = p < 0 ? M3::Identity() : world[p];
+            break;
+        case Segment::Pelvis:
+            w = pelvis;
+            break;
+        case Segment::Spine:
+            w = spineAt(rj.fraction);
+            break;
         case Segment::Neck:
             w = chest * rotY(rj.fraction * pose.headYaw) * rotX(rj.fraction * pose.headPitch);
             break;
-        case Segment::Tail: w = pelvis * rotX(rj.fraction * pose.tail); break;
-        case Segment::UpperArm: w = upperArm(rj.index); break;
+        case Segment::Tail:
+            w = pelvis * rotX(rj.fraction * pose.tail);
+            break;
+        case Segment::UpperArm:
+            w = upperArm(rj.index);
+            break;
         case Segment::Forearm:
             w = upperArm(rj.index) * rotX(-pose.arms[rj.index].elbow);
             break;
@@ -360,13 +384,18 @@ void posePose(const Rig& rig, const BodyPose& pose, float* row)
             const double sign = rig.layout == "four-legged" && rj.index < 2 ? -1.0 : 1.0;
             const V hinge = rotY(0.5 * (target.yaw + pose.yaw)) * V::UnitX();
             M3 thigh, shin;
-            solveLeg(position[j] * rig.unitToMetres, target.ankle, l1, l2, hinge, sign, thigh, shin);
+            solveLeg(
+                position[j] * rig.unitToMetres, target.ankle, l1, l2, hinge, sign, thigh, shin);
             w = thigh;
             shinWorld[rj.index] = shin;
             break;
         }
-        case Segment::Shin: w = shinWorld[rj.index]; break;
-        case Segment::Foot: w = rotY(pose.feet[rj.index].yaw) * rotX(pose.feet[rj.index].pitch); break;
+        case Segment::Shin:
+            w = shinWorld[rj.index];
+            break;
+        case Segment::Foot:
+            w = rotY(pose.feet[rj.index].yaw) * rotX(pose.feet[rj.index].pitch);
+            break;
         }
         world[j] = rj.segment == Segment::Fixed ? w : M3(w * rj.rest);
         if (s.channels[j].empty())
@@ -384,8 +413,8 @@ void posePose(const Rig& rig, const BodyPose& pose, float* row)
     }
 }
 
-Clip clipFromPoses(const Rig& rig, const std::vector<BodyPose>& poses, double fps,
-                   const std::string& name)
+Clip clipFromPoses(
+    const Rig& rig, const std::vector<BodyPose>& poses, double fps, const std::string& name)
 {
     Clip clip;
     clip.path = name;
@@ -393,8 +422,8 @@ Clip clipFromPoses(const Rig& rig, const std::vector<BodyPose>& poses, double fp
     clip.skeleton = rig.skeleton;
     clip.lengthUnitToMetres = rig.unitToMetres;
     clip.motion.frameTime = 1.0 / fps;
-    clip.motion.values = ChannelMatrix::Zero(static_cast<Eigen::Index>(poses.size()),
-                                             rig.skeleton.channelCount());
+    clip.motion.values
+        = ChannelMatrix::Zero(static_cast<Eigen::Index>(poses.size()), rig.skeleton.channelCount());
     for (std::size_t f = 0; f < poses.size(); ++f)
         posePose(rig, poses[f], clip.motion.values.row(static_cast<Eigen::Index>(f)).data());
     return clip;

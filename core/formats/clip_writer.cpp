@@ -30,7 +30,7 @@ std::vector<std::vector<int>> childrenOf(const Skeleton& s)
 }
 
 void writeJoint(const Skeleton& s, const std::vector<std::vector<int>>& children, int j, int depth,
-                std::string& out)
+    std::string& out)
 {
     const std::string pad(2 * depth, ' ');
     auto offset = [&](const std::string& indent) {
@@ -128,14 +128,15 @@ AsfAmcText asfAmcText(const Clip& clip, const std::string& name, double lengthSc
             if ((s.offsets[c] - tip).norm() > 1e-9)
                 throw std::invalid_argument("bone " + s.names[j] + ": children at different tips");
         const int parent = s.parents[j];
-        const Eigen::Vector3d start = parent > 0 ? s.offsets[children[parent].front()]
-                                                 : Eigen::Vector3d::Zero();
+        const Eigen::Vector3d start
+            = parent > 0 ? s.offsets[children[parent].front()] : Eigen::Vector3d::Zero();
         if ((s.offsets[j] - start).norm() > 1e-9)
-            throw std::invalid_argument("bone " + s.names[j] + " does not start at its parent's tip");
+            throw std::invalid_argument(
+                "bone " + s.names[j] + " does not start at its parent's tip");
         bones.push_back(j);
         const double length = tip.norm();
-        const Eigen::Vector3d dir = length > 0 ? Eigen::Vector3d(tip / length)
-                                               : Eigen::Vector3d(0, 1, 0);
+        const Eigen::Vector3d dir
+            = length > 0 ? Eigen::Vector3d(tip / length) : Eigen::Vector3d(0, 1, 0);
         asf += "  begin\n     id " + std::to_string(bones.size()) + "\n     name " + s.names[j]
             + "\n     direction ";
         for (int k = 0; k < 3; ++k) {
@@ -164,7 +165,8 @@ AsfAmcText asfAmcText(const Clip& clip, const std::string& name, double lengthSc
     asf += "  end\n";
 
     std::string& amc = text.amc;
-    amc = "# " + name + ": written by Keypose (core/formats/clip_writer)\n:FULLY-SPECIFIED\n"
+    amc = "# " + name
+        + ": written by Keypose (core/formats/clip_writer)\n:FULLY-SPECIFIED\n"
           ":DEGREES\n";
     const int frames = clip.motion.frameCount();
     amc.reserve(static_cast<std::size_t>(frames) * clip.motion.values.cols() * 10);

@@ -26,4 +26,4 @@ AsfAmcText asfAmcText(const Clip& clip, const std::string& name, double lengthSc
 // Atomic: temp file in the same folder + rename. Throws std::runtime_error on I/O failure.
 void writeFileAtomically(const std::string& path, const std::string& text);
 
-}  // namespace keypose
+} // namespace keypose

@@ -106,8 +106,8 @@ TEST(DemoLibrary, HasTheClipsTheIssueAsksFor)
     for (const char* c : { "walk", "punch", "jump", "wave", "turn", "sit-to-stand", "idle" })
         EXPECT_TRUE(categories.count(c)) << c;
     for (const char* f : { "walk_slow.bvh", "walk.bvh", "walk_fast.bvh", "sneak.bvh", "run.bvh",
-                           "punches_mirrored.bvh", "walk_z_up.bvh", "walk_x100.bvh",
-                           "tpose_punches.bvh", "start_walk_stop.bvh" })
+             "punches_mirrored.bvh", "walk_z_up.bvh", "walk_x100.bvh", "tpose_punches.bvh",
+             "start_walk_stop.bvh" })
         EXPECT_TRUE(files.count(f)) << f;
 }
 
@@ -197,10 +197,11 @@ TEST(DemoLibrary, KneesAndElbowsStayWithinTheirRange)
             computePose(upright.skeleton, upright.motion.values.row(f).data(), pose);
             const V forward = pose.rotations[roles.pelvis] * V::UnitZ();
             for (auto [knee, ankle] : { std::pair { Role::LKnee, Role::LAnkle },
-                                        std::pair { Role::RKnee, Role::RAnkle } }) {
+                     std::pair { Role::RKnee, Role::RAnkle } }) {
                 const V k = pos[f][j(knee)], a = pos[f][j(ankle)];
                 const V h = pos[f][upright.skeleton.parents[j(knee)]];
-                const double flex = std::acos(std::clamp((k - h).normalized().dot((a - k).normalized()), -1.0, 1.0));
+                const double flex = std::acos(
+                    std::clamp((k - h).normalized().dot((a - k).normalized()), -1.0, 1.0));
                 maxKnee = std::max(maxKnee, flex);
                 const V line = (a - h).normalized();
                 const V off = (k - h) - (k - h).dot(line) * line;
@@ -209,10 +210,12 @@ TEST(DemoLibrary, KneesAndElbowsStayWithinTheirRange)
                 worstBackward = std::max(worstBackward, -off.dot(flat.normalized()));
             }
             for (auto [shoulder, elbow, wrist] :
-                 { std::tuple { Role::LShoulder, Role::LElbow, Role::LWrist },
-                   std::tuple { Role::RShoulder, Role::RElbow, Role::RWrist } }) {
+                { std::tuple { Role::LShoulder, Role::LElbow, Role::LWrist },
+                    std::tuple { Role::RShoulder, Role::RElbow, Role::RWrist } }) {
                 const V s = pos[f][j(shoulder)], e = pos[f][j(elbow)], w = pos[f][j(wrist)];
-                maxElbow = std::max(maxElbow, std::acos(std::clamp((e - s).normalized().dot((w - e).normalized()), -1.0, 1.0)));
+                maxElbow = std::max(maxElbow,
+                    std::acos(
+                        std::clamp((e - s).normalized().dot((w - e).normalized()), -1.0, 1.0)));
             }
         }
         EXPECT_LE(maxKnee * 180 / 3.14159265, 150.0);
@@ -237,13 +240,16 @@ TEST(DemoLibrary, LimbsDoNotPassThroughTheBody)
         double torso = 1e9, thigh = 1e9, shins = 1e9;
         for (const auto& p : pos) {
             for (auto [e, w] : { std::pair { Role::LElbow, Role::LWrist },
-                                 std::pair { Role::RElbow, Role::RWrist } }) {
-                torso = std::min(torso, segmentDistance(p[j(e)], p[j(w)], p[roles.pelvis], p[j(Role::Neck)]));
-                for (auto [hip, knee] : { std::pair { lHip, j(Role::LKnee) }, std::pair { rHip, j(Role::RKnee) } })
+                     std::pair { Role::RElbow, Role::RWrist } }) {
+                torso = std::min(
+                    torso, segmentDistance(p[j(e)], p[j(w)], p[roles.pelvis], p[j(Role::Neck)]));
+                for (auto [hip, knee] :
+                    { std::pair { lHip, j(Role::LKnee) }, std::pair { rHip, j(Role::RKnee) } })
                     thigh = std::min(thigh, segmentDistance(p[j(e)], p[j(w)], p[hip], p[knee]));
             }
-            shins = std::min(shins, segmentDistance(p[j(Role::LKnee)], p[j(Role::LAnkle)],
-                                                    p[j(Role::RKnee)], p[j(Role::RAnkle)]));
+            shins = std::min(shins,
+                segmentDistance(
+                    p[j(Role::LKnee)], p[j(Role::LAnkle)], p[j(Role::RKnee)], p[j(Role::RAnkle)]));
         }
         EXPECT_GE(torso, 0.12 + 0.035);
         EXPECT_GE(thigh, 0.07 + 0.035);
@@ -331,8 +337,8 @@ TEST(DemoLibrary, CopiesAreExactTransformsOfTheirOriginals)
     for (std::size_t f = 0; f < walk.size(); f += 5)
         for (std::size_t j = 0; j < walk[f].size(); ++j) {
             worstScale = std::max(worstScale, (x100[f][j] - walk[f][j]).norm());
-            // Upright turns +Z to +Y by a quarter turn about X; the walker then faces −Z… or +Z:
-            // compare heights and distances from the root, which do not depend on it.
+            // Upright turns +Z to +Y by a quarter turn about X, which way round the walker then
+            // faces is its choice: compare heights, which do not depend on it.
             worstUp = std::max(worstUp, std::abs(zUp[f][j].y() - walk[f][j].y()));
         }
     EXPECT_LT(worstUp, 1e-4);

@@ -63,6 +63,21 @@ try:
     check("an unwritable OUT names the folder", "a-file" in r.stderr and "error" in r.stderr,
           r.stderr)
 
+    # A read-only parent folder, for real: as an unprivileged user (CI runs as root, who
+    # writes anywhere).
+    setpriv = shutil.which("setpriv")
+    if os.geteuid() == 0 and setpriv:
+        ro = os.path.join(tmp, "read-only")
+        os.mkdir(ro, 0o555)
+        os.chmod(tmp, 0o755)
+        r = run("demo-library", os.path.join(ro, "demo"),
+                prefix=(setpriv, "--reuid=65534", "--regid=65534", "--clear-groups"))
+        check("a read-only folder exits 1 (as nobody)", r.returncode == 1,
+              "%d %s" % (r.returncode, r.stderr))
+        check("a read-only folder: an error naming it, no crash",
+              "read-only" in r.stderr and "error" in r.stderr, r.stderr)
+        check("a read-only folder: nothing written", os.listdir(ro) == [])
+
     # eval on the generated library.
     r = run("eval", *clips, "--truth", out, "--json", "-")
     check("eval exits 0 (every clip scored)", r.returncode == 0, r.stderr)

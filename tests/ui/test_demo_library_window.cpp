@@ -39,7 +39,7 @@ bool waitFor(QSignalSpy& spy, int ms)
 int clipFiles(const QString& dir)
 {
     int n = 0;
-    QDirIterator it(dir, {QStringLiteral("*.bvh"), QStringLiteral("*.amc")}, QDir::Files);
+    QDirIterator it(dir, { QStringLiteral("*.bvh"), QStringLiteral("*.amc") }, QDir::Files);
     while (it.hasNext()) {
         it.next();
         ++n;
@@ -52,7 +52,7 @@ QToolBar* bannerBar(LibraryWindow& w)
     return w.findChild<QToolBar*>(QStringLiteral("demoBannerBar"));
 }
 
-}  // namespace
+} // namespace
 
 class TestDemoLibraryWindow : public QObject {
     Q_OBJECT
@@ -65,13 +65,13 @@ private slots:
 
 private:
     bool openAndIndex(LibraryWindow& w, const QString& dir);
-    QTemporaryDir m_other;  // a library of one's own: one real clip
+    QTemporaryDir m_other; // a library of one's own: one real clip
 };
 
 void TestDemoLibraryWindow::initTestCase()
 {
     KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", walk);
-    QStandardPaths::setTestModeEnabled(true);  // per-user folders under ~/.qttest
+    QStandardPaths::setTestModeEnabled(true); // per-user folders under ~/.qttest
     QDir(demoLibraryDir()).removeRecursively();
     QSettings().remove(QStringLiteral("library/recent"));
     QVERIFY(m_other.isValid());
@@ -119,8 +119,8 @@ void TestDemoLibraryWindow::firstRunOpensTheDemoLibraryWithTilesAndBanner()
     for (const keypose::library::ClipRow& c : w.model()->clips()) {
         const auto stored = w.library()->truth(c.id);
         QVERIFY2(stored, c.relPath.c_str());
-        const keypose::GroundTruth file =
-            keypose::loadTruth(keypose::truthPathFor(w.library()->absolutePath(c)));
+        const keypose::GroundTruth file
+            = keypose::loadTruth(keypose::truthPathFor(w.library()->absolutePath(c)));
         QCOMPARE(stored->frames, file.frames);
     }
     // The banner: shown, saying it is a demo and how to open one's own folder.
@@ -162,10 +162,10 @@ void TestDemoLibraryWindow::secondStartReopensTheLastLibrary()
     QCOMPARE(w.model()->rowCount(), 1);
     QCOMPARE(startupLibrary(), m_other.path());
     // Its folder gone: the demo library again.
-    QSettings().setValue(QStringLiteral("library/recent"),
-                         QStringList{m_other.filePath(QStringLiteral("gone"))});
+    QSettings().setValue(
+        QStringLiteral("library/recent"), QStringList { m_other.filePath(QStringLiteral("gone")) });
     QCOMPARE(startupLibrary(), demoLibraryDir());
-    QSettings().setValue(QStringLiteral("library/recent"), QStringList{m_other.path()});
+    QSettings().setValue(QStringLiteral("library/recent"), QStringList { m_other.path() });
 }
 
 void TestDemoLibraryWindow::demoOptionOpensTheDemoLibrary()
@@ -210,8 +210,9 @@ void TestDemoLibraryWindow::theAppsFirstRunSecondRunAndDemoOption()
         QProcess app;
         app.setProcessEnvironment(env);
         app.start(QStringLiteral(KEYPOSE_APP),
-                  QStringList{QStringLiteral("--size"), QStringLiteral("1100x700"),
-                              QStringLiteral("--screenshot"), shot} + extra);
+            QStringList { QStringLiteral("--size"), QStringLiteral("1100x700"),
+                QStringLiteral("--screenshot"), shot }
+                + extra);
         if (!app.waitForFinished(120000)) {
             app.kill();
             app.waitForFinished();
@@ -232,20 +233,24 @@ void TestDemoLibraryWindow::theAppsFirstRunSecondRunAndDemoOption()
     QVERIFY(QDir(demoDir).removeRecursively());
     {
         QSettings s(conf, QSettings::IniFormat);
-        s.setValue(QStringLiteral("library/recent"), QStringList{m_other.path()});
+        s.setValue(QStringLiteral("library/recent"), QStringList { m_other.path() });
     }
     QVERIFY(run({}, home.filePath(QStringLiteral("second.png"))));
     QVERIFY(!QFileInfo::exists(demoDir));
     QCOMPARE(QSettings(conf, QSettings::IniFormat)
-                 .value(QStringLiteral("library/recent")).toStringList().value(0),
-             m_other.path());
+                 .value(QStringLiteral("library/recent"))
+                 .toStringList()
+                 .value(0),
+        m_other.path());
 
     // --demo: the demo library, written and opened (now the last library).
-    QVERIFY(run({QStringLiteral("--demo")}, home.filePath(QStringLiteral("demo.png"))));
+    QVERIFY(run({ QStringLiteral("--demo") }, home.filePath(QStringLiteral("demo.png"))));
     QVERIFY(clipFiles(demoDir) >= 20);
     QCOMPARE(QSettings(conf, QSettings::IniFormat)
-                 .value(QStringLiteral("library/recent")).toStringList().value(0),
-             demoDir);
+                 .value(QStringLiteral("library/recent"))
+                 .toStringList()
+                 .value(0),
+        demoDir);
 }
 
 int main(int argc, char** argv)

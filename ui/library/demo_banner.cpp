@@ -126,10 +126,10 @@ DemoBanner* attachDemoBanner(LibraryWindow* window)
     bar->addWidget(banner);
     window->addToolBar(Qt::TopToolBarArea, bar);
     bar->hide();
-    QObject::connect(banner, &DemoBanner::openFolderClicked, window,
-                     &LibraryWindow::showOpenFolderDialog);
+    QObject::connect(
+        banner, &DemoBanner::openFolderClicked, window, &LibraryWindow::showOpenFolderDialog);
     QObject::connect(window, &LibraryWindow::libraryOpened, bar,
-                     [window, bar] { bar->setVisible(isDemoLibraryDir(window->root())); });
+        [window, bar] { bar->setVisible(isDemoLibraryDir(window->root())); });
     // The generator's truth, so that the clip view scores each demo clip at once.
     QObject::connect(window, &LibraryWindow::indexingFinished, bar, [window] {
         if (window->library() && isDemoLibraryDir(window->root()))
@@ -138,4 +138,4 @@ DemoBanner* attachDemoBanner(LibraryWindow* window)
     return banner;
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

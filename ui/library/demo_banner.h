@@ -37,6 +37,7 @@ public:
     QString text() const;
 signals:
     void openFolderClicked();
+
 private:
     QLabel* m_label = nullptr;
 };
@@ -50,4 +51,4 @@ int importDemoTruth(library::Library& lib);
 // banner.
 DemoBanner* attachDemoBanner(LibraryWindow* window);
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -42,4 +42,4 @@ void whenLibraryDrawn(LibraryWindow* window, std::function<void()> done)
     QObject::connect(window->thumbnails(), &ThumbnailScheduler::idle, window, restart);
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

@@ -12,4 +12,4 @@ class LibraryWindow;
 // arrived for 1 s (at most 20 s after indexing finished).
 void whenLibraryDrawn(LibraryWindow* window, std::function<void()> done);
 
-}  // namespace keypose::ui
+} // namespace keypose::ui
