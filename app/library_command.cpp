@@ -3,6 +3,7 @@
 #include "core/library/library.h"
 #include "core/model/error.h"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -105,17 +106,18 @@ template <class F> int guarded(F&& body)
     }
 }
 
-// Applies one edit to the stored overrides: an override equal to the automatic state is dropped.
-void applyEdit(KeyposeEdits& edits, const ClipRow& row, int frame, bool on)
+// The override one edit stores for `frame`: nullopt when `on` is the automatic state (the
+// override is dropped), else `on`. Stored as that frame's row alone, never the clip's whole set.
+std::optional<bool> overrideFor(const ClipRow& row, int frame, bool on)
 {
     if (frame < 0 || (row.analysed && row.frames > 0 && frame >= row.frames))
         throw library::LibraryError(row.relPath + ": error: frame " + std::to_string(frame)
             + " is outside the clip (0–" + std::to_string(row.frames - 1) + ")");
-    if (!row.analysed) {
-        edits.overrides[frame] = on;
-        return;
-    }
-    setKeypose(edits, row.automatic, frame, on);
+    if (!row.analysed)
+        return on;
+    const bool automatic
+        = std::find(row.automatic.begin(), row.automatic.end(), frame) != row.automatic.end();
+    return on == automatic ? std::nullopt : std::optional<bool>(on);
 }
 
 } // namespace
@@ -124,15 +126,12 @@ int runIndex(const LibraryOptions& o)
 {
     return guarded([&] {
         auto lib = Library::open(o.dir, o.db);
-        if (!o.params.empty()) {
-            Params p = lib->libraryParams();
-            for (const std::string& nv : o.params) {
-                const auto eq = nv.find('=');
-                if (eq == std::string::npos || eq == 0)
-                    throw AnalysisError("--param expects NAME=VALUE, got '" + nv + "'");
-                p.set(nv.substr(0, eq), nv.substr(eq + 1));
-            }
-            lib->setLibraryParams(p);
+        // One row per NAME=VALUE: another process's change of another parameter is kept.
+        for (const std::string& nv : o.params) {
+            const auto eq = nv.find('=');
+            if (eq == std::string::npos || eq == 0)
+                throw AnalysisError("--param expects NAME=VALUE, got '" + nv + "'");
+            lib->setLibraryParam(nv.substr(0, eq), nv.substr(eq + 1));
         }
         std::signal(SIGINT, onInterrupt);
         std::signal(SIGTERM, onInterrupt);
@@ -223,28 +222,30 @@ int runEdit(const LibraryOptions& o)
                 if (!(words >> clipText >> op))
                     continue;
                 const ClipRow row = resolveClip(*lib, clipText);
-                KeyposeEdits e = lib->edits(row.id);
-                if (op == "reset")
-                    e = {};
-                else if ((op[0] == '+' || op[0] == '-') && op.size() > 1)
-                    applyEdit(e, row, std::stoi(op.substr(1)), op[0] == '+');
-                else
+                if (op == "reset") {
+                    lib->resetEdits(row.id);
+                } else if ((op[0] == '+' || op[0] == '-') && op.size() > 1) {
+                    const int frame = std::stoi(op.substr(1));
+                    lib->setOverride(row.id, frame, overrideFor(row, frame, op[0] == '+'));
+                } else {
                     throw library::LibraryError(o.script + ":" + std::to_string(n)
                         + ": error: expected 'CLIP +FRAME|-FRAME|reset'");
-                lib->setEdits(row.id, e);
+                }
                 std::printf("ok %d\n", n);
                 std::fflush(stdout);
             }
             return 0;
         }
         const ClipRow row = resolveClip(*lib, o.clip);
-        KeyposeEdits e = o.reset ? KeyposeEdits {} : lib->edits(row.id);
+        // Each frame named is one row; the rest of the clip's overrides are left as they are.
+        std::map<int, std::optional<bool>> changes;
         for (int f : o.add)
-            applyEdit(e, row, f, true);
+            changes[f] = overrideFor(row, f, true);
         for (int f : o.remove)
-            applyEdit(e, row, f, false);
-        if (o.reset || !o.add.empty() || !o.remove.empty())
-            lib->setEdits(row.id, e);
+            changes[f] = overrideFor(row, f, false);
+        if (o.reset)
+            lib->resetEdits(row.id);
+        lib->changeOverrides(row.id, changes);
         if (!o.exportPath.empty())
             lib->exportEdits(row.id, o.exportPath == "-" ? std::string() : o.exportPath);
         const ClipRow now = *lib->clip(row.id);

@@ -85,6 +85,15 @@ if(KEYPOSE_SANITIZE)
     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
+# Concurrent use of one library (issue 14): two list loops, two edit --script writers on one
+# clip, and a soak of readers, writers, an index and truth imports for KEYPOSE_SOAK_SECONDS
+# (default 60 under CI=true, 20 otherwise); nothing set aside, no acknowledged edit lost.
+add_test(NAME cli_library_concurrency
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_library_concurrency_cli.py
+    $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_library_concurrency PROPERTIES LABELS cli TIMEOUT 420
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+
 # keypose-cli eval end to end on the shared walks with tests/data/truth, scored a second way by
 # the reference's fmeasure.py; also that script/derive-truth still derives the shipped truth.
 add_test(NAME cli_eval

@@ -56,9 +56,15 @@ public:
     // PRAGMA application_id of cache.db: 'KPSC' (id 0 with our tables: a cache before v4).
     static constexpr std::int32_t kCacheApplicationId = 0x4B505343;
 
-    // Opens library.db and cache.db in `dbDir` (which must exist). library.db damaged: renamed
-    // aside, LibraryError thrown. cache.db damaged, missing or of another version: rebuilt.
-    explicit Store(const std::string& dbDir);
+    // How much of cache.db is checked at open: its header, version and size (fast), or every
+    // page too (PRAGMA quick_check; the indexer's connection).
+    enum class CacheCheck { Quick, Full };
+    // Opens library.db and cache.db in `dbDir` (which must exist); creates library.db
+    // atomically. Busy or locked: waits, retries, then LibraryError "…the library is busy…".
+    // library.db damaged (a corruption verdict only): moved aside under a unique name,
+    // LibraryError thrown. Not a Keypose library: LibraryError, the file untouched.
+    // cache.db damaged, missing, foreign, of another version or not a file: rebuilt.
+    explicit Store(const std::string& dbDir, CacheCheck cacheCheck = CacheCheck::Quick);
     ~Store();
     Store(const Store&) = delete;
     Store& operator=(const Store&) = delete;
@@ -135,13 +141,26 @@ public:
 
     sqlite3* handle() const { return m_db; }
 
+    // True when `error` (thrown by a method above) is cache.db's damage: SQLITE_CORRUPT or
+    // SQLITE_NOTADB, and cache.db fails quick_check. library.db's errors are never this.
+    bool cacheDamaged(const std::exception& error) const;
+    // Detaches cache.db, removes it (unless another process already made a new one) and
+    // attaches a new one; one line on stderr. Outside any transaction (rolls back one).
+    void rebuildCache(const std::string& why);
+
 private:
+    void createLibrary(const std::string& path, bool replaceEmpty);
+    bool isOurLibrary(std::int64_t applicationId);
     void openLibrary(const std::string& path);
-    void openCache(const std::string& path);
+    void migrate();
+    void openCache(const std::string& path, bool fullCheck);
+    void attachCache(const std::string& path);
     void exec(const char* sql);
 
     sqlite3* m_db = nullptr;
     std::string m_libraryPath;
+    std::string m_cachePath;
+    unsigned long m_cacheInode = 0; // of the cache.db attached (0: a temporary cache)
 };
 
 } // namespace keypose::library

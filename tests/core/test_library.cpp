@@ -331,7 +331,8 @@ void expectDamagedKeptAside(const fs::path& root, const fs::path& dbDir, const s
     int aside = 0;
     for (const auto& f : fs::directory_iterator(dbDir))
         if (f.path().filename().string().rfind("library.db.damaged-", 0) == 0
-            && f.path().extension() != ".db-wal") {
+            && f.path().string().find("-wal") == std::string::npos
+            && f.path().string().find("-shm") == std::string::npos) {
             if (readFile(f.path()) == damaged)
                 ++aside;
         }
@@ -353,14 +354,17 @@ TEST_F(LibraryTest, TruncatedLibraryDatabaseIsAClearErrorAndKeptAside)
     const std::string cut = whole.substr(0, whole.size() / 2);
     writeFile(db() / "library.db", cut);
     expectDamagedKeptAside(root, db(), cut);
-    // Cut to nothing is damage too, not a new library.
+    // The next open makes a new, empty library.
+    EXPECT_TRUE(Library::open(root.string())->clips().empty());
+    // Cut to nothing, with no WAL: a creation that never finished (older versions made the file
+    // first; a disk full left it empty), made anew and not called damage (issue 14).
     for (const auto& f : fs::directory_iterator(db()))
         if (f.path().filename().string().find("damaged") != std::string::npos)
             fs::remove(f.path());
     writeFile(db() / "library.db", "");
-    expectDamagedKeptAside(root, db(), "");
-    // The next open makes a new, empty library.
     EXPECT_TRUE(Library::open(root.string())->clips().empty());
+    for (const auto& f : fs::directory_iterator(db()))
+        EXPECT_EQ(f.path().filename().string().find("damaged"), std::string::npos) << f.path();
 }
 
 TEST_F(LibraryTest, GarbageLibraryDatabaseIsAClearErrorAndKeptAside)
