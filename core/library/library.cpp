@@ -365,6 +365,22 @@ struct Library::Impl {
     mutable std::atomic<int> localWrites { 0 };
     mutable int loadedLocalWrites = -1;
 
+    // Runs a step that reads or writes cache.db; when it fails because cache.db is damaged
+    // (Store::cacheDamaged), the cache is rebuilt (one line on stderr) and the step run again.
+    // library.db is never touched by this path.
+    template <class F> auto withCache(Store& s, F&& step) const -> decltype(step())
+    {
+        try {
+            return step();
+        } catch (const std::exception& e) {
+            if (!s.cacheDamaged(e))
+                throw;
+            s.rebuildCache(e.what());
+            ++localWrites;
+            return step();
+        }
+    }
+
     std::string abs(const std::string& rel) const
     {
         return (fs::path(location.root) / rel).string();
@@ -407,6 +423,11 @@ struct Library::Impl {
     }
 
     void loadSearchData() const
+    {
+        withCache(*store, [&] { loadSearchDataOnce(); });
+    }
+
+    void loadSearchDataOnce() const
     {
         sqlite3_stmt* st = nullptr;
         std::int64_t version = 0;
@@ -540,7 +561,9 @@ IndexSummary Library::index(const IndexOptions& options)
     IndexSummary summary;
     const std::string& root = m->location.root;
     // The indexer's own connection: the callers' connection stays free for the UI meanwhile.
-    Store store(m->location.dbDir);
+    // Every page of cache.db is checked here (quick_check), not at every open: a damaged page
+    // no read touches would otherwise stay damaged for good.
+    Store store(m->location.dbDir, Store::CacheCheck::Full);
     const int jobs = std::max(
         1, options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency()));
     auto cancelled = [&] { return options.cancel && options.cancel->load(); };
@@ -685,7 +708,8 @@ IndexSummary Library::index(const IndexOptions& options)
     // 2. Analyse what has no result for its current inputs (new, changed, stale, or left over
     // by a cancelled or killed run).
     stored = store.clips();
-    const std::map<std::int64_t, CacheEntry> cache = store.cacheEntries();
+    const std::map<std::int64_t, CacheEntry> cache
+        = m->withCache(store, [&] { return store.cacheEntries(); });
     Params libParams;
     applyValues(libParams, store.libraryParams());
     const std::string mappings = mappingStamp(m->location.dbDir);
@@ -714,11 +738,11 @@ IndexSummary Library::index(const IndexOptions& options)
     std::vector<std::int64_t> keep;
     for (const StoredClip& c : stored)
         keep.push_back(c.id);
-    {
+    m->withCache(store, [&] {
         Store::Transaction tx(store);
         store.dropCacheExcept(keep);
         tx.commit();
-    }
+    });
 
     // Workers analyse; this thread writes their results in batches (one writer per process).
     std::mutex mutex;
@@ -772,10 +796,12 @@ IndexSummary Library::index(const IndexOptions& options)
             last = poolDone;
         }
         if (!batch.empty()) {
-            Store::Transaction tx(store);
-            for (const Result& r : batch)
-                store.storeResult(r.entry, r.blob, r.descriptors);
-            tx.commit();
+            m->withCache(store, [&] {
+                Store::Transaction tx(store);
+                for (const Result& r : batch)
+                    store.storeResult(r.entry, r.blob, r.descriptors);
+                tx.commit();
+            });
             m->localWrites++;
             for (const Result& r : batch) {
                 ++summary.analysed;
@@ -804,7 +830,7 @@ IndexSummary Library::index(const IndexOptions& options)
 std::vector<ClipRow> Library::clips() const
 {
     std::lock_guard lock(m->mutex);
-    const auto cache = m->store->cacheEntries();
+    const auto cache = m->withCache(*m->store, [&] { return m->store->cacheEntries(); });
     const auto edits = m->store->allEdits();
     std::vector<ClipRow> out;
     for (const StoredClip& c : m->store->clips()) {
@@ -822,7 +848,7 @@ std::optional<ClipRow> Library::clip(std::int64_t id) const
     const auto c = m->store->clip(id);
     if (!c)
         return std::nullopt;
-    const auto cache = m->store->cacheEntries();
+    const auto cache = m->withCache(*m->store, [&] { return m->store->cacheEntries(); });
     const KeyposeEdits edits = m->store->edits(id);
     auto e = cache.find(id);
     return m->row(*c, e == cache.end() ? nullptr : &e->second, &edits);
@@ -854,7 +880,7 @@ std::optional<Analysis> Library::analysis(std::int64_t id) const
     const Params p = m->paramsFor(*m->store, id);
     const std::string key = inputKey(
         *c, p, skeletonStamp(m->abs(c->relPath), c->format) + mappingStamp(m->location.dbDir));
-    const auto blob = m->store->analysisBlob(id, key);
+    const auto blob = m->withCache(*m->store, [&] { return m->store->analysisBlob(id, key); });
     if (!blob)
         return std::nullopt;
     try {
@@ -1018,14 +1044,18 @@ void Library::setNote(std::int64_t id, const std::string& note)
 bool Library::forget(std::int64_t id)
 {
     std::lock_guard lock(m->mutex);
-    Store::Transaction tx(*m->store);
-    const auto c = m->store->clip(id);
-    if (!c || !c->missing)
-        return false;
-    m->store->deleteClip(id);
-    tx.commit();
-    m->localWrites++;
-    return true;
+    const bool done = m->withCache(*m->store, [&] {
+        Store::Transaction tx(*m->store);
+        const auto c = m->store->clip(id);
+        if (!c || !c->missing)
+            return false;
+        m->store->deleteClip(id);
+        tx.commit();
+        return true;
+    });
+    if (done)
+        m->localWrites++;
+    return done;
 }
 
 Params Library::libraryParams() const
@@ -1077,14 +1107,14 @@ std::optional<std::vector<unsigned char>> Library::thumbnail(
     std::int64_t id, int frame, int size) const
 {
     std::lock_guard lock(m->mutex);
-    return m->store->thumbnail(id, frame, size);
+    return m->withCache(*m->store, [&] { return m->store->thumbnail(id, frame, size); });
 }
 
 void Library::storeThumbnail(
     std::int64_t id, int frame, int size, const std::vector<unsigned char>& png)
 {
     std::lock_guard lock(m->mutex);
-    m->store->storeThumbnail(id, frame, size, png);
+    m->withCache(*m->store, [&] { m->store->storeThumbnail(id, frame, size, png); });
 }
 
 void Library::prepareSearch() const

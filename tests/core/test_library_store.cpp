@@ -6,7 +6,10 @@
 #include "core/library/store.h"
 #include "test_support.h"
 
+#include <atomic>
 #include <chrono>
+#include <functional>
+#include <map>
 #include <optional>
 #include <set>
 #include <sqlite3.h>
@@ -269,6 +272,231 @@ TEST_F(StoreTest, OpensAVersion3DatabaseAndMigratesItToVersion4)
     // Rows from before v4 have no time of change (0); the new one has.
     EXPECT_EQ(raw.one("SELECT changed_at FROM edits WHERE frame = 11"), "0");
     EXPECT_NE(raw.one("SELECT changed_at FROM edits WHERE frame = 12"), "0");
+}
+
+// Holds library.db's write lock exclusively (locking_mode=EXCLUSIVE: even readers wait) from a
+// second connection, for `hold`, then commits a note and lets go.
+std::thread holdLock(const fs::path& file, std::chrono::milliseconds hold, std::atomic<bool>& held)
+{
+    return std::thread([file, hold, &held] {
+        Raw raw(file);
+        EXPECT_EQ(raw.exec("PRAGMA locking_mode=EXCLUSIVE; BEGIN EXCLUSIVE; "
+                           "UPDATE clips SET note = 'held' WHERE id = 1"),
+            SQLITE_OK);
+        held = true;
+        std::this_thread::sleep_for(hold);
+        EXPECT_EQ(raw.exec("COMMIT"), SQLITE_OK);
+    });
+}
+
+// Each test that changes KEYPOSE_BUSY_TIMEOUT_MS puts it back.
+struct BusyTimeout {
+    explicit BusyTimeout(const char* ms) { ::setenv("KEYPOSE_BUSY_TIMEOUT_MS", ms, 1); }
+    ~BusyTimeout() { ::unsetenv("KEYPOSE_BUSY_TIMEOUT_MS"); }
+};
+
+TEST_F(StoreTest, ALockedLibraryIsWaitedForNotSetAside)
+{
+    KeyposeEdits edits;
+    std::int64_t id = 0;
+    {
+        auto lib = Library::open(root.string());
+        lib->index();
+        id = lib->clipByPath(kClips[0])->id;
+        lib->changeOverrides(id, { { 3, true }, { 8, false } });
+        edits = lib->edits(id);
+    }
+    std::atomic<bool> held { false };
+    std::thread holder = holdLock(db() / "library.db", std::chrono::milliseconds(1500), held);
+    while (!held)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // Opened while the other connection holds the lock: it waits, then opens (main: the
+    // quick_check ran before the busy timeout was set and the library was renamed aside).
+    std::unique_ptr<Library> lib;
+    EXPECT_NO_THROW(lib = Library::open(root.string()));
+    holder.join();
+    EXPECT_EQ(filesWith("damaged"), std::vector<std::string> {});
+    ASSERT_TRUE(lib);
+    EXPECT_EQ(lib->edits(id), edits);
+    EXPECT_EQ(lib->clip(1)->note, "held"); // the other connection's write is there too
+}
+
+TEST_F(StoreTest, ALibraryBusyLongerThanTheTimeoutIsABusyErrorNotDamage)
+{
+    std::int64_t id = 0;
+    {
+        auto lib = Library::open(root.string());
+        lib->index();
+        id = lib->clipByPath(kClips[0])->id;
+        lib->setOverride(id, 5, true);
+    }
+    const BusyTimeout timeout("200");
+    std::atomic<bool> held { false };
+    std::thread holder = holdLock(db() / "library.db", std::chrono::milliseconds(2500), held);
+    while (!held)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::string message;
+    try {
+        Library::open(root.string());
+    } catch (const LibraryError& e) {
+        message = e.what();
+    }
+    holder.join();
+    EXPECT_NE(message.find("library.db: error: the library is busy (another Keypose is writing)"),
+        std::string::npos)
+        << message;
+    EXPECT_EQ(message.find("damaged"), std::string::npos) << message;
+    EXPECT_EQ(filesWith("damaged"), std::vector<std::string> {});
+    auto lib = Library::open(root.string()); // free again: opens, nothing lost
+    EXPECT_EQ(lib->edits(id).overrides, (std::map<int, bool> { { 5, true } }));
+}
+
+TEST_F(StoreTest, CorruptionTwiceInOneSecondIsSetAsideUnderTwoNames)
+{
+    std::vector<std::string> garbage;
+    for (int round = 0; round < 2; ++round) {
+        Library::open(root.string())->setLibraryParam("k", round ? "2" : "1");
+        std::string bytes(40000, '\0');
+        for (size_t i = 0; i < bytes.size(); ++i)
+            bytes[i] = static_cast<char>(((i + round * 7919) * 2654435761u) >> 13);
+        garbage.push_back(bytes);
+        writeFile(db() / "library.db", bytes);
+        fs::remove(db() / "library.db-wal");
+        fs::remove(db() / "library.db-shm");
+        std::string message;
+        try {
+            Library::open(root.string());
+        } catch (const LibraryError& e) {
+            message = e.what();
+        }
+        EXPECT_NE(message.find("damaged"), std::string::npos) << message;
+        const auto aside = filesWith("library.db.damaged-");
+        ASSERT_EQ(aside.size(), static_cast<size_t>(round + 1));
+        // The message says where it went.
+        EXPECT_NE(message.find(aside.back()), std::string::npos) << message;
+    }
+    // Both kept, each with its own bytes: the second never replaced the first.
+    std::multiset<std::string> kept;
+    for (const std::string& name : filesWith("library.db.damaged-"))
+        kept.insert(readFile(db() / name));
+    EXPECT_EQ(kept, (std::multiset<std::string>(garbage.begin(), garbage.end())));
+}
+
+TEST_F(StoreTest, AForeignSqliteFileIsRefusedAndLeftUnchanged)
+{
+    fs::create_directories(db());
+    const std::vector<std::string> setups = {
+        // Another program's database.
+        "CREATE TABLE photos(id INTEGER PRIMARY KEY, path TEXT); "
+        "INSERT INTO photos(path) VALUES('a.jpg'), ('b.jpg');",
+        // Another program's, with tables named like ours but its own application id.
+        "PRAGMA application_id = 42; CREATE TABLE meta(key TEXT, value TEXT); "
+        "CREATE TABLE clips(id INTEGER PRIMARY KEY); INSERT INTO meta VALUES('x', 'y');",
+    };
+    for (const std::string& setup : setups) {
+        SCOPED_TRACE(setup);
+        fs::remove_all(db());
+        fs::create_directories(db());
+        {
+            Raw raw(db() / "library.db", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+            ASSERT_EQ(raw.exec(setup), SQLITE_OK);
+        }
+        const std::string before = readFile(db() / "library.db");
+        std::string message;
+        try {
+            Library::open(root.string());
+        } catch (const LibraryError& e) {
+            message = e.what();
+        }
+        EXPECT_NE(message.find("is not a Keypose library (application id"), std::string::npos)
+            << message;
+        EXPECT_EQ(readFile(db() / "library.db"), before); // byte for byte
+        EXPECT_FALSE(fs::exists(db() / "library.db-wal"));
+        EXPECT_FALSE(fs::exists(db() / "library.db-shm"));
+        EXPECT_EQ(filesWith("damaged"), std::vector<std::string> {});
+    }
+}
+
+TEST_F(StoreTest, ANewLibraryHasOurApplicationIdAndNoTemporaryFileLeft)
+{
+    Library::open(root.string());
+    Raw raw(db() / "library.db");
+    EXPECT_EQ(raw.one("PRAGMA application_id"), std::to_string(Store::kLibraryApplicationId));
+    EXPECT_EQ(raw.one("PRAGMA user_version"), std::to_string(Store::kLibraryVersion));
+    EXPECT_EQ(raw.one("SELECT value FROM meta WHERE key = 'format'"), "keypose-library");
+    EXPECT_EQ(filesWith(".new-"), std::vector<std::string> {});
+}
+
+// cache.db damaged in each way the issue measured: the next commands rebuild it silently, the
+// index succeeds and the new cache passes integrity_check; library.db's edits are untouched.
+TEST_F(StoreTest, ADamagedCacheIsRebuiltAndTheEditsKept)
+{
+    std::int64_t id = 0;
+    KeyposeEdits edits;
+    {
+        auto lib = Library::open(root.string());
+        lib->index();
+        id = lib->clipByPath(kClips[0])->id;
+        lib->changeOverrides(id, { { 2, true }, { 9, true } });
+        edits = lib->edits(id);
+    }
+    const std::string library = readFile(db() / "library.db");
+    const auto pristine = readFile(db() / "cache.db");
+    ASSERT_FALSE(fs::exists(db() / "cache.db-wal")); // checkpointed at close
+    const size_t page = 4096;
+    ASSERT_GE(pristine.size(), 8 * page);
+    auto garbage = [](size_t n, unsigned seed) {
+        std::string g(n, '\0');
+        for (size_t i = 0; i < n; ++i)
+            g[i] = static_cast<char>(((i + seed) * 2654435761u) >> 11);
+        return g;
+    };
+    const std::vector<std::pair<std::string, std::function<void()>>> damages = {
+        { "4 garbage pages, header intact",
+            [&] {
+                std::string b = pristine;
+                b.replace(page, 4 * page, garbage(4 * page, 1));
+                writeFile(db() / "cache.db", b);
+            } },
+        { "1 garbage page (the last)",
+            [&] {
+                std::string b = pristine;
+                b.replace(b.size() - page, page, garbage(page, 2));
+                writeFile(db() / "cache.db", b);
+            } },
+        { "a directory named cache.db",
+            [&] {
+                fs::remove(db() / "cache.db");
+                fs::create_directories(db() / "cache.db");
+                writeFile(db() / "cache.db" / "inside", "x");
+            } },
+    };
+    for (const auto& [what, damage] : damages) {
+        SCOPED_TRACE(what);
+        for (const auto& f : fs::directory_iterator(db()))
+            if (f.path().filename().string().rfind("cache.db", 0) == 0)
+                fs::remove_all(f.path());
+        writeFile(db() / "cache.db", pristine);
+        damage();
+        std::unique_ptr<Library> lib;
+        ASSERT_NO_THROW(lib = Library::open(root.string()));
+        EXPECT_NO_THROW(lib->clips());
+        IndexSummary s;
+        ASSERT_NO_THROW(s = lib->index());
+        EXPECT_EQ(s.failed, 0);
+        EXPECT_TRUE(lib->clip(id)->analysed);
+        EXPECT_EQ(lib->edits(id), edits);
+        EXPECT_NO_THROW(lib->similar(id, lib->clip(id)->keyposes.front(), 5));
+        lib.reset();
+        Raw raw(db() / "cache.db");
+        EXPECT_EQ(raw.one("PRAGMA integrity_check"), "ok");
+        EXPECT_EQ(raw.one("SELECT count(*) FROM results"), std::to_string(kClips.size()));
+        // What a user made, in library.db, survived: the same edits in an intact file.
+        Raw libraryDb(db() / "library.db");
+        EXPECT_EQ(libraryDb.one("PRAGMA integrity_check"), "ok");
+        EXPECT_EQ(libraryDb.one("SELECT count(*) FROM edits"), "2");
+    }
+    (void)library;
 }
 
 } // namespace
