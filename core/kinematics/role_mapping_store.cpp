@@ -2,9 +2,15 @@
 
 #include "core/model/error.h"
 
+#include <atomic>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
 #include <fstream>
+#include <sys/file.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -70,10 +76,64 @@ std::optional<std::map<std::string, std::string>> RoleMappingStore::lookup(const
     return out;
 }
 
+namespace {
+
+// An exclusive flock on `<file>.lock` for the scope (other processes wait; released by close).
+class FileLock {
+public:
+    explicit FileLock(const std::filesystem::path& file)
+        : m_fd(::open((file.string() + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW,
+              0644))
+    {
+        if (m_fd < 0)
+            throw std::runtime_error(file.string() + ".lock: cannot open: " + std::strerror(errno));
+        while (::flock(m_fd, LOCK_EX) != 0)
+            if (errno != EINTR)
+                throw std::runtime_error(file.string() + ".lock: cannot lock: " + std::strerror(errno));
+    }
+    ~FileLock() { ::close(m_fd); }
+    FileLock(const FileLock&) = delete;
+    FileLock& operator=(const FileLock&) = delete;
+
+private:
+    int m_fd;
+};
+
+// Writes `text` to a new file `tmp` and flushes it to disk; throws naming the file.
+void writeSynced(const std::filesystem::path& tmp, const std::string& text)
+{
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd < 0)
+        throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
+    size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0) {
+            const std::string why = std::strerror(errno);
+            ::close(fd);
+            ::unlink(tmp.c_str());
+            throw std::runtime_error("cannot write " + tmp.string() + ": " + why);
+        }
+        done += static_cast<size_t>(n);
+    }
+    if (::fsync(fd) != 0 || ::close(fd) != 0) {
+        ::unlink(tmp.c_str());
+        throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
+    }
+}
+
+}  // namespace
+
 void RoleMappingStore::remember(const std::string& signature,
                                 const std::map<std::string, std::string>& mapping)
 {
     std::lock_guard lock(m_mutex);
+    std::filesystem::create_directories(m_file.parent_path());
+    // Another process may remember another rig at the same moment: under the file lock the file
+    // is read again and rewritten with only this signature changed, so both keep theirs.
+    const FileLock fileLock(m_file);
     Json store = readStore(m_file);
     store["version"] = 1;
     if (!store.contains("mappings"))
@@ -82,15 +142,16 @@ void RoleMappingStore::remember(const std::string& signature,
         store["mappings"].erase(signature);
     else
         store["mappings"][signature] = mapping;
-    std::filesystem::create_directories(m_file.parent_path());
-    const std::filesystem::path tmp = m_file.string() + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << store.dump(2) << '\n';
-        if (!out)
-            throw std::runtime_error("cannot write " + tmp.string());
+    static std::atomic<unsigned> counter { 0 };
+    const std::filesystem::path tmp = m_file.string() + ".tmp-" + std::to_string(::getpid()) + "-"
+        + std::to_string(counter++);
+    writeSynced(tmp, store.dump(2) + "\n");
+    std::error_code ec;
+    std::filesystem::rename(tmp, m_file, ec);  // atomic on POSIX: readers see old or new
+    if (ec) {
+        std::filesystem::remove(tmp);
+        throw std::runtime_error("cannot replace " + m_file.string() + ": " + ec.message());
     }
-    std::filesystem::rename(tmp, m_file);  // atomic on POSIX: readers see old or new
 }
 
 }  // namespace keypose

@@ -24,8 +24,10 @@ public:
 
     // The mapping remembered for this signature, if any. Throws ParseError on a corrupt file.
     std::optional<std::map<std::string, std::string>> lookup(const std::string& signature) const;
-    // Remembers (replaces) the mapping for this signature; an empty mapping forgets it.
-    // The file is rewritten atomically (temporary file + rename). Safe across threads.
+    // Remembers (replaces) the mapping for this signature; an empty mapping forgets it. Under an
+    // flock on `role_mappings.json.lock` the file is read again and rewritten with only this
+    // signature changed, atomically (temporary file, fsync, rename): two processes remembering
+    // different rigs both keep theirs. Safe across threads and processes.
     void remember(const std::string& signature, const std::map<std::string, std::string>& mapping);
 
     const std::filesystem::path& file() const { return m_file; }

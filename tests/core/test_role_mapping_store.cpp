@@ -3,6 +3,8 @@
 #include "core/kinematics/role_mapping_store.h"
 #include "test_support.h"
 
+#include <cstdio>
+#include <thread>
 #include <unistd.h>
 
 namespace keypose {
@@ -60,6 +62,43 @@ TEST(RoleMappingStore, RemembersAcrossInstancesAndForgets)
         EXPECT_EQ(e.file(), again.file().string());
     }
     std::filesystem::remove_all(dir.parent_path());
+}
+
+// Two stores on one file (as two processes: each its own object, lock and file descriptor)
+// remembering different rigs at once: every one of them is kept (main: a whole-file rewrite from
+// a stale read, through one shared temporary name, lost some).
+TEST(RoleMappingStore, TwoWritersRememberingDifferentRigsBothKeepTheirs)
+{
+    const auto dir = std::filesystem::temp_directory_path()
+        / ("keypose_store_race_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    constexpr int kEach = 40;
+    auto writer = [&](int w) {
+        RoleMappingStore store(dir);
+        for (int i = 0; i < kEach; ++i) {
+            char sig[17];
+            std::snprintf(sig, sizeof sig, "%08x%08x", w, i);
+            store.remember(sig, { { "Head", "head" + std::to_string(i) } });
+        }
+    };
+    std::thread a(writer, 1), b(writer, 2);
+    a.join();
+    b.join();
+    RoleMappingStore reader(dir);
+    int kept = 0;
+    for (int w = 1; w <= 2; ++w)
+        for (int i = 0; i < kEach; ++i) {
+            char sig[17];
+            std::snprintf(sig, sizeof sig, "%08x%08x", w, i);
+            const auto m = reader.lookup(sig);
+            kept += m && m->at("Head") == "head" + std::to_string(i);
+        }
+    EXPECT_EQ(kept, 2 * kEach);
+    int temporaries = 0;
+    for (const auto& f : std::filesystem::directory_iterator(dir))
+        temporaries += f.path().filename().string().find(".tmp") != std::string::npos;
+    EXPECT_EQ(temporaries, 0);
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace
