@@ -8,6 +8,9 @@ aside as damaged, no acknowledged edit is lost, the databases stay intact.
    renamed aside and every edit lost).
 2. Two `edit --script` processes on one clip, 250 lines each (the issue: 250 of 500
    acknowledged edits lost, each replaced the clip's whole set).
+0. A disk full (RLIMIT_FSIZE 1 kB) while creating the library leaves no library.db (main: a
+   0-byte one that the next run called damaged); `--db` on a foreign SQLite file is refused
+   with the file unchanged (main: Keypose's tables added to it).
 3. A soak for KEYPOSE_SOAK_SECONDS (default 60 under CI=true, else 20): list loops, edit
    writers on one clip and on another, an index loop with a touched clip, truth imports; then
    nothing set aside, every acknowledged ("ok N") edit in `list --json`, integrity_check ok.
@@ -15,7 +18,9 @@ aside as damaged, no acknowledged edit is lost, the databases stay intact.
 Every process is bounded (timeouts); exits non-zero on the first failure."""
 import json
 import os
+import resource
 import shutil
+import signal
 import sqlite3
 import subprocess
 import sys
@@ -85,7 +90,43 @@ def expected_added(lines, acked):
 
 tmp = tempfile.mkdtemp(prefix="keypose-concurrency-cli-")
 procs = []
+def disk_full():
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # writes fail with EFBIG instead
+    resource.setrlimit(resource.RLIMIT_FSIZE, (1024, 1024))
+
+
 try:
+    # 0. Disk full during creation; a foreign database given with --db.
+    full = os.path.join(tmp, "full")
+    os.makedirs(os.path.join(full, "bvh"))
+    shutil.copyfile(os.path.join(MOCAP, CLIPS[1]), os.path.join(full, CLIPS[1]))
+    r = subprocess.run([CLI, "index", full], capture_output=True, text=True, timeout=120,
+                       preexec_fn=disk_full)
+    check("disk full: index fails naming library.db",
+          r.returncode == 2 and "library.db: error: cannot create" in r.stderr, r.stderr)
+    left = os.listdir(os.path.join(full, ".keypose"))
+    check("disk full: no library.db left", not any(f.startswith("library.db") for f in left),
+          str(left))
+    r = run("index", full)
+    check("disk full: the next index makes the library", r.returncode == 0, r.stderr)
+    check("disk full: nothing called damaged",
+          "damaged" not in r.stderr and not aside(full), r.stderr)
+    foreign = os.path.join(tmp, "foreign")
+    os.makedirs(foreign)
+    con = sqlite3.connect(os.path.join(foreign, "library.db"))
+    con.execute("CREATE TABLE photos(id INTEGER PRIMARY KEY, path TEXT)")
+    con.execute("INSERT INTO photos(path) VALUES('a.jpg')")
+    con.commit()
+    con.close()
+    before = open(os.path.join(foreign, "library.db"), "rb").read()
+    r = run("index", full, "--db", foreign)
+    check("--db foreign: refused", r.returncode == 2
+          and "is not a Keypose library (application id 0x00000000" in r.stderr, r.stderr)
+    check("--db foreign: unchanged, no WAL",
+          open(os.path.join(foreign, "library.db"), "rb").read() == before
+          and sorted(os.listdir(foreign)) in (["library.db"], ["library.db", "open.lock"]),
+          str(os.listdir(foreign)))
+
     # 1. Two list loops on one library (readers racing the last connection's checkpoint).
     lib = os.path.join(tmp, "lib")
     make_library(lib)
