@@ -10,6 +10,7 @@
 #include <ctime>
 #include <fcntl.h>
 #include <filesystem>
+#include <fstream>
 #include <sqlite3.h>
 #include <sys/file.h>
 #include <algorithm>
@@ -588,6 +589,43 @@ void Store::migrate()
 }
 
 namespace {
+// cache.db's identity, size and time ("" while its WAL holds pages: the file is about to
+// change): a full check that passed for this stamp need not be repeated.
+std::string fileStamp(const std::string& path)
+{
+    struct stat st { }, wal { };
+    if (::stat(path.c_str(), &st) != 0
+        || (::stat((path + "-wal").c_str(), &wal) == 0 && wal.st_size > 0))
+        return "";
+    return std::to_string(st.st_ino) + " " + std::to_string(st.st_size) + " "
+        + std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec);
+}
+
+std::string checkedStamp(const std::string& path)
+{
+    std::ifstream in(path + ".checked");
+    std::string line;
+    std::getline(in, line);
+    return line;
+}
+
+// `cache.db.checked`: the stamp of the file when quick_check last passed (temp + rename).
+void recordChecked(const std::string& path)
+{
+    const std::string stamp = fileStamp(path);
+    if (stamp.empty())
+        return;
+    const std::string tmp = path + ".checked.tmp-" + std::to_string(::getpid());
+    {
+        std::ofstream out(tmp, std::ios::trunc);
+        out << stamp << "\n";
+        if (!out)
+            return; // only an optimisation: the next index checks again
+    }
+    if (::rename(tmp.c_str(), (path + ".checked").c_str()) != 0)
+        ::unlink(tmp.c_str());
+}
+
 // What a cache.db on disk is, asked on a connection of its own.
 enum class CacheState { Ours, Foreign, Broken };
 
@@ -619,9 +657,13 @@ CacheState inspectCache(const std::string& path, bool fullCheck)
                     && pragmaInt(c, "main.page_count") * pragmaInt(c, "main.page_size")
                         > static_cast<std::int64_t>(fs::file_size(path, ec)))
                     return;
-                // Reads every page (~60 MB for 2,500 clips): only where it pays, the index.
-                if (fullCheck && quickCheck(c, "main") != "ok")
-                    return;
+                // Reads every page (~60 MB for 2,500 clips): only in the index, and only when the
+                // file changed since the last check that passed (checkedStamp).
+                if (fullCheck && checkedStamp(path) != fileStamp(path)) {
+                    if (quickCheck(c, "main") != "ok")
+                        return;
+                    recordChecked(path);
+                }
                 state = CacheState::Ours;
             });
         } catch (const SqliteError& e) {
