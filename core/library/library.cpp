@@ -1103,6 +1103,22 @@ void Library::setClipOverrides(std::int64_t id, const NameValues& o)
     tx.commit();
 }
 
+void Library::setClipParam(
+    std::int64_t id, const std::string& name, const std::optional<std::string>& value)
+{
+    if (value) {
+        Params check = clipParams(id);
+        check.set(name, *value); // throws AnalysisError on a bad name or value
+        check.validate();
+    }
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    if (!m->store->clip(id))
+        throw LibraryError("no clip with id " + std::to_string(id));
+    m->store->setClipParam(id, name, value);
+    tx.commit();
+}
+
 std::optional<std::vector<unsigned char>> Library::thumbnail(
     std::int64_t id, int frame, int size) const
 {

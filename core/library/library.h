@@ -156,9 +156,14 @@ public:
     // One NAME=VALUE (Params::set names) stored as that row alone; AnalysisError when invalid.
     void setLibraryParam(const std::string& name, const std::string& value);
     Params clipParams(std::int64_t id) const; // library params + the clip's overrides
-    // The clip's overrides as NAME=VALUE pairs (Params::set names); empty = none.
+    // The clip's overrides as NAME=VALUE pairs (Params::set names); empty = none. Replaces the
+    // clip's whole set; setClipParam changes one.
     void setClipOverrides(
         std::int64_t id, const std::vector<std::pair<std::string, std::string>>& o);
+    // One override of a clip stored as that row alone (nullopt: back to the library's value);
+    // AnalysisError when invalid.
+    void setClipParam(
+        std::int64_t id, const std::string& name, const std::optional<std::string>& value);
 
     // Thumbnails cache (PNG bytes), keyed by clip, frame, size; the GUI renders them.
     std::optional<std::vector<unsigned char>> thumbnail(std::int64_t id, int frame, int size) const;

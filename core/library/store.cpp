@@ -217,7 +217,7 @@ void execOn(sqlite3* db, const char* sql)
     if (const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &err); rc != SQLITE_OK) {
         const std::string msg = err ? err : sqlite3_errstr(rc);
         sqlite3_free(err);
-        throw SqliteError(msg, sqlite3_extended_errcode(db) & 0xff);
+        throw SqliteError(msg, rc & 0xff);
     }
 }
 
@@ -420,6 +420,12 @@ Store::~Store()
 // replaces.
 void Store::createLibrary(const std::string& path, bool replaceEmpty)
 {
+    // Under the open lock nobody else is creating: any earlier temporary file is a leftover.
+    std::error_code ec;
+    const std::string prefix = fs::path(path).filename().string() + ".new-";
+    for (const auto& f : fs::directory_iterator(fs::path(path).parent_path(), ec))
+        if (f.path().filename().string().rfind(prefix, 0) == 0)
+            fs::remove(f.path(), ec);
     const std::string tmp = path + ".new-" + std::to_string(::getpid());
     removeDbFiles(tmp);
     sqlite3* db = nullptr;
@@ -450,7 +456,6 @@ void Store::createLibrary(const std::string& path, bool replaceEmpty)
     bool moved;
     if (replaceEmpty) {
         // The empty file of an interrupted creation (older versions made library.db first).
-        std::error_code ec;
         moved = fs::file_size(path, ec) == 0 && !ec && ::rename(tmp.c_str(), path.c_str()) == 0;
     } else {
         moved = moveNoReplace(tmp, path);
@@ -992,6 +997,23 @@ NameValues Store::clipOverrides(std::int64_t id) const
     while (s.step())
         out.emplace_back(s.text(0), s.text(1));
     return out;
+}
+
+void Store::setClipParam(
+    std::int64_t id, const std::string& name, const std::optional<std::string>& value)
+{
+    if (!value) {
+        Stmt(m_db, "DELETE FROM clip_params WHERE clip_id = ?1 AND name = ?2")
+            .bind(1, id)
+            .bind(2, name)
+            .run();
+        return;
+    }
+    Stmt(m_db, "INSERT OR REPLACE INTO clip_params(clip_id, name, value) VALUES(?1, ?2, ?3)")
+        .bind(1, id)
+        .bind(2, name)
+        .bind(3, *value)
+        .run();
 }
 
 void Store::setClipOverrides(std::int64_t id, const NameValues& values)

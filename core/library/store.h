@@ -116,7 +116,10 @@ public:
     void setLibraryParams(const NameValues& values); // replaces the set
     void setLibraryParam(const std::string& name, const std::string& value); // one row
     NameValues clipOverrides(std::int64_t id) const;
-    void setClipOverrides(std::int64_t id, const NameValues& values);
+    void setClipOverrides(std::int64_t id, const NameValues& values); // replaces the clip's set
+    // One override row of a clip (nullopt deletes it).
+    void setClipParam(
+        std::int64_t id, const std::string& name, const std::optional<std::string>& value);
 
     std::map<std::int64_t, CacheEntry> cacheEntries() const;
     void storeResult(const CacheEntry& entry, const std::vector<std::uint8_t>& analysisBlob,

@@ -221,8 +221,19 @@ TEST_F(StoreTest, SetLibraryParamChangesOneRowAndKeepsAnotherWritersParameter)
     EXPECT_EQ(a->libraryParams().k, 1.5);
     EXPECT_EQ(a->libraryParams().fc, 4);
     EXPECT_THROW(a->setLibraryParam("no_such_param", "1"), std::exception);
+    // A clip's override the same way: one row each, another writer's kept.
+    a->index();
+    const std::int64_t id = a->clipByPath(kClips[0])->id;
+    a->setClipParam(id, "k", "2.5");
+    b->setClipParam(id, "fmax", "6");
+    EXPECT_EQ(a->clipParams(id).k, 2.5);
+    EXPECT_EQ(a->clipParams(id).fmax, 6);
+    b->setClipParam(id, "k", std::nullopt);
+    EXPECT_EQ(a->clipParams(id).k, 1.5); // back to the library's
+    EXPECT_EQ(a->clipParams(id).fmax, 6);
     Raw raw(db() / "library.db");
     EXPECT_EQ(raw.one("SELECT count(*) FROM library_params"), "2");
+    EXPECT_EQ(raw.one("SELECT count(*) FROM clip_params"), "1");
 }
 
 TEST_F(StoreTest, OpensAVersion3DatabaseAndMigratesItToVersion4)
