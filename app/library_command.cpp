@@ -126,13 +126,17 @@ int runIndex(const LibraryOptions& o)
 {
     return guarded([&] {
         auto lib = Library::open(o.dir, o.db);
-        // One row per NAME=VALUE: another process's change of another parameter is kept.
+        // One row per NAME=VALUE, checked together: another process's change of another
+        // parameter is kept.
+        std::vector<std::pair<std::string, std::string>> changes;
         for (const std::string& nv : o.params) {
             const auto eq = nv.find('=');
             if (eq == std::string::npos || eq == 0)
                 throw AnalysisError("--param expects NAME=VALUE, got '" + nv + "'");
-            lib->setLibraryParam(nv.substr(0, eq), nv.substr(eq + 1));
+            changes.emplace_back(nv.substr(0, eq), nv.substr(eq + 1));
         }
+        if (!changes.empty())
+            lib->changeLibraryParams(changes);
         std::signal(SIGINT, onInterrupt);
         std::signal(SIGTERM, onInterrupt);
         library::IndexOptions options;

@@ -1077,12 +1077,20 @@ void Library::setLibraryParams(const Params& p)
 
 void Library::setLibraryParam(const std::string& name, const std::string& value)
 {
-    Params check = libraryParams();
-    check.set(name, value); // throws AnalysisError on a bad name or value
-    check.validate();
+    changeLibraryParams({ { name, value } });
+}
+
+void Library::changeLibraryParams(const std::vector<std::pair<std::string, std::string>>& changes)
+{
     std::lock_guard lock(m->mutex);
     Store::Transaction tx(*m->store);
-    m->store->setLibraryParam(name, value);
+    // Checked together with what is stored now (inside the write transaction).
+    Params check;
+    applyValues(check, m->store->libraryParams());
+    applyValues(check, changes); // throws AnalysisError on a bad name or value
+    check.validate();
+    for (const auto& [name, value] : changes)
+        m->store->setLibraryParam(name, value);
     tx.commit();
 }
 

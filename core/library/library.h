@@ -155,6 +155,8 @@ public:
     void setLibraryParams(const Params& p);
     // One NAME=VALUE (Params::set names) stored as that row alone; AnalysisError when invalid.
     void setLibraryParam(const std::string& name, const std::string& value);
+    // Several NAME=VALUE rows in one transaction, validated together (`index --param …`).
+    void changeLibraryParams(const std::vector<std::pair<std::string, std::string>>& changes);
     Params clipParams(std::int64_t id) const; // library params + the clip's overrides
     // The clip's overrides as NAME=VALUE pairs (Params::set names); empty = none. Replaces the
     // clip's whole set; setClipParam changes one.

@@ -403,6 +403,12 @@ Store::Store(const std::string& dbDir, CacheCheck cacheCheck)
     openLibrary(m_libraryPath);
     try {
         openCache(m_cachePath, cacheCheck == CacheCheck::Full);
+    } catch (const SqliteError& e) {
+        sqlite3_close_v2(m_db);
+        if (isBusy(e.code))
+            throw LibraryError(m_cachePath + ": error: the library is busy (another Keypose is "
+                                             "writing); try again");
+        throw LibraryError(m_cachePath + ": error: " + e.what());
     } catch (...) {
         sqlite3_close_v2(m_db);
         throw;
@@ -754,7 +760,7 @@ void Store::attachCache(const std::string& path)
         createEmptyDatabase(path);
     attach.bind(1, path).run();
     if (!path.empty())
-        configure(m_db, "cache");
+        retryBusy([&] { configure(m_db, "cache"); });
     struct stat st { };
     m_cacheInode = !path.empty() && ::stat(path.c_str(), &st) == 0 ? st.st_ino : 0;
 }
