@@ -510,5 +510,44 @@ TEST_F(StoreTest, ADamagedCacheIsRebuiltAndTheEditsKept)
     (void)library;
 }
 
+// The cache damaged while a Library is open (no check at open can see it): the next thumbnail,
+// search and list rebuild it and go on instead of failing with "malformed" (main: LibraryError
+// from every one of them until cache.db is deleted by hand).
+TEST_F(StoreTest, ACacheDamagedWhileOpenIsRebuiltByTheNextRead)
+{
+    std::int64_t id = 0;
+    {
+        auto lib = Library::open(root.string());
+        lib->index();
+        id = lib->clipByPath(kClips[0])->id;
+        lib->setOverride(id, 4, true);
+        for (int f = 0; f < 40; ++f)
+            lib->storeThumbnail(id, f, 96, std::vector<unsigned char>(3000, static_cast<unsigned char>(f)));
+    }
+    auto lib = Library::open(root.string());
+    const std::string bytes = readFile(db() / "cache.db");
+    ASSERT_GE(bytes.size(), 16u * 4096);
+    {
+        std::string g(bytes.size() - 4096, '\0');
+        for (size_t i = 0; i < g.size(); ++i)
+            g[i] = static_cast<char>((i * 2654435761u) >> 9);
+        std::fstream f(db() / "cache.db", std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(4096);
+        f.write(g.data(), static_cast<std::streamsize>(g.size()));
+    }
+    std::optional<std::vector<unsigned char>> png;
+    EXPECT_NO_THROW(png = lib->thumbnail(id, 3, 96));
+    EXPECT_FALSE(png); // a new, empty cache
+    EXPECT_NO_THROW(lib->clips());
+    EXPECT_EQ(lib->edits(id).overrides, (std::map<int, bool> { { 4, true } }));
+    const IndexSummary s = lib->index();
+    EXPECT_EQ(s.analysed, static_cast<int>(kClips.size()));
+    EXPECT_EQ(s.failed, 0);
+    EXPECT_FALSE(lib->similar(id, 4, 3).empty());
+    lib.reset();
+    Raw raw(db() / "cache.db");
+    EXPECT_EQ(raw.one("PRAGMA integrity_check"), "ok");
+}
+
 } // namespace
 } // namespace keypose::library
