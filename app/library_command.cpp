@@ -1,10 +1,15 @@
 #include "app/library_command.h"
 
+#include "app/stop_signal.h"
+
 #include "core/library/library.h"
 #include "core/model/error.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,12 +26,6 @@ namespace {
 using library::ClipRow;
 using library::Library;
 
-std::atomic<bool> g_cancel { false };
-
-void onInterrupt(int)
-{
-    g_cancel = true;
-}
 
 // Finds a clip by relative path, by a path to the file, or by a file name that is unique.
 ClipRow resolveClip(const Library& lib, const std::string& text)
@@ -64,18 +63,64 @@ std::string timeText(double seconds)
     return buf;
 }
 
-// Writes to FILE or stdout ("-"); false on an I/O error.
+// Writes to FILE or stdout ("-"); false on an I/O error after printing
+// "FILE: error: cannot write the JSON output: REASON" (a full disk names the file).
 bool writeOutput(const std::string& path, const std::string& text)
 {
+    errno = 0;
+    bool ok;
     if (path == "-") {
         std::cout << text;
         std::cout.flush();
-        return static_cast<bool>(std::cout);
+        ok = static_cast<bool>(std::cout);
+    } else {
+        std::ofstream f(path, std::ios::binary | std::ios::trunc);
+        f << text;
+        f.flush();
+        ok = static_cast<bool>(f);
+        f.close();
+        ok = ok && !f.fail();
     }
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    return static_cast<bool>(f);
+    if (!ok)
+        std::fprintf(stderr, "%s: error: cannot write the JSON output: %s\n",
+            path == "-" ? "standard output" : path.c_str(), std::strerror(errno ? errno : EIO));
+    return ok;
+}
+
+// JSON text of any path: bytes that are not UTF-8 become U+FFFD (the raw bytes go to a
+// "path_bytes" field, docs/formats.md), so one odd name never fails the whole document.
+std::string dumpJson(const nlohmann::json& doc)
+{
+    return doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+bool validUtf8(const std::string& text)
+{
+    try {
+        (void)nlohmann::json(text).dump();
+        return true;
+    } catch (const nlohmann::json::type_error&) {
+        return false;
+    }
+}
+
+std::string hexBytes(const std::string& text)
+{
+    static const char* digits = "0123456789abcdef";
+    std::string out;
+    for (unsigned char c : text) {
+        out += digits[c >> 4];
+        out += digits[c & 15];
+    }
+    return out;
+}
+
+// {"path": …} plus, for a name that is not UTF-8, "path_bytes": its bytes in hex.
+void addPath(nlohmann::json& object, const char* key, const std::string& path)
+{
+    object[key] = path;
+    if (!validUtf8(path))
+        object[std::string(key) + "_bytes"] = hexBytes(path);
 }
 
 nlohmann::json clipJson(const ClipRow& r, const KeyposeEdits& edits)
@@ -83,13 +128,15 @@ nlohmann::json clipJson(const ClipRow& r, const KeyposeEdits& edits)
     nlohmann::json added = nlohmann::json::array(), removed = nlohmann::json::array();
     for (const auto& [frame, on] : edits.overrides)
         (on ? added : removed).push_back(frame);
-    return { { "id", r.id }, { "path", r.relPath }, { "format", r.format }, { "size", r.size },
-        { "mtime_ns", r.mtimeNs }, { "frames", r.frames }, { "fps", r.fps },
+    nlohmann::json j = { { "id", r.id }, { "path", r.relPath }, { "format", r.format },
+        { "size", r.size }, { "mtime_ns", r.mtimeNs }, { "frames", r.frames }, { "fps", r.fps },
         { "duration", r.duration }, { "joints", r.joints }, { "layout", r.layout },
         { "analysed", r.analysed }, { "keyposes", r.keyposes },
         { "automatic_keyposes", r.automaticKeyposes }, { "edited", r.edited },
         { "edits", { { "added", added }, { "removed", removed } } }, { "missing", r.missing },
         { "problem", r.problem }, { "note", r.note } };
+    addPath(j, "path", r.relPath);
+    return j;
 }
 
 template <class F> int guarded(F&& body)
@@ -103,6 +150,19 @@ template <class F> int guarded(F&& body)
         std::fprintf(stderr, "keypose-cli: error: %s\n", e.what());
         return 2;
     }
+}
+
+// For `edit --add F` / `--remove F` on an analysed clip: the note to print when F already is
+// (or already is not) a keypose after the clip's edits, so the edit stores nothing; else empty.
+std::string unchangedEditNote(const ClipRow& row, const KeyposeEdits& edits, int frame, bool on)
+{
+    if (!row.analysed)
+        return {};
+    const std::vector<int> now = applyEdits(row.automatic, edits);
+    if (std::binary_search(now.begin(), now.end(), frame) != on)
+        return {};
+    return escapeText(row.relPath) + ": frame " + std::to_string(frame)
+        + (on ? " is already a keypose; nothing stored" : " is not a keypose; nothing stored");
 }
 
 // Applies one edit to the stored overrides: an override equal to the automatic state is dropped.
@@ -120,6 +180,29 @@ void applyEdit(KeyposeEdits& edits, const ClipRow& row, int frame, bool on)
 
 } // namespace
 
+std::string escapeText(const std::string& text)
+{
+    std::string out;
+    out.reserve(text.size());
+    for (unsigned char c : text) {
+        switch (c) {
+        case '\\': out += "\\\\"; break;
+        case '\n': out += "\\n"; break;
+        case '\t': out += "\\t"; break;
+        case '\r': out += "\\r"; break;
+        default:
+            if (c < 0x20 || c == 0x7f) {
+                char buf[5];
+                std::snprintf(buf, sizeof buf, "\\x%02x", c);
+                out += buf;
+            } else {
+                out += static_cast<char>(c);
+            }
+        }
+    }
+    return out;
+}
+
 int runIndex(const LibraryOptions& o)
 {
     return guarded([&] {
@@ -134,12 +217,14 @@ int runIndex(const LibraryOptions& o)
             }
             lib->setLibraryParams(p);
         }
-        std::signal(SIGINT, onInterrupt);
-        std::signal(SIGTERM, onInterrupt);
+        if (o.followLinks >= 0)
+            lib->setFollowLinks(o.followLinks == 1);
+        installStopHandlers();
         library::IndexOptions options;
         options.jobs = o.jobs;
         options.lowPriority = o.nice;
-        options.cancel = &g_cancel;
+        options.cancel = &g_stopRequested;
+        options.retry = o.retry;
         const bool bar = o.progress && isatty(2);
         std::mutex barMutex;
         if (bar)
@@ -161,13 +246,15 @@ int runIndex(const LibraryOptions& o)
         const auto& loc = lib->location();
         std::printf("%s: %d new, %d changed, %d unchanged, %d moved, %d missing, %d failed; "
                     "%d analysed in %.2f s%s\n",
-            loc.root.c_str(), s.added, s.changed, s.unchanged, s.moved, s.missing, s.failed,
+            escapeText(loc.root).c_str(), s.added, s.changed, s.unchanged, s.moved, s.missing, s.failed,
             s.analysed, seconds, s.cancelled ? " (cancelled: run again to resume)" : "");
         if (loc.fallback)
             std::printf("the folder is not writable: the index is in %s\n", loc.dbDir.c_str());
         for (const auto& [path, error] : s.failures)
-            std::printf("failed: %s\n", error.c_str());
-        return s.cancelled ? 130 : 0;
+            std::printf("failed: %s\n", escapeText(error).c_str());
+        for (const auto& [path, why] : s.skipped)
+            std::printf("skipped: %s: %s\n", escapeText(path).c_str(), why.c_str());
+        return s.cancelled || stopRequested() ? stopExitCode() : 0;
     });
 }
 
@@ -180,13 +267,12 @@ int runList(const LibraryOptions& o)
             nlohmann::json clips = nlohmann::json::array();
             for (const ClipRow& r : rows)
                 clips.push_back(clipJson(r, lib->edits(r.id)));
-            const nlohmann::json doc = { { "format", "keypose-library" }, { "version", 1 },
-                { "root", lib->location().root }, { "db", lib->location().dbDir },
-                { "clips", clips } };
-            if (!writeOutput(o.json, doc.dump(2) + "\n")) {
-                std::fprintf(stderr, "%s: error: cannot write the JSON output\n", o.json.c_str());
+            nlohmann::json doc = { { "format", "keypose-library" }, { "version", 1 } };
+            addPath(doc, "root", lib->location().root);
+            addPath(doc, "db", lib->location().dbDir);
+            doc["clips"] = clips;
+            if (!writeOutput(o.json, dumpJson(doc)))
                 return 1;
-            }
             if (o.json == "-")
                 return 0;
         }
@@ -194,13 +280,15 @@ int runList(const LibraryOptions& o)
             std::string state = r.missing ? " missing" : r.problem.empty() ? "" : " failed";
             if (r.edited)
                 state += " edited";
-            std::printf("%s\t%s\t%d frames\t%.4g fps\t%.2f s\t%zu keyposes:", r.relPath.c_str(),
+            // One row per clip whatever its name: newline, tab and control bytes escaped.
+            std::printf("%s\t%s\t%d frames\t%.4g fps\t%.2f s\t%zu keyposes:",
+                escapeText(r.relPath).c_str(),
                 r.format.c_str(), r.frames, r.fps, r.duration, r.keyposes.size());
             for (int f : r.keyposes)
                 std::printf(" %d", f);
             std::printf("%s\n", state.c_str());
             if (!r.problem.empty())
-                std::printf("\t%s\n", r.problem.c_str());
+                std::printf("\t%s\n", escapeText(r.problem).c_str());
         }
         return 0;
     });
@@ -217,7 +305,8 @@ int runEdit(const LibraryOptions& o)
                 file.open(o.script);
             std::istream& in = o.script == "-" ? std::cin : file;
             std::string line;
-            for (int n = 1; std::getline(in, line); ++n) {
+            installStopHandlers(); // a signal stops between lines: every "ok N" line is stored
+            for (int n = 1; !stopRequested() && std::getline(in, line); ++n) {
                 std::istringstream words(line);
                 std::string clipText, op;
                 if (!(words >> clipText >> op))
@@ -235,20 +324,26 @@ int runEdit(const LibraryOptions& o)
                 std::printf("ok %d\n", n);
                 std::fflush(stdout);
             }
-            return 0;
+            return stopRequested() ? stopExitCode() : 0;
         }
         const ClipRow row = resolveClip(*lib, o.clip);
         KeyposeEdits e = o.reset ? KeyposeEdits {} : lib->edits(row.id);
-        for (int f : o.add)
+        for (int f : o.add) {
+            if (const std::string note = unchangedEditNote(row, e, f, true); !note.empty())
+                std::printf("%s\n", note.c_str());
             applyEdit(e, row, f, true);
-        for (int f : o.remove)
+        }
+        for (int f : o.remove) {
+            if (const std::string note = unchangedEditNote(row, e, f, false); !note.empty())
+                std::printf("%s\n", note.c_str());
             applyEdit(e, row, f, false);
+        }
         if (o.reset || !o.add.empty() || !o.remove.empty())
             lib->setEdits(row.id, e);
         if (!o.exportPath.empty())
             lib->exportEdits(row.id, o.exportPath == "-" ? std::string() : o.exportPath);
         const ClipRow now = *lib->clip(row.id);
-        std::printf("%s: %zu keyposes:", now.relPath.c_str(), now.keyposes.size());
+        std::printf("%s: %zu keyposes:", escapeText(now.relPath).c_str(), now.keyposes.size());
         for (int f : now.keyposes)
             std::printf(" %d", f);
         std::printf("%s\n", now.analysed ? "" : " (not analysed yet)");
@@ -279,20 +374,25 @@ int runSimilar(const LibraryOptions& o)
             paths[r.id] = r.relPath;
         if (!o.json.empty()) {
             nlohmann::json out = nlohmann::json::array();
-            for (const auto& m : matches)
-                out.push_back({ { "clip", paths[m.clip] }, { "id", m.clip }, { "frame", m.frame },
-                    { "distance", m.distance }, { "mirrored", m.mirrored } });
+            for (const auto& m : matches) {
+                nlohmann::json match = { { "id", m.clip }, { "frame", m.frame },
+                    { "distance", m.distance }, { "mirrored", m.mirrored } };
+                addPath(match, "clip", paths[m.clip]);
+                out.push_back(std::move(match));
+            }
+            nlohmann::json query = { { "frame", frame } };
+            addPath(query, "clip", row.relPath);
             const nlohmann::json doc
-                = { { "query", { { "clip", row.relPath }, { "frame", frame } } },
-                      { "mirror", o.mirror }, { "matches", out } };
-            if (!writeOutput(o.json, doc.dump(2) + "\n"))
+                = { { "query", query }, { "mirror", o.mirror }, { "matches", out } };
+            if (!writeOutput(o.json, dumpJson(doc)))
                 return 1;
             if (o.json == "-")
                 return 0;
         }
         int rank = 0;
         for (const auto& m : matches)
-            std::printf("%3d  %.4f  %s:%d%s\n", ++rank, m.distance, paths[m.clip].c_str(), m.frame,
+            std::printf("%3d  %.4f  %s:%d%s\n", ++rank, m.distance,
+                escapeText(paths[m.clip]).c_str(), m.frame,
                 m.mirrored ? "  (mirrored)" : "");
         return 0;
     });

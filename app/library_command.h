@@ -22,6 +22,8 @@ struct LibraryOptions {
     bool progress = true; // index: bar on a terminal
     bool nice = true; // index: workers at nice +10
     std::vector<std::string> params; // index: NAME=VALUE stored as the library's parameters
+    bool retry = false; // index: analyse every failed clip again
+    int followLinks = -1; // index: 1 --follow-links, 0 --no-follow-links (stored), -1 unchanged
     std::string json; // list/similar: "" none, "-" stdout
     // edit
     std::string clip;
@@ -40,6 +42,10 @@ struct LibraryOptions {
     std::string importPath, truthExportPath; // "<clip>.truth.json" in, out ("-" = stdout)
     bool removeTruth = false;
 };
+
+// Text for a terminal line: a path or message with backslash, newline, tab, CR and other control
+// bytes written C-style (\\, \n, \t, \r, \x1b), so one name is one row (docs/library.md).
+std::string escapeText(const std::string& text);
 
 int runIndex(const LibraryOptions& o);
 int runList(const LibraryOptions& o);

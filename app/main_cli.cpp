@@ -63,6 +63,14 @@ int main(int argc, char** argv)
     ix->add_option("--param", lib.params, "Library parameter NAME=VALUE, stored for later runs");
     ix->add_flag("!--no-progress", lib.progress, "No progress bar");
     ix->add_flag("!--no-nice", lib.nice, "Workers at normal priority (default: nice +10)");
+    ix->add_flag("--retry", lib.retry,
+                 "Analyse every failed clip again (else only those whose file changed)");
+    bool followOn = false, followOff = false;
+    ix->add_flag("--follow-links", followOn,
+                 "Index links to files outside the library (stored: later runs and commands too)");
+    ix->add_flag("--no-follow-links", followOff,
+                 "Skip links to outside the library again (the default)")
+        ->excludes("--follow-links");
     CLI::App* ls =
         app.add_subcommand("list", "Every clip of a library with its keyposes and problems");
     addDb(ls);
@@ -238,8 +246,11 @@ int main(int argc, char** argv)
     }
     if (an->parsed())
         return keypose::cli::runAnalyze(analyze);
-    if (ix->parsed())
+    if (ix->parsed()) {
+        if (followOn || followOff)
+            lib.followLinks = followOn ? 1 : 0;
         return keypose::cli::runIndex(lib);
+    }
     if (ls->parsed())
         return keypose::cli::runList(lib);
     if (tr->parsed())

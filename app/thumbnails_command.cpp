@@ -1,5 +1,8 @@
 #include "app/thumbnails_command.h"
 
+#include "app/library_command.h"
+#include "app/stop_signal.h"
+
 #include "core/keypose/edits.h"
 #include "core/keypose/extractor.h"
 #include "core/library/library.h"
@@ -73,28 +76,35 @@ int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string
     ui::ThumbnailOptions options;
     options.size = QSize(width, height);
     int failures = 0;
+    cli::installStopHandlers(); // stops between clips; PNGs already written stay
     for (const library::ClipRow& row : lib->clips()) {
+        if (cli::stopRequested())
+            return cli::stopExitCode();
+        const std::string name = cli::escapeText(row.relPath);
         if (row.missing || !row.analysed) {
             const std::string why = row.missing ? "missing"
                 : row.problem.empty()           ? "not analysed yet (run keypose-cli index)"
-                                                : row.problem;
-            std::cerr << row.relPath << ": skipped: " << why << '\n';
+                                                : cli::escapeText(row.problem);
+            std::cerr << name << ": skipped: " << why << '\n';
             continue;
         }
         try {
-            const Params params = lib->clipParams(row.id);
-            LoadOptions load;
-            if (params.fps > 0)
-                load.fps = params.fps;
-            const Clip clip = uprightForDrawing(loadClip(lib->absolutePath(row), load));
             namespace fs = std::filesystem;
-            const fs::path dir = fs::path(outDir) / fs::path(row.relPath).replace_extension();
+            // A path from library.db must stay inside --out (a crafted "../../x.bvh" would write
+            // elsewhere) and inside the library (Library::load refuses it too).
+            const std::string rel = fs::path(row.relPath).replace_extension().generic_string();
+            if (!library::insideRoot(outDir, rel))
+                throw library::LibraryError(
+                    "invalid clip: its stored path leads outside the library and --out (skipped)");
+            // Library::load: a regular file inside the library, at the clip's frame rate.
+            const Clip clip = uprightForDrawing(lib->load(row.id));
+            const fs::path dir = fs::path(outDir) / rel;
             const QStringList written = ui::exportThumbnails(
                 clip, row.keyposes, QString::fromStdString(dir.string()), options, sheet);
             for (const QString& f : written)
                 std::cout << f.toStdString() << '\n';
         } catch (const std::exception& e) {
-            std::cerr << row.relPath << ": error: " << e.what() << '\n';
+            std::cerr << name << ": error: " << cli::escapeText(e.what()) << '\n';
             ++failures;
         }
     }

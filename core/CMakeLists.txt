@@ -12,6 +12,7 @@ add_library(keypose_core STATIC
   formats/bvh.cpp
   formats/asf_amc.cpp
   formats/clip_loader.cpp
+  formats/safe_open.cpp
   kinematics/forward_kinematics.cpp
   kinematics/pose_features.cpp
   keypose/params.cpp

@@ -85,6 +85,18 @@ if(KEYPOSE_SANITIZE)
     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
+# Hostile folders and names (issue 14): odd names, FIFOs, SIGTERM during index, retried failures,
+# identical files renamed together, symlinks out of the library and in .keypose, another user's
+# per-user folder, crafted rel_path rows, disk full. Every command under a timeout. Label "cli".
+add_test(NAME cli_library_hostile
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_library_hostile.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_library_hostile PROPERTIES LABELS cli TIMEOUT 600
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+if(KEYPOSE_SANITIZE)
+  set_property(TEST cli_library_hostile APPEND PROPERTY ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
+
 # keypose-cli eval end to end on the shared walks with tests/data/truth, scored a second way by
 # the reference's fmeasure.py; also that script/derive-truth still derives the shipped truth.
 add_test(NAME cli_eval

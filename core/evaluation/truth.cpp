@@ -1,8 +1,11 @@
 #include "core/evaluation/truth.h"
 
+#include "core/formats/safe_open.h"
 #include "core/model/error.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -212,23 +215,26 @@ GroundTruth truthFromJsonText(const std::string& text, const std::string& name)
 
 GroundTruth loadTruth(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw std::runtime_error(path + ": error: cannot read the ground truth");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return truthFromJsonText(ss.str(), path);
+    std::string text;
+    try { // a FIFO or device in place of the file: an error, never a hang
+        text = readRegularFile(path);
+    } catch (const ParseError& e) {
+        throw std::runtime_error(path + ": error: cannot read the ground truth: " + e.message());
+    }
+    return truthFromJsonText(text, path);
 }
 
 void saveTruth(const std::string& path, const GroundTruth& truth)
 {
     const std::string tmp = path + ".tmp";
     {
+        errno = 0;
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         out << truthToJsonText(truth);
         out.flush();
         if (!out)
-            throw std::runtime_error(tmp + ": cannot write the ground truth");
+            throw std::runtime_error(path + ": cannot write the ground truth (" + tmp
+                + "): " + std::strerror(errno ? errno : EIO));
     }
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);

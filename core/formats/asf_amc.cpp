@@ -1,5 +1,6 @@
 #include "core/formats/asf_amc.h"
 
+#include "core/formats/safe_open.h"
 #include "core/formats/text_reader.h"
 
 #include <Eigen/Geometry>
@@ -178,7 +179,7 @@ public:
                 else if (section != "version" && section != "name" && section != "units"
                     && section != "documentation")
                     m_result.warnings.push_back({ "asf-unknown-section",
-                        "section " + first.text + " ignored", first.line });
+                        "section " + TextReader::quote(first.text) + " ignored", first.line });
                 haveLine = readLine(m_in, toks);
                 continue;
             }
@@ -213,7 +214,7 @@ private:
     {
         const std::string key = lower(toks[0].text);
         if (toks.size() != 2)
-            failAt(m_in, toks[0], "'" + toks[0].text + " <value>' in :units");
+            failAt(m_in, toks[0], TextReader::quote(toks[0].text) + " <value> in :units");
         if (key == "angle") {
             const std::string v = lower(toks[1].text);
             if (v == "deg" || v == "degree" || v == "degrees")
@@ -330,12 +331,12 @@ private:
         if (bone.name.empty())
             m_in.fail(bone.line, 0, "expected a 'name' in the bone begun on this line");
         if (!bone.hasDirection)
-            m_in.fail(bone.line, 0, "expected a 'direction' in bone '" + bone.name + "'");
+            m_in.fail(bone.line, 0, "expected a 'direction' in bone " + TextReader::quote(bone.name));
         if (!bone.hasLength)
-            m_in.fail(bone.line, 0, "expected a 'length' in bone '" + bone.name + "'");
+            m_in.fail(bone.line, 0, "expected a 'length' in bone " + TextReader::quote(bone.name));
         if (bone.name == "root" || m_boneIndex.count(bone.name))
             m_in.fail(bone.line, 0,
-                "expected unique bone names, found '" + bone.name + "' a second time");
+                "expected unique bone names, found " + TextReader::quote(bone.name) + " a second time");
         if (static_cast<int>(m_bones.size()) >= m_limits.maxJoints)
             m_in.fail(bone.line, 0,
                 "expected at most " + std::to_string(m_limits.maxJoints)
@@ -365,7 +366,7 @@ private:
             parent = it->second;
         }
         if (toks.size() < 2)
-            failAfter(m_in, toks, "child bones after the parent '" + toks[0].text + "'");
+            failAfter(m_in, toks, "child bones after the parent " + TextReader::quote(toks[0].text));
         for (std::size_t i = 1; i < toks.size(); ++i) {
             const auto it = m_boneIndex.find(toks[i].text);
             if (it == m_boneIndex.end())
@@ -373,7 +374,7 @@ private:
             Bone& child = m_bones[it->second];
             if (child.parent != -2)
                 failAt(m_in, toks[i],
-                    "each bone to have one parent ('" + child.name + "' already has one)");
+                    "each bone to have one parent (" + TextReader::quote(child.name) + " already has one)");
             if (it->second == parent)
                 failAt(m_in, toks[i], "a bone other than its own parent");
             child.parent = parent;
@@ -467,7 +468,7 @@ private:
                     for (const auto& d : ignored)
                         list += (list.empty() ? "" : " ") + d;
                     m_result.warnings.push_back({ "asf-dof-ignored",
-                        "bone '" + b.name + "': dofs " + list + " are read but ignored", b.line });
+                        "bone " + TextReader::quote(b.name) + ": dofs " + TextReader::quote(list) + " are read but ignored", b.line });
                 }
                 m_result.dofs.push_back(std::move(map));
             }
@@ -504,24 +505,9 @@ private:
 
 std::string readWholeFile(const std::string& path)
 {
-    // One fread into a string of the file's size: an ostringstream copied every byte twice and
-    // grew by doubling (15 % of indexing time on the shared clips, mostly page faults).
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                        &std::fclose);
-    if (!file)
-        throw ParseError(path, 0, 0, "expected a readable file, could not open it");
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(path, ec);
-    std::string text;
-    if (!ec)
-        text.resize(static_cast<std::size_t>(size));
-    std::size_t filled = std::fread(text.data(), 1, text.size(), file.get());
-    text.resize(filled);
-    // The size may be stale (or unknown, e.g. a pipe): read on until the end.
-    char more[1 << 16];
-    for (std::size_t got; (got = std::fread(more, 1, sizeof more, file.get())) > 0;)
-        text.append(more, got);
-    return text;  // as before: a read error leaves what was read for the parser to judge
+    // One read into a string of the file's size (an ostringstream copied every byte twice), and
+    // only from a regular file: a FIFO or device in its place is an error, never a hang.
+    return readRegularFile(path);
 }
 
 } // namespace

@@ -1,5 +1,6 @@
 #include "core/formats/bvh.h"
 
+#include "core/formats/safe_open.h"
 #include "core/formats/text_reader.h"
 #include "core/kinematics/forward_kinematics.h"
 
@@ -246,7 +247,7 @@ private:
             t = next();
             if (!iequals(t, "OFFSET"))
                 failTok(
-                    std::string("OFFSET in ") + (endSite ? "End Site" : "joint '" + name + "'"), t);
+                    std::string("OFFSET in ") + (endSite ? "End Site" : "joint " + TextReader::quote(name)), t);
             const Eigen::Vector3d offset = readOffset();
             std::vector<Channel> channels;
             t = next();
@@ -446,13 +447,9 @@ Clip parseBvh(std::string_view text, const std::string& name, const ParseLimits&
 
 Clip loadBvh(const std::string& path, const ParseLimits& limits)
 {
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(path, ec);
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(
-        std::fopen(path.c_str(), "rb"), &std::fclose);
-    if (ec || !file)
-        throw ParseError(path, 0, 0, "expected a readable file, could not open it");
-    TextReader in(file.get(), static_cast<std::int64_t>(size), path);
+    std::int64_t size = 0;
+    const FilePtr file = openRegularFile(path, &size); // a FIFO or device: an error, never a hang
+    TextReader in(file.get(), size, path);
     Clip clip = BvhParser(in, limits).parse();
     clip.path = path;
     return clip;

@@ -1,8 +1,12 @@
 #include "core/keypose/edits.h"
 
+#include "core/formats/safe_open.h"
+
 #include "core/model/error.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -91,11 +95,13 @@ void saveEdits(const std::string& path, const std::string& clipName, const Keypo
 {
     const std::string tmp = path + ".tmp";
     {
+        errno = 0;
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         out << editsToJsonText(clipName, edits);
         out.flush();
         if (!out)
-            throw std::runtime_error(tmp + ": cannot write the keypose edits");
+            throw std::runtime_error(path + ": cannot write the keypose edits (" + tmp
+                + "): " + std::strerror(errno ? errno : EIO));
     }
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
@@ -107,11 +113,12 @@ void saveEdits(const std::string& path, const std::string& clipName, const Keypo
 
 KeyposeEdits loadEdits(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
+    // Absent (or a name too long to exist): no edits. A FIFO or device: ParseError, never a hang.
+    std::int64_t size = 0;
+    const FilePtr f = openRegularFileIfExists(path, &size);
+    if (!f)
         return {};
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return editsFromJsonText(text, path);
+    return editsFromJsonText(readAll(f.get(), path, size), path);
 }
 
 }  // namespace keypose

@@ -1,5 +1,7 @@
 #include "core/kinematics/role_mapping_store.h"
 
+#include "core/formats/safe_open.h"
+
 #include "core/model/error.h"
 
 #include <cstdint>
@@ -15,13 +17,14 @@ using Json = nlohmann::json;
 
 Json readStore(const std::filesystem::path& file)
 {
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
+    // Absent: no mappings. A FIFO or device in its place: ParseError, never a hang.
+    std::int64_t size = 0;
+    const FilePtr f = openRegularFileIfExists(file.string(), &size);
+    if (!f)
         return Json::object();
-    std::stringstream text;
-    text << in.rdbuf();
+    const std::string text = readAll(f.get(), file.string(), size);
     try {
-        Json j = Json::parse(text.str());
+        Json j = Json::parse(text);
         if (!j.is_object() || (j.contains("mappings") && !j["mappings"].is_object()))
             throw ParseError(file.string(), 0, 0, "expected {\"mappings\": {signature: {role: joint}}}");
         return j;

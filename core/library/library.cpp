@@ -2,6 +2,7 @@
 
 #include "core/formats/asf_amc.h"
 #include "core/formats/clip_loader.h"
+#include "core/formats/safe_open.h"
 #include "core/keypose/extractor.h"
 #include "core/kinematics/role_mapping_store.h"
 #include "core/library/analysis_codec.h"
@@ -9,9 +10,11 @@
 #include "core/library/store.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -56,12 +59,12 @@ std::string hashText(const std::string& text)
     return hex(parts, sizeof parts);
 }
 
-// Content hash of a whole file (XXH3-128, streamed). Throws LibraryError when unreadable.
+// Content hash of a whole file (XXH3-128, streamed). Throws when unreadable or not a regular
+// file (a FIFO swapped in after the scan gives an error, never a hang: openRegularFile).
 std::string hashFile(const std::string& path)
 {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f)
-        throw LibraryError(path + ": error: cannot read the file");
+    FilePtr file = openRegularFile(path);
+    std::FILE* f = file.get();
     XXH3_state_t* state = XXH3_createState();
     XXH3_128bits_reset(state);
     std::vector<char> buf(1 << 20);
@@ -69,7 +72,7 @@ std::string hashFile(const std::string& path)
     while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0)
         XXH3_128bits_update(state, buf.data(), n);
     const bool bad = std::ferror(f);
-    std::fclose(f);
+    file.reset();
     const XXH128_hash_t h = XXH3_128bits_digest(state);
     XXH3_freeState(state);
     if (bad)
@@ -102,12 +105,36 @@ std::string lower(std::string s)
     return s;
 }
 
-// Every .bvh and .amc under the root; hidden folders (.keypose, .git) are skipped.
-std::vector<FileStat> scan(const std::string& root)
+bool under(const std::string& path, const std::string& root)
 {
-    std::vector<FileStat> out;
+    return path == root
+        || (path.size() > root.size() && path.compare(0, root.size(), root) == 0
+            && (root.back() == '/' || path[root.size()] == '/'));
+}
+
+std::string canonicalOr(const std::string& path)
+{
+    std::error_code ec;
+    const fs::path c = fs::weakly_canonical(path, ec);
+    return ec ? fs::absolute(path).lexically_normal().string() : c.string();
+}
+
+struct Scan {
+    std::vector<FileStat> files;
+    std::vector<std::pair<std::string, std::string>> skipped; // relPath, why
+};
+
+// Every .bvh and .amc under the root; hidden folders (.keypose, .git) are skipped, and so are
+// (reported, docs/library.md "Hostile folders") clip names that are not regular files (a FIFO
+// or device would block whoever reads it) and, unless `followLinks`, symlinks whose target is
+// outside the library. Folder links are never followed (the walk's default). Only
+// non-throwing filesystem calls: one odd name never stops the walk.
+Scan scan(const std::string& root, bool followLinks)
+{
+    Scan out;
     std::error_code ec;
     const std::string rootPrefix = fs::path(root).generic_string() + "/";
+    const std::string realRoot = canonicalOr(root);
     fs::recursive_directory_iterator it(root, fs::directory_options::skip_permission_denied, ec);
     if (ec)
         throw LibraryError(root + ": error: cannot list the folder: " + ec.message());
@@ -116,26 +143,75 @@ std::vector<FileStat> scan(const std::string& root)
             break;
         const fs::path& p = it->path();
         const std::string name = p.filename().string();
+        const fs::file_status link = it->symlink_status(ec);
         if (!name.empty() && name[0] == '.') {
-            if (it->is_directory(ec))
+            if (fs::is_directory(link))
                 it.disable_recursion_pending();
             continue;
         }
-        if (!it->is_regular_file(ec))
+        if (fs::is_directory(link))
             continue;
         const std::string ext = lower(p.extension().string());
         if (ext != ".bvh" && ext != ".amc")
             continue;
-        FileStat f;
         // The walk yields root/…: strip the prefix (fs::relative resolves symlinks per file).
-        f.relPath = p.generic_string().substr(rootPrefix.size());
+        const std::string rel = p.generic_string().substr(rootPrefix.size());
+        if (fs::is_symlink(link)) {
+            std::error_code lec;
+            const fs::path target = fs::canonical(p, lec);
+            if (lec) {
+                out.skipped.emplace_back(rel, "link to a missing file: skipped");
+                continue;
+            }
+            if (!followLinks && !under(target.string(), realRoot)) {
+                out.skipped.emplace_back(rel,
+                    "link to outside the library: skipped (index --follow-links includes it)");
+                continue;
+            }
+        }
+        struct stat st { };
+        if (::stat(p.c_str(), &st) != 0)
+            continue; // gone since the walk listed it
+        if (!S_ISREG(st.st_mode)) {
+            out.skipped.emplace_back(rel, "not a regular file (" + fileKindText(st.st_mode) + "): skipped");
+            continue;
+        }
+        FileStat f;
+        f.relPath = rel;
         f.format = ext == ".bvh" ? "bvh" : "asf-amc";
-        if (statFile(p.string(), f.size, f.mtimeNs))
-            out.push_back(std::move(f));
+        f.size = st.st_size;
+        f.mtimeNs = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
+        out.files.push_back(std::move(f));
     }
-    std::sort(out.begin(), out.end(),
+    std::sort(out.files.begin(), out.files.end(),
         [](const FileStat& a, const FileStat& b) { return a.relPath < b.relPath; });
+    std::sort(out.skipped.begin(), out.skipped.end());
     return out;
+}
+
+// What decides whether a failure is worth trying again (docs/library.md): the file's size,
+// mtime, ctime (chmod, chown and rename change it) and readability, and the same of an .amc's
+// skeleton. A stored failure is retried when any of them changed.
+std::string failureStamp(const std::string& absPath, const std::string& format)
+{
+    auto stampOf = [](const std::string& path) {
+        struct stat st { };
+        if (::stat(path.c_str(), &st) != 0)
+            return std::string("absent");
+        return std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) + "."
+            + std::to_string(st.st_mtim.tv_nsec) + ":" + std::to_string(st.st_ctim.tv_sec) + "."
+            + std::to_string(st.st_ctim.tv_nsec) + ":" + std::to_string(st.st_mode) + ":"
+            + (::access(path.c_str(), R_OK) == 0 ? "r" : "-");
+    };
+    std::string stamp = stampOf(absPath);
+    if (format == "asf-amc") {
+        try {
+            stamp += "|" + stampOf(findAsfFor(absPath));
+        } catch (const std::exception&) {
+            stamp += "|no-skeleton";
+        }
+    }
+    return stamp;
 }
 
 NameValues paramsToValues(const Params& p)
@@ -178,10 +254,17 @@ std::string skeletonStamp(const std::string& absPath, const std::string& format)
 // person sets a mapping once per rig).
 std::string mappingStamp(const std::string& dbDir)
 {
-    std::ifstream in(fs::path(dbDir) / "role_mappings.json", std::ios::binary);
-    if (!in)
-        return {};
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string text;
+    try {
+        const std::string path = (fs::path(dbDir) / "role_mappings.json").string();
+        std::int64_t size = 0;
+        const FilePtr f = openRegularFileIfExists(path, &size);
+        if (!f)
+            return {};
+        text = readAll(f.get(), path, size);
+    } catch (const std::exception&) {
+        return "|mappings:unreadable"; // not a regular file: RoleMappingStore reports it
+    }
     return "|mappings:" + hashText(text);
 }
 
@@ -212,6 +295,7 @@ struct Work {
     StoredClip clip;
     Params params;
     std::string key;
+    std::string failureKey; // stored instead of `key` when the clip fails (failureStamp)
     std::vector<int> added; // frames the user made keyposes (edits): they get descriptors too
 };
 
@@ -247,12 +331,26 @@ Params withMapping(Params params, const Clip& clip, const RoleMappingStore* mapp
     return params;
 }
 
-// The clip as the library reads it: at the library's or the clip's frame rate override.
-Clip loadForLibrary(const std::string& path, const Params& params)
+// The clip as the library reads it: at the library's or the clip's frame rate override. Unless
+// the library follows links (index --follow-links), a clip or .asf that resolves to outside the
+// library (a link planted after indexing) is refused before anything is read.
+Clip loadForLibrary(const std::string& path, const Params& params, const std::string& realRoot,
+                    bool followLinks)
 {
     LoadOptions load;
     if (params.fps > 0)
         load.fps = params.fps;
+    auto checkInside = [&](const std::string& file) {
+        if (!followLinks && !under(canonicalOr(file), realRoot))
+            throw ParseError(file, 0, 0,
+                "expected a file inside the library, found a link to outside it (not read; "
+                "index --follow-links allows it)");
+    };
+    checkInside(path);
+    if (lower(fs::path(path).extension().string()) == ".amc") {
+        load.asfPath = findAsfFor(path);
+        checkInside(load.asfPath);
+    }
     return loadClip(path, load);
 }
 
@@ -272,8 +370,8 @@ struct Result {
 };
 
 // Loads and analyses one clip; a failure becomes the entry's problem, never an exception.
-Result analyseClip(const std::string& root, const Work& w, const std::atomic<bool>* cancel,
-                   const RoleMappingStore* mappings)
+Result analyseClip(const std::string& root, const std::string& realRoot, bool followLinks,
+                   const Work& w, const std::atomic<bool>* cancel, const RoleMappingStore* mappings)
 {
     Result r;
     r.entry.clipId = w.clip.id;
@@ -281,7 +379,9 @@ Result analyseClip(const std::string& root, const Work& w, const std::atomic<boo
     r.descriptors.clipId = w.clip.id;
     const std::string path = (fs::path(root) / w.clip.relPath).string();
     try {
-        const Clip clip = loadForLibrary(path, w.params);
+        if (!insideRoot(root, w.clip.relPath, false))
+            throw LibraryError("the path stored in the library leads outside it (not read)");
+        const Clip clip = loadForLibrary(path, w.params, realRoot, followLinks);
         r.entry.frames = clip.motion.frameCount();
         r.entry.fps = clip.motion.fps();
         r.entry.joints = clip.skeleton.jointCount();
@@ -304,12 +404,29 @@ Result analyseClip(const std::string& root, const Work& w, const std::atomic<boo
     } catch (const std::exception& e) {
         r.entry.problem = problemText(path, e);
     }
-    if (!r.entry.problem.empty())
+    if (!r.entry.problem.empty()) {
         r.blob.clear();
+        r.entry.inputKey = w.failureKey;
+    }
     return r;
 }
 
 } // namespace
+
+bool insideRoot(const std::string& root, const std::string& rel, bool resolveLinks)
+{
+    if (rel.empty() || rel.find('\0') != std::string::npos)
+        return false;
+    const fs::path r(rel);
+    if (r.is_absolute() || r.has_root_name() || r.has_root_directory())
+        return false;
+    for (const fs::path& part : r)
+        if (part == "..")
+            return false;
+    if (!resolveLinks)
+        return true;
+    return under(canonicalOr((fs::path(root) / r).string()), canonicalOr(root));
+}
 
 Location locate(const std::string& root, const std::string& dbDirOverride)
 {
@@ -336,14 +453,70 @@ Location locate(const std::string& root, const std::string& dbDirOverride)
         base = xdg;
     else if (const char* home = std::getenv("HOME"); home && *home)
         base = fs::path(home) / ".local" / "share";
-    else
-        base = fs::temp_directory_path() / ("keypose-" + std::to_string(::getuid()));
+    else if (const char* run = std::getenv("XDG_RUNTIME_DIR");
+             run && *run && fs::path(run).is_absolute())
+        base = run; // per-user, mode 0700, made by the login manager
+    else {
+        // Anyone can create a name in /tmp first: Library::open makes it 0700 and checks it.
+        base = fs::temp_directory_path(ec) / ("keypose-" + std::to_string(::getuid()));
+        loc.privateBase = base.string();
+    }
     const XXH64_hash_t h = XXH3_64bits(loc.root.data(), loc.root.size());
     char name[17];
     std::snprintf(name, sizeof name, "%016llx", static_cast<unsigned long long>(h));
     loc.dbDir = (base / "keypose" / "libraries" / name).string();
     return loc;
 }
+
+namespace {
+
+// The per-user folder in /tmp: made with mode 0700 if absent, then accepted only if it is a
+// folder (not a link) owned by this user with mode 0700 — else another user could read or
+// replace the databases (issue 14).
+void ensurePrivateFolder(const std::string& dir)
+{
+    if (::mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST)
+        throw LibraryError(dir + ": error: cannot create the per-user folder: " + std::strerror(errno));
+    struct stat st { };
+    if (::lstat(dir.c_str(), &st) != 0)
+        throw LibraryError(dir + ": error: cannot check the per-user folder: " + std::strerror(errno));
+    std::string why;
+    if (!S_ISDIR(st.st_mode))
+        why = S_ISLNK(st.st_mode) ? "it is a symlink" : "it is not a folder";
+    else if (st.st_uid != ::getuid())
+        why = "it belongs to user " + std::to_string(st.st_uid) + ", not to you ("
+            + std::to_string(::getuid()) + ")";
+    else if ((st.st_mode & 07777) != 0700)
+        why = "its mode is " + [&] {
+            char m[8];
+            std::snprintf(m, sizeof m, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+            return std::string(m);
+        }() + ", not 0700";
+    if (!why.empty())
+        throw LibraryError(dir + ": error: refusing the per-user folder: " + why
+            + "; another user may have made it (remove it, or set HOME or XDG_DATA_HOME)");
+}
+
+// A planted symlink in the database folder would make SQLite and the lock write wherever it
+// points: refuse the folder (when it is the library's .keypose) and each of its files that is
+// a link.
+void refuseLinks(const Location& loc, bool defaultFolder)
+{
+    struct stat st { };
+    if (defaultFolder && ::lstat(loc.dbDir.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
+        throw LibraryError(loc.dbDir + ": error: refusing a .keypose folder that is a symlink "
+            "(it would put the library's databases wherever it points); remove the link");
+    for (const char* name : { "library.db", "library.db-wal", "library.db-shm", "library.db-journal",
+             "cache.db", "cache.db-wal", "cache.db-shm", "cache.db-journal", "open.lock",
+             "role_mappings.json" }) {
+        const std::string path = (fs::path(loc.dbDir) / name).string();
+        if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
+            throw LibraryError(path + ": error: refusing a database file that is a symlink (it "
+                "would be written wherever it points); remove the link");
+    }
+}
+
+} // namespace
 
 struct Library::Impl {
     Location location;
@@ -365,9 +538,25 @@ struct Library::Impl {
     mutable std::atomic<int> localWrites { 0 };
     mutable int loadedLocalWrites = -1;
 
+    std::string realRoot; // the root with every link resolved
+    std::atomic<bool> followLinks { false }; // library.db meta "follow_links" (--follow-links)
+
     std::string abs(const std::string& rel) const
     {
         return (fs::path(location.root) / rel).string();
+    }
+    // The file of a clip whose path came from library.db: refused when the path leaves the
+    // library (a crafted rel_path such as "../../x.bvh"; docs/library.md "Hostile folders").
+    std::string clipPath(const std::string& rel) const
+    {
+        if (!insideRoot(location.root, rel, false))
+            throw LibraryError(abs(rel) + ": error: invalid clip: its stored path leads outside "
+                "the library (not read)");
+        return abs(rel);
+    }
+    Clip load(const std::string& rel, const Params& p) const
+    {
+        return loadForLibrary(clipPath(rel), p, realRoot, followLinks);
     }
 
     Params paramsFor(const Store& s, std::int64_t id) const
@@ -479,7 +668,7 @@ struct Library::Impl {
         std::vector<StoredDescriptors> computed;
         for (size_t i = 0; i < todo.size(); ++i) {
             try { // a file that changed or vanished waits for the next index
-                const Clip clip = loadForLibrary(abs(todo[i].first.relPath), params[i].second);
+                const Clip clip = load(todo[i].first.relPath, params[i].second);
                 const RoleMap roles
                     = findRoles(clip.skeleton, withMapping(params[i].second, clip, mappings.get()).roleMap);
                 computed.push_back(descriptorsOf(todo[i].first.id, clip, roles, todo[i].second));
@@ -513,12 +702,18 @@ std::unique_ptr<Library> Library::open(const std::string& root, const std::strin
     const Location& loc = lib->m->location;
     if (!fs::is_directory(loc.root))
         throw LibraryError(loc.root + ": error: not a folder");
+    if (!loc.privateBase.empty())
+        ensurePrivateFolder(loc.privateBase);
+    refuseLinks(loc, dbDir.empty());
     std::error_code ec;
     fs::create_directories(loc.dbDir, ec);
     if (ec || ::access(loc.dbDir.c_str(), W_OK | X_OK) != 0)
         throw LibraryError(loc.dbDir + ": error: cannot create the library's database folder"
             + (ec ? ": " + ec.message() : std::string()));
+    refuseLinks(loc, dbDir.empty()); // again: the folder may have been made by now
+    lib->m->realRoot = canonicalOr(loc.root);
     lib->m->store = std::make_unique<Store>(loc.dbDir);
+    lib->m->followLinks = lib->m->store->meta("follow_links") == "1";
     lib->m->mappings = std::make_shared<RoleMappingStore>(loc.dbDir);
     if (lib->m->store->meta("root").empty())
         lib->m->store->setMeta("root", loc.root);
@@ -559,7 +754,10 @@ IndexSummary Library::index(const IndexOptions& options)
     };
 
     // 1. Scan and compare identities: path + size + mtime; a content hash for the rest.
-    const std::vector<FileStat> files = scan(root);
+    m->followLinks = store.meta("follow_links") == "1";
+    Scan walked = scan(root, m->followLinks);
+    const std::vector<FileStat>& files = walked.files;
+    summary.skipped = std::move(walked.skipped);
     std::vector<StoredClip> stored = store.clips();
     std::unordered_map<std::string, size_t> byPath;
     for (size_t i = 0; i < stored.size(); ++i)
@@ -620,11 +818,19 @@ IndexSummary Library::index(const IndexOptions& options)
                 }
             }
         }
-        // Clips whose file is gone, by content hash: a new path with that hash is a move.
-        std::unordered_multimap<std::string, size_t> gone;
+        // Clips whose file is gone, by content hash: a new path with that hash is a move — but
+        // only when exactly one gone clip and exactly one new path have that hash. Otherwise
+        // (identical files renamed together) the match is ambiguous and paths are kept: each
+        // new path is a new clip, each gone one missing with its edits; never a guess that
+        // could give one file's edits to another (docs/library.md).
+        std::unordered_map<std::string, std::vector<size_t>> gone;
         for (size_t i = 0; i < stored.size(); ++i)
             if (!present[i])
-                gone.emplace(stored[i].contentHash, i);
+                gone[stored[i].contentHash].push_back(i);
+        std::unordered_map<std::string, int> newPaths; // hash → new paths with it
+        for (size_t i = 0; i < files.size(); ++i)
+            if (hashErrors[i].empty() && !byPath.count(files[i].relPath))
+                ++newPaths[hashes[i]];
         for (size_t i = 0; i < files.size(); ++i) {
             const FileStat& f = files[i];
             if (!hashErrors[i].empty()) {
@@ -650,8 +856,8 @@ IndexSummary Library::index(const IndexOptions& options)
                 continue;
             }
             auto moved = gone.find(hashes[i]);
-            if (moved != gone.end()) {
-                StoredClip& s = stored[moved->second];
+            if (moved != gone.end() && moved->second.size() == 1 && newPaths[hashes[i]] == 1) {
+                StoredClip& s = stored[moved->second.front()];
                 gone.erase(moved);
                 s.relPath = f.relPath;
                 s.size = f.size;
@@ -667,18 +873,21 @@ IndexSummary Library::index(const IndexOptions& options)
             added.push_back(s.id);
             ++summary.added;
             // An existing sidecar's edits come into the library once, when the clip is added.
+            // loadEdits: absent or a name too long to exist (a 255-byte clip name) is no
+            // sidecar; a FIFO or device is an error, never a hang.
             const std::string sidecar = sidecarPath(m->abs(f.relPath));
-            if (fs::exists(sidecar)) {
-                try {
-                    store.replaceEdits(s.id, loadEdits(sidecar));
-                } catch (const std::exception& e) {
-                    summary.failures.emplace_back(f.relPath + ".keypose.json", e.what());
-                }
+            try {
+                const KeyposeEdits edits = loadEdits(sidecar);
+                if (!edits.empty())
+                    store.replaceEdits(s.id, edits);
+            } catch (const std::exception& e) {
+                summary.failures.emplace_back(f.relPath + ".keypose.json", e.what());
             }
         }
-        for (const auto& [hash, i] : gone)
-            if (!stored[i].missing)
-                store.setMissing(stored[i].id, true);
+        for (const auto& [hash, indices] : gone)
+            for (size_t i : indices)
+                if (!stored[i].missing)
+                    store.setMissing(stored[i].id, true);
         tx.commit();
     }
 
@@ -698,18 +907,23 @@ IndexSummary Library::index(const IndexOptions& options)
         }
         Params p = libParams;
         applyValues(p, store.clipOverrides(c.id));
-        const std::string key
-            = inputKey(c, p, skeletonStamp(m->abs(c.relPath), c.format) + mappings);
+        const std::string path = m->abs(c.relPath);
+        const std::string key = inputKey(c, p, skeletonStamp(path, c.format) + mappings);
+        // A failure is kept under a key that also holds the file's stat (failureStamp): it is
+        // tried again when that changed, or with IndexOptions::retry.
+        const std::string failureKey = hashText(key + "|" + failureStamp(path, c.format));
         auto e = cache.find(c.id);
-        if (e != cache.end() && e->second.inputKey == key) {
-            if (!e->second.problem.empty()) {
-                ++summary.failed;
-                summary.failures.emplace_back(c.relPath, e->second.problem);
-            }
+        if (e != cache.end() && e->second.problem.empty() && e->second.inputKey == key)
+            continue;
+        if (e != cache.end() && !e->second.problem.empty() && !options.retry
+            && e->second.inputKey == failureKey) {
+            ++summary.failed;
+            summary.failures.emplace_back(c.relPath, e->second.problem);
             continue;
         }
         auto ed = allEdits.find(c.id);
-        work.push_back({ c, p, key, ed == allEdits.end() ? std::vector<int> {} : addedFrames(ed->second) });
+        work.push_back({ c, p, key, failureKey,
+            ed == allEdits.end() ? std::vector<int> {} : addedFrames(ed->second) });
     }
     std::vector<std::int64_t> keep;
     for (const StoredClip& c : stored)
@@ -746,7 +960,8 @@ IndexSummary Library::index(const IndexOptions& options)
                 options.progress(pr);
             }
             try {
-                Result r = analyseClip(root, work[i], options.cancel, m->mappings.get());
+                Result r = analyseClip(root, m->realRoot, m->followLinks, work[i], options.cancel,
+                                       m->mappings.get());
                 std::lock_guard lock(mutex);
                 ++finished;
                 results.push_back(std::move(r));
@@ -842,7 +1057,34 @@ std::optional<ClipRow> Library::clipByPath(const std::string& relPath) const
 
 std::string Library::absolutePath(const ClipRow& row) const
 {
-    return m->abs(row.relPath);
+    return insideRoot(m->location.root, row.relPath, false) ? m->abs(row.relPath) : std::string();
+}
+
+Clip Library::load(std::int64_t id) const
+{
+    std::optional<StoredClip> c;
+    Params p;
+    {
+        std::lock_guard lock(m->mutex);
+        c = m->store->clip(id);
+        if (!c)
+            throw LibraryError("no clip with id " + std::to_string(id));
+        p = m->paramsFor(*m->store, id);
+    }
+    return m->load(c->relPath, p);
+}
+
+bool Library::followLinks() const
+{
+    std::lock_guard lock(m->mutex);
+    return m->followLinks;
+}
+
+void Library::setFollowLinks(bool follow)
+{
+    std::lock_guard lock(m->mutex);
+    m->store->setMeta("follow_links", follow ? "1" : "0");
+    m->followLinks = follow;
 }
 
 std::optional<Analysis> Library::analysis(std::int64_t id) const
@@ -889,7 +1131,7 @@ void Library::exportEdits(std::int64_t id, const std::string& sidecar) const
             throw LibraryError("no clip with id " + std::to_string(id));
         e = m->store->edits(id);
     }
-    const std::string path = sidecar.empty() ? sidecarPath(m->abs(c->relPath)) : sidecar;
+    const std::string path = sidecar.empty() ? sidecarPath(m->clipPath(c->relPath)) : sidecar;
     saveEdits(path, fs::path(c->relPath).filename().string(), e);
 }
 
@@ -1025,7 +1267,7 @@ std::vector<Library::Match> Library::similar(
             throw LibraryError("no clip with id " + std::to_string(clipId));
         const Params p = m->paramsFor(*m->store, clipId);
         lock.unlock();
-        const Clip clip = loadForLibrary(m->abs(c->relPath), p);
+        const Clip clip = m->load(c->relPath, p);
         if (frame < 0 || frame >= clip.motion.frameCount())
             throw LibraryError(c->relPath + ": error: frame " + std::to_string(frame)
                 + " is outside the clip (0–" + std::to_string(clip.motion.frameCount() - 1) + ")");

@@ -7,6 +7,7 @@
 #include "core/keypose/analysis.h"
 #include "core/keypose/edits.h"
 #include "core/keypose/params.h"
+#include "core/model/clip.h"
 
 #include <atomic>
 #include <cstdint>
@@ -35,10 +36,19 @@ struct Location {
     std::string root; // absolute library folder
     std::string dbDir; // folder holding library.db (user data) and cache.db (disposable)
     bool fallback = false; // true when the root was not writable
+    // With no XDG_DATA_HOME, HOME or XDG_RUNTIME_DIR: /tmp/keypose-<uid>, which open() makes
+    // with mode 0700 and refuses unless it is this user's and 0700. Empty otherwise.
+    std::string privateBase;
 };
 // Does not create anything. Per-user folder: $XDG_DATA_HOME/keypose/libraries/<16 hex digits of
 // XXH3-64 of the absolute root>/, else ~/.local/share/keypose/libraries/<…>/.
+// else $XDG_RUNTIME_DIR/keypose/…, else /tmp/keypose-<uid>/keypose/… (privateBase).
 Location locate(const std::string& root, const std::string& dbDirOverride = {});
+
+// True when `rel`, a path read from database content, names something inside `root`: not empty,
+// not absolute, no ".." component, no NUL byte, and (resolveLinks) the resolved path still under
+// the resolved root. Every path made from library.db content goes through it (issue 14).
+bool insideRoot(const std::string& root, const std::string& rel, bool resolveLinks = true);
 
 struct ClipRow { // one clip as the UI lists it (plain value; cheap to copy)
     std::int64_t id = 0; // stable clip id (survives rename/move via content hash)
@@ -72,6 +82,9 @@ struct IndexSummary {
     int added = 0, changed = 0, unchanged = 0, moved = 0, missing = 0, failed = 0;
     int analysed = 0; // clips (re)analysed by this run (new, changed, stale or resumed)
     std::vector<std::pair<std::string, std::string>> failures; // relPath, error
+    // Clip names not indexed on purpose (docs/library.md "Hostile folders"): a FIFO or device,
+    // a link to outside the library, a broken link. relPath, why.
+    std::vector<std::pair<std::string, std::string>> skipped;
     bool cancelled = false;
 };
 
@@ -81,6 +94,9 @@ struct IndexOptions {
     std::function<void(const IndexProgress&)> progress; // from worker threads; must be cheap
     std::function<void(const ClipRow&)> clipDone; // a clip was (re)analysed or failed
     bool lowPriority = true; // workers run at nice +10
+    // Analyse every failed clip again. Without it a failure is retried when the file's (or its
+    // .asf's) size, mtime, ctime or readability changed since it failed.
+    bool retry = false;
 };
 
 }  // namespace keypose::library
@@ -110,7 +126,16 @@ public:
     std::vector<ClipRow> clips() const; // every clip, by relPath
     std::optional<ClipRow> clip(std::int64_t id) const;
     std::optional<ClipRow> clipByPath(const std::string& relPath) const;
+    // Empty when the stored path leads outside the library (insideRoot).
     std::string absolutePath(const ClipRow& row) const;
+    // The clip's file read as the indexer reads it (the clip's frame rate), refused (ParseError
+    // or LibraryError) when it is not a regular file, its stored path leaves the library, or it
+    // is a link to outside the library and links are not followed.
+    Clip load(std::int64_t id) const;
+    // Whether symlinks to outside the library are indexed and read (library.db meta
+    // "follow_links"; `keypose-cli index --follow-links` / `--no-follow-links`). Default false.
+    bool followLinks() const;
+    void setFollowLinks(bool follow);
 
     // The stored automatic result for a clip (cache), or nullopt when not analysed/stale.
     std::optional<Analysis> analysis(std::int64_t id) const;
