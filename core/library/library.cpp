@@ -60,10 +60,11 @@ std::string hashText(const std::string& text)
 }
 
 // Content hash of a whole file (XXH3-128, streamed). Throws when unreadable or not a regular
-// file (a FIFO swapped in after the scan gives an error, never a hang: openRegularFile).
-std::string hashFile(const std::string& path)
+// file (a FIFO swapped in after the scan gives an error, never a hang: openRegularFile), or a
+// symlink when `noFollow` (a file the walk saw as a plain file, replaced by a link since).
+std::string hashFile(const std::string& path, bool noFollow = false)
 {
-    FilePtr file = openRegularFile(path);
+    FilePtr file = openRegularFile(path, nullptr, OpenFlags { noFollow });
     std::FILE* f = file.get();
     XXH3_state_t* state = XXH3_createState();
     XXH3_128bits_reset(state);
@@ -86,6 +87,7 @@ struct FileStat {
     std::string format;
     std::int64_t size = 0;
     std::int64_t mtimeNs = 0;
+    bool link = false; // a symlink (to a file inside the library, or --follow-links)
 };
 
 bool statFile(const std::string& path, std::int64_t& size, std::int64_t& mtimeNs)
@@ -177,6 +179,7 @@ Scan scan(const std::string& root, bool followLinks)
             continue;
         }
         FileStat f;
+        f.link = fs::is_symlink(link);
         f.relPath = rel;
         f.format = ext == ".bvh" ? "bvh" : "asf-amc";
         f.size = st.st_size;
@@ -781,7 +784,7 @@ IndexSummary Library::index(const IndexOptions& options)
     runPool(static_cast<int>(toHash.size()), [&](int k) {
         const size_t i = toHash[k];
         try {
-            hashes[i] = hashFile(m->abs(files[i].relPath));
+            hashes[i] = hashFile(m->abs(files[i].relPath), !files[i].link);
         } catch (const std::exception& e) {
             hashErrors[i] = e.what();
         }
@@ -811,7 +814,7 @@ IndexSummary Library::index(const IndexOptions& options)
                     hashes[i] = sc.contentHash;
                 } else {
                     try {
-                        hashes[i] = hashFile(m->abs(files[i].relPath));
+                        hashes[i] = hashFile(m->abs(files[i].relPath), !files[i].link);
                     } catch (const std::exception& e) {
                         hashErrors[i] = e.what();
                     }
