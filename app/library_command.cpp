@@ -413,12 +413,12 @@ int runForget(const LibraryOptions& o)
         int refused = 0;
         for (const ClipRow& r : targets) {
             if (lib->forget(r.id)) {
-                std::printf("forgot %s\n", r.relPath.c_str());
+                std::printf("forgot %s\n", escapeText(r.relPath).c_str());
             } else {
                 std::fprintf(stderr,
                     "%s: error: the file is still there; only missing clips "
                     "are forgotten\n",
-                    r.relPath.c_str());
+                    escapeText(r.relPath).c_str());
                 ++refused;
             }
         }
@@ -496,7 +496,8 @@ std::optional<GroundTruth> TruthFinder::find(const std::string& clipPath, std::s
                 }
     }
     where = truthPathFor(clipPath, m_truthDir);
-    if (!fs::exists(where))
+    std::error_code ec; // a 255-byte clip name: its truth file name is too long to exist
+    if (!fs::exists(where, ec))
         return std::nullopt;
     return loadTruth(where);
 }

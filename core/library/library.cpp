@@ -912,12 +912,12 @@ IndexSummary Library::index(const IndexOptions& options)
         applyValues(p, store.clipOverrides(c.id));
         const std::string path = m->abs(c.relPath);
         const std::string key = inputKey(c, p, skeletonStamp(path, c.format) + mappings);
-        // A failure is kept under a key that also holds the file's stat (failureStamp): it is
-        // tried again when that changed, or with IndexOptions::retry.
-        const std::string failureKey = hashText(key + "|" + failureStamp(path, c.format));
         auto e = cache.find(c.id);
         if (e != cache.end() && e->second.problem.empty() && e->second.inputKey == key)
             continue;
+        // A failure is kept under a key that also holds the file's stat (failureStamp): it is
+        // tried again when that changed, or with IndexOptions::retry.
+        const std::string failureKey = hashText(key + "|" + failureStamp(path, c.format));
         if (e != cache.end() && !e->second.problem.empty() && !options.retry
             && e->second.inputKey == failureKey) {
             ++summary.failed;
