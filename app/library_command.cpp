@@ -165,6 +165,18 @@ std::string unchangedEditNote(const ClipRow& row, const KeyposeEdits& edits, int
         + (on ? " is already a keypose; nothing stored" : " is not a keypose; nothing stored");
 }
 
+// The notes of `edit --add/--remove` for frames already in the state asked (`current`: the
+// clip's edits before this command, after --reset), on stdout.
+void printUnchangedEdits(const ClipRow& row, const KeyposeEdits& current, const LibraryOptions& o)
+{
+    for (int f : o.add)
+        if (const std::string note = unchangedEditNote(row, current, f, true); !note.empty())
+            std::printf("%s\n", note.c_str());
+    for (int f : o.remove)
+        if (const std::string note = unchangedEditNote(row, current, f, false); !note.empty())
+            std::printf("%s\n", note.c_str());
+}
+
 // Applies one edit to the stored overrides: an override equal to the automatic state is dropped.
 void applyEdit(KeyposeEdits& edits, const ClipRow& row, int frame, bool on)
 {
@@ -328,16 +340,11 @@ int runEdit(const LibraryOptions& o)
         }
         const ClipRow row = resolveClip(*lib, o.clip);
         KeyposeEdits e = o.reset ? KeyposeEdits {} : lib->edits(row.id);
-        for (int f : o.add) {
-            if (const std::string note = unchangedEditNote(row, e, f, true); !note.empty())
-                std::printf("%s\n", note.c_str());
+        printUnchangedEdits(row, e, o);
+        for (int f : o.add)
             applyEdit(e, row, f, true);
-        }
-        for (int f : o.remove) {
-            if (const std::string note = unchangedEditNote(row, e, f, false); !note.empty())
-                std::printf("%s\n", note.c_str());
+        for (int f : o.remove)
             applyEdit(e, row, f, false);
-        }
         if (o.reset || !o.add.empty() || !o.remove.empty())
             lib->setEdits(row.id, e);
         if (!o.exportPath.empty())
