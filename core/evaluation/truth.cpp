@@ -226,20 +226,7 @@ GroundTruth loadTruth(const std::string& path)
 
 void saveTruth(const std::string& path, const GroundTruth& truth)
 {
-    const std::string tmp = path + ".tmp";
-    {
-        errno = 0;
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << truthToJsonText(truth);
-        out.flush();
-        if (!out)
-            throw std::runtime_error(path + ": cannot write the ground truth (" + tmp
-                + "): " + std::strerror(errno ? errno : EIO));
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec)
-        throw std::runtime_error(path + ": cannot write the ground truth: " + ec.message());
+    writeFileAtomically(path, truthToJsonText(truth), "the ground truth");
 }
 
 } // namespace keypose

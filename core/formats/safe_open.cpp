@@ -3,7 +3,9 @@
 #include "core/model/error.h"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -105,6 +107,38 @@ std::string readRegularFile(const std::string& path, OpenFlags flags)
     std::int64_t size = 0;
     const FilePtr f = openRegularFile(path, &size, flags);
     return readAll(f.get(), path, size);
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text, const std::string& what)
+{
+    std::string tmp = path + ".tmp-XXXXXX";
+    const int fd = ::mkstemp(tmp.data());
+    auto fail = [&](int err, bool made) {
+        if (made)
+            ::unlink(tmp.c_str());
+        throw std::runtime_error(path + ": cannot write " + what + ": " + std::strerror(err));
+    };
+    if (fd < 0)
+        fail(errno, false);
+    ::fchmod(fd, 0644); // mkstemp makes 0600; a sidecar is as readable as the clip beside it
+    const char* p = text.data();
+    std::size_t left = text.size();
+    while (left > 0) {
+        const ssize_t n = ::write(fd, p, left);
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0) {
+            const int err = n < 0 ? errno : EIO;
+            ::close(fd);
+            fail(err, true);
+        }
+        p += n;
+        left -= static_cast<std::size_t>(n);
+    }
+    if (::fsync(fd) != 0 || ::close(fd) != 0)
+        fail(errno, true);
+    if (::rename(tmp.c_str(), path.c_str()) != 0)
+        fail(errno, true);
 }
 
 } // namespace keypose

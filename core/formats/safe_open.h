@@ -31,6 +31,12 @@ std::string readRegularFile(const std::string& path, OpenFlags flags = {});
 // Reads the rest of an open file (a read error throws ParseError naming `path`).
 std::string readAll(std::FILE* file, const std::string& path, std::int64_t sizeHint = 0);
 
+// Replaces `path` with `text` atomically: a new temp file beside it made with mkstemp (O_EXCL:
+// a planted link or FIFO under a predictable temp name is never followed or opened), written,
+// fsync'ed, renamed over `path`. On failure the temp file is removed and std::runtime_error
+// says "PATH: cannot write WHAT: REASON" (a full disk names the file).
+void writeFileAtomically(const std::string& path, const std::string& text, const std::string& what);
+
 // "a FIFO", "a device", "a socket", "a folder", "a symlink", "not a regular file" for st_mode.
 std::string fileKindText(unsigned mode);
 

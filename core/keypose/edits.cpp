@@ -93,22 +93,7 @@ KeyposeEdits editsFromJsonText(const std::string& text, const std::string& name)
 
 void saveEdits(const std::string& path, const std::string& clipName, const KeyposeEdits& edits)
 {
-    const std::string tmp = path + ".tmp";
-    {
-        errno = 0;
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << editsToJsonText(clipName, edits);
-        out.flush();
-        if (!out)
-            throw std::runtime_error(path + ": cannot write the keypose edits (" + tmp
-                + "): " + std::strerror(errno ? errno : EIO));
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error(path + ": cannot replace the keypose edits: " + ec.message());
-    }
+    writeFileAtomically(path, editsToJsonText(clipName, edits), "the keypose edits");
 }
 
 KeyposeEdits loadEdits(const std::string& path)

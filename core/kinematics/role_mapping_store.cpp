@@ -86,14 +86,8 @@ void RoleMappingStore::remember(const std::string& signature,
     else
         store["mappings"][signature] = mapping;
     std::filesystem::create_directories(m_file.parent_path());
-    const std::filesystem::path tmp = m_file.string() + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << store.dump(2) << '\n';
-        if (!out)
-            throw std::runtime_error("cannot write " + tmp.string());
-    }
-    std::filesystem::rename(tmp, m_file);  // atomic on POSIX: readers see old or new
+    // Temp file (mkstemp: never a planted link) + rename: readers see the old or the new file.
+    writeFileAtomically(m_file.string(), store.dump(2) + "\n", "the role mappings");
 }
 
 }  // namespace keypose

@@ -403,6 +403,21 @@ def section_9():
     check("edit --export of a crafted path: refused", r.returncode == 2 and "outside" in r.stderr, r.stderr)
     check("edit --export wrote nothing outside the library",
           not os.path.exists(os.path.join(tmp, "x", "02_01.bvh.keypose.json")))
+    # A link planted where the export's temp file used to be (<sidecar>.tmp) is never written
+    # through: the temp file is made with O_EXCL under an unpredictable name.
+    target = os.path.join(tmp, "x", "planted-target")
+    side = os.path.join(crafted, "bvh", "07_01.bvh.keypose.json")
+    os.symlink(target, side + ".tmp")
+    r = run("edit", crafted, "bvh/07_01.bvh", "--add", "7", "--export", "-")
+    check("edit --export beside a planted .tmp link exits 0", r.returncode == 0, r.stderr)
+    check("the link's target is not written", not os.path.lexists(target))
+    with open(side) as fh:
+        check("the sidecar holds the edits", json.load(fh)["added"] == [7])
+    check("the sidecar is a file of its own, mode 0644",
+          not os.path.islink(side) and stat.S_IMODE(os.stat(side).st_mode) == 0o644)
+    os.remove(side)
+    os.remove(side + ".tmp")
+    run("edit", crafted, "bvh/07_01.bvh", "--reset")
     if HAVE_THUMBNAILS:
         out = os.path.join(tmp, "thumbs", "deep")
         r = run("thumbnails", "--library", crafted, "--out", out, "--size", "32x32", prefix=xvfb)
