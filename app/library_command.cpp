@@ -1,7 +1,7 @@
 #include "app/library_command.h"
 
+#include "app/escape_text.h"
 #include "app/stop_signal.h"
-
 #include "core/library/library.h"
 #include "core/model/error.h"
 
@@ -25,7 +25,6 @@ namespace {
 
 using library::ClipRow;
 using library::Library;
-
 
 // Finds a clip by relative path, by a path to the file, or by a file name that is unique.
 ClipRow resolveClip(const Library& lib, const std::string& text)
@@ -192,29 +191,6 @@ void applyEdit(KeyposeEdits& edits, const ClipRow& row, int frame, bool on)
 
 } // namespace
 
-std::string escapeText(const std::string& text)
-{
-    std::string out;
-    out.reserve(text.size());
-    for (unsigned char c : text) {
-        switch (c) {
-        case '\\': out += "\\\\"; break;
-        case '\n': out += "\\n"; break;
-        case '\t': out += "\\t"; break;
-        case '\r': out += "\\r"; break;
-        default:
-            if (c < 0x20 || c == 0x7f) {
-                char buf[5];
-                std::snprintf(buf, sizeof buf, "\\x%02x", c);
-                out += buf;
-            } else {
-                out += static_cast<char>(c);
-            }
-        }
-    }
-    return out;
-}
-
 int runIndex(const LibraryOptions& o)
 {
     return guarded([&] {
@@ -258,8 +234,8 @@ int runIndex(const LibraryOptions& o)
         const auto& loc = lib->location();
         std::printf("%s: %d new, %d changed, %d unchanged, %d moved, %d missing, %d failed; "
                     "%d analysed in %.2f s%s\n",
-            escapeText(loc.root).c_str(), s.added, s.changed, s.unchanged, s.moved, s.missing, s.failed,
-            s.analysed, seconds, s.cancelled ? " (cancelled: run again to resume)" : "");
+            escapeText(loc.root).c_str(), s.added, s.changed, s.unchanged, s.moved, s.missing,
+            s.failed, s.analysed, seconds, s.cancelled ? " (cancelled: run again to resume)" : "");
         if (loc.fallback)
             std::printf("the folder is not writable: the index is in %s\n", loc.dbDir.c_str());
         for (const auto& [path, error] : s.failures)
@@ -293,8 +269,8 @@ int runList(const LibraryOptions& o)
             if (r.edited)
                 state += " edited";
             // One row per clip whatever its name: newline, tab and control bytes escaped.
-            std::printf("%s\t%s\t%d frames\t%.4g fps\t%.2f s\t%zu keyposes:",
-                escapeText(r.relPath).c_str(),
+            std::printf(
+                "%s\t%s\t%d frames\t%.4g fps\t%.2f s\t%zu keyposes:", escapeText(r.relPath).c_str(),
                 r.format.c_str(), r.frames, r.fps, r.duration, r.keyposes.size());
             for (int f : r.keyposes)
                 std::printf(" %d", f);
@@ -399,8 +375,7 @@ int runSimilar(const LibraryOptions& o)
         int rank = 0;
         for (const auto& m : matches)
             std::printf("%3d  %.4f  %s:%d%s\n", ++rank, m.distance,
-                escapeText(paths[m.clip]).c_str(), m.frame,
-                m.mirrored ? "  (mirrored)" : "");
+                escapeText(paths[m.clip]).c_str(), m.frame, m.mirrored ? "  (mirrored)" : "");
         return 0;
     });
 }

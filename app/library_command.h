@@ -43,10 +43,6 @@ struct LibraryOptions {
     bool removeTruth = false;
 };
 
-// Text for a terminal line: a path or message with backslash, newline, tab, CR and other control
-// bytes written C-style (\\, \n, \t, \r, \x1b), so one name is one row (docs/library.md).
-std::string escapeText(const std::string& text);
-
 int runIndex(const LibraryOptions& o);
 int runList(const LibraryOptions& o);
 int runEdit(const LibraryOptions& o);

@@ -64,12 +64,12 @@ int main(int argc, char** argv)
     ix->add_flag("!--no-progress", lib.progress, "No progress bar");
     ix->add_flag("!--no-nice", lib.nice, "Workers at normal priority (default: nice +10)");
     ix->add_flag("--retry", lib.retry,
-                 "Analyse every failed clip again (else only those whose file changed)");
+        "Analyse every failed clip again (else only those whose file changed)");
     bool followOn = false, followOff = false;
     ix->add_flag("--follow-links", followOn,
-                 "Index links to files outside the library (stored: later runs and commands too)");
-    ix->add_flag("--no-follow-links", followOff,
-                 "Skip links to outside the library again (the default)")
+        "Index links to files outside the library (stored: later runs and commands too)");
+    ix->add_flag(
+          "--no-follow-links", followOff, "Skip links to outside the library again (the default)")
         ->excludes("--follow-links");
     CLI::App* ls =
         app.add_subcommand("list", "Every clip of a library with its keyposes and problems");

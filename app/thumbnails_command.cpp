@@ -1,12 +1,11 @@
 #include "app/thumbnails_command.h"
 
-#include "app/library_command.h"
+#include "app/escape_text.h"
 #include "app/stop_signal.h"
-
 #include "core/keypose/edits.h"
 #include "core/keypose/extractor.h"
-#include "core/library/library.h"
 #include "core/kinematics/upright.h"
+#include "core/library/library.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "ui/render/gl_format.h"
 

@@ -331,12 +331,14 @@ private:
         if (bone.name.empty())
             m_in.fail(bone.line, 0, "expected a 'name' in the bone begun on this line");
         if (!bone.hasDirection)
-            m_in.fail(bone.line, 0, "expected a 'direction' in bone " + TextReader::quote(bone.name));
+            m_in.fail(
+                bone.line, 0, "expected a 'direction' in bone " + TextReader::quote(bone.name));
         if (!bone.hasLength)
             m_in.fail(bone.line, 0, "expected a 'length' in bone " + TextReader::quote(bone.name));
         if (bone.name == "root" || m_boneIndex.count(bone.name))
             m_in.fail(bone.line, 0,
-                "expected unique bone names, found " + TextReader::quote(bone.name) + " a second time");
+                "expected unique bone names, found " + TextReader::quote(bone.name)
+                    + " a second time");
         if (static_cast<int>(m_bones.size()) >= m_limits.maxJoints)
             m_in.fail(bone.line, 0,
                 "expected at most " + std::to_string(m_limits.maxJoints)
@@ -366,7 +368,8 @@ private:
             parent = it->second;
         }
         if (toks.size() < 2)
-            failAfter(m_in, toks, "child bones after the parent " + TextReader::quote(toks[0].text));
+            failAfter(
+                m_in, toks, "child bones after the parent " + TextReader::quote(toks[0].text));
         for (std::size_t i = 1; i < toks.size(); ++i) {
             const auto it = m_boneIndex.find(toks[i].text);
             if (it == m_boneIndex.end())
@@ -374,7 +377,8 @@ private:
             Bone& child = m_bones[it->second];
             if (child.parent != -2)
                 failAt(m_in, toks[i],
-                    "each bone to have one parent (" + TextReader::quote(child.name) + " already has one)");
+                    "each bone to have one parent (" + TextReader::quote(child.name)
+                        + " already has one)");
             if (it->second == parent)
                 failAt(m_in, toks[i], "a bone other than its own parent");
             child.parent = parent;
@@ -468,7 +472,9 @@ private:
                     for (const auto& d : ignored)
                         list += (list.empty() ? "" : " ") + d;
                     m_result.warnings.push_back({ "asf-dof-ignored",
-                        "bone " + TextReader::quote(b.name) + ": dofs " + TextReader::quote(list) + " are read but ignored", b.line });
+                        "bone " + TextReader::quote(b.name) + ": dofs " + TextReader::quote(list)
+                            + " are read but ignored",
+                        b.line });
                 }
                 m_result.dofs.push_back(std::move(map));
             }

@@ -246,8 +246,9 @@ private:
                         + " deep (ParseLimits::maxDepth), found deeper nesting");
             t = next();
             if (!iequals(t, "OFFSET"))
-                failTok(
-                    std::string("OFFSET in ") + (endSite ? "End Site" : "joint " + TextReader::quote(name)), t);
+                failTok(std::string("OFFSET in ")
+                        + (endSite ? "End Site" : "joint " + TextReader::quote(name)),
+                    t);
             const Eigen::Vector3d offset = readOffset();
             std::vector<Channel> channels;
             t = next();

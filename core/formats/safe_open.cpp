@@ -5,8 +5,8 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <stdexcept>
 #include <fcntl.h>
+#include <stdexcept>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -28,8 +28,9 @@ int openChecked(const std::string& path, std::int64_t* size, OpenFlags flags, bo
             return -1;
         if (err == ELOOP && flags.noFollow)
             throw ParseError(path, 0, 0, "expected a regular file, found a symlink");
-        throw ParseError(
-            path, 0, 0, std::string("expected a readable file, could not open it (") + std::strerror(err) + ")");
+        throw ParseError(path, 0, 0,
+            std::string("expected a readable file, could not open it (") + std::strerror(err)
+                + ")");
     }
     struct stat st { };
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {

@@ -20,7 +20,8 @@ struct OpenFlags {
 // file, then clear O_NONBLOCK and read normally. Throws ParseError(path, 0, 0, …):
 // "expected a regular file, found a FIFO" (or a device, socket, folder, symlink), or "expected a
 // readable file, could not open it (reason)". `size` receives the file's size at open.
-FilePtr openRegularFile(const std::string& path, std::int64_t* size = nullptr, OpenFlags flags = {});
+FilePtr openRegularFile(
+    const std::string& path, std::int64_t* size = nullptr, OpenFlags flags = {});
 
 // The same, or a null FilePtr when the file does not exist (ENOENT) or its name is too long to
 // exist (ENAMETOOLONG): optional inputs such as a sidecar "<clip>.keypose.json".

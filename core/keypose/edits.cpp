@@ -1,13 +1,12 @@
 #include "core/keypose/edits.h"
 
 #include "core/formats/safe_open.h"
-
 #include "core/model/error.h"
 
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>

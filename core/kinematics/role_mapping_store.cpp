@@ -1,7 +1,6 @@
 #include "core/kinematics/role_mapping_store.h"
 
 #include "core/formats/safe_open.h"
-
 #include "core/model/error.h"
 
 #include <cstdint>

@@ -166,8 +166,8 @@ Scan scan(const std::string& root, bool followLinks)
                 continue;
             }
             if (!followLinks && !under(target.string(), realRoot)) {
-                out.skipped.emplace_back(rel,
-                    "link to outside the library: skipped (index --follow-links includes it)");
+                out.skipped.emplace_back(
+                    rel, "link to outside the library: skipped (index --follow-links includes it)");
                 continue;
             }
         }
@@ -175,7 +175,8 @@ Scan scan(const std::string& root, bool followLinks)
         if (::stat(p.c_str(), &st) != 0)
             continue; // gone since the walk listed it
         if (!S_ISREG(st.st_mode)) {
-            out.skipped.emplace_back(rel, "not a regular file (" + fileKindText(st.st_mode) + "): skipped");
+            out.skipped.emplace_back(
+                rel, "not a regular file (" + fileKindText(st.st_mode) + "): skipped");
             continue;
         }
         FileStat f;
@@ -183,7 +184,8 @@ Scan scan(const std::string& root, bool followLinks)
         f.relPath = rel;
         f.format = ext == ".bvh" ? "bvh" : "asf-amc";
         f.size = st.st_size;
-        f.mtimeNs = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
+        f.mtimeNs
+            = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
         out.files.push_back(std::move(f));
     }
     std::sort(out.files.begin(), out.files.end(),
@@ -337,8 +339,8 @@ Params withMapping(Params params, const Clip& clip, const RoleMappingStore* mapp
 // The clip as the library reads it: at the library's or the clip's frame rate override. Unless
 // the library follows links (index --follow-links), a clip or .asf that resolves to outside the
 // library (a link planted after indexing) is refused before anything is read.
-Clip loadForLibrary(const std::string& path, const Params& params, const std::string& realRoot,
-                    bool followLinks)
+Clip loadForLibrary(
+    const std::string& path, const Params& params, const std::string& realRoot, bool followLinks)
 {
     LoadOptions load;
     if (params.fps > 0)
@@ -374,7 +376,7 @@ struct Result {
 
 // Loads and analyses one clip; a failure becomes the entry's problem, never an exception.
 Result analyseClip(const std::string& root, const std::string& realRoot, bool followLinks,
-                   const Work& w, const std::atomic<bool>* cancel, const RoleMappingStore* mappings)
+    const Work& w, const std::atomic<bool>* cancel, const RoleMappingStore* mappings)
 {
     Result r;
     r.entry.clipId = w.clip.id;
@@ -479,10 +481,12 @@ namespace {
 void ensurePrivateFolder(const std::string& dir)
 {
     if (::mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST)
-        throw LibraryError(dir + ": error: cannot create the per-user folder: " + std::strerror(errno));
+        throw LibraryError(
+            dir + ": error: cannot create the per-user folder: " + std::strerror(errno));
     struct stat st { };
     if (::lstat(dir.c_str(), &st) != 0)
-        throw LibraryError(dir + ": error: cannot check the per-user folder: " + std::strerror(errno));
+        throw LibraryError(
+            dir + ": error: cannot check the per-user folder: " + std::strerror(errno));
     std::string why;
     if (!S_ISDIR(st.st_mode))
         why = S_ISLNK(st.st_mode) ? "it is a symlink" : "it is not a folder";
@@ -507,15 +511,17 @@ void refuseLinks(const Location& loc, bool defaultFolder)
 {
     struct stat st { };
     if (defaultFolder && ::lstat(loc.dbDir.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
-        throw LibraryError(loc.dbDir + ": error: refusing a .keypose folder that is a symlink "
-            "(it would put the library's databases wherever it points); remove the link");
-    for (const char* name : { "library.db", "library.db-wal", "library.db-shm", "library.db-journal",
-             "cache.db", "cache.db-wal", "cache.db-shm", "cache.db-journal", "open.lock",
-             "role_mappings.json" }) {
+        throw LibraryError(loc.dbDir
+            + ": error: refusing a .keypose folder that is a symlink "
+              "(it would put the library's databases wherever it points); remove the link");
+    for (const char* name : { "library.db", "library.db-wal", "library.db-shm",
+             "library.db-journal", "cache.db", "cache.db-wal", "cache.db-shm", "cache.db-journal",
+             "open.lock", "role_mappings.json" }) {
         const std::string path = (fs::path(loc.dbDir) / name).string();
         if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
-            throw LibraryError(path + ": error: refusing a database file that is a symlink (it "
-                "would be written wherever it points); remove the link");
+            throw LibraryError(path
+                + ": error: refusing a database file that is a symlink (it "
+                  "would be written wherever it points); remove the link");
     }
 }
 
@@ -553,8 +559,9 @@ struct Library::Impl {
     std::string clipPath(const std::string& rel) const
     {
         if (!insideRoot(location.root, rel, false))
-            throw LibraryError(abs(rel) + ": error: invalid clip: its stored path leads outside "
-                "the library (not read)");
+            throw LibraryError(abs(rel)
+                + ": error: invalid clip: its stored path leads outside "
+                  "the library (not read)");
         return abs(rel);
     }
     Clip load(const std::string& rel, const Params& p) const
@@ -963,8 +970,8 @@ IndexSummary Library::index(const IndexOptions& options)
                 options.progress(pr);
             }
             try {
-                Result r = analyseClip(root, m->realRoot, m->followLinks, work[i], options.cancel,
-                                       m->mappings.get());
+                Result r = analyseClip(
+                    root, m->realRoot, m->followLinks, work[i], options.cancel, m->mappings.get());
                 std::lock_guard lock(mutex);
                 ++finished;
                 results.push_back(std::move(r));

@@ -236,7 +236,7 @@ public:
     explicit OpenLock(const std::string& dbDir)
         // O_NOFOLLOW: a planted symlink is never followed to create or lock its target.
         : m_fd(::open((fs::path(dbDir) / "open.lock").c_str(),
-              O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644))
+            O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644))
     {
         if (m_fd >= 0)
             while (::flock(m_fd, LOCK_EX) != 0 && errno == EINTR) { }
