@@ -240,6 +240,25 @@ def section_3():
     check("after SIGTERM the next index finishes the rest", r.returncode == 0
           and s1["analysed"] + s2["analysed"] == total and s2["analysed"] > 0, r.stdout)
     check("every clip analysed in the end", all(c["analysed"] for c in listed(big).values()))
+    # edit --script: SIGTERM between lines exits 143; every acknowledged line is stored.
+    target = next(c for c in listed(big).values() if c["path"].endswith("07_01.bvh"))
+    frames = [f for f in range(1, 300) if f not in target["keyposes"]][:3]
+    p = subprocess.Popen([CLI, "edit", big, "--script", "-"], stdin=subprocess.PIPE,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p.stdin.write("%s +%d\n" % (target["path"], frames[0]))
+    p.stdin.flush()
+    line = p.stdout.readline()
+    check("edit --script acknowledges the first line", line.startswith("ok 1"), line)
+    p.send_signal(signal.SIGTERM)
+    try:
+        p.communicate(timeout=HANG)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.communicate()
+    check("SIGTERM stops edit --script with exit 143", p.returncode == 143, str(p.returncode))
+    check("the acknowledged edit is stored",
+          frames[0] in listed(big)[target["path"]]["edits"]["added"])
+    check("library.db integrity ok after the stopped edit", integrity(db) == "ok")
     shutil.rmtree(big)
 
 
