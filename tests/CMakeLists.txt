@@ -29,6 +29,7 @@ add_executable(keypose_core_tests
   core/test_comparison_methods.cpp
   core/test_presets.cpp
   core/test_edit_merge.cpp
+  core/test_safe_open.cpp
 )
 target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)
 target_compile_definitions(keypose_core_tests PRIVATE
@@ -66,7 +67,7 @@ endif()
 # The library index (core/library) on temporary copies of the shared clips. Label "core".
 find_package(SQLite3 REQUIRED)
 add_executable(keypose_library_tests core/test_main.cpp core/test_library.cpp
-  core/test_library_truth.cpp core/test_library_store.cpp)
+  core/test_library_truth.cpp core/test_library_store.cpp core/test_library_paths.cpp)
 target_link_libraries(keypose_library_tests PRIVATE keypose_library SQLite::SQLite3 GTest::gtest)
 target_sources(keypose_library_tests PRIVATE core/test_analysis_codec.cpp)
 target_compile_definitions(keypose_library_tests PRIVATE
@@ -95,6 +96,18 @@ add_test(NAME cli_library_concurrency
     $<TARGET_FILE:keypose-cli>)
 set_tests_properties(cli_library_concurrency PROPERTIES LABELS cli TIMEOUT 420
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+
+# Hostile folders and names (issue 14): odd names, FIFOs, SIGTERM during index, retried failures,
+# identical files renamed together, symlinks out of the library and in .keypose, another user's
+# per-user folder, crafted rel_path rows, disk full. Every command under a timeout. Label "cli".
+add_test(NAME cli_library_hostile
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_library_hostile.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_library_hostile PROPERTIES LABELS cli TIMEOUT 600
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+if(KEYPOSE_SANITIZE)
+  set_property(TEST cli_library_hostile APPEND PROPERTY ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
 
 # keypose-cli eval end to end on the shared walks with tests/data/truth, scored a second way by
 # the reference's fmeasure.py; also that script/derive-truth still derives the shipped truth.

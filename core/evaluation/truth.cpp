@@ -1,11 +1,14 @@
 #include "core/evaluation/truth.h"
 
 #include "core/keypose/edits.h"
+#include "core/formats/safe_open.h"
 #include "core/model/error.h"
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -242,28 +245,18 @@ std::optional<GroundTruth> mergeTruth(const std::optional<GroundTruth>& base,
 
 GroundTruth loadTruth(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw std::runtime_error(path + ": error: cannot read the ground truth");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return truthFromJsonText(ss.str(), path);
+    std::string text;
+    try { // a FIFO or device in place of the file: an error, never a hang
+        text = readRegularFile(path);
+    } catch (const ParseError& e) {
+        throw std::runtime_error(path + ": error: cannot read the ground truth: " + e.message());
+    }
+    return truthFromJsonText(text, path);
 }
 
 void saveTruth(const std::string& path, const GroundTruth& truth)
 {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << truthToJsonText(truth);
-        out.flush();
-        if (!out)
-            throw std::runtime_error(tmp + ": cannot write the ground truth");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec)
-        throw std::runtime_error(path + ": cannot write the ground truth: " + ec.message());
+    writeFileAtomically(path, truthToJsonText(truth), "the ground truth");
 }
 
 } // namespace keypose

@@ -1,9 +1,12 @@
 #include "core/keypose/edits.h"
 
+#include "core/formats/safe_open.h"
 #include "core/model/error.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -136,29 +139,17 @@ KeyposeEdits editsFromJsonText(const std::string& text, const std::string& name)
 
 void saveEdits(const std::string& path, const std::string& clipName, const KeyposeEdits& edits)
 {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << editsToJsonText(clipName, edits);
-        out.flush();
-        if (!out)
-            throw std::runtime_error(tmp + ": cannot write the keypose edits");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error(path + ": cannot replace the keypose edits: " + ec.message());
-    }
+    writeFileAtomically(path, editsToJsonText(clipName, edits), "the keypose edits");
 }
 
 KeyposeEdits loadEdits(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
+    // Absent (or a name too long to exist): no edits. A FIFO or device: ParseError, never a hang.
+    std::int64_t size = 0;
+    const FilePtr f = openRegularFileIfExists(path, &size);
+    if (!f)
         return {};
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return editsFromJsonText(text, path);
+    return editsFromJsonText(readAll(f.get(), path, size), path);
 }
 
 }  // namespace keypose

@@ -1,5 +1,6 @@
 #include "core/kinematics/role_mapping_store.h"
 
+#include "core/formats/safe_open.h"
 #include "core/model/error.h"
 
 #include <atomic>
@@ -21,13 +22,14 @@ using Json = nlohmann::json;
 
 Json readStore(const std::filesystem::path& file)
 {
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
+    // Absent: no mappings. A FIFO or device in its place: ParseError, never a hang.
+    std::int64_t size = 0;
+    const FilePtr f = openRegularFileIfExists(file.string(), &size);
+    if (!f)
         return Json::object();
-    std::stringstream text;
-    text << in.rdbuf();
+    const std::string text = readAll(f.get(), file.string(), size);
     try {
-        Json j = Json::parse(text.str());
+        Json j = Json::parse(text);
         if (!j.is_object() || (j.contains("mappings") && !j["mappings"].is_object()))
             throw ParseError(file.string(), 0, 0, "expected {\"mappings\": {signature: {role: joint}}}");
         return j;
@@ -99,31 +101,6 @@ private:
     int m_fd;
 };
 
-// Writes `text` to a new file `tmp` and flushes it to disk; throws naming the file.
-void writeSynced(const std::filesystem::path& tmp, const std::string& text)
-{
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0644);
-    if (fd < 0)
-        throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
-    size_t done = 0;
-    while (done < text.size()) {
-        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-        if (n < 0 && errno == EINTR)
-            continue;
-        if (n <= 0) {
-            const std::string why = std::strerror(errno);
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            throw std::runtime_error("cannot write " + tmp.string() + ": " + why);
-        }
-        done += static_cast<size_t>(n);
-    }
-    if (::fsync(fd) != 0 || ::close(fd) != 0) {
-        ::unlink(tmp.c_str());
-        throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
-    }
-}
-
 }  // namespace
 
 void RoleMappingStore::remember(const std::string& signature,
@@ -142,16 +119,8 @@ void RoleMappingStore::remember(const std::string& signature,
         store["mappings"].erase(signature);
     else
         store["mappings"][signature] = mapping;
-    static std::atomic<unsigned> counter { 0 };
-    const std::filesystem::path tmp = m_file.string() + ".tmp-" + std::to_string(::getpid()) + "-"
-        + std::to_string(counter++);
-    writeSynced(tmp, store.dump(2) + "\n");
-    std::error_code ec;
-    std::filesystem::rename(tmp, m_file, ec);  // atomic on POSIX: readers see old or new
-    if (ec) {
-        std::filesystem::remove(tmp);
-        throw std::runtime_error("cannot replace " + m_file.string() + ": " + ec.message());
-    }
+    // Temp file (mkstemp: never a planted link) + rename: readers see the old or the new file.
+    writeFileAtomically(m_file.string(), store.dump(2) + "\n", "the role mappings");
 }
 
 }  // namespace keypose
