@@ -6,6 +6,7 @@
 #include "core/kinematics/upright.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "ui/render/gl_format.h"
+#include "ui/render/headless_gl.h"
 
 #include <QGuiApplication>
 #include <filesystem>
@@ -15,12 +16,16 @@
 namespace keypose {
 namespace {
 
-// A GUI application object is needed for GL; made for the CLI if nobody has.
+// A GUI application object is needed for GL; made for the CLI if nobody has. With no display
+// (a server, CI) it renders through EGL without a window system instead of aborting.
 std::unique_ptr<QGuiApplication> ensureGuiApplication()
 {
     if (QCoreApplication::instance())
         return {};
-    ui::setDefaultSurfaceFormat();
+    if (ui::displayMissing())
+        ui::selectHeadlessPlatform();
+    else
+        ui::setDefaultSurfaceFormat();
     static int argc = 1;
     static char name[] = "keypose-cli";
     static char* argv[] = { name, nullptr };

@@ -85,6 +85,21 @@ if(KEYPOSE_SANITIZE)
     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
+# keypose-cli thumbnails (one clip, --library) with no display at all: DISPLAY is taken out of
+# the child's environment, no Xvfb (issue 17). GUI builds only. Label "cli".
+if(KEYPOSE_GUI)
+  add_test(NAME cli_headless
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_headless_cli.py
+      $<TARGET_FILE:keypose-cli>)
+  set_tests_properties(cli_headless PROPERTIES LABELS cli TIMEOUT 300
+    ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+  if(KEYPOSE_SANITIZE)
+    # Mesa llvmpipe's allocations, as for cli_library.
+    set_property(TEST cli_headless APPEND PROPERTY ENVIRONMENT
+      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+endif()
+
 # keypose-cli eval end to end on the shared walks with tests/data/truth, scored a second way by
 # the reference's fmeasure.py; also that script/derive-truth still derives the shipped truth.
 add_test(NAME cli_eval

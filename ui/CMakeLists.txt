@@ -11,6 +11,7 @@ set(CMAKE_AUTOMOC ON)
 # place that talks to GL, shared by the 3-D view and the offscreen thumbnails.
 add_library(keypose_render STATIC
   render/gl_format.cpp
+  render/headless_gl.cpp
   render/camera.cpp
   render/skeleton_mesh.cpp
   render/skeleton_renderer.cpp
@@ -19,8 +20,11 @@ add_library(keypose_render STATIC
   export/thumbnail_renderer.cpp
   export/thumbnail_worker.cpp
 )
+# EGL (libegl-dev, Mesa's libegl-mesa0): contexts with no display at all (render/headless_gl).
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 target_link_libraries(keypose_render PUBLIC keypose_core Qt6::Widgets Qt6::OpenGL
   Qt6::OpenGLWidgets)
+target_link_libraries(keypose_render PRIVATE OpenGL::EGL)
 qt_add_resources(keypose_render "keypose_shaders"
   PREFIX "/shaders"
   BASE "${PROJECT_SOURCE_DIR}/shaders"

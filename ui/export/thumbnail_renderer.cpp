@@ -5,6 +5,7 @@
 #include "core/kinematics/forward_kinematics.h"
 #include "ui/render/camera.h"
 #include "ui/render/gl_format.h"
+#include "ui/render/headless_gl.h"
 #include "ui/render/skeleton_mesh.h"
 #include "ui/render/skeleton_renderer.h"
 
@@ -25,7 +26,11 @@
 namespace keypose::ui {
 
 struct ThumbnailRenderer::Impl {
-    QOpenGLContext context;
+    // Qt's own context, or with no display one adopted from EGL (headless_gl.h); declared
+    // first, so that everything holding GL objects goes before it.
+    std::unique_ptr<QOpenGLContext> ownContext;
+    std::unique_ptr<HeadlessContext> headless;
+    QOpenGLContext* context = nullptr;
     std::unique_ptr<QOffscreenSurface> ownSurface; // the default constructor's own surface
     QSurface* surface = nullptr;
     SkeletonRenderer renderer;
@@ -73,23 +78,30 @@ struct ThumbnailRenderer::Impl {
 
     void initialize()
     {
-        context.setFormat(surfaceFormat());
-        if (!context.create())
-            throw std::runtime_error("thumbnail: cannot create an OpenGL 3.3 context");
-        if (!context.makeCurrent(surface))
+        if (headlessPlatform()) {
+            headless = std::make_unique<HeadlessContext>(surfaceFormat());
+            context = headless->context();
+        } else {
+            ownContext = std::make_unique<QOpenGLContext>();
+            ownContext->setFormat(surfaceFormat());
+            if (!ownContext->create())
+                throw std::runtime_error("thumbnail: cannot create an OpenGL 3.3 context");
+            context = ownContext.get();
+        }
+        if (!context->makeCurrent(surface))
             throw std::runtime_error("thumbnail: cannot make an offscreen OpenGL surface current");
-        const QSurfaceFormat got = context.format();
+        const QSurfaceFormat got = context->format();
         if (got.majorVersion() * 10 + got.minorVersion() < 33) {
-            context.doneCurrent();
+            context->doneCurrent();
             throw std::runtime_error("thumbnail: OpenGL 3.3 is not available");
         }
         if (!renderer.initialize()) {
             const QString error = renderer.error();
             renderer.release();
-            context.doneCurrent();
+            context->doneCurrent();
             throw std::runtime_error("thumbnail: " + error.toStdString());
         }
-        context.doneCurrent();
+        context->doneCurrent();
     }
 };
 
@@ -122,11 +134,11 @@ ThumbnailRenderer::ThumbnailRenderer(QSurface* surface)
 ThumbnailRenderer::~ThumbnailRenderer()
 {
     Impl& d = *m_impl;
-    if (d.context.isValid() && d.context.makeCurrent(d.surface)) {
+    if (d.context && d.context->isValid() && d.context->makeCurrent(d.surface)) {
         d.renderer.release();
         d.msaa.reset();
         d.resolved.reset();
-        d.context.doneCurrent();
+        d.context->doneCurrent();
     }
 }
 
@@ -153,7 +165,7 @@ QImage ThumbnailRenderer::render(const Skeleton& skeleton, const SceneMetrics& m
     Impl& d = *m_impl;
     const QSize size
         = options.size.isValid() && !options.size.isEmpty() ? options.size : QSize(320, 320);
-    if (!d.context.makeCurrent(d.surface))
+    if (!d.context->makeCurrent(d.surface))
         throw std::runtime_error("thumbnail: cannot make the OpenGL context current");
     d.prepareBuilder(skeleton, metrics);
     d.prepareTargets(size);
@@ -225,7 +237,7 @@ QImage ThumbnailRenderer::render(const Skeleton& skeleton, const SceneMetrics& m
     params.gridFadeEnd = float(2.0 * metrics.height);
 
     d.msaa->bind();
-    QOpenGLFunctions* gl = d.context.functions();
+    QOpenGLFunctions* gl = d.context->functions();
     gl->glViewport(0, 0, size.width(), size.height());
     const QColor bg = options.background;
     gl->glClearColor(bg.redF(), bg.greenF(), bg.blueF(), options.transparent ? 0.f : 1.f);
@@ -234,7 +246,7 @@ QImage ThumbnailRenderer::render(const Skeleton& skeleton, const SceneMetrics& m
     d.msaa->release();
     QOpenGLFramebufferObject::blitFramebuffer(d.resolved.get(), d.msaa.get());
     QImage image = d.resolved->toImage(true);
-    d.context.doneCurrent();
+    d.context->doneCurrent();
     return options.transparent ? image.convertToFormat(QImage::Format_ARGB32)
                                : image.convertToFormat(QImage::Format_RGB32);
 }
