@@ -8,6 +8,11 @@ if(TARGET keypose_thumbnails_cmd)
   target_link_libraries(keypose_gl_tests PRIVATE keypose_thumbnails_cmd)
   target_compile_definitions(keypose_gl_tests PRIVATE KEYPOSE_HAVE_THUMBNAILS_CMD=1)
 endif()
+if(TARGET keypose-cli)
+  # headlessThumbnailsMatchX runs the CLI under X and with no display.
+  add_dependencies(keypose_gl_tests keypose-cli)
+  target_compile_definitions(keypose_gl_tests PRIVATE KEYPOSE_CLI_PATH="$<TARGET_FILE:keypose-cli>")
+endif()
 target_compile_definitions(keypose_gl_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
   KEYPOSE_GL_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/reference")

@@ -21,6 +21,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QMouseEvent>
+#include <QProcess>
 #include <QSignalSpy>
 #include <QScreen>
 #include <QTemporaryDir>
@@ -130,6 +131,7 @@ private slots:
     void cachedPlaybackMatchesFullRedraw();
     void ghostsStayNearTheCurrentTime();
     void thumbnailsCommand();
+    void headlessThumbnailsMatchX();
 };
 
 void GlTests::renderMatchesReference()
@@ -806,6 +808,89 @@ void GlTests::thumbnailsCommand()
         != 0);
 #else
     QSKIP("keypose_thumbnails_cmd not built");
+#endif
+}
+
+#ifdef KEYPOSE_CLI_PATH
+namespace {
+
+// `keypose-cli thumbnails CLIP --out OUT --size 160x160` in a child process; `display`: keep
+// this process's (Xvfb) display, else the child gets no DISPLAY / WAYLAND_DISPLAY / XAUTHORITY /
+// QT_QPA_PLATFORM and must find the headless route by itself. The images by file name.
+QMap<QString, QImage> cliThumbnails(const QString& clip, const QString& out, bool display)
+{
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    if (!display)
+        for (const char* name : { "DISPLAY", "WAYLAND_DISPLAY", "XAUTHORITY", "QT_QPA_PLATFORM" })
+            env.remove(QString::fromLatin1(name));
+    QProcess cli;
+    cli.setProcessEnvironment(env);
+    cli.start(QStringLiteral(KEYPOSE_CLI_PATH),
+        { "thumbnails", clip, "--out", out, "--size", "160x160" });
+    QMap<QString, QImage> images;
+    if (!cli.waitForFinished(120000) || cli.exitStatus() != QProcess::NormalExit
+        || cli.exitCode() != 0) {
+        qWarning("keypose-cli (%s): %s", display ? "X" : "no display",
+            cli.readAllStandardError().constData());
+        cli.kill();
+        cli.waitForFinished(5000);
+        return images;
+    }
+    for (const QString& f : QDir(out).entryList({ "*.png" }))
+        images.insert(f, QImage(QDir(out).filePath(f)));
+    return images;
+}
+
+// `image` moved right by `dx` pixels, the uncovered band filled with its first column.
+QImage shifted(const QImage& image, int dx)
+{
+    QImage moved = image.convertToFormat(QImage::Format_ARGB32);
+    for (int y = 0; y < moved.height(); ++y)
+        for (int x = moved.width() - 1; x >= 0; --x)
+            moved.setPixel(x, y, image.pixel(std::max(0, x - dx), y));
+    return moved;
+}
+
+} // namespace
+#endif
+
+// The same thumbnails with no display (EGL, surfaceless) as under X: keypose-cli renders
+// 07_01's keyposes both ways and every pair agrees within the antialiasing noise. Noise measured
+// first on this machine (Mesa 22.3 llvmpipe, 160 px, 4x MSAA): two X renders are bit-identical,
+// and so is X against headless (mean 0, max 0), while the same picture moved by one pixel
+// differs by a mean of 2.8-3.0 with 4.1% of its pixels off by more than 24, and a missing
+// skeleton by 6%. Bound: mean <= 0.5 and <= 0.5% of pixels, a sixth of a one-pixel shift, so a
+// rasteriser that rounds an edge differently passes and a moved or missing pose does not.
+void GlTests::headlessThumbnailsMatchX()
+{
+#ifdef KEYPOSE_CLI_PATH
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
+    QTemporaryDir dir;
+    const QMap<QString, QImage> x = cliThumbnails(path, dir.filePath("x"), true);
+    const QMap<QString, QImage> headless = cliThumbnails(path, dir.filePath("headless"), false);
+    QVERIFY2(x.size() >= 2, "keypose-cli under X wrote no thumbnails");
+    QCOMPARE(headless.keys(), x.keys());
+    constexpr double kMeanBound = 0.5, kFractionBound = 0.005;
+    for (auto it = x.cbegin(); it != x.cend(); ++it) {
+        const QImage& a = it.value();
+        const QImage& b = headless.value(it.key());
+        QCOMPARE(b.size(), QSize(160, 160));
+        const Difference d = compare(a, b);
+        QVERIFY2(d.meanAbs <= kMeanBound && d.fractionDiffering <= kFractionBound,
+            qPrintable(QStringLiteral("%1: mean %2, %3 of pixels differ")
+                           .arg(it.key()).arg(d.meanAbs).arg(d.fractionDiffering)));
+        // The bound tells pictures apart: the pose moved by one pixel, or not drawn at all.
+        const Difference moved = compare(a, shifted(a, 1));
+        QVERIFY2(moved.meanAbs > kMeanBound || moved.fractionDiffering > kFractionBound,
+            qPrintable(QStringLiteral("%1: a 1 px shift is within the bound").arg(it.key())));
+        QImage blank(a.size(), QImage::Format_ARGB32);
+        blank.fill(ThumbnailOptions {}.background);
+        const Difference empty = compare(a, blank);
+        QVERIFY2(empty.fractionDiffering > kFractionBound,
+            qPrintable(QStringLiteral("%1: no figure on the picture").arg(it.key())));
+    }
+#else
+    QSKIP("keypose-cli not built");
 #endif
 }
 
