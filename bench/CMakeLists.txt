@@ -55,3 +55,11 @@ if(KEYPOSE_GUI)
   target_compile_definitions(keypose_bench_library_gui PRIVATE
     KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
 endif()
+
+# Thumbnails/s through the library's scheduler without the window: under X and with no display
+# (EGL surfaceless), side by side in bench/run (owner: headless).
+if(KEYPOSE_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Gui Test)
+  add_executable(keypose_bench_thumbnails bench_thumbnails.cpp)
+  target_link_libraries(keypose_bench_thumbnails PRIVATE keypose_library_ui Qt6::Test)
+endif()
