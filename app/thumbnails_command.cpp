@@ -17,8 +17,9 @@ namespace keypose {
 namespace {
 
 // A GUI application object is needed for GL; made for the CLI if nobody has. With no display
-// (a server, CI) it renders through EGL without a window system instead of aborting.
-std::unique_ptr<QGuiApplication> ensureGuiApplication()
+// (a server, CI) it renders through EGL without a window system instead of aborting; throws
+// std::runtime_error when there is no EGL either.
+std::unique_ptr<QGuiApplication> makeGuiApplication()
 {
     if (QCoreApplication::instance())
         return {};
@@ -32,12 +33,26 @@ std::unique_ptr<QGuiApplication> ensureGuiApplication()
     return std::make_unique<QGuiApplication>(argc, argv);
 }
 
+// makeGuiApplication(), or the error on stderr and false.
+bool ensureGuiApplication(std::unique_ptr<QGuiApplication>& app)
+{
+    try {
+        app = makeGuiApplication();
+        return true;
+    } catch (const std::exception& e) {
+        std::cerr << "keypose-cli: error: " << e.what() << '\n';
+        return false;
+    }
+}
+
 } // namespace
 
 int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir, int width,
     int height, bool sheet, const LoadOptions& loadOptions, const Params& params)
 {
-    const std::unique_ptr<QGuiApplication> app = ensureGuiApplication();
+    std::unique_ptr<QGuiApplication> app;
+    if (!ensureGuiApplication(app))
+        return 1;
     if (width <= 0 || height <= 0 || width > 8192 || height > 8192) {
         std::cerr << clipPath << ": error: thumbnail size " << width << "x" << height
                   << " is out of range (1..8192)\n";
@@ -67,7 +82,9 @@ int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir,
 int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string& dbDir,
     const std::string& outDir, int width, int height, bool sheet)
 {
-    const std::unique_ptr<QGuiApplication> app = ensureGuiApplication();
+    std::unique_ptr<QGuiApplication> app;
+    if (!ensureGuiApplication(app))
+        return 1;
     std::unique_ptr<library::Library> lib;
     try {
         lib = library::Library::open(libraryDir, dbDir);

@@ -83,6 +83,13 @@ try:
     check("QT_QPA_PLATFORM=offscreen with no display exits 0", r.returncode == 0, r.stderr)
     check_pictures(out, "07_01", frames, (96, 96), "offscreen")
 
+    # No display and no EGL either (glvnd finds no vendor library): a clear error and exit 1,
+    # not an abort (eglfs' qFatal, or xcb's before).
+    r = headless("thumbnails", walk, "--out", os.path.join(tmp, "no-egl"),
+                 __EGL_VENDOR_LIBRARY_FILENAMES=os.path.join(tmp, "no-such-vendor.json"))
+    check("no EGL: exit 1 with a message", r.returncode == 1 and "EGL" in r.stderr,
+          "rc %d: %s" % (r.returncode, r.stderr))
+
     # A library of real clips copied from the shared folder, indexed, exported.
     lib = os.path.join(tmp, "lib")
     rels = ["bvh/07_01.bvh", "bvh/05_20.bvh", "bvh/13_10.bvh"]

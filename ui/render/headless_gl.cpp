@@ -55,6 +55,13 @@ void selectHeadlessPlatform()
     qputenv("QT_QPA_EGLFS_DEPTH", "32");
     qputenv("QT_QPA_EGLFS_DISABLE_INPUT", "1"); // no evdev/libinput devices to open
     qputenv("QT_QPA_EGLFS_HIDECURSOR", "1");
+    // eglfs aborts the process when it cannot open its display (qFatal): ask EGL first, so that
+    // a machine without Mesa's EGL gets an error message instead.
+    const EGLDisplay display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+    EGLint major = 0, minor = 0;
+    if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor))
+        throw std::runtime_error(eglError("no display (DISPLAY and WAYLAND_DISPLAY are unset) "
+                                          "and no surfaceless EGL display (libegl-mesa0)"));
     QSurfaceFormat::setDefaultFormat(surfaceFormat());
     g_selected = true;
 }

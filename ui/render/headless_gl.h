@@ -20,7 +20,8 @@ bool displayMissing();
 // Call before constructing the QGuiApplication: selects eglfs over surfaceless EGL (sets
 // QT_QPA_PLATFORM, QT_QPA_EGLFS_*, EGL_PLATFORM in this process's environment). Also sets the
 // default surface format, but shares no contexts (no AA_ShareOpenGLContexts: Qt's global share
-// context would be made the eglfs way and fail).
+// context would be made the eglfs way and fail). Throws std::runtime_error when no surfaceless
+// EGL display can be opened (where eglfs would abort the process).
 void selectHeadlessPlatform();
 
 // True when the running QGuiApplication renders on that route (selectHeadlessPlatform() was
