@@ -15,10 +15,10 @@
 #include <QGuiApplication>
 #include <QSignalSpy>
 #include <QTest>
-#include <sys/resource.h>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <sys/resource.h>
 
 using namespace keypose;
 using namespace keypose::ui;
@@ -69,8 +69,8 @@ int main(int argc, char** argv)
             break;
     }
     if (keys.size() < 2) {
-        std::fprintf(stderr, "keypose_bench_thumbnails: %s has no analysed keyposes\n",
-            qPrintable(root));
+        std::fprintf(
+            stderr, "keypose_bench_thumbnails: %s has no analysed keyposes\n", qPrintable(root));
         return 1;
     }
     ThumbnailScheduler::Source source;
@@ -83,8 +83,8 @@ int main(int argc, char** argv)
     // Warm-up (GL context, shaders) on one thumbnail, then the timed batch.
     QSignalSpy idle(&scheduler, &ThumbnailScheduler::idle);
     scheduler.request({ keys.front() });
-    QTest::qWaitFor([&] { return !idle.isEmpty(); }, 60000);
-    if (!scheduler.available() || scheduler.renderedCount() != 1) {
+    const bool warm = QTest::qWaitFor([&] { return !idle.isEmpty(); }, 60000);
+    if (!warm || !scheduler.available() || scheduler.renderedCount() != 1) {
         std::fprintf(stderr, "keypose_bench_thumbnails: no offscreen GL (%s)\n",
             qPrintable(QGuiApplication::platformName()));
         return 1;
@@ -94,7 +94,10 @@ int main(int argc, char** argv)
     const double cpu0 = cpuSeconds();
     t.start();
     scheduler.request(std::vector<ThumbnailKey>(keys.begin() + 1, keys.end()));
-    QTest::qWaitFor([&] { return !idle.isEmpty(); }, 600000);
+    if (!QTest::qWaitFor([&] { return !idle.isEmpty(); }, 600000)) {
+        std::fprintf(stderr, "keypose_bench_thumbnails: not done after 600 s\n");
+        return 1;
+    }
     const double seconds = t.nsecsElapsed() / 1e9;
     const double cpu = cpuSeconds() - cpu0;
     const int n = scheduler.renderedCount() - 1;
@@ -102,7 +105,7 @@ int main(int argc, char** argv)
     // the figure to read when other work shares the machine.
     std::printf("thumbnails at 160 px, %s (read clip + render + PNG, %d workers): %d in %.2f s = "
                 "%.0f/s (target >= 200); CPU %.2f s = %.0f/s per 2 dedicated cores\n",
-        headless ? "no display (EGL surfaceless)" : "X (Xvfb)", scheduler.workerCount(), n,
-        seconds, n / seconds, cpu, 2 * n / cpu);
+        headless ? "no display (EGL surfaceless)" : "X (Xvfb)", scheduler.workerCount(), n, seconds,
+        n / seconds, cpu, 2 * n / cpu);
     return 0;
 }

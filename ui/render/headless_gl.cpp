@@ -4,7 +4,6 @@
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
-
 #include <QGuiApplication>
 #include <QOpenGLContext>
 #include <QtGui/qopenglcontext_platform.h>
@@ -19,7 +18,10 @@ namespace {
 // Set by selectHeadlessPlatform(): the route is ours, not a user's own eglfs set-up (KMS).
 bool g_selected = false;
 
-bool unset(const char* name) { return qEnvironmentVariableIsEmpty(name); }
+bool unset(const char* name)
+{
+    return qEnvironmentVariableIsEmpty(name);
+}
 
 std::string eglError(const char* what)
 {
@@ -80,6 +82,7 @@ HeadlessContext::HeadlessContext(const QSurfaceFormat& format)
     if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor))
         throw std::runtime_error(eglError("no EGL display"));
     m_display = display;
+    // clang-format off
     const EGLint configAttributes[] = {
         EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, // what a surfaceless display offers (no windows)
         EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
@@ -101,6 +104,7 @@ HeadlessContext::HeadlessContext(const QSurfaceFormat& format)
         EGL_CONTEXT_OPENGL_PROFILE_MASK,
         core ? EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT : EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT,
         EGL_NONE };
+    // clang-format on
     const EGLContext egl = eglCreateContext(display, config, EGL_NO_CONTEXT, contextAttributes);
     if (egl == EGL_NO_CONTEXT)
         throw std::runtime_error(eglError("cannot create an OpenGL context"));

@@ -41,7 +41,7 @@ public:
 
 private:
     void* m_display = nullptr; // EGLDisplay
-    void* m_egl = nullptr;     // EGLContext
+    void* m_egl = nullptr; // EGLContext
     std::unique_ptr<QOpenGLContext> m_context;
 };
 
