@@ -35,7 +35,9 @@ std::string eglError(const char* what)
 bool displayMissing()
 {
     const QByteArray platform = qgetenv("QT_QPA_PLATFORM");
-    const bool platformFree = platform.isEmpty() || platform == "offscreen" || platform == "eglfs";
+    // "offscreen" alone cannot make a GL context without an X server; any other choice (a
+    // user's own eglfs on KMS, vnc, ...) is left alone.
+    const bool platformFree = platform.isEmpty() || platform == "offscreen";
     return unset("DISPLAY") && unset("WAYLAND_DISPLAY") && platformFree;
 }
 

@@ -14,7 +14,7 @@ class QOpenGLContext;
 namespace keypose::ui {
 
 // True when no window system can be reached: DISPLAY and WAYLAND_DISPLAY are unset (or empty)
-// and QT_QPA_PLATFORM is unset, "offscreen" (whose GL needs an X server) or "eglfs".
+// and QT_QPA_PLATFORM is unset or "offscreen" (whose GL needs an X server).
 bool displayMissing();
 
 // Call before constructing the QGuiApplication: selects eglfs over surfaceless EGL (sets
