@@ -8,6 +8,7 @@
 #include "core/library/library.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "ui/render/gl_format.h"
+#include "ui/render/headless_gl.h"
 
 #include <QGuiApplication>
 #include <filesystem>
@@ -17,16 +18,33 @@
 namespace keypose {
 namespace {
 
-// A GUI application object is needed for GL; made for the CLI if nobody has.
-std::unique_ptr<QGuiApplication> ensureGuiApplication()
+// A GUI application object is needed for GL; made for the CLI if nobody has. With no display
+// (a server, CI) it renders through EGL without a window system instead of aborting; throws
+// std::runtime_error when there is no EGL either.
+std::unique_ptr<QGuiApplication> makeGuiApplication()
 {
     if (QCoreApplication::instance())
         return {};
-    ui::setDefaultSurfaceFormat();
+    if (ui::displayMissing())
+        ui::selectHeadlessPlatform();
+    else
+        ui::setDefaultSurfaceFormat();
     static int argc = 1;
     static char name[] = "keypose-cli";
     static char* argv[] = { name, nullptr };
     return std::make_unique<QGuiApplication>(argc, argv);
+}
+
+// makeGuiApplication(), or the error on stderr and false.
+bool ensureGuiApplication(std::unique_ptr<QGuiApplication>& app)
+{
+    try {
+        app = makeGuiApplication();
+        return true;
+    } catch (const std::exception& e) {
+        std::cerr << "keypose-cli: error: " << e.what() << '\n';
+        return false;
+    }
 }
 
 } // namespace
@@ -34,7 +52,9 @@ std::unique_ptr<QGuiApplication> ensureGuiApplication()
 int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir, int width,
     int height, bool sheet, const LoadOptions& loadOptions, const Params& params)
 {
-    const std::unique_ptr<QGuiApplication> app = ensureGuiApplication();
+    std::unique_ptr<QGuiApplication> app;
+    if (!ensureGuiApplication(app))
+        return 1;
     if (width <= 0 || height <= 0 || width > 8192 || height > 8192) {
         std::cerr << clipPath << ": error: thumbnail size " << width << "x" << height
                   << " is out of range (1..8192)\n";
@@ -64,7 +84,9 @@ int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir,
 int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string& dbDir,
     const std::string& outDir, int width, int height, bool sheet)
 {
-    const std::unique_ptr<QGuiApplication> app = ensureGuiApplication();
+    std::unique_ptr<QGuiApplication> app;
+    if (!ensureGuiApplication(app))
+        return 1;
     std::unique_ptr<library::Library> lib;
     try {
         lib = library::Library::open(libraryDir, dbDir);
