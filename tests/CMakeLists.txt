@@ -107,6 +107,7 @@ set_tests_properties(cli_library_hostile PROPERTIES LABELS cli TIMEOUT 600
 if(KEYPOSE_SANITIZE)
   set_property(TEST cli_library_hostile APPEND PROPERTY ENVIRONMENT
     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
 
 # keypose-cli thumbnails (one clip, --library) with no display at all: DISPLAY is taken out of
 # the child's environment, no Xvfb (issue 17). GUI builds only. Label "cli".
