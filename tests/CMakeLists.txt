@@ -17,6 +17,7 @@ add_executable(keypose_core_tests
   core/test_demo_clip.cpp
   core/test_roles.cpp
   core/test_roles_variants.cpp
+  core/test_roles_patterns.cpp
   core/test_role_mapping_store.cpp
   core/test_extractor.cpp
   core/test_steps.cpp

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <unordered_map>
 
@@ -66,11 +67,20 @@ const std::vector<Scheme>& schemes()
         {"blender", {"upper_arm.{L}", "upperarm.{L}"}, {"forearm.{L}"}, {"hand.{L}"},
          {"f_index.01.{L}", "hand.{L}_End"}, {"shin.{L}"}, {"foot.{L}"}, {"toe.{L}", "foot.{L}_End"},
          {"neck"}, {"head"}, {}},
+        // SMPL / SMPL-X body joints: L_Hand is the end of the hand (the finger role), L_Foot
+        // the ball of the foot (the toe). Before "prefixed", whose L_Hand is a wrist.
+        {"smpl", {"{L}_Shoulder"}, {"{L}_Elbow"}, {"{L}_Wrist"}, {"{L}_Hand", "{L}_Wrist_End"},
+         {"{L}_Knee"}, {"{L}_Ankle"}, {"{L}_Foot", "{L}_Ankle_End"}, {"Neck"}, {"Head"}, "Pelvis"},
         // l_/L_ prefixed names with UpperArm/Forearm, Shin/Calf words.
         {"prefixed", {"{L}_UpperArm", "{L}_Shoulder", "{L}_Arm"}, {"{L}_Forearm", "{L}_LowerArm", "{L}_Elbow"},
          {"{L}_Hand", "{L}_Wrist"}, {"{L}_Index1", "{L}_Finger", "{L}_Fingers", "{L}_Hand_End"},
          {"{L}_Shin", "{L}_Calf", "{L}_LowerLeg", "{L}_Knee"}, {"{L}_Foot", "{L}_Ankle"},
          {"{L}_Toe", "{L}_Toes", "{L}_ToeBase", "{L}_Foot_End"}, {"Neck"}, {"Head"}, {}},
+        // Kinect v2 SDK joint types: the side after the part; HandLeft is the palm's end (the
+        // finger role, when it is not on top of the wrist), FootLeft the front of the foot.
+        {"kinect-v2", {"Shoulder{Left}"}, {"Elbow{Left}"}, {"Wrist{Left}"},
+         {"Hand{Left}", "HandTip{Left}", "Wrist{Left}_End"}, {"Knee{Left}"}, {"Ankle{Left}"},
+         {"Foot{Left}", "Ankle{Left}_End"}, {"Neck"}, {"Head"}, "SpineBase"},
     };
     return kSchemes;
 }
@@ -358,6 +368,75 @@ void standInWarning(RoleMap& map, const Skeleton& s, Role role)
 
 std::string lowerBase(std::string_view name) { return lower(baseName(name)); }
 
+// The body part a joint's name states beyond doubt (-1: none): words that mean one role in
+// every scheme. "Shoulder", "hand", "foot", "arm" and "leg" are left out: cgspeed's
+// LeftShoulder is a clavicle, SMPL's L_Hand a finger, cgspeed's LeftFoot an ankle.
+int partOfName(std::string_view jointName)
+{
+    static constexpr std::pair<std::string_view, Role> kWords[] = {
+        {"elbow", Role::LElbow}, {"wrist", Role::LWrist}, {"knee", Role::LKnee},
+        {"ankle", Role::LAnkle}, {"toe", Role::LToe},     {"neck", Role::Neck},
+        {"head", Role::Head}};
+    const std::string name = lowerBase(jointName);
+    int part = -1;
+    for (const auto& [word, role] : kWords)
+        if (name.find(word) != std::string::npos) {
+            if (part >= 0)
+                return -1;  // two parts ("HeadNeck"): says nothing for sure
+            part = R(role);
+        }
+    return part;
+}
+
+// Same body part, either side: LElbow and RElbow are both "elbow".
+int partOfRole(int r) { return r >= R(Role::Neck) ? r : r & ~1; }
+
+// The rule names and shape must agree on (docs/method.md, "Names against the shape"): a role
+// whose joint's name claims the other side or another body part, and a head below the hips of
+// an upright rest pose, are warnings naming the joints — never returned silently. Stand-ins
+// (a neighbour by definition) and the user's mapping are not checked.
+void warnWhereNamesDisagree(const Skeleton& s, const Pose& rest, RoleMap& map)
+{
+    static constexpr const char* kSide[] = {"left", "right"};
+    for (int r = 0; r < kRoleCount; ++r) {
+        const int j = map.joints[r];
+        if (j < 0 || map.source[r] == RoleSource::StandIn || map.source[r] == RoleSource::User)
+            continue;
+        if (r < R(Role::Neck)) {
+            const Side side = sideOfName(s.names[j]);
+            const Side want = r % 2 == 0 ? Side::Left : Side::Right;
+            if (side != Side::None && side != want)
+                map.warnings.push_back({"role-name-conflict",
+                                        std::string(roleName(static_cast<Role>(r))) + " is " +
+                                            joined(s, j) + ", whose name says " +
+                                            kSide[side == Side::Left ? 0 : 1],
+                                        0});
+        }
+        const int part = partOfName(s.names[j]);
+        if (part >= 0 && part != partOfRole(r)) {
+            std::string word(roleName(static_cast<Role>(part)));
+            if (part < R(Role::Neck))
+                word = word.substr(1);  // "LElbow" -> "Elbow"
+            for (char& c : word)
+                c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+            map.warnings.push_back({"role-name-conflict",
+                                    std::string(roleName(static_cast<Role>(r))) + " is " +
+                                        joined(s, j) + ", whose name says " + word,
+                                    0});
+        }
+    }
+    const int head = map.joints[R(Role::Head)];
+    if (map.up.detected && head >= 0 && map.source[R(Role::Head)] != RoleSource::User) {
+        const Eigen::Vector3d up = map.up.vector();
+        if ((rest.positions[head] - rest.positions[map.pelvis]).dot(up) < 0)
+            map.warnings.push_back({"role-head-below-hips",
+                                    "Head " + joined(s, head) + " is below the hips " +
+                                        joined(s, map.pelvis) + " in the rest pose (" +
+                                        map.up.text() + " up)",
+                                    0});
+    }
+}
+
 }  // namespace
 
 RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::string>& overrides)
@@ -403,10 +482,12 @@ RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::str
     byName.reserve(n);
     for (int j = n - 1; j >= 0; --j)
         byName[lowerBase(skeleton.names[j])] = j;
-    auto named = [&](const Scheme& scheme, Role role) {
+    // The scheme's joint for a role: its first pattern that names a joint `ok` accepts.
+    auto named = [&](const Scheme& scheme, Role role, const std::function<bool(int)>& ok = {}) {
         for (std::string_view pattern : partPatterns(scheme, role))
             if (auto it = byName.find(expand(pattern, sideOf(role))); it != byName.end())
-                return it->second;
+                if (!ok || ok(it->second))
+                    return it->second;
         return -1;
     };
 
@@ -538,14 +619,61 @@ RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::str
             const int r = R(role);
             switch (role) {
             case Role::LFinger: case Role::RFinger:
-                return j != structural[r - 2] && isAncestorOrSelf(skeleton, structural[r - 2], j);
             case Role::LToe: case Role::RToe:
-                return j != structural[r - 2] && isAncestorOrSelf(skeleton, structural[r - 2], j);
+                // Below the hand (foot) and not a joint on top of it (cgspeed's FingerBase is no
+                // finger); an End Site there may still stand in (Bandai Namco's Hand_L_End).
+                return j != structural[r - 2] && isAncestorOrSelf(skeleton, structural[r - 2], j) &&
+                       ((at(j) - at(structural[r - 2])).norm() > eps || skeleton.endSite[j]);
             case Role::Head:
                 return true;
             default:
                 return (at(j) - at(structural[r])).norm() <= eps;
             }
+        };
+        // Limb k (0/1 the left/right arm, 2/3 the left/right leg): its roles, top to tip.
+        auto limbRoles = [](int k) {
+            const int side = k % 2;
+            if (k < 2)
+                return std::vector<Role>{Role(R(Role::LShoulder) + side), Role(R(Role::LElbow) + side),
+                                         Role(R(Role::LWrist) + side), Role(R(Role::LFinger) + side)};
+            return std::vector<Role>{Role(R(Role::LKnee) + side), Role(R(Role::LAnkle) + side),
+                                     Role(R(Role::LToe) + side)};
+        };
+        // Bones of some length from `a` down to its descendant `c`.
+        auto bonesBetween = [&](int a, int c) {
+            int count = 0;
+            for (; c >= 0 && c != a; c = skeleton.parents[c])
+                count += tree.boneLength[c] > eps;
+            return count;
+        };
+        // The joints a scheme names for limb k, top to tip, when they make a chain inside the
+        // limb, one bone apart (joints on top of each other between them are fine), the tip
+        // below the end (-1 when not named); empty when they do not. One bone apart keeps a
+        // word that means two joints from moving a role: in cgspeed names renamed L_Shoulder,
+        // L_Arm, L_ForeArm, "L_Shoulder" (the clavicle) is two bones above "L_ForeArm".
+        auto namedLimb = [&](const Scheme& scheme, int k) {
+            const int top = k < 2 ? body.arms[k % 2] : body.legs[k % 2];
+            const std::vector<Role> roles = limbRoles(k);
+            std::vector<int> js;
+            int prev = -1;
+            for (size_t i = 0; i < roles.size(); ++i) {
+                const bool tip = i + 1 == roles.size();
+                const int j = named(scheme, roles[i], [&](int c) {
+                    if (!isAncestorOrSelf(skeleton, top, c) || (!tip && skeleton.endSite[c]))
+                        return false;
+                    if (prev < 0)
+                        return true;
+                    if (c == prev || !isAncestorOrSelf(skeleton, prev, c))
+                        return false;
+                    return tip ? (at(c) - at(prev)).norm() > eps || skeleton.endSite[c]
+                               : bonesBetween(prev, c) == 1;
+                });
+                if (j < 0 && !tip)
+                    return std::vector<int>{};
+                js.push_back(j);
+                prev = j;
+            }
+            return js;
         };
         const Scheme* bestScheme = nullptr;
         std::array<int, kRoleCount> bestJoints{};
@@ -554,8 +682,10 @@ RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::str
             std::array<int, kRoleCount> js{};
             int count = 0;
             for (int r = 0; r < kRoleCount; ++r) {
-                const int j = region[r] >= 0 ? named(scheme, static_cast<Role>(r)) : -1;
-                js[r] = j >= 0 && tieBreak(static_cast<Role>(r), j, region[r]) ? j : -1;
+                const Role role = static_cast<Role>(r);
+                js[r] = region[r] >= 0
+                            ? named(scheme, role, [&](int j) { return tieBreak(role, j, region[r]); })
+                            : -1;
                 count += js[r] >= 0;
             }
             if (count > bestCount) {
@@ -607,6 +737,81 @@ RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::str
             map.scheme = std::string(bestScheme->name) + " + structure";
         else
             map.scheme = "by structure";
+
+        // Names that give a side and a body part win where the shape disagrees with them: a
+        // scheme that names a limb's joints as a chain inside that limb (shoulder above elbow
+        // above wrist, knee above ankle, each at its own place) overrides the longest-bone
+        // reading, which a forearm longer than the upper arm shifts one joint down the arm
+        // (Biovision's LeftCollar → LeftShoulder → LeftElbow → LeftWrist). The scheme used is
+        // the one naming the most limbs so, then agreeing most with the shape, then the first.
+        const Scheme* overrideScheme = nullptr;
+        std::array<std::vector<int>, 4> overrideLimbs;  // L arm, R arm, L leg, R leg: joints
+        int bestLimbs = 0, bestAgree = -1;
+        for (const Scheme& scheme : schemes()) {
+            std::array<std::vector<int>, 4> limbs;
+            int count = 0, agree = 0;
+            for (int k = 0; k < 4; ++k) {
+                limbs[k] = namedLimb(scheme, k);
+                if (limbs[k].empty())
+                    continue;
+                ++count;
+                const std::vector<Role> roles = limbRoles(k);
+                for (size_t i = 0; i < roles.size(); ++i)
+                    agree += limbs[k][i] == structural[R(roles[i])];
+            }
+            if (count > bestLimbs || (count == bestLimbs && count > 0 && agree > bestAgree)) {
+                bestLimbs = count;
+                bestAgree = agree;
+                overrideScheme = &scheme;
+                overrideLimbs = limbs;
+            }
+        }
+        bool overridden = false;
+        for (int k = 0; k < 4 && overrideScheme; ++k) {
+            const std::vector<int>& js = overrideLimbs[k];
+            const std::vector<Role> roles = limbRoles(k);
+            if (js.empty())
+                continue;
+            bool moves = false;  // a named joint away from the one chosen (not one on top of it)
+            for (size_t i = 0; i < roles.size(); ++i)
+                moves = moves || (js[i] >= 0 && (at(js[i]) - at(map.joints[R(roles[i])])).norm() > eps);
+            if (!moves)
+                continue;
+            overridden = true;
+            for (size_t i = 0; i < roles.size(); ++i) {
+                const int r = R(roles[i]);
+                int j = js[i];
+                RoleSource source = RoleSource::Name;
+                if (j < 0) {  // the tip is not named: the shape's rule below the named end
+                    const int end = js[i - 1];
+                    const std::vector<int> chain = tree.chainFrom(end);
+                    const int t = nextBone(tree, chain, 0, eps);
+                    j = t >= 0 ? chain[t] : chain.size() > 1 ? chain[1] : end;
+                    source = t < 0 ? RoleSource::StandIn : RoleSource::Structure;
+                }
+                if (skeleton.endSite[j])
+                    source = RoleSource::StandIn;
+                if ((at(j) - at(structural[r])).norm() > eps)
+                    map.warnings.push_back(
+                        {"role-name-override",
+                         std::string(roleName(roles[i])) + ": the skeleton's shape puts it at " +
+                             joined(skeleton, structural[r]) + ", the names at " +
+                             joined(skeleton, j) + "; the names are used (" +
+                             std::string(overrideScheme->name) + ")",
+                         0});
+                map.joints[r] = j;
+                map.source[r] = source;
+            }
+        }
+        if (overridden) {
+            int agreeing = 0;
+            for (int r = 0; r < kRoleCount; ++r) {
+                const int j = named(*overrideScheme, static_cast<Role>(r));
+                agreeing += j >= 0 && (at(j) - at(map.joints[r])).norm() <= eps;
+            }
+            map.scheme = std::string(overrideScheme->name) +
+                         (agreeing == kRoleCount ? "" : " + structure");
+        }
     } else {
         // Not a human body by its structure. A scheme that names every role still maps it
         // (a hierarchy the structure does not read, e.g. a flat one).
@@ -652,6 +857,7 @@ RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::str
 
     if (body.found) {
         map.featureJoints.assign(map.joints.begin(), map.joints.end());
+        warnWhereNamesDisagree(skeleton, rest, map);
         for (int r = 0; r < kRoleCount; ++r)
             if (map.source[r] == RoleSource::StandIn)
                 standInWarning(map, skeleton, static_cast<Role>(r));
