@@ -265,6 +265,23 @@ TEST(RolePatterns, KinectV2TiltedInMillimetresIsAPerson)
     }
 }
 
+TEST(RolePatterns, KinectV2NamesMapAFlatHierarchy)
+{
+    // Every joint a child of SpineBase: the structure says nothing, the names say everything.
+    Skeleton s;
+    s.addJoint("SpineBase", -1, Eigen::Vector3d::Zero(), {});
+    for (const char* n : {"SpineMid", "SpineShoulder", "Neck", "Head"})
+        s.addJoint(n, 0, Eigen::Vector3d::Zero(), {});
+    for (const char* side : {"Left", "Right"})
+        for (const char* part : {"Hip", "Knee", "Ankle", "Foot", "Shoulder", "Elbow", "Wrist", "Hand",
+                                 "HandTip", "Thumb"})
+            s.addJoint(std::string(part) + side, 0, Eigen::Vector3d::Zero(), {});
+    const RoleMap m = findRoles(s);
+    expectRoles(s, m, kKinect, "flat Kinect v2");
+    EXPECT_EQ(m.scheme, "kinect-v2");
+    EXPECT_EQ(s.names[m.pelvis], "SpineBase");
+}
+
 // World positions turned by Q: offsets and root positions by Q, every local rotation conjugated
 // (Q R Qᵀ, re-read as the joint's own three Euler channels). Joints need 3 rotation channels.
 Clip rotatedBy(Clip clip, const Eigen::Matrix3d& q)
