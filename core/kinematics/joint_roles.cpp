@@ -439,15 +439,64 @@ void warnWhereNamesDisagree(const Skeleton& s, const Pose& rest, RoleMap& map)
 
 }  // namespace
 
-RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::string>& overrides)
-{
-    const int n = skeleton.jointCount();
-    RoleMap map;
-    map.joints.fill(-1);
-    map.source.fill(RoleSource::Structure);
+namespace {
 
-    // Overrides name joints exactly (case-sensitive first, then case-insensitive, no namespace).
-    std::map<int, int> roleOverride;  // role index (kRoleCount = pelvis) -> joint
+// What every step of findRoles reads: the skeleton, its tree, its rest pose and its names.
+struct RoleContext {
+    const Skeleton& skeleton;
+    SkeletonTree tree;
+    std::vector<int> size, sideScore;  // joints below each joint; Left minus Right names below
+    double extent = 0, eps = 0;
+    Pose rest;
+    std::unordered_map<std::string, int> byName;  // lower-cased base name -> first joint
+
+    explicit RoleContext(const Skeleton& s) : skeleton(s), tree(s)
+    {
+        const int n = s.jointCount();
+        size.assign(n, 1);
+        sideScore.assign(n, 0);
+        for (int j = n - 1; j >= 0; --j) {
+            const Side side = sideOfName(s.names[j]);
+            sideScore[j] += side == Side::Left ? 1 : side == Side::Right ? -1 : 0;
+            if (const int p = s.parents[j]; p >= 0) {
+                size[p] += size[j];
+                sideScore[p] += sideScore[j];
+            }
+        }
+        extent = n > 0 ? tree.reach[0] : 0.0;
+        eps = 1e-6 * std::max(extent, 1e-12);
+        if (n > 0)
+            rest = restPose(s);
+        byName.reserve(n);
+        for (int j = n - 1; j >= 0; --j)
+            byName[lowerBase(s.names[j])] = j;
+    }
+    const Eigen::Vector3d& at(int j) const { return rest.positions[j]; }
+    bool samePlace(int a, int b) const { return (at(a) - at(b)).norm() <= eps; }
+    // The scheme's joint for a role: its first pattern that names a joint `ok` accepts.
+    int named(const Scheme& scheme, Role role, const std::function<bool(int)>& ok = {}) const
+    {
+        for (std::string_view pattern : partPatterns(scheme, role))
+            if (auto it = byName.find(expand(pattern, sideOf(role))); it != byName.end())
+                if (!ok || ok(it->second))
+                    return it->second;
+        return -1;
+    }
+    // Bones of some length from `a` down to its descendant `c`.
+    int bonesBetween(int a, int c) const
+    {
+        int count = 0;
+        for (; c >= 0 && c != a; c = skeleton.parents[c])
+            count += tree.boneLength[c] > eps;
+        return count;
+    }
+};
+
+// The user's mapping as joints: role index (kRoleCount = pelvis) -> joint. Joint names match
+// exactly, else case-insensitively without a namespace.
+std::map<int, int> userMapping(const Skeleton& skeleton, const std::map<std::string, std::string>& overrides)
+{
+    std::map<int, int> out;
     for (const auto& [roleText, jointName] : overrides) {
         Role role{};
         bool pelvis = false;
@@ -455,388 +504,399 @@ RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::str
             throw AnalysisError("unknown role '" + roleText +
                                 "' in the joint mapping (roles: LShoulder … Head, Pelvis)");
         int j = skeleton.find(jointName);
-        for (int k = 0; k < n && j < 0; ++k)
+        for (int k = 0; k < skeleton.jointCount() && j < 0; ++k)
             if (lowerBase(skeleton.names[k]) == lowerBase(jointName))
                 j = k;
         if (j < 0)
             throw AnalysisError("joint mapping: no joint named '" + jointName + "' for role " +
                                 roleText);
-        roleOverride[pelvis ? kRoleCount : static_cast<int>(role)] = j;
+        out[pelvis ? kRoleCount : static_cast<int>(role)] = j;
     }
+    return out;
+}
 
-    const SkeletonTree tree(skeleton);
-    std::vector<int> size(n, 1), sideScore(n, 0);
-    for (int j = n - 1; j >= 0; --j) {
-        const Side side = sideOfName(skeleton.names[j]);
-        sideScore[j] += side == Side::Left ? 1 : side == Side::Right ? -1 : 0;
-        if (const int p = skeleton.parents[j]; p >= 0) {
-            size[p] += size[j];
-            sideScore[p] += sideScore[j];
+// A human trunk stands on its legs: the spine points away from both feet. Across both legs
+// (within 60° of square): an animal's horizontal spine (the body is then not found). Anything
+// else is a rest pose that is not a pose (Bandai Namco's bones all lie along ±X): geometry says
+// nothing. Standing, the up axis is the coordinate axis within ~45° of feet → head top.
+void readStance(const RoleContext& c, const std::array<LimbRoles, 2>& leg, Body& body, RoleMap& map)
+{
+    const Eigen::Vector3d spine = c.at(body.chest) - c.at(body.pelvis);
+    auto cosToSpine = [&](int j) {
+        const Eigen::Vector3d d = c.at(j) - c.at(body.pelvis);
+        return spine.norm() > 0 && d.norm() > 0 ? spine.dot(d) / (spine.norm() * d.norm()) : 1.0;
+    };
+    const double c0 = cosToSpine(leg[0].end), c1 = cosToSpine(leg[1].end);
+    auto across = [](double v) { return v >= -0.5 && v <= 0.5; };
+    if (across(c0) && across(c1)) {
+        body.found = false;
+        body.why = "its spine does not rise above its legs in the rest pose";
+    } else if (std::max(c0, c1) < -0.5) {
+        const int headLeaf = body.headBranch >= 0 ? c.tree.chainFrom(body.headBranch).back() : body.chest;
+        const Eigen::Vector3d u = c.at(headLeaf) - 0.5 * (c.at(leg[0].end) + c.at(leg[1].end));
+        Eigen::Index k = 0;
+        u.cwiseAbs().maxCoeff(&k);
+        if (std::abs(u[k]) >= 0.7 * u.norm()) {
+            map.up.axis = static_cast<int>(k);
+            map.up.sign = u[k] > 0 ? 1 : -1;
+            map.up.detected = true;
         }
     }
-    const double extent = n > 0 ? tree.reach[0] : 0.0;
-    const double eps = 1e-6 * std::max(extent, 1e-12);
+}
 
-    // Names as tie-breakers: lower-cased base name -> first joint with it.
-    std::unordered_map<std::string, int> byName;
-    byName.reserve(n);
-    for (int j = n - 1; j >= 0; --j)
-        byName[lowerBase(skeleton.names[j])] = j;
-    // The scheme's joint for a role: its first pattern that names a joint `ok` accepts.
-    auto named = [&](const Scheme& scheme, Role role, const std::function<bool(int)>& ok = {}) {
-        for (std::string_view pattern : partPatterns(scheme, role))
-            if (auto it = byName.find(expand(pattern, sideOf(role))); it != byName.end())
-                if (!ok || ok(it->second))
-                    return it->second;
-        return -1;
+// Left and right: the names first, then the rest pose (left = up × forward, forward = where the
+// toes point), else the first limb in the file (a `sides-guessed` warning). Swaps the pairs so
+// that index 0 is the left limb.
+void orderSides(const RoleContext& c, Body& body, std::array<LimbRoles, 2>& arm,
+                std::array<LimbRoles, 2>& leg, RoleMap& map)
+{
+    bool guessed = false;
+    auto leftFirst = [&](std::array<int, 2> tops, const std::array<LimbRoles, 2>& roles,
+                         const Eigen::Vector3d& leftDir) {
+        const int d = c.sideScore[tops[0]] - c.sideScore[tops[1]];
+        if (d != 0)
+            return d > 0;
+        const double g = (c.at(roles[0].end) - c.at(roles[1].end)).dot(leftDir);
+        if (std::abs(g) > 1e-3 * std::max(c.extent, 1e-12))
+            return g > 0;
+        guessed = true;
+        return tops[0] < tops[1];
     };
+    const Eigen::Vector3d up = map.up.vector();
+    Eigen::Vector3d forward = (c.at(leg[0].tip) - c.at(leg[0].end)) + (c.at(leg[1].tip) - c.at(leg[1].end));
+    forward -= forward.dot(up) * up;
+    const Eigen::Vector3d leftDir = map.up.detected ? up.cross(forward) : Eigen::Vector3d::Zero();
+    if (!leftFirst(body.legs, leg, leftDir))
+        std::swap(leg[0], leg[1]), std::swap(body.legs[0], body.legs[1]);
+    if (!leftFirst(body.arms, arm, leftDir))
+        std::swap(arm[0], arm[1]), std::swap(body.arms[0], body.arms[1]);
+    if (guessed)
+        map.warnings.push_back({"sides-guessed",
+                                "neither the joint names nor the rest pose tell left from right; "
+                                "the first limb in the file is taken as the left one",
+                                0});
+}
 
-    Body body = n > 0 ? findBody(tree, size, sideScore) : Body{};
+// The structure's roles: the limbs' joints, then the head — down the head branch while it does
+// not split (eyes) and has a joint below — and the neck, the branch's first joint.
+void placeByStructure(const RoleContext& c, const Body& body, const std::array<LimbRoles, 2>& arm,
+                      const std::array<LimbRoles, 2>& leg, RoleMap& map)
+{
+    for (int side = 0; side < 2; ++side) {  // L roles are even, R roles odd
+        map.joints[R(Role::LShoulder) + side] = arm[side].upper;
+        map.joints[R(Role::LElbow) + side] = arm[side].middle;
+        map.joints[R(Role::LWrist) + side] = arm[side].end;
+        map.source[R(Role::LWrist) + side] = arm[side].endSource;
+        map.joints[R(Role::LFinger) + side] = arm[side].tip;
+        map.source[R(Role::LFinger) + side] = arm[side].tipSource;
+        map.joints[R(Role::LKnee) + side] = leg[side].middle;
+        map.joints[R(Role::LAnkle) + side] = leg[side].end;
+        map.source[R(Role::LAnkle) + side] = leg[side].endSource;
+        map.joints[R(Role::LToe) + side] = leg[side].tip;
+        map.source[R(Role::LToe) + side] = leg[side].tipSource;
+    }
+    if (body.headBranch < 0) {
+        map.joints[R(Role::Head)] = map.joints[R(Role::Neck)] = body.chest;
+        map.source[R(Role::Head)] = map.source[R(Role::Neck)] = RoleSource::StandIn;
+        return;
+    }
+    int h = body.headBranch;
+    for (;;) {
+        int only = -1, count = 0;
+        for (int k : c.tree.children[h])
+            if (!c.skeleton.endSite[k])
+                only = k, ++count;
+        if (count != 1)
+            break;
+        h = only;
+    }
+    map.joints[R(Role::Head)] = h;
+    map.joints[R(Role::Neck)] = h != body.headBranch ? body.headBranch : body.chest;
+    if (h == body.headBranch)
+        map.source[R(Role::Neck)] = RoleSource::StandIn;
+}
+
+// Names break the ties the structure leaves open: which of the joints at the same place (a
+// zero-length bone) is the shoulder, elbow, wrist, knee, ankle or neck; which finger or toe
+// below the hand or foot; which joint of the head branch is the head. The scheme whose names
+// land in the most of the right limbs wins; a limb keeps its names only if they keep it a chain.
+// Sets map.scheme ("<scheme>", "<scheme> + structure" or "by structure").
+void breakTiesByNames(const RoleContext& c, const Body& body, RoleMap& map)
+{
+    const Skeleton& skeleton = c.skeleton;
+    std::array<int, kRoleCount> region{};
+    for (int side = 0; side < 2; ++side) {
+        for (Role r : {Role::LShoulder, Role::LElbow, Role::LWrist, Role::LFinger})
+            region[R(r) + side] = body.arms[side];
+        for (Role r : {Role::LKnee, Role::LAnkle, Role::LToe})
+            region[R(r) + side] = body.legs[side];
+    }
+    region[R(Role::Neck)] = region[R(Role::Head)] = body.headBranch;
+    const std::array<int, kRoleCount> structural = map.joints;
+    auto tieBreak = [&](Role role, int j, int top) {
+        if (!isAncestorOrSelf(skeleton, top, j))
+            return false;
+        const int r = R(role);
+        switch (role) {
+        case Role::LFinger: case Role::RFinger:
+        case Role::LToe: case Role::RToe:
+            // Below the hand (foot) and not a joint on top of it (cgspeed's FingerBase is no
+            // finger); an End Site there may still stand in (Bandai Namco's Hand_L_End).
+            return j != structural[r - 2] && isAncestorOrSelf(skeleton, structural[r - 2], j) &&
+                   (!c.samePlace(j, structural[r - 2]) || skeleton.endSite[j]);
+        case Role::Head:
+            return true;
+        default:
+            return c.samePlace(j, structural[r]);
+        }
+    };
+    const Scheme* bestScheme = nullptr;
+    std::array<int, kRoleCount> bestJoints{};
+    int bestCount = 0;
+    for (const Scheme& scheme : schemes()) {
+        std::array<int, kRoleCount> js{};
+        int count = 0;
+        for (int r = 0; r < kRoleCount; ++r) {
+            const Role role = static_cast<Role>(r);
+            js[r] = region[r] >= 0
+                        ? c.named(scheme, role, [&](int j) { return tieBreak(role, j, region[r]); })
+                        : -1;
+            count += js[r] >= 0;
+        }
+        if (count > bestCount) {
+            bestCount = count;
+            bestScheme = &scheme;
+            bestJoints = js;
+        }
+    }
+    int fromNames = 0;
+    if (bestScheme) {
+        std::array<int, kRoleCount> joints = map.joints;
+        for (int r = 0; r < kRoleCount; ++r)
+            if (bestJoints[r] >= 0)
+                joints[r] = bestJoints[r];
+        const std::vector<std::vector<Role>> limbs = {
+            {Role::LShoulder, Role::LElbow, Role::LWrist, Role::LFinger},
+            {Role::RShoulder, Role::RElbow, Role::RWrist, Role::RFinger},
+            {Role::LKnee, Role::LAnkle, Role::LToe}, {Role::RKnee, Role::RAnkle, Role::RToe},
+            {Role::Neck, Role::Head}};
+        for (const auto& limb : limbs) {
+            int prev = -1;
+            bool ok = true;
+            for (Role r : limb) {
+                const int j = joints[R(r)];
+                const bool tip = r == Role::LFinger || r == Role::RFinger || r == Role::LToe ||
+                                 r == Role::RToe;
+                if (prev >= 0 && (!isAncestorOrSelf(skeleton, prev, j) || (j == prev && !tip)))
+                    ok = false;
+                prev = j;
+            }
+            for (Role r : limb) {
+                if (!ok || bestJoints[R(r)] < 0 || bestJoints[R(r)] == map.joints[R(r)]) {
+                    fromNames += ok && bestJoints[R(r)] >= 0;
+                    if (ok && bestJoints[R(r)] >= 0 && map.source[R(r)] == RoleSource::Structure)
+                        map.source[R(r)] = RoleSource::Name;
+                    continue;
+                }
+                map.joints[R(r)] = bestJoints[R(r)];
+                map.source[R(r)] = skeleton.endSite[bestJoints[R(r)]] ? RoleSource::StandIn
+                                                                       : RoleSource::Name;
+                ++fromNames;
+            }
+        }
+    }
+    if (fromNames == kRoleCount)
+        map.scheme = bestScheme->name;
+    else if (fromNames > 0)
+        map.scheme = std::string(bestScheme->name) + " + structure";
+    else
+        map.scheme = "by structure";
+}
+
+// Limb k (0/1 the left/right arm, 2/3 the left/right leg): its roles, top to tip.
+std::vector<Role> limbRoles(int k)
+{
+    const int side = k % 2;
+    if (k < 2)
+        return {Role(R(Role::LShoulder) + side), Role(R(Role::LElbow) + side),
+                Role(R(Role::LWrist) + side), Role(R(Role::LFinger) + side)};
+    return {Role(R(Role::LKnee) + side), Role(R(Role::LAnkle) + side), Role(R(Role::LToe) + side)};
+}
+
+// The joints a scheme names for limb k, top to tip, when they make a chain inside the limb, one
+// bone apart (joints on top of each other between them are fine), the tip below the end (-1 when
+// not named); empty when they do not. One bone apart keeps a word that means two joints from
+// moving a role: in cgspeed names renamed L_Shoulder, L_Arm, L_ForeArm, "L_Shoulder" (the
+// clavicle) is two bones above "L_ForeArm".
+std::vector<int> namedLimb(const RoleContext& c, const Body& body, const Scheme& scheme, int k)
+{
+    const Skeleton& skeleton = c.skeleton;
+    const int top = k < 2 ? body.arms[k % 2] : body.legs[k % 2];
+    const std::vector<Role> roles = limbRoles(k);
+    std::vector<int> js;
+    int prev = -1;
+    for (size_t i = 0; i < roles.size(); ++i) {
+        const bool tip = i + 1 == roles.size();
+        const int j = c.named(scheme, roles[i], [&](int j) {
+            if (!isAncestorOrSelf(skeleton, top, j) || (!tip && skeleton.endSite[j]))
+                return false;
+            if (prev < 0)
+                return true;
+            if (j == prev || !isAncestorOrSelf(skeleton, prev, j))
+                return false;
+            return tip ? !c.samePlace(j, prev) || skeleton.endSite[j] : c.bonesBetween(prev, j) == 1;
+        });
+        if (j < 0 && !tip)
+            return {};
+        js.push_back(j);
+        prev = j;
+    }
+    return js;
+}
+
+// Names that give a side and a body part win where the shape disagrees with them: a scheme that
+// names a limb's joints as a chain inside that limb (namedLimb) overrides the longest-bone
+// reading, which a forearm longer than the upper arm shifts one joint down the arm (Biovision's
+// LeftCollar → LeftShoulder → LeftElbow → LeftWrist). The scheme used is the one naming the most
+// limbs so, then agreeing most with the shape (`structural`), then the first. Each role moved
+// from the shape's joint is a `role-name-override` warning naming both.
+void overrideByNames(const RoleContext& c, const Body& body,
+                     const std::array<int, kRoleCount>& structural, RoleMap& map)
+{
+    const Scheme* scheme = nullptr;
+    std::array<std::vector<int>, 4> chosen;
+    int bestLimbs = 0, bestAgree = -1;
+    for (const Scheme& s : schemes()) {
+        std::array<std::vector<int>, 4> limbs;
+        int count = 0, agree = 0;
+        for (int k = 0; k < 4; ++k) {
+            limbs[k] = namedLimb(c, body, s, k);
+            if (limbs[k].empty())
+                continue;
+            ++count;
+            const std::vector<Role> roles = limbRoles(k);
+            for (size_t i = 0; i < roles.size(); ++i)
+                agree += limbs[k][i] == structural[R(roles[i])];
+        }
+        if (count > bestLimbs || (count == bestLimbs && count > 0 && agree > bestAgree)) {
+            bestLimbs = count;
+            bestAgree = agree;
+            scheme = &s;
+            chosen = limbs;
+        }
+    }
+    if (!scheme)
+        return;
+    bool overridden = false;
+    for (int k = 0; k < 4; ++k) {
+        const std::vector<int>& js = chosen[k];
+        const std::vector<Role> roles = limbRoles(k);
+        if (js.empty())
+            continue;
+        bool moves = false;  // a named joint away from the one chosen (not one on top of it)
+        for (size_t i = 0; i < roles.size(); ++i)
+            moves = moves || (js[i] >= 0 && !c.samePlace(js[i], map.joints[R(roles[i])]));
+        if (!moves)
+            continue;
+        overridden = true;
+        for (size_t i = 0; i < roles.size(); ++i) {
+            const int r = R(roles[i]);
+            int j = js[i];
+            RoleSource source = RoleSource::Name;
+            if (j < 0) {  // the tip is not named: the shape's rule below the named end
+                const int end = js[i - 1];
+                const std::vector<int> chain = c.tree.chainFrom(end);
+                const int t = nextBone(c.tree, chain, 0, c.eps);
+                j = t >= 0 ? chain[t] : chain.size() > 1 ? chain[1] : end;
+                source = t < 0 ? RoleSource::StandIn : RoleSource::Structure;
+            }
+            if (c.skeleton.endSite[j])
+                source = RoleSource::StandIn;
+            if (!c.samePlace(j, structural[r]))
+                map.warnings.push_back(
+                    {"role-name-override",
+                     std::string(roleName(roles[i])) + ": the skeleton's shape puts it at " +
+                         joined(c.skeleton, structural[r]) + ", the names at " +
+                         joined(c.skeleton, j) + "; the names are used (" +
+                         std::string(scheme->name) + ")",
+                     0});
+            map.joints[r] = j;
+            map.source[r] = source;
+        }
+    }
+    if (overridden) {
+        int agreeing = 0;
+        for (int r = 0; r < kRoleCount; ++r) {
+            const int j = c.named(*scheme, static_cast<Role>(r));
+            agreeing += j >= 0 && c.samePlace(j, map.joints[r]);
+        }
+        map.scheme = std::string(scheme->name) + (agreeing == kRoleCount ? "" : " + structure");
+    }
+}
+
+// Not a human body by its structure: a scheme that names every role still maps it (a hierarchy
+// the structure does not read: a flat one, or Kinect's rooted at SpineMid). False if none does.
+bool mapByWholeScheme(const RoleContext& c, RoleMap& map)
+{
+    for (const Scheme& scheme : schemes()) {
+        bool all = true;
+        for (int r = 0; r < kRoleCount && all; ++r) {
+            map.joints[r] = c.named(scheme, static_cast<Role>(r));
+            all = map.joints[r] >= 0;
+        }
+        if (all) {
+            map.scheme = scheme.name;
+            map.source.fill(RoleSource::Name);
+            map.pelvis = 0;
+            if (!scheme.pelvis.empty())
+                if (auto it = c.byName.find(lower(scheme.pelvis)); it != c.byName.end())
+                    map.pelvis = it->second;
+            return true;
+        }
+    }
+    map.joints.fill(-1);
+    return false;
+}
+
+}  // namespace
+
+RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::string>& overrides)
+{
+    const int n = skeleton.jointCount();
+    RoleMap map;
+    map.joints.fill(-1);
+    map.source.fill(RoleSource::Structure);
+    const std::map<int, int> roleOverride = userMapping(skeleton, overrides);
+    const RoleContext c(skeleton);
+
+    // 1. The body as the hierarchy shows it, its limbs' joints, and whether it stands.
+    Body body = n > 0 ? findBody(c.tree, c.size, c.sideScore) : Body{};
     if (n == 0)
         body.why = "it has no joints";
     std::array<LimbRoles, 2> arm, leg;
-    if (body.found && !(armRoles(tree, skeleton, body.arms[0], eps, arm[0]) &&
-                        armRoles(tree, skeleton, body.arms[1], eps, arm[1]) &&
-                        legRoles(tree, skeleton, body.legs[0], eps, leg[0]) &&
-                        legRoles(tree, skeleton, body.legs[1], eps, leg[1]))) {
+    if (body.found && !(armRoles(c.tree, skeleton, body.arms[0], c.eps, arm[0]) &&
+                        armRoles(c.tree, skeleton, body.arms[1], c.eps, arm[1]) &&
+                        legRoles(c.tree, skeleton, body.legs[0], c.eps, leg[0]) &&
+                        legRoles(c.tree, skeleton, body.legs[1], c.eps, leg[1]))) {
         body.found = false;
         body.why = "its limbs are too short a chain of joints";
     }
-
-    const Pose rest = n > 0 ? restPose(skeleton) : Pose{};
-    auto at = [&](int j) -> const Eigen::Vector3d& { return rest.positions[j]; };
-    if (body.found) {
-        // A human trunk stands on its legs: the spine points away from both feet. Across both
-        // legs (within 60° of square): an animal's horizontal spine. Anything else is a rest
-        // pose that is not a pose (Bandai Namco's bones all lie along ±X): geometry says nothing.
-        const Eigen::Vector3d spine = at(body.chest) - at(body.pelvis);
-        auto cosToSpine = [&](int j) {
-            const Eigen::Vector3d d = at(j) - at(body.pelvis);
-            return spine.norm() > 0 && d.norm() > 0 ? spine.dot(d) / (spine.norm() * d.norm()) : 1.0;
-        };
-        const double c0 = cosToSpine(leg[0].end), c1 = cosToSpine(leg[1].end);
-        const double c = std::max(c0, c1);
-        auto across = [](double v) { return v >= -0.5 && v <= 0.5; };
-        if (across(c0) && across(c1)) {
-            body.found = false;
-            body.why = "its spine does not rise above its legs in the rest pose";
-        } else if (c < -0.5) {
-            const int headLeaf = body.headBranch >= 0 ? tree.chainFrom(body.headBranch).back() : body.chest;
-            const Eigen::Vector3d u = at(headLeaf) - 0.5 * (at(leg[0].end) + at(leg[1].end));
-            Eigen::Index k = 0;
-            u.cwiseAbs().maxCoeff(&k);
-            if (std::abs(u[k]) >= 0.7 * u.norm()) {
-                map.up.axis = static_cast<int>(k);
-                map.up.sign = u[k] > 0 ? 1 : -1;
-                map.up.detected = true;
-            }
-        }
-    }
+    if (body.found)
+        readStance(c, leg, body, map);
 
     if (body.found) {
+        // 2. Sides, the structure's joints, then the names: ties first, then overrides.
         map.pelvis = body.pelvis;
-        // Left and right: the names first, then the rest pose (left = up × forward, forward =
-        // where the toes point), else the first limb in the file.
-        bool guessed = false;
-        auto leftFirst = [&](std::array<int, 2> tops, const std::array<LimbRoles, 2>& roles,
-                             const Eigen::Vector3d& leftDir) {
-            const int d = sideScore[tops[0]] - sideScore[tops[1]];
-            if (d != 0)
-                return d > 0;
-            const double g = (at(roles[0].end) - at(roles[1].end)).dot(leftDir);
-            if (std::abs(g) > 1e-3 * std::max(extent, 1e-12))
-                return g > 0;
-            guessed = true;
-            return tops[0] < tops[1];
-        };
-        const Eigen::Vector3d up = map.up.vector();
-        Eigen::Vector3d forward = (at(leg[0].tip) - at(leg[0].end)) + (at(leg[1].tip) - at(leg[1].end));
-        forward -= forward.dot(up) * up;
-        const Eigen::Vector3d leftDir = map.up.detected ? up.cross(forward) : Eigen::Vector3d::Zero();
-        if (!leftFirst(body.legs, leg, leftDir))
-            std::swap(leg[0], leg[1]), std::swap(body.legs[0], body.legs[1]);
-        if (!leftFirst(body.arms, arm, leftDir))
-            std::swap(arm[0], arm[1]), std::swap(body.arms[0], body.arms[1]);
-        if (guessed)
-            map.warnings.push_back({"sides-guessed",
-                                    "neither the joint names nor the rest pose tell left from right; "
-                                    "the first limb in the file is taken as the left one",
-                                    0});
-        for (int side = 0; side < 2; ++side) {
-            const int o = side;  // L roles are even, R roles odd
-            map.joints[R(Role::LShoulder) + o] = arm[side].upper;
-            map.joints[R(Role::LElbow) + o] = arm[side].middle;
-            map.joints[R(Role::LWrist) + o] = arm[side].end;
-            map.source[R(Role::LWrist) + o] = arm[side].endSource;
-            map.joints[R(Role::LFinger) + o] = arm[side].tip;
-            map.source[R(Role::LFinger) + o] = arm[side].tipSource;
-            map.joints[R(Role::LKnee) + o] = leg[side].middle;
-            map.joints[R(Role::LAnkle) + o] = leg[side].end;
-            map.source[R(Role::LAnkle) + o] = leg[side].endSource;
-            map.joints[R(Role::LToe) + o] = leg[side].tip;
-            map.source[R(Role::LToe) + o] = leg[side].tipSource;
-        }
-        // Head: down the head branch while it does not split (eyes) and has a joint below.
-        if (body.headBranch >= 0) {
-            int h = body.headBranch;
-            for (;;) {
-                int only = -1, count = 0;
-                for (int c : tree.children[h])
-                    if (!skeleton.endSite[c])
-                        only = c, ++count;
-                if (count != 1)
-                    break;
-                h = only;
-            }
-            map.joints[R(Role::Head)] = h;
-            map.joints[R(Role::Neck)] = h != body.headBranch ? body.headBranch : body.chest;
-            if (h == body.headBranch)
-                map.source[R(Role::Neck)] = RoleSource::StandIn;
-        } else {
-            map.joints[R(Role::Head)] = map.joints[R(Role::Neck)] = body.chest;
-            map.source[R(Role::Head)] = map.source[R(Role::Neck)] = RoleSource::StandIn;
-        }
-
-        // Names break the ties inside each limb: the scheme whose names land in the most of
-        // the right limbs wins, and its joints replace the structure's where they do.
-        std::array<int, kRoleCount> region{};
-        for (int side = 0; side < 2; ++side) {
-            for (Role r : {Role::LShoulder, Role::LElbow, Role::LWrist, Role::LFinger})
-                region[R(r) + side] = body.arms[side];
-            for (Role r : {Role::LKnee, Role::LAnkle, Role::LToe})
-                region[R(r) + side] = body.legs[side];
-        }
-        region[R(Role::Neck)] = region[R(Role::Head)] = body.headBranch;
-        // A name may only settle what the structure leaves open: which of the joints at the
-        // same place (a zero-length bone) is the shoulder, elbow, wrist, knee, ankle or neck;
-        // which finger or toe below the hand or foot; which joint of the head branch is the head.
-        // (A name never moves a joint along the limb: "LeftShoulder" is the clavicle in one
-        // scheme and the shoulder in another.)
+        orderSides(c, body, arm, leg, map);
+        placeByStructure(c, body, arm, leg, map);
         const std::array<int, kRoleCount> structural = map.joints;
-        auto tieBreak = [&](Role role, int j, int top) {
-            if (!isAncestorOrSelf(skeleton, top, j))
-                return false;
-            const int r = R(role);
-            switch (role) {
-            case Role::LFinger: case Role::RFinger:
-            case Role::LToe: case Role::RToe:
-                // Below the hand (foot) and not a joint on top of it (cgspeed's FingerBase is no
-                // finger); an End Site there may still stand in (Bandai Namco's Hand_L_End).
-                return j != structural[r - 2] && isAncestorOrSelf(skeleton, structural[r - 2], j) &&
-                       ((at(j) - at(structural[r - 2])).norm() > eps || skeleton.endSite[j]);
-            case Role::Head:
-                return true;
-            default:
-                return (at(j) - at(structural[r])).norm() <= eps;
-            }
-        };
-        // Limb k (0/1 the left/right arm, 2/3 the left/right leg): its roles, top to tip.
-        auto limbRoles = [](int k) {
-            const int side = k % 2;
-            if (k < 2)
-                return std::vector<Role>{Role(R(Role::LShoulder) + side), Role(R(Role::LElbow) + side),
-                                         Role(R(Role::LWrist) + side), Role(R(Role::LFinger) + side)};
-            return std::vector<Role>{Role(R(Role::LKnee) + side), Role(R(Role::LAnkle) + side),
-                                     Role(R(Role::LToe) + side)};
-        };
-        // Bones of some length from `a` down to its descendant `c`.
-        auto bonesBetween = [&](int a, int c) {
-            int count = 0;
-            for (; c >= 0 && c != a; c = skeleton.parents[c])
-                count += tree.boneLength[c] > eps;
-            return count;
-        };
-        // The joints a scheme names for limb k, top to tip, when they make a chain inside the
-        // limb, one bone apart (joints on top of each other between them are fine), the tip
-        // below the end (-1 when not named); empty when they do not. One bone apart keeps a
-        // word that means two joints from moving a role: in cgspeed names renamed L_Shoulder,
-        // L_Arm, L_ForeArm, "L_Shoulder" (the clavicle) is two bones above "L_ForeArm".
-        auto namedLimb = [&](const Scheme& scheme, int k) {
-            const int top = k < 2 ? body.arms[k % 2] : body.legs[k % 2];
-            const std::vector<Role> roles = limbRoles(k);
-            std::vector<int> js;
-            int prev = -1;
-            for (size_t i = 0; i < roles.size(); ++i) {
-                const bool tip = i + 1 == roles.size();
-                const int j = named(scheme, roles[i], [&](int c) {
-                    if (!isAncestorOrSelf(skeleton, top, c) || (!tip && skeleton.endSite[c]))
-                        return false;
-                    if (prev < 0)
-                        return true;
-                    if (c == prev || !isAncestorOrSelf(skeleton, prev, c))
-                        return false;
-                    return tip ? (at(c) - at(prev)).norm() > eps || skeleton.endSite[c]
-                               : bonesBetween(prev, c) == 1;
-                });
-                if (j < 0 && !tip)
-                    return std::vector<int>{};
-                js.push_back(j);
-                prev = j;
-            }
-            return js;
-        };
-        const Scheme* bestScheme = nullptr;
-        std::array<int, kRoleCount> bestJoints{};
-        int bestCount = 0;
-        for (const Scheme& scheme : schemes()) {
-            std::array<int, kRoleCount> js{};
-            int count = 0;
-            for (int r = 0; r < kRoleCount; ++r) {
-                const Role role = static_cast<Role>(r);
-                js[r] = region[r] >= 0
-                            ? named(scheme, role, [&](int j) { return tieBreak(role, j, region[r]); })
-                            : -1;
-                count += js[r] >= 0;
-            }
-            if (count > bestCount) {
-                bestCount = count;
-                bestScheme = &scheme;
-                bestJoints = js;
-            }
-        }
-        int fromNames = 0;
-        if (bestScheme) {
-            std::array<int, kRoleCount> joints = map.joints;
-            for (int r = 0; r < kRoleCount; ++r)
-                if (bestJoints[r] >= 0)
-                    joints[r] = bestJoints[r];
-            // Keep a limb's names only if they keep it a chain (shoulder above elbow above …).
-            const std::vector<std::vector<Role>> limbs = {
-                {Role::LShoulder, Role::LElbow, Role::LWrist, Role::LFinger},
-                {Role::RShoulder, Role::RElbow, Role::RWrist, Role::RFinger},
-                {Role::LKnee, Role::LAnkle, Role::LToe}, {Role::RKnee, Role::RAnkle, Role::RToe},
-                {Role::Neck, Role::Head}};
-            for (const auto& limb : limbs) {
-                int prev = -1;
-                bool ok = true;
-                for (Role r : limb) {
-                    const int j = joints[R(r)];
-                    const bool tip = r == Role::LFinger || r == Role::RFinger || r == Role::LToe ||
-                                     r == Role::RToe;
-                    if (prev >= 0 && (!isAncestorOrSelf(skeleton, prev, j) || (j == prev && !tip)))
-                        ok = false;
-                    prev = j;
-                }
-                for (Role r : limb) {
-                    if (!ok || bestJoints[R(r)] < 0 || bestJoints[R(r)] == map.joints[R(r)]) {
-                        fromNames += ok && bestJoints[R(r)] >= 0;
-                        if (ok && bestJoints[R(r)] >= 0 && map.source[R(r)] == RoleSource::Structure)
-                            map.source[R(r)] = RoleSource::Name;
-                        continue;
-                    }
-                    map.joints[R(r)] = bestJoints[R(r)];
-                    map.source[R(r)] = skeleton.endSite[bestJoints[R(r)]] ? RoleSource::StandIn
-                                                                           : RoleSource::Name;
-                    ++fromNames;
-                }
-            }
-        }
-        if (fromNames == kRoleCount)
-            map.scheme = bestScheme->name;
-        else if (fromNames > 0)
-            map.scheme = std::string(bestScheme->name) + " + structure";
-        else
-            map.scheme = "by structure";
-
-        // Names that give a side and a body part win where the shape disagrees with them: a
-        // scheme that names a limb's joints as a chain inside that limb (shoulder above elbow
-        // above wrist, knee above ankle, each at its own place) overrides the longest-bone
-        // reading, which a forearm longer than the upper arm shifts one joint down the arm
-        // (Biovision's LeftCollar → LeftShoulder → LeftElbow → LeftWrist). The scheme used is
-        // the one naming the most limbs so, then agreeing most with the shape, then the first.
-        const Scheme* overrideScheme = nullptr;
-        std::array<std::vector<int>, 4> overrideLimbs;  // L arm, R arm, L leg, R leg: joints
-        int bestLimbs = 0, bestAgree = -1;
-        for (const Scheme& scheme : schemes()) {
-            std::array<std::vector<int>, 4> limbs;
-            int count = 0, agree = 0;
-            for (int k = 0; k < 4; ++k) {
-                limbs[k] = namedLimb(scheme, k);
-                if (limbs[k].empty())
-                    continue;
-                ++count;
-                const std::vector<Role> roles = limbRoles(k);
-                for (size_t i = 0; i < roles.size(); ++i)
-                    agree += limbs[k][i] == structural[R(roles[i])];
-            }
-            if (count > bestLimbs || (count == bestLimbs && count > 0 && agree > bestAgree)) {
-                bestLimbs = count;
-                bestAgree = agree;
-                overrideScheme = &scheme;
-                overrideLimbs = limbs;
-            }
-        }
-        bool overridden = false;
-        for (int k = 0; k < 4 && overrideScheme; ++k) {
-            const std::vector<int>& js = overrideLimbs[k];
-            const std::vector<Role> roles = limbRoles(k);
-            if (js.empty())
-                continue;
-            bool moves = false;  // a named joint away from the one chosen (not one on top of it)
-            for (size_t i = 0; i < roles.size(); ++i)
-                moves = moves || (js[i] >= 0 && (at(js[i]) - at(map.joints[R(roles[i])])).norm() > eps);
-            if (!moves)
-                continue;
-            overridden = true;
-            for (size_t i = 0; i < roles.size(); ++i) {
-                const int r = R(roles[i]);
-                int j = js[i];
-                RoleSource source = RoleSource::Name;
-                if (j < 0) {  // the tip is not named: the shape's rule below the named end
-                    const int end = js[i - 1];
-                    const std::vector<int> chain = tree.chainFrom(end);
-                    const int t = nextBone(tree, chain, 0, eps);
-                    j = t >= 0 ? chain[t] : chain.size() > 1 ? chain[1] : end;
-                    source = t < 0 ? RoleSource::StandIn : RoleSource::Structure;
-                }
-                if (skeleton.endSite[j])
-                    source = RoleSource::StandIn;
-                if ((at(j) - at(structural[r])).norm() > eps)
-                    map.warnings.push_back(
-                        {"role-name-override",
-                         std::string(roleName(roles[i])) + ": the skeleton's shape puts it at " +
-                             joined(skeleton, structural[r]) + ", the names at " +
-                             joined(skeleton, j) + "; the names are used (" +
-                             std::string(overrideScheme->name) + ")",
-                         0});
-                map.joints[r] = j;
-                map.source[r] = source;
-            }
-        }
-        if (overridden) {
-            int agreeing = 0;
-            for (int r = 0; r < kRoleCount; ++r) {
-                const int j = named(*overrideScheme, static_cast<Role>(r));
-                agreeing += j >= 0 && (at(j) - at(map.joints[r])).norm() <= eps;
-            }
-            map.scheme = std::string(overrideScheme->name) +
-                         (agreeing == kRoleCount ? "" : " + structure");
-        }
+        breakTiesByNames(c, body, map);
+        overrideByNames(c, body, structural, map);
     } else {
-        // Not a human body by its structure. A scheme that names every role still maps it
-        // (a hierarchy the structure does not read, e.g. a flat one).
-        for (const Scheme& scheme : schemes()) {
-            bool all = true;
-            for (int r = 0; r < kRoleCount && all; ++r) {
-                map.joints[r] = named(scheme, static_cast<Role>(r));
-                all = map.joints[r] >= 0;
-            }
-            if (all) {
-                map.scheme = scheme.name;
-                map.source.fill(RoleSource::Name);
-                map.pelvis = 0;
-                if (!scheme.pelvis.empty())
-                    if (auto it = byName.find(lower(scheme.pelvis)); it != byName.end())
-                        map.pelvis = it->second;
-                body.found = true;
-                break;
-            }
-        }
-        if (!body.found)
-            map.joints.fill(-1);
+        body.found = mapByWholeScheme(c, map);
     }
 
-    // The user's mapping wins over both.
+    // 3. The user's mapping wins over both.
     for (const auto& [r, j] : roleOverride) {
         if (r == kRoleCount) {
             map.pelvis = j;
@@ -857,7 +917,7 @@ RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::str
 
     if (body.found) {
         map.featureJoints.assign(map.joints.begin(), map.joints.end());
-        warnWhereNamesDisagree(skeleton, rest, map);
+        warnWhereNamesDisagree(skeleton, c.rest, map);
         for (int r = 0; r < kRoleCount; ++r)
             if (map.source[r] == RoleSource::StandIn)
                 standInWarning(map, skeleton, static_cast<Role>(r));
@@ -874,7 +934,7 @@ RoleMap findRoles(const Skeleton& skeleton, const std::map<std::string, std::str
         return map;
     }
 
-    // Generic mode: every joint relative to the root (docs/method.md).
+    // 4. Generic mode: every joint relative to the root (docs/method.md).
     map.generic = true;
     map.scheme = "generic";
     map.joints.fill(-1);
