@@ -494,7 +494,8 @@ struct RoleContext {
 
 // The user's mapping as joints: role index (kRoleCount = pelvis) -> joint. Joint names match
 // exactly, else case-insensitively without a namespace.
-std::map<int, int> userMapping(const Skeleton& skeleton, const std::map<std::string, std::string>& overrides)
+std::map<int, int> userMapping(const Skeleton& skeleton,
+                               const std::map<std::string, std::string>& overrides)
 {
     std::map<int, int> out;
     for (const auto& [roleText, jointName] : overrides) {
@@ -532,7 +533,8 @@ void readStance(const RoleContext& c, const std::array<LimbRoles, 2>& leg, Body&
         body.found = false;
         body.why = "its spine does not rise above its legs in the rest pose";
     } else if (std::max(c0, c1) < -0.5) {
-        const int headLeaf = body.headBranch >= 0 ? c.tree.chainFrom(body.headBranch).back() : body.chest;
+        const int headLeaf =
+            body.headBranch >= 0 ? c.tree.chainFrom(body.headBranch).back() : body.chest;
         const Eigen::Vector3d u = c.at(headLeaf) - 0.5 * (c.at(leg[0].end) + c.at(leg[1].end));
         Eigen::Index k = 0;
         u.cwiseAbs().maxCoeff(&k);
@@ -563,7 +565,8 @@ void orderSides(const RoleContext& c, Body& body, std::array<LimbRoles, 2>& arm,
         return tops[0] < tops[1];
     };
     const Eigen::Vector3d up = map.up.vector();
-    Eigen::Vector3d forward = (c.at(leg[0].tip) - c.at(leg[0].end)) + (c.at(leg[1].tip) - c.at(leg[1].end));
+    Eigen::Vector3d forward =
+        (c.at(leg[0].tip) - c.at(leg[0].end)) + (c.at(leg[1].tip) - c.at(leg[1].end));
     forward -= forward.dot(up) * up;
     const Eigen::Vector3d leftDir = map.up.detected ? up.cross(forward) : Eigen::Vector3d::Zero();
     if (!leftFirst(body.legs, leg, leftDir))
@@ -744,7 +747,8 @@ std::vector<int> namedLimb(const RoleContext& c, const Body& body, const Scheme&
                 return true;
             if (j == prev || !isAncestorOrSelf(skeleton, prev, j))
                 return false;
-            return tip ? !c.samePlace(j, prev) || skeleton.endSite[j] : c.bonesBetween(prev, j) == 1;
+            return tip ? !c.samePlace(j, prev) || skeleton.endSite[j]
+                       : c.bonesBetween(prev, j) == 1;
         });
         if (j < 0 && !tip)
             return {};

@@ -20,19 +20,24 @@ namespace {
 
 using Expected = std::map<Role, std::string>;
 
-std::filesystem::path fixture(const char* name) { return test::testDataDir() / "roles" / name; }
+std::filesystem::path fixture(const char* name)
+{
+    return test::testDataDir() / "roles" / name;
+}
 
 // Every one of the 16 roles is the expected joint (by name).
 void expectRoles(const Skeleton& s, const RoleMap& m, const Expected& want, const std::string& what)
 {
-    ASSERT_FALSE(m.generic) << what << ": " << (m.warnings.empty() ? "" : m.warnings.back().message);
+    ASSERT_FALSE(m.generic) << what << ": "
+                            << (m.warnings.empty() ? "" : m.warnings.back().message);
     ASSERT_EQ(want.size(), size_t(kRoleCount)) << what;
     for (const auto& [role, joint] : want)
         EXPECT_EQ(s.names[m.joints[static_cast<int>(role)]], joint)
             << what << ": " << roleName(role) << " (" << m.scheme << ")";
 }
 
-bool hasWarningNaming(const Warnings& w, const std::string& code, const std::vector<std::string>& joints)
+bool hasWarningNaming(
+    const Warnings& w, const std::string& code, const std::vector<std::string>& joints)
 {
     return std::any_of(w.begin(), w.end(), [&](const Warning& x) {
         if (x.code != code)
@@ -63,15 +68,13 @@ std::map<std::string, std::string> asMapping(const Expected& e)
 
 // ---- Biovision classic: LeftCollar → LeftShoulder → LeftElbow → LeftWrist, End Sites only ----
 
-const Expected kBiovision = {
-    {Role::LShoulder, "LeftShoulder"}, {Role::RShoulder, "RightShoulder"},
-    {Role::LElbow, "LeftElbow"},       {Role::RElbow, "RightElbow"},
-    {Role::LWrist, "LeftWrist"},       {Role::RWrist, "RightWrist"},
-    {Role::LFinger, "LeftWrist_End"},  {Role::RFinger, "RightWrist_End"},
-    {Role::LKnee, "LeftKnee"},         {Role::RKnee, "RightKnee"},
-    {Role::LAnkle, "LeftAnkle"},       {Role::RAnkle, "RightAnkle"},
-    {Role::LToe, "LeftAnkle_End"},     {Role::RToe, "RightAnkle_End"},
-    {Role::Neck, "Neck"},              {Role::Head, "Head"}};
+const Expected kBiovision = { { Role::LShoulder, "LeftShoulder" },
+    { Role::RShoulder, "RightShoulder" }, { Role::LElbow, "LeftElbow" },
+    { Role::RElbow, "RightElbow" }, { Role::LWrist, "LeftWrist" }, { Role::RWrist, "RightWrist" },
+    { Role::LFinger, "LeftWrist_End" }, { Role::RFinger, "RightWrist_End" },
+    { Role::LKnee, "LeftKnee" }, { Role::RKnee, "RightKnee" }, { Role::LAnkle, "LeftAnkle" },
+    { Role::RAnkle, "RightAnkle" }, { Role::LToe, "LeftAnkle_End" },
+    { Role::RToe, "RightAnkle_End" }, { Role::Neck, "Neck" }, { Role::Head, "Head" } };
 
 // The file's forearm (11.3) is longer than its upper arm (10.6): the longest-bone reading puts
 // the shoulder at LeftElbow. The names settle it, and say so.
@@ -83,8 +86,10 @@ TEST(RolePatterns, BiovisionClassicArmChainFollowsItsNames)
     EXPECT_EQ(m.scheme, "joint-named");
     EXPECT_TRUE(m.isStandIn(Role::LFinger));
     EXPECT_TRUE(m.isStandIn(Role::RToe));
-    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-override", {"LeftElbow", "LeftShoulder"}));
-    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-override", {"RightWrist_End", "RightWrist"}));
+    EXPECT_TRUE(
+        hasWarningNaming(m.warnings, "role-name-override", { "LeftElbow", "LeftShoulder" }));
+    EXPECT_TRUE(
+        hasWarningNaming(m.warnings, "role-name-override", { "RightWrist_End", "RightWrist" }));
 }
 
 // 131_01 (LeftCollar → LeftShoulder → LeftElbow → LeftWrist → lhand → LFingers, LeftToe) as a
@@ -93,12 +98,14 @@ TEST(RolePatterns, BiovisionClassicArmChainFollowsItsNames)
 Clip biovisionFrom131(const Clip& clip)
 {
     const Skeleton& s = clip.skeleton;
-    std::vector<bool> drop = test::descendantsOf(s, {"LeftWrist", "RightWrist", "LeftAnkle", "RightAnkle"});
-    for (const char* n : {"LHipJoint", "RHipJoint"})
+    std::vector<bool> drop
+        = test::descendantsOf(s, { "LeftWrist", "RightWrist", "LeftAnkle", "RightAnkle" });
+    for (const char* n : { "LHipJoint", "RHipJoint" })
         drop[s.find(n)] = true;
     Clip v = test::withoutJoints(clip, drop);
-    for (const auto& [end, tip] : {std::pair{"LeftWrist", "LFingers"}, {"RightWrist", "RFingers"},
-                                   {"LeftAnkle", "LeftToe"}, {"RightAnkle", "RightToe"}})
+    for (const auto& [end, tip] :
+        { std::pair { "LeftWrist", "LFingers" }, { "RightWrist", "RFingers" },
+            { "LeftAnkle", "LeftToe" }, { "RightAnkle", "RightToe" } })
         v = test::withEndSite(v, end, test::restOffsetFrom(s, s.find(end), s.find(tip)));
     return v;
 }
@@ -118,7 +125,7 @@ TEST(RolePatterns, BiovisionClassicReExportOfARealClipKeepsItsKeyposes)
     // The forearms 1.4× as long (longer than the upper arms, as in the files that failed): the
     // same roles, and the keyposes of the clip with its 16 roles mapped by hand.
     Clip longer = v;
-    for (const char* wrist : {"LeftWrist", "RightWrist"})
+    for (const char* wrist : { "LeftWrist", "RightWrist" })
         longer.skeleton.offsets[longer.skeleton.find(wrist)] *= 1.4;
     const RoleMap m = findRoles(longer.skeleton);
     expectRoles(longer.skeleton, m, want, "131_01 as Biovision, long forearms");
@@ -131,13 +138,12 @@ TEST(RolePatterns, BiovisionClassicReExportOfARealClipKeepsItsKeyposes)
 
 // ---- SMPL: Pelvis, L_Hip … L_Hand, Z up, JOINT blocks not in the usual order ----
 
-const Expected kSmpl = {
-    {Role::LShoulder, "L_Shoulder"}, {Role::RShoulder, "R_Shoulder"}, {Role::LElbow, "L_Elbow"},
-    {Role::RElbow, "R_Elbow"},       {Role::LWrist, "L_Wrist"},       {Role::RWrist, "R_Wrist"},
-    {Role::LFinger, "L_Hand"},       {Role::RFinger, "R_Hand"},       {Role::LKnee, "L_Knee"},
-    {Role::RKnee, "R_Knee"},         {Role::LAnkle, "L_Ankle"},       {Role::RAnkle, "R_Ankle"},
-    {Role::LToe, "L_Foot"},          {Role::RToe, "R_Foot"},          {Role::Neck, "Neck"},
-    {Role::Head, "Head"}};
+const Expected kSmpl = { { Role::LShoulder, "L_Shoulder" }, { Role::RShoulder, "R_Shoulder" },
+    { Role::LElbow, "L_Elbow" }, { Role::RElbow, "R_Elbow" }, { Role::LWrist, "L_Wrist" },
+    { Role::RWrist, "R_Wrist" }, { Role::LFinger, "L_Hand" }, { Role::RFinger, "R_Hand" },
+    { Role::LKnee, "L_Knee" }, { Role::RKnee, "R_Knee" }, { Role::LAnkle, "L_Ankle" },
+    { Role::RAnkle, "R_Ankle" }, { Role::LToe, "L_Foot" }, { Role::RToe, "R_Foot" },
+    { Role::Neck, "Neck" }, { Role::Head, "Head" } };
 
 // SMPL's proportions: the right forearm is 0.3 mm longer than the right upper arm (the longest-
 // bone reading shifts that arm), L_Hand is the end of the hand and L_Foot the ball of the foot
@@ -147,16 +153,16 @@ TEST(RolePatterns, SmplZUpInAnUnusualOrderFollowsItsNames)
 {
     const Clip clip = loadClip(fixture("smpl_z_up.bvh").string());
     const Skeleton& s = clip.skeleton;
-    ASSERT_LT(s.find("Spine1"), s.find("L_Hip"));  // the order the fixture is about
+    ASSERT_LT(s.find("Spine1"), s.find("L_Hip")); // the order the fixture is about
     ASSERT_LT(s.find("R_Collar"), s.find("Neck"));
     const RoleMap m = findRoles(s);
     expectRoles(s, m, kSmpl, "smpl");
     EXPECT_EQ(m.scheme, "smpl");
     EXPECT_EQ(m.up.text(), "+Z");
     EXPECT_EQ(s.names[m.pelvis], "Pelvis");
-    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-override", {"R_Elbow", "R_Shoulder"}));
+    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-override", { "R_Elbow", "R_Shoulder" }));
     EXPECT_FALSE(std::any_of(m.warnings.begin(), m.warnings.end(),
-                             [](const Warning& w) { return w.code == "role-name-conflict"; }));
+        [](const Warning& w) { return w.code == "role-name-conflict"; }));
 }
 
 // A clip's joints in another order: every joint's children reversed (the legs after the spine,
@@ -169,14 +175,15 @@ Clip childrenReversed(const Clip& clip)
         if (s.parents[j] >= 0)
             children[s.parents[j]].insert(children[s.parents[j]].begin(), j);
     Clip out = clip;
-    out.skeleton = Skeleton{};
+    out.skeleton = Skeleton {};
     std::vector<int> newIndex(s.jointCount(), -1), columns;
-    std::vector<int> stack = {0};
+    std::vector<int> stack = { 0 };
     while (!stack.empty()) {
         const int j = stack.back();
         stack.pop_back();
-        newIndex[j] = out.skeleton.addJoint(s.names[j], s.parents[j] >= 0 ? newIndex[s.parents[j]] : -1,
-                                            s.offsets[j], s.channels[j], s.endSite[j]);
+        newIndex[j]
+            = out.skeleton.addJoint(s.names[j], s.parents[j] >= 0 ? newIndex[s.parents[j]] : -1,
+                s.offsets[j], s.channels[j], s.endSite[j]);
         out.skeleton.axes.back() = s.axes[j];
         for (size_t c = 0; c < s.channels[j].size(); ++c)
             columns.push_back(s.firstChannel[j] + static_cast<int>(c));
@@ -194,29 +201,28 @@ Clip childrenReversed(const Clip& clip)
 // theirs; LHipJoint (no length, never rotates) dropped.
 Clip smplFrom0520(const Clip& clip)
 {
-    static const std::map<std::string, std::string> kNames = {
-        {"Hips", "Pelvis"},           {"LowerBack", "Spine1"},    {"Spine", "Spine2"},
-        {"Spine1", "Spine3"},         {"Neck", "Neck"},           {"Head", "Head"},
-        {"UpLeg", "Hip"},             {"Leg", "Knee"},            {"Foot", "Ankle"},
-        {"ToeBase", "Foot"},          {"Shoulder", "Collar"},     {"Arm", "Shoulder"},
-        {"ForeArm", "Elbow"},         {"Hand", "Wrist"},          {"FingerBase", "FingerBase"},
-        {"HandIndex1", "Hand"}};
+    static const std::map<std::string, std::string> kNames
+        = { { "Hips", "Pelvis" }, { "LowerBack", "Spine1" }, { "Spine", "Spine2" },
+              { "Spine1", "Spine3" }, { "Neck", "Neck" }, { "Head", "Head" }, { "UpLeg", "Hip" },
+              { "Leg", "Knee" }, { "Foot", "Ankle" }, { "ToeBase", "Foot" },
+              { "Shoulder", "Collar" }, { "Arm", "Shoulder" }, { "ForeArm", "Elbow" },
+              { "Hand", "Wrist" }, { "FingerBase", "FingerBase" }, { "HandIndex1", "Hand" } };
     std::vector<bool> drop(clip.skeleton.jointCount(), false);
-    for (const char* n : {"LHipJoint", "RHipJoint"})
+    for (const char* n : { "LHipJoint", "RHipJoint" })
         drop[clip.skeleton.find(n)] = true;
     const std::function<std::string(const std::string&)> rename = [&](const std::string& n) {
-        if (n.ends_with("_End"))  // as a reader names the End Site of the renamed joint
+        if (n.ends_with("_End")) // as a reader names the End Site of the renamed joint
             return rename(n.substr(0, n.size() - 4)) + "_End";
-        for (const char* side : {"Left", "Right"})
+        for (const char* side : { "Left", "Right" })
             if (n.rfind(side, 0) == 0)
                 if (auto it = kNames.find(n.substr(std::string(side).size())); it != kNames.end())
                     return std::string(1, side[0]) + "_" + it->second;
         if (auto it = kNames.find(n); it != kNames.end())
             return it->second;
-        return n;  // Neck1, LThumb
+        return n; // Neck1, LThumb
     };
-    return test::renamed(test::withoutJoints(clip, drop),
-                         [&](const std::string& n, int) { return rename(n); });
+    return test::renamed(
+        test::withoutJoints(clip, drop), [&](const std::string& n, int) { return rename(n); });
 }
 
 TEST(RolePatterns, SmplReExportOfARealClipKeepsItsKeyposes)
@@ -228,7 +234,8 @@ TEST(RolePatterns, SmplReExportOfARealClipKeepsItsKeyposes)
     // The helpers keep every world position (turned to Z up): the head's, for one.
     const Pose a = poseAt(original, 50), b = poseAt(v, 50);
     const Eigen::Vector3d h = a.positions[original.skeleton.find("Head")];
-    ASSERT_LT((b.positions[v.skeleton.find("Head")] - Eigen::Vector3d(h.x(), -h.z(), h.y())).norm(), 1e-3);
+    ASSERT_LT((b.positions[v.skeleton.find("Head")] - Eigen::Vector3d(h.x(), -h.z(), h.y())).norm(),
+        1e-3);
     const RoleMap m = findRoles(v.skeleton);
     expectRoles(v.skeleton, m, kSmpl, "05_20 as SMPL");
     EXPECT_EQ(m.up.text(), "+Z");
@@ -238,29 +245,27 @@ TEST(RolePatterns, SmplReExportOfARealClipKeepsItsKeyposes)
 
 // ---- Kinect v2: SpineBase … HandTipLeft, ThumbLeft, millimetres, tilted ----
 
-const Expected kKinect = {
-    {Role::LShoulder, "ShoulderLeft"}, {Role::RShoulder, "ShoulderRight"},
-    {Role::LElbow, "ElbowLeft"},       {Role::RElbow, "ElbowRight"},
-    {Role::LWrist, "WristLeft"},       {Role::RWrist, "WristRight"},
-    {Role::LFinger, "HandLeft"},       {Role::RFinger, "HandRight"},
-    {Role::LKnee, "KneeLeft"},         {Role::RKnee, "KneeRight"},
-    {Role::LAnkle, "AnkleLeft"},       {Role::RAnkle, "AnkleRight"},
-    {Role::LToe, "FootLeft"},          {Role::RToe, "FootRight"},
-    {Role::Neck, "Neck"},              {Role::Head, "Head"}};
+const Expected kKinect = { { Role::LShoulder, "ShoulderLeft" },
+    { Role::RShoulder, "ShoulderRight" }, { Role::LElbow, "ElbowLeft" },
+    { Role::RElbow, "ElbowRight" }, { Role::LWrist, "WristLeft" }, { Role::RWrist, "WristRight" },
+    { Role::LFinger, "HandLeft" }, { Role::RFinger, "HandRight" }, { Role::LKnee, "KneeLeft" },
+    { Role::RKnee, "KneeRight" }, { Role::LAnkle, "AnkleLeft" }, { Role::RAnkle, "AnkleRight" },
+    { Role::LToe, "FootLeft" }, { Role::RToe, "FootRight" }, { Role::Neck, "Neck" },
+    { Role::Head, "Head" } };
 
 // Offsets in millimetres, the body turned 20° about X and 35° about Y (a camera's frame). Rooted
 // at SpineBase, and at SpineMid (the hips then hang below the root: no joint below the root splits
 // into legs and a spine, and the file used to open in generic mode).
 TEST(RolePatterns, KinectV2TiltedInMillimetresIsAPerson)
 {
-    for (const char* file : {"kinect_v2.bvh", "kinect_v2_spinemid_root.bvh"}) {
+    for (const char* file : { "kinect_v2.bvh", "kinect_v2_spinemid_root.bvh" }) {
         const Clip clip = loadClip(fixture(file).string());
         const RoleMap m = findRoles(clip.skeleton);
         expectRoles(clip.skeleton, m, kKinect, file);
         EXPECT_EQ(m.scheme, "kinect-v2") << file;
         EXPECT_EQ(clip.skeleton.names[m.pelvis], "SpineBase") << file;
         EXPECT_FALSE(std::any_of(m.warnings.begin(), m.warnings.end(),
-                                 [](const Warning& w) { return w.code == "generic-skeleton"; }));
+            [](const Warning& w) { return w.code == "generic-skeleton"; }));
         EXPECT_FALSE(analyze(clip).roles.generic) << file;
     }
 }
@@ -270,11 +275,11 @@ TEST(RolePatterns, KinectV2NamesMapAFlatHierarchy)
     // Every joint a child of SpineBase: the structure says nothing, the names say everything.
     Skeleton s;
     s.addJoint("SpineBase", -1, Eigen::Vector3d::Zero(), {});
-    for (const char* n : {"SpineMid", "SpineShoulder", "Neck", "Head"})
+    for (const char* n : { "SpineMid", "SpineShoulder", "Neck", "Head" })
         s.addJoint(n, 0, Eigen::Vector3d::Zero(), {});
-    for (const char* side : {"Left", "Right"})
-        for (const char* part : {"Hip", "Knee", "Ankle", "Foot", "Shoulder", "Elbow", "Wrist", "Hand",
-                                 "HandTip", "Thumb"})
+    for (const char* side : { "Left", "Right" })
+        for (const char* part : { "Hip", "Knee", "Ankle", "Foot", "Shoulder", "Elbow", "Wrist",
+                 "Hand", "HandTip", "Thumb" })
             s.addJoint(std::string(part) + side, 0, Eigen::Vector3d::Zero(), {});
     const RoleMap m = findRoles(s);
     expectRoles(s, m, kKinect, "flat Kinect v2");
@@ -294,7 +299,8 @@ Clip rotatedBy(Clip clip, const Eigen::Matrix3d& q)
         for (size_t c = 0; c < s.channels[j].size(); ++c)
             (isRotation(s.channels[j][c]) ? rot : pos).push_back(static_cast<int>(c));
         for (int f = 0; f < clip.motion.frameCount(); ++f) {
-            auto value = [&](int c) -> float& { return clip.motion.values(f, s.firstChannel[j] + c); };
+            auto value
+                = [&](int c) -> float& { return clip.motion.values(f, s.firstChannel[j] + c); };
             if (pos.size() == 3) {
                 Eigen::Vector3d p;
                 for (int k = 0; k < 3; ++k)
@@ -307,12 +313,14 @@ Clip rotatedBy(Clip clip, const Eigen::Matrix3d& q)
                 continue;
             Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
             for (int c : rot)
-                r = r * Eigen::AngleAxisd(value(c) / kDeg, Eigen::Vector3d::Unit(axisOf(s.channels[j][c])))
-                            .toRotationMatrix();
-            const Eigen::Vector3d e = (q * r * q.transpose())
-                                          .eulerAngles(axisOf(s.channels[j][rot[0]]),
-                                                       axisOf(s.channels[j][rot[1]]),
-                                                       axisOf(s.channels[j][rot[2]]));
+                r = r
+                    * Eigen::AngleAxisd(
+                        value(c) / kDeg, Eigen::Vector3d::Unit(axisOf(s.channels[j][c])))
+                          .toRotationMatrix();
+            const Eigen::Vector3d e
+                = (q * r * q.transpose())
+                      .eulerAngles(axisOf(s.channels[j][rot[0]]), axisOf(s.channels[j][rot[1]]),
+                          axisOf(s.channels[j][rot[2]]));
             for (int k = 0; k < 3; ++k)
                 value(rot[k]) = static_cast<float>(e[k] * kDeg);
         }
@@ -325,21 +333,20 @@ Clip rotatedBy(Clip clip, const Eigen::Matrix3d& q)
 // LHipJoint and LeftShoulder (no length, never rotate) dropped; LowerBack and Neck1 keep theirs.
 Clip kinectFrom0520(const Clip& clip)
 {
-    static const std::map<std::string, std::string> kNames = {
-        {"Hips", "SpineBase"}, {"Spine", "SpineMid"},  {"Spine1", "SpineShoulder"},
-        {"Neck", "Neck"},      {"Head", "Head"},       {"UpLeg", "Hip"},
-        {"Leg", "Knee"},       {"Foot", "Ankle"},      {"ToeBase", "Foot"},
-        {"Arm", "Shoulder"},   {"ForeArm", "Elbow"},   {"Hand", "Wrist"},
-        {"FingerBase", "Hand"}, {"HandIndex1", "HandTip"}};
+    static const std::map<std::string, std::string> kNames = { { "Hips", "SpineBase" },
+        { "Spine", "SpineMid" }, { "Spine1", "SpineShoulder" }, { "Neck", "Neck" },
+        { "Head", "Head" }, { "UpLeg", "Hip" }, { "Leg", "Knee" }, { "Foot", "Ankle" },
+        { "ToeBase", "Foot" }, { "Arm", "Shoulder" }, { "ForeArm", "Elbow" }, { "Hand", "Wrist" },
+        { "FingerBase", "Hand" }, { "HandIndex1", "HandTip" } };
     std::vector<bool> drop(clip.skeleton.jointCount(), false);
-    for (const char* n : {"LHipJoint", "RHipJoint", "LeftShoulder", "RightShoulder"})
+    for (const char* n : { "LHipJoint", "RHipJoint", "LeftShoulder", "RightShoulder" })
         drop[clip.skeleton.find(n)] = true;
     const std::function<std::string(const std::string&)> rename = [&](const std::string& n) {
         if (n.ends_with("_End"))
             return rename(n.substr(0, n.size() - 4)) + "_End";
         if (n == "LThumb" || n == "RThumb")
             return std::string("Thumb") + (n[0] == 'L' ? "Left" : "Right");
-        for (const char* side : {"Left", "Right"})
+        for (const char* side : { "Left", "Right" })
             if (n.rfind(side, 0) == 0)
                 if (auto it = kNames.find(n.substr(std::string(side).size())); it != kNames.end())
                     return it->second + side;
@@ -347,39 +354,48 @@ Clip kinectFrom0520(const Clip& clip)
             return it->second;
         return n;
     };
-    return test::renamed(test::withoutJoints(clip, drop),
-                         [&](const std::string& n, int) { return rename(n); });
+    return test::renamed(
+        test::withoutJoints(clip, drop), [&](const std::string& n, int) { return rename(n); });
 }
 
 TEST(RolePatterns, KinectV2ReExportOfARealClipKeepsItsKeyposes)
 {
     KEYPOSE_REQUIRE_MOCAP("bvh/05_20.bvh", path);
     const Clip original = loadClip(path.string());
-    for (const char* n : {"LHipJoint", "LeftShoulder"})  // what kinectFrom0520 relies on
-        ASSERT_EQ(original.motion.values.col(original.skeleton.firstChannel[original.skeleton.find(n)])
-                      .cwiseAbs().maxCoeff(), 0.0f) << n;
-    const Eigen::Matrix3d q =
-        (Eigen::AngleAxisd(35.0 / 180.0 * 3.14159265358979323846, Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(20.0 / 180.0 * 3.14159265358979323846, Eigen::Vector3d::UnitX()))
-            .toRotationMatrix();
+    for (const char* n : { "LHipJoint", "LeftShoulder" }) // what kinectFrom0520 relies on
+        ASSERT_EQ(
+            original.motion.values.col(original.skeleton.firstChannel[original.skeleton.find(n)])
+                .cwiseAbs()
+                .maxCoeff(),
+            0.0f)
+            << n;
+    const Eigen::Matrix3d q
+        = (Eigen::AngleAxisd(35.0 / 180.0 * 3.14159265358979323846, Eigen::Vector3d::UnitY())
+            * Eigen::AngleAxisd(20.0 / 180.0 * 3.14159265358979323846, Eigen::Vector3d::UnitX()))
+              .toRotationMatrix();
     // CMU units (inches / 0.45) to millimetres.
     const Clip v = rotatedBy(test::scaled(kinectFrom0520(original), 25.4 / 0.45), q);
     const Pose a = poseAt(original, 50), b = poseAt(v, 50);
-    ASSERT_LT((b.positions[v.skeleton.find("Head")] -
-               q * (25.4 / 0.45) * a.positions[original.skeleton.find("Head")]).norm(), 0.5);  // mm
-    ASSERT_LT((b.positions[v.skeleton.find("HandTipLeft")] -
-               q * (25.4 / 0.45) * a.positions[original.skeleton.find("LeftHandIndex1")]).norm(), 0.5);
+    ASSERT_LT((b.positions[v.skeleton.find("Head")]
+                  - q * (25.4 / 0.45) * a.positions[original.skeleton.find("Head")])
+                  .norm(),
+        0.5); // mm
+    ASSERT_LT((b.positions[v.skeleton.find("HandTipLeft")]
+                  - q * (25.4 / 0.45) * a.positions[original.skeleton.find("LeftHandIndex1")])
+                  .norm(),
+        0.5);
     const RoleMap m = findRoles(v.skeleton);
-    expectRoles(v.skeleton, m, {{Role::LShoulder, "ShoulderLeft"}, {Role::RShoulder, "ShoulderRight"},
-                                {Role::LElbow, "ElbowLeft"},       {Role::RElbow, "ElbowRight"},
-                                {Role::LWrist, "WristLeft"},       {Role::RWrist, "WristRight"},
-                                // HandLeft is on top of the wrist here: the next joint is the finger
-                                {Role::LFinger, "HandTipLeft"},    {Role::RFinger, "HandTipRight"},
-                                {Role::LKnee, "KneeLeft"},         {Role::RKnee, "KneeRight"},
-                                {Role::LAnkle, "AnkleLeft"},       {Role::RAnkle, "AnkleRight"},
-                                {Role::LToe, "FootLeft"},          {Role::RToe, "FootRight"},
-                                {Role::Neck, "Neck"},              {Role::Head, "Head"}},
-                "05_20 as Kinect v2");
+    expectRoles(v.skeleton, m,
+        { { Role::LShoulder, "ShoulderLeft" }, { Role::RShoulder, "ShoulderRight" },
+            { Role::LElbow, "ElbowLeft" }, { Role::RElbow, "ElbowRight" },
+            { Role::LWrist, "WristLeft" }, { Role::RWrist, "WristRight" },
+            // HandLeft is on top of the wrist here: the next joint is the finger
+            { Role::LFinger, "HandTipLeft" }, { Role::RFinger, "HandTipRight" },
+            { Role::LKnee, "KneeLeft" }, { Role::RKnee, "KneeRight" },
+            { Role::LAnkle, "AnkleLeft" }, { Role::RAnkle, "AnkleRight" },
+            { Role::LToe, "FootLeft" }, { Role::RToe, "FootRight" }, { Role::Neck, "Neck" },
+            { Role::Head, "Head" } },
+        "05_20 as Kinect v2");
     const Analysis x = analyze(original), y = analyze(v);
     EXPECT_EQ(y.keyposes, x.keyposes) << listed(y.keyposes) << "vs " << listed(x.keyposes);
 }
@@ -395,9 +411,9 @@ TEST(RoleNamesAgainstShape, ABodyPartNameOnAnotherRoleIsAWarningNamingIt)
     std::swap(s.names[s.find("LeftKnee")], s.names[s.find("LeftAnkle")]);
     const RoleMap m = findRoles(s);
     ASSERT_FALSE(m.generic);
-    EXPECT_EQ(s.names[m.joints[static_cast<int>(Role::LKnee)]], "LeftAnkle");  // the shape's knee
-    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", {"LeftAnkle"}));
-    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", {"LeftKnee"}));
+    EXPECT_EQ(s.names[m.joints[static_cast<int>(Role::LKnee)]], "LeftAnkle"); // the shape's knee
+    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", { "LeftAnkle" }));
+    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", { "LeftKnee" }));
 }
 
 TEST(RoleNamesAgainstShape, ALeftRoleOnARightNamedJointIsAWarningNamingIt)
@@ -410,44 +426,44 @@ TEST(RoleNamesAgainstShape, ALeftRoleOnARightNamedJointIsAWarningNamingIt)
     const RoleMap m = findRoles(s);
     ASSERT_FALSE(m.generic);
     EXPECT_EQ(s.names[m.joints[static_cast<int>(Role::LElbow)]], "ElbowRight");
-    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", {"ElbowRight"}));
-    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", {"ElbowLeft"}));
+    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", { "ElbowRight" }));
+    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", { "ElbowLeft" }));
 }
 
 TEST(RoleNamesAgainstShape, AHeadBelowTheHipsIsAWarningNamingIt)
 {
     // The chest's third branch hangs down past the hips (an upright body otherwise).
     Skeleton s;
-    const int hips = s.addJoint("Hips", -1, {0, 0, 0}, {});
-    for (double x : {8.0, -8.0}) {
+    const int hips = s.addJoint("Hips", -1, { 0, 0, 0 }, {});
+    for (double x : { 8.0, -8.0 }) {
         const std::string side = x > 0 ? "Left" : "Right";
-        int j = s.addJoint(side + "Hip", hips, {x, -2, 0}, {});
-        j = s.addJoint(side + "Knee", j, {0, -22, 0}, {});
-        j = s.addJoint(side + "Ankle", j, {0, -21, 0}, {});
-        s.addJoint(side + "Ankle_End", j, {0, -3, 6}, {}, true);
+        int j = s.addJoint(side + "Hip", hips, { x, -2, 0 }, {});
+        j = s.addJoint(side + "Knee", j, { 0, -22, 0 }, {});
+        j = s.addJoint(side + "Ankle", j, { 0, -21, 0 }, {});
+        s.addJoint(side + "Ankle_End", j, { 0, -3, 6 }, {}, true);
     }
-    const int chest = s.addJoint("Chest", hips, {0, 25, 0}, {});
-    for (double x : {5.0, -5.0}) {
+    const int chest = s.addJoint("Chest", hips, { 0, 25, 0 }, {});
+    for (double x : { 5.0, -5.0 }) {
         const std::string side = x > 0 ? "Left" : "Right";
-        int j = s.addJoint(side + "Shoulder", chest, {x, 3, 0}, {});
-        j = s.addJoint(side + "Elbow", j, {2.4 * x, 0, 0}, {});
-        j = s.addJoint(side + "Wrist", j, {2 * x, 0, 0}, {});
-        s.addJoint(side + "Wrist_End", j, {x, 0, 0}, {}, true);
+        int j = s.addJoint(side + "Shoulder", chest, { x, 3, 0 }, {});
+        j = s.addJoint(side + "Elbow", j, { 2.4 * x, 0, 0 }, {});
+        j = s.addJoint(side + "Wrist", j, { 2 * x, 0, 0 }, {});
+        s.addJoint(side + "Wrist_End", j, { x, 0, 0 }, {}, true);
     }
-    const int neck = s.addJoint("Neck", chest, {0, -30, 0}, {});
-    const int head = s.addJoint("Head", neck, {0, -10, 0}, {});
-    s.addJoint("Head_End", head, {0, -5, 0}, {}, true);
+    const int neck = s.addJoint("Neck", chest, { 0, -30, 0 }, {});
+    const int head = s.addJoint("Head", neck, { 0, -10, 0 }, {});
+    s.addJoint("Head_End", head, { 0, -5, 0 }, {}, true);
     const RoleMap m = findRoles(s);
     ASSERT_FALSE(m.generic);
     ASSERT_EQ(m.up.text(), "+Y");
     EXPECT_EQ(s.names[m.joints[static_cast<int>(Role::Head)]], "Head");
-    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-head-below-hips", {"Head", "Hips"}));
+    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-head-below-hips", { "Head", "Hips" }));
 }
 
 TEST(RoleNamesAgainstShape, AgreeingNamesGiveNoWarning)
 {
     // The patterns once right: no conflict, no head below the hips.
-    for (const char* file : {"biovision_classic.bvh", "smpl_z_up.bvh", "kinect_v2.bvh"}) {
+    for (const char* file : { "biovision_classic.bvh", "smpl_z_up.bvh", "kinect_v2.bvh" }) {
         const RoleMap m = findRoles(loadClip(fixture(file).string()).skeleton);
         EXPECT_FALSE(std::any_of(m.warnings.begin(), m.warnings.end(), [](const Warning& w) {
             return w.code == "role-name-conflict" || w.code == "role-head-below-hips";
@@ -455,5 +471,5 @@ TEST(RoleNamesAgainstShape, AgreeingNamesGiveNoWarning)
     }
 }
 
-}  // namespace
-}  // namespace keypose
+} // namespace
+} // namespace keypose
