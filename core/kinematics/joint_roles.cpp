@@ -840,12 +840,21 @@ void overrideByNames(const RoleContext& c, const Body& body,
 
 // Not a human body by its structure: a scheme that names every role still maps it (a hierarchy
 // the structure does not read: a flat one, or Kinect's rooted at SpineMid). False if none does.
+// A finger (toe) is not a joint hanging on top of the named wrist (ankle), unless an End Site.
 bool mapByWholeScheme(const RoleContext& c, RoleMap& map)
 {
+    const Skeleton& skeleton = c.skeleton;
     for (const Scheme& scheme : schemes()) {
         bool all = true;
         for (int r = 0; r < kRoleCount && all; ++r) {
-            map.joints[r] = c.named(scheme, static_cast<Role>(r));
+            const Role role = static_cast<Role>(r);
+            const bool tip = role == Role::LFinger || role == Role::RFinger ||
+                             role == Role::LToe || role == Role::RToe;
+            map.joints[r] = c.named(scheme, role, [&](int j) {
+                const int end = tip ? map.joints[r - 2] : -1;
+                return !tip || skeleton.endSite[j] || !isAncestorOrSelf(skeleton, end, j) ||
+                       (j != end && !c.samePlace(j, end));
+            });
             all = map.joints[r] >= 0;
         }
         if (all) {

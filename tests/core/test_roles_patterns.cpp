@@ -328,6 +328,83 @@ Clip rotatedBy(Clip clip, const Eigen::Matrix3d& q)
     return clip;
 }
 
+// The clip re-rooted at `newRoot`, a joint below the root (Kinect's SpineMid): the joints from it
+// up to the old root hang the other way round. A BVH joint turns the bones below it, so each
+// reversed bone starts with a joint of no length ("<name>_turn") turning the frame back by the
+// local rotation of the joint it passes (Lᵀ): every original joint keeps its world position and
+// rotation, up to the float channels.
+Clip rerootedAt(const Clip& clip, const std::string& newRoot)
+{
+    const Skeleton& s = clip.skeleton;
+    constexpr double kDeg = 180.0 / 3.14159265358979323846;
+    std::vector<int> path; // old root … new root
+    for (int j = s.find(newRoot); j >= 0; j = s.parents[j])
+        path.insert(path.begin(), j);
+    const int frames = clip.motion.frameCount();
+    std::vector<Pose> poses;
+    for (int f = 0; f < frames; ++f)
+        poses.push_back(poseAt(clip, f));
+    auto local = [&](int j, int f) {
+        return Eigen::Matrix3d(
+            poses[f].rotations[s.parents[j]].transpose() * poses[f].rotations[j]);
+    };
+    Clip out = clip;
+    out.skeleton = Skeleton {};
+    std::vector<std::vector<float>> columns;
+    auto addEuler = [&](const std::function<Eigen::Matrix3d(int)>& rotation) {
+        std::array<std::vector<float>, 3> c;
+        for (int f = 0; f < frames; ++f) {
+            const Eigen::Vector3d e = rotation(f).eulerAngles(2, 0, 1); // Z X Y, as the channels
+            for (int k = 0; k < 3; ++k)
+                c[k].push_back(static_cast<float>(e[k] * kDeg));
+        }
+        for (auto& col : c)
+            columns.push_back(std::move(col));
+    };
+    const std::vector<Channel> zxy = { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
+    std::function<void(int, int)> copySubtree = [&](int j, int parent) {
+        const int k
+            = out.skeleton.addJoint(s.names[j], parent, s.offsets[j], s.channels[j], s.endSite[j]);
+        for (size_t c = 0; c < s.channels[j].size(); ++c) {
+            columns.emplace_back();
+            for (int f = 0; f < frames; ++f)
+                columns.back().push_back(
+                    clip.motion.values(f, s.firstChannel[j] + static_cast<int>(c)));
+        }
+        for (int c = j + 1; c < s.jointCount(); ++c)
+            if (s.parents[c] == j && std::find(path.begin(), path.end(), c) == path.end())
+                copySubtree(c, k);
+    };
+    const int top = path.back();
+    int prev = out.skeleton.addJoint(s.names[top], -1, Eigen::Vector3d::Zero(),
+        { Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+            Channel::Xrotation, Channel::Yrotation });
+    for (int k = 0; k < 3; ++k) {
+        columns.emplace_back();
+        for (int f = 0; f < frames; ++f)
+            columns.back().push_back(static_cast<float>(poses[f].positions[top][k]));
+    }
+    addEuler([&](int f) { return poses[f].rotations[top]; });
+    for (int c = top + 1; c < s.jointCount(); ++c)
+        if (s.parents[c] == top)
+            copySubtree(c, prev);
+    for (int i = static_cast<int>(path.size()) - 2; i >= 0; --i) {
+        const int j = path[i], below = path[i + 1];
+        const int turn
+            = out.skeleton.addJoint(s.names[below] + "_turn", prev, Eigen::Vector3d::Zero(), zxy);
+        addEuler([&](int f) { return Eigen::Matrix3d(local(below, f).transpose()); });
+        prev = out.skeleton.addJoint(s.names[j], turn, -s.offsets[below], {});
+        for (int c = j + 1; c < s.jointCount(); ++c)
+            if (s.parents[c] == j && std::find(path.begin(), path.end(), c) == path.end())
+                copySubtree(c, prev);
+    }
+    out.motion.values.resize(frames, static_cast<Eigen::Index>(columns.size()));
+    for (size_t c = 0; c < columns.size(); ++c)
+        for (int f = 0; f < frames; ++f)
+            out.motion.values(f, static_cast<Eigen::Index>(c)) = columns[c][f];
+    return out;
+}
+
 // 05_20 re-exported as Kinect v2: LeftArm → ShoulderLeft, LeftHand → WristLeft, LeftFingerBase
 // (on top of the wrist) → HandLeft, LeftHandIndex1 → HandTipLeft, LeftToeBase → FootLeft …;
 // LHipJoint and LeftShoulder (no length, never rotate) dropped; LowerBack and Neck1 keep theirs.
@@ -384,20 +461,33 @@ TEST(RolePatterns, KinectV2ReExportOfARealClipKeepsItsKeyposes)
                   - q * (25.4 / 0.45) * a.positions[original.skeleton.find("LeftHandIndex1")])
                   .norm(),
         0.5);
-    const RoleMap m = findRoles(v.skeleton);
-    expectRoles(v.skeleton, m,
-        { { Role::LShoulder, "ShoulderLeft" }, { Role::RShoulder, "ShoulderRight" },
-            { Role::LElbow, "ElbowLeft" }, { Role::RElbow, "ElbowRight" },
-            { Role::LWrist, "WristLeft" }, { Role::RWrist, "WristRight" },
-            // HandLeft is on top of the wrist here: the next joint is the finger
-            { Role::LFinger, "HandTipLeft" }, { Role::RFinger, "HandTipRight" },
-            { Role::LKnee, "KneeLeft" }, { Role::RKnee, "KneeRight" },
-            { Role::LAnkle, "AnkleLeft" }, { Role::RAnkle, "AnkleRight" },
-            { Role::LToe, "FootLeft" }, { Role::RToe, "FootRight" }, { Role::Neck, "Neck" },
-            { Role::Head, "Head" } },
-        "05_20 as Kinect v2");
+    // HandLeft is on top of the wrist here (cgspeed's FingerBase): the next joint is the finger.
+    Expected want = kKinect;
+    want[Role::LFinger] = "HandTipLeft";
+    want[Role::RFinger] = "HandTipRight";
+    expectRoles(v.skeleton, findRoles(v.skeleton), want, "05_20 as Kinect v2");
     const Analysis x = analyze(original), y = analyze(v);
     EXPECT_EQ(y.keyposes, x.keyposes) << listed(y.keyposes) << "vs " << listed(x.keyposes);
+
+    // Rooted at SpineMid, in millimetres: the hierarchy does not read as a body from the root
+    // down; the names map it, with SpineBase's frame for the pose.
+    const Clip mid = rerootedAt(test::scaled(kinectFrom0520(original), 25.4 / 0.45), "SpineMid");
+    ASSERT_EQ(mid.skeleton.parents[0], -1);
+    ASSERT_EQ(mid.skeleton.names[0], "SpineMid");
+    const Pose c = poseAt(mid, 50);
+    for (const auto& [from, to] :
+        { std::pair { "Head", "Head" }, { "LeftHandIndex1", "HandTipLeft" },
+            { "RightToeBase", "FootRight" }, { "Hips", "SpineBase" } })
+        ASSERT_LT((c.positions[mid.skeleton.find(to)]
+                      - (25.4 / 0.45) * a.positions[original.skeleton.find(from)])
+                      .norm(),
+            0.05)
+            << to; // mm
+    const RoleMap rm = findRoles(mid.skeleton);
+    expectRoles(mid.skeleton, rm, want, "05_20 as Kinect v2 rooted at SpineMid");
+    EXPECT_EQ(mid.skeleton.names[rm.pelvis], "SpineBase");
+    const Analysis z = analyze(mid);
+    EXPECT_EQ(z.keyposes, x.keyposes) << listed(z.keyposes) << "vs " << listed(x.keyposes);
 }
 
 // ---- The rule: names that contradict the shape are never taken silently ----
