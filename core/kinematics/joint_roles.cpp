@@ -388,6 +388,16 @@ int partOfName(std::string_view jointName)
     return part;
 }
 
+// A joint of the trunk by its name: spine, chest, pelvis (not a limb's).
+bool isTrunkName(std::string_view jointName)
+{
+    const std::string name = lowerBase(jointName);
+    for (std::string_view word : {"spine", "chest", "pelvis"})
+        if (name.find(word) != std::string::npos)
+            return true;
+    return false;
+}
+
 // Same body part, either side: LElbow and RElbow are both "elbow".
 int partOfRole(int r) { return r >= R(Role::Neck) ? r : r & ~1; }
 
@@ -402,16 +412,20 @@ void warnWhereNamesDisagree(const Skeleton& s, const Pose& rest, RoleMap& map)
         const int j = map.joints[r];
         if (j < 0 || map.source[r] == RoleSource::StandIn || map.source[r] == RoleSource::User)
             continue;
-        if (r < R(Role::Neck)) {
-            const Side side = sideOfName(s.names[j]);
-            const Side want = r % 2 == 0 ? Side::Left : Side::Right;
-            if (side != Side::None && side != want)
-                map.warnings.push_back({"role-name-conflict",
-                                        std::string(roleName(static_cast<Role>(r))) + " is " +
-                                            joined(s, j) + ", whose name says " +
-                                            kSide[side == Side::Left ? 0 : 1],
-                                        0});
-        }
+        // A limb role on the other side or on the trunk; the neck or head on a side.
+        const Side side = sideOfName(s.names[j]);
+        const Side want = r >= R(Role::Neck) ? Side::None : r % 2 == 0 ? Side::Left : Side::Right;
+        if (side != Side::None && side != want)
+            map.warnings.push_back({"role-name-conflict",
+                                    std::string(roleName(static_cast<Role>(r))) + " is " +
+                                        joined(s, j) + ", whose name says " +
+                                        kSide[side == Side::Left ? 0 : 1],
+                                    0});
+        if (r < R(Role::Neck) && isTrunkName(s.names[j]))
+            map.warnings.push_back({"role-name-conflict",
+                                    std::string(roleName(static_cast<Role>(r))) + " is " +
+                                        joined(s, j) + ", whose name says the trunk",
+                                    0});
         const int part = partOfName(s.names[j]);
         if (part >= 0 && part != partOfRole(r)) {
             std::string word(roleName(static_cast<Role>(part)));

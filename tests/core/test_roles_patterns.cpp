@@ -520,6 +520,23 @@ TEST(RoleNamesAgainstShape, ALeftRoleOnARightNamedJointIsAWarningNamingIt)
     EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", { "ElbowLeft" }));
 }
 
+TEST(RoleNamesAgainstShape, AHeadOnASideOrAToeOnTheSpineIsAWarningNamingIt)
+{
+    // The SMPL scramble as names against a sound shape: the head named a shoulder, the
+    // right leg's joints named spine joints.
+    Clip clip = loadClip(fixture("biovision_classic.bvh").string());
+    Skeleton& s = clip.skeleton;
+    s.names[s.find("Head")] = "L_Shoulder";
+    s.names[s.find("RightKnee")] = "Spine2";
+    s.names[s.find("RightAnkle")] = "Spine3";
+    const RoleMap m = findRoles(s);
+    ASSERT_FALSE(m.generic);
+    EXPECT_EQ(s.names[m.joints[static_cast<int>(Role::Head)]], "L_Shoulder");
+    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", { "L_Shoulder" }));
+    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", { "Spine2" }));
+    EXPECT_TRUE(hasWarningNaming(m.warnings, "role-name-conflict", { "Spine3" }));
+}
+
 TEST(RoleNamesAgainstShape, AHeadBelowTheHipsIsAWarningNamingIt)
 {
     // The chest's third branch hangs down past the hips (an upright body otherwise).
