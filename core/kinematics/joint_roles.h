@@ -1,6 +1,7 @@
 // The 16 principal joints of the method (METHOD.md step 1), found from the skeleton's structure
-// (hierarchy + rest pose); names only tell left from right and break ties (docs/method.md,
-// "Joint roles and non-human skeletons").
+// (hierarchy + rest pose); names tell left from right, break ties, and override the structure
+// where a scheme names a limb as a chain of joints one bone apart; names that still disagree
+// with the roles are warnings (docs/method.md, "Joint roles and non-human skeletons").
 #pragma once
 
 #include "core/kinematics/skeleton_structure.h"
@@ -48,7 +49,10 @@ struct RoleMap {
     // mode every joint but the root.
     std::vector<int> featureJoints;
     UpAxis up;        // of the rest pose
-    Warnings warnings;  // stand-ins, guessed sides, generic mode, the mapping used
+    // Stand-ins, guessed sides, generic mode, the mapping used; names overriding the shape
+    // (role-name-override) or disagreeing with a role (role-name-conflict), a head below the
+    // hips (role-head-below-hips).
+    Warnings warnings;
 
     bool isStandIn(Role r) const { return source[static_cast<int>(r)] == RoleSource::StandIn; }
 };
