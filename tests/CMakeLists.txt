@@ -18,6 +18,7 @@ add_executable(keypose_core_tests
   core/test_demo_library.cpp
   core/test_roles.cpp
   core/test_roles_variants.cpp
+  core/test_roles_patterns.cpp
   core/test_role_mapping_store.cpp
   core/test_extractor.cpp
   core/test_steps.cpp
