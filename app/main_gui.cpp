@@ -15,6 +15,7 @@
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QCoreApplication>
 #include <QFileInfo>
 #include <QTimer>
 #include <cstdio>
@@ -24,14 +25,6 @@ int main(int argc, char** argv)
 #ifdef KEYPOSE_HAVE_RENDER
     keypose::ui::setDefaultSurfaceFormat();
 #endif
-    QApplication app(argc, argv);
-    QApplication::setOrganizationName(QStringLiteral("Keypose"));
-    QApplication::setApplicationName(QStringLiteral("keypose"));
-    QApplication::setApplicationDisplayName(QStringLiteral("Keypose"));
-    QApplication::setApplicationVersion(QStringLiteral(KEYPOSE_VERSION));
-    QApplication::setDesktopFileName(QStringLiteral("keypose"));
-    QApplication::setWindowIcon(QIcon(QStringLiteral(":/keypose/keypose.svg")));
-
     QCommandLineParser parser;
     parser.setApplicationDescription(
         QStringLiteral("Browse a motion-capture clip and its automatically extracted keyposes."));
@@ -61,6 +54,29 @@ int main(int argc, char** argv)
     QCommandLineOption demoClip(QStringLiteral("demo-clip"),
                                 QStringLiteral("Open the built-in demo walk in the clip window."));
     parser.addOptions({asf, screenshot, size, frame, select, db, demo, demoClip});
+    const auto names = [] {
+        QCoreApplication::setOrganizationName(QStringLiteral("Keypose"));
+        QCoreApplication::setApplicationName(QStringLiteral("keypose"));
+        QCoreApplication::setApplicationVersion(QStringLiteral(KEYPOSE_VERSION));
+    };
+    // --help and --version need no display: answered by a QCoreApplication, before the
+    // QApplication that aborts when there is none (issue 15).
+    for (int i = 1; i < argc; ++i) {
+        const QByteArray arg(argv[i]);
+        if (arg == "--help" || arg == "-h" || arg == "-?" || arg == "--help-all"
+            || arg == "--version" || arg == "-v") {
+            QCoreApplication core(argc, argv);
+            names();
+            parser.process(core); // prints and exits
+            return 0;
+        }
+    }
+
+    QApplication app(argc, argv);
+    names();
+    QApplication::setApplicationDisplayName(QStringLiteral("Keypose"));
+    QApplication::setDesktopFileName(QStringLiteral("keypose"));
+    QApplication::setWindowIcon(QIcon(QStringLiteral(":/keypose/keypose.svg")));
     parser.process(app);
 
     // A folder is a library (docs/library.md); no argument: the last library, else the demo one.

@@ -125,6 +125,14 @@ if(KEYPOSE_GUI)
   endif()
 endif()
 
+# `keypose --help` and `--version` with no display (issue 15). GUI builds only. Label "cli".
+if(KEYPOSE_GUI)
+  add_test(NAME cli_gui_help
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_gui_help.py
+      $<TARGET_FILE:keypose>)
+  set_tests_properties(cli_gui_help PROPERTIES LABELS cli TIMEOUT 60)
+endif()
+
 # keypose-cli eval end to end on the shared walks with tests/data/truth, scored a second way by
 # the reference's fmeasure.py; also that script/derive-truth still derives the shipped truth.
 add_test(NAME cli_eval
