@@ -4,7 +4,9 @@
 //       of the UI thread's event loop (target ≤ 50 ms), measured by a zero-timer heartbeat;
 //   (3) thumbnails per second at 160 px through the scheduler's workers (load clip, render,
 //       PNG-encode; no database), software GL (target ≥ 200/s);
-//   (4) the process's peak memory (VmHWM) with the library open and scrolled (target ≤ 500 MB).
+//   (4) the process's peak memory (VmHWM) with the library open and scrolled (target ≤ 500 MB);
+//   (5) opening a ~2,000-frame clip whose analysis is cached, to its first drawn frame (target
+//       ≤ 100 ms), beside the same open with the cache bypassed (issue 15).
 //   xvfb-run -a -s "-screen 0 1600x1000x24" build/bench/keypose_bench_library_gui [LIBRARY_DIR]
 // LIBRARY_DIR should be indexed already (keypose-cli index DIR); without it a temporary copy of
 // the shared clips is indexed first (opened twice: the figure is for the second opening).
@@ -13,6 +15,8 @@
 #include "ui/library/library_window.h"
 #include "ui/library/thumbnail_scheduler.h"
 #include "ui/render/gl_format.h"
+#include "ui/session/clip_session.h"
+#include "ui/session/clip_view.h"
 
 #include <QApplication>
 #include <QDirIterator>
@@ -25,6 +29,8 @@
 #include <QTest>
 #include <QTimer>
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -166,6 +172,52 @@ int main(int argc, char** argv)
                 w.thumbnails()->cachedCount() - cachedBefore);
     std::printf("(4) peak memory with the library open and scrolled: %.0f MB (target <= 500)\n",
                 peakRssKb() / 1024.0);
+
+    // (5) Opening a library clip of about 2,000 frames whose analysis is cached: openClip() to
+    // the 3-D view's first drawn frame, reading the cached analysis (issue 15) and with the
+    // cache bypassed (the clip analysed again, as before), alternated, median of 5 each.
+    {
+        const library::ClipRow* pick = nullptr;
+        for (const library::ClipRow& c : w.model()->clips())
+            if (c.problem.empty() && !c.missing && c.analysed
+                && (!pick || std::abs(c.frames - 2000) < std::abs(pick->frames - 2000)))
+                pick = &c;
+        if (pick) {
+            const qint64 id = pick->id;
+            const int frames = pick->frames;
+            const std::string rel = pick->relPath;
+            std::vector<double> cached, analysed, cachedWorker, analysedWorker;
+            for (int rep = 0; rep < 10; ++rep) {
+                const bool useCache = rep % 2 == 0;
+                w.setReadsCachedAnalysis(useCache);
+                QSignalSpy drawn(w.clipView(), &ClipView::firstFrameDrawn);
+                QSignalSpy worker(w.clipView()->session(), &ClipSession::opened);
+                QElapsedTimer open;
+                open.start();
+                w.openClip(id);
+                if (!QTest::qWaitFor([&] { return !drawn.isEmpty(); }, 120000))
+                    break;
+                (useCache ? cached : analysed).push_back(open.nsecsElapsed() / 1e6);
+                if (!worker.isEmpty()) // the worker's part: read the file (+ analyse)
+                    (useCache ? cachedWorker : analysedWorker)
+                        .push_back(worker.front().at(0).toDouble());
+            }
+            w.setReadsCachedAnalysis(true);
+            w.showLibrary();
+            auto median = [](std::vector<double> v) {
+                std::sort(v.begin(), v.end());
+                return v.empty() ? -1.0 : v[v.size() / 2];
+            };
+            std::printf("(5) open a %d-frame library clip (%s) to its first drawn frame: %.0f ms "
+                        "with the cached analysis (target <= 100), %.0f ms analysed again (the "
+                        "figure before issue 15); medians of %zu and %zu\n",
+                        frames, rel.c_str(), median(cached), median(analysed), cached.size(),
+                        analysed.size());
+            std::printf("    of which on the worker thread (read the file, analyse or not): %.0f ms "
+                        "cached, %.0f ms analysed again\n",
+                        median(cachedWorker), median(analysedWorker));
+        }
+    }
 
     // (3) Thumbnails per second through the workers alone (no database), 160 px.
     std::vector<library::ClipRow> rows = w.model()->clips();

@@ -13,6 +13,7 @@
 #include "ui/library/library_window.h"
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
+#include "ui/session/clip_session.h"
 #include "ui/session/clip_view.h"
 #include "ui/session/edits_store.h"
 #include "ui/session/playback_controller.h"
@@ -35,6 +36,7 @@
 #include <QMenu>
 #include <QMouseEvent>
 #include <QTimer>
+#include <atomic>
 #include <memory>
 #include <QScrollBar>
 #include <QSignalSpy>
@@ -68,6 +70,34 @@ bool waitFor(QSignalSpy& spy, int ms)
     return QTest::qWaitFor([&] { return !spy.isEmpty(); }, ms);
 }
 
+// A small library under `dir`: four real clips (three BVH, one ASF/AMC) copied from `mocap`.
+QString smallLibrary(const QTemporaryDir& dir, const QString& mocap)
+{
+    const QString root = dir.filePath(QStringLiteral("lib"));
+    for (const char* rel : {"bvh/07_01.bvh", "bvh/02_01.bvh", "bvh/08_01.bvh",
+             "asf-amc/07_02.amc", "asf-amc/07.asf"}) {
+        const QString target = QDir(root).filePath(QLatin1String(rel));
+        QDir().mkpath(QFileInfo(target).absolutePath());
+        if (!QFile::copy(QDir(mocap).filePath(QLatin1String(rel)), target))
+            return {};
+    }
+    return root;
+}
+
+// Opens `root` in `w` (shown, not interactive) and waits for its indexing.
+bool openIndexed(LibraryWindow& w, const QString& root)
+{
+    w.setInteractive(false);
+    w.resize(1400, 900);
+    w.show();
+    if (!QTest::qWaitForWindowExposed(&w))
+        return false;
+    QSignalSpy opened(&w, &LibraryWindow::libraryOpened);
+    QSignalSpy indexed(&w, &LibraryWindow::indexingFinished);
+    w.openLibrary(root);
+    return waitFor(opened, 30000) && waitFor(indexed, 300000);
+}
+
 }  // namespace
 
 class TestLibraryWindow : public QObject {
@@ -78,6 +108,7 @@ private slots:
     void editKeptOnReopen();
     void badFileShowsUnderProblemsAfterRescan();
     void similarPosesOpenTheClipAtTheFrame();
+    void openedClipHasTheTilesKeyposesWithoutAnalysis();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -396,6 +427,71 @@ void TestLibraryWindow::similarPosesOpenTheClipAtTheFrame()
     QCOMPARE(results->index(0).data(SimilarModel::FrameRole).toInt(), key);
 }
 
+// Issue 15: a library indexed with other parameters than the defaults opens each clip with the
+// library's parameters and its cached analysis — the tile's keyposes, found independently here
+// with those parameters, and no analyze() call (an injected analyser counts them). Then a
+// re-analysis from the clip view with the defaults runs the analyser once and shows theirs.
+void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
+{
+    // A small library of real clips (BVH and ASF/AMC), parameters set before it is indexed.
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    {
+        auto lib = library::Library::open(root.toStdString());
+        lib->changeLibraryParams({{"k", "2.5"}, {"fc", "6"}});
+    }
+    Params params;
+    params.set("k", "2.5");
+    params.set("fc", "6");
+
+    LibraryWindow w;
+    std::atomic<int> calls {0};
+    w.clipView()->session()->setAnalyser(
+        [&calls](const Clip& clip, const Params& p, const AnalyzeControl& control) {
+            ++calls;
+            return analyze(clip, p, control);
+        });
+    QVERIFY(openIndexed(w, root));
+    QCOMPARE(w.model()->rowCount(), 4);
+
+    int differFromDefaults = 0;
+    QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
+    const std::vector<library::ClipRow> rows = w.model()->clips(); // a copy: opening updates them
+    for (const library::ClipRow& row : rows) {
+        const std::string path = QDir(root).filePath(QString::fromStdString(row.relPath))
+                                     .toStdString();
+        const Clip clip = loadClip(path);
+        const std::vector<int> expected = analyze(clip, params).keyposes;
+        differFromDefaults += analyze(clip).keyposes != expected;
+        QCOMPARE(row.keyposes, expected); // the tile: the library's parameters
+
+        clipOpened.clear();
+        calls = 0;
+        w.openClip(row.id);
+        QVERIFY(waitFor(clipOpened, 60000));
+        QCOMPARE(calls.load(), 0); // the cached analysis, not a new one
+        QCOMPARE(w.clipView()->document()->keyposes(), expected);
+        QCOMPARE(w.clipView()->session()->params().k, 2.5);
+        QCOMPARE(w.clipView()->session()->params().fc, 6.0);
+        QCOMPARE(w.model()->clipById(row.id)->keyposes, expected);
+    }
+    // The parameters matter for these clips: the test would see the defaults' result.
+    QVERIFY(differFromDefaults >= 2);
+
+    // Re-analysing with other parameters from the clip view still analyses.
+    const qint64 last = w.currentClip();
+    const std::string lastPath = QDir(root)
+        .filePath(QString::fromStdString(w.model()->clipById(last)->relPath)).toStdString();
+    QSignalSpy reanalysed(w.clipView()->session(), &ClipSession::reanalysed);
+    calls = 0;
+    w.clipView()->session()->setParams(Params {});
+    QVERIFY(waitFor(reanalysed, 60000));
+    QCOMPARE(calls.load(), 1);
+    QCOMPARE(w.clipView()->document()->keyposes(), analyze(loadClip(lastPath)).keyposes);
+}
+
 int main(int argc, char** argv)
 {
 #ifdef KEYPOSE_HAVE_RENDER
@@ -409,3 +505,4 @@ int main(int argc, char** argv)
 }
 
 #include "test_library_window.moc"
+

@@ -51,6 +51,7 @@
 #include <QTreeView>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
+#include <sys/stat.h>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -852,7 +853,33 @@ void LibraryWindow::openClip(qint64 clip, int frame)
     m_pages->setCurrentIndex(1);
     m_clipView->setFocus();
     m_currentPath = QString::fromStdString(m_lib->absolutePath(*row));
-    m_clipView->openClip(m_currentPath);
+    // The library's parameters (and the clip's overrides), as the tile's were found with; the
+    // cached analysis when its input key still matches, so the clip is not analysed again and
+    // shows exactly the tile's keyposes (issue 15).
+    Params params;
+    try {
+        params = m_lib->clipParams(clip);
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("The library's parameters could not be read: %1")
+                                     .arg(QString::fromUtf8(e.what())), 10000);
+    }
+    std::function<std::shared_ptr<const Analysis>()> stored;
+    if (m_readsCachedAnalysis)
+        stored = [lib = m_lib, clip, path = m_currentPath.toStdString(), size = row->size,
+                     mtime = row->mtimeNs]() -> std::shared_ptr<const Analysis> {
+            // Only for the file the row describes: one changed since it was indexed is analysed.
+            struct stat st {};
+            if (::stat(path.c_str(), &st) != 0 || st.st_size != size
+                || std::int64_t(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec != mtime)
+                return nullptr;
+            try {
+                if (std::optional<Analysis> a = lib->analysis(clip))
+                    return std::make_shared<const Analysis>(std::move(*a));
+            } catch (const std::exception&) { // a damaged or busy cache: analyse instead
+            }
+            return nullptr;
+        };
+    m_clipView->openClip(m_currentPath, params, std::move(stored));
 }
 
 bool LibraryWindow::showsCurrentClip() const

@@ -66,6 +66,9 @@ public:
     SimilarView* similarView() const { return m_similar; }
     ThumbnailScheduler* thumbnails() const { return m_thumbnails.get(); }
     ClipView* clipView() const { return m_clipView; }
+    // Whether an opened clip takes the library's cached analysis (default) or is analysed again
+    // (bench/: the figure before issue 15).
+    void setReadsCachedAnalysis(bool on) { m_readsCachedAnalysis = on; }
     IndexProgressWidget* indexProgress() const { return m_progress; }
     bool isIndexing() const { return m_indexing.isRunning(); }
     bool isShowingClip() const;
@@ -193,6 +196,7 @@ private:
     QLabel* m_counts = nullptr;
     IndexProgressWidget* m_progress = nullptr;
     ClipView* m_clipView = nullptr;
+    bool m_readsCachedAnalysis = true;
     QLabel* m_clipTitle = nullptr;
     QMenu* m_recentMenu = nullptr;
     QAction* m_gridAction = nullptr;

@@ -56,22 +56,31 @@ bool ClipSession::hasClip() const
 
 void ClipSession::open(const QString& path, const QString& asfPath)
 {
-    start(Kind::Open, path, asfPath);
+    start({.kind = Kind::Open, .path = path, .asfPath = asfPath, .params = m_params});
+}
+
+void ClipSession::open(
+    const QString& path, const QString& asfPath, const Params& params, StoredAnalysis stored)
+{
+    start({.kind = Kind::Open, .path = path, .asfPath = asfPath, .params = params,
+        .ownParams = true, .stored = std::move(stored)});
 }
 
 void ClipSession::openDemo()
 {
-    start(Kind::Demo, {}, {});
+    start({.kind = Kind::Demo, .params = m_params});
 }
 
 void ClipSession::setParams(const Params& params)
 {
     m_params = params;
     emit paramsChanged();
-    if (isOpening())
-        start(m_job->kind, m_job->path, m_job->asfPath); // the open goes on, with these
+    if (isOpening()) // the open goes on, with these (a stored analysis is for other ones)
+        start({.kind = m_job->kind, .path = m_job->path, .asfPath = m_job->asfPath,
+            .params = m_params});
     else if (hasClip())
-        start(Kind::Reanalyse, m_clipPath, m_asfPath);
+        start({.kind = Kind::Reanalyse, .path = m_clipPath, .asfPath = m_asfPath,
+            .params = m_params});
 }
 
 void ClipSession::cancel()
@@ -84,20 +93,18 @@ void ClipSession::cancel()
     emit finished();
 }
 
-void ClipSession::start(Kind kind, QString path, QString asfPath)
+void ClipSession::start(Job job)
 {
     if (m_job)
         m_job->cancel->store(true); // superseded: stop it at its next step
-    auto job = std::make_unique<Job>();
-    job->id = ++m_lastId;
-    job->kind = kind;
-    job->path = path;
-    job->asfPath = asfPath;
-    job->cancel = std::make_shared<std::atomic<bool>>(false);
-    m_job = std::move(job);
-    const Job jobCopy = *m_job;
-
-    const Params params = m_params;
+    job.id = ++m_lastId;
+    job.cancel = std::make_shared<std::atomic<bool>>(false);
+    m_job = std::make_unique<Job>(job);
+    const Job jobCopy = std::move(job);
+    const Kind kind = jobCopy.kind;
+    const QString path = jobCopy.path;
+    const QString asfPath = jobCopy.asfPath;
+    const Params params = jobCopy.params;
     std::shared_ptr<const Clip> shown = m_document->sharedClip();
     // Progress is called on the worker thread; at most every 50 ms it is queued to this object
     // (which outlives the worker: the destructor waits).
@@ -111,8 +118,10 @@ void ClipSession::start(Kind kind, QString path, QString asfPath)
             },
             Qt::QueuedConnection);
     };
+    const Analyser analyser = m_analyser ? m_analyser : Analyser(&keypose::analyze);
     auto work = [kind, path, asfPath, params, shown, cancel = jobCopy.cancel, report,
-                    mappings = m_mappings] {
+                    mappings = m_mappings, analyser, stored = jobCopy.stored,
+                    ownParams = jobCopy.ownParams] {
         Result r;
         const double t0 = nowMs();
         try {
@@ -125,6 +134,8 @@ void ClipSession::start(Kind kind, QString path, QString asfPath)
                 report(-1.0, QObject::tr("Reading"));
                 LoadOptions options;
                 options.asfPath = asfPath.toStdString();
+                if (ownParams && params.fps > 0) // read as the library reads it
+                    options.fps = params.fps;
                 clip = std::make_shared<Clip>(loadClip(path.toStdString(), options));
             }
             AnalyzeControl control;
@@ -147,7 +158,12 @@ void ClipSession::start(Kind kind, QString path, QString asfPath)
                 } catch (const std::exception&) {
                 }
             }
-            r.analysis = std::make_shared<Analysis>(analyze(*clip, used, control));
+            if (stored)
+                r.analysis = stored();
+            if (r.analysis && r.analysis->frames != clip->motion.frameCount())
+                r.analysis.reset(); // stored for another version of the file
+            if (!r.analysis)
+                r.analysis = std::make_shared<Analysis>(analyser(*clip, used, control));
             // The upright copy the views draw, here rather than on the UI thread (for an hour
             // clip it copies the whole motion matrix). A re-analysis keeps the shown one.
             if (kind != Kind::Reanalyse)
@@ -215,6 +231,10 @@ void ClipSession::apply(const Job& job, Result r)
     KeyposeEdits edits = m_store->open(job.path, r.clip->name(), &problem);
     m_clipPath = job.path;
     m_asfPath = job.asfPath;
+    if (job.ownParams) {
+        m_params = job.params;
+        emit paramsChanged();
+    }
     m_document->reset(r.clip, r.drawClip, r.analysis, std::move(edits));
     emit opened(r.milliseconds, problem);
 }

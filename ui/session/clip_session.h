@@ -3,6 +3,7 @@
 // clip itself lives in the document beside its analysis (KeyposeDocument::clip()).
 #pragma once
 
+#include "core/keypose/extractor.h"
 #include "core/keypose/params.h"
 #include "core/model/clip.h"
 
@@ -14,10 +15,6 @@
 #include <functional>
 #include <memory>
 #include <vector>
-
-namespace keypose {
-struct Analysis;
-}
 
 namespace keypose {
 class RoleMappingStore;
@@ -39,6 +36,15 @@ public:
     // Loads and analyses `path` (an .amc with `asfPath`, found beside it by the caller) with
     // the current parameters; opened() or failed() follows. Supersedes (and cancels) any job.
     void open(const QString& path, const QString& asfPath = {});
+    // A stored analysis of the clip being opened (a library's cache), asked on the worker thread
+    // once the file is read; null when none is valid for it (then the clip is analysed).
+    using StoredAnalysis = std::function<std::shared_ptr<const Analysis>()>;
+    // Opens `path` with `params`, which become the session's once it opens (a library clip: the
+    // library's parameters and the clip's overrides; their frame rate is the one read). When
+    // `stored` gives an analysis of as many frames as the file has, it is shown as it is: the
+    // clip is not analysed again (issue 15). Re-analysing later uses `params`.
+    void open(const QString& path, const QString& asfPath, const Params& params,
+              StoredAnalysis stored);
     void openDemo();
     // New parameters. While a clip is opening, that open restarts with them (it is not
     // dropped); otherwise the open clip is re-analysed, keeping its edits.
@@ -61,6 +67,10 @@ public:
     // analysed with it, unless the parameters carry a mapping of their own. Null: none.
     void setMappingStore(std::shared_ptr<RoleMappingStore> store) { m_mappings = std::move(store); }
     RoleMappingStore* mappingStore() const { return m_mappings.get(); }
+    // The analysis step (default keypose::analyze), run on the worker thread: a seam for tests
+    // that count how often a clip is analysed. Set before any job runs.
+    using Analyser = std::function<Analysis(const Clip&, const Params&, const AnalyzeControl&)>;
+    void setAnalyser(Analyser analyser) { m_analyser = std::move(analyser); }
 
 signals:
     void started(const QString& what);
@@ -80,9 +90,12 @@ private:
         int id = 0;
         Kind kind = Kind::Open;
         QString path, asfPath;
+        Params params;
+        bool ownParams = false; // params given with the open: the session's once it opens
+        StoredAnalysis stored;
         std::shared_ptr<std::atomic<bool>> cancel;
     };
-    void start(Kind kind, QString path, QString asfPath); // by value: may be m_job's
+    void start(Job job); // job.id and job.cancel are set here
     void apply(const Job& job, Result result);
 
     KeyposeDocument* m_document;
@@ -96,6 +109,7 @@ private:
     std::vector<std::pair<QFuture<void>, std::shared_ptr<std::atomic<bool>>>> m_live;
     std::function<bool()> m_guard;
     std::shared_ptr<RoleMappingStore> m_mappings;
+    Analyser m_analyser;
 };
 
 } // namespace keypose::ui

@@ -376,6 +376,20 @@ void ClipView::connectActions()
 
 void ClipView::openClip(const QString& path, const QString& asfPath)
 {
+    openWith(path, asfPath, [this](const QString& p, const QString& asf) { m_session->open(p, asf); });
+}
+
+void ClipView::openClip(const QString& path, const Params& params,
+    std::function<std::shared_ptr<const Analysis>()> stored)
+{
+    openWith(path, {}, [&](const QString& p, const QString& asf) {
+        m_session->open(p, asf, params, std::move(stored));
+    });
+}
+
+void ClipView::openWith(const QString& path, const QString& asfPath,
+    const std::function<void(const QString&, const QString&)>& open)
+{
     if (!confirmDiscardEdits())
         return;
     QString asf = asfPath;
@@ -394,7 +408,7 @@ void ClipView::openClip(const QString& path, const QString& asfPath)
                 return;
         }
     }
-    m_session->open(path, asf);
+    open(path, asf);
 }
 
 void ClipView::openDemo()

@@ -15,6 +15,7 @@
 #include <QImage>
 #include <QWidget>
 #include <functional>
+#include <memory>
 #include <optional>
 
 class QComboBox;
@@ -22,6 +23,10 @@ class QLabel;
 class QMenu;
 class QSettings;
 class QSplitter;
+
+namespace keypose {
+struct Analysis;
+}
 
 namespace keypose::ui {
 
@@ -59,6 +64,10 @@ public:
     // beside it unless `asfPath` is given (or asks, when interactive). clipReady() or
     // loadFailed() follows.
     void openClip(const QString& path, const QString& asfPath = {});
+    // A library clip: opened with the library's `params` and, when `stored` gives one, its
+    // stored analysis instead of analysing again (ClipSession::open).
+    void openClip(const QString& path, const Params& params,
+                  std::function<std::shared_ptr<const Analysis>()> stored);
     void openDemo();
 
     // Tests, benchmarks and screenshots: no modal dialogs; messages go to notice() only.
@@ -149,6 +158,9 @@ private:
     struct ExportPlan;
     ExportPlan planExport(const ExportSettings& settings) const;
     void buildPanes();
+    // Asks about unsaved edits and finds an .amc's .asf, then calls `open(path, asf)`.
+    void openWith(const QString& path, const QString& asfPath,
+                  const std::function<void(const QString&, const QString&)>& open);
     QWidget* buildEvaluationBar();
     void updateScore();
     void onTruthChanged();
