@@ -33,6 +33,7 @@ private slots:
     void neighbourWalksTheShownOrder();
     void folderTreeCountsTheFilesOnDisk();
     void tileStripFollowsTheHoveredKeypose();
+    void tileHighlightsTheKeyposeUnderThePointer();
 
 private:
     QString m_root;
@@ -309,6 +310,56 @@ void TestLibraryModel::tileStripFollowsTheHoveredKeypose()
     QCOMPARE(TileLayout::stripFrames(keys, 5), (std::vector<int> {30, 40, 50, 60}));
     QCOMPARE(TileLayout::stripFrames({7, 9}, 1), (std::vector<int> {7, 9}));
     QCOMPARE(TileLayout::stripFrames({}, -1), std::vector<int> {});
+}
+
+void TestLibraryModel::tileHighlightsTheKeyposeUnderThePointer()
+{
+    // Issue 15: right-click on a tile's 2nd thumbnail offered the 3rd's frame. Two real clips'
+    // tiles, one edited down to 2 keyposes and one to 6 (more than its strip shows).
+    using L = TileLayout;
+    LibraryModel model;
+    LibraryFilterModel proxy;
+    proxy.setSourceModel(&model);
+    model.setClips({m_rows[0], m_rows[1]});
+    model.setKeyposes(m_rows[0].id, {10, 20}, true);
+    model.setKeyposes(m_rows[1].id, {10, 20, 30, 40, 50, 60}, true);
+    LibraryGridView grid;
+    grid.setModel(&proxy);
+    const int two = proxy.indexOfId(m_rows[0].id).row();
+    const int six = proxy.indexOfId(m_rows[1].id).row();
+    // The pointer's fraction across a tile (its item rect: the tile and its spacing) at pixel x.
+    const double width = L::kWidth + L::kSpacing;
+    const int stripLeft = L::kSpacing / 2 + L::kPadding;
+    auto cellCentre = [&](int cell) {
+        return (stripLeft + cell * (L::kThumb + L::kGap) + L::kThumb / 2) / width;
+    };
+    // Hand-worked: the 2nd thumbnail of a 2-keypose tile is its 2nd keypose.
+    grid.hoverAt(two, cellCentre(1));
+    QCOMPARE(grid.highlightedFrame(two), 20);
+    QCOMPARE(grid.stripFramesAt(two), (std::vector<int> {10, 20}));
+    // 6 keyposes, pointer on the 2nd cell (124 px of 328, 0.378 of the way): the scrub reaches
+    // the 3rd keypose (30), so the strip scrolls by one to draw 30 in the 2nd cell.
+    grid.hoverAt(six, cellCentre(1));
+    QCOMPARE(grid.highlightedFrame(six), 30);
+    QCOMPARE(grid.stripFramesAt(six), (std::vector<int> {20, 30, 40, 50}));
+    // Everywhere over a strip the highlighted frame is the one drawn in the cell under the
+    // pointer, and a sweep across the tile steps through every keypose once, in time order.
+    for (int row : {two, six}) {
+        const std::vector<int> keys = proxy.clipAt(row)->keyposes;
+        std::vector<int> seen;
+        for (int x = 0; x < int(width); ++x) {
+            grid.hoverAt(row, x / width);
+            const int f = grid.highlightedFrame(row);
+            const std::vector<int> strip = grid.stripFramesAt(row);
+            const int cell = (x - stripLeft) / (L::kThumb + L::kGap);
+            const int inCell = x - stripLeft - cell * (L::kThumb + L::kGap);
+            if (x >= stripLeft && inCell < L::kThumb && cell < int(strip.size()))
+                QCOMPARE(f, strip[size_t(cell)]);
+            if (seen.empty() || seen.back() != f)
+                seen.push_back(f);
+        }
+        QCOMPARE(seen, keys);
+    }
 }
 
 QTEST_MAIN(TestLibraryModel)

@@ -10,6 +10,7 @@
 #include <QPainterPath>
 #include <QScrollBar>
 #include <algorithm>
+#include <cmath>
 
 namespace keypose::ui {
 
@@ -21,6 +22,22 @@ std::vector<int> TileLayout::stripFrames(const std::vector<int>& keyposes, int h
     if (hover >= 0 && n > shown)
         first = std::clamp(hover - shown / 2, 0, n - shown);
     return std::vector<int>(keyposes.begin() + first, keyposes.begin() + first + shown);
+}
+
+TileLayout::Hover TileLayout::hoverAt(int count, double fraction)
+{
+    if (count <= 0)
+        return {};
+    const int shown = std::min(count, kStripCount);
+    // The strip cell under the pointer (a gap goes with the cell on its left) ...
+    const double x = fraction * double(kWidth + kSpacing) - double(kSpacing / 2 + kPadding);
+    const int cell = std::clamp(int(std::floor(x / double(kThumb + kGap))), 0, shown - 1);
+    // ... and the keypose a scrub across the whole tile reaches there, kept among those the
+    // strip can show in that cell. Both grow by at most one per step of the pointer, so the
+    // result does too: no keypose is skipped.
+    const int scrub = std::clamp(int(fraction * double(count)), 0, count - 1);
+    const int keypose = std::clamp(scrub, cell, cell + count - shown);
+    return {keypose, keypose - cell};
 }
 
 // ---- grid ----
@@ -105,6 +122,19 @@ int LibraryGridView::highlightedFrame(int row) const
     return c->keyposes[m_hoverKeypose];
 }
 
+std::vector<int> LibraryGridView::stripFramesAt(int row) const
+{
+    const library::ClipRow* c = clipAtRow(row);
+    if (!c)
+        return {};
+    if (row != m_hoverRow || m_hoverKeypose < 0)
+        return TileLayout::stripFrames(c->keyposes, -1);
+    const int n = int(c->keyposes.size());
+    const int first = std::clamp(m_hoverFirst, 0, std::max(0, n - TileLayout::kStripCount));
+    return std::vector<int>(c->keyposes.begin() + first,
+                            c->keyposes.begin() + std::min(n, first + TileLayout::kStripCount));
+}
+
 void LibraryGridView::scheduleThumbnails()
 {
     if (!m_requestTimer.isActive())
@@ -159,15 +189,14 @@ void LibraryGridView::onThumbnailReady(qint64 clip, int frame)
 void LibraryGridView::hoverAt(int row, double fraction)
 {
     const library::ClipRow* c = clipAtRow(row);
-    int keypose = -1;
-    if (c && !c->keyposes.empty())
-        keypose = std::clamp(int(fraction * double(c->keyposes.size())), 0,
-                             int(c->keyposes.size()) - 1);
-    if (row == m_hoverRow && keypose == m_hoverKeypose)
+    const TileLayout::Hover hover
+        = c ? TileLayout::hoverAt(int(c->keyposes.size()), fraction) : TileLayout::Hover {};
+    if (row == m_hoverRow && hover.keypose == m_hoverKeypose && hover.first == m_hoverFirst)
         return;
     const int oldRow = m_hoverRow;
     m_hoverRow = c ? row : -1;
-    m_hoverKeypose = c ? keypose : -1;
+    m_hoverKeypose = c ? hover.keypose : -1;
+    m_hoverFirst = c ? hover.first : 0;
     if (oldRow >= 0 && model() && oldRow < model()->rowCount())
         viewport()->update(visualRect(model()->index(oldRow, 0)));
     if (m_hoverRow >= 0) {
@@ -271,7 +300,7 @@ void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
                       tile.width() - 2 * L::kPadding, L::kThumb);
     const int hover = hovered ? m_grid->hoveredKeypose() : -1;
     const int hoverFrame = hover >= 0 && hover < int(c->keyposes.size()) ? c->keyposes[hover] : -1;
-    const std::vector<int> frames = L::stripFrames(c->keyposes, hover);
+    const std::vector<int> frames = m_grid->stripFramesAt(index.row());
     const QColor placeholder = pal.window().color().darker(104);
     if (!c->problem.empty() || c->missing || !c->analysed || frames.empty()) {
         p->fillRect(strip, placeholder);

@@ -27,6 +27,15 @@ struct TileLayout {
     // The keyposes a tile shows: kStripCount of them in time order, the window moved so that
     // keypose `hover` (index into keyposes; -1: none) is among them.
     static std::vector<int> stripFrames(const std::vector<int>& keyposes, int hover);
+    // The pointer `fraction` (0–1) across a tile of `count` keyposes: the keypose under it and
+    // the strip's first shown keypose, chosen so that the highlighted keypose is the one drawn
+    // under the pointer (issue 15). Across the tile the pointer still steps through every
+    // keypose once, in time order; with more than kStripCount the strip scrolls along.
+    struct Hover {
+        int keypose = -1;
+        int first = 0;
+    };
+    static Hover hoverAt(int count, double fraction);
 };
 
 class LibraryGridView : public QListView {
@@ -44,6 +53,8 @@ public:
     void hoverAt(int row, double fraction);
     // The keypose frame the tile at `row` highlights (its hovered one), else -1.
     int highlightedFrame(int row) const;
+    // The keypose frames the tile at `row` draws in its strip now, left to right.
+    std::vector<int> stripFramesAt(int row) const;
     // The proxy rows whose tiles are (at least partly) inside the viewport, in order.
     std::vector<int> visibleRows() const;
     // The frames asked of the scheduler the last time, most urgent first (tests).
@@ -71,6 +82,7 @@ private:
     QTimer m_requestTimer;
     int m_hoverRow = -1;
     int m_hoverKeypose = -1;
+    int m_hoverFirst = 0; // the hovered tile's first keypose in its strip
     std::vector<ThumbnailKey> m_lastRequest;
 };
 
