@@ -43,6 +43,9 @@
 #include <QStandardPaths>
 #include <QTableView>
 #include <QTemporaryDir>
+#include <QToolBar>
+#include <QToolButton>
+#include <QUndoStack>
 #include <QtTest>
 
 using namespace keypose;
@@ -109,6 +112,7 @@ private slots:
     void badFileShowsUnderProblemsAfterRescan();
     void similarPosesOpenTheClipAtTheFrame();
     void openedClipHasTheTilesKeyposesWithoutAnalysis();
+    void undoRedoButtonsKeepTheirText();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -490,6 +494,48 @@ void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
     QVERIFY(waitFor(reanalysed, 60000));
     QCOMPARE(calls.load(), 1);
     QCOMPARE(w.clipView()->document()->keyposes(), analyze(loadClip(lastPath)).keyposes);
+}
+
+// Issue 15: the Undo / Redo buttons carried the command's whole text, so the clip page's
+// toolbar jumped after each edit. Their text stays "Undo" / "Redo", the same width; the
+// command is in the tooltip.
+void TestLibraryWindow::undoRedoButtonsKeepTheirText()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
+    w.openClip(w.model()->clips().front().id);
+    QVERIFY(waitFor(clipOpened, 60000));
+    auto* bar = w.findChild<QToolBar*>(QStringLiteral("clipNavigation"));
+    QVERIFY(bar);
+    QAction* undo = w.findChild<QAction*>(QStringLiteral("actionUndo"));
+    QAction* redo = w.findChild<QAction*>(QStringLiteral("actionRedo"));
+    QVERIFY(undo && redo);
+    auto* undoButton = qobject_cast<QToolButton*>(bar->widgetForAction(undo));
+    auto* redoButton = qobject_cast<QToolButton*>(bar->widgetForAction(redo));
+    QVERIFY(undoButton && redoButton);
+    const int undoWidth = undoButton->sizeHint().width();
+    const int redoWidth = redoButton->sizeHint().width();
+
+    KeyposeDocument* doc = w.clipView()->document();
+    QVERIFY(doc->keyposes().size() >= 2);
+    w.clipView()->playback()->seekFrame((doc->keyposes()[0] + doc->keyposes()[1]) / 2);
+    w.clipView()->addKeyposeAtCurrentFrame();
+    QUndoStack* stack = doc->undoStack();
+    QVERIFY(!stack->undoText().isEmpty());
+    QCOMPARE(undoButton->text(), QStringLiteral("Undo"));
+    QCOMPARE(undoButton->sizeHint().width(), undoWidth);
+    QVERIFY2(undoButton->toolTip().contains(stack->undoText()), qPrintable(undoButton->toolTip()));
+    stack->undo();
+    QVERIFY(!stack->redoText().isEmpty());
+    QCOMPARE(redoButton->text(), QStringLiteral("Redo"));
+    QCOMPARE(redoButton->sizeHint().width(), redoWidth);
+    QVERIFY2(redoButton->toolTip().contains(stack->redoText()), qPrintable(redoButton->toolTip()));
+    // The menu entry still names the command.
+    QVERIFY(redo->text().contains(stack->redoText()));
 }
 
 int main(int argc, char** argv)

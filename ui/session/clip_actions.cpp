@@ -39,6 +39,19 @@ ClipActions::ClipActions(QWidget* owner, QUndoStack* undoStack)
     redo->setObjectName("actionRedo");
     redo->setShortcuts(
         { QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y) });
+    // Short fixed text on toolbars, the command in the tooltip: a toolbar button carrying the
+    // command's text jumped with each edit (issue 15). Menus keep "Undo Add Keypose …".
+    undo->setIconText(tr("Undo"));
+    redo->setIconText(tr("Redo"));
+    auto tip = [](QAction* action, const QString& verb, const QString& command) {
+        action->setToolTip(command.isEmpty() ? verb : tr("%1 %2").arg(verb, command));
+    };
+    tip(undo, tr("Undo"), undoStack->undoText());
+    tip(redo, tr("Redo"), undoStack->redoText());
+    connect(undoStack, &QUndoStack::undoTextChanged, undo,
+        [a = undo, tip](const QString& text) { tip(a, tr("Undo"), text); });
+    connect(undoStack, &QUndoStack::redoTextChanged, redo,
+        [a = redo, tip](const QString& text) { tip(a, tr("Redo"), text); });
     toggle = make("ToggleKeypose", tr("&Toggle Keypose"), none, { Qt::Key_K },
         tr("Toggle the keypose of the selected candidate (K)"));
     add = make("AddKeypose", tr("&Add Keypose at Current Frame"), none,
