@@ -113,6 +113,7 @@ private slots:
     void similarPosesOpenTheClipAtTheFrame();
     void openedClipHasTheTilesKeyposesWithoutAnalysis();
     void undoRedoButtonsKeepTheirText();
+    void backToLibraryOnlyFromTheClipPage();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -536,6 +537,28 @@ void TestLibraryWindow::undoRedoButtonsKeepTheirText()
     QVERIFY2(redoButton->toolTip().contains(stack->redoText()), qPrintable(redoButton->toolTip()));
     // The menu entry still names the command.
     QVERIFY(redo->text().contains(stack->redoText()));
+}
+
+// Issue 15: Back to Library was enabled on the library page itself.
+void TestLibraryWindow::backToLibraryOnlyFromTheClipPage()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    QAction* back = w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"));
+    QVERIFY(back);
+    QVERIFY(!w.isShowingClip());
+    QVERIFY(!back->isEnabled());
+    QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
+    w.openClip(w.model()->clips().front().id);
+    QVERIFY(waitFor(clipOpened, 60000));
+    QVERIFY(w.isShowingClip());
+    QVERIFY(back->isEnabled());
+    back->trigger();
+    QVERIFY(!w.isShowingClip());
+    QVERIFY(!back->isEnabled());
 }
 
 int main(int argc, char** argv)

@@ -516,6 +516,10 @@ void LibraryWindow::buildMenus()
 
     QMenu* clip = menuBar()->addMenu(tr("&Clip"));
     clip->addActions({m_backAction, m_previousAction, m_nextAction, m_similarAction});
+    // Back to Library only where there is a way back: from the clip page (issue 15).
+    auto pageShown = [this](int page) { m_backAction->setEnabled(page == 1); };
+    connect(m_pages, &QStackedWidget::currentChanged, this, pageShown);
+    pageShown(m_pages->currentIndex());
 }
 
 // ---- opening ----
