@@ -16,6 +16,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 using namespace keypose;
@@ -34,6 +35,7 @@ private slots:
     void folderTreeCountsTheFilesOnDisk();
     void tileStripFollowsTheHoveredKeypose();
     void tileHighlightsTheKeyposeUnderThePointer();
+    void durationFilterKeepsTheDurationShown();
 
 private:
     QString m_root;
@@ -140,7 +142,9 @@ void TestLibraryModel::rangeFormatAndFlagFiltersAgreeWithTheClips()
     for (const auto& row : m_rows) {
         const Clip clip = loadClip(QDir(m_root).filePath(QString::fromStdString(row.relPath))
                                        .toStdString());
-        const double seconds = clip.motion.frameCount() * clip.motion.frameTime;
+        // Compared as shown, to the tenth of a second (issue 15: "30.0 s" is inside 10–30 s).
+        const double seconds
+            = std::round(clip.motion.frameCount() * clip.motion.frameTime * 10) / 10;
         const bool inside = seconds >= 2 && seconds <= 6 && row.keyposes.size() >= 3
             && row.keyposes.size() <= 8;
         QVERIFY2(inside == (shown.count(row.id) > 0), row.relPath.c_str());
@@ -360,6 +364,33 @@ void TestLibraryModel::tileHighlightsTheKeyposeUnderThePointer()
         }
         QCOMPARE(seen, keys);
     }
+}
+
+void TestLibraryModel::durationFilterKeepsTheDurationShown()
+{
+    // Issue 15: a 10–30 s filter dropped a clip shown as "30.0 s". Each real clip is kept by a
+    // filter from and to the duration its Duration cell shows (read back from the text).
+    LibraryModel model;
+    LibraryFilterModel proxy;
+    proxy.setSourceModel(&model);
+    model.setClips(m_rows);
+    int notOnTheTenth = 0;
+    for (const library::ClipRow& row : m_rows) {
+        const QString text = model.index(model.rowOfId(row.id), LibraryModel::DurationColumn)
+                                 .data(Qt::DisplayRole).toString();
+        QVERIFY2(text.endsWith(QStringLiteral(" s")), qPrintable(text));
+        const double shown = text.chopped(2).toDouble();
+        notOnTheTenth += std::abs(shown - row.duration) > 1e-9;
+        LibraryFilter f;
+        f.minDuration = shown;
+        f.maxDuration = shown;
+        proxy.setFilter(f);
+        QVERIFY2(proxy.indexOfId(row.id).isValid(),
+                 qPrintable(QStringLiteral("%1 shown as %2 (%3 s)")
+                                .arg(QString::fromStdString(row.relPath), text)
+                                .arg(row.duration, 0, 'g', 10)));
+    }
+    QVERIFY(notOnTheTenth > 0); // the case that was dropped is among the real clips
 }
 
 QTEST_MAIN(TestLibraryModel)

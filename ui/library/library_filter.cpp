@@ -40,7 +40,10 @@ bool LibraryFilterModel::filterAcceptsRow(int sourceRow, const QModelIndex& sour
         if (!path.startsWith(f.folder + QLatin1Char('/')))
             return false;
     }
-    if (c->duration < f.minDuration || c->duration > f.maxDuration)
+    // The duration as the tile and the table show it (one decimal, LibraryModel): a clip shown
+    // as "30.0 s" is inside a 10–30 s filter even when it lasts 30.04 s (issue 15).
+    const double duration = QString::number(c->duration, 'f', 1).toDouble();
+    if (duration < f.minDuration || duration > f.maxDuration)
         return false;
     const int count = int(c->keyposes.size());
     if (count < f.minKeyposes || count > f.maxKeyposes)
