@@ -46,6 +46,7 @@
 #include <QToolBar>
 #include <QToolButton>
 #include <QUndoStack>
+#include <QLabel>
 #include <QtTest>
 
 using namespace keypose;
@@ -114,6 +115,7 @@ private slots:
     void openedClipHasTheTilesKeyposesWithoutAnalysis();
     void undoRedoButtonsKeepTheirText();
     void backToLibraryOnlyFromTheClipPage();
+    void problemsOnlyWithNoneSaysSo();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -559,6 +561,39 @@ void TestLibraryWindow::backToLibraryOnlyFromTheClipPage()
     back->trigger();
     QVERIFY(!w.isShowingClip());
     QVERIFY(!back->isEnabled());
+}
+
+// Issue 15: "Problems" with no problem in the library showed a blank table and no message.
+void TestLibraryWindow::problemsOnlyWithNoneSaysSo()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    for (const library::ClipRow& c : w.model()->clips())
+        QVERIFY2(c.problem.empty() && !c.missing, c.relPath.c_str()); // real clips: all read
+    auto* note = w.findChild<QLabel*>(QStringLiteral("libraryEmptyNote"));
+    QVERIFY(note);
+    QVERIFY(!note->isVisible());
+    LibraryFilter f;
+    f.problemsOnly = true;
+    w.setFilter(f);
+    QCOMPARE(w.filterModel()->rowCount(), 0);
+    QVERIFY(note->isVisible());
+    QVERIFY2(note->text().contains(QStringLiteral("problem")), qPrintable(note->text()));
+    for (bool table : {false, true}) { // the same in both views
+        w.setGridMode(!table);
+        QVERIFY(note->isVisible());
+    }
+    // A text filter that matches nothing says that instead; clearing the filters hides it.
+    f.problemsOnly = false;
+    f.text = QStringLiteral("no-such-clip");
+    w.setFilter(f);
+    QVERIFY(note->isVisible());
+    QVERIFY2(note->text().contains(QStringLiteral("filter")), qPrintable(note->text()));
+    w.setFilter(LibraryFilter {});
+    QVERIFY(!note->isVisible());
 }
 
 int main(int argc, char** argv)

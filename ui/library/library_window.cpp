@@ -276,6 +276,14 @@ void LibraryWindow::buildLibraryPage()
     bar->addStretch(1);
     bar->addWidget(m_counts);
     layout->addLayout(bar);
+    // Said when the filters leave nothing of a library that has clips (issue 15: "Problems"
+    // with none showed a blank table). Shown by updateCounts().
+    m_emptyNote = new QLabel(page);
+    m_emptyNote->setObjectName(QStringLiteral("libraryEmptyNote"));
+    m_emptyNote->setAlignment(Qt::AlignCenter);
+    m_emptyNote->setContentsMargins(0, 12, 0, 12);
+    m_emptyNote->hide();
+    layout->addWidget(m_emptyNote);
 
     connect(m_text, &QLineEdit::textChanged, this, &LibraryWindow::readFilterWidgets);
     for (QDoubleSpinBox* box : {m_minDuration, m_maxDuration})
@@ -818,6 +826,12 @@ void LibraryWindow::updateCounts()
     if (problems > 0)
         text += problems == 1 ? tr(" · 1 problem") : tr(" · %1 problems").arg(problems);
     m_counts->setText(text);
+    const bool none = m_proxy->rowCount() == 0 && m_model->rowCount() > 0;
+    m_emptyNote->setText(!none ? QString()
+            : m_proxy->filter().problemsOnly && problems == 0
+            ? tr("No clip in this library has a problem: every file was read and analysed.")
+            : tr("No clip matches the filters."));
+    m_emptyNote->setVisible(none);
 }
 
 void LibraryWindow::setGridMode(bool grid)

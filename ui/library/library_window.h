@@ -194,6 +194,7 @@ private:
     QComboBox* m_sortColumn = nullptr;
     QToolButton* m_sortOrder = nullptr;
     QLabel* m_counts = nullptr;
+    QLabel* m_emptyNote = nullptr;
     IndexProgressWidget* m_progress = nullptr;
     ClipView* m_clipView = nullptr;
     bool m_readsCachedAnalysis = true;
