@@ -104,6 +104,7 @@ private slots:
     void realReadOnlyFolder();
     void methodRowShowsCurveSimplificationFrames();
     void libraryClipTruthGoesToTheDatabaseAndSurvivesReopening();
+    void compareShowsTheComparedMethodsScore();
 
 private:
     QString m_source;
@@ -417,6 +418,46 @@ void TestGroundTruth::libraryClipTruthGoesToTheDatabaseAndSurvivesReopening()
     QVERIFY(QTest::qWaitFor([&] { return !clipOpened.isEmpty(); }, 60000));
     QVERIFY(w.clipView()->document()->truth());
     QCOMPARE(w.clipView()->document()->truth()->frames, f);
+}
+
+// Issue 15: "Compare with" showed P/R/F only for the adaptive method. With marks and a compared
+// method, the score line carries that method's P/R/F too, computed here with the method's own
+// function and the engine's scorer.
+void TestGroundTruth::compareShowsTheComparedMethodsScore()
+{
+    QTemporaryDir dir;
+    const QString clip = copyMocap(dir.path(), "bvh/07_02.bvh");
+    const Clip loaded = loadClip(clip.toStdString());
+    const Analysis analysis = analyze(loaded);
+    const std::vector<int> other = curveSimplificationKeyposes(loaded, analysis);
+    MainWindow w;
+    QVERIFY(showWindow(w));
+    QVERIFY(openAndWait(w, clip));
+    ClipView* view = w.clipView();
+    for (int frame : threeFrames(analysis)) {
+        view->playback()->seekFrame(frame);
+        QTest::keyClick(&w, Qt::Key_T);
+    }
+    QCOMPARE(marks(view), threeFrames(analysis));
+    auto* combo = view->findChild<QComboBox*>("compareMethod");
+    QVERIFY(combo);
+    combo->setCurrentIndex(combo->findText("curve-simplification"));
+    QVERIFY(QTest::qWaitFor([&] { return !view->methodOverlay()->isRunning(); }, 30000));
+    QCOMPARE(view->methodOverlay()->frames(), other);
+    const GroundTruth& truth = *view->document()->truth();
+    const Score s = scoreKeyposes(other, truth.frames, truth.scoreOptions());
+    const QString expected = QStringLiteral("curve-simplification: P %1  R %2  F %3")
+                                 .arg(s.precision, 0, 'f', 2)
+                                 .arg(s.recall, 0, 'f', 2)
+                                 .arg(s.f, 0, 'f', 2);
+    QVERIFY2(view->scoreText().contains(expected),
+             qPrintable(view->scoreText() + QStringLiteral(" lacks ") + expected));
+    auto* label = view->findChild<QLabel*>("truthScore");
+    QVERIFY(label && label->text().contains(expected));
+    // "none": the line has the adaptive score alone again.
+    combo->setCurrentIndex(0);
+    QVERIFY(!view->scoreText().contains(QStringLiteral("curve-simplification")));
+    QSettings().remove("view/compareMethod");
 }
 
 QTEST_MAIN(TestGroundTruth)

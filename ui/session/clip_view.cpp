@@ -103,6 +103,7 @@ ClipView::ClipView(QWidget* parent)
     connect(m_methodOverlay, &MethodOverlay::framesChanged, this, [this] {
         m_timeline->setMethodFrames(m_methodOverlay->frames());
         m_speedPlot->setMethodFrames(m_methodOverlay->frames(), m_methodOverlay->method());
+        updateScore();
     });
     connect(m_methodOverlay, &MethodOverlay::failed, this, [this](const QString& error) {
         emit statusMessage(tr("%1 failed: %2").arg(m_methodOverlay->method(), error), 8000);
@@ -642,6 +643,19 @@ QString ClipView::scoreText() const
                     .arg(score->f, 0, 'f', 2);
     else
         text += tr(" · mark one more frame to score");
+    // The compared method's score on the same truth, beside the adaptive one's (issue 15).
+    const std::vector<int>& other = m_methodOverlay->frames();
+    if (truthScore() && !m_methodOverlay->method().isEmpty() && !other.empty()) {
+        try {
+            const Score s = scoreKeyposes(other, truth->frames, truth->scoreOptions());
+            text += tr(" · %1: P %2  R %3  F %4")
+                        .arg(m_methodOverlay->method())
+                        .arg(s.precision, 0, 'f', 2)
+                        .arg(s.recall, 0, 'f', 2)
+                        .arg(s.f, 0, 'f', 2);
+        } catch (const AnalysisError&) {
+        }
+    }
     if (m_truthStore->hasUnsavedTruth() && !m_truthStore->lastError().isEmpty())
         text += tr(" · not saved");
     return text;
