@@ -105,6 +105,7 @@ private slots:
     void methodRowShowsCurveSimplificationFrames();
     void libraryClipTruthGoesToTheDatabaseAndSurvivesReopening();
     void compareShowsTheComparedMethodsScore();
+    void categoryChangesAfterTheFirstMark();
 
 private:
     QString m_source;
@@ -458,6 +459,44 @@ void TestGroundTruth::compareShowsTheComparedMethodsScore()
     combo->setCurrentIndex(0);
     QVERIFY(!view->scoreText().contains(QStringLiteral("curve-simplification")));
     QSettings().remove("view/compareMethod");
+}
+
+// Issue 15: the ground-truth category locked after the first mark. Changed once the truth has
+// marks, it is one undoable edit that reaches the file; undo puts the old category back too.
+void TestGroundTruth::categoryChangesAfterTheFirstMark()
+{
+    QTemporaryDir dir;
+    const QString clip = copyMocap(dir.path(), "bvh/07_01.bvh");
+    MainWindow w;
+    QVERIFY(showWindow(w));
+    QVERIFY(openAndWait(w, clip));
+    ClipView* view = w.clipView();
+    const QString file = QString::fromStdString(truthPathFor(clip.toStdString()));
+    const std::vector<int> f = threeFrames(*view->document()->analysis());
+    for (int frame : {f[0], f[2]}) { // two: one mark alone is not stored (it cannot be scored)
+        view->playback()->seekFrame(frame);
+        QTest::keyClick(&w, Qt::Key_T);
+    }
+    const std::vector<int> marked {f[0], f[2]};
+    QCOMPARE(marks(view), marked);
+    QVERIFY2(QTest::qWaitFor([&] { return QFileInfo::exists(file); }, 5000), qPrintable(file));
+    auto* combo = view->findChild<QComboBox*>("truthCategory");
+    QVERIFY(combo);
+    QVERIFY(combo->isEnabled());
+    const QString before = combo->currentText();
+    const int walk = combo->findText(QStringLiteral("walk"));
+    QVERIFY(walk >= 0 && combo->itemText(walk) != before);
+    // As the person chooses it: the popup's item, which emits activated().
+    combo->setCurrentIndex(walk);
+    emit combo->activated(walk);
+    QCOMPARE(QString::fromStdString(view->document()->truth()->category), QStringLiteral("walk"));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return loadTruth(file.toStdString()).category == "walk"; }, 5000));
+    QCOMPARE(loadTruth(file.toStdString()).frames, marked);
+    view->document()->undoStack()->undo();
+    QCOMPARE(combo->currentText(), before);
+    QVERIFY(QTest::qWaitFor(
+        [&] { return loadTruth(file.toStdString()).category == before.toStdString(); }, 5000));
 }
 
 QTEST_MAIN(TestGroundTruth)

@@ -86,4 +86,25 @@ void MoveTruthFrameCommand::redo() { move(m_from, m_to); }
 
 void MoveTruthFrameCommand::undo() { move(m_to, m_from); }
 
+SetTruthCategoryCommand::SetTruthCategoryCommand(KeyposeDocument* document, std::string category,
+                                                 QUndoCommand* parent)
+    : QUndoCommand(parent), m_document(document), m_category(std::move(category))
+{
+    m_previous = document->truth() ? document->truth()->category : std::string();
+    setText(QCoreApplication::translate("keypose", "Set Ground-Truth Category to %1")
+                .arg(QString::fromStdString(m_category)));
+}
+
+void SetTruthCategoryCommand::set(const std::string& category)
+{
+    std::optional<GroundTruth> truth = m_document->truth();
+    if (!truth || truth->category == category)
+        return;
+    truth->category = category;
+    m_document->setTruth(std::move(truth));
+}
+
+void SetTruthCategoryCommand::redo() { set(m_category); }
+void SetTruthCategoryCommand::undo() { set(m_previous); }
+
 } // namespace keypose::ui

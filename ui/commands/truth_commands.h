@@ -1,4 +1,5 @@
-// Undoable edits of a clip's ground truth (issue 8): mark / unmark one frame, move one mark.
+// Undoable edits of a clip's ground truth (issue 8): mark / unmark one frame, move one mark,
+// change its category (issue 15).
 // Each command stores only the frame it changes; the first mark of a clip without ground truth
 // creates it from a template (category, maker) and its undo removes it again.
 #pragma once
@@ -6,6 +7,7 @@
 #include "core/evaluation/truth.h"
 
 #include <QUndoCommand>
+#include <string>
 
 namespace keypose::ui {
 
@@ -42,6 +44,22 @@ private:
     KeyposeDocument* m_document;
     int m_from;
     int m_to;
+};
+
+// Sets the category of the clip's ground truth (the clip view's category box); no truth: a
+// no-op. Undo puts the previous category back.
+class SetTruthCategoryCommand : public QUndoCommand {
+public:
+    SetTruthCategoryCommand(KeyposeDocument* document, std::string category,
+                            QUndoCommand* parent = nullptr);
+    void undo() override;
+    void redo() override;
+
+private:
+    void set(const std::string& category);
+    KeyposeDocument* m_document;
+    std::string m_category;
+    std::string m_previous;
 };
 
 } // namespace keypose::ui

@@ -584,8 +584,16 @@ QWidget* ClipView::buildEvaluationBar()
     m_categoryCombo->setObjectName("truthCategory");
     for (const char* c : kTruthCategories)
         m_categoryCombo->addItem(QString::fromLatin1(c));
-    m_categoryCombo->setToolTip(tr("The motion category of a new ground truth (T marks a frame)"));
+    m_categoryCombo->setToolTip(tr("The motion category of the ground truth (T marks a frame)"));
     row->addWidget(m_categoryCombo);
+    // A truth with marks changes its category as one undoable edit (issue 15: it was locked
+    // after the first mark); without marks the box is the template of the first one.
+    connect(m_categoryCombo, &QComboBox::activated, this, [this] {
+        const std::optional<GroundTruth>& truth = m_document->truth();
+        const std::string category = m_categoryCombo->currentText().toStdString();
+        if (truth && truth->category != category)
+            m_document->undoStack()->push(new SetTruthCategoryCommand(m_document, category));
+    });
     row->addStretch();
     row->addWidget(new QLabel(tr("Compare with:")));
     m_methodCombo = new QComboBox;
@@ -681,7 +689,6 @@ void ClipView::onTruthChanged()
             m_categoryCombo->addItem(QString::fromStdString(truth->category));
         m_categoryCombo->setCurrentText(QString::fromStdString(truth->category));
     }
-    m_categoryCombo->setEnabled(!truth || truth->frames.empty());
     updateScore();
 }
 
