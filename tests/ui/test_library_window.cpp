@@ -47,6 +47,8 @@
 #include <QToolButton>
 #include <QUndoStack>
 #include <QLabel>
+#include <QLineEdit>
+#include <QTreeView>
 #include <QtTest>
 
 using namespace keypose;
@@ -116,6 +118,7 @@ private slots:
     void undoRedoButtonsKeepTheirText();
     void backToLibraryOnlyFromTheClipPage();
     void problemsOnlyWithNoneSaysSo();
+    void filtersAreOffOnTheSimilarPosesPage();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -594,6 +597,30 @@ void TestLibraryWindow::problemsOnlyWithNoneSaysSo()
     QVERIFY2(note->text().contains(QStringLiteral("filter")), qPrintable(note->text()));
     w.setFilter(LibraryFilter {});
     QVERIFY(!note->isVisible());
+}
+
+// Issue 15: the filter bar stayed active on the Similar Poses page (and changed its count
+// without filtering the results).
+void TestLibraryWindow::filtersAreOffOnTheSimilarPosesPage()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    auto* text = w.findChild<QLineEdit*>(QStringLiteral("libraryFilterText"));
+    auto* tree = w.findChild<QTreeView*>(QStringLiteral("libraryFolders"));
+    QVERIFY(text && tree);
+    QVERIFY(text->isEnabled() && tree->isEnabled());
+    const library::ClipRow& c = w.model()->clips().front();
+    QVERIFY(!c.keyposes.empty());
+    w.findSimilar(c.id, c.keyposes.front(), false);
+    auto* similar = w.findChild<SimilarView*>();
+    QVERIFY(similar && similar->isVisible());
+    QVERIFY(!text->isEnabled());
+    QVERIFY(!tree->isEnabled());
+    w.setGridMode(true); // "◀ Clips"
+    QVERIFY(text->isEnabled() && tree->isEnabled());
 }
 
 int main(int argc, char** argv)

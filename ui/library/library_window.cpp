@@ -365,6 +365,14 @@ void LibraryWindow::buildLibraryPage()
     m_views->addWidget(m_grid);
     m_views->addWidget(m_table);
     m_views->addWidget(similarPage);
+    // The filters act on the grid and the table, not on pose-search results: off while those
+    // are shown (issue 15: they stayed active and changed the count without filtering).
+    connect(m_views, &QStackedWidget::currentChanged, this, [this](int view) {
+        for (QWidget* filter : std::initializer_list<QWidget*> {m_text, m_minDuration,
+                 m_maxDuration, m_minKeyposes, m_maxKeyposes, m_format, m_editedOnly,
+                 m_problemsOnly, m_sortColumn, m_sortOrder, m_tree})
+            filter->setEnabled(view != 2);
+    });
     split->addWidget(m_tree);
     split->addWidget(m_views);
     split->setStretchFactor(1, 1);
