@@ -47,6 +47,7 @@
 #include <QToolButton>
 #include <QUndoStack>
 #include <QLabel>
+#include <QHeaderView>
 #include <QLineEdit>
 #include <QTreeView>
 #include <QtTest>
@@ -119,6 +120,7 @@ private slots:
     void backToLibraryOnlyFromTheClipPage();
     void problemsOnlyWithNoneSaysSo();
     void filtersAreOffOnTheSimilarPosesPage();
+    void pathColumnCanBeWidened();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -621,6 +623,25 @@ void TestLibraryWindow::filtersAreOffOnTheSimilarPosesPage()
     QVERIFY(!tree->isEnabled());
     w.setGridMode(true); // "◀ Clips"
     QVERIFY(text->isEnabled() && tree->isEnabled());
+}
+
+// Issue 15: the table's Path column stretched, elided to "bvh-other/…" and could not be
+// widened. It is widened by hand and elides in the middle, keeping the file name.
+void TestLibraryWindow::pathColumnCanBeWidened()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    w.setGridMode(false);
+    auto* table = w.findChild<QTableView*>(QStringLiteral("libraryTable"));
+    QVERIFY(table);
+    QHeaderView* header = table->horizontalHeader();
+    const int before = header->sectionSize(LibraryModel::PathColumn);
+    header->resizeSection(LibraryModel::PathColumn, before + 150);
+    QCOMPARE(header->sectionSize(LibraryModel::PathColumn), before + 150);
+    QCOMPARE(table->textElideMode(), Qt::ElideMiddle);
 }
 
 int main(int argc, char** argv)

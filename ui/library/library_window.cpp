@@ -327,8 +327,14 @@ void LibraryWindow::buildLibraryPage()
     m_table->setSelectionMode(QAbstractItemView::SingleSelection);
     m_table->verticalHeader()->hide();
     m_table->verticalHeader()->setDefaultSectionSize(m_table->fontMetrics().height() + 6);
+    // The path can be widened by hand, and elides in the middle, keeping the file name (issue
+    // 15: stretched, it elided to "bvh-other/…" and could not be widened); the last column
+    // takes the rest of the width.
+    m_table->setTextElideMode(Qt::ElideMiddle);
     m_table->horizontalHeader()->setSectionResizeMode(LibraryModel::PathColumn,
-                                                      QHeaderView::Stretch);
+                                                      QHeaderView::Interactive);
+    m_table->horizontalHeader()->resizeSection(LibraryModel::PathColumn, 360);
+    m_table->horizontalHeader()->setStretchLastSection(true);
     m_table->horizontalHeader()->setSortIndicator(LibraryModel::PathColumn, Qt::AscendingOrder);
     connect(m_table->horizontalHeader(), &QHeaderView::sortIndicatorChanged, this,
             [this](int column, Qt::SortOrder order) {
