@@ -11,10 +11,12 @@
 #include <QLabel>
 #include <QListWidget>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <algorithm>
 
 using namespace keypose;
 using namespace keypose::ui;
@@ -65,6 +67,35 @@ private slots:
         QVERIFY(!dialog.applyButton()->isEnabled());
         if (const QString keep = qEnvironmentVariable("KEYPOSE_KEEP_RENDERS"); !keep.isEmpty())
             dialog.grab().save(QDir(keep).filePath("clip_health.png"));
+    }
+
+    // Issue 15: Clip Info's warnings did not wrap. In a narrow dialog each warning is read
+    // whole: wider than the list, it takes several lines, and nothing scrolls sideways.
+    void warningsWrap()
+    {
+        KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
+        const Clip clip = loadClip(path.toStdString());
+        const Analysis a = analyze(clip);
+        ClipHealthDialog dialog(clip, a);
+        dialog.resize(std::max(dialog.minimumSizeHint().width(), 420), 700);
+        dialog.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+        auto* warnings = dialog.findChild<QListWidget*>("warnings");
+        QVERIFY(warnings && warnings->count() > 0);
+        const int line = warnings->fontMetrics().height();
+        int wide = 0;
+        for (int i = 0; i < warnings->count(); ++i) {
+            QListWidgetItem* item = warnings->item(i);
+            const int width = warnings->fontMetrics().horizontalAdvance(item->text());
+            if (width <= warnings->viewport()->width())
+                continue;
+            ++wide;
+            const QRect r = warnings->visualItemRect(item);
+            QVERIFY2(r.height() >= 2 * line, qPrintable(item->text()));
+            QVERIFY(r.width() <= warnings->viewport()->width());
+        }
+        QVERIFY(wide > 0); // the real clip has a warning wider than the list
+        QCOMPARE(warnings->horizontalScrollBar()->maximum(), 0);
     }
 
     void zUpAndGenericFilesSayWhatTheyAre()

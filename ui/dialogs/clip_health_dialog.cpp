@@ -200,6 +200,11 @@ ClipHealthDialog::ClipHealthDialog(const Clip& clip, const Analysis& a, QWidget*
     m_warnings = new QListWidget(this);
     m_warnings->setObjectName("warnings");
     m_warnings->setAccessibleName(tr("Warnings"));
+    // Long warnings wrap inside the list, read whole without scrolling sideways (issue 15).
+    m_warnings->setWordWrap(true);
+    m_warnings->setTextElideMode(Qt::ElideNone);
+    m_warnings->setResizeMode(QListView::Adjust);
+    m_warnings->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     for (const Warning& w : a.warnings)
         m_warnings->addItem(QString::fromStdString(w.message));
     if (a.warnings.empty())
