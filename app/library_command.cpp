@@ -1,5 +1,6 @@
 #include "app/library_command.h"
 
+#include "core/keypose/edit_script.h"
 #include "core/library/library.h"
 #include "core/model/error.h"
 
@@ -97,6 +98,9 @@ template <class F> int guarded(F&& body)
     try {
         return body();
     } catch (const library::LibraryError& e) {
+        std::fprintf(stderr, "keypose-cli: %s\n", e.what());
+        return 2;
+    } catch (const ParseError& e) {  // what() is "file:line:column: error: …" already
         std::fprintf(stderr, "keypose-cli: %s\n", e.what());
         return 2;
     } catch (const std::exception& e) {
@@ -212,25 +216,27 @@ int runEdit(const LibraryOptions& o)
         auto lib = Library::open(o.dir, o.db);
         if (!o.script.empty()) {
             // One transaction per line; "ok N" is printed once line N is committed.
+            // Grammar (quoting, comments): core/keypose/edit_script.h. A bad line stops the
+            // script with its ParseError; the lines before it stay stored.
             std::ifstream file;
-            if (o.script != "-")
-                file.open(o.script);
+            if (o.script != "-") {
+                file.open(o.script, std::ios::binary);
+                if (!file)
+                    throw library::LibraryError(o.script + ": error: cannot read the edit script");
+            }
             std::istream& in = o.script == "-" ? std::cin : file;
+            const std::string scriptName = o.script == "-" ? "<stdin>" : o.script;
             std::string line;
             for (int n = 1; std::getline(in, line); ++n) {
-                std::istringstream words(line);
-                std::string clipText, op;
-                if (!(words >> clipText >> op))
+                const std::optional<EditCommand> cmd = parseEditScriptLine(line, scriptName, n);
+                if (!cmd)
                     continue;
-                const ClipRow row = resolveClip(*lib, clipText);
+                const ClipRow row = resolveClip(*lib, cmd->clip);
                 KeyposeEdits e = lib->edits(row.id);
-                if (op == "reset")
+                if (cmd->op == EditCommand::Op::Reset)
                     e = {};
-                else if ((op[0] == '+' || op[0] == '-') && op.size() > 1)
-                    applyEdit(e, row, std::stoi(op.substr(1)), op[0] == '+');
                 else
-                    throw library::LibraryError(o.script + ":" + std::to_string(n)
-                        + ": error: expected 'CLIP +FRAME|-FRAME|reset'");
+                    applyEdit(e, row, cmd->frame, cmd->op == EditCommand::Op::Add);
                 lib->setEdits(row.id, e);
                 std::printf("ok %d\n", n);
                 std::fflush(stdout);

@@ -87,7 +87,8 @@ int main(int argc, char** argv)
                    "Write the clip's edits to a sidecar FILE ('-' = <clip>.keypose.json beside "
                    "it)");
     ed->add_option("--script", lib.script,
-                   "Edits from FILE ('-' = stdin), lines 'CLIP +FRAME|-FRAME|reset', one "
+                   "Edits from FILE ('-' = stdin), lines 'CLIP +FRAME|-FRAME|reset' (CLIP may be "
+                   "\"double quoted\" with \\\" and \\\\; '#' starts a comment), one "
                    "transaction each, 'ok N' printed when line N is stored");
     CLI::App* si =
         app.add_subcommand("similar", "Rank every keypose of a library by pose distance");

@@ -22,6 +22,7 @@ add_library(keypose_core STATIC
   keypose/chains.cpp
   keypose/selection.cpp
   keypose/edits.cpp
+  keypose/edit_script.cpp
   keypose/directional.cpp
   io/analysis_json.cpp
   evaluation/fmeasure.cpp

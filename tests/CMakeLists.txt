@@ -18,6 +18,7 @@ add_executable(keypose_core_tests
   core/test_roles.cpp
   core/test_roles_variants.cpp
   core/test_role_mapping_store.cpp
+  core/test_edit_script.cpp
   core/test_extractor.cpp
   core/test_steps.cpp
   core/test_engine_edges.cpp
@@ -105,3 +106,9 @@ if(KEYPOSE_SANITIZE)
   set_property(TEST cli_compare APPEND PROPERTY ENVIRONMENT
     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+
+# keypose-cli edit --script: quoted clip names, comments, errors with line:column. Label "cli".
+add_test(NAME cli_edit_script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_edit_script_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_edit_script PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
