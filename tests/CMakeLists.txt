@@ -19,6 +19,8 @@ add_executable(keypose_core_tests
   core/test_roles_variants.cpp
   core/test_role_mapping_store.cpp
   core/test_edit_script.cpp
+  core/test_fuzz_corpus.cpp
+  core/test_json_readers.cpp
   core/test_extractor.cpp
   core/test_steps.cpp
   core/test_engine_edges.cpp
@@ -29,7 +31,12 @@ add_executable(keypose_core_tests
   core/test_comparison_methods.cpp
   core/test_presets.cpp
 )
-target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)
+# The fuzz harnesses' bodies (tests/fuzz/targets.h): the fuzz binaries and the corpus test share
+# them, so the corpus in tests/data/fuzz runs in every build, not only under KEYPOSE_FUZZ.
+add_library(keypose_fuzz_targets STATIC fuzz/targets.cpp)
+target_link_libraries(keypose_fuzz_targets PUBLIC keypose_core)
+
+target_link_libraries(keypose_core_tests PRIVATE keypose_core keypose_fuzz_targets GTest::gtest)
 target_compile_definitions(keypose_core_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
   KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -147,6 +147,10 @@ GroundTruth truthFromJsonText(const std::string& text, const std::string& name)
         doc = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
         loc.fail(e.byte > 0 ? e.byte - 1 : 0, "expected JSON ground truth");
+    } catch (const nlohmann::json::exception&) {
+        // parse() throws out_of_range 406, with no position, for a number beyond a double
+        // (1e999); found by fuzz_truth.
+        throw ParseError(name, 0, 0, "expected JSON ground truth: a number is out of range");
     }
     if (!doc.is_object())
         loc.fail(0, "expected an object with \"format\": \"keypose-truth\"");

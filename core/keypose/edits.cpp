@@ -67,8 +67,13 @@ KeyposeEdits editsFromJsonText(const std::string& text, const std::string& name)
             }
         }
         throw ParseError(name, line, column, "expected JSON keypose edits");
+    } catch (const nlohmann::json::exception&) {
+        // parse() throws out_of_range 406, with no position, for a number beyond a double
+        // (1e999); found by fuzz_edits.
+        throw ParseError(name, 0, 0, "expected JSON keypose edits: a number is out of range");
     }
-    if (!doc.is_object() || doc.value("format", "") != "keypose-edits")
+    // Not doc.value("format", ""): it throws type_error for a "format" that is not a string.
+    if (!doc.is_object() || !doc.contains("format") || doc["format"] != "keypose-edits")
         throw ParseError(name, 1, 1, "expected an object with \"format\": \"keypose-edits\"");
     KeyposeEdits edits;
     auto read = [&](const char* key, bool on) {

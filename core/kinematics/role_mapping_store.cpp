@@ -13,6 +13,21 @@ namespace {
 
 using Json = nlohmann::json;
 
+Json parseStore(const std::string& text, const std::string& name)
+{
+    try {
+        Json j = Json::parse(text);
+        if (!j.is_object() || (j.contains("mappings") && !j["mappings"].is_object()))
+            throw ParseError(name, 0, 0, "expected {\"mappings\": {signature: {role: joint}}}");
+        return j;
+    } catch (const Json::parse_error& e) {
+        throw ParseError(name, 0, 0, std::string("not a role-mapping file: ") + e.what());
+    } catch (const Json::exception&) {
+        // parse() throws out_of_range 406 for a number beyond a double (1e999).
+        throw ParseError(name, 0, 0, "not a role-mapping file: a number is out of range");
+    }
+}
+
 Json readStore(const std::filesystem::path& file)
 {
     std::ifstream in(file, std::ios::binary);
@@ -20,14 +35,18 @@ Json readStore(const std::filesystem::path& file)
         return Json::object();
     std::stringstream text;
     text << in.rdbuf();
-    try {
-        Json j = Json::parse(text.str());
-        if (!j.is_object() || (j.contains("mappings") && !j["mappings"].is_object()))
-            throw ParseError(file.string(), 0, 0, "expected {\"mappings\": {signature: {role: joint}}}");
-        return j;
-    } catch (const Json::parse_error& e) {
-        throw ParseError(file.string(), 0, 0, std::string("not a role-mapping file: ") + e.what());
-    }
+    return parseStore(text.str(), file.string());
+}
+
+// The mapping stored under one signature, as lookup() returns it: joints that are not strings
+// are skipped.
+std::map<std::string, std::string> mappingOf(const Json& entry)
+{
+    std::map<std::string, std::string> out;
+    for (const auto& [role, joint] : entry.items())
+        if (joint.is_string())
+            out[role] = joint.get<std::string>();
+    return out;
 }
 
 }  // namespace
@@ -63,10 +82,17 @@ std::optional<std::map<std::string, std::string>> RoleMappingStore::lookup(const
     const Json store = readStore(m_file);
     if (!store.contains("mappings") || !store["mappings"].contains(signature))
         return std::nullopt;
-    std::map<std::string, std::string> out;
-    for (const auto& [role, joint] : store["mappings"][signature].items())
-        if (joint.is_string())
-            out[role] = joint.get<std::string>();
+    return mappingOf(store["mappings"][signature]);
+}
+
+std::map<std::string, std::map<std::string, std::string>> roleMappingsFromJsonText(
+    const std::string& text, const std::string& name)
+{
+    const Json store = parseStore(text, name);
+    std::map<std::string, std::map<std::string, std::string>> out;
+    if (store.contains("mappings"))
+        for (const auto& [signature, entry] : store["mappings"].items())
+            out[signature] = mappingOf(entry);
     return out;
 }
 

@@ -17,6 +17,11 @@ namespace keypose {
 // name and parent index). Offsets and channels are left out: re-exports of one rig keep it.
 std::string skeletonSignature(const Skeleton& skeleton);
 
+// The text of a role_mappings.json: signature -> {role: joint}, read as lookup() reads the file
+// (joints that are not strings skipped). Malformed: ParseError naming `name`.
+std::map<std::string, std::map<std::string, std::string>> roleMappingsFromJsonText(
+    const std::string& text, const std::string& name);
+
 class RoleMappingStore {
 public:
     // Uses `directory`/role_mappings.json (the directory is created on the first remember()).

@@ -6,9 +6,10 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   return()
 endif()
 
-foreach(harness fuzz_bvh fuzz_asf_amc)
+foreach(harness fuzz_bvh fuzz_asf_amc fuzz_truth fuzz_edits fuzz_role_mappings fuzz_edit_script
+    fuzz_analyze)
   add_executable(${harness} ${harness}.cpp)
-  target_link_libraries(${harness} PRIVATE keypose_core)
+  target_link_libraries(${harness} PRIVATE keypose_core keypose_fuzz_targets)
   target_compile_options(${harness} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${harness} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()

@@ -1,0 +1,9 @@
+// libFuzzer harness: keypose::fuzz::editScriptInput (tests/fuzz/targets.h) on arbitrary bytes. The
+// body is shared with the corpus regression test (tests/core/test_fuzz_corpus.cpp).
+#include "tests/fuzz/targets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
+    keypose::fuzz::editScriptInput(data, size);
+    return 0;
+}
