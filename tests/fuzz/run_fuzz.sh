@@ -1,8 +1,16 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses with clang in build-fuzz and runs each for SECONDS (default 600),
-# one after the other (PARALLEL=1: both at once, one job each).
+# one after the other (PARALLEL=1: two at once, one job each), at nice 10 so builds go first.
 #
-#   tests/fuzz/run_fuzz.sh [SECONDS]
+#   tests/fuzz/run_fuzz.sh [SECONDS] [HARNESS...]     (default: every harness)
+#   MERGE=1 tests/fuzz/run_fuzz.sh 0 fuzz_truth       (only minimise into tests/data/fuzz)
+#
+# fuzz_truth, fuzz_edits, fuzz_role_mappings, fuzz_edit_script and fuzz_analyze start from their
+# committed corpus tests/data/fuzz/<harness>/ (hand-made seed-* files from make_seeds.py plus
+# what earlier runs kept) and work in build-fuzz/corpus-<harness>. With MERGE=1 each run ends
+# with libFuzzer -merge=1 of both into a fresh folder whose files replace the non-seed files of
+# tests/data/fuzz/<harness>/ (minimal: only inputs that add coverage); commit the result, the
+# corpus test (tests/core/test_fuzz_corpus.cpp) replays it in every build.
 #
 # Corpus dirs live in build-fuzz/ (never tracked): corpus-bvh seeded with the real BVH clips and
 # the malformed corpus, corpus-asf-amc with each .asf + "\n@@\n" + its .amc, and the malformed
@@ -13,14 +21,18 @@
 # Crashes are written to build-fuzz/artifacts/; logs to build-fuzz/fuzz_*.log.
 set -euo pipefail
 SECONDS_EACH="${1:-600}"
+shift || true
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 BUILD="$ROOT/build-fuzz"
 MOCAP="${KEYPOSE_MOCAP_DIR:-$ROOT/../shared/mocap}"
 MAXLEN=65536
+ALL=(fuzz_bvh fuzz_asf_amc fuzz_truth fuzz_edits fuzz_role_mappings fuzz_edit_script fuzz_analyze)
+TARGETS=("$@")
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=("${ALL[@]}")
 
 CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DKEYPOSE_FUZZ=ON -DKEYPOSE_GUI=OFF -DKEYPOSE_BENCH=OFF >/dev/null
-cmake --build "$BUILD" -j2 --target fuzz_bvh fuzz_asf_amc
+cmake --build "$BUILD" -j2 --target "${TARGETS[@]}"
 
 mkdir -p "$BUILD/corpus-bvh" "$BUILD/corpus-asf-amc" "$BUILD/artifacts"
 for f in "$MOCAP"/bvh/*.bvh "$MOCAP"/bvh-other/*.bvh; do
@@ -38,20 +50,57 @@ done
 cp "$ROOT"/tests/data/malformed/*.asf "$ROOT"/tests/data/malformed/*.amc "$BUILD/corpus-asf-amc/"
 cp "$ROOT"/tests/data/asf/tiny.asf "$BUILD/corpus-asf-amc/"
 
-run() {  # name dict corpus
+# Minimises tests/data/fuzz/NAME + build-fuzz/corpus-NAME into tests/data/fuzz/NAME (seeds kept).
+merge() {
+    local name=$1 kept="$ROOT/tests/data/fuzz/$1" fresh="$BUILD/merged-$1"
+    rm -rf "$fresh" && mkdir -p "$fresh"
+    nice -n 10 "$BUILD/tests/fuzz/$name" -merge=1 -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+        "$fresh" "$kept" "$BUILD/corpus-$name" >"$BUILD/$name.merge.log" 2>&1
+    find "$kept" -type f ! -name 'seed-*' -delete
+    local seeds
+    seeds="$(cd "$kept" && sha1sum seed-* | cut -d' ' -f1)"
+    for f in "$fresh"/*; do
+        [ -f "$f" ] || continue
+        grep -qx "$(sha1sum "$f" | cut -d' ' -f1)" <<<"$seeds" || cp "$f" "$kept/"
+    done
+    echo "$name: corpus $(ls "$kept" | wc -l) files, $(du -sk "$kept" | cut -f1) KB"
+}
+
+run() {  # name dict corpus maxlen
     local rc=0
-    "$BUILD/tests/fuzz/$1" "$BUILD/$3" -dict="$ROOT/tests/fuzz/$2" -max_total_time="$SECONDS_EACH" \
-        -rss_limit_mb=2048 -max_len="$MAXLEN" -timeout=10 -print_final_stats=1 \
-        -artifact_prefix="$BUILD/artifacts/$1-" >"$BUILD/$1.log" 2>&1 || rc=$?
-    echo "$1: exit $rc — $(grep -E '^#[0-9]+.*(DONE|pulse)' "$BUILD/$1.log" | tail -1)"
-    grep -E 'stat::number_of_executed_units|stat::peak_rss_mb' "$BUILD/$1.log" || true
+    if [ "$SECONDS_EACH" -gt 0 ]; then
+        nice -n 10 "$BUILD/tests/fuzz/$1" "$BUILD/$3" -dict="$ROOT/tests/fuzz/$2" \
+            -max_total_time="$SECONDS_EACH" -rss_limit_mb=2048 -max_len="$4" -timeout=10 \
+            -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$1-" >"$BUILD/$1.log" 2>&1 \
+            || rc=$?
+        echo "$1: exit $rc — $(grep -E '^#[0-9]+.*(DONE|pulse)' "$BUILD/$1.log" | tail -1)"
+        grep -E 'stat::number_of_executed_units|stat::peak_rss_mb' "$BUILD/$1.log" || true
+    fi
+    if [ "${MERGE:-0}" = 1 ] && [ -d "$ROOT/tests/data/fuzz/$1" ]; then
+        merge "$1"
+    fi
+}
+one() {
+    case "$1" in
+        fuzz_bvh) run fuzz_bvh bvh.dict corpus-bvh "$MAXLEN" ;;
+        fuzz_asf_amc) run fuzz_asf_amc asf_amc.dict corpus-asf-amc "$MAXLEN" ;;
+        *)
+            local dict="${1#fuzz_}.dict"
+            mkdir -p "$BUILD/corpus-$1"
+            cp "$ROOT/tests/data/fuzz/$1"/* "$BUILD/corpus-$1/"
+            run "$1" "$dict" "corpus-$1" 4096
+            ;;
+    esac
 }
 if [ "${PARALLEL:-0}" = 1 ]; then
-    run fuzz_bvh bvh.dict corpus-bvh &
-    run fuzz_asf_amc asf_amc.dict corpus-asf-amc &
-    wait
+    for ((i = 0; i < ${#TARGETS[@]}; i += 2)); do
+        one "${TARGETS[i]}" &
+        [ $((i + 1)) -lt ${#TARGETS[@]} ] && one "${TARGETS[i + 1]}" &
+        wait
+    done
 else
-    run fuzz_bvh bvh.dict corpus-bvh
-    run fuzz_asf_amc asf_amc.dict corpus-asf-amc
+    for t in "${TARGETS[@]}"; do
+        one "$t"
+    done
 fi
 ls "$BUILD/artifacts"
