@@ -69,12 +69,29 @@ merge() {
 run() {  # name dict corpus maxlen
     local rc=0
     if [ "$SECONDS_EACH" -gt 0 ]; then
-        nice -n 10 "$BUILD/tests/fuzz/$1" "$BUILD/$3" -dict="$ROOT/tests/fuzz/$2" \
+        # -max_total_time is wall time; on shared cores CPU_SECONDS=N instead stops the run
+        # (SIGINT: libFuzzer prints its final stats) once it has had N CPU seconds, with
+        # SECONDS as the wall-time cap. The CPU seconds each run got are logged either way.
+        /usr/bin/time -f "cpu_seconds: %U user + %S system" -o "$BUILD/$1.cpu" \
+            nice -n 10 "$BUILD/tests/fuzz/$1" "$BUILD/$3" -dict="$ROOT/tests/fuzz/$2" \
             -max_total_time="$SECONDS_EACH" -rss_limit_mb=2048 -max_len="$4" -timeout=10 \
-            -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$1-" >"$BUILD/$1.log" 2>&1 \
-            || rc=$?
+            -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$1-" >"$BUILD/$1.log" 2>&1 &
+        local timer=$! fuzzer=""
+        if [ -n "${CPU_SECONDS:-}" ]; then
+            local tick used
+            tick=$(getconf CLK_TCK)
+            while kill -0 "$timer" 2>/dev/null; do
+                sleep 5
+                fuzzer=${fuzzer:-$(pgrep -P "$timer" -x "${1:0:15}" || true)}
+                [ -n "$fuzzer" ] && [ -r "/proc/$fuzzer/stat" ] || continue
+                used=$(awk -v t="$tick" '{ print int(($14 + $15) / t) }' "/proc/$fuzzer/stat")
+                [ "$used" -ge "$CPU_SECONDS" ] && kill -INT "$fuzzer" && break
+            done
+        fi
+        wait "$timer" || rc=$?
         echo "$1: exit $rc — $(grep -E '^#[0-9]+.*(DONE|pulse)' "$BUILD/$1.log" | tail -1)"
         grep -E 'stat::number_of_executed_units|stat::peak_rss_mb' "$BUILD/$1.log" || true
+        tail -n1 "$BUILD/$1.cpu"
     fi
     if [ "${MERGE:-0}" = 1 ] && [ -d "$ROOT/tests/data/fuzz/$1" ]; then
         merge "$1"
@@ -92,12 +109,17 @@ one() {
             ;;
     esac
 }
-if [ "${PARALLEL:-0}" = 1 ]; then
-    for ((i = 0; i < ${#TARGETS[@]}; i += 2)); do
-        one "${TARGETS[i]}" &
-        [ $((i + 1)) -lt ${#TARGETS[@]} ] && one "${TARGETS[i + 1]}" &
-        wait
+if [ "${PARALLEL:-0}" = 1 ]; then  # two at a time: the next starts when one ends
+    running=0
+    for t in "${TARGETS[@]}"; do
+        if [ "$running" -ge 2 ]; then
+            wait -n || true
+            running=$((running - 1))
+        fi
+        one "$t" &
+        running=$((running + 1))
     done
+    wait
 else
     for t in "${TARGETS[@]}"; do
         one "$t"

@@ -137,13 +137,13 @@ void editScriptInput(const std::uint8_t* data, std::size_t size)
     }
 }
 
-// Layout of the bytes: flags, frame count (u16 % 513), frame time (f32, any value: analyze()
+// Layout of the bytes: flags, frame count (u16 % 257), frame time (f32, any value: analyze()
 // checks it), lead-in and lead-out, optional "NAME=VALUE;…" parameters up to a 0 byte, then the
 // skeleton (flags bit 0–1 = 3: joints from the bytes; else the demo's) and the motion values
 // (bits 2–3: the demo walk with cells overwritten, the walk scaled, or raw floats repeated).
 void analyzeInput(const std::uint8_t* data, std::size_t size)
 {
-    constexpr int kMaxFrames = 512;
+    constexpr int kMaxFrames = 256;  // ~25 runs/s under ASan at 512 frames, ~2 gait cycles at 256
     Bytes in { data, size };
     const std::uint8_t flags = in.u8();
     const int frames = in.u16() % (kMaxFrames + 1);

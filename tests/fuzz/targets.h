@@ -29,7 +29,7 @@ void roleMappingsInput(const std::uint8_t* data, std::size_t size);
 // parseEditScript (ParseError); each command's fields within the grammar.
 void editScriptInput(const std::uint8_t* data, std::size_t size);
 // analyze() on a skeleton and motion made from the bytes (finite, NaN, inf, huge, denormal
-// values; frame count ≤ 512, frame time from the bytes), with parameters from the bytes
+// values; frame count ≤ 256, frame time from the bytes), with parameters from the bytes
 // (Params::set, AnalysisError); its keyposes lie inside the clip.
 void analyzeInput(const std::uint8_t* data, std::size_t size);
 
