@@ -8,8 +8,8 @@
 # fuzz_truth, fuzz_edits, fuzz_role_mappings, fuzz_edit_script and fuzz_analyze start from their
 # committed corpus tests/data/fuzz/<harness>/ (hand-made seed-* files from make_seeds.py plus
 # what earlier runs kept) and work in build-fuzz/corpus-<harness>. With MERGE=1 each run ends
-# with libFuzzer -merge=1 of both into a fresh folder whose files replace the non-seed files of
-# tests/data/fuzz/<harness>/ (minimal: only inputs that add coverage); commit the result, the
+# with a libFuzzer set-cover merge of both into a fresh folder whose files replace the non-seed
+# files of tests/data/fuzz/<harness>/ (only inputs that add an edge); commit the result, the
 # corpus test (tests/core/test_fuzz_corpus.cpp) replays it in every build.
 #
 # Corpus dirs live in build-fuzz/ (never tracked): corpus-bvh seeded with the real BVH clips and
@@ -54,7 +54,11 @@ cp "$ROOT"/tests/data/asf/tiny.asf "$BUILD/corpus-asf-amc/"
 merge() {
     local name=$1 kept="$ROOT/tests/data/fuzz/$1" fresh="$BUILD/merged-$1"
     rm -rf "$fresh" && mkdir -p "$fresh"
-    nice -n 10 "$BUILD/tests/fuzz/$name" -merge=1 -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+    # A greedy minimum set cover of the edges (-use_counters=0: hit-count variants of one edge
+    # are not kept). fuzz_truth after 3.8 M runs: -merge=1 kept 1,523 files, -set_cover_merge
+    # 810, with -use_counters=0 173 (23 KB): the corpus test stays small and fast.
+    nice -n 10 "$BUILD/tests/fuzz/$name" -set_cover_merge=1 -use_counters=0 -max_len=4096 \
+        -timeout=10 -rss_limit_mb=2048 \
         "$fresh" "$kept" "$BUILD/corpus-$name" >"$BUILD/$name.merge.log" 2>&1
     find "$kept" -type f ! -name 'seed-*' -delete
     local seeds
