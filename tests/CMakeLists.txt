@@ -20,6 +20,9 @@ add_executable(keypose_core_tests
   core/test_roles_variants.cpp
   core/test_roles_patterns.cpp
   core/test_role_mapping_store.cpp
+  core/test_edit_script.cpp
+  core/test_fuzz_corpus.cpp
+  core/test_json_readers.cpp
   core/test_extractor.cpp
   core/test_steps.cpp
   core/test_engine_edges.cpp
@@ -32,7 +35,12 @@ add_executable(keypose_core_tests
   core/test_edit_merge.cpp
   core/test_safe_open.cpp
 )
-target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)
+# The fuzz harnesses' bodies (tests/fuzz/targets.h): the fuzz binaries and the corpus test share
+# them, so the corpus in tests/data/fuzz runs in every build, not only under KEYPOSE_FUZZ.
+add_library(keypose_fuzz_targets STATIC fuzz/targets.cpp)
+target_link_libraries(keypose_fuzz_targets PUBLIC keypose_core)
+
+target_link_libraries(keypose_core_tests PRIVATE keypose_core keypose_fuzz_targets GTest::gtest)
 target_compile_definitions(keypose_core_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
   KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -158,3 +166,9 @@ if(KEYPOSE_SANITIZE)
   set_property(TEST cli_compare APPEND PROPERTY ENVIRONMENT
     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+
+# keypose-cli edit --script: quoted clip names, comments, errors with line:column. Label "cli".
+add_test(NAME cli_edit_script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_edit_script_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_edit_script PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
