@@ -14,6 +14,8 @@ add_library(keypose_core STATIC
   formats/text_reader.cpp
   formats/bvh.cpp
   formats/asf_amc.cpp
+  formats/c3d.cpp
+  formats/marker_clip.cpp
   formats/clip_loader.cpp
   formats/safe_open.cpp
   kinematics/forward_kinematics.cpp

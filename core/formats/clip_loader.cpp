@@ -2,6 +2,7 @@
 
 #include "core/formats/asf_amc.h"
 #include "core/formats/bvh.h"
+#include "core/formats/c3d.h"
 
 #include <cmath>
 #include <filesystem>
@@ -24,6 +25,12 @@ Clip loadClip(const std::string& path, const LoadOptions& options)
             clip.motion.frameTime = 1.0 / *options.fps;
         return clip;
     }
+    if (ext == ".c3d") {
+        Clip clip = loadC3d(path, options.limits);
+        if (options.fps)
+            clip.motion.frameTime = 1.0 / *options.fps;
+        return clip;
+    }
     if (ext == ".amc") {
         const std::string asf = options.asfPath.empty() ? findAsfFor(path) : options.asfPath;
         return loadAsfAmc(asf, path, options.fps.value_or(120.0), options.limits);
@@ -32,7 +39,7 @@ Clip loadClip(const std::string& path, const LoadOptions& options)
         throw ParseError(path, 0, 0,
             "expected a motion file (.bvh or .amc), found a skeleton (.asf); open "
             "the .amc and give this file as its skeleton");
-    throw ParseError(path, 0, 0, "expected a .bvh or .amc file, found extension '" + ext + "'");
+    throw ParseError(path, 0, 0, "expected a .bvh, .amc or .c3d file, found extension '" + ext + "'");
 }
 
 } // namespace keypose

@@ -15,7 +15,7 @@ struct LoadOptions {
     ParseLimits limits;
 };
 
-// .bvh, or .amc (+ its .asf). Throws ParseError.
+// .bvh, .amc (+ its .asf), or .c3d (markers, core/formats/c3d.h). Throws ParseError.
 Clip loadClip(const std::string& path, const LoadOptions& options = {});
 
 }  // namespace keypose

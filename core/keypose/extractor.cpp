@@ -119,7 +119,19 @@ Analysis analyze(const Clip& clip, const Params& paramsIn, const AnalyzeControl&
         "0-based frame index of the file's motion rows; speed sample n (between used frames n and "
         "n+1) is reported as frame first_frame + n";
 
-    out.roles = findRoles(clip.skeleton, p.roleMap);
+    // A marker clip's role hints (a recognised marker set) sit below the user's mapping.
+    std::map<std::string, std::string> roleMap = clip.roleHints;
+    for (const auto& [role, joint] : p.roleMap)
+        roleMap[role] = joint;
+    out.roles = findRoles(clip.skeleton, roleMap);
+    if (!clip.roleHints.empty() && !out.roles.generic) {
+        out.roles.scheme = clip.markerSet + " markers";
+        for (int r = 0; r < kRoleCount; ++r)
+            if (!p.roleMap.count(std::string(roleName(static_cast<Role>(r)))))
+                out.roles.source[r] = RoleSource::Name;
+        if (p.roleMap.empty())
+            std::erase_if(out.roles.warnings, [](const Warning& w) { return w.code == "role-mapping"; });
+    }
     if (!out.roles.generic)
         for (int j : out.roles.joints)
             out.roleJoints.push_back(clip.skeleton.names[j]);
