@@ -4,7 +4,8 @@
 #
 #   tests/fuzz/run_fuzz.sh [SECONDS]
 #
-# Corpus dirs live in build-fuzz/ (never tracked): corpus-bvh seeded with the real BVH clips and
+# Corpus dirs live in build-fuzz/ (never tracked): corpus-c3d seeded with ../shared/formats/c3d
+# cut to 64 KB, corpus-bvh seeded with the real BVH clips and
 # the malformed corpus, corpus-asf-amc with each .asf + "\n@@\n" + its .amc, and the malformed
 # ASF/AMC files. Real clips are 0.2-3 MB; libFuzzer mutates large inputs slowly, so seeds are cut
 # to their first 64 KB (the whole hierarchy plus some hundred frame rows) and -max_len=65536:
@@ -20,9 +21,12 @@ MAXLEN=65536
 
 CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DKEYPOSE_FUZZ=ON -DKEYPOSE_GUI=OFF -DKEYPOSE_BENCH=OFF >/dev/null
-cmake --build "$BUILD" -j2 --target fuzz_bvh fuzz_asf_amc
+cmake --build "$BUILD" -j2 --target fuzz_bvh fuzz_asf_amc fuzz_c3d
 
-mkdir -p "$BUILD/corpus-bvh" "$BUILD/corpus-asf-amc" "$BUILD/artifacts"
+mkdir -p "$BUILD/corpus-bvh" "$BUILD/corpus-asf-amc" "$BUILD/corpus-c3d" "$BUILD/artifacts"
+for f in "$MOCAP"/../formats/c3d/*.c3d; do
+    [ -f "$f" ] && head -c "$MAXLEN" "$f" > "$BUILD/corpus-c3d/seed-$(basename "$f")"
+done
 for f in "$MOCAP"/bvh/*.bvh "$MOCAP"/bvh-other/*.bvh; do
     [ -f "$f" ] && head -c "$MAXLEN" "$f" > "$BUILD/corpus-bvh/seed-$(basename "$f")"
 done
@@ -50,8 +54,10 @@ if [ "${PARALLEL:-0}" = 1 ]; then
     run fuzz_bvh bvh.dict corpus-bvh &
     run fuzz_asf_amc asf_amc.dict corpus-asf-amc &
     wait
+    run fuzz_c3d c3d.dict corpus-c3d
 else
     run fuzz_bvh bvh.dict corpus-bvh
     run fuzz_asf_amc asf_amc.dict corpus-asf-amc
+    run fuzz_c3d c3d.dict corpus-c3d
 fi
 ls "$BUILD/artifacts"
