@@ -133,6 +133,13 @@ add_test(NAME cli_eval
 set_tests_properties(cli_eval PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")
 
+# keypose-cli on C3D marker files (issue 16): analyze the shared samples, Plug-in Gait roles,
+# a broken copy refused with its byte offset, index/list with format "c3d". Label "cli".
+add_test(NAME cli_c3d
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_c3d_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_c3d PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+
 # keypose-cli demo-library end to end, and eval on the generated library (issue 21). Label "cli".
 add_test(NAME cli_demo_library
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_demo_cli.py $<TARGET_FILE:keypose-cli>)
