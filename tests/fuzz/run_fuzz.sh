@@ -12,7 +12,8 @@
 # files of tests/data/fuzz/<harness>/ (only inputs that add an edge); commit the result, the
 # corpus test (tests/core/test_fuzz_corpus.cpp) replays it in every build.
 #
-# Corpus dirs live in build-fuzz/ (never tracked): corpus-bvh seeded with the real BVH clips and
+# Corpus dirs live in build-fuzz/ (never tracked): corpus-c3d seeded with ../shared/formats/c3d
+# cut to 64 KB, corpus-bvh seeded with the real BVH clips and
 # the malformed corpus, corpus-asf-amc with each .asf + "\n@@\n" + its .amc, and the malformed
 # ASF/AMC files. Real clips are 0.2-3 MB; libFuzzer mutates large inputs slowly, so seeds are cut
 # to their first 64 KB (the whole hierarchy plus some hundred frame rows) and -max_len=65536:
@@ -26,7 +27,7 @@ ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 BUILD="$ROOT/build-fuzz"
 MOCAP="${KEYPOSE_MOCAP_DIR:-$ROOT/../shared/mocap}"
 MAXLEN=65536
-ALL=(fuzz_bvh fuzz_asf_amc fuzz_truth fuzz_edits fuzz_role_mappings fuzz_edit_script fuzz_analyze)
+ALL=(fuzz_bvh fuzz_asf_amc fuzz_c3d fuzz_truth fuzz_edits fuzz_role_mappings fuzz_edit_script fuzz_analyze)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -gt 0 ] || TARGETS=("${ALL[@]}")
 
@@ -34,7 +35,10 @@ CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Re
     -DKEYPOSE_FUZZ=ON -DKEYPOSE_GUI=OFF -DKEYPOSE_BENCH=OFF >/dev/null
 cmake --build "$BUILD" -j2 --target "${TARGETS[@]}"
 
-mkdir -p "$BUILD/corpus-bvh" "$BUILD/corpus-asf-amc" "$BUILD/artifacts"
+mkdir -p "$BUILD/corpus-bvh" "$BUILD/corpus-asf-amc" "$BUILD/corpus-c3d" "$BUILD/artifacts"
+for f in "$MOCAP"/../formats/c3d/*.c3d; do
+    [ -f "$f" ] && head -c "$MAXLEN" "$f" > "$BUILD/corpus-c3d/seed-$(basename "$f")"
+done
 for f in "$MOCAP"/bvh/*.bvh "$MOCAP"/bvh-other/*.bvh; do
     [ -f "$f" ] && head -c "$MAXLEN" "$f" > "$BUILD/corpus-bvh/seed-$(basename "$f")"
 done
@@ -105,6 +109,7 @@ one() {
     case "$1" in
         fuzz_bvh) run fuzz_bvh bvh.dict corpus-bvh "$MAXLEN" ;;
         fuzz_asf_amc) run fuzz_asf_amc asf_amc.dict corpus-asf-amc "$MAXLEN" ;;
+        fuzz_c3d) run fuzz_c3d c3d.dict corpus-c3d "$MAXLEN" ;;
         *)
             local dict="${1#fuzz_}.dict"
             mkdir -p "$BUILD/corpus-$1"
