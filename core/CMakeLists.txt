@@ -14,6 +14,7 @@ add_library(keypose_core STATIC
   formats/text_reader.cpp
   formats/bvh.cpp
   formats/asf_amc.cpp
+  formats/gltf.cpp
   formats/clip_loader.cpp
   formats/safe_open.cpp
   kinematics/forward_kinematics.cpp

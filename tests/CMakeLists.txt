@@ -6,6 +6,7 @@ add_executable(keypose_core_tests
   core/test_main.cpp
   core/test_bvh.cpp
   core/test_asf_amc.cpp
+  core/test_gltf.cpp
   core/test_kinematics.cpp
   core/test_malformed.cpp
   core/test_text_reader.cpp

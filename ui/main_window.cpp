@@ -51,7 +51,8 @@ constexpr int kMaxRecent = 10;
 bool isClipFile(const QString& path)
 {
     const QString suffix = QFileInfo(path).suffix().toLower();
-    return suffix == QLatin1String("bvh") || suffix == QLatin1String("amc");
+    return suffix == QLatin1String("bvh") || suffix == QLatin1String("amc")
+        || suffix == QLatin1String("gltf") || suffix == QLatin1String("glb");
 }
 
 } // namespace
@@ -109,12 +110,13 @@ void MainWindow::buildActions()
     const auto none = QStyle::StandardPixmap(-1);
     m_openAction = make("Open", tr("&Open…"), QStyle::SP_DialogOpenButton);
     m_openAction->setShortcut(QKeySequence::Open);
-    m_openAction->setToolTip(tr("Open a BVH or ASF/AMC clip (Ctrl+O)"));
+    m_openAction->setToolTip(tr("Open a BVH, ASF/AMC or glTF clip (Ctrl+O)"));
     connect(m_openAction, &QAction::triggered, this, [this] {
         QSettings settings;
         const QString path = QFileDialog::getOpenFileName(this, tr("Open Motion Clip"),
             settings.value("lastDir").toString(),
-            tr("Motion clips (*.bvh *.amc);;BVH (*.bvh);;ASF/AMC (*.amc);;All files (*)"));
+            tr("Motion clips (*.bvh *.amc *.gltf *.glb);;BVH (*.bvh);;ASF/AMC (*.amc);;"
+               "glTF (*.gltf *.glb);;All files (*)"));
         if (!path.isEmpty()) {
             settings.setValue("lastDir", QFileInfo(path).absolutePath());
             openClip(path);

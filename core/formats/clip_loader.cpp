@@ -2,6 +2,7 @@
 
 #include "core/formats/asf_amc.h"
 #include "core/formats/bvh.h"
+#include "core/formats/gltf.h"
 
 #include <cmath>
 #include <filesystem>
@@ -10,7 +11,9 @@ namespace keypose {
 
 Clip loadClip(const std::string& path, const LoadOptions& options)
 {
-    std::string ext = std::filesystem::path(path).extension().string();
+    // "Fox.glb#Walk": one animation of a glTF file (the first without a fragment).
+    const auto [file, animation] = splitGltfReference(path);
+    std::string ext = std::filesystem::path(file).extension().string();
     for (char& c : ext)
         c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (options.fps
@@ -24,6 +27,12 @@ Clip loadClip(const std::string& path, const LoadOptions& options)
             clip.motion.frameTime = 1.0 / *options.fps;
         return clip;
     }
+    if (ext == ".gltf" || ext == ".glb") {
+        Clip clip = loadGltf(file, animation, options.limits);
+        if (options.fps)
+            clip.motion.frameTime = 1.0 / *options.fps;
+        return clip;
+    }
     if (ext == ".amc") {
         const std::string asf = options.asfPath.empty() ? findAsfFor(path) : options.asfPath;
         return loadAsfAmc(asf, path, options.fps.value_or(120.0), options.limits);
@@ -32,7 +41,7 @@ Clip loadClip(const std::string& path, const LoadOptions& options)
         throw ParseError(path, 0, 0,
             "expected a motion file (.bvh or .amc), found a skeleton (.asf); open "
             "the .amc and give this file as its skeleton");
-    throw ParseError(path, 0, 0, "expected a .bvh or .amc file, found extension '" + ext + "'");
+    throw ParseError(path, 0, 0, "expected a .bvh, .amc, .gltf or .glb file, found extension '" + ext + "'");
 }
 
 } // namespace keypose

@@ -15,7 +15,8 @@ struct LoadOptions {
     ParseLimits limits;
 };
 
-// .bvh, or .amc (+ its .asf). Throws ParseError.
+// .bvh, .amc (+ its .asf), .gltf or .glb ("file.glb#Walk" or "#1": one animation; the first
+// by default). Throws ParseError.
 Clip loadClip(const std::string& path, const LoadOptions& options = {});
 
 }  // namespace keypose
