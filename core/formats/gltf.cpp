@@ -849,8 +849,20 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
         doc.fail("the animation spans " + std::to_string(end - start) + " s: too many frames");
     const std::int64_t frames = static_cast<std::int64_t>(std::floor(span + 1e-6)) + 1;
 
-    // The Skeleton: root Xposition Yposition Zposition, every joint Zrotation Yrotation
-    // Xrotation holding its whole local rotation (rest rotation baked in; axes identity).
+    // The Skeleton, expressed relative to the rest pose (as BVH is): W_j is joint j's world
+    // rotation at rest (the nodes' rest TRS, the nodes above the skin included). Offsets are
+    // W_parent · t_j, and the channels hold M_j = W_parent · L_j(t) · W_jᵀ, so that all channels
+    // zero (restPose) is the glTF rest pose and FK gives the glTF world positions at every frame.
+    // Root Xposition Yposition Zposition, every joint Zrotation Yrotation Xrotation (R = Rz·Ry·Rx).
+    std::vector<Quat> restWorld(joints.size(), Quat::Identity());
+    std::vector<Quat> restParent(joints.size(), Quat::Identity());
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+        const Joint& jt = joints[j];
+        if (jt.parent >= 0)
+            restParent[j] = restWorld[static_cast<std::size_t>(jt.parent)];
+        if (jt.node >= 0)
+            restWorld[j] = (restParent[j] * Quat(topFrame[j].rotation()) * jt.rest.r).normalized();
+    }
     Clip clip;
     clip.format = ClipFormat::Bvh;  // TODO(lead): ClipFormat::Gltf (clip.h untouched: full rebuild)
     clip.lengthUnitToMetres = 1.0;  // glTF is metres
@@ -866,7 +878,8 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
         if (used.count(jname))
             jname += "_" + std::to_string(jt.node);
         used.insert(jname);
-        const Vec3 offset = jt.node >= 0 ? Vec3(topFrame[j] * jt.rest.t) : Vec3::Zero();
+        const Vec3 offset = jt.node >= 0 ? Vec3(restParent[j] * (topFrame[j] * jt.rest.t))
+                                         : Vec3::Zero();
         std::vector<Channel> ch;
         if (jt.positionChannels || jt.parent < 0)
             ch = { Channel::Xposition, Channel::Yposition, Channel::Zposition };
@@ -900,8 +913,8 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
                 rot = Quat(q[3], q[0], q[1], q[2]);
             }
             if (jt.node >= 0) {
-                pos = topFrame[j] * pos;
-                rot = Quat(topFrame[j].rotation()) * rot;
+                pos = restParent[j] * (topFrame[j] * pos);
+                rot = restParent[j] * Quat(topFrame[j].rotation()) * rot * restWorld[j].conjugate();
             }
             if (jt.positionChannels) {
                 for (int a = 0; a < 3; ++a)

@@ -318,6 +318,28 @@ TEST(Gltf, TinyGltfGivesHandComputedJointPositions)
     EXPECT_EQ((binary.motion.values - external.motion.values).cwiseAbs().maxCoeff(), 0.0f);
 }
 
+TEST(Gltf, RestPoseIsTheNodesRestTransforms)
+{
+    // All channels zero (restPose) must be the glTF rest pose: the nodes' own TRS, by hand.
+    using Eigen::AngleAxisd;
+    using Eigen::Vector3d;
+    const double pi = 3.14159265358979323846;
+    const Tiny tiny = makeTiny();
+    json d = tiny.doc;
+    d["buffers"][0]["uri"] = "data:;base64," + base64(tiny.bin);
+    const Clip clip = parseGltf(d.dump(), "rest.gltf", {});
+    const Eigen::Matrix3d armature = AngleAxisd(pi / 2, Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d r0 = armature * AngleAxisd(pi / 2, Vector3d::UnitY()).toRotationMatrix();
+    std::vector<Vector3d> p(4);
+    p[0] = Vector3d(0, 0, 5) + armature * Vector3d(0, 1, 0);
+    p[1] = p[0] + r0 * Vector3d(0, 1, 0);
+    p[2] = p[1] + r0 * Vector3d(1, 0, 0);
+    p[3] = p[2] + r0 * Vector3d(0, 0, 1);
+    const Pose rest = restPose(clip.skeleton);
+    for (int j = 0; j < 4; ++j)
+        EXPECT_LT((rest.positions[j] - p[j]).norm(), 1e-9) << clip.skeleton.names[j];
+}
+
 TEST(Gltf, ScaleAndMorphWeightsAreIgnoredWithAWarning)
 {
     Tiny tiny = makeTiny();
