@@ -5,6 +5,7 @@
 #include "app/eval_command.h"
 #include "app/library_command.h"
 #include "core/kinematics/joint_roles.h"
+#include "core/formats/gltf.h"
 #include "core/model/error.h"
 
 #ifdef KEYPOSE_HAVE_THUMBNAILS
@@ -16,6 +17,17 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+
+namespace {
+
+// An existing clip file, or "file.glb#animation" whose file exists (glTF: one clip per animation).
+const CLI::Validator kExistingClip(
+    [](std::string& value) {
+        return CLI::ExistingFile(keypose::splitGltfReference(value).first);
+    },
+    "CLIP");
+
+} // namespace
 
 int main(int argc, char** argv)
 {
@@ -35,7 +47,7 @@ int main(int argc, char** argv)
     };
 
     CLI::App* an = app.add_subcommand("analyze", "Find the keyposes of one or more clips");
-    an->add_option("clips", analyze.clips, "BVH or AMC clips")->required()->check(CLI::ExistingFile);
+    an->add_option("clips", analyze.clips, "BVH, AMC or glTF clips (file.glb#animation)")->required()->check(kExistingClip);
     an->add_option("--json", analyze.jsonPath, "Write the analysis as JSON to FILE ('-' = stdout)");
     an->add_option("--csv", analyze.csvPath, "Write the keyposes as CSV to FILE");
     an->add_flag("--full", analyze.full, "JSON also holds V and every scale's minima and u");
@@ -117,7 +129,7 @@ int main(int argc, char** argv)
     keypose::cli::EvalOptions evalOpts;
     CLI::App* ev = app.add_subcommand("eval", "Score each clip's keyposes against its ground truth "
                                               "(precision, recall, F as in the paper's section 4.4)");
-    ev->add_option("clips", evalOpts.clips, "BVH or AMC clips")->required()->check(CLI::ExistingFile);
+    ev->add_option("clips", evalOpts.clips, "BVH, AMC or glTF clips (file.glb#animation)")->required()->check(kExistingClip);
     ev->add_option("--truth", evalOpts.truthDir,
                    "Folder of <clip>.truth.json files (default: beside each clip)")
         ->check(CLI::ExistingDirectory);
@@ -169,7 +181,7 @@ int main(int argc, char** argv)
     keypose::cli::CompareOptions cmpOpts;
     CLI::App* cm = app.add_subcommand("compare", "Every keypose method, each with its preset, "
                                                  "scored on each clip: the paper's Fig. 9 as a table");
-    cm->add_option("clips", cmpOpts.clips, "BVH or AMC clips")->required()->check(CLI::ExistingFile);
+    cm->add_option("clips", cmpOpts.clips, "BVH, AMC or glTF clips (file.glb#animation)")->required()->check(kExistingClip);
     cm->add_option("--truth", cmpOpts.truthDir,
                    "Folder of <clip>.truth.json files and paper_counts.json (default: beside each clip)")
         ->check(CLI::ExistingDirectory);
@@ -202,7 +214,7 @@ int main(int argc, char** argv)
     bool sheet = false;
     CLI::App* th = app.add_subcommand("thumbnails", "Render the keyposes of a clip as PNG images");
     std::string thumbLibrary, thumbDb;
-    th->add_option("clip", thumbClip, "BVH or AMC clip")->check(CLI::ExistingFile);
+    th->add_option("clip", thumbClip, "BVH, AMC or glTF clip")->check(kExistingClip);
     th->add_option("--library", thumbLibrary,
                    "An indexed library: a folder per clip in OUT, keyposes after edits")
         ->check(CLI::ExistingDirectory);

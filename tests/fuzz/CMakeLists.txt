@@ -6,7 +6,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   return()
 endif()
 
-foreach(harness fuzz_bvh fuzz_asf_amc)
+foreach(harness fuzz_bvh fuzz_asf_amc fuzz_gltf)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE keypose_core)
   target_compile_options(${harness} PRIVATE -fsanitize=fuzzer,address,undefined)
