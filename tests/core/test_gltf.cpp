@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // ../shared/formats/gltf: beside the mocap folder.
-fs::path formatsDir() { return test::mocapDir().parent_path() / "formats" / "gltf"; }
+fs::path formatsDir() { return (test::mocapDir() / ".." / "formats" / "gltf").lexically_normal(); }
 
 #define REQUIRE_GLTF(relative, var)                                                        \
     const fs::path var = formatsDir() / (relative);                                        \

@@ -127,6 +127,47 @@ TEST_F(LibraryTest, IndexesEveryClipOfTheSharedFolderLikeAnalyzeDoes)
     }
 }
 
+TEST_F(LibraryTest, IndexesGltfFilesByTheirFirstAnimation)
+{
+    // ../shared/formats/gltf beside the mocap folder: a .glb, a .gltf with its .bin, and Fox.glb
+    // (three animations: the library lists the first).
+    const fs::path gltf = (test::mocapDir() / ".." / "formats" / "gltf").lexically_normal();
+    if (!fs::exists(gltf / "Fox.glb")) {
+        if (test::inCi())
+            FAIL() << "missing " << gltf << " (CI=true)";
+        GTEST_SKIP() << "missing " << gltf;
+    }
+    copyClips({ "bvh/07_01.bvh" });
+    fs::create_directories(root / "gltf" / "RiggedFigure");
+    for (const char* f : { "CesiumMan.glb", "Fox.glb", "RiggedFigure/RiggedFigure.gltf",
+                           "RiggedFigure/RiggedFigure0.bin" })
+        fs::copy_file(gltf / f, root / "gltf" / f);
+    auto lib = Library::open(root.string());
+    IndexOptions options;
+    options.jobs = 1;
+    const IndexSummary s = lib->index(options);
+    EXPECT_EQ(s.added, 4);  // the .bin is not a clip
+    const auto rows = lib->clips();
+    ASSERT_EQ(clipCount(rows), 4);
+    for (const ClipRow& r : rows) {
+        SCOPED_TRACE(r.relPath);
+        const bool isGltf = r.relPath.ends_with(".glb") || r.relPath.ends_with(".gltf");
+        EXPECT_EQ(r.format, isGltf ? "gltf" : "bvh");
+        const Clip clip = loadClip((root / r.relPath).string());
+        EXPECT_EQ(r.frames, clip.motion.frameCount());
+        EXPECT_EQ(r.joints, clip.skeleton.jointCount());
+        if (!r.problem.empty())
+            continue;
+        EXPECT_EQ(r.keyposes, analyze(clip).keyposes);
+    }
+    // Fox.glb's row is its first animation, Survey: 83 keys at 24 fps (SOURCES.md).
+    const auto fox = std::find_if(rows.begin(), rows.end(),
+        [](const ClipRow& r) { return r.relPath == "gltf/Fox.glb"; });
+    ASSERT_NE(fox, rows.end());
+    EXPECT_EQ(fox->frames, 83);
+    EXPECT_EQ(fox->joints, 24);
+}
+
 TEST_F(LibraryTest, ReindexingUnchangedAnalysesNothing)
 {
     copyClips(kSmall);
