@@ -132,6 +132,23 @@ try:
         fh.write(bytes(range(256)) * 64)
     r = run("analyze", garbage)
     check("binary garbage is an error, not a crash", r.returncode == 1 and "error" in r.stderr, r.stderr)
+
+    # glTF (../shared/formats/gltf beside the mocap folder; counts from its SOURCES.md): the first
+    # animation by default, another by "#name" or "#index", an unknown one is an error.
+    cesium = clip("../formats/gltf/CesiumMan.glb")
+    r = run("analyze", cesium, "--json", "-")
+    check("a .glb is analysed", r.returncode == 0, r.stderr)
+    doc = json.loads(r.stdout) if r.returncode == 0 else {}
+    check("CesiumMan.glb: 49 frames at 24 fps",
+          doc.get("frames") == 49 and abs(doc.get("fps", 0) - 24) < 1e-6, r.stdout[:300])
+    fox = clip("../formats/gltf/Fox.glb")
+    r = run("analyze", fox + "#Walk", "--json", "-")
+    check("Fox.glb#Walk: 18 frames", r.returncode == 0 and json.loads(r.stdout)["frames"] == 18,
+          r.stderr)
+    r = run("analyze", fox + "#2", "--json", "-")
+    check("Fox.glb#2 (Run) is analysed", r.returncode == 0, r.stderr)
+    r = run("analyze", fox + "#Jump")
+    check("an unknown animation is an error", r.returncode == 1 and "Jump" in r.stderr, r.stderr)
 finally:
     shutil.rmtree(tmp)
 
