@@ -233,10 +233,9 @@ public:
                  + std::to_string(componentType));
         if (member(a, "sparse"))
             fail(where + ": sparse accessors are not supported in animations");
-        std::vector<float> out(static_cast<std::size_t>(cnt * comps), 0.0f);
         const json* viewIndex = member(a, "bufferView");
-        if (!viewIndex)
-            return out;  // glTF: an accessor without a bufferView is all zeros
+        if (!viewIndex)  // glTF: an accessor without a bufferView is all zeros
+            return std::vector<float>(static_cast<std::size_t>(cnt * comps), 0.0f);
         const std::int64_t vi = integer(a, "bufferView", where);
         const std::string vwhere = "bufferView " + std::to_string(vi);
         const json& view = item("bufferViews", vi, where + ".bufferView");
@@ -263,6 +262,7 @@ public:
                  + std::to_string(elementSize) + " bytes inside bufferView " + std::to_string(vi)
                  + " (" + std::to_string(viewLength) + " bytes), needs "
                  + std::to_string(need));
+        std::vector<float> out(static_cast<std::size_t>(cnt * comps), 0.0f);
         const auto* base = reinterpret_cast<const unsigned char*>(buf.data()) + viewOffset + offset;
         for (std::int64_t i = 0; i < cnt; ++i)
             for (int c = 0; c < comps; ++c) {
@@ -416,8 +416,9 @@ NodeRest restOf(const Document& doc, const json& node, const std::string& where)
         Eigen::Matrix3d rs = mat.block<3, 3>(0, 0);
         for (int c = 0; c < 3; ++c) {
             out.s[c] = rs.col(c).norm();
-            if (out.s[c] > 1e-12)
-                rs.col(c) /= out.s[c];
+            if (!(out.s[c] > 1e-12) || !std::isfinite(out.s[c]))
+                doc.fail(where + ".matrix: expected an invertible transform");
+            rs.col(c) /= out.s[c];
         }
         if (rs.determinant() < 0) {  // a mirror: keep it in the scale (ignored with a warning)
             rs.col(0) = -rs.col(0);
@@ -431,8 +432,8 @@ NodeRest restOf(const Document& doc, const json& node, const std::string& where)
     const auto s = doc.numbers(node, "scale", 3, where, { 1, 1, 1 });
     out.t = Vec3(t[0], t[1], t[2]);
     out.r = Quat(r[3], r[0], r[1], r[2]);
-    if (out.r.norm() < 1e-9)
-        doc.fail(where + ".rotation: expected a unit quaternion, found zero");
+    if (!(out.r.norm() > 1e-9) || !std::isfinite(out.r.norm()))
+        doc.fail(where + ".rotation: expected a unit quaternion");
     out.r.normalize();
     out.s = Vec3(s[0], s[1], s[2]);
     return out;
@@ -615,11 +616,15 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
             childrenOf[n].push_back(ci);
         }
     }
-    for (std::size_t n = 0; n < nodeCount; ++n) {  // cycle check: every chain reaches a root
+    // Depth check (which also catches a cycle): every chain reaches a root within maxDepth, so
+    // the walks up the tree below stay O(nodes x maxDepth).
+    for (std::size_t n = 0; n < nodeCount; ++n) {
         int p = static_cast<int>(n);
-        for (std::size_t steps = 0; p >= 0; ++steps) {
-            if (steps > nodeCount)
-                doc.fail("node " + std::to_string(n) + ": its parents form a cycle");
+        for (int steps = 0; p >= 0; ++steps) {
+            if (steps > limits.maxDepth)
+                doc.fail("node " + std::to_string(n) + ": expected at most "
+                         + std::to_string(limits.maxDepth)
+                         + " levels of parents, found more (or a cycle)");
             p = parentOf[static_cast<std::size_t>(p)];
         }
     }
@@ -738,7 +743,8 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
             if (n && n->is_string() && n->get<std::string>() == animation)
                 chosen = static_cast<std::int64_t>(a);
         }
-        if (chosen < 0 && std::all_of(animation.begin(), animation.end(), ::isdigit)
+        if (chosen < 0 && std::all_of(animation.begin(), animation.end(),
+                           [](char c) { return c >= '0' && c <= '9'; })
             && animation.size() < 9 && std::stoll(animation) < static_cast<std::int64_t>(animationCount))
             chosen = std::stoll(animation);
         if (chosen < 0)
@@ -917,8 +923,12 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
                 rot = restParent[j] * Quat(topFrame[j].rotation()) * rot * restWorld[j].conjugate();
             }
             if (jt.positionChannels) {
-                for (int a = 0; a < 3; ++a)
+                for (int a = 0; a < 3; ++a) {
                     *v++ = static_cast<float>(pos[a]);
+                    if (!std::isfinite(v[-1]))
+                        doc.fail("node " + std::to_string(jt.node) + ": translation at "
+                                 + std::to_string(t) + " s is out of range");
+                }
             }
             if (jt.node >= 0) {
                 const Vec3 e = eulerZyx(rot.normalized().toRotationMatrix(), previous[j], f > 0);

@@ -423,6 +423,23 @@ TEST(Gltf, BrokenVariantsAreRefusedWithAClearMessage)
     const fs::path cycle = dir.write("cycle.gltf", tiny.doc.dump());
     msg = refusal([&] { loadClip(cycle.string()); });
     EXPECT_NE(msg.find("cycle.gltf: error: node 1: expected one parent"), std::string::npos) << msg;
+
+    // Two nodes outside the skin that are each other's child: a cycle without a second parent.
+    tiny = makeTiny();
+    tiny.doc["nodes"].push_back({ { "name", "a" }, { "children", { 6 } } });
+    tiny.doc["nodes"].push_back({ { "name", "b" }, { "children", { 5 } } });
+    const fs::path loop = dir.write("loop.gltf", tiny.doc.dump());
+    msg = refusal([&] { loadClip(loop.string()); });
+    EXPECT_NE(msg.find("loop.gltf: error: node 5: expected at most 256 levels of parents"),
+              std::string::npos) << msg;
+
+    // A rotation that is no quaternion.
+    tiny = makeTiny();
+    tiny.doc["nodes"][3]["rotation"] = { 0, 0, 0, 0 };
+    const fs::path zero = dir.write("zero.gltf", tiny.doc.dump());
+    msg = refusal([&] { loadClip(zero.string()); });
+    EXPECT_NE(msg.find("zero.gltf: error: node 3.rotation: expected a unit quaternion"),
+              std::string::npos) << msg;
 }
 
 }  // namespace
