@@ -587,7 +587,6 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
 {
     const Document doc(bytes, name, baseDir, lowerExt(name) == ".glb");
     Warnings warnings;
-    const json& root = doc.root();
 
     // Nodes: parent of each, refusing a node with two parents or a cycle.
     const std::size_t nodeCount = doc.count("nodes");
@@ -940,7 +939,6 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
     }
     clip.path = name;
     clip.warnings = std::move(warnings);
-    (void)root;
     return clip;
 }
 
