@@ -3,8 +3,6 @@
 #include "core/formats/safe_open.h"
 
 #include <Eigen/Geometry>
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +10,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 
 // Own parser on nlohmann_json (already a dependency) rather than Debian's libtinygltf-dev 2.7:
@@ -27,16 +26,16 @@ using nlohmann::json;
 using Quat = Eigen::Quaterniond;
 using Vec3 = Eigen::Vector3d;
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
+constexpr std::uint32_t kGlbMagic = 0x46546C67; // "glTF"
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;
 constexpr std::uint32_t kChunkBin = 0x004E4942;
-constexpr double kIrregularRate = 60.0;  // frames per second when the keys are not evenly spaced
-constexpr double kMinKeyRate = 10.0;     // evenly spaced keys sparser than this: use 60 fps
+constexpr double kIrregularRate = 60.0; // frames per second when the keys are not evenly spaced
+constexpr double kMinKeyRate = 10.0; // evenly spaced keys sparser than this: use 60 fps
 
 std::uint32_t le32(const unsigned char* p)
 {
     return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16
-           | std::uint32_t(p[3]) << 24;
+        | std::uint32_t(p[3]) << 24;
 }
 
 std::string lowerExt(const std::string& path)
@@ -50,11 +49,16 @@ std::string lowerExt(const std::string& path)
 std::string decodeBase64(std::string_view s, bool& ok)
 {
     auto value = [](char c) -> int {
-        if (c >= 'A' && c <= 'Z') return c - 'A';
-        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-        if (c >= '0' && c <= '9') return c - '0' + 52;
-        if (c == '+' || c == '-') return 62;
-        if (c == '/' || c == '_') return 63;
+        if (c >= 'A' && c <= 'Z')
+            return c - 'A';
+        if (c >= 'a' && c <= 'z')
+            return c - 'a' + 26;
+        if (c >= '0' && c <= '9')
+            return c - '0' + 52;
+        if (c == '+' || c == '-')
+            return 62;
+        if (c == '/' || c == '_')
+            return 63;
         return -1;
     };
     std::string out;
@@ -147,8 +151,8 @@ public:
         const json* a = member(m_json, array);
         if (!a || !a->is_array() || index < 0 || index >= static_cast<std::int64_t>(a->size()))
             fail(what + ": expected an index into \"" + array + "\" (0.."
-                 + std::to_string(a && a->is_array() ? static_cast<std::int64_t>(a->size()) - 1 : -1)
-                 + "), found " + std::to_string(index));
+                + std::to_string(a && a->is_array() ? static_cast<std::int64_t>(a->size()) - 1 : -1)
+                + "), found " + std::to_string(index));
         const json& o = (*a)[static_cast<std::size_t>(index)];
         if (!o.is_object())
             fail(std::string(array) + " " + std::to_string(index) + ": expected an object");
@@ -164,8 +168,8 @@ public:
     }
 
     // A non-negative integer member; `def` when absent (or an error when def < 0).
-    std::int64_t integer(const json& object, const char* key, const std::string& where,
-                         std::int64_t def = -1) const
+    std::int64_t integer(
+        const json& object, const char* key, const std::string& where, std::int64_t def = -1) const
     {
         const json* v = member(object, key);
         if (!v) {
@@ -176,18 +180,18 @@ public:
         if (!v->is_number_integer() && !v->is_number_unsigned())
             fail(where + "." + key + ": expected a non-negative integer");
         const std::int64_t i = v->is_number_unsigned()
-            ? static_cast<std::int64_t>(std::min<std::uint64_t>(v->get<std::uint64_t>(),
-                                                                std::uint64_t(1) << 62))
+            ? static_cast<std::int64_t>(
+                std::min<std::uint64_t>(v->get<std::uint64_t>(), std::uint64_t(1) << 62))
             : v->get<std::int64_t>();
         if (i < 0)
             fail(where + "." + key + ": expected a non-negative integer, found "
-                 + std::to_string(i));
+                + std::to_string(i));
         return i;
     }
 
     // Numbers of a fixed-length array member, or `def` when absent.
     std::vector<double> numbers(const json& object, const char* key, std::size_t n,
-                                const std::string& where, std::vector<double> def) const
+        const std::string& where, std::vector<double> def) const
     {
         const json* v = member(object, key);
         if (!v)
@@ -205,36 +209,45 @@ public:
 
     // Accessor `index` as floats (count x components), read through its bufferView. Integer
     // components are taken as normalised (KHR_mesh_quantization rotations) when `normalizedOk`.
-    std::vector<float> floats(std::int64_t index, const char* type, bool normalizedOk,
-                              std::int64_t maxCount) const
+    std::vector<float> floats(
+        std::int64_t index, const char* type, bool normalizedOk, std::int64_t maxCount) const
     {
         const std::string where = "accessor " + std::to_string(index);
         const json& a = item("accessors", index, "accessor " + std::to_string(index));
         const json* t = member(a, "type");
         if (!t || !t->is_string() || t->get<std::string>() != type)
             fail(where + ": expected type " + type + ", found "
-                 + (t && t->is_string() ? t->get<std::string>() : std::string("none")));
+                + (t && t->is_string() ? t->get<std::string>() : std::string("none")));
         const int comps = std::string(type) == "SCALAR" ? 1 : std::string(type) == "VEC3" ? 3 : 4;
         const std::int64_t componentType = integer(a, "componentType", where);
         const std::int64_t cnt = integer(a, "count", where);
         if (cnt < 1 || cnt > maxCount)
             fail(where + ": expected a count from 1 to " + std::to_string(maxCount) + ", found "
-                 + std::to_string(cnt));
+                + std::to_string(cnt));
         int size = 0;
         switch (componentType) {
-        case 5126: size = 4; break;
-        case 5120: case 5121: size = normalizedOk ? 1 : 0; break;
-        case 5122: case 5123: size = normalizedOk ? 2 : 0; break;
-        default: break;
+        case 5126:
+            size = 4;
+            break;
+        case 5120:
+        case 5121:
+            size = normalizedOk ? 1 : 0;
+            break;
+        case 5122:
+        case 5123:
+            size = normalizedOk ? 2 : 0;
+            break;
+        default:
+            break;
         }
         if (size == 0)
             fail(where + ": expected componentType 5126 (FLOAT)"
-                 + std::string(normalizedOk ? " or a normalised integer type" : "") + ", found "
-                 + std::to_string(componentType));
+                + std::string(normalizedOk ? " or a normalised integer type" : "") + ", found "
+                + std::to_string(componentType));
         if (member(a, "sparse"))
             fail(where + ": sparse accessors are not supported in animations");
         const json* viewIndex = member(a, "bufferView");
-        if (!viewIndex)  // glTF: an accessor without a bufferView is all zeros
+        if (!viewIndex) // glTF: an accessor without a bufferView is all zeros
             return std::vector<float>(static_cast<std::size_t>(cnt * comps), 0.0f);
         const std::int64_t vi = integer(a, "bufferView", where);
         const std::string vwhere = "bufferView " + std::to_string(vi);
@@ -248,20 +261,19 @@ public:
             stride = elementSize;
         if (stride < elementSize || stride > 252)
             fail(vwhere + ".byteStride: expected " + std::to_string(elementSize) + " to 252, found "
-                 + std::to_string(stride));
+                + std::to_string(stride));
         const std::int64_t offset = integer(a, "byteOffset", where, 0);
         const std::string& buf = buffer(bufferIndex, vwhere + ".buffer");
         if (viewOffset > static_cast<std::int64_t>(buf.size())
             || viewLength > static_cast<std::int64_t>(buf.size()) - viewOffset)
             fail(vwhere + ": expected bytes " + std::to_string(viewOffset) + ".."
-                 + std::to_string(viewOffset + viewLength) + " inside buffer "
-                 + std::to_string(bufferIndex) + " of " + std::to_string(buf.size()) + " bytes");
+                + std::to_string(viewOffset + viewLength) + " inside buffer "
+                + std::to_string(bufferIndex) + " of " + std::to_string(buf.size()) + " bytes");
         const std::int64_t need = offset + stride * (cnt - 1) + elementSize;
         if (offset > viewLength || need > viewLength)
             fail(where + ": expected " + std::to_string(cnt) + " elements of "
-                 + std::to_string(elementSize) + " bytes inside bufferView " + std::to_string(vi)
-                 + " (" + std::to_string(viewLength) + " bytes), needs "
-                 + std::to_string(need));
+                + std::to_string(elementSize) + " bytes inside bufferView " + std::to_string(vi)
+                + " (" + std::to_string(viewLength) + " bytes), needs " + std::to_string(need));
         std::vector<float> out(static_cast<std::size_t>(cnt * comps), 0.0f);
         const auto* base = reinterpret_cast<const unsigned char*>(buf.data()) + viewOffset + offset;
         for (std::int64_t i = 0; i < cnt; ++i)
@@ -269,13 +281,23 @@ public:
                 const unsigned char* p = base + i * stride + c * size;
                 float v = 0;
                 switch (componentType) {
-                case 5126: { const std::uint32_t u = le32(p); std::memcpy(&v, &u, 4); break; }
-                case 5120: v = std::max(static_cast<std::int8_t>(p[0]) / 127.0f, -1.0f); break;
-                case 5121: v = p[0] / 255.0f; break;
+                case 5126: {
+                    const std::uint32_t u = le32(p);
+                    std::memcpy(&v, &u, 4);
+                    break;
+                }
+                case 5120:
+                    v = std::max(static_cast<std::int8_t>(p[0]) / 127.0f, -1.0f);
+                    break;
+                case 5121:
+                    v = p[0] / 255.0f;
+                    break;
                 case 5122:
                     v = std::max(static_cast<std::int16_t>(p[0] | p[1] << 8) / 32767.0f, -1.0f);
                     break;
-                case 5123: v = static_cast<std::uint16_t>(p[0] | p[1] << 8) / 65535.0f; break;
+                case 5123:
+                    v = static_cast<std::uint16_t>(p[0] | p[1] << 8) / 65535.0f;
+                    break;
                 }
                 if (!std::isfinite(v))
                     fail(where + ": element " + std::to_string(i) + " is not a finite number");
@@ -293,15 +315,16 @@ private:
     void readGlb(std::string_view bytes)
     {
         if (bytes.size() < 12)
-            fail("byte " + std::to_string(bytes.size()) + ": expected a 12-byte GLB header, the file "
-                 "ends (truncated)");
+            fail("byte " + std::to_string(bytes.size())
+                + ": expected a 12-byte GLB header, the file "
+                  "ends (truncated)");
         const unsigned char* p = ubytes(bytes);
         if (le32(p + 4) != 2)
             fail("byte 4: expected GLB version 2, found " + std::to_string(le32(p + 4)));
         const std::uint64_t length = le32(p + 8);
         if (length > bytes.size())
             fail("byte 8: the GLB header says " + std::to_string(length) + " bytes, the file has "
-                 + std::to_string(bytes.size()) + " (truncated)");
+                + std::to_string(bytes.size()) + " (truncated)");
         std::uint64_t at = 12;
         bool haveJson = false;
         while (at < length) {
@@ -311,8 +334,8 @@ private:
             const std::uint32_t type = le32(p + at + 4);
             if (chunkLength > length - at - 8)
                 fail("byte " + std::to_string(at) + ": chunk of " + std::to_string(chunkLength)
-                     + " bytes runs past the end of the file (" + std::to_string(length)
-                     + " bytes; truncated)");
+                    + " bytes runs past the end of the file (" + std::to_string(length)
+                    + " bytes; truncated)");
             const std::string_view data = bytes.substr(at + 8, chunkLength);
             if (!haveJson) {
                 if (type != kChunkJson)
@@ -322,7 +345,7 @@ private:
             } else if (type == kChunkBin && !m_haveBin) {
                 m_bin = std::string(data);
                 m_haveBin = true;
-            }  // other chunk types: ignored (spec)
+            } // other chunk types: ignored (spec)
             at += 8 + ((chunkLength + 3) & ~std::uint64_t(3));
         }
         if (!haveJson)
@@ -337,7 +360,7 @@ private:
             std::string what = e.what();
             if (const auto* pe = dynamic_cast<const json::parse_error*>(&e))
                 fail("byte " + std::to_string(base + (pe->byte ? pe->byte - 1 : 0))
-                     + ": expected valid JSON (" + what + ")");
+                    + ": expected valid JSON (" + what + ")");
             fail("expected valid JSON (" + what + ")");
         }
     }
@@ -353,8 +376,9 @@ private:
         const json* uri = member(b, "uri");
         if (!uri) {
             if (index != 0 || !m_haveBin)
-                fail(where + ": expected a \"uri\" (only buffer 0 of a .glb may use the BIN "
-                     "chunk)");
+                fail(where
+                    + ": expected a \"uri\" (only buffer 0 of a .glb may use the BIN "
+                      "chunk)");
             data = m_bin;
         } else {
             if (!uri->is_string())
@@ -362,7 +386,8 @@ private:
             const std::string u = uri->get<std::string>();
             if (u.rfind("data:", 0) == 0) {
                 const auto comma = u.find(',');
-                if (comma == std::string::npos || u.substr(0, comma).find(";base64") == std::string::npos)
+                if (comma == std::string::npos
+                    || u.substr(0, comma).find(";base64") == std::string::npos)
                     fail(where + ".uri: expected a base64 data: URI");
                 bool ok = false;
                 data = decodeBase64(std::string_view(u).substr(comma + 1), ok);
@@ -371,22 +396,22 @@ private:
             } else {
                 const std::string file = percentDecode(u);
                 if (u.find("://") != std::string::npos || file.empty() || file[0] == '/')
-                    fail(where + ".uri: expected a relative file name or a data: URI, found '"
-                         + u + "'");
+                    fail(where + ".uri: expected a relative file name or a data: URI, found '" + u
+                        + "'");
                 if (m_baseDir.empty())
                     fail(where + ".uri: external buffer '" + u + "' cannot be read here");
                 const std::string path = (std::filesystem::path(m_baseDir) / file).string();
                 try {
                     data = readRegularFile(path);
                 } catch (const ParseError& e) {
-                    fail(where + ": expected the file '" + u + "' beside the .gltf: "
-                         + e.message());
+                    fail(
+                        where + ": expected the file '" + u + "' beside the .gltf: " + e.message());
                 }
             }
         }
         if (static_cast<std::int64_t>(data.size()) < length)
             fail(where + ": expected " + std::to_string(length) + " bytes, found "
-                 + std::to_string(data.size()) + " (truncated)");
+                + std::to_string(data.size()) + " (truncated)");
         return m_buffers.emplace(index, std::move(data)).first->second;
     }
 
@@ -411,7 +436,7 @@ NodeRest restOf(const Document& doc, const json& node, const std::string& where)
         const auto m = doc.numbers(node, "matrix", 16, where, {});
         Eigen::Matrix4d mat;
         for (int i = 0; i < 16; ++i)
-            mat(i % 4, i / 4) = m[static_cast<std::size_t>(i)];  // column-major
+            mat(i % 4, i / 4) = m[static_cast<std::size_t>(i)]; // column-major
         out.t = mat.block<3, 1>(0, 3);
         Eigen::Matrix3d rs = mat.block<3, 3>(0, 0);
         for (int c = 0; c < 3; ++c) {
@@ -420,7 +445,7 @@ NodeRest restOf(const Document& doc, const json& node, const std::string& where)
                 doc.fail(where + ".matrix: expected an invertible transform");
             rs.col(c) /= out.s[c];
         }
-        if (rs.determinant() < 0) {  // a mirror: keep it in the scale (ignored with a warning)
+        if (rs.determinant() < 0) { // a mirror: keep it in the scale (ignored with a warning)
             rs.col(0) = -rs.col(0);
             out.s[0] = -out.s[0];
         }
@@ -439,48 +464,57 @@ NodeRest restOf(const Document& doc, const json& node, const std::string& where)
     return out;
 }
 
-bool unitScale(const Vec3& s) { return (s - Vec3::Ones()).cwiseAbs().maxCoeff() < 1e-4; }
+bool unitScale(const Vec3& s)
+{
+    return (s - Vec3::Ones()).cwiseAbs().maxCoeff() < 1e-4;
+}
 
 enum class Interp { Linear, Step, Cubic };
 
 struct Sampler {
     std::vector<float> times;
-    std::vector<float> values;  // per key (cubic: in-tangent, value, out-tangent)
+    std::vector<float> values; // per key (cubic: in-tangent, value, out-tangent)
     Interp interp = Interp::Linear;
     int comps = 3;
 };
 
 Sampler readSampler(const Document& doc, const json& samplers, std::int64_t index, int comps,
-                    const std::string& where, std::int64_t maxKeys)
+    const std::string& where, std::int64_t maxKeys)
 {
     if (index < 0 || index >= static_cast<std::int64_t>(samplers.size()))
         doc.fail(where + ".sampler: expected an index into the animation's samplers (0.."
-                 + std::to_string(static_cast<std::int64_t>(samplers.size()) - 1) + "), found "
-                 + std::to_string(index));
+            + std::to_string(static_cast<std::int64_t>(samplers.size()) - 1) + "), found "
+            + std::to_string(index));
     const json& s = samplers[static_cast<std::size_t>(index)];
     const std::string swhere = where + " sampler " + std::to_string(index);
     Sampler out;
     out.comps = comps;
     const json* interp = Document::member(s, "interpolation");
     const std::string mode = interp && interp->is_string() ? interp->get<std::string>() : "LINEAR";
-    if (mode == "LINEAR") out.interp = Interp::Linear;
-    else if (mode == "STEP") out.interp = Interp::Step;
-    else if (mode == "CUBICSPLINE") out.interp = Interp::Cubic;
-    else doc.fail(swhere + ".interpolation: expected LINEAR, STEP or CUBICSPLINE, found '" + mode + "'");
+    if (mode == "LINEAR")
+        out.interp = Interp::Linear;
+    else if (mode == "STEP")
+        out.interp = Interp::Step;
+    else if (mode == "CUBICSPLINE")
+        out.interp = Interp::Cubic;
+    else
+        doc.fail(
+            swhere + ".interpolation: expected LINEAR, STEP or CUBICSPLINE, found '" + mode + "'");
     out.times = doc.floats(doc.integer(s, "input", swhere), "SCALAR", false, maxKeys);
     for (std::size_t i = 0; i < out.times.size(); ++i)
         if (i > 0 && !(out.times[i] > out.times[i - 1]))
             doc.fail(swhere + ": input times must increase, key " + std::to_string(i) + " is "
-                     + std::to_string(out.times[i]) + " after " + std::to_string(out.times[i - 1]));
+                + std::to_string(out.times[i]) + " after " + std::to_string(out.times[i - 1]));
     if (out.times.front() < 0)
         doc.fail(swhere + ": input times must not be negative");
-    out.values = doc.floats(doc.integer(s, "output", swhere), comps == 3 ? "VEC3" : "VEC4",
-                            comps == 4, maxKeys * 3);
-    const std::size_t perKey = (out.interp == Interp::Cubic ? 3 : 1) * static_cast<std::size_t>(comps);
+    out.values = doc.floats(
+        doc.integer(s, "output", swhere), comps == 3 ? "VEC3" : "VEC4", comps == 4, maxKeys * 3);
+    const std::size_t perKey
+        = (out.interp == Interp::Cubic ? 3 : 1) * static_cast<std::size_t>(comps);
     if (out.values.size() != out.times.size() * perKey)
         doc.fail(swhere + ": expected " + std::to_string(out.times.size() * perKey / comps)
-                 + " output elements for " + std::to_string(out.times.size()) + " " + mode
-                 + " keys, found " + std::to_string(out.values.size() / comps));
+            + " output elements for " + std::to_string(out.times.size()) + " " + mode
+            + " keys, found " + std::to_string(out.values.size() / comps));
     return out;
 }
 
@@ -509,8 +543,10 @@ Eigen::Vector4d sample(const Sampler& s, double t)
         return finish(vec(0, valueAt));
     if (t >= s.times.back())
         return finish(vec(n - 1, valueAt));
-    const std::size_t k = static_cast<std::size_t>(
-        std::upper_bound(s.times.begin(), s.times.end(), static_cast<float>(t)) - s.times.begin()) - 1;
+    const std::size_t k = static_cast<std::size_t>(std::upper_bound(s.times.begin(), s.times.end(),
+                                                       static_cast<float>(t))
+                              - s.times.begin())
+        - 1;
     const std::size_t k1 = std::min(k + 1, n - 1);
     const double t0 = s.times[k], t1 = s.times[k1];
     const double td = t1 - t0;
@@ -548,7 +584,7 @@ Vec3 eulerZyx(const Eigen::Matrix3d& r, const Vec3& previous, bool havePrevious)
     if (std::abs(sy) < 0.9999999) {
         z = std::atan2(r(1, 0), r(0, 0));
         x = std::atan2(r(2, 1), r(2, 2));
-    } else {  // gimbal lock: put it all on z
+    } else { // gimbal lock: put it all on z
         z = std::atan2(-r(0, 1), r(1, 1));
         x = 0;
     }
@@ -561,14 +597,14 @@ Vec3 eulerZyx(const Eigen::Matrix3d& r, const Vec3& previous, bool havePrevious)
 
 struct Joint {
     int node;
-    int parent;  // index into joints, -1 for the root
+    int parent; // index into joints, -1 for the root
     NodeRest rest;
     const Sampler* translation = nullptr;
     const Sampler* rotation = nullptr;
     bool positionChannels = false;
 };
 
-}  // namespace
+} // namespace
 
 std::pair<std::string, std::string> splitGltfReference(const std::string& reference)
 {
@@ -583,7 +619,7 @@ std::pair<std::string, std::string> splitGltfReference(const std::string& refere
 }
 
 Clip parseGltf(std::string_view bytes, const std::string& name, const std::string& baseDir,
-               const std::string& animation, const ParseLimits& limits)
+    const std::string& animation, const ParseLimits& limits)
 {
     const Document doc(bytes, name, baseDir, lowerExt(name) == ".glb");
     Warnings warnings;
@@ -592,7 +628,7 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
     const std::size_t nodeCount = doc.count("nodes");
     if (nodeCount > static_cast<std::size_t>(limits.maxJoints) * 16)
         doc.fail("expected at most " + std::to_string(limits.maxJoints * 16) + " nodes, found "
-                 + std::to_string(nodeCount));
+            + std::to_string(nodeCount));
     std::vector<int> parentOf(nodeCount, -1);
     std::vector<std::vector<int>> childrenOf(nodeCount);
     for (std::size_t n = 0; n < nodeCount; ++n) {
@@ -606,11 +642,13 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
             if (!c.is_number_integer() || c.get<std::int64_t>() < 0
                 || c.get<std::int64_t>() >= static_cast<std::int64_t>(nodeCount))
                 doc.fail("node " + std::to_string(n) + ".children: expected node indices 0.."
-                         + std::to_string(nodeCount - 1));
+                    + std::to_string(nodeCount - 1));
             const int ci = c.get<int>();
             if (parentOf[static_cast<std::size_t>(ci)] >= 0 || ci == static_cast<int>(n))
-                doc.fail("node " + std::to_string(ci) + ": expected one parent, found it as a "
-                         "child of node " + std::to_string(n) + " too (not a tree)");
+                doc.fail("node " + std::to_string(ci)
+                    + ": expected one parent, found it as a "
+                      "child of node "
+                    + std::to_string(n) + " too (not a tree)");
             parentOf[static_cast<std::size_t>(ci)] = static_cast<int>(n);
             childrenOf[n].push_back(ci);
         }
@@ -622,8 +660,8 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
         for (int steps = 0; p >= 0; ++steps) {
             if (steps > limits.maxDepth)
                 doc.fail("node " + std::to_string(n) + ": expected at most "
-                         + std::to_string(limits.maxDepth)
-                         + " levels of parents, found more (or a cycle)");
+                    + std::to_string(limits.maxDepth)
+                    + " levels of parents, found more (or a cycle)");
             p = parentOf[static_cast<std::size_t>(p)];
         }
     }
@@ -633,15 +671,16 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
     if (doc.count("skins") == 0)
         doc.fail("expected a skin (\"skins\"): a glTF without one has no skeleton to read");
     if (doc.count("skins") > 1)
-        warnings.push_back({ "gltf-skins", "the file has " + std::to_string(doc.count("skins"))
-                                 + " skins; the first is read", 0 });
+        warnings.push_back({ "gltf-skins",
+            "the file has " + std::to_string(doc.count("skins")) + " skins; the first is read",
+            0 });
     const json& skin = doc.item("skins", 0, "skin 0");
     const json* jointList = Document::member(skin, "joints");
     if (!jointList || !jointList->is_array() || jointList->empty())
         doc.fail("skin 0.joints: expected a non-empty array of node indices");
     if (jointList->size() > static_cast<std::size_t>(limits.maxJoints))
         doc.fail("skin 0.joints: expected at most " + std::to_string(limits.maxJoints)
-                 + " joints, found " + std::to_string(jointList->size()));
+            + " joints, found " + std::to_string(jointList->size()));
     std::vector<char> inSet(nodeCount, 0);
     for (const json& j : *jointList) {
         if (!j.is_number_integer() || j.get<std::int64_t>() < 0
@@ -680,10 +719,11 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
     }
     std::vector<int> topNodes = tops();
     if (topNodes.size() > 1)
-        warnings.push_back({ "gltf-roots", "the skin's joints hang from "
-                                 + std::to_string(topNodes.size())
-                                 + " separate scene roots; a joint \"root\" at the origin joins "
-                                   "them", 0 });
+        warnings.push_back({ "gltf-roots",
+            "the skin's joints hang from " + std::to_string(topNodes.size())
+                + " separate scene roots; a joint \"root\" at the origin joins "
+                  "them",
+            0 });
 
     // The world transform above each top node (nodes outside the skeleton; scale ignored).
     bool scaleSeen = false;
@@ -691,7 +731,8 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
         Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
         for (int p = parentOf[static_cast<std::size_t>(node)]; p >= 0;
              p = parentOf[static_cast<std::size_t>(p)]) {
-            const NodeRest r = restOf(doc, doc.item("nodes", p, "node"), "node " + std::to_string(p));
+            const NodeRest r
+                = restOf(doc, doc.item("nodes", p, "node"), "node " + std::to_string(p));
             scaleSeen = scaleSeen || !unitScale(r.s);
             Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
             local.translate(r.t);
@@ -704,7 +745,7 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
     // Depth-first order, children in file order.
     std::vector<Joint> joints;
     std::vector<int> jointOfNode(nodeCount, -1);
-    std::vector<Eigen::Isometry3d> topFrame;  // per joint: identity unless a top node
+    std::vector<Eigen::Isometry3d> topFrame; // per joint: identity unless a top node
     const bool synthetic = topNodes.size() > 1;
     if (synthetic) {
         joints.push_back({ -1, -1, {}, nullptr, nullptr, false });
@@ -737,25 +778,29 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
     std::int64_t chosen = -1;
     if (!animation.empty()) {
         for (std::size_t a = 0; a < animationCount && chosen < 0; ++a) {
-            const json* n = Document::member(doc.item("animations", static_cast<std::int64_t>(a),
-                                                      "animation"), "name");
+            const json* n = Document::member(
+                doc.item("animations", static_cast<std::int64_t>(a), "animation"), "name");
             if (n && n->is_string() && n->get<std::string>() == animation)
                 chosen = static_cast<std::int64_t>(a);
         }
-        if (chosen < 0 && std::all_of(animation.begin(), animation.end(),
-                           [](char c) { return c >= '0' && c <= '9'; })
-            && animation.size() < 9 && std::stoll(animation) < static_cast<std::int64_t>(animationCount))
+        if (chosen < 0
+            && std::all_of(
+                animation.begin(), animation.end(), [](char c) { return c >= '0' && c <= '9'; })
+            && animation.size() < 9
+            && std::stoll(animation) < static_cast<std::int64_t>(animationCount))
             chosen = std::stoll(animation);
         if (chosen < 0)
             doc.fail("expected an animation named or numbered '" + animation + "' (the file has "
-                     + std::to_string(animationCount) + ")");
+                + std::to_string(animationCount) + ")");
     } else if (animationCount > 0) {
         chosen = 0;
     }
-    std::vector<Sampler> samplers;  // kept alive for Joint pointers
+    std::vector<Sampler> samplers; // kept alive for Joint pointers
     if (chosen < 0) {
-        warnings.push_back({ "gltf-no-animation", "the file has no animation: one frame of the "
-                                                  "rest pose", 0 });
+        warnings.push_back({ "gltf-no-animation",
+            "the file has no animation: one frame of the "
+            "rest pose",
+            0 });
     } else {
         const std::string where = "animation " + std::to_string(chosen);
         const json& anim = doc.item("animations", chosen, "animation");
@@ -777,21 +822,22 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
                 doc.fail(cwhere + ".target.path: expected a string");
             const std::string p = path->get<std::string>();
             const std::int64_t sampler = doc.integer(ch, "sampler", cwhere);
-            const std::int64_t node = doc.integer(*target, "node", cwhere + ".target", nodeCount + 1);
-            if (node > static_cast<std::int64_t>(nodeCount))  // absent (an extension's target)
+            const std::int64_t node
+                = doc.integer(*target, "node", cwhere + ".target", nodeCount + 1);
+            if (node > static_cast<std::int64_t>(nodeCount)) // absent (an extension's target)
                 continue;
             if (node == static_cast<std::int64_t>(nodeCount))
                 doc.fail(cwhere + ".target.node: expected a node index 0.."
-                         + std::to_string(nodeCount - 1) + ", found " + std::to_string(node));
+                    + std::to_string(nodeCount - 1) + ", found " + std::to_string(node));
             if (p == "weights") {
                 ++morph;
                 continue;
             }
             if (p != "translation" && p != "rotation" && p != "scale")
-                continue;  // unknown paths are allowed by extensions
+                continue; // unknown paths are allowed by extensions
             const int j = jointOfNode[static_cast<std::size_t>(node)];
-            samplers.push_back(readSampler(doc, *samps, sampler, p == "rotation" ? 4 : 3, cwhere,
-                                           maxKeys));
+            samplers.push_back(
+                readSampler(doc, *samps, sampler, p == "rotation" ? 4 : 3, cwhere, maxKeys));
             const Sampler& s = samplers.back();
             if (j < 0) {
                 ++outside;
@@ -809,22 +855,27 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
                 // A non-root joint gets position channels only when its translation moves.
                 for (std::size_t k = 0; k + 2 < s.values.size(); k += 3)
                     for (int a = 0; a < 3; ++a)
-                        if (std::abs(s.values[k + a] - joints[static_cast<std::size_t>(j)].rest.t[a])
+                        if (std::abs(
+                                s.values[k + a] - joints[static_cast<std::size_t>(j)].rest.t[a])
                             > 1e-5)
                             joints[static_cast<std::size_t>(j)].positionChannels = true;
             }
         }
         if (morph)
-            warnings.push_back({ "gltf-morph", std::to_string(morph)
-                                     + " morph-target weight channel(s) ignored", 0 });
+            warnings.push_back({ "gltf-morph",
+                std::to_string(morph) + " morph-target weight channel(s) ignored", 0 });
         if (outside)
-            warnings.push_back({ "gltf-outside", std::to_string(outside)
-                                     + " animation channel(s) target nodes outside the skeleton: "
-                                       "ignored", 0 });
+            warnings.push_back({ "gltf-outside",
+                std::to_string(outside)
+                    + " animation channel(s) target nodes outside the skeleton: "
+                      "ignored",
+                0 });
     }
     if (scaleSeen)
-        warnings.push_back({ "gltf-scale", "node scale other than 1 ignored (joint positions "
-                                           "use translations and rotations only)", 0 });
+        warnings.push_back({ "gltf-scale",
+            "node scale other than 1 ignored (joint positions "
+            "use translations and rotations only)",
+            0 });
 
     // The rate: the key spacing when every key of every sampler lies on one even grid of at
     // least 10 fps, else 60 fps.
@@ -833,8 +884,8 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
         keys.insert(keys.end(), s.times.begin(), s.times.end());
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end(),
-                           [](double a, double b) { return std::abs(a - b) < 1e-5; }),
-               keys.end());
+                   [](double a, double b) { return std::abs(a - b) < 1e-5; }),
+        keys.end());
     double frameTime = 1.0 / kIrregularRate;
     double start = 0, end = 0;
     if (!keys.empty()) {
@@ -869,8 +920,8 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
             restWorld[j] = (restParent[j] * Quat(topFrame[j].rotation()) * jt.rest.r).normalized();
     }
     Clip clip;
-    clip.format = ClipFormat::Bvh;  // TODO(lead): ClipFormat::Gltf (clip.h untouched: full rebuild)
-    clip.lengthUnitToMetres = 1.0;  // glTF is metres
+    clip.format = ClipFormat::Bvh; // TODO(lead): ClipFormat::Gltf (clip.h untouched: full rebuild)
+    clip.lengthUnitToMetres = 1.0; // glTF is metres
     std::set<std::string> used;
     for (std::size_t j = 0; j < joints.size(); ++j) {
         Joint& jt = joints[j];
@@ -878,13 +929,14 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
         if (jt.node >= 0) {
             const json* n = Document::member(doc.item("nodes", jt.node, "node"), "name");
             jname = n && n->is_string() && !n->get<std::string>().empty()
-                ? n->get<std::string>() : "node" + std::to_string(jt.node);
+                ? n->get<std::string>()
+                : "node" + std::to_string(jt.node);
         }
         if (used.count(jname))
             jname += "_" + std::to_string(jt.node);
         used.insert(jname);
-        const Vec3 offset = jt.node >= 0 ? Vec3(restParent[j] * (topFrame[j] * jt.rest.t))
-                                         : Vec3::Zero();
+        const Vec3 offset
+            = jt.node >= 0 ? Vec3(restParent[j] * (topFrame[j] * jt.rest.t)) : Vec3::Zero();
         std::vector<Channel> ch;
         if (jt.positionChannels || jt.parent < 0)
             ch = { Channel::Xposition, Channel::Yposition, Channel::Zposition };
@@ -898,8 +950,10 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
     }
     const int columns = clip.skeleton.channelCount();
     if (frames * columns > limits.maxValues)
-        doc.fail("expected at most " + std::to_string(limits.maxValues) + " values, the animation "
-                 "needs " + std::to_string(frames * columns));
+        doc.fail("expected at most " + std::to_string(limits.maxValues)
+            + " values, the animation "
+              "needs "
+            + std::to_string(frames * columns));
     clip.motion.frameTime = frameTime;
     clip.motion.values.resize(frames, columns);
     std::vector<Vec3> previous(joints.size(), Vec3::Zero());
@@ -926,7 +980,7 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
                     *v++ = static_cast<float>(pos[a]);
                     if (!std::isfinite(v[-1]))
                         doc.fail("node " + std::to_string(jt.node) + ": translation at "
-                                 + std::to_string(t) + " s is out of range");
+                            + std::to_string(t) + " s is out of range");
                 }
             }
             if (jt.node >= 0) {
@@ -945,10 +999,11 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
 Clip loadGltf(const std::string& path, const std::string& animation, const ParseLimits& limits)
 {
     const std::string bytes = readRegularFile(path);
-    Clip clip = parseGltf(bytes, path, std::filesystem::path(path).parent_path().string().empty()
-                                           ? std::string(".")
-                                           : std::filesystem::path(path).parent_path().string(),
-                          animation, limits);
+    Clip clip = parseGltf(bytes, path,
+        std::filesystem::path(path).parent_path().string().empty()
+            ? std::string(".")
+            : std::filesystem::path(path).parent_path().string(),
+        animation, limits);
     clip.path = animation.empty() ? path : path + "#" + animation;
     return clip;
 }
@@ -959,11 +1014,11 @@ std::vector<std::string> gltfAnimationNames(const std::string& path)
     const Document doc(bytes, path, {}, lowerExt(path) == ".glb");
     std::vector<std::string> out;
     for (std::size_t a = 0; a < doc.count("animations"); ++a) {
-        const json* n = Document::member(doc.item("animations", static_cast<std::int64_t>(a),
-                                                  "animation"), "name");
+        const json* n = Document::member(
+            doc.item("animations", static_cast<std::int64_t>(a), "animation"), "name");
         out.push_back(n && n->is_string() ? n->get<std::string>() : std::string());
     }
     return out;
 }
 
-}  // namespace keypose
+} // namespace keypose

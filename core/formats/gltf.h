@@ -15,13 +15,13 @@ namespace keypose {
 // "#"-less decimal index, or empty for the first. Buffers given by relative URI are read from
 // the .gltf's folder. Throws ParseError ("Fox.glb: error: accessor 12: expected …"; GLB
 // framing errors name the byte offset, JSON syntax errors the byte of the JSON text).
-Clip loadGltf(const std::string& path, const std::string& animation = {},
-              const ParseLimits& limits = {});
+Clip loadGltf(
+    const std::string& path, const std::string& animation = {}, const ParseLimits& limits = {});
 
 // The same on bytes in memory; `name` is used in messages. External buffer URIs are resolved
 // against `baseDir`; with an empty `baseDir` they are refused (the fuzz harness).
 Clip parseGltf(std::string_view bytes, const std::string& name, const std::string& baseDir,
-               const std::string& animation = {}, const ParseLimits& limits = {});
+    const std::string& animation = {}, const ParseLimits& limits = {});
 
 // The animations' names in file order ("" for an unnamed one). Throws ParseError.
 std::vector<std::string> gltfAnimationNames(const std::string& path);
@@ -30,4 +30,4 @@ std::vector<std::string> gltfAnimationNames(const std::string& path);
 // .gltf or .glb (any case); else returns (reference, "").
 std::pair<std::string, std::string> splitGltfReference(const std::string& reference);
 
-}  // namespace keypose
+} // namespace keypose

@@ -8,12 +8,11 @@
 #include "tests/core/test_support.h"
 
 #include <Eigen/Geometry>
-#include <nlohmann/json.hpp>
-
 #include <cstring>
-#include <functional>
-#include <set>
 #include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <unistd.h>
 
 namespace keypose {
@@ -23,23 +22,26 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // ../shared/formats/gltf: beside the mocap folder.
-fs::path formatsDir() { return (test::mocapDir() / ".." / "formats" / "gltf").lexically_normal(); }
+fs::path formatsDir()
+{
+    return (test::mocapDir() / ".." / "formats" / "gltf").lexically_normal();
+}
 
-#define REQUIRE_GLTF(relative, var)                                                        \
-    const fs::path var = formatsDir() / (relative);                                        \
-    if (!fs::exists(var)) {                                                                \
-        if (test::inCi())                                                                  \
-            FAIL() << "missing " << var << " (CI=true: the data folder is required)";      \
-        GTEST_SKIP() << "missing " << var;                                                 \
+#define REQUIRE_GLTF(relative, var)                                                                \
+    const fs::path var = formatsDir() / (relative);                                                \
+    if (!fs::exists(var)) {                                                                        \
+        if (test::inCi())                                                                          \
+            FAIL() << "missing " << var << " (CI=true: the data folder is required)";              \
+        GTEST_SKIP() << "missing " << var;                                                         \
     }
 
 struct Expected {
     const char* file;
     int joints;
     int animations;
-    const char* animation;  // "" = the first
-    int keys;               // keys of the densest sampler (SOURCES.md)
-    double start, end;      // key times, s
+    const char* animation; // "" = the first
+    int keys; // keys of the densest sampler (SOURCES.md)
+    double start, end; // key times, s
 };
 
 // From ../shared/formats/SOURCES.md (its "contents" column), not from this reader.
@@ -84,7 +86,7 @@ TEST(Gltf, EverySharedSampleOpensWithTheCountsOfSourcesMd)
 TEST(Gltf, GltfAndGlbOfOneModelGiveTheSameClip)
 {
     for (const auto& [a, b] : { std::pair { "CesiumMan.glb", "CesiumMan/CesiumMan.gltf" },
-                                std::pair { "RiggedFigure.glb", "RiggedFigure/RiggedFigure.gltf" } }) {
+             std::pair { "RiggedFigure.glb", "RiggedFigure/RiggedFigure.gltf" } }) {
         SCOPED_TRACE(a);
         REQUIRE_GLTF(a, glb);
         REQUIRE_GLTF(b, gltf);
@@ -111,12 +113,12 @@ TEST(Gltf, GltfAndGlbOfOneModelGiveTheSameClip)
 TEST(Gltf, FoxAnimationsAreAddressedByNameAndIndex)
 {
     REQUIRE_GLTF("Fox.glb", path);
-    EXPECT_EQ(gltfAnimationNames(path.string()),
-              (std::vector<std::string> { "Survey", "Walk", "Run" }));
+    EXPECT_EQ(
+        gltfAnimationNames(path.string()), (std::vector<std::string> { "Survey", "Walk", "Run" }));
     const Clip first = loadClip(path.string());
     const Clip byIndex = loadClip(path.string() + "#1");
     const Clip byName = loadClip(path.string() + "#Walk");
-    EXPECT_EQ(first.motion.frameCount(), 83);  // Survey, the first
+    EXPECT_EQ(first.motion.frameCount(), 83); // Survey, the first
     EXPECT_EQ(byIndex.motion.frameCount(), 18);
     EXPECT_EQ((byIndex.motion.values - byName.motion.values).cwiseAbs().maxCoeff(), 0.0f);
     try {
@@ -136,7 +138,7 @@ std::string base64(const std::string& bytes)
     std::size_t i = 0;
     for (; i + 2 < bytes.size(); i += 3) {
         const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8
-                           | (unsigned char)bytes[i + 2];
+            | (unsigned char)bytes[i + 2];
         for (int k = 3; k >= 0; --k)
             out += t[(v >> (6 * k)) & 63];
     }
@@ -169,10 +171,11 @@ Tiny makeTiny()
     auto add = [&](const std::vector<float>& v, const char* type) {
         const std::size_t offset = t.bin.size();
         t.bin.append(reinterpret_cast<const char*>(v.data()), v.size() * 4);
-        views.push_back({ { "buffer", 0 }, { "byteOffset", offset }, { "byteLength", v.size() * 4 } });
+        views.push_back(
+            { { "buffer", 0 }, { "byteOffset", offset }, { "byteLength", v.size() * 4 } });
         const int comps = std::string(type) == "SCALAR" ? 1 : std::string(type) == "VEC3" ? 3 : 4;
         json a = { { "bufferView", views.size() - 1 }, { "componentType", 5126 },
-                   { "count", v.size() / comps }, { "type", type } };
+            { "count", v.size() / comps }, { "type", type } };
         accessors.push_back(a);
         return accessors.size() - 1;
     };
@@ -182,30 +185,36 @@ Tiny makeTiny()
     const auto rIn = add({ 0.0f, 0.25f }, "SCALAR");
     const auto rOut = add({ 0, 0, 0, 1, 0, 0, s, s }, "VEC4");
     const auto cIn = add({ 0.0f, 0.5f }, "SCALAR");
-    const auto cOut = add({ 0, 0, 0, 0, /**/ 0, 0, 0, 1, /**/ 0, 0, 0, 0,
-                            0, 0, 0, 0, /**/ s, 0, 0, s, /**/ 0, 0, 0, 0 }, "VEC4");
+    const auto cOut = add({ 0, 0, 0, 0, /**/ 0, 0, 0, 1, /**/ 0, 0, 0, 0, 0, 0, 0, 0, /**/ s, 0, 0,
+                              s, /**/ 0, 0, 0, 0 },
+        "VEC4");
     t.doc = {
         { "asset", { { "version", "2.0" } } },
         { "scene", 0 },
         { "scenes", { { { "nodes", { 0 } } } } },
-        { "nodes", {
-            { { "name", "Armature" }, { "translation", { 0, 0, 5 } }, { "rotation", { 0, 0, s, s } },
-              { "children", { 1 } } },
-            { { "name", "hips" }, { "translation", { 0, 1, 0 } }, { "rotation", { 0, s, 0, s } },
-              { "children", { 2 } } },
-            { { "name", "spine" }, { "translation", { 0, 1, 0 } }, { "children", { 3 } } },
-            { { "name", "arm" }, { "translation", { 1, 0, 0 } }, { "children", { 4 } } },
-            { { "name", "hand" }, { "translation", { 0, 0, 1 } } } } },
+        { "nodes",
+            { { { "name", "Armature" }, { "translation", { 0, 0, 5 } },
+                  { "rotation", { 0, 0, s, s } }, { "children", { 1 } } },
+                { { "name", "hips" }, { "translation", { 0, 1, 0 } },
+                    { "rotation", { 0, s, 0, s } }, { "children", { 2 } } },
+                { { "name", "spine" }, { "translation", { 0, 1, 0 } }, { "children", { 3 } } },
+                { { "name", "arm" }, { "translation", { 1, 0, 0 } }, { "children", { 4 } } },
+                { { "name", "hand" }, { "translation", { 0, 0, 1 } } } } },
         { "skins", { { { "joints", { 1, 2, 3, 4 } } } } },
-        { "animations", { {
-            { "name", "move" },
-            { "samplers", { { { "input", tIn }, { "output", tOut }, { "interpolation", "LINEAR" } },
-                            { { "input", rIn }, { "output", rOut }, { "interpolation", "STEP" } },
-                            { { "input", cIn }, { "output", cOut },
-                              { "interpolation", "CUBICSPLINE" } } } },
-            { "channels", { { { "sampler", 0 }, { "target", { { "node", 1 }, { "path", "translation" } } } },
-                            { { "sampler", 1 }, { "target", { { "node", 2 }, { "path", "rotation" } } } },
-                            { { "sampler", 2 }, { "target", { { "node", 3 }, { "path", "rotation" } } } } } } } } },
+        { "animations",
+            { { { "name", "move" },
+                { "samplers",
+                    { { { "input", tIn }, { "output", tOut }, { "interpolation", "LINEAR" } },
+                        { { "input", rIn }, { "output", rOut }, { "interpolation", "STEP" } },
+                        { { "input", cIn }, { "output", cOut },
+                            { "interpolation", "CUBICSPLINE" } } } },
+                { "channels",
+                    { { { "sampler", 0 },
+                          { "target", { { "node", 1 }, { "path", "translation" } } } },
+                        { { "sampler", 1 },
+                            { "target", { { "node", 2 }, { "path", "rotation" } } } },
+                        { { "sampler", 2 },
+                            { "target", { { "node", 3 }, { "path", "rotation" } } } } } } } } },
         { "accessors", accessors },
         { "bufferViews", views },
         { "buffers", { { { "byteLength", t.bin.size() }, { "uri", "tiny.bin" } } } },
@@ -263,10 +272,10 @@ std::vector<Eigen::Vector3d> handPositions(double t)
     using Eigen::Vector3d;
     const double pi = 3.14159265358979323846;
     const Eigen::Matrix3d armature = AngleAxisd(pi / 2, Vector3d::UnitZ()).toRotationMatrix();
-    const Vector3d hipsT(2 * std::min(t, 0.5), 1, 0);  // LINEAR (0,1,0) -> (1,1,0) over 0.5 s
+    const Vector3d hipsT(2 * std::min(t, 0.5), 1, 0); // LINEAR (0,1,0) -> (1,1,0) over 0.5 s
     const Eigen::Matrix3d r0 = armature * AngleAxisd(pi / 2, Vector3d::UnitY()).toRotationMatrix();
     const Eigen::Matrix3d r1 = t >= 0.25 ? AngleAxisd(pi / 2, Vector3d::UnitZ()).toRotationMatrix()
-                                         : Eigen::Matrix3d::Identity();  // STEP
+                                         : Eigen::Matrix3d::Identity(); // STEP
     // CUBICSPLINE with zero tangents: q = h00·q0 + h01·q1, normalised.
     const double u = std::min(t, 0.5) / 0.5;
     const double h00 = 2 * u * u * u - 3 * u * u + 1, h01 = -2 * u * u * u + 3 * u * u;
@@ -347,14 +356,18 @@ TEST(Gltf, ScaleAndMorphWeightsAreIgnoredWithAWarning)
     tiny.doc["animations"][0]["channels"].push_back(
         { { "sampler", 0 }, { "target", { { "node", 4 }, { "path", "weights" } } } });
     const Clip clip = parseGltf(
-        [&] { json d = tiny.doc; d["buffers"][0]["uri"] = "data:;base64," + base64(tiny.bin);
-              return d.dump(); }(), "w.gltf", {});
+        [&] {
+            json d = tiny.doc;
+            d["buffers"][0]["uri"] = "data:;base64," + base64(tiny.bin);
+            return d.dump();
+        }(),
+        "w.gltf", {});
     std::set<std::string> codes;
     for (const Warning& w : clip.warnings)
         codes.insert(w.code);
     EXPECT_TRUE(codes.count("gltf-scale"));
     EXPECT_TRUE(codes.count("gltf-morph"));
-    expectHandPositions(clip);  // positions as without the scale
+    expectHandPositions(clip); // positions as without the scale
 }
 
 // ---- broken variants --------------------------------------------------------------------
@@ -386,13 +399,15 @@ TEST(Gltf, BrokenVariantsAreRefusedWithAClearMessage)
     const fs::path magic = dir.write("magic.glb", bad);
     msg = refusal([&] { loadClip(magic.string()); });
     EXPECT_NE(msg.find("magic.glb: error: byte 0: expected the GLB magic 'glTF', found 'xlTF'"),
-              std::string::npos) << msg;
+        std::string::npos)
+        << msg;
 
     // The .gltf without its .bin beside it.
     const fs::path lone = dir.write("CesiumMan.gltf", test::readFile(gltfPath));
     msg = refusal([&] { loadClip(lone.string()); });
     EXPECT_NE(msg.find("CesiumMan.gltf: error: buffer 0: expected the file 'CesiumMan0.bin'"),
-              std::string::npos) << msg;
+        std::string::npos)
+        << msg;
 
     // A sampler whose input names an accessor that does not exist.
     Tiny tiny = makeTiny();
@@ -401,7 +416,8 @@ TEST(Gltf, BrokenVariantsAreRefusedWithAClearMessage)
     const fs::path badIndex = dir.write("bad-index.gltf", tiny.doc.dump());
     msg = refusal([&] { loadClip(badIndex.string()); });
     EXPECT_NE(msg.find("bad-index.gltf: error: accessor 99: expected an index into \"accessors\""),
-              std::string::npos) << msg;
+        std::string::npos)
+        << msg;
 
     // An accessor reaching past its bufferView.
     tiny = makeTiny();
@@ -431,7 +447,8 @@ TEST(Gltf, BrokenVariantsAreRefusedWithAClearMessage)
     const fs::path loop = dir.write("loop.gltf", tiny.doc.dump());
     msg = refusal([&] { loadClip(loop.string()); });
     EXPECT_NE(msg.find("loop.gltf: error: node 5: expected at most 256 levels of parents"),
-              std::string::npos) << msg;
+        std::string::npos)
+        << msg;
 
     // A rotation that is no quaternion.
     tiny = makeTiny();
@@ -439,8 +456,9 @@ TEST(Gltf, BrokenVariantsAreRefusedWithAClearMessage)
     const fs::path zero = dir.write("zero.gltf", tiny.doc.dump());
     msg = refusal([&] { loadClip(zero.string()); });
     EXPECT_NE(msg.find("zero.gltf: error: node 3.rotation: expected a unit quaternion"),
-              std::string::npos) << msg;
+        std::string::npos)
+        << msg;
 }
 
-}  // namespace
-}  // namespace keypose
+} // namespace
+} // namespace keypose
