@@ -2,6 +2,7 @@
 
 #include "app/escape_text.h"
 #include "app/stop_signal.h"
+#include "core/keypose/edit_script.h"
 #include "core/library/library.h"
 #include "core/model/error.h"
 
@@ -143,6 +144,9 @@ template <class F> int guarded(F&& body)
     try {
         return body();
     } catch (const library::LibraryError& e) {
+        std::fprintf(stderr, "keypose-cli: %s\n", e.what());
+        return 2;
+    } catch (const ParseError& e) {  // what() is "file:line:column: error: …" already
         std::fprintf(stderr, "keypose-cli: %s\n", e.what());
         return 2;
     } catch (const std::exception& e) {
@@ -290,27 +294,29 @@ int runEdit(const LibraryOptions& o)
         auto lib = Library::open(o.dir, o.db);
         if (!o.script.empty()) {
             // One transaction per line; "ok N" is printed once line N is committed.
+            // Grammar (quoting, comments): core/keypose/edit_script.h. A bad line stops the
+            // script with its ParseError; the lines before it stay stored.
             std::ifstream file;
-            if (o.script != "-")
-                file.open(o.script);
+            if (o.script != "-") {
+                file.open(o.script, std::ios::binary);
+                if (!file)
+                    throw library::LibraryError(o.script + ": error: cannot read the edit script");
+            }
             std::istream& in = o.script == "-" ? std::cin : file;
+            const std::string scriptName = o.script == "-" ? "<stdin>" : o.script;
             std::string line;
             installStopHandlers(); // a signal stops between lines: every "ok N" line is stored
             for (int n = 1; !stopRequested() && std::getline(in, line); ++n) {
-                std::istringstream words(line);
-                std::string clipText, op;
-                if (!(words >> clipText >> op))
+                const std::optional<EditCommand> cmd = parseEditScriptLine(line, scriptName, n);
+                if (!cmd)
                     continue;
-                const ClipRow row = resolveClip(*lib, clipText);
-                if (op == "reset") {
+                const ClipRow row = resolveClip(*lib, cmd->clip);
+                // One row per line: that frame's override alone, or the clip's reset.
+                if (cmd->op == EditCommand::Op::Reset)
                     lib->resetEdits(row.id);
-                } else if ((op[0] == '+' || op[0] == '-') && op.size() > 1) {
-                    const int frame = std::stoi(op.substr(1));
-                    lib->setOverride(row.id, frame, overrideFor(row, frame, op[0] == '+'));
-                } else {
-                    throw library::LibraryError(o.script + ":" + std::to_string(n)
-                        + ": error: expected 'CLIP +FRAME|-FRAME|reset'");
-                }
+                else
+                    lib->setOverride(row.id, cmd->frame,
+                                     overrideFor(row, cmd->frame, cmd->op == EditCommand::Op::Add));
                 std::printf("ok %d\n", n);
                 std::fflush(stdout);
             }

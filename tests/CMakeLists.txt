@@ -21,6 +21,9 @@ add_executable(keypose_core_tests
   core/test_roles_variants.cpp
   core/test_roles_patterns.cpp
   core/test_role_mapping_store.cpp
+  core/test_edit_script.cpp
+  core/test_fuzz_corpus.cpp
+  core/test_json_readers.cpp
   core/test_extractor.cpp
   core/test_steps.cpp
   core/test_engine_edges.cpp
@@ -33,7 +36,12 @@ add_executable(keypose_core_tests
   core/test_edit_merge.cpp
   core/test_safe_open.cpp
 )
-target_link_libraries(keypose_core_tests PRIVATE keypose_core GTest::gtest)
+# The fuzz harnesses' bodies (tests/fuzz/targets.h): the fuzz binaries and the corpus test share
+# them, so the corpus in tests/data/fuzz runs in every build, not only under KEYPOSE_FUZZ.
+add_library(keypose_fuzz_targets STATIC fuzz/targets.cpp)
+target_link_libraries(keypose_fuzz_targets PUBLIC keypose_core)
+
+target_link_libraries(keypose_core_tests PRIVATE keypose_core keypose_fuzz_targets GTest::gtest)
 target_compile_definitions(keypose_core_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
   KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -126,6 +134,14 @@ if(KEYPOSE_GUI)
   endif()
 endif()
 
+# `keypose --help` and `--version` with no display (issue 15). GUI builds only. Label "cli".
+if(KEYPOSE_GUI)
+  add_test(NAME cli_gui_help
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_gui_help.py
+      $<TARGET_FILE:keypose>)
+  set_tests_properties(cli_gui_help PROPERTIES LABELS cli TIMEOUT 60)
+endif()
+
 # keypose-cli eval end to end on the shared walks with tests/data/truth, scored a second way by
 # the reference's fmeasure.py; also that script/derive-truth still derives the shipped truth.
 add_test(NAME cli_eval
@@ -151,3 +167,9 @@ if(KEYPOSE_SANITIZE)
   set_property(TEST cli_compare APPEND PROPERTY ENVIRONMENT
     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+
+# keypose-cli edit --script: quoted clip names, comments, errors with line:column. Label "cli".
+add_test(NAME cli_edit_script
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_edit_script_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_edit_script PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")

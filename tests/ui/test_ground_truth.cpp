@@ -104,6 +104,8 @@ private slots:
     void realReadOnlyFolder();
     void methodRowShowsCurveSimplificationFrames();
     void libraryClipTruthGoesToTheDatabaseAndSurvivesReopening();
+    void compareShowsTheComparedMethodsScore();
+    void categoryChangesAfterTheFirstMark();
 
 private:
     QString m_source;
@@ -417,6 +419,84 @@ void TestGroundTruth::libraryClipTruthGoesToTheDatabaseAndSurvivesReopening()
     QVERIFY(QTest::qWaitFor([&] { return !clipOpened.isEmpty(); }, 60000));
     QVERIFY(w.clipView()->document()->truth());
     QCOMPARE(w.clipView()->document()->truth()->frames, f);
+}
+
+// Issue 15: "Compare with" showed P/R/F only for the adaptive method. With marks and a compared
+// method, the score line carries that method's P/R/F too, computed here with the method's own
+// function and the engine's scorer.
+void TestGroundTruth::compareShowsTheComparedMethodsScore()
+{
+    QTemporaryDir dir;
+    const QString clip = copyMocap(dir.path(), "bvh/07_02.bvh");
+    const Clip loaded = loadClip(clip.toStdString());
+    const Analysis analysis = analyze(loaded);
+    const std::vector<int> other = curveSimplificationKeyposes(loaded, analysis);
+    MainWindow w;
+    QVERIFY(showWindow(w));
+    QVERIFY(openAndWait(w, clip));
+    ClipView* view = w.clipView();
+    for (int frame : threeFrames(analysis)) {
+        view->playback()->seekFrame(frame);
+        QTest::keyClick(&w, Qt::Key_T);
+    }
+    QCOMPARE(marks(view), threeFrames(analysis));
+    auto* combo = view->findChild<QComboBox*>("compareMethod");
+    QVERIFY(combo);
+    combo->setCurrentIndex(combo->findText("curve-simplification"));
+    QVERIFY(QTest::qWaitFor([&] { return !view->methodOverlay()->isRunning(); }, 30000));
+    QCOMPARE(view->methodOverlay()->frames(), other);
+    const GroundTruth& truth = *view->document()->truth();
+    const Score s = scoreKeyposes(other, truth.frames, truth.scoreOptions());
+    const QString expected = QStringLiteral("curve-simplification: P %1  R %2  F %3")
+                                 .arg(s.precision, 0, 'f', 2)
+                                 .arg(s.recall, 0, 'f', 2)
+                                 .arg(s.f, 0, 'f', 2);
+    QVERIFY2(view->scoreText().contains(expected),
+             qPrintable(view->scoreText() + QStringLiteral(" lacks ") + expected));
+    auto* label = view->findChild<QLabel*>("truthScore");
+    QVERIFY(label && label->text().contains(expected));
+    // "none": the line has the adaptive score alone again.
+    combo->setCurrentIndex(0);
+    QVERIFY(!view->scoreText().contains(QStringLiteral("curve-simplification")));
+    QSettings().remove("view/compareMethod");
+}
+
+// Issue 15: the ground-truth category locked after the first mark. Changed once the truth has
+// marks, it is one undoable edit that reaches the file; undo puts the old category back too.
+void TestGroundTruth::categoryChangesAfterTheFirstMark()
+{
+    QTemporaryDir dir;
+    const QString clip = copyMocap(dir.path(), "bvh/07_01.bvh");
+    MainWindow w;
+    QVERIFY(showWindow(w));
+    QVERIFY(openAndWait(w, clip));
+    ClipView* view = w.clipView();
+    const QString file = QString::fromStdString(truthPathFor(clip.toStdString()));
+    const std::vector<int> f = threeFrames(*view->document()->analysis());
+    for (int frame : {f[0], f[2]}) { // two: one mark alone is not stored (it cannot be scored)
+        view->playback()->seekFrame(frame);
+        QTest::keyClick(&w, Qt::Key_T);
+    }
+    const std::vector<int> marked {f[0], f[2]};
+    QCOMPARE(marks(view), marked);
+    QVERIFY2(QTest::qWaitFor([&] { return QFileInfo::exists(file); }, 5000), qPrintable(file));
+    auto* combo = view->findChild<QComboBox*>("truthCategory");
+    QVERIFY(combo);
+    QVERIFY(combo->isEnabled());
+    const QString before = combo->currentText();
+    const int walk = combo->findText(QStringLiteral("walk"));
+    QVERIFY(walk >= 0 && combo->itemText(walk) != before);
+    // As the person chooses it: the popup's item, which emits activated().
+    combo->setCurrentIndex(walk);
+    emit combo->activated(walk);
+    QCOMPARE(QString::fromStdString(view->document()->truth()->category), QStringLiteral("walk"));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return loadTruth(file.toStdString()).category == "walk"; }, 5000));
+    QCOMPARE(loadTruth(file.toStdString()).frames, marked);
+    view->document()->undoStack()->undo();
+    QCOMPARE(combo->currentText(), before);
+    QVERIFY(QTest::qWaitFor(
+        [&] { return loadTruth(file.toStdString()).category == before.toStdString(); }, 5000));
 }
 
 QTEST_MAIN(TestGroundTruth)

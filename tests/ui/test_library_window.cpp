@@ -13,6 +13,7 @@
 #include "ui/library/library_window.h"
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
+#include "ui/session/clip_session.h"
 #include "ui/session/clip_view.h"
 #include "ui/session/edits_store.h"
 #include "ui/session/playback_controller.h"
@@ -35,12 +36,20 @@
 #include <QMenu>
 #include <QMouseEvent>
 #include <QTimer>
+#include <atomic>
 #include <memory>
 #include <QScrollBar>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTableView>
 #include <QTemporaryDir>
+#include <QToolBar>
+#include <QToolButton>
+#include <QUndoStack>
+#include <QLabel>
+#include <QHeaderView>
+#include <QLineEdit>
+#include <QTreeView>
 #include <QtTest>
 
 using namespace keypose;
@@ -68,6 +77,34 @@ bool waitFor(QSignalSpy& spy, int ms)
     return QTest::qWaitFor([&] { return !spy.isEmpty(); }, ms);
 }
 
+// A small library under `dir`: four real clips (three BVH, one ASF/AMC) copied from `mocap`.
+QString smallLibrary(const QTemporaryDir& dir, const QString& mocap)
+{
+    const QString root = dir.filePath(QStringLiteral("lib"));
+    for (const char* rel : {"bvh/07_01.bvh", "bvh/02_01.bvh", "bvh/08_01.bvh",
+             "asf-amc/07_02.amc", "asf-amc/07.asf"}) {
+        const QString target = QDir(root).filePath(QLatin1String(rel));
+        QDir().mkpath(QFileInfo(target).absolutePath());
+        if (!QFile::copy(QDir(mocap).filePath(QLatin1String(rel)), target))
+            return {};
+    }
+    return root;
+}
+
+// Opens `root` in `w` (shown, not interactive) and waits for its indexing.
+bool openIndexed(LibraryWindow& w, const QString& root)
+{
+    w.setInteractive(false);
+    w.resize(1400, 900);
+    w.show();
+    if (!QTest::qWaitForWindowExposed(&w))
+        return false;
+    QSignalSpy opened(&w, &LibraryWindow::libraryOpened);
+    QSignalSpy indexed(&w, &LibraryWindow::indexingFinished);
+    w.openLibrary(root);
+    return waitFor(opened, 30000) && waitFor(indexed, 300000);
+}
+
 }  // namespace
 
 class TestLibraryWindow : public QObject {
@@ -78,6 +115,12 @@ private slots:
     void editKeptOnReopen();
     void badFileShowsUnderProblemsAfterRescan();
     void similarPosesOpenTheClipAtTheFrame();
+    void openedClipHasTheTilesKeyposesWithoutAnalysis();
+    void undoRedoButtonsKeepTheirText();
+    void backToLibraryOnlyFromTheClipPage();
+    void problemsOnlyWithNoneSaysSo();
+    void filtersAreOffOnTheSimilarPosesPage();
+    void pathColumnCanBeWidened();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -396,6 +439,211 @@ void TestLibraryWindow::similarPosesOpenTheClipAtTheFrame()
     QCOMPARE(results->index(0).data(SimilarModel::FrameRole).toInt(), key);
 }
 
+// Issue 15: a library indexed with other parameters than the defaults opens each clip with the
+// library's parameters and its cached analysis — the tile's keyposes, found independently here
+// with those parameters, and no analyze() call (an injected analyser counts them). Then a
+// re-analysis from the clip view with the defaults runs the analyser once and shows theirs.
+void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
+{
+    // A small library of real clips (BVH and ASF/AMC), parameters set before it is indexed.
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    {
+        auto lib = library::Library::open(root.toStdString());
+        lib->changeLibraryParams({{"k", "2.5"}, {"fc", "6"}});
+    }
+    Params params;
+    params.set("k", "2.5");
+    params.set("fc", "6");
+
+    LibraryWindow w;
+    std::atomic<int> calls {0};
+    w.clipView()->session()->setAnalyser(
+        [&calls](const Clip& clip, const Params& p, const AnalyzeControl& control) {
+            ++calls;
+            return analyze(clip, p, control);
+        });
+    QVERIFY(openIndexed(w, root));
+    QCOMPARE(w.model()->rowCount(), 4);
+
+    int differFromDefaults = 0;
+    QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
+    const std::vector<library::ClipRow> rows = w.model()->clips(); // a copy: opening updates them
+    for (const library::ClipRow& row : rows) {
+        const std::string path = QDir(root).filePath(QString::fromStdString(row.relPath))
+                                     .toStdString();
+        const Clip clip = loadClip(path);
+        const std::vector<int> expected = analyze(clip, params).keyposes;
+        differFromDefaults += analyze(clip).keyposes != expected;
+        QCOMPARE(row.keyposes, expected); // the tile: the library's parameters
+
+        clipOpened.clear();
+        calls = 0;
+        w.openClip(row.id);
+        QVERIFY(waitFor(clipOpened, 60000));
+        QCOMPARE(calls.load(), 0); // the cached analysis, not a new one
+        QCOMPARE(w.clipView()->document()->keyposes(), expected);
+        QCOMPARE(w.clipView()->session()->params().k, 2.5);
+        QCOMPARE(w.clipView()->session()->params().fc, 6.0);
+        QCOMPARE(w.model()->clipById(row.id)->keyposes, expected);
+    }
+    // The parameters matter for these clips: the test would see the defaults' result.
+    QVERIFY(differFromDefaults >= 2);
+
+    // Re-analysing with other parameters from the clip view still analyses.
+    const qint64 last = w.currentClip();
+    const std::string lastPath = QDir(root)
+        .filePath(QString::fromStdString(w.model()->clipById(last)->relPath)).toStdString();
+    QSignalSpy reanalysed(w.clipView()->session(), &ClipSession::reanalysed);
+    calls = 0;
+    w.clipView()->session()->setParams(Params {});
+    QVERIFY(waitFor(reanalysed, 60000));
+    QCOMPARE(calls.load(), 1);
+    QCOMPARE(w.clipView()->document()->keyposes(), analyze(loadClip(lastPath)).keyposes);
+}
+
+// Issue 15: the Undo / Redo buttons carried the command's whole text, so the clip page's
+// toolbar jumped after each edit. Their text stays "Undo" / "Redo", the same width; the
+// command is in the tooltip.
+void TestLibraryWindow::undoRedoButtonsKeepTheirText()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
+    w.openClip(w.model()->clips().front().id);
+    QVERIFY(waitFor(clipOpened, 60000));
+    auto* bar = w.findChild<QToolBar*>(QStringLiteral("clipNavigation"));
+    QVERIFY(bar);
+    QAction* undo = w.findChild<QAction*>(QStringLiteral("actionUndo"));
+    QAction* redo = w.findChild<QAction*>(QStringLiteral("actionRedo"));
+    QVERIFY(undo && redo);
+    auto* undoButton = qobject_cast<QToolButton*>(bar->widgetForAction(undo));
+    auto* redoButton = qobject_cast<QToolButton*>(bar->widgetForAction(redo));
+    QVERIFY(undoButton && redoButton);
+    const int undoWidth = undoButton->sizeHint().width();
+    const int redoWidth = redoButton->sizeHint().width();
+
+    KeyposeDocument* doc = w.clipView()->document();
+    QVERIFY(doc->keyposes().size() >= 2);
+    w.clipView()->playback()->seekFrame((doc->keyposes()[0] + doc->keyposes()[1]) / 2);
+    w.clipView()->addKeyposeAtCurrentFrame();
+    QUndoStack* stack = doc->undoStack();
+    QVERIFY(!stack->undoText().isEmpty());
+    QCOMPARE(undoButton->text(), QStringLiteral("Undo"));
+    QCOMPARE(undoButton->sizeHint().width(), undoWidth);
+    QVERIFY2(undoButton->toolTip().contains(stack->undoText()), qPrintable(undoButton->toolTip()));
+    stack->undo();
+    QVERIFY(!stack->redoText().isEmpty());
+    QCOMPARE(redoButton->text(), QStringLiteral("Redo"));
+    QCOMPARE(redoButton->sizeHint().width(), redoWidth);
+    QVERIFY2(redoButton->toolTip().contains(stack->redoText()), qPrintable(redoButton->toolTip()));
+    // The menu entry still names the command.
+    QVERIFY(redo->text().contains(stack->redoText()));
+}
+
+// Issue 15: Back to Library was enabled on the library page itself.
+void TestLibraryWindow::backToLibraryOnlyFromTheClipPage()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    QAction* back = w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"));
+    QVERIFY(back);
+    QVERIFY(!w.isShowingClip());
+    QVERIFY(!back->isEnabled());
+    QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
+    w.openClip(w.model()->clips().front().id);
+    QVERIFY(waitFor(clipOpened, 60000));
+    QVERIFY(w.isShowingClip());
+    QVERIFY(back->isEnabled());
+    back->trigger();
+    QVERIFY(!w.isShowingClip());
+    QVERIFY(!back->isEnabled());
+}
+
+// Issue 15: "Problems" with no problem in the library showed a blank table and no message.
+void TestLibraryWindow::problemsOnlyWithNoneSaysSo()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    for (const library::ClipRow& c : w.model()->clips())
+        QVERIFY2(c.problem.empty() && !c.missing, c.relPath.c_str()); // real clips: all read
+    auto* note = w.findChild<QLabel*>(QStringLiteral("libraryEmptyNote"));
+    QVERIFY(note);
+    QVERIFY(!note->isVisible());
+    LibraryFilter f;
+    f.problemsOnly = true;
+    w.setFilter(f);
+    QCOMPARE(w.filterModel()->rowCount(), 0);
+    QVERIFY(note->isVisible());
+    QVERIFY2(note->text().contains(QStringLiteral("problem")), qPrintable(note->text()));
+    for (bool table : {false, true}) { // the same in both views
+        w.setGridMode(!table);
+        QVERIFY(note->isVisible());
+    }
+    // A text filter that matches nothing says that instead; clearing the filters hides it.
+    f.problemsOnly = false;
+    f.text = QStringLiteral("no-such-clip");
+    w.setFilter(f);
+    QVERIFY(note->isVisible());
+    QVERIFY2(note->text().contains(QStringLiteral("filter")), qPrintable(note->text()));
+    w.setFilter(LibraryFilter {});
+    QVERIFY(!note->isVisible());
+}
+
+// Issue 15: the filter bar stayed active on the Similar Poses page (and changed its count
+// without filtering the results).
+void TestLibraryWindow::filtersAreOffOnTheSimilarPosesPage()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    auto* text = w.findChild<QLineEdit*>(QStringLiteral("libraryFilterText"));
+    auto* tree = w.findChild<QTreeView*>(QStringLiteral("libraryFolders"));
+    QVERIFY(text && tree);
+    QVERIFY(text->isEnabled() && tree->isEnabled());
+    const library::ClipRow& c = w.model()->clips().front();
+    QVERIFY(!c.keyposes.empty());
+    w.findSimilar(c.id, c.keyposes.front(), false);
+    auto* similar = w.findChild<SimilarView*>();
+    QVERIFY(similar && similar->isVisible());
+    QVERIFY(!text->isEnabled());
+    QVERIFY(!tree->isEnabled());
+    w.setGridMode(true); // "◀ Clips"
+    QVERIFY(text->isEnabled() && tree->isEnabled());
+}
+
+// Issue 15: the table's Path column stretched, elided to "bvh-other/…" and could not be
+// widened. It is widened by hand and elides in the middle, keeping the file name.
+void TestLibraryWindow::pathColumnCanBeWidened()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    w.setGridMode(false);
+    auto* table = w.findChild<QTableView*>(QStringLiteral("libraryTable"));
+    QVERIFY(table);
+    QHeaderView* header = table->horizontalHeader();
+    const int before = header->sectionSize(LibraryModel::PathColumn);
+    header->resizeSection(LibraryModel::PathColumn, before + 150);
+    QCOMPARE(header->sectionSize(LibraryModel::PathColumn), before + 150);
+    QCOMPARE(table->textElideMode(), Qt::ElideMiddle);
+}
+
 int main(int argc, char** argv)
 {
 #ifdef KEYPOSE_HAVE_RENDER
@@ -409,3 +657,4 @@ int main(int argc, char** argv)
 }
 
 #include "test_library_window.moc"
+

@@ -51,6 +51,7 @@
 #include <QTreeView>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
+#include <sys/stat.h>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -275,6 +276,14 @@ void LibraryWindow::buildLibraryPage()
     bar->addStretch(1);
     bar->addWidget(m_counts);
     layout->addLayout(bar);
+    // Said when the filters leave nothing of a library that has clips (issue 15: "Problems"
+    // with none showed a blank table). Shown by updateCounts().
+    m_emptyNote = new QLabel(page);
+    m_emptyNote->setObjectName(QStringLiteral("libraryEmptyNote"));
+    m_emptyNote->setAlignment(Qt::AlignCenter);
+    m_emptyNote->setContentsMargins(0, 12, 0, 12);
+    m_emptyNote->hide();
+    layout->addWidget(m_emptyNote);
 
     connect(m_text, &QLineEdit::textChanged, this, &LibraryWindow::readFilterWidgets);
     for (QDoubleSpinBox* box : {m_minDuration, m_maxDuration})
@@ -318,8 +327,14 @@ void LibraryWindow::buildLibraryPage()
     m_table->setSelectionMode(QAbstractItemView::SingleSelection);
     m_table->verticalHeader()->hide();
     m_table->verticalHeader()->setDefaultSectionSize(m_table->fontMetrics().height() + 6);
+    // The path can be widened by hand, and elides in the middle, keeping the file name (issue
+    // 15: stretched, it elided to "bvh-other/…" and could not be widened); the last column
+    // takes the rest of the width.
+    m_table->setTextElideMode(Qt::ElideMiddle);
     m_table->horizontalHeader()->setSectionResizeMode(LibraryModel::PathColumn,
-                                                      QHeaderView::Stretch);
+                                                      QHeaderView::Interactive);
+    m_table->horizontalHeader()->resizeSection(LibraryModel::PathColumn, 360);
+    m_table->horizontalHeader()->setStretchLastSection(true);
     m_table->horizontalHeader()->setSortIndicator(LibraryModel::PathColumn, Qt::AscendingOrder);
     connect(m_table->horizontalHeader(), &QHeaderView::sortIndicatorChanged, this,
             [this](int column, Qt::SortOrder order) {
@@ -356,6 +371,14 @@ void LibraryWindow::buildLibraryPage()
     m_views->addWidget(m_grid);
     m_views->addWidget(m_table);
     m_views->addWidget(similarPage);
+    // The filters act on the grid and the table, not on pose-search results: off while those
+    // are shown (issue 15: they stayed active and changed the count without filtering).
+    connect(m_views, &QStackedWidget::currentChanged, this, [this](int view) {
+        for (QWidget* filter : std::initializer_list<QWidget*> {m_text, m_minDuration,
+                 m_maxDuration, m_minKeyposes, m_maxKeyposes, m_format, m_editedOnly,
+                 m_problemsOnly, m_sortColumn, m_sortOrder, m_tree})
+            filter->setEnabled(view != 2);
+    });
     split->addWidget(m_tree);
     split->addWidget(m_views);
     split->setStretchFactor(1, 1);
@@ -515,6 +538,10 @@ void LibraryWindow::buildMenus()
 
     QMenu* clip = menuBar()->addMenu(tr("&Clip"));
     clip->addActions({m_backAction, m_previousAction, m_nextAction, m_similarAction});
+    // Back to Library only where there is a way back: from the clip page (issue 15).
+    auto pageShown = [this](int page) { m_backAction->setEnabled(page == 1); };
+    connect(m_pages, &QStackedWidget::currentChanged, this, pageShown);
+    pageShown(m_pages->currentIndex());
 }
 
 // ---- opening ----
@@ -813,6 +840,12 @@ void LibraryWindow::updateCounts()
     if (problems > 0)
         text += problems == 1 ? tr(" · 1 problem") : tr(" · %1 problems").arg(problems);
     m_counts->setText(text);
+    const bool none = m_proxy->rowCount() == 0 && m_model->rowCount() > 0;
+    m_emptyNote->setText(!none ? QString()
+            : m_proxy->filter().problemsOnly && problems == 0
+            ? tr("No clip in this library has a problem: every file was read and analysed.")
+            : tr("No clip matches the filters."));
+    m_emptyNote->setVisible(none);
 }
 
 void LibraryWindow::setGridMode(bool grid)
@@ -852,7 +885,33 @@ void LibraryWindow::openClip(qint64 clip, int frame)
     m_pages->setCurrentIndex(1);
     m_clipView->setFocus();
     m_currentPath = QString::fromStdString(m_lib->absolutePath(*row));
-    m_clipView->openClip(m_currentPath);
+    // The library's parameters (and the clip's overrides), as the tile's were found with; the
+    // cached analysis when its input key still matches, so the clip is not analysed again and
+    // shows exactly the tile's keyposes (issue 15).
+    Params params;
+    try {
+        params = m_lib->clipParams(clip);
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("The library's parameters could not be read: %1")
+                                     .arg(QString::fromUtf8(e.what())), 10000);
+    }
+    std::function<std::shared_ptr<const Analysis>()> stored;
+    if (m_readsCachedAnalysis)
+        stored = [lib = m_lib, clip, path = m_currentPath.toStdString(), size = row->size,
+                     mtime = row->mtimeNs]() -> std::shared_ptr<const Analysis> {
+            // Only for the file the row describes: one changed since it was indexed is analysed.
+            struct stat st {};
+            if (::stat(path.c_str(), &st) != 0 || st.st_size != size
+                || std::int64_t(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec != mtime)
+                return nullptr;
+            try {
+                if (std::optional<Analysis> a = lib->analysis(clip))
+                    return std::make_shared<const Analysis>(std::move(*a));
+            } catch (const std::exception&) { // a damaged or busy cache: analyse instead
+            }
+            return nullptr;
+        };
+    m_clipView->openClip(m_currentPath, params, std::move(stored));
 }
 
 bool LibraryWindow::showsCurrentClip() const

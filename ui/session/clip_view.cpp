@@ -103,6 +103,7 @@ ClipView::ClipView(QWidget* parent)
     connect(m_methodOverlay, &MethodOverlay::framesChanged, this, [this] {
         m_timeline->setMethodFrames(m_methodOverlay->frames());
         m_speedPlot->setMethodFrames(m_methodOverlay->frames(), m_methodOverlay->method());
+        updateScore();
     });
     connect(m_methodOverlay, &MethodOverlay::failed, this, [this](const QString& error) {
         emit statusMessage(tr("%1 failed: %2").arg(m_methodOverlay->method(), error), 8000);
@@ -376,6 +377,20 @@ void ClipView::connectActions()
 
 void ClipView::openClip(const QString& path, const QString& asfPath)
 {
+    openWith(path, asfPath, [this](const QString& p, const QString& asf) { m_session->open(p, asf); });
+}
+
+void ClipView::openClip(const QString& path, const Params& params,
+    std::function<std::shared_ptr<const Analysis>()> stored)
+{
+    openWith(path, {}, [&](const QString& p, const QString& asf) {
+        m_session->open(p, asf, params, std::move(stored));
+    });
+}
+
+void ClipView::openWith(const QString& path, const QString& asfPath,
+    const std::function<void(const QString&, const QString&)>& open)
+{
     if (!confirmDiscardEdits())
         return;
     QString asf = asfPath;
@@ -394,7 +409,7 @@ void ClipView::openClip(const QString& path, const QString& asfPath)
                 return;
         }
     }
-    m_session->open(path, asf);
+    open(path, asf);
 }
 
 void ClipView::openDemo()
@@ -569,8 +584,16 @@ QWidget* ClipView::buildEvaluationBar()
     m_categoryCombo->setObjectName("truthCategory");
     for (const char* c : kTruthCategories)
         m_categoryCombo->addItem(QString::fromLatin1(c));
-    m_categoryCombo->setToolTip(tr("The motion category of a new ground truth (T marks a frame)"));
+    m_categoryCombo->setToolTip(tr("The motion category of the ground truth (T marks a frame)"));
     row->addWidget(m_categoryCombo);
+    // A truth with marks changes its category as one undoable edit (issue 15: it was locked
+    // after the first mark); without marks the box is the template of the first one.
+    connect(m_categoryCombo, &QComboBox::activated, this, [this] {
+        const std::optional<GroundTruth>& truth = m_document->truth();
+        const std::string category = m_categoryCombo->currentText().toStdString();
+        if (truth && truth->category != category)
+            m_document->undoStack()->push(new SetTruthCategoryCommand(m_document, category));
+    });
     row->addStretch();
     row->addWidget(new QLabel(tr("Compare with:")));
     m_methodCombo = new QComboBox;
@@ -628,6 +651,19 @@ QString ClipView::scoreText() const
                     .arg(score->f, 0, 'f', 2);
     else
         text += tr(" · mark one more frame to score");
+    // The compared method's score on the same truth, beside the adaptive one's (issue 15).
+    const std::vector<int>& other = m_methodOverlay->frames();
+    if (truthScore() && !m_methodOverlay->method().isEmpty() && !other.empty()) {
+        try {
+            const Score s = scoreKeyposes(other, truth->frames, truth->scoreOptions());
+            text += tr(" · %1: P %2  R %3  F %4")
+                        .arg(m_methodOverlay->method())
+                        .arg(s.precision, 0, 'f', 2)
+                        .arg(s.recall, 0, 'f', 2)
+                        .arg(s.f, 0, 'f', 2);
+        } catch (const AnalysisError&) {
+        }
+    }
     if (m_truthStore->hasUnsavedTruth() && !m_truthStore->lastError().isEmpty())
         text += tr(" · not saved");
     return text;
@@ -653,7 +689,6 @@ void ClipView::onTruthChanged()
             m_categoryCombo->addItem(QString::fromStdString(truth->category));
         m_categoryCombo->setCurrentText(QString::fromStdString(truth->category));
     }
-    m_categoryCombo->setEnabled(!truth || truth->frames.empty());
     updateScore();
 }
 
