@@ -450,6 +450,22 @@ TEST(Gltf, BrokenVariantsAreRefusedWithAClearMessage)
         std::string::npos)
         << msg;
 
+    // An animation longer than the value limit allows (one key moved to t = 10,000 s: 600,001
+    // frames x 15 channels at 60 fps) is refused, not allocated.
+    tiny = makeTiny();
+    {
+        std::string bin = tiny.bin;
+        const float late = 10000.0f;
+        std::memcpy(bin.data() + 4, &late, 4);  // accessor 0 = translation times {0, 0.5}
+        json d = tiny.doc;
+        d["buffers"][0]["uri"] = "data:;base64," + base64(bin);
+        ParseLimits limits;
+        limits.maxValues = 1'000'000;
+        msg = refusal([&] { parseGltf(d.dump(), "long.gltf", {}, {}, limits); });
+        EXPECT_NE(msg.find("long.gltf: error: expected at most 1000000 values"), std::string::npos)
+            << msg;
+    }
+
     // A rotation that is no quaternion.
     tiny = makeTiny();
     tiny.doc["nodes"][3]["rotation"] = { 0, 0, 0, 0 };

@@ -15,8 +15,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string_view bytes(reinterpret_cast<const char*>(data), size);
     const bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
     try {
-        const keypose::Clip clip = keypose::parseGltf(
-            bytes, glb ? "fuzz.glb" : "fuzz.gltf", {}, {}, keypose::fuzz::limits());
+        // 2 M values, not fuzz::limits()' 20 M: a glTF amplifies (one key at t = 8,200 s is
+        // 492,000 frames, 0.5 s in Release but over libFuzzer's 10 s timeout under ASan).
+        keypose::ParseLimits limits = keypose::fuzz::limits();
+        limits.maxValues = 2'000'000;
+        const keypose::Clip clip
+            = keypose::parseGltf(bytes, glb ? "fuzz.glb" : "fuzz.gltf", {}, {}, limits);
         if (clip.motion.frameCount() > 0) {
             keypose::Pose pose;
             keypose::computePose(clip.skeleton, clip.motion.values.data(), pose);
