@@ -16,6 +16,7 @@ add_library(keypose_core STATIC
   formats/asf_amc.cpp
   formats/c3d.cpp
   formats/marker_clip.cpp
+  formats/gltf.cpp
   formats/clip_loader.cpp
   formats/safe_open.cpp
   kinematics/forward_kinematics.cpp

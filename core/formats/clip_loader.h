@@ -15,7 +15,8 @@ struct LoadOptions {
     ParseLimits limits;
 };
 
-// .bvh, .amc (+ its .asf), or .c3d (markers, core/formats/c3d.h). Throws ParseError.
+// .bvh, .amc (+ its .asf), .c3d (markers, core/formats/c3d.h), .gltf or .glb ("file.glb#Walk"
+// or "#1": one animation; the first by default). Throws ParseError.
 Clip loadClip(const std::string& path, const LoadOptions& options = {});
 
 }  // namespace keypose

@@ -15,7 +15,9 @@
 # Corpus dirs live in build-fuzz/ (never tracked): corpus-c3d seeded with ../shared/formats/c3d
 # cut to 64 KB, corpus-bvh seeded with the real BVH clips and
 # the malformed corpus, corpus-asf-amc with each .asf + "\n@@\n" + its .amc, and the malformed
-# ASF/AMC files. Real clips are 0.2-3 MB; libFuzzer mutates large inputs slowly, so seeds are cut
+# ASF/AMC files, corpus-gltf with the shared .glb files under 64 KB and RiggedSimple as a
+# data:-URI .gltf (the harness refuses external buffer files). Real clips are 0.2-3 MB;
+# libFuzzer mutates large inputs slowly, so seeds are cut
 # to their first 64 KB (the whole hierarchy plus some hundred frame rows) and -max_len=65536:
 # every parser path is reachable within that, and the chunked streaming of loadBvh (not reachable
 # from parseBvh anyway) is covered by the unit tests with small chunk sizes.
@@ -27,7 +29,8 @@ ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 BUILD="$ROOT/build-fuzz"
 MOCAP="${KEYPOSE_MOCAP_DIR:-$ROOT/../shared/mocap}"
 MAXLEN=65536
-ALL=(fuzz_bvh fuzz_asf_amc fuzz_c3d fuzz_truth fuzz_edits fuzz_role_mappings fuzz_edit_script fuzz_analyze)
+ALL=(fuzz_bvh fuzz_asf_amc fuzz_c3d fuzz_gltf fuzz_truth fuzz_edits fuzz_role_mappings
+    fuzz_edit_script fuzz_analyze)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -gt 0 ] || TARGETS=("${ALL[@]}")
 
@@ -53,6 +56,20 @@ for amc in "$MOCAP"/asf-amc/*.amc; do
 done
 cp "$ROOT"/tests/data/malformed/*.asf "$ROOT"/tests/data/malformed/*.amc "$BUILD/corpus-asf-amc/"
 cp "$ROOT"/tests/data/asf/tiny.asf "$BUILD/corpus-asf-amc/"
+GLTF="$MOCAP/../formats/gltf"
+mkdir -p "$BUILD/corpus-gltf"
+for f in "$GLTF"/RiggedSimple.glb "$GLTF"/RiggedFigure.glb; do
+    [ -f "$f" ] && cp "$f" "$BUILD/corpus-gltf/"
+done
+[ -f "$GLTF/RiggedSimple.glb" ] && python3 - "$GLTF/RiggedSimple.glb" "$BUILD/corpus-gltf/RiggedSimple.gltf" <<'PY'
+import base64, json, struct, sys
+b = open(sys.argv[1], "rb").read()
+n = struct.unpack("<I", b[12:16])[0]
+doc = json.loads(b[20:20 + n])
+m = struct.unpack("<I", b[20 + n:24 + n])[0]
+doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(b[28 + n:28 + n + m]).decode()
+open(sys.argv[2], "w").write(json.dumps(doc))
+PY
 
 # Minimises tests/data/fuzz/NAME + build-fuzz/corpus-NAME into tests/data/fuzz/NAME (seeds kept).
 merge() {
@@ -110,6 +127,7 @@ one() {
         fuzz_bvh) run fuzz_bvh bvh.dict corpus-bvh "$MAXLEN" ;;
         fuzz_asf_amc) run fuzz_asf_amc asf_amc.dict corpus-asf-amc "$MAXLEN" ;;
         fuzz_c3d) run fuzz_c3d c3d.dict corpus-c3d "$MAXLEN" ;;
+        fuzz_gltf) run fuzz_gltf gltf.dict corpus-gltf "$MAXLEN" ;;
         *)
             local dict="${1#fuzz_}.dict"
             mkdir -p "$BUILD/corpus-$1"
