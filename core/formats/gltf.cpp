@@ -920,7 +920,7 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
             restWorld[j] = (restParent[j] * Quat(topFrame[j].rotation()) * jt.rest.r).normalized();
     }
     Clip clip;
-    clip.format = ClipFormat::Bvh; // TODO(lead): ClipFormat::Gltf (clip.h untouched: full rebuild)
+    clip.format = ClipFormat::Gltf;
     clip.lengthUnitToMetres = 1.0; // glTF is metres
     std::set<std::string> used;
     for (std::size_t j = 0; j < joints.size(); ++j) {

@@ -11,7 +11,7 @@
 
 namespace keypose {
 
-enum class ClipFormat { Bvh, AsfAmc, C3d, Generated };
+enum class ClipFormat { Bvh, AsfAmc, C3d, Gltf, Generated };
 
 // Frames first..last (0-based motion rows) of one joint that held no measurement (a C3D marker
 // not seen): the motion holds filled values there, for analysis only.

@@ -64,6 +64,7 @@ TEST(Gltf, EverySharedSampleOpensWithTheCountsOfSourcesMd)
         EXPECT_EQ(gltfAnimationNames(path.string()).size(), static_cast<std::size_t>(e.animations));
         const std::string ref = *e.animation ? path.string() + "#" + e.animation : path.string();
         const Clip clip = loadClip(ref);
+        EXPECT_EQ(clip.format, ClipFormat::Gltf);
         EXPECT_EQ(clip.skeleton.jointCount(), e.joints);
         const double span = (clip.motion.frameCount() - 1) * clip.motion.frameTime;
         // Duration to the last key within half a frame (SOURCES.md rounds to 1 ms).
