@@ -89,3 +89,10 @@ if(SETPRIV AND KEYPOSE_UID STREQUAL "0")
       $<TARGET_FILE:keypose_ui_ground_truth_tests> realReadOnlyFolder)
   set_tests_properties(keypose_ui_ground_truth_unprivileged PROPERTIES LABELS ui TIMEOUT 120)
 endif()
+
+# The windows read and write Qt's settings (recent libraries, the last library, splitters): in
+# test mode one file for every test process. Tests that open a window take turns with it, so one
+# test's "recent library" never becomes another's first run (ctest -j2 in CI).
+set_tests_properties(keypose_ui_window_tests keypose_ui_clip_window_tests
+  keypose_ui_ground_truth_tests keypose_library_window_tests keypose_library_outside_tests
+  keypose_demo_library_window_tests PROPERTIES RESOURCE_LOCK qt_settings)
