@@ -9,6 +9,7 @@
 #include "core/kinematics/forward_kinematics.h"
 #include "core/kinematics/joint_roles.h"
 #include "core/kinematics/upright.h"
+#include "tests/core/test_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,19 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 using V = Eigen::Vector3d;
 
-struct TempDir {
-    fs::path path;
-    TempDir()
-    {
-        std::string tmpl = (fs::temp_directory_path() / "keypose-demo-XXXXXX").string();
-        path = ::mkdtemp(tmpl.data());
-    }
-    ~TempDir()
-    {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
+using test::TempDir;
 
 const std::vector<demo::DemoClip>& clips()
 {

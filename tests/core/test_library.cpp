@@ -23,26 +23,9 @@ namespace {
 namespace fs = std::filesystem;
 using test::readFile;
 
-void writeFile(const fs::path& p, const std::string& bytes)
-{
-    std::ofstream f(p, std::ios::binary | std::ios::trunc);
-    f << bytes;
-}
+using test::writeFile;
 
-// A temporary folder removed at the end of the test.
-struct TempDir {
-    fs::path path;
-    TempDir()
-    {
-        std::string tmpl = (fs::temp_directory_path() / "keypose-library-XXXXXX").string();
-        path = ::mkdtemp(tmpl.data());
-    }
-    ~TempDir()
-    {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
+using test::TempDir;
 
 // A few real clips of every layout: CMU BVH (two namings), ASF/AMC, Bandai Namco.
 const std::vector<std::string> kSmall = { "bvh/07_01.bvh", "bvh/05_20.bvh", "bvh/07_02.bvh",

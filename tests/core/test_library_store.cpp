@@ -22,25 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 using test::readFile;
 
-void writeFile(const fs::path& p, const std::string& bytes)
-{
-    std::ofstream f(p, std::ios::binary | std::ios::trunc);
-    f << bytes;
-}
+using test::writeFile;
 
-struct TempDir {
-    fs::path path;
-    TempDir()
-    {
-        std::string tmpl = (fs::temp_directory_path() / "keypose-store-XXXXXX").string();
-        path = ::mkdtemp(tmpl.data());
-    }
-    ~TempDir()
-    {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
+using test::TempDir;
 
 const std::vector<std::string> kClips = { "bvh/07_01.bvh", "bvh/05_20.bvh" };
 

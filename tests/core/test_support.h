@@ -37,6 +37,30 @@ inline std::string readFile(const std::filesystem::path& p)
     return ss.str();
 }
 
+// Writes `bytes` to `p`, replacing it.
+inline void writeFile(const std::filesystem::path& p, const std::string& bytes)
+{
+    std::ofstream f(p, std::ios::binary | std::ios::trunc);
+    f << bytes;
+}
+
+// A temporary folder (mkdtemp) removed with everything in it at the end of the test.
+struct TempDir {
+    std::filesystem::path path;
+    TempDir()
+    {
+        std::string tmpl = (std::filesystem::temp_directory_path() / "keypose-test-XXXXXX").string();
+        path = ::mkdtemp(tmpl.data());
+    }
+    ~TempDir()
+    {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+    }
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+};
+
 // A GoogleTest-safe name (letters, digits, '_') from a clip path: "bvh/07_01.bvh" -> "07_01".
 inline std::string testName(const std::string& path)
 {
