@@ -311,6 +311,13 @@ StoredDescriptors descriptorsOf(std::int64_t clipId, const Clip& clip, const Rol
 {
     StoredDescriptors out;
     out.clipId = clipId;
+    // A generic skeleton (no human roles: a creature, a marker cloud of unknown labels) has no
+    // joint per role, so no descriptor: pose search covers the human clips only.
+    if (roles.generic
+        || std::any_of(roles.joints.begin(), roles.joints.end(),
+                       [&](int j) { return j < 0 || j >= clip.skeleton.jointCount(); })
+        || roles.pelvis < 0 || roles.pelvis >= clip.skeleton.jointCount())
+        return out;
     const double height = restBodyHeight(clip.skeleton, roles);
     Pose pose;
     for (int f : frames) {
@@ -1459,6 +1466,9 @@ std::vector<Library::Match> Library::similar(
                 + " is outside the clip (0–" + std::to_string(clip.motion.frameCount() - 1) + ")");
         const RoleMap roles = findRoles(clip.skeleton, withMapping(p, clip, m->mappings.get()).roleMap);
         const StoredDescriptors d = descriptorsOf(clipId, clip, roles, { frame });
+        if (d.values.size() < kDescriptorSize)
+            throw LibraryError(c->relPath + ": error: no human joint roles (a generic skeleton); "
+                "pose search covers human skeletons only");
         std::copy_n(d.values.begin(), kDescriptorSize, query.begin());
         lock.lock();
         m->loadSearchData();
