@@ -239,7 +239,7 @@ int main(int argc, char** argv)
         return it == paths.end() ? QString() : it->second;
     };
     source.store = [](std::int64_t, int, int, const QByteArray&) {};
-    ThumbnailScheduler scheduler(source, 160, QSize(TileLayout::kThumb, TileLayout::kThumb), 1.0);
+    ThumbnailScheduler scheduler(source, 160, QSize(TileLayout::kDefaultThumb, TileLayout::kDefaultThumb), 1.0);
     // Warm-up (GL context, shaders) on one thumbnail, then the timed batch.
     QSignalSpy idle(&scheduler, &ThumbnailScheduler::idle);
     scheduler.request({keys.front()});

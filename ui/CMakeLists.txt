@@ -54,6 +54,7 @@ add_library(keypose_ui STATIC
   dialogs/export_dialog.cpp
   dialogs/settings_dialog.cpp
   dialogs/clip_health_dialog.cpp
+  dialogs/help_menu.cpp
   session/clip_session.cpp
   session/edits_store.cpp
   session/truth_store.cpp
@@ -64,6 +65,19 @@ add_library(keypose_ui STATIC
   ${PROJECT_SOURCE_DIR}/resources/keypose.qrc
 )
 set_target_properties(keypose_ui PROPERTIES AUTORCC ON)
+# The user guide inside the program (Help ▸ Documentation): ":/keypose/docs/README.md", …/docs/*.md.
+qt_add_resources(keypose_ui "keypose_docs"
+  PREFIX "/keypose/docs"
+  BASE "${PROJECT_SOURCE_DIR}"
+  FILES
+    ${PROJECT_SOURCE_DIR}/README.md
+    ${PROJECT_SOURCE_DIR}/docs/ui.md
+    ${PROJECT_SOURCE_DIR}/docs/library_ui.md
+    ${PROJECT_SOURCE_DIR}/docs/library.md
+    ${PROJECT_SOURCE_DIR}/docs/formats.md
+    ${PROJECT_SOURCE_DIR}/docs/method.md
+    ${PROJECT_SOURCE_DIR}/docs/results.md
+)
 target_link_libraries(keypose_ui PUBLIC keypose_core Qt6::Widgets Qt6::Concurrent
   QCustomPlotQt6::QCustomPlotQt6)
 # The GL views come from keypose_render; until that target exists the window shows placeholders.

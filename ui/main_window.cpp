@@ -1,4 +1,6 @@
 #include "ui/main_window.h"
+
+#include "ui/dialogs/help_menu.h"
 #include <set>
 
 #include "ui/session/truth_store.h"
@@ -128,19 +130,6 @@ void MainWindow::buildActions()
     m_quitAction->setShortcut(QKeySequence::Quit);
     m_quitAction->setMenuRole(QAction::QuitRole);
     connect(m_quitAction, &QAction::triggered, this, &QWidget::close);
-    m_aboutAction = make("About", tr("&About Keypose"), none);
-    m_aboutAction->setMenuRole(QAction::AboutRole);
-    connect(m_aboutAction, &QAction::triggered, this, [this] {
-        QMessageBox::about(this, tr("About Keypose"),
-            tr("<h3>Keypose %1</h3><p>A browser for motion-capture clips built around an "
-               "adaptive keypose extractor: candidates are minima of the body's speed, rated by "
-               "how far they persist across a bank of smoothing scales.</p>"
-               "<p>Formats: BVH, ASF/AMC.</p>")
-                .arg(QCoreApplication::applicationVersion()));
-    });
-    m_aboutQtAction = make("AboutQt", tr("About &Qt"), none);
-    m_aboutQtAction->setMenuRole(QAction::AboutQtRole);
-    connect(m_aboutQtAction, &QAction::triggered, qApp, &QApplication::aboutQt);
     addActions({ m_openAction, m_demoAction, m_quitAction });
 
     ClipActions* a = m_view->clipActions();
@@ -172,9 +161,7 @@ void MainWindow::buildMenus()
     file->addAction(m_quitAction);
     updateRecentMenu();
     m_view->clipActions()->fillMenuBar(menuBar(), m_view->filteredCurvesMenu());
-    QMenu* help = menuBar()->addMenu(tr("&Help"));
-    help->addAction(m_aboutAction);
-    help->addAction(m_aboutQtAction);
+    addHelpMenu(this);  // shared with the library window (issue 17)
 }
 
 void MainWindow::buildToolBar()

@@ -167,8 +167,6 @@ private:
     QAction* m_openAction;
     QAction* m_demoAction;
     QAction* m_quitAction;
-    QAction* m_aboutAction;
-    QAction* m_aboutQtAction;
 };
 
 } // namespace keypose::ui

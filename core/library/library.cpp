@@ -1207,7 +1207,8 @@ std::uint64_t Library::userDataStamp() const
     std::int64_t generation = 0;
     {
         std::lock_guard lock(m->mutex);
-        generation = m->store->generation();
+        // This Library's own writes left out: a window does not re-read what it just saved.
+        generation = m->store->generation() - m->store->ownChanges();
     }
     struct stat st { };
     std::int64_t parts[4] = { generation, 0, 0, 0 };

@@ -154,8 +154,10 @@ public:
     void changeOverrides(std::int64_t id, const std::map<int, std::optional<bool>>& changes);
     // Every override of the clip dropped, in one statement ("reset").
     void resetEdits(std::int64_t id);
-    // Changes whenever any connection of any process commits user data to library.db (edits,
-    // truth, notes, parameters, clip rows, role mappings); cheap (no scan): polled on a timer.
+    // Changes whenever another connection (another Library, another process) commits user
+    // data to library.db (edits, truth, notes, parameters, clip rows, role mappings); this
+    // Library's own writes through its connection leave it as it was. Cheap (no scan): polled
+    // on a timer.
     std::uint64_t userDataStamp() const;
     // Writes the clip's edits to a sidecar (default: "<clip>.keypose.json" beside it).
     void exportEdits(std::int64_t id, const std::string& sidecar = {}) const;

@@ -802,6 +802,7 @@ Store::Transaction::Transaction(Store& store)
     : m_store(store)
 {
     store.exec("BEGIN IMMEDIATE");
+    m_generation = store.generation();
 }
 
 Store::Transaction::~Transaction()
@@ -812,8 +813,10 @@ Store::Transaction::~Transaction()
 
 void Store::Transaction::commit()
 {
+    const std::int64_t added = m_store.generation() - m_generation;
     m_store.exec("COMMIT");
     m_done = true;
+    m_store.m_ownChanges += added;
 }
 
 std::string Store::meta(const std::string& key) const

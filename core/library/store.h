@@ -85,6 +85,7 @@ public:
 
     private:
         Store& m_store;
+        std::int64_t m_generation = 0;  // at BEGIN: what commit() adds to ownChanges()
         bool m_done = false;
     };
 
@@ -111,6 +112,9 @@ public:
     void clearEdits(std::int64_t id); // one statement
     // Bumped by triggers on every user table (schema 4): changes with any commit of user data.
     std::int64_t generation() const;
+    // How much of generation() this connection's own committed transactions added: under
+    // BEGIN IMMEDIATE nobody else writes, so a transaction's whole increase is its own.
+    std::int64_t ownChanges() const { return m_ownChanges; }
 
     NameValues libraryParams() const;
     void setLibraryParams(const NameValues& values); // replaces the set
@@ -161,6 +165,8 @@ private:
     void exec(const char* sql);
 
     sqlite3* m_db = nullptr;
+
+    std::int64_t m_ownChanges = 0;
     std::string m_libraryPath;
     std::string m_cachePath;
     unsigned long m_cacheInode = 0; // of the cache.db attached (0: a temporary cache)

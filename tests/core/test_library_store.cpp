@@ -171,6 +171,34 @@ TEST_F(StoreTest, UserDataStampChangesForWritesOfAnotherLibraryObject)
     }
 }
 
+// The window polls the stamp to merge outside changes; its own saves must not look like one
+// (it re-read every clip row after each of its own toggles).
+TEST_F(StoreTest, UserDataStampIgnoresTheLibrarysOwnWrites)
+{
+    auto lib = Library::open(root.string());
+    lib->index();
+    const std::int64_t id = lib->clipByPath(kClips[0])->id;
+    auto other = Library::open(root.string());
+    const std::uint64_t stamp = lib->userDataStamp();
+    lib->setOverride(id, 3, true);
+    lib->changeOverrides(id, { { 4, true }, { 3, std::nullopt } });
+    lib->setNote(id, "mine");
+    lib->changeTruthMarks(id, { 10, 50 }, {});
+    lib->setLibraryParam("k", "1.5");
+    EXPECT_EQ(lib->userDataStamp(), stamp);
+    // Another's write between two own ones still shows, and stays shown after more own ones.
+    other->setOverride(id, 9, true);
+    lib->setOverride(id, 5, true);
+    const std::uint64_t moved = lib->userDataStamp();
+    EXPECT_NE(moved, stamp);
+    lib->setOverride(id, 6, true);
+    EXPECT_EQ(lib->userDataStamp(), moved);
+    // The other Library sees all of this Library's writes.
+    const std::uint64_t seen = other->userDataStamp();
+    lib->setOverride(id, 7, false);
+    EXPECT_NE(other->userDataStamp(), seen);
+}
+
 TEST_F(StoreTest, ChangeTruthMarksKeepsMarksOfAnotherWriter)
 {
     auto a = Library::open(root.string());
@@ -257,7 +285,7 @@ TEST_F(StoreTest, OpensAVersion3DatabaseAndMigratesItToVersion4)
     ASSERT_TRUE(lib->truth(7));
     EXPECT_EQ(lib->truth(7)->frames, (std::vector<int> { 3, 30 }));
     const std::uint64_t stamp = lib->userDataStamp();
-    lib->setOverride(7, 12, true);
+    Library::open(root.string())->setOverride(7, 12, true);  // the migrated triggers count
     EXPECT_NE(lib->userDataStamp(), stamp);
     lib.reset();
     Raw raw(db() / "library.db");

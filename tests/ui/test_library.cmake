@@ -49,3 +49,14 @@ set_tests_properties(keypose_demo_library_window_tests PROPERTIES LABELS gl TIME
 if(KEYPOSE_SANITIZE)
   set_property(TEST keypose_demo_library_window_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+
+# test_help_menu: both windows' Help menu (issue 17): shortcuts listed, documentation built in;
+# GL (Xvfb) for the clip window's 3-D view, label "gl".
+add_executable(keypose_help_menu_tests test_help_menu.cpp)
+target_link_libraries(keypose_help_menu_tests PRIVATE keypose_library_ui Qt6::Test)
+add_test(NAME keypose_help_menu_tests COMMAND keypose_help_menu_tests)
+set_tests_properties(keypose_help_menu_tests PROPERTIES LABELS gl TIMEOUT 120
+  RESOURCE_LOCK qt_settings)
+if(KEYPOSE_SANITIZE)
+  set_property(TEST keypose_help_menu_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()

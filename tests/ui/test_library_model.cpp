@@ -306,14 +306,15 @@ void TestLibraryModel::tileStripFollowsTheHoveredKeypose()
 {
     // Hand-worked with 4 thumbnails per tile: the window of 4 keeps the hovered one inside,
     // centred where it can be, and never runs past either end.
-    QCOMPARE(TileLayout::kStripCount, 4);
+    const TileLayout layout;
+    QCOMPARE(layout.stripCount(), 4);
     const std::vector<int> keys {10, 20, 30, 40, 50, 60};
-    QCOMPARE(TileLayout::stripFrames(keys, -1), (std::vector<int> {10, 20, 30, 40}));
-    QCOMPARE(TileLayout::stripFrames(keys, 0), (std::vector<int> {10, 20, 30, 40}));
-    QCOMPARE(TileLayout::stripFrames(keys, 3), (std::vector<int> {20, 30, 40, 50}));
-    QCOMPARE(TileLayout::stripFrames(keys, 5), (std::vector<int> {30, 40, 50, 60}));
-    QCOMPARE(TileLayout::stripFrames({7, 9}, 1), (std::vector<int> {7, 9}));
-    QCOMPARE(TileLayout::stripFrames({}, -1), std::vector<int> {});
+    QCOMPARE(layout.stripFrames(keys, -1), (std::vector<int> {10, 20, 30, 40}));
+    QCOMPARE(layout.stripFrames(keys, 0), (std::vector<int> {10, 20, 30, 40}));
+    QCOMPARE(layout.stripFrames(keys, 3), (std::vector<int> {20, 30, 40, 50}));
+    QCOMPARE(layout.stripFrames(keys, 5), (std::vector<int> {30, 40, 50, 60}));
+    QCOMPARE(layout.stripFrames({7, 9}, 1), (std::vector<int> {7, 9}));
+    QCOMPARE(layout.stripFrames({}, -1), std::vector<int> {});
 }
 
 void TestLibraryModel::tileHighlightsTheKeyposeUnderThePointer()
@@ -332,10 +333,12 @@ void TestLibraryModel::tileHighlightsTheKeyposeUnderThePointer()
     const int two = proxy.indexOfId(m_rows[0].id).row();
     const int six = proxy.indexOfId(m_rows[1].id).row();
     // The pointer's fraction across a tile (its item rect: the tile and its spacing) at pixel x.
-    const double width = L::kWidth + L::kSpacing;
+    const TileLayout tile = grid.tileLayout();
+    QCOMPARE(tile.stripCount(), 4);  // the hand-worked figures below are for 4 thumbnails
+    const double width = tile.width + L::kSpacing;
     const int stripLeft = L::kSpacing / 2 + L::kPadding;
     auto cellCentre = [&](int cell) {
-        return (stripLeft + cell * (L::kThumb + L::kGap) + L::kThumb / 2) / width;
+        return (stripLeft + cell * (tile.thumb + L::kGap) + tile.thumb / 2) / width;
     };
     // Hand-worked: the 2nd thumbnail of a 2-keypose tile is its 2nd keypose.
     grid.hoverAt(two, cellCentre(1));
@@ -355,9 +358,9 @@ void TestLibraryModel::tileHighlightsTheKeyposeUnderThePointer()
             grid.hoverAt(row, x / width);
             const int f = grid.highlightedFrame(row);
             const std::vector<int> strip = grid.stripFramesAt(row);
-            const int cell = (x - stripLeft) / (L::kThumb + L::kGap);
-            const int inCell = x - stripLeft - cell * (L::kThumb + L::kGap);
-            if (x >= stripLeft && inCell < L::kThumb && cell < int(strip.size()))
+            const int cell = (x - stripLeft) / (tile.thumb + L::kGap);
+            const int inCell = x - stripLeft - cell * (tile.thumb + L::kGap);
+            if (x >= stripLeft && inCell < tile.thumb && cell < int(strip.size()))
                 QCOMPARE(f, strip[size_t(cell)]);
             if (seen.empty() || seen.back() != f)
                 seen.push_back(f);

@@ -50,6 +50,10 @@
 #include <QHeaderView>
 #include <QLineEdit>
 #include <QTreeView>
+#include <QWheelEvent>
+#include <QSettings>
+#include <QSlider>
+#include <QScopeGuard>
 #include <QtTest>
 
 using namespace keypose;
@@ -121,6 +125,7 @@ private slots:
     void problemsOnlyWithNoneSaysSo();
     void filtersAreOffOnTheSimilarPosesPage();
     void pathColumnCanBeWidened();
+    void tileSizeZoomsFillsTheRowAndIsRemembered();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -134,6 +139,7 @@ void TestLibraryWindow::initTestCase()
 {
     KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", probe);
     QStandardPaths::setTestModeEnabled(true);
+    QSettings().remove(QStringLiteral("library/tileSize"));  // every test starts at the default
     QVERIFY(m_dir.isValid());
     m_root = m_dir.filePath(QStringLiteral("mocap"));
     QVERIFY(copyTree(keypose::test::mocapDir(), m_root));
@@ -642,6 +648,105 @@ void TestLibraryWindow::pathColumnCanBeWidened()
     header->resizeSection(LibraryModel::PathColumn, before + 150);
     QCOMPARE(header->sectionSize(LibraryModel::PathColumn), before + 150);
     QCOMPARE(table->textElideMode(), Qt::ElideMiddle);
+}
+
+// Issue 17: the tile size follows Ctrl+= / Ctrl+− / Ctrl+wheel and the status bar's slider, is
+// remembered, tiles fill the row (today: 4 fixed columns and an empty band), and a tile with
+// more keyposes than its strip shows says "+N".
+void TestLibraryWindow::tileSizeZoomsFillsTheRowAndIsRemembered()
+{
+    // The other tests (and the next run) start at the default size, even if this one fails.
+    const auto reset = qScopeGuard([] { QSettings().remove(QStringLiteral("library/tileSize")); });
+    auto w = std::make_unique<LibraryWindow>();
+    w->setInteractive(false);
+    w->resize(1400, 900);
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    QVERIFY(openAndIndex(*w));  // every shared clip: rows enough to wrap at every size
+    LibraryGridView* grid = w->grid();
+    grid->setThumbSize(TileLayout::kDefaultThumb);
+    QCOMPARE(grid->thumbSize(), 76);
+
+    // The row is filled: the tiles laid out in the first row leave less than one more tile's
+    // width, and less than a pixel per column besides the scroll bar (the 4 fixed columns left
+    // a band of 300 px at this width).
+    const int bar = grid->verticalScrollBar()->sizeHint().width();
+    for (int thumb : TileLayout::kThumbSizes) {
+        grid->setThumbSize(thumb);
+        QApplication::processEvents();
+        QCOMPARE(grid->thumbSize(), thumb);
+        QCOMPARE(grid->gridSize(), grid->tileLayout().cell());
+        const int top = grid->visualRect(grid->model()->index(0, 0)).top();
+        int columns = 0;
+        while (columns < grid->model()->rowCount()
+               && grid->visualRect(grid->model()->index(columns, 0)).top() == top)
+            ++columns;
+        QVERIFY(columns < grid->model()->rowCount());  // it wraps
+        const int cell = grid->gridSize().width();
+        const int left = grid->viewport()->width() - columns * cell;
+        QVERIFY2(left >= 0 && left < cell && left <= columns + 1 + (grid->verticalScrollBar()->isVisible() ? 0 : bar),
+                 qPrintable(QStringLiteral("thumb %1: %2 columns, %3 px left").arg(thumb).arg(columns).arg(left)));
+        // As many thumbnails as the tile's width holds (hand formula: padding 4, gap 2).
+        QCOMPARE(grid->tileLayout().stripCount(), (grid->tileLayout().width - 8 + 2) / (thumb + 2));
+    }
+    grid->setThumbSize(TileLayout::kDefaultThumb);
+
+    // Ctrl+= and the slider agree; the scheduler makes thumbnails of the new size.
+    QAction* larger = w->findChild<QAction*>(QStringLiteral("actionLargerTiles"));
+    QAction* smaller = w->findChild<QAction*>(QStringLiteral("actionSmallerTiles"));
+    QVERIFY(larger && smaller);
+    QVERIFY(larger->shortcuts().contains(QKeySequence(Qt::CTRL | Qt::Key_Equal)));
+    QCOMPARE(smaller->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_Minus));
+    const QSize before = grid->gridSize();
+    larger->trigger();
+    QCOMPARE(grid->thumbSize(), 96);
+    QVERIFY(grid->gridSize().height() > before.height());
+    QCOMPARE(w->tileSizeSlider()->value(), TileLayout::sizeIndex(96));
+    QCOMPARE(w->thumbnails()->displaySize(), QSize(96, 96));
+    // Ctrl+wheel, one notch up then two down.
+    auto wheel = [&](int delta) {
+        const QPoint at = grid->viewport()->rect().center();
+        QWheelEvent e(at, grid->viewport()->mapToGlobal(at), QPoint(), QPoint(0, delta),
+                      Qt::NoButton, Qt::ControlModifier, Qt::NoScrollPhase, false);
+        QApplication::sendEvent(grid->viewport(), &e);
+    };
+    wheel(120);
+    QCOMPARE(grid->thumbSize(), 128);
+    wheel(-240);
+    QCOMPARE(grid->thumbSize(), 76);
+    w->tileSizeSlider()->setValue(TileLayout::sizeIndex(160));
+    QCOMPARE(grid->thumbSize(), 160);
+
+    // The visible tiles' thumbnails arrive at the new size (drawn 160 px: rendered at 320 on a
+    // 2x screen, 160 on 1x).
+    const library::ClipRow* c = w->filterModel()->clipAt(0);
+    QVERIFY(c && !c->keyposes.empty());
+    QVERIFY(QTest::qWaitFor([&] { return w->thumbnails()->find({c->id, c->keyposes[0]}); },
+                            120000));
+    const QPixmap* p = w->thumbnails()->find({c->id, c->keyposes[0]});
+    QCOMPARE((QSizeF(p->size()) / p->devicePixelRatio()).toSize(), QSize(160, 160));
+
+    // "+N": the keyposes beyond the strip, at the largest size (the strip's length by hand from
+    // the tile's width, above). The shared clips' tiles have their own keyposes; one is given 9
+    // (as an edit would).
+    grid->setThumbSize(200);
+    const int shown = (grid->tileLayout().width - 8 + 2) / (200 + 2);
+    QVERIFY(shown >= 3 && shown < 9);
+    const qint64 id = w->filterModel()->clipAt(0)->id;
+    w->model()->setKeyposes(id, {5, 10, 15, 20, 25, 30, 35, 40, 45}, true);
+    const int row = w->filterModel()->indexOfId(id).row();
+    QCOMPARE(grid->hiddenKeyposes(row), 9 - shown);
+    QCOMPARE(int(grid->stripFramesAt(row).size()), shown);
+    for (int r = 0; r < w->filterModel()->rowCount(); ++r)
+        if (r != row)
+            QCOMPARE(grid->hiddenKeyposes(r),
+                     std::max(0, int(w->filterModel()->clipAt(r)->keyposes.size()) - shown));
+
+    // Remembered: a new window opens with the last size.
+    w.reset();
+    LibraryWindow again;
+    QCOMPARE(again.grid()->thumbSize(), 200);
+    QCOMPARE(again.tileSizeSlider()->value(), TileLayout::sizeIndex(200));
 }
 
 int main(int argc, char** argv)

@@ -20,6 +20,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <tuple>
 
 using namespace keypose;
 using namespace keypose::ui;
@@ -46,6 +47,8 @@ class TestThumbnailScheduler : public QObject {
 private slots:
     void twoWorkersTakeInOrderAndDeliverEachKeyOnce();
     void twoWorkersRenderAtTheSameTime();
+    void newSizeShowsTheOldUntilItsOwnArrives();
+    void lateThumbnailsOfAnOldSizeAreDropped();
 };
 
 void TestThumbnailScheduler::twoWorkersTakeInOrderAndDeliverEachKeyOnce()
@@ -67,7 +70,7 @@ void TestThumbnailScheduler::twoWorkersTakeInOrderAndDeliverEachKeyOnce()
         std::lock_guard lock(mutex);
         taken.push_back({ clip, frame });
     };
-    ThumbnailScheduler scheduler(source, 96, QSize(TileLayout::kThumb, TileLayout::kThumb), 1.0,
+    ThumbnailScheduler scheduler(source, 96, QSize(TileLayout::kDefaultThumb, TileLayout::kDefaultThumb), 1.0,
                                  nullptr, 2);
     QCOMPARE(scheduler.workerCount(), 2);
     // Clips 1 and 3 twice in a row (one worker takes both), clip 2 twice apart, an unknown
@@ -126,7 +129,7 @@ void TestThumbnailScheduler::twoWorkersRenderAtTheSameTime()
         cv.notify_all();
         return std::nullopt;
     };
-    ThumbnailScheduler scheduler(source, 96, QSize(TileLayout::kThumb, TileLayout::kThumb), 1.0,
+    ThumbnailScheduler scheduler(source, 96, QSize(TileLayout::kDefaultThumb, TileLayout::kDefaultThumb), 1.0,
                                  nullptr, 2);
     QSignalSpy idle(&scheduler, &ThumbnailScheduler::idle);
     scheduler.request({ { 1, 0 }, { 2, 10 } });
@@ -136,6 +139,126 @@ void TestThumbnailScheduler::twoWorkersRenderAtTheSameTime()
     QCOMPARE(int(threads.size()), 2);
     QVERIFY(threads[0] != threads[1]);
     QCOMPARE(scheduler.renderedCount(), 2);
+}
+
+namespace {
+
+// A cache database stand-in: PNGs by (clip, frame, size), shared with the worker threads.
+struct FakeStore {
+    std::mutex mutex;
+    std::map<std::tuple<std::int64_t, int, int>, QByteArray> pngs;
+    void attach(ThumbnailScheduler::Source& source)
+    {
+        source.load = [this](std::int64_t c, int f, int size) -> std::optional<QByteArray> {
+            std::lock_guard lock(mutex);
+            const auto it = pngs.find({c, f, size});
+            return it == pngs.end() ? std::nullopt : std::optional<QByteArray>(it->second);
+        };
+        source.store = [this](std::int64_t c, int f, int size, const QByteArray& png) {
+            std::lock_guard lock(mutex);
+            pngs[{c, f, size}] = png;
+        };
+    }
+    bool has(std::int64_t c, int f, int size)
+    {
+        std::lock_guard lock(mutex);
+        return pngs.count({c, f, size}) > 0;
+    }
+    void drop(std::int64_t c, int f, int size)
+    {
+        std::lock_guard lock(mutex);
+        pngs.erase({c, f, size});
+    }
+};
+
+QSize shownSize(const QPixmap* p)
+{
+    return p ? (QSizeF(p->size()) / p->devicePixelRatio()).toSize() : QSize();
+}
+
+}  // namespace
+
+// Issue 17: the tile size changes. Until the new size's thumbnail arrives the tile draws the old
+// one (findNearest); a large size starts from the stored small picture, then renders; a small
+// size takes a stored large picture without rendering.
+void TestThumbnailScheduler::newSizeShowsTheOldUntilItsOwnArrives()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
+    ThumbnailScheduler::Source source = sourceFor({{1, path}});
+    FakeStore store;
+    store.attach(source);
+    ThumbnailScheduler scheduler(source, 160, QSize(76, 76), 1.0, nullptr, 1);
+    QSignalSpy ready(&scheduler, &ThumbnailScheduler::ready);
+    QSignalSpy idle(&scheduler, &ThumbnailScheduler::idle);
+    auto settle = [&] {
+        idle.clear();
+        return QTest::qWaitFor([&] { return !idle.isEmpty(); }, 120000);
+    };
+    scheduler.request({{1, 0}});
+    QVERIFY(settle());
+    QCOMPARE(shownSize(scheduler.find({1, 0})), QSize(76, 76));
+    QCOMPARE(scheduler.renderedCount(), 1);
+    QVERIFY(store.has(1, 0, 160));
+
+    // Larger: nothing of the new size yet, the old one stays drawable.
+    QCOMPARE(ThumbnailScheduler::renderSizeFor(200, 1.0), 320);
+    scheduler.setSizes(320, QSize(200, 200));
+    QVERIFY(!scheduler.find({1, 0}));
+    QCOMPARE(shownSize(scheduler.findNearest({1, 0})), QSize(76, 76));
+    ready.clear();
+    scheduler.request({{1, 0}});
+    QVERIFY(settle());
+    // Two deliveries: the stored 160 px scaled up first, then the 320 px render.
+    QCOMPARE(int(ready.count()), 2);
+    QCOMPARE(scheduler.renderedCount(), 2);
+    QVERIFY(store.has(1, 0, 320));
+    QCOMPARE(shownSize(scheduler.find({1, 0})), QSize(200, 200));
+
+    // Smaller again, with only the large picture stored: scaled down, not rendered.
+    store.drop(1, 0, 160);
+    QCOMPARE(ThumbnailScheduler::renderSizeFor(64, 1.0), 160);
+    scheduler.setSizes(160, QSize(64, 64));
+    QCOMPARE(shownSize(scheduler.findNearest({1, 0})), QSize(200, 200));
+    scheduler.request({{1, 0}});
+    QVERIFY(settle());
+    QCOMPARE(scheduler.renderedCount(), 2);
+    QCOMPARE(shownSize(scheduler.find({1, 0})), QSize(64, 64));
+}
+
+void TestThumbnailScheduler::lateThumbnailsOfAnOldSizeAreDropped()
+{
+    KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", path);
+    ThumbnailScheduler::Source source = sourceFor({{1, path}});
+    // The worker is held inside its cache look-up until the size has changed.
+    std::mutex mutex;
+    std::condition_variable cv;
+    bool inside = false, release = false;
+    source.load = [&](std::int64_t, int, int) -> std::optional<QByteArray> {
+        std::unique_lock lock(mutex);
+        inside = true;
+        cv.notify_all();
+        cv.wait_for(lock, std::chrono::seconds(60), [&] { return release; });
+        return std::nullopt;
+    };
+    ThumbnailScheduler scheduler(source, 160, QSize(76, 76), 1.0, nullptr, 1);
+    QSignalSpy ready(&scheduler, &ThumbnailScheduler::ready);
+    QSignalSpy idle(&scheduler, &ThumbnailScheduler::idle);
+    scheduler.request({{1, 0}});
+    {
+        std::unique_lock lock(mutex);
+        QVERIFY(cv.wait_for(lock, std::chrono::seconds(60), [&] { return inside; }));
+    }
+    scheduler.setSizes(320, QSize(200, 200));
+    {
+        std::lock_guard lock(mutex);
+        release = true;
+    }
+    cv.notify_all();
+    QVERIFY(QTest::qWaitFor([&] { return !idle.isEmpty(); }, 120000));
+    QTest::qWait(50);  // any queued delivery has run
+    QCOMPARE(scheduler.renderedCount(), 1);  // it was made ...
+    QCOMPARE(int(ready.count()), 0);         // ... for the old size, and dropped
+    QVERIFY(!scheduler.find({1, 0}));
 }
 
 int main(int argc, char** argv)
@@ -149,3 +272,4 @@ int main(int argc, char** argv)
 }
 
 #include "test_thumbnail_scheduler.moc"
+

@@ -9,29 +9,49 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QScrollBar>
+#include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 
 namespace keypose::ui {
 
-std::vector<int> TileLayout::stripFrames(const std::vector<int>& keyposes, int hover)
+TileLayout TileLayout::fit(int thumb, int availableWidth)
+{
+    TileLayout l;
+    l.thumb = kThumbSizes[sizeIndex(thumb)];
+    const int least = minWidth(l.thumb);
+    const int columns = std::max(1, availableWidth / (least + kSpacing));
+    l.width = std::max(least, availableWidth / columns - kSpacing);
+    return l;
+}
+
+int TileLayout::sizeIndex(int thumb)
+{
+    int best = 0;
+    for (int i = 1; i < kSizeCount; ++i)
+        if (std::abs(kThumbSizes[i] - thumb) < std::abs(kThumbSizes[best] - thumb))
+            best = i;
+    return best;
+}
+
+std::vector<int> TileLayout::stripFrames(const std::vector<int>& keyposes, int hover) const
 {
     const int n = int(keyposes.size());
-    const int shown = std::min(n, kStripCount);
+    const int shown = std::min(n, stripCount());
     int first = 0;
     if (hover >= 0 && n > shown)
         first = std::clamp(hover - shown / 2, 0, n - shown);
     return std::vector<int>(keyposes.begin() + first, keyposes.begin() + first + shown);
 }
 
-TileLayout::Hover TileLayout::hoverAt(int count, double fraction)
+TileLayout::Hover TileLayout::hoverAt(int count, double fraction) const
 {
     if (count <= 0)
         return {};
-    const int shown = std::min(count, kStripCount);
+    const int shown = std::min(count, stripCount());
     // The strip cell under the pointer (a gap goes with the cell on its left) ...
-    const double x = fraction * double(kWidth + kSpacing) - double(kSpacing / 2 + kPadding);
-    const int cell = std::clamp(int(std::floor(x / double(kThumb + kGap))), 0, shown - 1);
+    const double x = fraction * double(width + kSpacing) - double(kSpacing / 2 + kPadding);
+    const int cell = std::clamp(int(std::floor(x / double(thumb + kGap))), 0, shown - 1);
     // ... and the keypose a scrub across the whole tile reaches there, kept among those the
     // strip can show in that cell. Both grow by at most one per step of the pointer, so the
     // result does too: no keypose is skipped.
@@ -52,8 +72,7 @@ LibraryGridView::LibraryGridView(QWidget* parent)
     setWrapping(true);
     setFlow(LeftToRight);
     setSpacing(0);
-    setGridSize(QSize(TileLayout::kWidth + TileLayout::kSpacing,
-                      TileLayout::kHeight + TileLayout::kSpacing));
+    setGridSize(m_layout.cell());
     setSelectionMode(SingleSelection);
     setMouseTracking(true);
     setVerticalScrollMode(ScrollPerPixel);
@@ -128,11 +147,51 @@ std::vector<int> LibraryGridView::stripFramesAt(int row) const
     if (!c)
         return {};
     if (row != m_hoverRow || m_hoverKeypose < 0)
-        return TileLayout::stripFrames(c->keyposes, -1);
+        return m_layout.stripFrames(c->keyposes, -1);
     const int n = int(c->keyposes.size());
-    const int first = std::clamp(m_hoverFirst, 0, std::max(0, n - TileLayout::kStripCount));
+    const int first = std::clamp(m_hoverFirst, 0, std::max(0, n - m_layout.stripCount()));
     return std::vector<int>(c->keyposes.begin() + first,
-                            c->keyposes.begin() + std::min(n, first + TileLayout::kStripCount));
+                            c->keyposes.begin() + std::min(n, first + m_layout.stripCount()));
+}
+
+int LibraryGridView::hiddenKeyposes(int row) const
+{
+    const library::ClipRow* c = clipAtRow(row);
+    return c ? std::max(0, int(c->keyposes.size()) - m_layout.stripCount()) : 0;
+}
+
+void LibraryGridView::setThumbSize(int thumb)
+{
+    const int snapped = TileLayout::kThumbSizes[TileLayout::sizeIndex(thumb)];
+    if (snapped == m_layout.thumb)
+        return;
+    m_layout.thumb = snapped;
+    updateTileLayout();
+    emit thumbSizeChanged(snapped);
+}
+
+void LibraryGridView::zoomBy(int steps)
+{
+    const int i = std::clamp(TileLayout::sizeIndex(m_layout.thumb) + steps, 0,
+                             TileLayout::kSizeCount - 1);
+    setThumbSize(TileLayout::kThumbSizes[i]);
+}
+
+void LibraryGridView::updateTileLayout()
+{
+    // The width a vertical scroll bar leaves, whether or not it shows now: a layout that
+    // depended on it would flip between column counts as the bar comes and goes.
+    // QListView wraps a row once a cell would reach the viewport's last pixel: one pixel less.
+    const int bar = verticalScrollBar()->sizeHint().width();
+    const int available = width() - 2 * frameWidth() - bar - 1;
+    const TileLayout fitted = TileLayout::fit(m_layout.thumb, available);
+    if (fitted.width == m_layout.width && fitted.thumb == m_layout.thumb
+        && gridSize() == fitted.cell())
+        return;
+    m_layout = fitted;
+    setGridSize(m_layout.cell());  // relayouts the items
+    viewport()->update();
+    scheduleThumbnails();
 }
 
 void LibraryGridView::scheduleThumbnails()
@@ -153,7 +212,7 @@ void LibraryGridView::requestThumbnailsNow()
             return;
         const std::vector<int> frames = hovered
             ? c->keyposes  // the hovered tile: every keypose, the mouse is stepping through them
-            : TileLayout::stripFrames(c->keyposes, -1);
+            : m_layout.stripFrames(c->keyposes, -1);
         for (int f : frames)
             wanted.push_back({c->id, f});
     };
@@ -190,7 +249,7 @@ void LibraryGridView::hoverAt(int row, double fraction)
 {
     const library::ClipRow* c = clipAtRow(row);
     const TileLayout::Hover hover
-        = c ? TileLayout::hoverAt(int(c->keyposes.size()), fraction) : TileLayout::Hover {};
+        = c ? m_layout.hoverAt(int(c->keyposes.size()), fraction) : TileLayout::Hover {};
     if (row == m_hoverRow && hover.keypose == m_hoverKeypose && hover.first == m_hoverFirst)
         return;
     const int oldRow = m_hoverRow;
@@ -228,7 +287,24 @@ void LibraryGridView::leaveEvent(QEvent* event)
 void LibraryGridView::resizeEvent(QResizeEvent* event)
 {
     QListView::resizeEvent(event);
+    updateTileLayout();
     scheduleThumbnails();
+}
+
+void LibraryGridView::wheelEvent(QWheelEvent* event)
+{
+    if (!(event->modifiers() & Qt::ControlModifier)) {
+        m_wheelDelta = 0;
+        QListView::wheelEvent(event);
+        return;
+    }
+    // Ctrl+wheel: one size per notch (120 eighths of a degree); touchpads send less at a time.
+    m_wheelDelta += event->angleDelta().y();
+    const int steps = m_wheelDelta / 120;
+    m_wheelDelta -= steps * 120;
+    if (steps != 0)
+        zoomBy(steps);
+    event->accept();
 }
 
 void LibraryGridView::scrollContentsBy(int dx, int dy)
@@ -270,7 +346,7 @@ TileDelegate::TileDelegate(LibraryGridView* grid, ThumbnailScheduler* scheduler,
 
 QSize TileDelegate::sizeHint(const QStyleOptionViewItem&, const QModelIndex&) const
 {
-    return {TileLayout::kWidth + TileLayout::kSpacing, TileLayout::kHeight + TileLayout::kSpacing};
+    return m_grid->tileLayout().cell();
 }
 
 void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
@@ -281,10 +357,11 @@ void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
     if (!c)
         return;
     using L = TileLayout;
+    const TileLayout& layout = m_grid->tileLayout();
     p->save();
     p->setRenderHint(QPainter::Antialiasing, true);
     const QRect tile = QRect(option.rect.topLeft() + QPoint(L::kSpacing / 2, L::kSpacing / 2),
-                             QSize(L::kWidth, L::kHeight));
+                             QSize(layout.width, layout.height()));
     const QPalette& pal = option.palette;
     const bool selected = option.state & QStyle::State_Selected;
     const bool hovered = index.row() == m_grid->hoveredRow();
@@ -297,7 +374,7 @@ void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
 
     // The strip: as many keyposes as fit, in time order; the hovered one outlined.
     const QRect strip(tile.left() + L::kPadding, tile.top() + L::kPadding,
-                      tile.width() - 2 * L::kPadding, L::kThumb);
+                      tile.width() - 2 * L::kPadding, layout.thumb);
     const int hover = hovered ? m_grid->hoveredKeypose() : -1;
     const int hoverFrame = hover >= 0 && hover < int(c->keyposes.size()) ? c->keyposes[hover] : -1;
     const std::vector<int> frames = m_grid->stripFramesAt(index.row());
@@ -312,9 +389,11 @@ void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
         p->drawText(strip.adjusted(6, 4, -6, -4), Qt::AlignCenter | Qt::TextWordWrap, text);
     } else {
         for (int i = 0; i < int(frames.size()); ++i) {
-            const QRect cell(strip.left() + i * (L::kThumb + L::kGap), strip.top(), L::kThumb,
-                             L::kThumb);
-            const QPixmap* pixmap = m_scheduler ? m_scheduler->find({c->id, frames[i]}) : nullptr;
+            const QRect cell(strip.left() + i * (layout.thumb + L::kGap), strip.top(),
+                             layout.thumb, layout.thumb);
+            // The size shown before a resize, scaled, until this size's thumbnail arrives.
+            const QPixmap* pixmap
+                = m_scheduler ? m_scheduler->findNearest({c->id, frames[i]}) : nullptr;
             if (pixmap)
                 p->drawPixmap(cell, *pixmap);
             else
@@ -323,6 +402,27 @@ void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
                 p->setPen(QPen(pal.highlight().color(), 2));
                 p->drawRect(QRectF(cell).adjusted(1, 1, -1, -1));
             }
+        }
+        // "+N": the keyposes the strip has no room for (the pointer scrolls to them).
+        if (const int hidden = int(c->keyposes.size()) - int(frames.size()); hidden > 0) {
+            QFont small = option.font;
+            small.setBold(true);
+            small.setPointSizeF(small.pointSizeF() * 0.85);
+            const QString text = QStringLiteral("+%1").arg(hidden);
+            const QFontMetrics fm(small);
+            const int last = int(frames.size()) - 1;
+            const QRect cell(strip.left() + last * (layout.thumb + L::kGap), strip.top(),
+                             layout.thumb, layout.thumb);
+            const QRect badge(cell.right() - fm.horizontalAdvance(text) - 10,
+                              cell.bottom() - fm.height() - 4, fm.horizontalAdvance(text) + 8,
+                              fm.height() + 2);
+            QPainterPath pill;
+            pill.addRoundedRect(QRectF(badge), badge.height() / 2.0, badge.height() / 2.0);
+            p->fillPath(pill, QColor(30, 30, 30, 190));
+            p->setFont(small);
+            p->setPen(Qt::white);
+            p->drawText(badge, Qt::AlignCenter, text);
+            p->setFont(option.font);
         }
     }
 

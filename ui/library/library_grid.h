@@ -11,31 +11,53 @@
 #include <QListView>
 #include <QStyledItemDelegate>
 #include <QTimer>
+#include <algorithm>
+#include <iterator>
 #include <vector>
 
 namespace keypose::ui {
 
-// Tile geometry (logical pixels), shared by the delegate, the grid and the scheduler.
+// Tile geometry (logical pixels), shared by the delegate, the grid and the scheduler. The user
+// picks the thumbnail size (kThumbSizes, issue 17); the grid then fits as many columns as tiles
+// of at least minWidth() allow and widens them to fill the row, so a wider tile shows more
+// keyposes. The default is the size of the fixed tiles before: 320 × 124 with 4 thumbnails.
 struct TileLayout {
-    static constexpr int kWidth = 320;
-    static constexpr int kHeight = 124;
     static constexpr int kSpacing = 8;
     static constexpr int kPadding = 4;
-    static constexpr int kThumb = 76;  // shown size; rendered at 160 px (2× screens stay sharp)
     static constexpr int kGap = 2;
-    static constexpr int kStripCount = (kWidth - 2 * kPadding + kGap) / (kThumb + kGap);
-    // The keyposes a tile shows: kStripCount of them in time order, the window moved so that
+    static constexpr int kTextHeight = 48;  // the name and info lines under the strip
+    static constexpr int kDefaultThumb = 76;  // rendered at 160 px (2× screens stay sharp)
+    static constexpr int kThumbSizes[] = {48, 64, 76, 96, 128, 160, 200};
+    static constexpr int kSizeCount = int(std::size(kThumbSizes));
+    // Three thumbnails and the tile's padding, and never narrower than the fixed tiles were
+    // (their name line): 320 px, 4 thumbnails of 76 px.
+    static constexpr int minWidth(int thumb)
+    {
+        return std::max(3 * (thumb + kGap) - kGap + 2 * kPadding + 2, 320);
+    }
+
+    int thumb = kDefaultThumb;
+    int width = minWidth(kDefaultThumb);
+
+    int height() const { return thumb + kTextHeight; }
+    QSize cell() const { return {width + kSpacing, height() + kSpacing}; }  // the grid's cell
+    int stripCount() const { return std::max(1, (width - 2 * kPadding + kGap) / (thumb + kGap)); }
+    // The layout for `thumb` in a grid `availableWidth` wide (its viewport, scroll bar excluded).
+    static TileLayout fit(int thumb, int availableWidth);
+    // The index into kThumbSizes nearest to `thumb`.
+    static int sizeIndex(int thumb);
+    // The keyposes a tile shows: stripCount() of them in time order, the window moved so that
     // keypose `hover` (index into keyposes; -1: none) is among them.
-    static std::vector<int> stripFrames(const std::vector<int>& keyposes, int hover);
+    std::vector<int> stripFrames(const std::vector<int>& keyposes, int hover) const;
     // The pointer `fraction` (0–1) across a tile of `count` keyposes: the keypose under it and
     // the strip's first shown keypose, chosen so that the highlighted keypose is the one drawn
     // under the pointer (issue 15). Across the tile the pointer still steps through every
-    // keypose once, in time order; with more than kStripCount the strip scrolls along.
+    // keypose once, in time order; with more than stripCount() the strip scrolls along.
     struct Hover {
         int keypose = -1;
         int first = 0;
     };
-    static Hover hoverAt(int count, double fraction);
+    Hover hoverAt(int count, double fraction) const;
 };
 
 class LibraryGridView : public QListView {
@@ -45,6 +67,16 @@ public:
 
     void setScheduler(ThumbnailScheduler* scheduler);  // borrowed
     void setModel(QAbstractItemModel* model) override;
+
+    // The thumbnail size (one of TileLayout::kThumbSizes; others snap to the nearest) and the
+    // layout it gives at the grid's width now.
+    void setThumbSize(int thumb);
+    int thumbSize() const { return m_layout.thumb; }
+    const TileLayout& tileLayout() const { return m_layout; }
+    // Steps through kThumbSizes (Ctrl+wheel, Ctrl+= / Ctrl+−); clamped at both ends.
+    void zoomBy(int steps);
+    // The keyposes the tile at `row` cannot show (its "+N" badge), 0 when all fit.
+    int hiddenKeyposes(int row) const;
 
     // The tile under the mouse and its keypose (index into the clip's keyposes), else -1.
     int hoveredRow() const { return m_hoverRow; }
@@ -66,17 +98,20 @@ public:
 signals:
     void openRequested(qint64 clip, int frame);                   // frame -1: the start
     void similarRequested(qint64 clip, int frame, bool mirrored);
+    void thumbSizeChanged(int thumb);
 
 protected:
     void mouseMoveEvent(QMouseEvent* event) override;
     void leaveEvent(QEvent* event) override;
     void resizeEvent(QResizeEvent* event) override;
     void scrollContentsBy(int dx, int dy) override;
+    void wheelEvent(QWheelEvent* event) override;
     void contextMenuEvent(QContextMenuEvent* event) override;
 
 private:
     void onThumbnailReady(qint64 clip, int frame);
     const library::ClipRow* clipAtRow(int row) const;
+    void updateTileLayout();  // refits the tiles to the width; a new cell size relayouts
 
     ThumbnailScheduler* m_scheduler = nullptr;
     QTimer m_requestTimer;
@@ -84,6 +119,8 @@ private:
     int m_hoverKeypose = -1;
     int m_hoverFirst = 0; // the hovered tile's first keypose in its strip
     std::vector<ThumbnailKey> m_lastRequest;
+    TileLayout m_layout;
+    int m_wheelDelta = 0;  // Ctrl+wheel, in eighths of a degree not yet turned into a step
 };
 
 class TileDelegate : public QStyledItemDelegate {

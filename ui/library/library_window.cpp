@@ -11,6 +11,7 @@
 #include "ui/library/library_model.h"
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
+#include "ui/dialogs/help_menu.h"
 #include "ui/library/library_edits_backend.h"
 #include "ui/library/library_truth_backend.h"
 #include "ui/models/keypose_document.h"
@@ -41,6 +42,7 @@
 #include <QPushButton>
 #include <QScreen>
 #include <QSettings>
+#include <QSlider>
 #include <QSpinBox>
 #include <QSplitter>
 #include <QStackedWidget>
@@ -60,9 +62,9 @@ namespace keypose::ui {
 
 namespace {
 
-constexpr int kThumbnailRenderSize = 160;
 constexpr int kMaxRecent = 10;
 const char* const kRecentKey = "library/recent";
+const char* const kTileSizeKey = "library/tileSize";  // the thumbnail size, logical pixels
 
 QString dirOfUrls(const QMimeData* mime)
 {
@@ -153,8 +155,11 @@ LibraryWindow::LibraryWindow(QWidget* parent)
                                 std::vector<unsigned char>(png.begin(), png.end()));
     };
     const qreal dpr = qApp->primaryScreen() ? qApp->primaryScreen()->devicePixelRatio() : 1.0;
+    const int thumb = TileLayout::kThumbSizes[TileLayout::sizeIndex(
+        QSettings().value(QLatin1String(kTileSizeKey), TileLayout::kDefaultThumb).toInt())];
     m_thumbnails = std::make_unique<ThumbnailScheduler>(
-        std::move(source), kThumbnailRenderSize, QSize(TileLayout::kThumb, TileLayout::kThumb), dpr);
+        std::move(source), ThumbnailScheduler::renderSizeFor(thumb, dpr), QSize(thumb, thumb),
+        dpr);
 
     m_pages = new QStackedWidget(this);
     setCentralWidget(m_pages);
@@ -318,6 +323,15 @@ void LibraryWindow::buildLibraryPage()
     m_grid->setModel(m_proxy);
     m_grid->setItemDelegate(new TileDelegate(m_grid, m_thumbnails.get(), m_grid));
     m_grid->setScheduler(m_thumbnails.get());
+    m_grid->setThumbSize(m_thumbnails->displaySize().width());
+    connect(m_grid, &LibraryGridView::thumbSizeChanged, this, [this](int thumb) {
+        const qreal dpr = devicePixelRatioF();
+        m_thumbnails->setSizes(ThumbnailScheduler::renderSizeFor(thumb, dpr), QSize(thumb, thumb));
+        m_grid->scheduleThumbnails();
+        QSettings().setValue(QLatin1String(kTileSizeKey), thumb);
+        if (m_tileSlider)
+            m_tileSlider->setValue(TileLayout::sizeIndex(thumb));
+    });
     m_table = new QTableView(m_views);
     m_table->setObjectName(QStringLiteral("libraryTable"));
     m_table->setModel(m_proxy);
@@ -389,6 +403,18 @@ void LibraryWindow::buildLibraryPage()
     m_progress = new IndexProgressWidget(this);
     m_progress->hide();
     statusBar()->addPermanentWidget(m_progress, 1);
+    // Tile size: the slider steps through the sizes as Ctrl+wheel and Ctrl+= / Ctrl+− do.
+    m_tileSlider = new QSlider(Qt::Horizontal, this);
+    m_tileSlider->setObjectName(QStringLiteral("tileSize"));
+    m_tileSlider->setRange(0, TileLayout::kSizeCount - 1);
+    m_tileSlider->setPageStep(1);
+    m_tileSlider->setFixedWidth(110);
+    m_tileSlider->setFocusPolicy(Qt::NoFocus);
+    m_tileSlider->setToolTip(tr("Tile size (Ctrl+wheel, Ctrl+= / Ctrl+−)"));
+    m_tileSlider->setValue(TileLayout::sizeIndex(m_grid->thumbSize()));
+    connect(m_tileSlider, &QSlider::valueChanged, this,
+            [this](int i) { m_grid->setThumbSize(TileLayout::kThumbSizes[i]); });
+    statusBar()->addPermanentWidget(m_tileSlider);
     connect(m_progress, &IndexProgressWidget::cancelRequested, this, &LibraryWindow::cancelIndexing);
     connect(m_proxy, &QAbstractItemModel::modelReset, this, &LibraryWindow::updateCounts);
     connect(m_proxy, &QAbstractItemModel::layoutChanged, this, &LibraryWindow::updateCounts);
@@ -535,13 +561,34 @@ void LibraryWindow::buildMenus()
         a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     }
     m_gridAction->setChecked(true);
+    view->addSeparator();
+    QAction* larger = view->addAction(tr("&Larger Tiles"), this, [this] { m_grid->zoomBy(1); });
+    larger->setShortcuts({QKeySequence(Qt::CTRL | Qt::Key_Equal),
+                          QKeySequence(Qt::CTRL | Qt::Key_Plus)});
+    QAction* smaller = view->addAction(tr("&Smaller Tiles"), this, [this] { m_grid->zoomBy(-1); });
+    smaller->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Minus));
+    QAction* reset = view->addAction(tr("&Default Tile Size"), this,
+                                     [this] { m_grid->setThumbSize(TileLayout::kDefaultThumb); });
+    reset->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
+    larger->setObjectName(QStringLiteral("actionLargerTiles"));
+    smaller->setObjectName(QStringLiteral("actionSmallerTiles"));
+    reset->setObjectName(QStringLiteral("actionDefaultTileSize"));
+    // Library page only: in the clip view these keys belong to the clip's own views.
+    for (QAction* a : {larger, smaller, reset}) {
+        m_pages->widget(0)->addAction(a);
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    }
 
     QMenu* clip = menuBar()->addMenu(tr("&Clip"));
     clip->addActions({m_backAction, m_previousAction, m_nextAction, m_similarAction});
     // Back to Library only where there is a way back: from the clip page (issue 15).
-    auto pageShown = [this](int page) { m_backAction->setEnabled(page == 1); };
+    auto pageShown = [this](int page) {
+        m_backAction->setEnabled(page == 1);
+        m_tileSlider->setVisible(page == 0);
+    };
     connect(m_pages, &QStackedWidget::currentChanged, this, pageShown);
     pageShown(m_pages->currentIndex());
+    addHelpMenu(this);  // the clip window's Help (issue 17)
 }
 
 // ---- opening ----

@@ -28,6 +28,8 @@ class QTableView;
 class QToolButton;
 class QTreeView;
 
+class QSlider;
+
 namespace keypose::ui {
 
 class FolderTreeModel;
@@ -70,6 +72,7 @@ public:
     // (bench/: the figure before issue 15).
     void setReadsCachedAnalysis(bool on) { m_readsCachedAnalysis = on; }
     IndexProgressWidget* indexProgress() const { return m_progress; }
+    QSlider* tileSizeSlider() const { return m_tileSlider; }
     bool isIndexing() const { return m_indexing.isRunning(); }
     bool isShowingClip() const;
     qint64 currentClip() const { return m_currentClip; }
@@ -207,6 +210,7 @@ private:
     QAction* m_previousAction = nullptr;
     QAction* m_rescanAction = nullptr;
     QAction* m_similarAction = nullptr;
+    QSlider* m_tileSlider = nullptr;  // the status bar's tile size (issue 17)
 };
 
 }  // namespace keypose::ui

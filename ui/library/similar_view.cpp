@@ -6,7 +6,7 @@ namespace keypose::ui {
 
 namespace {
 
-constexpr int kThumb = 76;  // the scheduler's display size (TileLayout::kThumb)
+constexpr int kThumb = 76;  // drawn at this size whatever the grid's tile size
 constexpr int kCellW = 132;
 constexpr int kCellH = kThumb + 44;
 
@@ -32,7 +32,7 @@ public:
         const QRect thumb(cell.left() + (cell.width() - kThumb) / 2, cell.top() + 2, kThumb, kThumb);
         const qint64 clip = index.data(SimilarModel::ClipIdRole).toLongLong();
         const int frame = index.data(SimilarModel::FrameRole).toInt();
-        const QPixmap* pixmap = *m_scheduler ? (*m_scheduler)->find({clip, frame}) : nullptr;
+        const QPixmap* pixmap = *m_scheduler ? (*m_scheduler)->findNearest({clip, frame}) : nullptr;
         if (pixmap)
             p->drawPixmap(thumb, *pixmap);
         else

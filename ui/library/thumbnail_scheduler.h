@@ -42,6 +42,8 @@ public:
     static constexpr int kDefaultWorkers = 2;
     // `renderSize`: the stored (and rendered) size in pixels; `displaySize`: what tiles draw.
     // `workers` <= 0: kDefaultWorkers, at most one per core.
+    // The two render buckets: 160 px for up to 160 device pixels shown, else 320.
+    static int renderSizeFor(int shownPixels, qreal devicePixelRatio);
     ThumbnailScheduler(Source source, int renderSize, QSize displaySize, qreal devicePixelRatio,
                        QObject* parent = nullptr, int workers = 0);
     ~ThumbnailScheduler() override;  // stops the workers after their current thumbnails
@@ -51,6 +53,15 @@ public:
     void request(const std::vector<ThumbnailKey>& wanted);
     // The display pixmap, or nullptr until it is ready (the tile draws a placeholder).
     const QPixmap* find(ThumbnailKey key) const;
+    // find(), else the pixmap of the size shown before the last setSizes() (the tile scales it
+    // while the new size is made), else nullptr.
+    const QPixmap* findNearest(ThumbnailKey key) const;
+    // New tile size: what is queued is dropped (the grid asks again), pixmaps made for the old
+    // size stay available through findNearest() until the new ones arrive. With the two
+    // buckets of renderSizeFor(), a worker that finds no stored thumbnail of the size asked
+    // takes the other: a large one scaled down (no render), a small one scaled up shown first
+    // while the large one renders.
+    void setSizes(int renderSize, QSize displaySize);
     bool failed(std::int64_t clip) const { return m_failedClips.contains(clip); }
     // The clip changed on disk (re-analysed): its pixmaps are dropped from memory.
     void forget(std::int64_t clip);
@@ -72,7 +83,7 @@ signals:
 private:
     struct Shared;
     struct Worker;
-    void deliver(qint64 clip, int frame, const QImage& image);
+    void deliver(qint64 clip, int frame, int generation, const QImage& image);
     void clipFailed(qint64 clip, const QString& error);
     void unavailable(const QString& error);
 
@@ -80,7 +91,9 @@ private:
     QSize m_displaySize;
     qreal m_dpr;
     bool m_available = true;
-    QCache<quint64, QPixmap> m_pixmaps;  // cost: kilobytes
+    int m_generation = 0;  // bumped by setSizes(): late deliveries of an old size are dropped
+    std::unique_ptr<QCache<quint64, QPixmap>> m_pixmaps;   // cost: kilobytes
+    std::unique_ptr<QCache<quint64, QPixmap>> m_previous;  // the size shown before
     QSet<qint64> m_failedClips;
     std::unique_ptr<Shared> m_shared;
     std::vector<std::unique_ptr<Worker>> m_workers;
