@@ -42,6 +42,7 @@ add_library(keypose_core STATIC
   evaluation/mutual_information.cpp
   evaluation/cm_ee.cpp
   evaluation/clustering.cpp
+  evaluation/reconstruction.cpp
   signal/hp_filter.cpp
   signal/extrema.cpp
   signal/scales.cpp

@@ -33,6 +33,7 @@ add_executable(keypose_core_tests
   core/test_evaluation_curve.cpp
   core/test_directional.cpp
   core/test_comparison_methods.cpp
+  core/test_reconstruction.cpp
   core/test_presets.cpp
   core/test_edit_merge.cpp
   core/test_safe_open.cpp
