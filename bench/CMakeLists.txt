@@ -63,3 +63,10 @@ if(KEYPOSE_GUI)
   add_executable(keypose_bench_thumbnails bench_thumbnails.cpp)
   target_link_libraries(keypose_bench_thumbnails PRIVATE keypose_library_ui Qt6::Test)
 endif()
+
+# Reconstruction error: the clip view's per-frame curve on a 2,000-frame clip, target <= 30 ms
+# (owner: recon).
+add_executable(keypose_bench_reconstruction bench_reconstruction.cpp)
+target_link_libraries(keypose_bench_reconstruction PRIVATE keypose_core benchmark::benchmark)
+target_compile_definitions(keypose_bench_reconstruction PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
