@@ -6,6 +6,7 @@
 #include "core/evaluation/fmeasure.h"
 #include "core/evaluation/methods.h"
 #include "core/evaluation/presets.h"
+#include "core/evaluation/reconstruction.h"
 #include "core/evaluation/truth.h"
 #include "core/keypose/extractor.h"
 #include "core/model/error.h"
@@ -29,6 +30,8 @@ struct Cell {
     MethodSettings settings;
     std::vector<int> keyposes;
     std::optional<Score> score; // with ground truth frames
+    // The clip rebuilt from the keyposes, and from uniform sampling with as many.
+    ReconstructionError reconstruction, uniform;
     std::string error; // the method failed on this clip
 };
 
@@ -95,6 +98,8 @@ Row compareOne(const std::string& path, const CompareOptions& options, const Tru
 
         const Clip clip = loadClip(path, options.load);
         const Analysis a = analyze(clip, options.params); // once: every method reads it
+        const ReconstructionSpan span = reconstructionSpan(a);
+        const ReconstructionBase base = reconstructionBase(clip, span); // shared by the methods
         for (const KeyposeMethod& m : keyposeMethods()) {
             Cell cell;
             try {
@@ -103,6 +108,10 @@ Row compareOne(const std::string& path, const CompareOptions& options, const Tru
                 if (row.truth)
                     cell.score = scoreKeyposes(
                         cell.keyposes, row.truth->frames, row.truth->scoreOptions());
+                cell.reconstruction = reconstruct(clip, span, cell.keyposes, &base).error;
+                cell.uniform = reconstruct(clip, span,
+                    uniformKeyposes(span.first, span.last, cell.reconstruction.keyposes), &base)
+                                   .error;
             } catch (const std::exception& e) {
                 cell.error = path + ": error: " + m.name + ": " + e.what();
             }
@@ -117,6 +126,8 @@ Row compareOne(const std::string& path, const CompareOptions& options, const Tru
 struct Mean {
     double p = 0, r = 0, f = 0;
     int n = 0;
+    double rec = 0; // reconstruction mean error, summed over the recN clips that have one
+    int recN = 0;
 };
 
 bool anyScored(const std::vector<Mean>& means)
@@ -148,6 +159,16 @@ std::string cellText(const Cell& c, bool pr)
             buf, sizeof buf, "%.2f/%.2f/%.2f", c.score->precision, c.score->recall, c.score->f);
     else
         std::snprintf(buf, sizeof buf, "%.3f", c.score->f);
+    return buf;
+}
+
+// The reconstruction column: the mean error in body heights, "-" without a figure.
+std::string recText(double mean)
+{
+    char buf[32];
+    if (!std::isfinite(mean))
+        return "-";
+    std::snprintf(buf, sizeof buf, "%.4f", mean);
     return buf;
 }
 
@@ -211,6 +232,8 @@ int runCompare(const CompareOptions& options)
             } else if (c.score) {
                 m[i].p += c.score->precision, m[i].r += c.score->recall, m[i].f += c.score->f;
                 ++m[i].n;
+                if (std::isfinite(c.reconstruction.mean))
+                    m[i].rec += c.reconstruction.mean, ++m[i].recN;
             }
         }
     }
@@ -223,9 +246,10 @@ int runCompare(const CompareOptions& options)
     std::vector<int> width;
     for (const KeyposeMethod& m : methods)
         width.push_back(std::max(int(m.name.size()), options.pr ? 14 : 5));
-    std::fprintf(out, "%-*s", first, options.pr ? "clip (P/R/F)" : "clip (F)");
+    // Each method's column is followed by "rec": its reconstruction error (mean, body heights).
+    std::fprintf(out, "%-*s", first, options.pr ? "clip (P/R/F; rec)" : "clip (F; rec)");
     for (size_t i = 0; i < methods.size(); ++i)
-        std::fprintf(out, "  %*s", width[i], methods[i].name.c_str());
+        std::fprintf(out, "  %*s %6s", width[i], methods[i].name.c_str(), "rec");
     std::fprintf(out, "\n");
     const std::vector<std::string> order = categoryOrder(rows);
     for (const std::string& category : order) {
@@ -239,7 +263,9 @@ int runCompare(const CompareOptions& options)
             any = true;
             std::fprintf(out, "  %-*s", first - 2, r.name.c_str());
             for (size_t i = 0; i < methods.size(); ++i)
-                std::fprintf(out, "  %*s", width[i], cellText(r.cells[i], options.pr).c_str());
+                std::fprintf(out, "  %*s %6s", width[i], cellText(r.cells[i], options.pr).c_str(),
+                    r.cells[i].error.empty() ? recText(r.cells[i].reconstruction.mean).c_str()
+                                             : "-");
             std::fprintf(out, "\n");
         }
         if (!any)
@@ -247,7 +273,8 @@ int runCompare(const CompareOptions& options)
         const std::vector<Mean>& m = means.at(category);
         std::fprintf(out, "  %-*s", first - 2, ("mean (" + std::to_string(m[0].n) + ")").c_str());
         for (size_t i = 0; i < methods.size(); ++i)
-            std::fprintf(out, "  %*s", width[i], meanText(m[i], options.pr).c_str());
+            std::fprintf(out, "  %*s %6s", width[i], meanText(m[i], options.pr).c_str(),
+                recText(m[i].recN ? m[i].rec / m[i].recN : std::nan("")).c_str());
         std::fprintf(out, "\n");
     }
     bool countsHeader = false;
@@ -264,7 +291,8 @@ int runCompare(const CompareOptions& options)
             const std::string n = r.cells[i].error.empty()
                 ? std::to_string(r.cells[i].keyposes.size()) + "/" + std::to_string(*r.paperCount)
                 : std::string("error");
-            std::fprintf(out, "  %*s", width[i], n.c_str());
+            std::fprintf(out, "  %*s %6s", width[i], n.c_str(),
+                r.cells[i].error.empty() ? recText(r.cells[i].reconstruction.mean).c_str() : "-");
         }
         std::fprintf(out, "  (%s)\n", r.category.c_str());
     }
@@ -299,6 +327,8 @@ int runCompare(const CompareOptions& options)
                     cj["keyposes"] = c.keyposes;
                     if (c.score)
                         cj.update(scoreJson(*c.score));
+                    cj["reconstruction"] = reconstructionJson(c.reconstruction);
+                    cj["uniform_reconstruction"] = reconstructionJson(c.uniform);
                 }
                 j["results"].push_back(cj);
             }
@@ -315,6 +345,8 @@ int runCompare(const CompareOptions& options)
                 if (m.n)
                     mj.update({ { "precision", m.p / m.n }, { "recall", m.r / m.n },
                         { "f", m.f / m.n } });
+                if (m.recN)
+                    mj["reconstruction_mean"] = m.rec / m.recN;
                 cj["means"].push_back(mj);
             }
             doc["categories"].push_back(cj);

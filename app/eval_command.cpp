@@ -7,6 +7,7 @@
 #include "core/keypose/extractor.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +26,7 @@ struct Row {
     std::string method;
     std::string preset; // the preset used, "" none
     MethodSettings settings; // what the method ran with
+    std::optional<ReconstructionError> reconstruction, uniform; // --reconstruction
     std::string error;
 };
 
@@ -48,6 +50,15 @@ Row evalOne(const std::string& path, const EvalOptions& options, const TruthFind
         row.settings = presetMethodSettings(method, preset, options.settings);
         const std::vector<int> keyposes = method.run(clip, a, row.settings);
         row.score = scoreKeyposes(keyposes, row.truth->frames, row.truth->scoreOptions());
+        if (options.reconstruction) {
+            // The uniform baseline keeps as many keyposes as the method found.
+            const ReconstructionSpan span = reconstructionSpan(a);
+            const ReconstructionBase base = reconstructionBase(clip, span);
+            row.reconstruction = reconstruct(clip, span, keyposes, &base).error;
+            row.uniform = reconstruct(clip, span,
+                uniformKeyposes(span.first, span.last, row.reconstruction->keyposes), &base)
+                              .error;
+        }
     } catch (...) {
         row.error = currentClipError(path);
     }
@@ -72,10 +83,21 @@ nlohmann::json rowJson(const Row& r)
         { "detected", s.detected }, { "detected_in_span", s.detectedInSpan }, { "truth", s.truth },
         { "tolerance", s.tolerance }, { "span", { s.span.first, s.span.last } },
         { "pairs", pairs } });
+    if (r.reconstruction) {
+        j["reconstruction"] = reconstructionJson(*r.reconstruction);
+        j["uniform_reconstruction"] = reconstructionJson(*r.uniform);
+    }
     return j;
 }
 
 } // namespace
+
+nlohmann::json reconstructionJson(const ReconstructionError& e)
+{
+    auto figure = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    return { { "mean", figure(e.mean) }, { "max", figure(e.max) },
+        { "velocity", figure(e.velocity) } };
+}
 
 std::string currentClipError(const std::string& clipPath)
 {
@@ -142,8 +164,29 @@ int runEval(const EvalOptions& options)
     int width = 4;
     for (const Row& r : rows)
         width = std::max(width, int(std::filesystem::path(r.clip).filename().string().size()));
-    std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5s %5s %5s\n", width, "clip", "category",
+    std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5s %5s %5s", width, "clip", "category",
         "truth", "found", "right", "tol", "P", "R", "F");
+    // Reconstruction columns: the method's then uniform sampling's mean / max error (body
+    // heights) and velocity error (body heights per second).
+    if (options.reconstruction)
+        std::fprintf(table, "  %7s %7s %7s  %7s %7s %7s", "rmean", "rmax", "rvel", "umean", "umax",
+            "uvel");
+    std::fprintf(table, "\n");
+    auto recText = [&](const ReconstructionError& e) {
+        if (e.frames == 0)
+            std::fprintf(table, "  %7s %7s %7s", "-", "-", "-");
+        else
+            std::fprintf(table, "  %7.4f %7.4f %7.4f", e.mean, e.max, e.velocity);
+    };
+    ReconstructionError recSum, uniSum; // sums over the clips with figures (frames = count)
+    recSum.mean = recSum.max = recSum.velocity = 0;
+    uniSum = recSum;
+    auto add = [](ReconstructionError& sum, const ReconstructionError& e) {
+        if (e.frames == 0)
+            return;
+        sum.mean += e.mean, sum.max += e.max, sum.velocity += e.velocity;
+        ++sum.frames;
+    };
     double sumP = 0, sumR = 0, sumF = 0;
     int scored = 0, failures = 0;
     for (const Row& r : rows) {
@@ -155,9 +198,16 @@ int runEval(const EvalOptions& options)
             continue;
         }
         const Score& s = *r.score;
-        std::fprintf(table, "%-*s %-11s %5d %5d %5d %6.2f  %5.3f %5.3f %5.3f\n", width,
+        std::fprintf(table, "%-*s %-11s %5d %5d %5d %6.2f  %5.3f %5.3f %5.3f", width,
             name.c_str(), r.truth->category.c_str(), s.truth, s.detectedInSpan, s.correct,
             s.tolerance, s.precision, s.recall, s.f);
+        if (r.reconstruction) {
+            recText(*r.reconstruction);
+            recText(*r.uniform);
+            add(recSum, *r.reconstruction);
+            add(uniSum, *r.uniform);
+        }
+        std::fprintf(table, "\n");
         if (r.truth->clip != name)
             std::fprintf(stderr, "%s: warning: the ground truth names clip '%s', not '%s'\n",
                 r.truthPath.c_str(), r.truth->clip.c_str(), name.c_str());
@@ -165,9 +215,20 @@ int runEval(const EvalOptions& options)
         ++scored;
     }
     // The mean of the per-clip values (as Fig. 9 averages clips), not a pooled count.
-    if (scored > 0)
-        std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5.3f %5.3f %5.3f\n", width, "mean", "",
+    if (scored > 0) {
+        std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5.3f %5.3f %5.3f", width, "mean", "",
             "", "", "", "", sumP / scored, sumR / scored, sumF / scored);
+        auto meanOf = [](ReconstructionError s) {
+            if (s.frames > 0)
+                s.mean /= s.frames, s.max /= s.frames, s.velocity /= s.frames;
+            return s;
+        };
+        if (options.reconstruction) {
+            recText(meanOf(recSum));
+            recText(meanOf(uniSum));
+        }
+        std::fprintf(table, "\n");
+    }
 
     if (!options.jsonPath.empty()) {
         nlohmann::json doc { { "format", "keypose-eval" }, { "version", 1 },

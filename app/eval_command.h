@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/evaluation/methods.h"
+#include "core/evaluation/reconstruction.h"
 #include "core/evaluation/presets.h"
 #include "core/formats/clip_loader.h"
 #include "core/keypose/params.h"
@@ -22,6 +23,9 @@ struct EvalOptions {
     // "" none (the method's defaults), "auto" the preset of the clip's truth category, or a
     // category of presets() (core/evaluation/presets.h); --set overrides it.
     std::string preset;
+    // --reconstruction: the clip rebuilt from the method's keyposes and from uniform sampling
+    // with as many (core/evaluation/reconstruction.h), mean / max / velocity error per clip.
+    bool reconstruction = false;
     LoadOptions load;
     Params params;
 };
@@ -35,6 +39,9 @@ const Preset* choosePreset(
 // Inside a catch block for one clip: the message of the exception being handled, as
 // "file:line:column: error: …" (ParseError), "CLIP: error: …" (AnalysisError) or its what().
 std::string currentClipError(const std::string& clipPath);
+
+// {"mean": …, "max": …, "velocity": …} (null figures when nothing was rebuilt: no keypose).
+nlohmann::json reconstructionJson(const ReconstructionError& error);
 
 // Writes `doc` to `path` ("-" = stdout); 0, or 1 with "PATH: error: …" on stderr.
 int writeJsonOutput(const nlohmann::json& doc, const std::string& path);

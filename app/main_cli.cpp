@@ -152,6 +152,9 @@ int main(int argc, char** argv)
                    "The method's settings for a motion category (paper Table 4): " + presetNames
                        + ", or auto (the category of each clip's ground truth); default: the "
                          "method's defaults. --set overrides it");
+    ev->add_flag("--reconstruction", evalOpts.reconstruction,
+        "Also the reconstruction error: the clip rebuilt from its keyposes (slerp) and from "
+        "uniform sampling with as many; mean / max / velocity, body heights");
     std::vector<std::string> evalSets;
     ev->add_option("--set", evalSets, "A parameter of --method, NAME=VALUE (e.g. de=2.8); "
                                       "docs/method.md lists them");

@@ -177,6 +177,14 @@ if(KEYPOSE_SANITIZE)
     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
+# keypose-cli eval --reconstruction and compare's reconstruction column on real clips (issue 18).
+# Label "cli".
+add_test(NAME cli_reconstruction
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_reconstruction_cli.py
+    $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_reconstruction PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+
 # keypose-cli edit --script: quoted clip names, comments, errors with line:column. Label "cli".
 add_test(NAME cli_edit_script
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_edit_script_cli.py $<TARGET_FILE:keypose-cli>)
