@@ -46,6 +46,7 @@ add_library(keypose_ui STATIC
   commands/truth_commands.cpp
   views/time_plot.cpp
   views/speed_plot.cpp
+  views/error_plot.cpp
   views/scale_space_plot.cpp
   views/descent_plot.cpp
   views/timeline.cpp

@@ -85,6 +85,11 @@ ClipActions::ClipActions(QWidget* owner, QUndoStack* undoStack)
     follow = make("Follow", tr("&Follow Root"), none, { QKeySequence(Qt::SHIFT | Qt::Key_F) },
         tr("The camera follows the character (Shift+F)"));
     follow->setCheckable(true);
+    errorCurve = make("ErrorCurve", tr("Reconstruction &Error Curve"), none, { Qt::Key_E },
+        tr("Under the speed plot: how far the clip rebuilt from the keyposes alone is from the "
+           "clip at each frame (E)"));
+    errorCurve->setCheckable(true);
+    errorCurve->setChecked(false);
     resetLayout = make("ResetLayout", tr("Reset &Layout"), none, {});
 
     info = make("ClipInfo", tr("Clip &Information…"), QStyle::SP_MessageBoxInformation,
@@ -138,6 +143,7 @@ void ClipActions::fillMenuBar(QMenuBar* bar, QMenu* filtered) const
     QMenu* view = bar->addMenu(tr("&View"));
     view->addActions({ fitAll, zoomIn, zoomOut });
     view->addMenu(filtered);
+    view->addAction(errorCurve);
     view->addSeparator();
     view->addActions({ frameSkeleton, ghosts, follow });
     view->addSeparator();

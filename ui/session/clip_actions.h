@@ -30,6 +30,7 @@ public:
     QAction *undo, *redo, *toggle, *add, *remove, *reset, *settings;
     QAction* markTruth; // ground truth: mark / unmark the current frame (T)
     QAction *fitAll, *zoomIn, *zoomOut, *frameSkeleton, *ghosts, *follow, *resetLayout;
+    QAction* errorCurve; // the reconstruction-error pane under the speed plot (issue 18)
     QAction *info, *reanalyse;
     QAction *play, *stepBack, *stepForward, *previousKeypose, *nextKeypose, *goStart, *goEnd,
         *faster, *slower, *loop;

@@ -16,6 +16,7 @@
 #include "ui/views/method_overlay.h"
 #include "ui/views/ranking_view.h"
 #include "ui/views/scale_space_plot.h"
+#include "ui/views/error_plot.h"
 #include "ui/views/speed_plot.h"
 #include "ui/views/timeline.h"
 
@@ -258,13 +259,18 @@ void ClipView::buildPanes()
     m_speedPlot = new SpeedPlot(m_document);
     m_scalePlot = new ScaleSpacePlot(m_document);
     m_speedPlot->setMinimumHeight(110);
+    m_errorPlot = new ErrorPlot(m_document);
+    m_errorPlot->setObjectName("errorPlot");
+    m_errorPlot->setMinimumHeight(70);
+    m_errorPlot->hide();
+    m_timeAxis->addPlot(m_errorPlot);
     m_scalePlot->setMinimumHeight(130);
     m_timeAxis->addPlot(m_speedPlot);
     m_timeAxis->addPlot(m_scalePlot);
     connect(m_timeAxis, &TimeAxisGroup::rangeChanged, this,
         [this](const QCPRange& r) { m_timeline->setRange(r.lower, r.upper); });
-    for (TimePlot* plot :
-        { static_cast<TimePlot*>(m_speedPlot), static_cast<TimePlot*>(m_scalePlot) })
+    for (TimePlot* plot : { static_cast<TimePlot*>(m_speedPlot),
+             static_cast<TimePlot*>(m_errorPlot), static_cast<TimePlot*>(m_scalePlot) })
         connect(plot, &TimePlot::seekRequested, m_playback, &PlaybackController::seekTime);
     connect(m_timeline, &Timeline::seekRequested, m_playback, &PlaybackController::seekTime);
     connect(m_scalePlot, &ScaleSpacePlot::candidateClicked, this, [this](int candidate) {
@@ -280,7 +286,15 @@ void ClipView::buildPanes()
 
     m_plotSplitter = new QSplitter(Qt::Vertical);
     m_plotSplitter->setObjectName("plotSplitter");
-    m_plotSplitter->addWidget(m_speedPlot);
+    // The error curve shares the speed plot's splitter cell (under it, a third of its height),
+    // so the splitter's saved state keeps its three panes.
+    auto* speedCell = new QWidget;
+    auto* speedLayout = new QVBoxLayout(speedCell);
+    speedLayout->setContentsMargins(0, 0, 0, 0);
+    speedLayout->setSpacing(0);
+    speedLayout->addWidget(m_speedPlot, 3);
+    speedLayout->addWidget(m_errorPlot, 2);
+    m_plotSplitter->addWidget(speedCell);
     m_plotSplitter->addWidget(m_scalePlot);
     m_plotSplitter->addWidget(m_stripWidget);
     m_plotSplitter->setStretchFactor(0, 2);
@@ -322,6 +336,7 @@ void ClipView::restoreLayout(QSettings& s)
     m_actions->loop->setChecked(s.value("playback/loop", true).toBool());
     m_actions->ghosts->setChecked(s.value("view/ghosts", true).toBool());
     m_actions->follow->setChecked(s.value("view/follow", false).toBool());
+    m_actions->errorCurve->setChecked(s.value("view/errorCurve", false).toBool());
     m_playback->setLoop(m_actions->loop->isChecked());
 #ifdef KEYPOSE_HAVE_RENDER
     m_skeletonView->setGhostsVisible(m_actions->ghosts->isChecked());
@@ -339,6 +354,7 @@ void ClipView::saveLayout(QSettings& s) const
     s.setValue("playback/speed", m_playback->rate());
     s.setValue("view/ghosts", m_actions->ghosts->isChecked());
     s.setValue("view/follow", m_actions->follow->isChecked());
+    s.setValue("view/errorCurve", m_actions->errorCurve->isChecked());
 }
 
 void ClipView::connectActions()
@@ -351,6 +367,12 @@ void ClipView::connectActions()
     connect(a->reset, &QAction::triggered, this, &ClipView::resetEdits);
     connect(a->markTruth, &QAction::triggered, this, &ClipView::toggleTruthAtCurrentFrame);
     connect(a->reanalyse, &QAction::triggered, m_session, &ClipSession::reanalyse);
+    connect(a->errorCurve, &QAction::toggled, this, [this](bool on) {
+        m_errorPlot->setVisible(on);
+        m_errorPlot->setActive(on);
+        if (on)
+            m_errorPlot->setCursorTime(m_speedPlot->cursorTime());
+    });
     connect(a->fitAll, &QAction::triggered, this, [this] { m_timeAxis->fitAll(); });
     connect(a->zoomIn, &QAction::triggered, this, [this] { m_timeAxis->zoom(1.5); });
     connect(a->zoomOut, &QAction::triggered, this, [this] { m_timeAxis->zoom(1 / 1.5); });
@@ -733,6 +755,8 @@ void ClipView::onFrameChanged(int frame)
     m_strip->setCurrentFrame(frame);
 #endif
     m_speedPlot->setCursorTime(t);
+    if (m_errorPlot->isVisible()) // a hidden pane gets the cursor when it is shown
+        m_errorPlot->setCursorTime(t);
     m_scalePlot->setCursorTime(t);
     m_timeline->setCursorTime(t);
     // Keep the cursor in sight while playing or stepping in a zoomed-in view: page the range.

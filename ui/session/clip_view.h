@@ -34,6 +34,7 @@ class ClipActions;
 class ClipSession;
 class DescentPlot;
 class EditsStore;
+class ErrorPlot;
 class KeyposeDocument;
 class KeyposeStrip;
 class MethodOverlay;
@@ -100,6 +101,7 @@ public:
 
     RankingView* rankingView() const { return m_rankingView; }
     SpeedPlot* speedPlot() const { return m_speedPlot; }
+    ErrorPlot* errorPlot() const { return m_errorPlot; } // hidden unless View ▸ Error Curve
     ScaleSpacePlot* scaleSpacePlot() const { return m_scalePlot; }
     QWidget* skeletonWidget() const { return m_viewWidget; }
     QWidget* stripWidget() const { return m_stripWidget; }
@@ -201,6 +203,7 @@ private:
     RankingView* m_rankingView = nullptr;
     DescentPlot* m_descentPlot = nullptr;
     SpeedPlot* m_speedPlot = nullptr;
+    ErrorPlot* m_errorPlot = nullptr;
     ScaleSpacePlot* m_scalePlot = nullptr;
     Timeline* m_timeline = nullptr;
     TimeAxisGroup* m_timeAxis = nullptr;
