@@ -208,14 +208,22 @@ TEST(Reconstruction, MethodAgainstUniformSamplingOnTheSharedClips)
     // end, and those stretches are held. With the span's ends added to both sets (method K + 2
     // against uniform K + 2) the method is lower on 17 of 33: about even. What this asserts:
     // the held ends decide it, and with them taken away the method is not worse on most clips.
-    int heldWins = 0, endsWins = 0, n = 0;
+    // And the method's largest error lies in a held stretch (before its first keypose or after
+    // its last) on 28 of 33.
+    int heldWins = 0, endsWins = 0, heldMax = 0, n = 0;
     for (const Real& r : sharedClips()) {
         const Analysis& a = r.analysis;
         if (a.keyposes.empty())
             continue;
         ++n;
         const int k = int(a.keyposes.size());
-        heldWins += meanError(r, a.keyposes) < meanError(r, uniformKeyposes(a.firstFrame, a.lastFrame, k));
+        const Reconstruction method = reconstruct(r.clip, a, a.keyposes);
+        heldWins += method.error.mean
+                    < meanError(r, uniformKeyposes(a.firstFrame, a.lastFrame, k));
+        const int worst = a.firstFrame
+                          + int(std::max_element(method.curve.begin(), method.curve.end())
+                                - method.curve.begin());
+        heldMax += worst < a.keyposes.front() || worst > a.keyposes.back();
         std::vector<int> ends = a.keyposes;
         ends.insert(ends.end(), {a.firstFrame, a.lastFrame});
         const int withEnds = reconstruct(r.clip, a, ends).error.keyposes;
@@ -225,6 +233,7 @@ TEST(Reconstruction, MethodAgainstUniformSamplingOnTheSharedClips)
     ASSERT_GE(n, 19) << "the shared clips";
     EXPECT_LT(2 * heldWins, n) << heldWins << " of " << n;
     EXPECT_GE(5 * endsWins, 2 * n) << endsWins << " of " << n;  // at least 40 %
+    EXPECT_GE(4 * heldMax, 3 * n) << heldMax << " of " << n;    // at least 75 %
 }
 
 TEST(Reconstruction, MoreKeyposesFromTheRankingRebuildBetter)
