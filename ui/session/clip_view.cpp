@@ -261,7 +261,7 @@ void ClipView::buildPanes()
     m_speedPlot->setMinimumHeight(110);
     m_errorPlot = new ErrorPlot(m_document);
     m_errorPlot->setObjectName("errorPlot");
-    m_errorPlot->setMinimumHeight(70);
+    m_errorPlot->setMinimumHeight(90);
     m_errorPlot->hide();
     m_timeAxis->addPlot(m_errorPlot);
     m_scalePlot->setMinimumHeight(130);
@@ -286,14 +286,14 @@ void ClipView::buildPanes()
 
     m_plotSplitter = new QSplitter(Qt::Vertical);
     m_plotSplitter->setObjectName("plotSplitter");
-    // The error curve shares the speed plot's splitter cell (under it, a third of its height),
+    // The error curve shares the speed plot's splitter cell (under it, half of the cell),
     // so the splitter's saved state keeps its three panes.
     auto* speedCell = new QWidget;
     auto* speedLayout = new QVBoxLayout(speedCell);
     speedLayout->setContentsMargins(0, 0, 0, 0);
     speedLayout->setSpacing(0);
-    speedLayout->addWidget(m_speedPlot, 3);
-    speedLayout->addWidget(m_errorPlot, 2);
+    speedLayout->addWidget(m_speedPlot, 1);
+    speedLayout->addWidget(m_errorPlot, 1);
     m_plotSplitter->addWidget(speedCell);
     m_plotSplitter->addWidget(m_scalePlot);
     m_plotSplitter->addWidget(m_stripWidget);

@@ -48,9 +48,22 @@ ErrorPlot::ErrorPlot(KeyposeDocument* document, QWidget* parent)
     m_uniformLine->point1->setCoords(0, 0);
     m_uniformLine->point2->setCoords(1, 0);
     m_uniformLine->setVisible(false);
+    yAxis->ticker()->setTickCount(3);
+    // The legend in a row of its own above the curve, as the speed plot's: inset, it hid the
+    // curve's right end.
     legend->setVisible(true);
     legend->setFont(QFont(font().family(), std::max(7, font().pointSize() - 1)));
-    axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+    legend->setIconSize(18, 10);
+    legend->setMargins(QMargins(0, 0, 0, 0));
+    auto* legendRow = new QCPLayoutGrid;
+    plotLayout()->insertRow(0);
+    plotLayout()->addElement(0, 0, legendRow);
+    plotLayout()->setRowStretchFactor(0, 0.001);
+    plotLayout()->setRowSpacing(0);
+    legendRow->setMargins(QMargins(kLeftMargin, 2, kRightMargin, 0));
+    legendRow->addElement(0, 0, legend); // taken out of the axis rect's inset layout
+    legendRow->addElement(0, 1, new QCPLayoutElement(this));
+    legendRow->setColumnStretchFactor(0, 0.001);
 
     connect(document, &KeyposeDocument::clipChanged, this, &ErrorPlot::invalidate);
     connect(document, &KeyposeDocument::analysisChanged, this, &ErrorPlot::invalidate);
@@ -150,7 +163,7 @@ void ErrorPlot::show(Reconstruction result, ReconstructionError uniform)
     }
     m_curve->setData(t, e, true);
     const bool figures = m_result.error.frames > 0;
-    m_curve->setName(figures ? tr("reconstruction error: mean %1, max %2 bh")
+    m_curve->setName(figures ? tr("reconstruction error e(f): mean %1, max %2 bh")
                                    .arg(m_result.error.mean, 0, 'f', 3)
                                    .arg(m_result.error.max, 0, 'f', 3)
                              : tr("reconstruction error"));
@@ -159,7 +172,7 @@ void ErrorPlot::show(Reconstruction result, ReconstructionError uniform)
         m_uniformLine->point1->setCoords(0, m_uniform.mean);
         m_uniformLine->point2->setCoords(1, m_uniform.mean);
         m_curve->setName(m_curve->name()
-                         + tr("; uniform sampling, as many keyposes: mean %1 (dashed)")
+                         + tr(" · uniform sampling, as many keyposes: mean %1 (dashed)")
                                .arg(m_uniform.mean, 0, 'f', 3));
         top = std::max(top, m_uniform.mean);
     }
