@@ -103,6 +103,14 @@ void TestErrorCurve::toggleShowsOnePointPerFrameAndFollowsEdits()
         doc->undoStack()->undo();
         QTRY_VERIFY(!changed.isEmpty());
         QCOMPARE(drawnCurve(plot), before);
+
+        // The background path (a long clip's) draws the same curve, after the UI thread went on.
+        plot->setSyncLimit(0);
+        changed.clear();
+        w.clipView()->removeKeypose();
+        QTRY_VERIFY(!changed.isEmpty());
+        QCOMPARE(drawnCurve(plot), after);
+        QVERIFY(!plot->isComputing());
     }
     // Remembered like the other view toggles.
     MainWindow again;

@@ -120,7 +120,7 @@ void ErrorPlot::recompute()
     const std::vector<int> keys = m_document->keyposes();
     const long long jointFrames = (long long)span.frames() * clip->skeleton.jointCount();
     const int generation = ++m_generation;
-    if (jointFrames <= kSyncJointFrames) {
+    if (jointFrames <= m_syncLimit) {
         if (!m_base)
             m_base = std::make_shared<const ReconstructionBase>(reconstructionBase(*clip, span));
         Result r = compute(*clip, span, keys, m_base.get());

@@ -29,6 +29,9 @@ public:
     explicit ErrorPlot(KeyposeDocument* document, QWidget* parent = nullptr);
     ~ErrorPlot() override;
 
+    // Clips over `jointFrames` frames × joints are computed in the background (tests).
+    void setSyncLimit(long long jointFrames) { m_syncLimit = jointFrames; }
+
     // Computing only while active (the pane shown); turning it on computes at once.
     void setActive(bool on);
     bool isActive() const { return m_active; }
@@ -51,6 +54,7 @@ private:
     KeyposeDocument* m_document;
     QCPGraph* m_curve;
     QCPItemStraightLine* m_uniformLine;
+    long long m_syncLimit = kSyncJointFrames;
     bool m_active = false;
     bool m_scheduled = false;
     std::shared_ptr<const ReconstructionBase> m_base; // for the clip shown, when small enough
