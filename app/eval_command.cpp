@@ -1,7 +1,6 @@
 #include "app/eval_command.h"
 
 #include "app/library_command.h"
-
 #include "core/evaluation/fmeasure.h"
 #include "core/evaluation/truth.h"
 #include "core/keypose/extractor.h"
@@ -169,8 +168,8 @@ int runEval(const EvalOptions& options)
     // Reconstruction columns: the method's then uniform sampling's mean / max error (body
     // heights) and velocity error (body heights per second).
     if (options.reconstruction)
-        std::fprintf(table, "  %7s %7s %7s  %7s %7s %7s", "rmean", "rmax", "rvel", "umean", "umax",
-            "uvel");
+        std::fprintf(
+            table, "  %7s %7s %7s  %7s %7s %7s", "rmean", "rmax", "rvel", "umean", "umax", "uvel");
     std::fprintf(table, "\n");
     auto recText = [&](const ReconstructionError& e) {
         if (e.frames == 0)
@@ -198,9 +197,9 @@ int runEval(const EvalOptions& options)
             continue;
         }
         const Score& s = *r.score;
-        std::fprintf(table, "%-*s %-11s %5d %5d %5d %6.2f  %5.3f %5.3f %5.3f", width,
-            name.c_str(), r.truth->category.c_str(), s.truth, s.detectedInSpan, s.correct,
-            s.tolerance, s.precision, s.recall, s.f);
+        std::fprintf(table, "%-*s %-11s %5d %5d %5d %6.2f  %5.3f %5.3f %5.3f", width, name.c_str(),
+            r.truth->category.c_str(), s.truth, s.detectedInSpan, s.correct, s.tolerance,
+            s.precision, s.recall, s.f);
         if (r.reconstruction) {
             recText(*r.reconstruction);
             recText(*r.uniform);
@@ -216,8 +215,8 @@ int runEval(const EvalOptions& options)
     }
     // The mean of the per-clip values (as Fig. 9 averages clips), not a pooled count.
     if (scored > 0) {
-        std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5.3f %5.3f %5.3f", width, "mean", "",
-            "", "", "", "", sumP / scored, sumR / scored, sumF / scored);
+        std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5.3f %5.3f %5.3f", width, "mean", "", "",
+            "", "", "", sumP / scored, sumR / scored, sumF / scored);
         auto meanOf = [](ReconstructionError s) {
             if (s.frames > 0)
                 s.mean /= s.frames, s.max /= s.frames, s.velocity /= s.frames;

@@ -2,8 +2,8 @@
 #pragma once
 
 #include "core/evaluation/methods.h"
-#include "core/evaluation/reconstruction.h"
 #include "core/evaluation/presets.h"
+#include "core/evaluation/reconstruction.h"
 #include "core/formats/clip_loader.h"
 #include "core/keypose/params.h"
 

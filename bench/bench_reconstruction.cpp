@@ -56,7 +56,10 @@ void BM_ReconstructionCurve2000Frames(benchmark::State& state)
     state.counters["keyposes"] = double(in.analysis.keyposes.size());
     state.counters["joints"] = double(in.clip.skeleton.jointCount());
 }
-BENCHMARK(BM_ReconstructionCurve2000Frames)->ArgName("base")->Arg(1)->Arg(0)
+BENCHMARK(BM_ReconstructionCurve2000Frames)
+    ->ArgName("base")
+    ->Arg(1)
+    ->Arg(0)
     ->Unit(benchmark::kMillisecond);
 
 void BM_ReconstructionBase2000Frames(benchmark::State& state)
@@ -69,6 +72,6 @@ void BM_ReconstructionBase2000Frames(benchmark::State& state)
 }
 BENCHMARK(BM_ReconstructionBase2000Frames)->Unit(benchmark::kMillisecond);
 
-}  // namespace
+} // namespace
 
 BENCHMARK_MAIN();

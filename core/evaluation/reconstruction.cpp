@@ -49,8 +49,9 @@ KeyState keyState(const Clip& clip, int frame)
             const Channel ch = s.channels[j][c];
             if (isRotation(ch)) {
                 // Intrinsic, in file order: q ← q · R_axis(v), as computePose's column updates.
-                q = q * Eigen::Quaterniond(Eigen::AngleAxisd(double(v[c]) * kDegToRad,
-                                                             Eigen::Vector3d::Unit(axisOf(ch))));
+                q = q
+                    * Eigen::Quaterniond(Eigen::AngleAxisd(
+                        double(v[c]) * kDegToRad, Eigen::Vector3d::Unit(axisOf(ch))));
                 rotated = true;
             } else {
                 t[axisOf(ch)] = v[c];
@@ -100,7 +101,7 @@ void prepareSegment(const KeyState& a, const KeyState& b, Segment& seg)
 
 // World positions of the frame a fraction t of the way from keypose a to keypose b.
 void interpolate(const Skeleton& s, const KeyState& a, const KeyState& b, const Segment& seg,
-                 double t, std::vector<Eigen::Matrix3d>& rot, std::vector<Eigen::Vector3d>& pos)
+    double t, std::vector<Eigen::Matrix3d>& rot, std::vector<Eigen::Vector3d>& pos)
 {
     const int n = s.jointCount();
     for (int j = 0; j < n; ++j) {
@@ -149,16 +150,16 @@ void rebuild(const Clip& clip, const std::vector<int>& keys, int first, int last
     std::vector<Eigen::Vector3d> pos(n);
     Segment seg;
     std::size_t next = std::lower_bound(keys.begin(), keys.end(), first) - keys.begin();
-    std::size_t prepared = 0;  // segment (next − 1, next) prepared when prepared == next
+    std::size_t prepared = 0; // segment (next − 1, next) prepared when prepared == next
     for (int f = first; f <= last; ++f) {
         while (next < keys.size() && keys[next] < f)
             ++next;
         if (next < keys.size() && keys[next] == f) {
             visit(f, states[next].pose.positions);
         } else if (next == 0) {
-            visit(f, states.front().pose.positions);  // before the first keypose: held
+            visit(f, states.front().pose.positions); // before the first keypose: held
         } else if (next == keys.size()) {
-            visit(f, states.back().pose.positions);  // after the last: held
+            visit(f, states.back().pose.positions); // after the last: held
         } else {
             const KeyState& a = states[next - 1];
             const KeyState& b = states[next];
@@ -172,11 +173,11 @@ void rebuild(const Clip& clip, const std::vector<int>& keys, int first, int last
     }
 }
 
-}  // namespace
+} // namespace
 
 ReconstructionSpan reconstructionSpan(const Analysis& analysis)
 {
-    return {analysis.firstFrame, analysis.lastFrame, analysis.bodyHeight, 1.0 / analysis.fps};
+    return { analysis.firstFrame, analysis.lastFrame, analysis.bodyHeight, 1.0 / analysis.fps };
 }
 
 ReconstructionBase reconstructionBase(const Clip& clip, const ReconstructionSpan& span)
@@ -189,13 +190,13 @@ ReconstructionBase reconstructionBase(const Clip& clip, const ReconstructionSpan
     for (int f = span.first; f <= span.last; ++f) {
         computePose(clip.skeleton, rowOf(clip, f), pose);
         std::copy(pose.positions.begin(), pose.positions.end(),
-                  base.positions.begin() + std::ptrdiff_t(f - span.first) * base.joints);
+            base.positions.begin() + std::ptrdiff_t(f - span.first) * base.joints);
     }
     return base;
 }
 
 Reconstruction reconstruct(const Clip& clip, const ReconstructionSpan& span,
-                           const std::vector<int>& keyposesIn, const ReconstructionBase* base)
+    const std::vector<int>& keyposesIn, const ReconstructionBase* base)
 {
     const std::vector<int> keys = cleanKeyposes(clip, keyposesIn);
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -210,32 +211,32 @@ Reconstruction reconstruct(const Clip& clip, const ReconstructionSpan& span,
     const double perJoint = 1.0 / (n * span.bodyHeight);
     out.curve.reserve(frames);
     Pose original;
-    std::vector<Eigen::Vector3d> diff(n), previous(n);  // p̂ − p this frame and the one before
+    std::vector<Eigen::Vector3d> diff(n), previous(n); // p̂ − p this frame and the one before
     double sum = 0.0, maxError = 0.0, velocitySum = 0.0;
     rebuild(clip, keys, span.first, span.first + frames - 1,
-            [&](int f, const std::vector<Eigen::Vector3d>& rebuilt) {
-                const Eigen::Vector3d* p;
-                if (base) {
-                    p = base->positions.data() + std::ptrdiff_t(f - base->span.first) * n;
-                } else {
-                    computePose(clip.skeleton, rowOf(clip, f), original);
-                    p = original.positions.data();
-                }
-                double e = 0.0, ev = 0.0;
-                for (int j = 0; j < n; ++j) {
-                    diff[j] = rebuilt[j] - p[j];
-                    e += diff[j].norm();
-                    // v̂ − v = ((p̂ − p)(f) − (p̂ − p)(f − 1)) / frameTime
-                    if (f > span.first)
-                        ev += (diff[j] - previous[j]).norm();
-                }
-                e *= perJoint;
-                out.curve.push_back(e);
-                sum += e;
-                maxError = std::max(maxError, e);
-                velocitySum += ev * perJoint / span.frameTime;
-                std::swap(diff, previous);
-            });
+        [&](int f, const std::vector<Eigen::Vector3d>& rebuilt) {
+            const Eigen::Vector3d* p;
+            if (base) {
+                p = base->positions.data() + std::ptrdiff_t(f - base->span.first) * n;
+            } else {
+                computePose(clip.skeleton, rowOf(clip, f), original);
+                p = original.positions.data();
+            }
+            double e = 0.0, ev = 0.0;
+            for (int j = 0; j < n; ++j) {
+                diff[j] = rebuilt[j] - p[j];
+                e += diff[j].norm();
+                // v̂ − v = ((p̂ − p)(f) − (p̂ − p)(f − 1)) / frameTime
+                if (f > span.first)
+                    ev += (diff[j] - previous[j]).norm();
+            }
+            e *= perJoint;
+            out.curve.push_back(e);
+            sum += e;
+            maxError = std::max(maxError, e);
+            velocitySum += ev * perJoint / span.frameTime;
+            std::swap(diff, previous);
+        });
     out.error.frames = frames;
     out.error.mean = sum / frames;
     out.error.max = maxError;
@@ -243,8 +244,8 @@ Reconstruction reconstruct(const Clip& clip, const ReconstructionSpan& span,
     return out;
 }
 
-Reconstruction reconstruct(const Clip& clip, const Analysis& analysis,
-                           const std::vector<int>& keyposes)
+Reconstruction reconstruct(
+    const Clip& clip, const Analysis& analysis, const std::vector<int>& keyposes)
 {
     return reconstruct(clip, reconstructionSpan(analysis), keyposes);
 }
@@ -255,28 +256,27 @@ Pose rebuiltPose(const Clip& clip, const std::vector<int>& keyposes, int frame)
     Pose out;
     if (keys.empty() || frame < 0 || frame >= clip.motion.frameCount())
         return restPose(clip.skeleton);
-    rebuild(clip, keys, frame, frame, [&](int, const std::vector<Eigen::Vector3d>& positions) {
-        out.positions = positions;
-    });
+    rebuild(clip, keys, frame, frame,
+        [&](int, const std::vector<Eigen::Vector3d>& positions) { out.positions = positions; });
     return out;
 }
 
 std::vector<int> uniformKeyposes(int first, int last, int count)
 {
     std::vector<int> out;
-    const long long span = last - first;  // frames − 1
+    const long long span = last - first; // frames − 1
     if (count <= 0 || span < 0)
         return out;
     if (count == 1)
-        return {first};
-    if (count > span) {  // as many as the frames: every frame
+        return { first };
+    if (count > span) { // as many as the frames: every frame
         for (int f = first; f <= last; ++f)
             out.push_back(f);
         return out;
     }
-    for (long long i = 0; i < count; ++i)  // round(i · span / (count − 1)), halves up
+    for (long long i = 0; i < count; ++i) // round(i · span / (count − 1)), halves up
         out.push_back(first + int((2 * i * span + (count - 1)) / (2 * (count - 1))));
     return out;
 }
 
-}  // namespace keypose
+} // namespace keypose

@@ -50,27 +50,26 @@ ReconstructionBase reconstructionBase(const Clip& clip, const ReconstructionSpan
 // mean over joints of |v̂_j(f) − v_j(f)| / bodyHeight with v_j(f) = (p_j(f) − p_j(f − 1)) /
 // frameTime (backward differences, body heights per second).
 struct ReconstructionError {
-    double mean = 0.0;      // mean of e(f) over the span's frames, body heights
-    double max = 0.0;       // max of e(f), body heights
-    double velocity = 0.0;  // mean of ev(f) over frames first + 1 … last, body heights / s
-    int frames = 0;         // frames scored (0: no keypose, nothing rebuilt; figures NaN)
-    int keyposes = 0;       // keyposes used
+    double mean = 0.0; // mean of e(f) over the span's frames, body heights
+    double max = 0.0; // max of e(f), body heights
+    double velocity = 0.0; // mean of ev(f) over frames first + 1 … last, body heights / s
+    int frames = 0; // frames scored (0: no keypose, nothing rebuilt; figures NaN)
+    int keyposes = 0; // keyposes used
 };
 
 struct Reconstruction {
     ReconstructionError error;
-    std::vector<double> curve;  // e(f) for f = first … last (empty without keyposes)
+    std::vector<double> curve; // e(f) for f = first … last (empty without keyposes)
 };
 
 // The clip rebuilt from `keyposes` (file frames, any order; duplicates and frames outside the
 // clip are ignored) and scored over `span`. `base`, when given, must come from the same clip and
 // span: the original positions are read from it instead of being recomputed.
 Reconstruction reconstruct(const Clip& clip, const ReconstructionSpan& span,
-                           const std::vector<int>& keyposes,
-                           const ReconstructionBase* base = nullptr);
+    const std::vector<int>& keyposes, const ReconstructionBase* base = nullptr);
 // Over the analysis's span.
-Reconstruction reconstruct(const Clip& clip, const Analysis& analysis,
-                           const std::vector<int>& keyposes);
+Reconstruction reconstruct(
+    const Clip& clip, const Analysis& analysis, const std::vector<int>& keyposes);
 
 // One rebuilt frame (any frame of the clip), for tests and inspection.
 Pose rebuiltPose(const Clip& clip, const std::vector<int>& keyposes, int frame);
@@ -80,4 +79,4 @@ Pose rebuiltPose(const Clip& clip, const std::vector<int>& keyposes, int frame);
 // (halves round up). count ≥ the span's length gives every frame; count 1 gives {first}; 0 none.
 std::vector<int> uniformKeyposes(int first, int last, int count);
 
-}  // namespace keypose
+} // namespace keypose

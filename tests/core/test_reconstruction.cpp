@@ -8,7 +8,6 @@
 #include "test_support.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
@@ -26,7 +25,7 @@ Clip twoJointClip(std::vector<Channel> order, const std::vector<std::array<float
 {
     Clip clip;
     clip.path = "two_joint.bvh";
-    std::vector<Channel> channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
+    std::vector<Channel> channels = { Channel::Xposition, Channel::Yposition, Channel::Zposition };
     channels.insert(channels.end(), order.begin(), order.end());
     clip.skeleton.addJoint("Root", -1, Eigen::Vector3d::Zero(), channels);
     clip.skeleton.addJoint("Root_End", 0, Eigen::Vector3d(1, 0, 0), {}, true);
@@ -38,20 +37,22 @@ Clip twoJointClip(std::vector<Channel> order, const std::vector<std::array<float
     return clip;
 }
 
-const std::vector<Channel> kZxy = {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
+const std::vector<Channel> kZxy = { Channel::Zrotation, Channel::Xrotation, Channel::Yrotation };
 
 TEST(Reconstruction, SlerpHalfwayThroughANinetyDegreeTurnIsFortyFive)
 {
     // Keyposes 0 (no turn) and 2 (90° about Z); frame 1 is rebuilt halfway: 45°, the child on
     // the unit circle at 45°, whatever frame 1 holds in the file.
-    const Clip clip = twoJointClip(kZxy, {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 10, 0, 0}, {0, 0, 0, 90, 0, 0}});
-    const Pose p = rebuiltPose(clip, {0, 2}, 1);
+    const Clip clip = twoJointClip(
+        kZxy, { { 0, 0, 0, 0, 0, 0 }, { 0, 0, 0, 10, 0, 0 }, { 0, 0, 0, 90, 0, 0 } });
+    const Pose p = rebuiltPose(clip, { 0, 2 }, 1);
     EXPECT_NEAR(p.positions[1].x(), std::cos(kPi / 4), 1e-12);
     EXPECT_NEAR(p.positions[1].y(), std::sin(kPi / 4), 1e-12);
     EXPECT_NEAR(p.positions[1].z(), 0.0, 1e-12);
     // A quarter of the way: 22.5°.
-    const Clip longer = twoJointClip(kZxy, {{0, 0, 0, 0, 0, 0}, {}, {}, {}, {0, 0, 0, 90, 0, 0}});
-    const Pose q = rebuiltPose(longer, {0, 4}, 1);
+    const Clip longer
+        = twoJointClip(kZxy, { { 0, 0, 0, 0, 0, 0 }, {}, {}, {}, { 0, 0, 0, 90, 0, 0 } });
+    const Pose q = rebuiltPose(longer, { 0, 4 }, 1);
     EXPECT_NEAR(q.positions[1].x(), std::cos(kPi / 8), 1e-12);
     EXPECT_NEAR(q.positions[1].y(), std::sin(kPi / 8), 1e-12);
 }
@@ -61,43 +62,45 @@ TEST(Reconstruction, ChannelOrderIsTheJointsOwn)
     // 90° about X then 90° about Y (intrinsic, file order Z X Y): the child (1,0,0) goes to
     // Rx(90)·Ry(90)·(1,0,0) = Rx(90)·(0,0,−1) = (0,1,0). Halfway: the rotation of half the
     // angle about the same axis; checked against Eigen's slerp of the composed quaternion.
-    const Clip clip = twoJointClip(kZxy, {{0, 0, 0, 0, 0, 0}, {}, {0, 0, 0, 0, 90, 90}});
-    const Pose end = rebuiltPose(clip, {0, 2}, 2);
+    const Clip clip = twoJointClip(kZxy, { { 0, 0, 0, 0, 0, 0 }, {}, { 0, 0, 0, 0, 90, 90 } });
+    const Pose end = rebuiltPose(clip, { 0, 2 }, 2);
     EXPECT_NEAR((end.positions[1] - Eigen::Vector3d(0, 1, 0)).norm(), 0.0, 1e-12);
-    const Eigen::Quaterniond full = Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()))
-                                    * Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY());
-    const Eigen::Vector3d half =
-        Eigen::Quaterniond::Identity().slerp(0.5, full) * Eigen::Vector3d(1, 0, 0);
-    EXPECT_NEAR((rebuiltPose(clip, {0, 2}, 1).positions[1] - half).norm(), 0.0, 1e-12);
+    const Eigen::Quaterniond full
+        = Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()))
+        * Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY());
+    const Eigen::Vector3d half
+        = Eigen::Quaterniond::Identity().slerp(0.5, full) * Eigen::Vector3d(1, 0, 0);
+    EXPECT_NEAR((rebuiltPose(clip, { 0, 2 }, 1).positions[1] - half).norm(), 0.0, 1e-12);
     // The other order (Y before X in the file) is another rotation: (0,0,−1) at the end.
-    const Clip yx = twoJointClip({Channel::Zrotation, Channel::Yrotation, Channel::Xrotation},
-                                 {{0, 0, 0, 0, 0, 0}, {}, {0, 0, 0, 0, 90, 90}});
-    EXPECT_NEAR((rebuiltPose(yx, {0, 2}, 2).positions[1] - Eigen::Vector3d(0, 0, -1)).norm(), 0.0,
-                1e-12);
+    const Clip yx = twoJointClip({ Channel::Zrotation, Channel::Yrotation, Channel::Xrotation },
+        { { 0, 0, 0, 0, 0, 0 }, {}, { 0, 0, 0, 0, 90, 90 } });
+    EXPECT_NEAR(
+        (rebuiltPose(yx, { 0, 2 }, 2).positions[1] - Eigen::Vector3d(0, 0, -1)).norm(), 0.0, 1e-12);
 }
 
 TEST(Reconstruction, SlerpTakesTheShorterArc)
 {
     // 170° and −170° about Z are 20° apart through 180°: halfway is 180° (child at (−1,0,0)),
     // not 0° (child at (1,0,0)), which the Euler angles' average would give.
-    const Clip clip = twoJointClip(kZxy, {{0, 0, 0, 170, 0, 0}, {}, {0, 0, 0, -170, 0, 0}});
-    const Pose p = rebuiltPose(clip, {0, 2}, 1);
+    const Clip clip = twoJointClip(kZxy, { { 0, 0, 0, 170, 0, 0 }, {}, { 0, 0, 0, -170, 0, 0 } });
+    const Pose p = rebuiltPose(clip, { 0, 2 }, 1);
     EXPECT_NEAR((p.positions[1] - Eigen::Vector3d(-1, 0, 0)).norm(), 0.0, 1e-12);
 }
 
 TEST(Reconstruction, RootPositionIsLinearAndTheEndsAreHeld)
 {
     // Root at x = 0 (frame 1) and x = 4 (frame 5); frames 0 and 6 hold the nearest keypose.
-    const Clip clip = twoJointClip(kZxy, {{9, 9, 9, 0, 0, 0}, {0, 0, 0, 0, 0, 0}, {}, {}, {},
-                                          {4, 2, 0, 0, 0, 0}, {9, 9, 9, 45, 0, 0}});
-    EXPECT_NEAR((rebuiltPose(clip, {1, 5}, 2).positions[0] - Eigen::Vector3d(1, 0.5, 0)).norm(), 0,
-                1e-12);
-    EXPECT_NEAR((rebuiltPose(clip, {1, 5}, 4).positions[0] - Eigen::Vector3d(3, 1.5, 0)).norm(), 0,
-                1e-12);
-    EXPECT_NEAR((rebuiltPose(clip, {1, 5}, 0).positions[1] - Eigen::Vector3d(1, 0, 0)).norm(), 0,
-                1e-12);
-    EXPECT_NEAR((rebuiltPose(clip, {1, 5}, 6).positions[1] - Eigen::Vector3d(5, 2, 0)).norm(), 0,
-                1e-12);
+    const Clip clip = twoJointClip(kZxy,
+        { { 9, 9, 9, 0, 0, 0 }, { 0, 0, 0, 0, 0, 0 }, {}, {}, {}, { 4, 2, 0, 0, 0, 0 },
+            { 9, 9, 9, 45, 0, 0 } });
+    EXPECT_NEAR((rebuiltPose(clip, { 1, 5 }, 2).positions[0] - Eigen::Vector3d(1, 0.5, 0)).norm(),
+        0, 1e-12);
+    EXPECT_NEAR((rebuiltPose(clip, { 1, 5 }, 4).positions[0] - Eigen::Vector3d(3, 1.5, 0)).norm(),
+        0, 1e-12);
+    EXPECT_NEAR(
+        (rebuiltPose(clip, { 1, 5 }, 0).positions[1] - Eigen::Vector3d(1, 0, 0)).norm(), 0, 1e-12);
+    EXPECT_NEAR(
+        (rebuiltPose(clip, { 1, 5 }, 6).positions[1] - Eigen::Vector3d(5, 2, 0)).norm(), 0, 1e-12);
 }
 
 TEST(Reconstruction, FiguresWorkedByHand)
@@ -105,10 +108,11 @@ TEST(Reconstruction, FiguresWorkedByHand)
     // Keyposes 0 and 2 (0° and 90° about Z), frame 1 holds 10° in the file and is rebuilt at 45°:
     // the root has no error, the child is off by the chord of 35°, 2·sin(17.5°). Body height 2,
     // frame time 0.1 s, 2 joints: e(1) = 2 sin 17.5° / (2 joints · 2), e(0) = e(2) = 0.
-    const Clip clip = twoJointClip(kZxy, {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 10, 0, 0}, {0, 0, 0, 90, 0, 0}});
-    const ReconstructionSpan span{0, 2, 2.0, 0.1};
+    const Clip clip = twoJointClip(
+        kZxy, { { 0, 0, 0, 0, 0, 0 }, { 0, 0, 0, 10, 0, 0 }, { 0, 0, 0, 90, 0, 0 } });
+    const ReconstructionSpan span { 0, 2, 2.0, 0.1 };
     const double chord = 2 * std::sin(17.5 * kPi / 180);
-    const Reconstruction r = reconstruct(clip, span, {0, 2});
+    const Reconstruction r = reconstruct(clip, span, { 0, 2 });
     ASSERT_EQ(r.curve.size(), 3u);
     EXPECT_EQ(r.curve[0], 0.0);
     EXPECT_NEAR(r.curve[1], chord / 4, 1e-12);
@@ -122,7 +126,7 @@ TEST(Reconstruction, FiguresWorkedByHand)
     EXPECT_EQ(r.error.keyposes, 2);
     // The same from a precomputed base.
     const ReconstructionBase base = reconstructionBase(clip, span);
-    const Reconstruction b = reconstruct(clip, span, {2, 0, 2}, &base);
+    const Reconstruction b = reconstruct(clip, span, { 2, 0, 2 }, &base);
     EXPECT_EQ(b.curve, r.curve);
     EXPECT_EQ(b.error.velocity, r.error.velocity);
     // No keypose: nothing rebuilt, no figures.
@@ -133,13 +137,13 @@ TEST(Reconstruction, FiguresWorkedByHand)
 
 TEST(Reconstruction, UniformSamplingPicksTheDocumentedFrames)
 {
-    EXPECT_EQ(uniformKeyposes(0, 10, 3), (std::vector<int>{0, 5, 10}));
-    EXPECT_EQ(uniformKeyposes(0, 9, 4), (std::vector<int>{0, 3, 6, 9}));
-    EXPECT_EQ(uniformKeyposes(0, 10, 4), (std::vector<int>{0, 3, 7, 10}));  // 3.33, 6.67
-    EXPECT_EQ(uniformKeyposes(0, 3, 3), (std::vector<int>{0, 2, 3}));      // 1.5 rounds up
-    EXPECT_EQ(uniformKeyposes(20, 119, 2), (std::vector<int>{20, 119}));
-    EXPECT_EQ(uniformKeyposes(5, 8, 9), (std::vector<int>{5, 6, 7, 8}));  // more than frames
-    EXPECT_EQ(uniformKeyposes(5, 8, 1), (std::vector<int>{5}));
+    EXPECT_EQ(uniformKeyposes(0, 10, 3), (std::vector<int> { 0, 5, 10 }));
+    EXPECT_EQ(uniformKeyposes(0, 9, 4), (std::vector<int> { 0, 3, 6, 9 }));
+    EXPECT_EQ(uniformKeyposes(0, 10, 4), (std::vector<int> { 0, 3, 7, 10 })); // 3.33, 6.67
+    EXPECT_EQ(uniformKeyposes(0, 3, 3), (std::vector<int> { 0, 2, 3 })); // 1.5 rounds up
+    EXPECT_EQ(uniformKeyposes(20, 119, 2), (std::vector<int> { 20, 119 }));
+    EXPECT_EQ(uniformKeyposes(5, 8, 9), (std::vector<int> { 5, 6, 7, 8 })); // more than frames
+    EXPECT_EQ(uniformKeyposes(5, 8, 1), (std::vector<int> { 5 }));
     EXPECT_TRUE(uniformKeyposes(5, 8, 0).empty());
 }
 
@@ -152,7 +156,7 @@ Real loadReal(const std::filesystem::path& path)
 {
     Clip clip = loadClip(path.string());
     Analysis a = analyze(clip);
-    return {std::move(clip), std::move(a)};
+    return { std::move(clip), std::move(a) };
 }
 
 TEST(Reconstruction, ZeroAtKeyposesAndEverywhereWithEveryFrame)
@@ -172,13 +176,12 @@ TEST(Reconstruction, ZeroAtKeyposesAndEverywhereWithEveryFrame)
     EXPECT_EQ(every.error.velocity, 0.0);
 }
 
-
 // Every shared clip (bvh/ and asf-amc/), loaded and analysed once.
 const std::vector<Real>& sharedClips()
 {
     static const std::vector<Real> all = [] {
         std::vector<Real> out;
-        for (const char* dir : {"bvh", "asf-amc"}) {
+        for (const char* dir : { "bvh", "asf-amc" }) {
             if (!std::filesystem::exists(test::mocapDir() / dir))
                 continue;
             std::vector<std::filesystem::path> paths;
@@ -218,22 +221,21 @@ TEST(Reconstruction, MethodAgainstUniformSamplingOnTheSharedClips)
         ++n;
         const int k = int(a.keyposes.size());
         const Reconstruction method = reconstruct(r.clip, a, a.keyposes);
-        heldWins += method.error.mean
-                    < meanError(r, uniformKeyposes(a.firstFrame, a.lastFrame, k));
+        heldWins += method.error.mean < meanError(r, uniformKeyposes(a.firstFrame, a.lastFrame, k));
         const int worst = a.firstFrame
-                          + int(std::max_element(method.curve.begin(), method.curve.end())
-                                - method.curve.begin());
+            + int(
+                std::max_element(method.curve.begin(), method.curve.end()) - method.curve.begin());
         heldMax += worst < a.keyposes.front() || worst > a.keyposes.back();
         std::vector<int> ends = a.keyposes;
-        ends.insert(ends.end(), {a.firstFrame, a.lastFrame});
+        ends.insert(ends.end(), { a.firstFrame, a.lastFrame });
         const int withEnds = reconstruct(r.clip, a, ends).error.keyposes;
         endsWins += meanError(r, ends)
-                    < meanError(r, uniformKeyposes(a.firstFrame, a.lastFrame, withEnds));
+            < meanError(r, uniformKeyposes(a.firstFrame, a.lastFrame, withEnds));
     }
     ASSERT_GE(n, 19) << "the shared clips";
     EXPECT_LT(2 * heldWins, n) << heldWins << " of " << n;
-    EXPECT_GE(5 * endsWins, 2 * n) << endsWins << " of " << n;  // at least 40 %
-    EXPECT_GE(4 * heldMax, 3 * n) << heldMax << " of " << n;    // at least 75 %
+    EXPECT_GE(5 * endsWins, 2 * n) << endsWins << " of " << n; // at least 40 %
+    EXPECT_GE(4 * heldMax, 3 * n) << heldMax << " of " << n; // at least 75 %
 }
 
 TEST(Reconstruction, MoreKeyposesFromTheRankingRebuildBetter)
@@ -267,5 +269,5 @@ TEST(Reconstruction, MoreKeyposesFromTheRankingRebuildBetter)
     }
 }
 
-}  // namespace
-}  // namespace keypose
+} // namespace
+} // namespace keypose

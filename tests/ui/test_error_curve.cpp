@@ -93,7 +93,8 @@ void TestErrorCurve::toggleShowsOnePointPerFrameAndFollowsEdits()
         QTRY_VERIFY(!changed.isEmpty());
         const std::vector<double> after = drawnCurve(plot);
         QCOMPARE(int(after.size()), frames);
-        QVERIFY2(after[k - a->firstFrame] > 0.0, "the removed keypose is no longer rebuilt exactly");
+        QVERIFY2(
+            after[k - a->firstFrame] > 0.0, "the removed keypose is no longer rebuilt exactly");
         QVERIFY(after != before);
         // Frames outside the two spans next to it are rebuilt as before.
         QCOMPARE(after.front(), before.front());

@@ -13,10 +13,10 @@
 #include "ui/session/playback_controller.h"
 #include "ui/session/truth_store.h"
 #include "ui/views/descent_plot.h"
+#include "ui/views/error_plot.h"
 #include "ui/views/method_overlay.h"
 #include "ui/views/ranking_view.h"
 #include "ui/views/scale_space_plot.h"
-#include "ui/views/error_plot.h"
 #include "ui/views/speed_plot.h"
 #include "ui/views/timeline.h"
 

@@ -18,19 +18,20 @@ struct Result {
 };
 
 Result compute(const Clip& clip, const ReconstructionSpan& span, const std::vector<int>& keys,
-               const ReconstructionBase* base)
+    const ReconstructionBase* base)
 {
     Result r;
     r.method = reconstruct(clip, span, keys, base);
-    r.uniform = reconstruct(clip, span,
-                            uniformKeyposes(span.first, span.last, r.method.error.keyposes), base)
+    r.uniform = reconstruct(
+        clip, span, uniformKeyposes(span.first, span.last, r.method.error.keyposes), base)
                     .error;
     return r;
 }
 } // namespace
 
 ErrorPlot::ErrorPlot(KeyposeDocument* document, QWidget* parent)
-    : TimePlot(parent), m_document(document)
+    : TimePlot(parent)
+    , m_document(document)
 {
     m_pool.setMaxThreadCount(1);
     yAxis->setLabel(tr("error [bh]"));
@@ -130,9 +131,8 @@ void ErrorPlot::recompute()
     // A long clip: on the pane's own thread, forward kinematics of the original as it goes (a
     // kept base would cost 24 bytes per joint and frame: 320 MB for an hour at 120 fps).
     ++m_running;
-    auto future = QtConcurrent::run(&m_pool, [clip, span, keys] {
-        return compute(*clip, span, keys, nullptr);
-    });
+    auto future = QtConcurrent::run(
+        &m_pool, [clip, span, keys] { return compute(*clip, span, keys, nullptr); });
     auto* watcher = new QFutureWatcher<Result>(this);
     connect(watcher, &QFutureWatcher<Result>::finished, this, [this, watcher, generation] {
         --m_running;
@@ -172,8 +172,8 @@ void ErrorPlot::show(Reconstruction result, ReconstructionError uniform)
         m_uniformLine->point1->setCoords(0, m_uniform.mean);
         m_uniformLine->point2->setCoords(1, m_uniform.mean);
         m_curve->setName(m_curve->name()
-                         + tr(" · uniform sampling, as many keyposes: mean %1 (dashed)")
-                               .arg(m_uniform.mean, 0, 'f', 3));
+            + tr(" · uniform sampling, as many keyposes: mean %1 (dashed)")
+                  .arg(m_uniform.mean, 0, 'f', 3));
         top = std::max(top, m_uniform.mean);
     }
     yAxis->setRange(0.0, std::max(top, 1e-3) * 1.1);

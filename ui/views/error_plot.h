@@ -47,7 +47,7 @@ signals:
 
 private:
     void invalidate(); // a new clip or analysis: the base is stale
-    void schedule();   // recompute on the next event-loop pass (edits come in bursts)
+    void schedule(); // recompute on the next event-loop pass (edits come in bursts)
     void recompute();
     void show(Reconstruction result, ReconstructionError uniform);
 
@@ -65,4 +65,4 @@ private:
     int m_running = 0;
 };
 
-}  // namespace keypose::ui
+} // namespace keypose::ui
