@@ -176,6 +176,27 @@ TEST(Reconstruction, ZeroAtKeyposesAndEverywhereWithEveryFrame)
     EXPECT_EQ(every.error.velocity, 0.0);
 }
 
+TEST(Reconstruction, EveryOtherFrameRebuildsSmoothMotionClosely)
+{
+    // Every other frame a keypose: each frame between is rebuilt from its two neighbours 1/60 s
+    // apart (120 fps), where real motion barely turns — a wrong channel order, ASF axis frame
+    // or position channel would put the rebuilt joints far off. Measured: mean ≤ 0.0005 body
+    // heights at 120 fps (BVH, ASF/AMC), 0.0011 on Bandai Namco's 30 fps six-channel joints.
+    KEYPOSE_REQUIRE_MOCAP("bvh/07_01.bvh", bvh);
+    KEYPOSE_REQUIRE_MOCAP("asf-amc/07_02.amc", amc);
+    KEYPOSE_REQUIRE_MOCAP("bvh-other/bandainamco_dataset-1_walk_normal_001.bvh", bandai);
+    for (const auto& path : {bvh, amc, bandai}) {
+        const Real r = loadReal(path);
+        std::vector<int> keys;
+        for (int f = r.analysis.firstFrame; f <= r.analysis.lastFrame; f += 2)
+            keys.push_back(f);
+        const Reconstruction rec = reconstruct(r.clip, r.analysis, keys);
+        EXPECT_GT(rec.error.mean, 0.0) << path;
+        EXPECT_LT(rec.error.mean, 0.002) << path;
+        EXPECT_LT(rec.error.max, 0.01) << path;
+    }
+}
+
 // Every shared clip (bvh/ and asf-amc/), loaded and analysed once.
 const std::vector<Real>& sharedClips()
 {
