@@ -185,7 +185,7 @@ TEST(Reconstruction, EveryOtherFrameRebuildsSmoothMotionClosely)
     KEYPOSE_REQUIRE_MOCAP("bvh/07_01.bvh", bvh);
     KEYPOSE_REQUIRE_MOCAP("asf-amc/07_02.amc", amc);
     KEYPOSE_REQUIRE_MOCAP("bvh-other/bandainamco_dataset-1_walk_normal_001.bvh", bandai);
-    for (const auto& path : {bvh, amc, bandai}) {
+    for (const auto& path : { bvh, amc, bandai }) {
         const Real r = loadReal(path);
         std::vector<int> keys;
         for (int f = r.analysis.firstFrame; f <= r.analysis.lastFrame; f += 2)
