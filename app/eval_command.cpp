@@ -1,6 +1,7 @@
 #include "app/eval_command.h"
 
 #include "app/library_command.h"
+
 #include "core/evaluation/fmeasure.h"
 #include "core/evaluation/truth.h"
 #include "core/keypose/extractor.h"
@@ -177,15 +178,26 @@ int runEval(const EvalOptions& options)
         else
             std::fprintf(table, "  %7.4f %7.4f %7.4f", e.mean, e.max, e.velocity);
     };
-    ReconstructionError recSum, uniSum; // sums over the clips with figures (frames = count)
-    recSum.mean = recSum.max = recSum.velocity = 0;
-    uniSum = recSum;
-    auto add = [](ReconstructionError& sum, const ReconstructionError& e) {
-        if (e.frames == 0)
-            return;
-        sum.mean += e.mean, sum.max += e.max, sum.velocity += e.velocity;
-        ++sum.frames;
-    };
+    // Sums of the figures over the clips that have them, for the mean row.
+    struct Sum {
+        double mean = 0, max = 0, velocity = 0;
+        int clips = 0;
+        void add(const ReconstructionError& e)
+        {
+            if (e.frames == 0)
+                return;
+            mean += e.mean, max += e.max, velocity += e.velocity;
+            ++clips;
+        }
+        ReconstructionError average() const
+        {
+            ReconstructionError out;
+            out.frames = clips; // 0: "-"
+            if (clips > 0)
+                out.mean = mean / clips, out.max = max / clips, out.velocity = velocity / clips;
+            return out;
+        }
+    } recSum, uniSum;
     double sumP = 0, sumR = 0, sumF = 0;
     int scored = 0, failures = 0;
     for (const Row& r : rows) {
@@ -203,8 +215,8 @@ int runEval(const EvalOptions& options)
         if (r.reconstruction) {
             recText(*r.reconstruction);
             recText(*r.uniform);
-            add(recSum, *r.reconstruction);
-            add(uniSum, *r.uniform);
+            recSum.add(*r.reconstruction);
+            uniSum.add(*r.uniform);
         }
         std::fprintf(table, "\n");
         if (r.truth->clip != name)
@@ -217,14 +229,9 @@ int runEval(const EvalOptions& options)
     if (scored > 0) {
         std::fprintf(table, "%-*s %-11s %5s %5s %5s %6s  %5.3f %5.3f %5.3f", width, "mean", "", "",
             "", "", "", sumP / scored, sumR / scored, sumF / scored);
-        auto meanOf = [](ReconstructionError s) {
-            if (s.frames > 0)
-                s.mean /= s.frames, s.max /= s.frames, s.velocity /= s.frames;
-            return s;
-        };
         if (options.reconstruction) {
-            recText(meanOf(recSum));
-            recText(meanOf(uniSum));
+            recText(recSum.average());
+            recText(uniSum.average());
         }
         std::fprintf(table, "\n");
     }
