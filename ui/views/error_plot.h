@@ -23,8 +23,10 @@ class KeyposeDocument;
 class ErrorPlot : public TimePlot {
     Q_OBJECT
 public:
-    // ~10 ms on this machine with the base kept; beyond, the background thread.
-    static constexpr long long kSyncJointFrames = 600'000;
+    // About 5,300 frames of a 57-joint clip: ~10 ms for the base (once per clip) + ~9 ms per
+    // curve on this machine (bench/keypose_bench_reconstruction, scaled), under the 30 ms budget
+    // even for the first curve; beyond, the background thread.
+    static constexpr long long kSyncJointFrames = 300'000;
 
     explicit ErrorPlot(KeyposeDocument* document, QWidget* parent = nullptr);
     ~ErrorPlot() override;
