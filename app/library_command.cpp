@@ -134,9 +134,49 @@ nlohmann::json clipJson(const ClipRow& r, const KeyposeEdits& edits)
         { "analysed", r.analysed }, { "keyposes", r.keyposes },
         { "automatic_keyposes", r.automaticKeyposes }, { "edited", r.edited },
         { "edits", { { "added", added }, { "removed", removed } } }, { "missing", r.missing },
-        { "problem", r.problem }, { "note", r.note } };
+        { "problem", r.problem }, { "note", r.note }, { "rating", r.rating },
+        { "label", library::labelName(r.label) }, { "tags", r.tags },
+        { "has_truth", r.hasTruth } };
     addPath(j, "path", r.relPath);
     return j;
+}
+
+// A label name of the command line, or LibraryError naming the choices.
+library::ColourLabel labelOption(const std::string& option, const std::string& name)
+{
+    if (const auto label = library::parseLabel(name))
+        return *label;
+    std::string names;
+    for (const std::string& n : library::labelNames())
+        names += (names.empty() ? "" : ", ") + n;
+    throw library::LibraryError(option + " '" + escapeText(name.substr(0, 40))
+        + "': error: expected a colour label: " + names);
+}
+
+// `list --tag/--rating-min/--label`: the clips that pass every filter given.
+bool passesFilters(const ClipRow& r, const LibraryOptions& o, std::optional<library::ColourLabel> label)
+{
+    if (r.rating < o.ratingMin)
+        return false;
+    if (label && r.label != *label)
+        return false;
+    if (!o.tagFilter.empty()
+        && std::none_of(r.tags.begin(), r.tags.end(),
+            [&](const std::string& t) { return library::sameTag(t, o.tagFilter); }))
+        return false;
+    return true;
+}
+
+// "★★★☆☆ red  tags: a, b" as the text list and `tag` print them.
+std::string curationText(const ClipRow& r)
+{
+    std::string stars;
+    for (int i = 0; i < library::kMaxRating; ++i)
+        stars += i < r.rating ? "★" : "☆";
+    std::string text = stars + " " + library::labelName(r.label) + "\ttags:";
+    for (size_t i = 0; i < r.tags.size(); ++i)
+        text += (i ? ", " : " ") + escapeText(r.tags[i]);
+    return text;
 }
 
 template <class F> int guarded(F&& body)
@@ -255,8 +295,18 @@ int runIndex(const LibraryOptions& o)
 int runList(const LibraryOptions& o)
 {
     return guarded([&] {
+        if (o.ratingMin < 0 || o.ratingMin > library::kMaxRating)
+            throw library::LibraryError("--rating-min " + std::to_string(o.ratingMin)
+                + ": error: a rating is 0 to " + std::to_string(library::kMaxRating) + " stars");
+        std::optional<library::ColourLabel> label;
+        if (!o.labelFilter.empty())
+            label = labelOption("--label", o.labelFilter);
+        const std::string tag = o.tagFilter.empty() ? "" : library::normaliseTag(o.tagFilter);
+        LibraryOptions filters = o;
+        filters.tagFilter = tag;
         auto lib = Library::open(o.dir, o.db);
-        const std::vector<ClipRow> rows = lib->clips();
+        std::vector<ClipRow> rows = lib->clips();
+        std::erase_if(rows, [&](const ClipRow& r) { return !passesFilters(r, filters, label); });
         if (!o.json.empty()) {
             nlohmann::json clips = nlohmann::json::array();
             for (const ClipRow& r : rows)
@@ -280,7 +330,7 @@ int runList(const LibraryOptions& o)
                 r.format.c_str(), r.frames, r.fps, r.duration, r.keyposes.size());
             for (int f : r.keyposes)
                 std::printf(" %d", f);
-            std::printf("%s\n", state.c_str());
+            std::printf("%s\t%s\n", state.c_str(), curationText(r).c_str());
             if (!r.problem.empty())
                 std::printf("\t%s\n", escapeText(r.problem).c_str());
         }
@@ -415,6 +465,43 @@ int runForget(const LibraryOptions& o)
             }
         }
         return refused ? 1 : 0;
+    });
+}
+
+int runTag(const LibraryOptions& o)
+{
+    return guarded([&] {
+        // Every argument checked before anything is stored.
+        if (o.rating != -1 && (o.rating < 0 || o.rating > library::kMaxRating))
+            throw library::LibraryError("--rating " + std::to_string(o.rating)
+                + ": error: a rating is 0 to " + std::to_string(library::kMaxRating) + " stars");
+        std::optional<library::ColourLabel> label;
+        if (!o.label.empty())
+            label = labelOption("--label", o.label);
+        std::vector<std::string> add, remove;
+        for (const std::string& t : o.addTags)
+            add.push_back(library::normaliseTag(t));
+        for (const std::string& t : o.removeTags)
+            remove.push_back(library::normaliseTag(t));
+        auto lib = Library::open(o.dir, o.db);
+        std::vector<std::int64_t> ids;
+        for (const std::string& c : o.clips)
+            ids.push_back(resolveClip(*lib, c).id);
+        // One transaction per option, one row per clip: tags another process adds meanwhile,
+        // and its rating or label of other clips, are kept.
+        if (o.rating != -1)
+            lib->setRating(ids, o.rating);
+        if (label)
+            lib->setLabel(ids, *label);
+        for (const std::string& t : add)
+            lib->addTag(ids, t);
+        for (const std::string& t : remove)
+            lib->removeTag(ids, t);
+        for (std::int64_t id : ids) {
+            const ClipRow row = *lib->clip(id);
+            std::printf("%s\t%s\n", escapeText(row.relPath).c_str(), curationText(row).c_str());
+        }
+        return 0;
     });
 }
 

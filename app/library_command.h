@@ -1,4 +1,4 @@
-// `keypose-cli index | list | edit | similar | forget | truth`: the library index from the command line
+// `keypose-cli index | list | edit | similar | forget | truth | tag`: the library index from the command line
 // (docs/library.md). Each returns the process exit code: 2 when the library cannot be used.
 #pragma once
 
@@ -41,6 +41,14 @@ struct LibraryOptions {
     // truth
     std::string importPath, truthExportPath; // "<clip>.truth.json" in, out ("-" = stdout)
     bool removeTruth = false;
+    // tag (CLIPs in `clips`): tags added and removed, a rating (-1: unchanged), a label name
+    std::vector<std::string> addTags, removeTags;
+    int rating = -1;
+    std::string label;
+    // list filters: a tag (any case), a least rating (0: any), a label name ("" any)
+    std::string tagFilter;
+    int ratingMin = 0;
+    std::string labelFilter;
 };
 
 int runIndex(const LibraryOptions& o);
@@ -48,6 +56,10 @@ int runList(const LibraryOptions& o);
 int runEdit(const LibraryOptions& o);
 int runSimilar(const LibraryOptions& o);
 int runForget(const LibraryOptions& o);
+// `keypose-cli tag DIR CLIP… [--add TAG]… [--remove TAG]… [--rating N] [--label NAME]`: curating
+// (docs/library.md "Curating"); each option one transaction over every CLIP named; with none,
+// prints each clip's rating, label and tags.
+int runTag(const LibraryOptions& o);
 // `keypose-cli truth DIR CLIP [--import FILE] [--export FILE|-] [--remove]`: a clip's ground
 // truth in library.db (docs/formats.md "Ground truth"); with no option, prints it.
 int runTruth(const LibraryOptions& o);

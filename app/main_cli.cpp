@@ -88,6 +88,22 @@ int main(int argc, char** argv)
         app.add_subcommand("list", "Every clip of a library with its keyposes and problems");
     addDb(ls);
     ls->add_option("--json", lib.json, "Write the list as JSON to FILE ('-' = stdout)");
+    ls->add_option("--tag", lib.tagFilter, "Only clips with this tag (any case)");
+    ls->add_option("--rating-min", lib.ratingMin, "Only clips rated at least N stars (0–5)");
+    ls->add_option("--label", lib.labelFilter,
+        "Only clips with this colour label (none, red, yellow, green, blue, purple)");
+    CLI::App* tg = app.add_subcommand("tag", "Rate, label and tag library clips (stored in "
+                                             "library.db); with no option, show them");
+    addDb(tg);
+    tg->add_option("clips", lib.clips, "The clips: paths in the library, or unique file names")
+        ->required();
+    tg->add_option("--add", lib.addTags, "Add this tag (repeatable; no commas or line breaks)")
+        ->allow_extra_args(false);
+    tg->add_option("--remove", lib.removeTags, "Remove this tag, in any case (repeatable)")
+        ->allow_extra_args(false);
+    tg->add_option("--rating", lib.rating, "Set the rating, 0–5 stars");
+    tg->add_option("--label", lib.label,
+        "Set the colour label: none, red, yellow, green, blue or purple");
     CLI::App* tr = app.add_subcommand("truth", "Show, import, export or remove a library clip's "
                                                "ground truth (stored in library.db)");
     tr->add_option("dir", lib.dir, "The library folder")->required()->check(CLI::ExistingDirectory);
@@ -291,6 +307,8 @@ int main(int argc, char** argv)
         return keypose::cli::runSimilar(lib);
     if (fg->parsed())
         return keypose::cli::runForget(lib);
+    if (tg->parsed())
+        return keypose::cli::runTag(lib);
 #ifdef KEYPOSE_HAVE_THUMBNAILS
     if (th->parsed()) {
         int w = 0, h = 0;

@@ -60,6 +60,7 @@ add_library(keypose_library STATIC
   library/analysis_codec.cpp
   library/pose_descriptor.cpp
   library/library.cpp
+  library/curation.cpp
 )
 target_link_libraries(keypose_library PUBLIC keypose_core PRIVATE SQLite::SQLite3 ${KEYPOSE_XXHASH_LIB})
 target_compile_options(keypose_library PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -10,6 +10,7 @@
 #include "core/library/store.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <condition_variable>
@@ -601,7 +602,8 @@ struct Library::Impl {
         return p;
     }
 
-    ClipRow row(const StoredClip& c, const CacheEntry* e, const KeyposeEdits* edits) const
+    ClipRow row(const StoredClip& c, const CacheEntry* e, const KeyposeEdits* edits,
+                std::vector<std::string> tags = {}, bool hasTruth = false) const
     {
         ClipRow r;
         r.id = c.id;
@@ -611,6 +613,10 @@ struct Library::Impl {
         r.mtimeNs = c.mtimeNs;
         r.missing = c.missing;
         r.note = c.note;
+        r.rating = c.rating;
+        r.label = parseLabel(c.label).value_or(ColourLabel::None);
+        r.tags = std::move(tags);
+        r.hasTruth = hasTruth;
         r.edited = edits && !edits->empty();
         if (e) {
             r.frames = e->frames;
@@ -746,6 +752,14 @@ std::unique_ptr<Library> Library::open(const std::string& root, const std::strin
     refuseLinks(loc, dbDir.empty());
     std::error_code ec;
     fs::create_directories(loc.dbDir, ec);
+    // A folder that is there but not writable (another user's library): said so, since every
+    // command, even `list`, writes (WAL, the open lock).
+    if (!ec && ::access(loc.dbDir.c_str(), W_OK | X_OK) != 0) {
+        const int why = errno;
+        if (fs::is_directory(loc.dbDir, ec))
+            throw LibraryError(loc.dbDir + ": error: the library's database folder is read-only "
+                "for this user (" + std::strerror(why) + "); nothing was changed");
+    }
     if (ec || ::access(loc.dbDir.c_str(), W_OK | X_OK) != 0)
         throw LibraryError(loc.dbDir + ": error: cannot create the library's database folder"
             + (ec ? ": " + ec.message() : std::string()));
@@ -1065,12 +1079,17 @@ std::vector<ClipRow> Library::clips() const
     std::lock_guard lock(m->mutex);
     const auto cache = m->withCache(*m->store, [&] { return m->store->cacheEntries(); });
     const auto edits = m->store->allEdits();
+    auto tags = m->store->allTags();
+    const std::vector<std::int64_t> truth = m->store->clipsWithTruth();
     std::vector<ClipRow> out;
     for (const StoredClip& c : m->store->clips()) {
         auto e = cache.find(c.id);
         auto ed = edits.find(c.id);
-        out.push_back(m->row(
-            c, e == cache.end() ? nullptr : &e->second, ed == edits.end() ? nullptr : &ed->second));
+        auto t = tags.find(c.id);
+        out.push_back(m->row(c, e == cache.end() ? nullptr : &e->second,
+            ed == edits.end() ? nullptr : &ed->second,
+            t == tags.end() ? std::vector<std::string>() : std::move(t->second),
+            std::binary_search(truth.begin(), truth.end(), c.id)));
     }
     return out;
 }
@@ -1084,7 +1103,8 @@ std::optional<ClipRow> Library::clip(std::int64_t id) const
     const auto cache = m->withCache(*m->store, [&] { return m->store->cacheEntries(); });
     const KeyposeEdits edits = m->store->edits(id);
     auto e = cache.find(id);
-    return m->row(*c, e == cache.end() ? nullptr : &e->second, &edits);
+    return m->row(*c, e == cache.end() ? nullptr : &e->second, &edits, m->store->tags(id),
+        m->store->truthDocument(id).has_value());
 }
 
 std::optional<ClipRow> Library::clipByPath(const std::string& relPath) const
@@ -1325,6 +1345,93 @@ void Library::setNote(std::int64_t id, const std::string& note)
     Store::Transaction tx(*m->store);
     m->store->setNote(id, note);
     tx.commit();
+}
+
+namespace {
+// Every id must name a clip; checked inside the write transaction, so nothing is stored when
+// one does not.
+void requireClips(const Store& store, const std::vector<std::int64_t>& ids)
+{
+    for (std::int64_t id : ids)
+        if (!store.clip(id))
+            throw LibraryError("no clip with id " + std::to_string(id) + " (nothing stored)");
+}
+} // namespace
+
+void Library::setRating(const std::vector<std::int64_t>& ids, int rating)
+{
+    if (rating < 0 || rating > kMaxRating)
+        throw LibraryError("rating " + std::to_string(rating)
+            + ": error: a rating is 0 to " + std::to_string(kMaxRating) + " stars");
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    requireClips(*m->store, ids);
+    for (std::int64_t id : ids)
+        m->store->setRating(id, rating);
+    tx.commit();
+}
+
+void Library::setLabel(const std::vector<std::int64_t>& ids, ColourLabel label)
+{
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    requireClips(*m->store, ids);
+    for (std::int64_t id : ids)
+        m->store->setLabel(id, labelName(label));
+    tx.commit();
+}
+
+void Library::addTag(const std::vector<std::int64_t>& ids, const std::string& tag)
+{
+    const std::string t = normaliseTag(tag);
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    requireClips(*m->store, ids);
+    for (std::int64_t id : ids)
+        m->store->addTag(id, t);
+    tx.commit();
+}
+
+void Library::removeTag(const std::vector<std::int64_t>& ids, const std::string& tag)
+{
+    const std::string t = normaliseTag(tag);
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    requireClips(*m->store, ids);
+    for (std::int64_t id : ids)
+        m->store->removeTag(id, t);
+    tx.commit();
+}
+
+Curation Library::curation(std::int64_t id) const
+{
+    std::lock_guard lock(m->mutex);
+    const auto c = m->store->clip(id);
+    if (!c)
+        throw LibraryError("no clip with id " + std::to_string(id));
+    return { c->rating, parseLabel(c->label).value_or(ColourLabel::None), m->store->tags(id) };
+}
+
+std::vector<std::string> Library::allTags() const
+{
+    std::map<std::int64_t, std::vector<std::string>> tags;
+    {
+        std::lock_guard lock(m->mutex);
+        tags = m->store->allTags();
+    }
+    // Keyed by the ASCII-lower-cased tag (NOCASE): sorted and once per spelling class.
+    std::map<std::string, std::string> byKey;
+    for (const auto& [id, list] : tags)
+        for (const std::string& t : list) {
+            std::string key = t;
+            for (char& c : key)
+                c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+            byKey.emplace(std::move(key), t);
+        }
+    std::vector<std::string> out;
+    for (auto& [key, t] : byKey)
+        out.push_back(t);
+    return out;
 }
 
 bool Library::forget(std::int64_t id)

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/evaluation/truth.h"
+#include "core/library/curation.h"
 #include "core/keypose/analysis.h"
 #include "core/keypose/edits.h"
 #include "core/keypose/params.h"
@@ -70,6 +71,12 @@ struct ClipRow { // one clip as the UI lists it (plain value; cheap to copy)
     bool analysed = false;
     std::string problem; // error text for a bad file ("file:line: error: …"), else empty
     std::string note; // the user's note (library.db)
+    // Curating (issue 17, library.db): stars 0–5, colour label, tags sorted without regard to
+    // case; whether the clip has ground truth stored.
+    int rating = 0;
+    ColourLabel label = ColourLabel::None;
+    std::vector<std::string> tags;
+    bool hasTruth = false;
 };
 
 struct IndexProgress {
@@ -160,6 +167,20 @@ public:
     // Writes the clip's edits to a sidecar (default: "<clip>.keypose.json" beside it).
     void exportEdits(std::int64_t id, const std::string& sidecar = {}) const;
     void setNote(std::int64_t id, const std::string& note);
+    // Curating (issue 17): each call is one transaction over the clips given (a multi-selection,
+    // the CLI's CLIP…), one row written per clip — an UPDATE of its rating or label column, a
+    // tag row inserted or deleted — never a clip's whole set replaced, so writers of other
+    // clips, columns or tags never lose theirs. Each bumps userDataStamp(). LibraryError for a
+    // rating outside 0–5, an unknown clip id (nothing stored), or a tag normaliseTag refuses.
+    void setRating(const std::vector<std::int64_t>& ids, int rating);
+    void setLabel(const std::vector<std::int64_t>& ids, ColourLabel label);
+    // The tag as normaliseTag makes it; a clip that has it in another case keeps its spelling.
+    void addTag(const std::vector<std::int64_t>& ids, const std::string& tag);
+    void removeTag(const std::vector<std::int64_t>& ids, const std::string& tag);
+    // The clip's rating, label and tags (a clip that does not exist: LibraryError).
+    Curation curation(std::int64_t id) const;
+    // Every tag used in the library, once (the first spelling, sorted without regard to case).
+    std::vector<std::string> allTags() const;
     // Ground truth (docs/formats.md, "Ground truth"), one transaction each. A stored document
     // that no longer parses throws keypose::ParseError naming the clip. nullopt: none (setTruth
     // with nullopt deletes it).

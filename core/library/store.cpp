@@ -101,6 +101,25 @@ PRAGMA user_version = 4;
 )sql";
 static_assert(Store::kLibraryApplicationId == 1263555397);
 
+// Version 5 (issue 17): curating. A rating and a colour label are columns of the clip, beside
+// its note (each change one UPDATE of that column: a rating and a label set at once by two
+// writers both land); tags are one row each, unique per clip without regard to ASCII case.
+// The clips triggers already bump `generation` for the columns; `tags` gets its own.
+constexpr const char* kMigrateV4toV5 = R"sql(
+ALTER TABLE clips ADD COLUMN rating INTEGER NOT NULL DEFAULT 0 CHECK(rating BETWEEN 0 AND 5);
+ALTER TABLE clips ADD COLUMN label TEXT NOT NULL DEFAULT 'none'
+  CHECK(label IN ('none', 'red', 'yellow', 'green', 'blue', 'purple'));
+CREATE TABLE tags(
+  clip_id INTEGER NOT NULL REFERENCES clips(id) ON DELETE CASCADE,
+  tag TEXT NOT NULL COLLATE NOCASE,
+  PRIMARY KEY(clip_id, tag));
+CREATE INDEX tags_tag ON tags(tag);
+CREATE TRIGGER tags_insert AFTER INSERT ON tags BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER tags_update AFTER UPDATE ON tags BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER tags_delete AFTER DELETE ON tags BEGIN UPDATE generation SET value = value + 1; END;
+PRAGMA user_version = 5;
+)sql";
+
 // The cache has no migrations: another version is dropped and rebuilt.
 constexpr const char* kCacheDdl = R"sql(
 CREATE TABLE cache.results(
@@ -375,6 +394,11 @@ const char* Store::libraryMigrationV2toV3()
     return kMigrateV2toV3;
 }
 
+const char* Store::libraryMigrationV3toV4()
+{
+    return kMigrateV3toV4;
+}
+
 // Held while a process checks, creates, migrates or repairs the files, so that two processes
 // opening one library at once never take each other's half-made file for a damaged one.
 class OpenLock {
@@ -448,6 +472,7 @@ void Store::createLibrary(const std::string& path, bool replaceEmpty)
             execOn(db, kMigrateV1toV2);
             execOn(db, kMigrateV2toV3);
             execOn(db, kMigrateV3toV4);
+            execOn(db, kMigrateV4toV5);
             execOn(db, "COMMIT"); // rollback journal, synchronous=FULL: on disk when it returns
         } catch (const LibraryError& e) {
             problem = e.what();
@@ -594,6 +619,8 @@ void Store::migrate()
             execOn(m_db, kMigrateV2toV3);
         if (now <= 3)
             execOn(m_db, kMigrateV3toV4);
+        if (now <= 4)
+            execOn(m_db, kMigrateV4toV5);
         execOn(m_db, "COMMIT");
     } catch (...) {
         sqlite3_exec(m_db, "ROLLBACK", nullptr, nullptr, nullptr);
@@ -801,6 +828,11 @@ void Store::exec(const char* sql)
 Store::Transaction::Transaction(Store& store)
     : m_store(store)
 {
+    // A library.db this user may read but not write (another user's library, --db on it):
+    // SQLite opened it read-only; said before anything is tried.
+    if (sqlite3_db_readonly(store.m_db, "main") == 1)
+        throw LibraryError(store.m_libraryPath + ": error: the library database is read-only "
+            "for this user; nothing was changed");
     store.exec("BEGIN IMMEDIATE");
 }
 
@@ -833,12 +865,13 @@ void Store::setMeta(const std::string& key, const std::string& value)
 
 namespace {
 constexpr const char* kClipColumns
-    = "SELECT id, rel_path, format, size, mtime_ns, content_hash, missing, note FROM clips";
+    = "SELECT id, rel_path, format, size, mtime_ns, content_hash, missing, note, rating, label "
+      "FROM clips";
 
 StoredClip readClip(const Stmt& s)
 {
     return { s.i64(0), s.text(1), s.text(2), s.i64(3), s.i64(4), s.text(5), s.i32(6) != 0,
-        s.text(7) };
+        s.text(7), s.i32(8), s.text(9) };
 }
 } // namespace
 
@@ -902,6 +935,59 @@ void Store::setMissing(std::int64_t id, bool missing)
 void Store::setNote(std::int64_t id, const std::string& note)
 {
     Stmt(m_db, "UPDATE clips SET note = ?2 WHERE id = ?1").bind(1, id).bind(2, note).run();
+}
+
+void Store::setRating(std::int64_t id, int rating)
+{
+    Stmt(m_db, "UPDATE clips SET rating = ?2 WHERE id = ?1").bind(1, id).bind(2, rating).run();
+}
+
+void Store::setLabel(std::int64_t id, const std::string& label)
+{
+    Stmt(m_db, "UPDATE clips SET label = ?2 WHERE id = ?1").bind(1, id).bind(2, label).run();
+}
+
+bool Store::addTag(std::int64_t id, const std::string& tag)
+{
+    Stmt(m_db, "INSERT OR IGNORE INTO tags(clip_id, tag) VALUES(?1, ?2)")
+        .bind(1, id)
+        .bind(2, tag)
+        .run();
+    return sqlite3_changes(m_db) > 0;
+}
+
+bool Store::removeTag(std::int64_t id, const std::string& tag)
+{
+    Stmt(m_db, "DELETE FROM tags WHERE clip_id = ?1 AND tag = ?2").bind(1, id).bind(2, tag).run();
+    return sqlite3_changes(m_db) > 0;
+}
+
+std::vector<std::string> Store::tags(std::int64_t id) const
+{
+    Stmt s(m_db, "SELECT tag FROM tags WHERE clip_id = ?1 ORDER BY tag");
+    s.bind(1, id);
+    std::vector<std::string> out;
+    while (s.step())
+        out.push_back(s.text(0));
+    return out;
+}
+
+std::map<std::int64_t, std::vector<std::string>> Store::allTags() const
+{
+    Stmt s(m_db, "SELECT clip_id, tag FROM tags ORDER BY clip_id, tag");
+    std::map<std::int64_t, std::vector<std::string>> out;
+    while (s.step())
+        out[s.i64(0)].push_back(s.text(1));
+    return out;
+}
+
+std::vector<std::int64_t> Store::clipsWithTruth() const
+{
+    Stmt s(m_db, "SELECT clip_id FROM truth ORDER BY clip_id");
+    std::vector<std::int64_t> out;
+    while (s.step())
+        out.push_back(s.i64(0));
+    return out;
 }
 
 void Store::deleteClip(std::int64_t id)

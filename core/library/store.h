@@ -27,6 +27,8 @@ struct StoredClip { // library.db: one clip's identity
     std::string contentHash; // 32 hex digits, XXH3-128 of the whole motion file
     bool missing = false;
     std::string note;
+    int rating = 0; // 0–5 (schema 5)
+    std::string label = "none"; // labelName() of the colour label (schema 5)
 };
 
 struct CacheEntry { // cache.db: what the last analysis of a clip found
@@ -48,7 +50,7 @@ struct StoredDescriptors { // cache.db: pose descriptors of one clip's candidate
 
 class Store {
 public:
-    static constexpr int kLibraryVersion = 4; // library.db schema (PRAGMA user_version)
+    static constexpr int kLibraryVersion = 5; // library.db schema (PRAGMA user_version)
     static constexpr int kCacheVersion = 1; // cache.db schema; another value: rebuilt
     // PRAGMA application_id of library.db: 'KPSE'. A file with another id is not ours and is
     // never written; id 0 with our `meta` and `clips` tables is a Keypose file from before v4.
@@ -75,6 +77,8 @@ public:
     static const char* libraryMigrationV1toV2();
     // The v2→v3 migration, kept as history; tests build a v3 file with the three.
     static const char* libraryMigrationV2toV3();
+    // The v3→v4 migration, kept as history; tests build a v4 file with the four.
+    static const char* libraryMigrationV3toV4();
 
     // BEGIN IMMEDIATE … COMMIT over both files; rolled back when destroyed uncommitted.
     class Transaction {
@@ -97,6 +101,15 @@ public:
     void updateClip(const StoredClip& c); // every column but note
     void setMissing(std::int64_t id, bool missing);
     void setNote(std::int64_t id, const std::string& note);
+    // Curating (schema 5), one row each, within the caller's transaction.
+    void setRating(std::int64_t id, int rating);
+    void setLabel(std::int64_t id, const std::string& label); // a labelName()
+    // Inserts the tag unless the clip has it in any case (NOCASE); true when a row was added.
+    bool addTag(std::int64_t id, const std::string& tag);
+    bool removeTag(std::int64_t id, const std::string& tag); // true when a row went
+    std::vector<std::string> tags(std::int64_t id) const; // sorted without regard to case
+    std::map<std::int64_t, std::vector<std::string>> allTags() const;
+    std::vector<std::int64_t> clipsWithTruth() const;
     void deleteClip(std::int64_t id); // edits and overrides go with it (foreign keys)
 
     KeyposeEdits edits(std::int64_t id) const;

@@ -261,12 +261,151 @@ TEST_F(StoreTest, OpensAVersion3DatabaseAndMigratesItToVersion4)
     EXPECT_NE(lib->userDataStamp(), stamp);
     lib.reset();
     Raw raw(db() / "library.db");
-    EXPECT_EQ(raw.one("PRAGMA user_version"), "4");
+    EXPECT_EQ(raw.one("PRAGMA user_version"), std::to_string(Store::kLibraryVersion));
     EXPECT_EQ(raw.one("PRAGMA application_id"), std::to_string(Store::kLibraryApplicationId));
     EXPECT_EQ(raw.one("SELECT value FROM meta WHERE key = 'format'"), "keypose-library");
     // Rows from before v4 have no time of change (0); the new one has.
     EXPECT_EQ(raw.one("SELECT changed_at FROM edits WHERE frame = 11"), "0");
     EXPECT_NE(raw.one("SELECT changed_at FROM edits WHERE frame = 12"), "0");
+}
+
+TEST_F(StoreTest, OpensAVersion4DatabaseAndMigratesItToVersion5)
+{
+    fs::create_directories(db());
+    {
+        Raw raw(db() / "library.db", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+        ASSERT_EQ(raw.exec(Store::libraryDdlV1()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(Store::libraryMigrationV1toV2()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(Store::libraryMigrationV2toV3()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(Store::libraryMigrationV3toV4()), SQLITE_OK);
+        ASSERT_EQ(raw.exec("INSERT INTO clips(id, rel_path, format, size, mtime_ns, content_hash, "
+                           "note) VALUES(7, '" + kClips[0] + "', 'bvh', 1, 1, '"
+                      + std::string(32, '0') + "', 'kept');"
+                           "INSERT INTO edits(clip_id, frame, keypose, changed_at) "
+                           "VALUES(7, 11, 1, 5), (7, 56, 0, 6);"
+                           "INSERT INTO clip_params(clip_id, name, value) VALUES(7, 'fc', '5')"),
+            SQLITE_OK);
+        EXPECT_EQ(raw.one("PRAGMA user_version"), "4");
+        EXPECT_EQ(raw.one("SELECT count(*) FROM sqlite_master WHERE name = 'tags'"), "0");
+    }
+    auto lib = Library::open(root.string());
+    const auto row = lib->clip(7);
+    ASSERT_TRUE(row);
+    EXPECT_EQ(row->note, "kept");
+    KeyposeEdits expected;
+    expected.overrides = { { 11, true }, { 56, false } };
+    EXPECT_EQ(lib->edits(7), expected);
+    EXPECT_EQ(lib->clipParams(7).fc, 5);
+    // A clip from before v5: no stars, no label, no tags.
+    EXPECT_EQ(lib->curation(7), Curation {});
+    const std::uint64_t stamp = lib->userDataStamp();
+    lib->addTag({ 7 }, "walk");
+    EXPECT_NE(lib->userDataStamp(), stamp); // the new table's triggers bump the generation
+    lib->setRating({ 7 }, 4);
+    lib->setLabel({ 7 }, ColourLabel::Green);
+    lib.reset();
+    Raw raw(db() / "library.db");
+    EXPECT_EQ(raw.one("PRAGMA user_version"), "5");
+    EXPECT_EQ(raw.one("SELECT rating || ' ' || label || ' ' || note FROM clips WHERE id = 7"),
+        "4 green kept");
+    EXPECT_EQ(raw.one("SELECT group_concat(tag) FROM tags WHERE clip_id = 7"), "walk");
+    EXPECT_EQ(raw.one("SELECT count(*) FROM sqlite_master WHERE type = 'trigger' "
+                      "AND tbl_name = 'tags'"),
+        "3");
+    EXPECT_EQ(raw.one("SELECT group_concat(frame || ':' || changed_at) FROM "
+                      "(SELECT * FROM edits ORDER BY frame)"),
+        "11:5,56:6");
+    // The schema refuses what the library refuses, whoever writes.
+    EXPECT_NE(raw.exec("UPDATE clips SET rating = 6 WHERE id = 7"), SQLITE_OK);
+    EXPECT_NE(raw.exec("UPDATE clips SET label = 'orange' WHERE id = 7"), SQLITE_OK);
+    EXPECT_NE(raw.exec("INSERT INTO tags(clip_id, tag) VALUES(7, 'WALK')"), SQLITE_OK);
+}
+
+TEST_F(StoreTest, RatingsLabelsAndTagsAreOneRowEachAndSeenByAnotherLibraryObject)
+{
+    auto a = Library::open(root.string());
+    a->index();
+    const std::int64_t walk = a->clipByPath(kClips[0])->id;
+    const std::int64_t other = a->clipByPath(kClips[1])->id;
+    auto b = Library::open(root.string()); // its own connection, as another process
+    std::uint64_t stamp = b->userDataStamp();
+    const auto changed = [&] {
+        const std::uint64_t now = b->userDataStamp();
+        const bool moved = now != stamp;
+        stamp = now;
+        return moved;
+    };
+    a->setRating({ walk, other }, 3);
+    EXPECT_TRUE(changed());
+    b->setLabel({ walk }, ColourLabel::Red); // another writer, another column of the same row
+    EXPECT_TRUE(changed());
+    a->setRating({ other }, 5);
+    a->addTag({ walk }, "  Heel strike\t");
+    EXPECT_TRUE(changed());
+    b->addTag({ walk, other }, "heel STRIKE"); // the same tag: kept once, first spelling
+    b->addTag({ walk }, "Ground truth ✓");
+    a->removeTag({ other }, "HEEL strike");
+    EXPECT_TRUE(changed());
+
+    // By hand: walk 3 stars, red, {Ground truth ✓, Heel strike}; other 5 stars, no tags.
+    const Curation expectWalk { 3, ColourLabel::Red, { "Ground truth ✓", "Heel strike" } };
+    const Curation expectOther { 5, ColourLabel::None, {} };
+    EXPECT_EQ(b->curation(walk), expectWalk);
+    EXPECT_EQ(a->curation(other), expectOther);
+    const ClipRow row = *b->clip(walk);
+    EXPECT_EQ(row.rating, 3);
+    EXPECT_EQ(row.label, ColourLabel::Red);
+    EXPECT_EQ(row.tags, expectWalk.tags);
+    EXPECT_FALSE(row.hasTruth);
+    a->changeTruthMarks(walk, { 10, 50 }, {});
+    for (const ClipRow& r : b->clips()) {
+        SCOPED_TRACE(r.relPath);
+        EXPECT_EQ(r.hasTruth, r.id == walk);
+        EXPECT_EQ(r.tags, r.id == walk ? expectWalk.tags : std::vector<std::string> {});
+        EXPECT_EQ(r.rating, r.id == walk ? 3 : 5);
+    }
+    EXPECT_EQ(a->allTags(), expectWalk.tags);
+
+    // An independent view of the rows.
+    Raw raw(db() / "library.db");
+    EXPECT_EQ(raw.one("SELECT count(*) FROM tags"), "2");
+    EXPECT_EQ(raw.one("SELECT group_concat(rating || label, ' ') FROM "
+                      "(SELECT * FROM clips ORDER BY id)"),
+        walk < other ? "3red 5none" : "5none 3red");
+
+    stamp = b->userDataStamp();
+    // Refused, with nothing stored: a bad rating, a bad tag, an unknown clip among good ones.
+    EXPECT_THROW(a->setRating({ walk }, 6), LibraryError);
+    EXPECT_THROW(a->setRating({ walk }, -1), LibraryError);
+    EXPECT_THROW(a->addTag({ walk }, "a,b"), LibraryError);
+    EXPECT_THROW(a->addTag({ walk }, "two\nlines"), LibraryError);
+    EXPECT_THROW(a->addTag({ walk }, " \t "), LibraryError);
+    EXPECT_THROW(a->setRating({ walk, 999 }, 1), LibraryError);
+    EXPECT_THROW(a->addTag({ walk, 999 }, "x"), LibraryError);
+    EXPECT_THROW(a->curation(999), LibraryError);
+    EXPECT_EQ(b->curation(walk), expectWalk);
+    EXPECT_FALSE(changed());
+}
+
+TEST(Curation, LabelNamesAndTagsReadAsWritten)
+{
+    for (const std::string& name : labelNames())
+        EXPECT_EQ(labelName(*parseLabel(name)), name);
+    EXPECT_EQ(parseLabel("Purple"), ColourLabel::Purple);
+    EXPECT_EQ(parseLabel("orange"), std::nullopt);
+    EXPECT_EQ(parseLabel(""), std::nullopt);
+    EXPECT_EQ(normaliseTag("  Run\t"), "Run");
+    EXPECT_EQ(normaliseTag("a b"), "a b");
+    EXPECT_TRUE(sameTag("Heel Strike", "heel strike"));
+    EXPECT_FALSE(sameTag("heel", "heels"));
+    try {
+        normaliseTag("walk,run");
+        ADD_FAILURE() << "a comma was accepted";
+    } catch (const LibraryError& e) {
+        EXPECT_NE(std::string(e.what()).find("tag 'walk,run': error: a tag cannot hold a comma"),
+            std::string::npos)
+            << e.what();
+    }
 }
 
 // Holds library.db's write lock exclusively (locking_mode=EXCLUSIVE: even readers wait) from a
