@@ -472,7 +472,7 @@ int runTag(const LibraryOptions& o)
 {
     return guarded([&] {
         // Every argument checked before anything is stored.
-        if (o.rating != -1 && (o.rating < 0 || o.rating > library::kMaxRating))
+        if (o.setRating && (o.rating < 0 || o.rating > library::kMaxRating))
             throw library::LibraryError("--rating " + std::to_string(o.rating)
                 + ": error: a rating is 0 to " + std::to_string(library::kMaxRating) + " stars");
         std::optional<library::ColourLabel> label;
@@ -489,7 +489,7 @@ int runTag(const LibraryOptions& o)
             ids.push_back(resolveClip(*lib, c).id);
         // One transaction per option, one row per clip: tags another process adds meanwhile,
         // and its rating or label of other clips, are kept.
-        if (o.rating != -1)
+        if (o.setRating)
             lib->setRating(ids, o.rating);
         if (label)
             lib->setLabel(ids, *label);

@@ -41,9 +41,10 @@ struct LibraryOptions {
     // truth
     std::string importPath, truthExportPath; // "<clip>.truth.json" in, out ("-" = stdout)
     bool removeTruth = false;
-    // tag (CLIPs in `clips`): tags added and removed, a rating (-1: unchanged), a label name
+    // tag (CLIPs in `clips`): tags added and removed, a rating (when `setRating`), a label name
     std::vector<std::string> addTags, removeTags;
-    int rating = -1;
+    bool setRating = false;
+    int rating = 0;
     std::string label;
     // list filters: a tag (any case), a least rating (0: any), a label name ("" any)
     std::string tagFilter;

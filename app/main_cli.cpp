@@ -307,8 +307,10 @@ int main(int argc, char** argv)
         return keypose::cli::runSimilar(lib);
     if (fg->parsed())
         return keypose::cli::runForget(lib);
-    if (tg->parsed())
+    if (tg->parsed()) {
+        lib.setRating = tg->get_option("--rating")->count() > 0;
         return keypose::cli::runTag(lib);
+    }
 #ifdef KEYPOSE_HAVE_THUMBNAILS
     if (th->parsed()) {
         int w = 0, h = 0;

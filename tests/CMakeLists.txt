@@ -108,6 +108,14 @@ add_test(NAME cli_library_concurrency
 set_tests_properties(cli_library_concurrency PROPERTIES LABELS cli TIMEOUT 420
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
 
+# Curating from the command line (issue 17): tag (rating, label, tags), list --tag/--rating-min/
+# --label against the set tagged, two tag processes on one clip, bad arguments, a read-only
+# library as an unprivileged user (setpriv). Label "cli".
+add_test(NAME cli_library_tags
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_tag_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_library_tags PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+
 # Hostile folders and names (issue 14): odd names, FIFOs, SIGTERM during index, retried failures,
 # identical files renamed together, symlinks out of the library and in .keypose, another user's
 # per-user folder, crafted rel_path rows, disk full. Every command under a timeout. Label "cli".
