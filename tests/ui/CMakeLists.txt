@@ -95,4 +95,5 @@ endif()
 # test's "recent library" never becomes another's first run (ctest -j2 in CI).
 set_tests_properties(keypose_ui_window_tests keypose_ui_clip_window_tests
   keypose_ui_ground_truth_tests keypose_library_window_tests keypose_library_outside_tests
-  keypose_demo_library_window_tests PROPERTIES RESOURCE_LOCK qt_settings)
+  keypose_demo_library_window_tests keypose_library_curating_tests
+  PROPERTIES RESOURCE_LOCK qt_settings)

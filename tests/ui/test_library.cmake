@@ -37,6 +37,19 @@ if(KEYPOSE_SANITIZE)
   set_property(TEST keypose_library_outside_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
+# test_library_curating: ratings, colour labels and tags in the library window (issue 17): keys,
+# context menu, filters, a `keypose-cli tag` seen after the poll; GL (Xvfb), label "gl".
+add_executable(keypose_library_curating_tests test_library_curating.cpp)
+target_link_libraries(keypose_library_curating_tests PRIVATE keypose_library_ui Qt6::Test)
+target_compile_definitions(keypose_library_curating_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}" KEYPOSE_CLI="$<TARGET_FILE:keypose-cli>")
+add_dependencies(keypose_library_curating_tests keypose-cli)
+add_test(NAME keypose_library_curating_tests COMMAND keypose_library_curating_tests)
+set_tests_properties(keypose_library_curating_tests PROPERTIES LABELS gl TIMEOUT 300)
+if(KEYPOSE_SANITIZE)
+  set_property(TEST keypose_library_curating_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
+
 # test_demo_library_window: the first run's demo library (issue 21), in this process and through
 # the real `keypose` binary with a temporary HOME; GL (Xvfb), label "gl".
 add_executable(keypose_demo_library_window_tests test_demo_library_window.cpp)

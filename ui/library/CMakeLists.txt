@@ -15,6 +15,7 @@ add_library(keypose_library_ui STATIC
   library_window.cpp
   demo_banner.cpp
   library_drawn.cpp
+  curating.cpp
 )
 target_link_libraries(keypose_library_ui PUBLIC keypose_library keypose_ui keypose_render Qt6::Widgets
   Qt6::Concurrent)

@@ -48,8 +48,28 @@ bool LibraryFilterModel::filterAcceptsRow(int sourceRow, const QModelIndex& sour
     const int count = int(c->keyposes.size());
     if (count < f.minKeyposes || count > f.maxKeyposes)
         return false;
+    if (c->rating < f.minRating)
+        return false;
+    if (f.label >= 0 && int(c->label) != f.label)
+        return false;
+    if (f.truthOnly && !c->hasTruth)
+        return false;
+    if (f.notesOnly && c->note.empty())
+        return false;
+    const auto hasTag = [c](const QString& text, bool whole) {
+        for (const std::string& t : c->tags) {
+            const QString tag = QString::fromStdString(t);
+            if (whole ? tag.compare(text, Qt::CaseInsensitive) == 0
+                      : tag.contains(text, Qt::CaseInsensitive))
+                return true;
+        }
+        return false;
+    };
+    if (!f.tag.isEmpty() && !hasTag(f.tag.trimmed(), true))
+        return false;
     if (!f.text.isEmpty()
-        && !QString::fromStdString(c->relPath).contains(f.text, Qt::CaseInsensitive))
+        && !QString::fromStdString(c->relPath).contains(f.text, Qt::CaseInsensitive)
+        && !hasTag(f.text, false))
         return false;
     return true;
 }

@@ -1,6 +1,6 @@
 // What the library shows: a QSortFilterProxyModel over LibraryModel with the window's filters
-// (text in name or path, duration and keypose-count ranges, format, edited only, problems only,
-// a folder of the tree) and sorting by any column on its SortRole. Its row order is the order
+// (text in name, path or tags, duration and keypose-count ranges, format, edited only, problems only,
+// a folder of the tree, rating ≥ N, colour label, tag, has ground truth, has a note) and sorting by any column on its SortRole. Its row order is the order
 // that next / previous clip walks.
 #pragma once
 
@@ -14,7 +14,7 @@
 namespace keypose::ui {
 
 struct LibraryFilter {
-    QString text;             // case-insensitive substring of the relative path
+    QString text;             // case-insensitive substring of the relative path or of a tag
     double minDuration = 0;   // seconds, inclusive
     double maxDuration = std::numeric_limits<double>::infinity();
     int minKeyposes = 0;      // inclusive; rows not analysed yet pass only when minKeyposes == 0
@@ -23,6 +23,12 @@ struct LibraryFilter {
     bool editedOnly = false;
     bool problemsOnly = false;
     QString folder;           // '/' separated, relative to the root; empty: everything
+    // Curating (issue 17).
+    int minRating = 0;        // stars, inclusive
+    int label = -1;           // a library::ColourLabel; -1: any
+    QString tag;              // a tag, any case; empty: any
+    bool truthOnly = false;   // clips with ground truth
+    bool notesOnly = false;   // clips with a note
 
     bool operator==(const LibraryFilter&) const = default;
 };

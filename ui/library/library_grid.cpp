@@ -1,5 +1,6 @@
 #include "ui/library/library_grid.h"
 
+#include "ui/library/curating.h"
 #include "ui/library/library_filter.h"
 #include "ui/library/library_model.h"
 
@@ -256,6 +257,10 @@ void LibraryGridView::contextMenuEvent(QContextMenuEvent* event)
                                        [this, id, frame] { emit similarRequested(id, frame, true); });
     similar->setEnabled(frame >= 0);
     mirrored->setEnabled(frame >= 0);
+    if (m_menuExtender) {
+        menu.addSeparator();
+        m_menuExtender(menu, id);
+    }
     menu.exec(event->globalPos());
 }
 
@@ -354,6 +359,7 @@ void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
     if (hoverFrame >= 0)
         info += tr(" · frame %1").arg(hoverFrame);
     p->drawText(infoRect, Qt::AlignLeft | Qt::AlignVCenter, info);
+    paintCurationMarks(p, tile, infoRect, *c, pal);
     p->restore();
 }
 

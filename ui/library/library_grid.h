@@ -11,7 +11,10 @@
 #include <QListView>
 #include <QStyledItemDelegate>
 #include <QTimer>
+#include <functional>
 #include <vector>
+
+class QMenu;
 
 namespace keypose::ui {
 
@@ -62,6 +65,11 @@ public:
     // Coalesced: asks the scheduler after the event loop's current round.
     void scheduleThumbnails();
     void requestThumbnailsNow();
+    // Appends the window's entries (Rating ▸, Label ▸, Tags…) to a tile's context menu.
+    void setMenuExtender(std::function<void(QMenu&, qint64 clip)> extender)
+    {
+        m_menuExtender = std::move(extender);
+    }
 
 signals:
     void openRequested(qint64 clip, int frame);                   // frame -1: the start
@@ -84,6 +92,7 @@ private:
     int m_hoverKeypose = -1;
     int m_hoverFirst = 0; // the hovered tile's first keypose in its strip
     std::vector<ThumbnailKey> m_lastRequest;
+    std::function<void(QMenu&, qint64)> m_menuExtender;
 };
 
 class TileDelegate : public QStyledItemDelegate {

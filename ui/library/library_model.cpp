@@ -100,6 +100,49 @@ QString LibraryModel::folderOf(const library::ClipRow& clip)
     return slash < 0 ? QString() : path.left(slash);
 }
 
+QString LibraryModel::starsText(int rating)
+{
+    QString text;
+    for (int i = 0; i < library::kMaxRating; ++i)
+        text += i < rating ? QChar(0x2605) : QChar(0x2606); // ★ ☆
+    return text;
+}
+
+QString LibraryModel::labelText(library::ColourLabel label)
+{
+    switch (label) {
+    case library::ColourLabel::None: return tr("none");
+    case library::ColourLabel::Red: return tr("red");
+    case library::ColourLabel::Yellow: return tr("yellow");
+    case library::ColourLabel::Green: return tr("green");
+    case library::ColourLabel::Blue: return tr("blue");
+    case library::ColourLabel::Purple: return tr("purple");
+    }
+    return {};
+}
+
+// darktable's label colours, a little darker so that they read on a light tile too.
+QColor LibraryModel::labelColour(library::ColourLabel label)
+{
+    switch (label) {
+    case library::ColourLabel::None: return {};
+    case library::ColourLabel::Red: return QColor(220, 50, 47);
+    case library::ColourLabel::Yellow: return QColor(230, 180, 0);
+    case library::ColourLabel::Green: return QColor(60, 170, 60);
+    case library::ColourLabel::Blue: return QColor(40, 110, 220);
+    case library::ColourLabel::Purple: return QColor(160, 60, 200);
+    }
+    return {};
+}
+
+QString LibraryModel::tagsText(const library::ClipRow& clip)
+{
+    QStringList tags;
+    for (const std::string& t : clip.tags)
+        tags << QString::fromStdString(t);
+    return tags.join(QStringLiteral(", "));
+}
+
 namespace {
 
 QString problemText(const library::ClipRow& c)
@@ -128,10 +171,23 @@ QVariant LibraryModel::data(const QModelIndex& index, int role) const
     case ProblemRole: return problemText(*c);
     case MissingRole: return c->missing;
     case AnalysedRole: return c->analysed;
+    case RatingRole: return c->rating;
+    case LabelRole: return int(c->label);
+    case TagsRole: {
+        QStringList tags;
+        for (const std::string& t : c->tags)
+            tags << QString::fromStdString(t);
+        return tags;
+    }
     case Qt::ToolTipRole: {
+        QString tip = QString::fromStdString(c->relPath);
+        // The tile shows stars and the label's colour; the tooltip says them and the tags.
+        if (c->rating > 0 || c->label != library::ColourLabel::None || !c->tags.empty())
+            tip += QLatin1Char('\n') + starsText(c->rating) + QLatin1Char(' ')
+                + labelText(c->label)
+                + (c->tags.empty() ? QString() : tr(" · tags: %1").arg(tagsText(*c)));
         const QString problem = problemText(*c);
-        return problem.isEmpty() ? QString::fromStdString(c->relPath)
-                                 : QString::fromStdString(c->relPath) + QLatin1Char('\n') + problem;
+        return problem.isEmpty() ? tip : tip + QLatin1Char('\n') + problem;
     }
     default: break;
     }
@@ -148,9 +204,14 @@ QVariant LibraryModel::data(const QModelIndex& index, int role) const
         case KeyposesColumn: return int(c->keyposes.size());
         case EditedColumn: return c->edited ? 1 : 0;
         case ProblemsColumn: return problemText(*c);
+        case RatingColumn: return c->rating;
+        case LabelColumn: return int(c->label);
+        case TagsColumn: return tagsText(*c);
         default: return {};
         }
     }
+    if (role == Qt::DecorationRole && column == LabelColumn && c->label != library::ColourLabel::None)
+        return labelColour(c->label);
     if (role == Qt::TextAlignmentRole) {
         const bool number = column == FramesColumn || column == FpsColumn
             || column == DurationColumn || column == JointsColumn || column == KeyposesColumn;
@@ -171,6 +232,9 @@ QVariant LibraryModel::data(const QModelIndex& index, int role) const
     case KeyposesColumn: return c->analysed ? QVariant(int(c->keyposes.size())) : QVariant();
     case EditedColumn: return c->edited ? tr("edited") : QString();
     case ProblemsColumn: return problemText(*c);
+    case RatingColumn: return c->rating > 0 ? starsText(c->rating) : QString();
+    case LabelColumn: return c->label != library::ColourLabel::None ? labelText(c->label) : QString();
+    case TagsColumn: return tagsText(*c);
     default: return {};
     }
 }
@@ -190,6 +254,9 @@ QVariant LibraryModel::headerData(int section, Qt::Orientation orientation, int 
     case KeyposesColumn: return tr("Keyposes");
     case EditedColumn: return tr("Edited");
     case ProblemsColumn: return tr("Problems");
+    case RatingColumn: return tr("Rating");
+    case LabelColumn: return tr("Label");
+    case TagsColumn: return tr("Tags");
     default: return {};
     }
 }

@@ -6,6 +6,7 @@
 #include "core/library/library.h"
 
 #include <QAbstractTableModel>
+#include <QColor>
 #include <QHash>
 #include <vector>
 
@@ -16,7 +17,8 @@ class LibraryModel : public QAbstractTableModel {
 public:
     enum Column {
         PathColumn, FormatColumn, FramesColumn, FpsColumn, DurationColumn, JointsColumn,
-        LayoutColumn, KeyposesColumn, EditedColumn, ProblemsColumn, ColumnCount
+        LayoutColumn, KeyposesColumn, EditedColumn, ProblemsColumn,
+        RatingColumn, LabelColumn, TagsColumn, ColumnCount  // curating (issue 17)
     };
     enum Role {
         ClipIdRole = Qt::UserRole + 1,  // qint64
@@ -30,6 +32,9 @@ public:
         MissingRole,                    // bool
         AnalysedRole,                   // bool
         SortRole,                       // the column's value for sorting (numbers as numbers)
+        RatingRole,                     // int 0–5
+        LabelRole,                      // int: library::ColourLabel
+        TagsRole,                       // QStringList
     };
 
     explicit LibraryModel(QObject* parent = nullptr);
@@ -53,6 +58,11 @@ public:
     Qt::ItemFlags flags(const QModelIndex& index) const override;
 
     static QString nameOf(const library::ClipRow& clip);
+    // "★★★☆☆" for 3 of 5; the label's name and its colour (invalid for none) as tiles draw it.
+    static QString starsText(int rating);
+    static QString labelText(library::ColourLabel label);
+    static QColor labelColour(library::ColourLabel label);
+    static QString tagsText(const library::ClipRow& clip); // "a, b"
     static QString folderOf(const library::ClipRow& clip);
 
 private:

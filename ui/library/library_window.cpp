@@ -4,6 +4,7 @@
 #include "ui/dialogs/clip_health_dialog.h"
 #include "ui/session/clip_session.h"
 
+#include "ui/library/curating.h"
 #include "ui/library/demo_banner.h"
 #include "ui/library/folder_tree.h"
 #include "ui/library/index_progress.h"
@@ -33,6 +34,7 @@
 #include <QFileSystemWatcher>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
@@ -54,6 +56,7 @@
 #include <sys/stat.h>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 namespace keypose::ui {
@@ -161,6 +164,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
     buildLibraryPage();
     buildClipPage();
     buildMenus();
+    buildCurating();
     attachDemoBanner(this);  // shown while the demo library is open (issue 21)
 
     m_drainTimer.setInterval(100);
@@ -190,7 +194,9 @@ LibraryWindow::LibraryWindow(QWidget* parent)
                         continue;
                     }
                     if (shown->keyposes != row.keyposes || shown->edited != row.edited
-                        || shown->note != row.note || shown->missing != row.missing)
+                        || shown->note != row.note || shown->missing != row.missing
+                        || shown->rating != row.rating || shown->label != row.label
+                        || shown->tags != row.tags || shown->hasTruth != row.hasTruth)
                         m_model->upsertClip(row);
                 }
                 updateCounts();
@@ -276,6 +282,10 @@ void LibraryWindow::buildLibraryPage()
     bar->addStretch(1);
     bar->addWidget(m_counts);
     layout->addLayout(bar);
+    m_curationBar = new CurationFilterBar(page);
+    layout->addWidget(m_curationBar);
+    connect(m_curationBar, &CurationFilterBar::changed, this, &LibraryWindow::readFilterWidgets);
+    connect(m_curationBar, &CurationFilterBar::clearRequested, this, &LibraryWindow::clearFilters);
     // Said when the filters leave nothing of a library that has clips (issue 15: "Problems"
     // with none showed a blank table). Shown by updateCounts().
     m_emptyNote = new QLabel(page);
@@ -376,7 +386,8 @@ void LibraryWindow::buildLibraryPage()
     connect(m_views, &QStackedWidget::currentChanged, this, [this](int view) {
         for (QWidget* filter : std::initializer_list<QWidget*> {m_text, m_minDuration,
                  m_maxDuration, m_minKeyposes, m_maxKeyposes, m_format, m_editedOnly,
-                 m_problemsOnly, m_sortColumn, m_sortOrder, m_tree})
+                 m_problemsOnly, m_sortColumn, m_sortOrder, m_tree,
+                 static_cast<QWidget*>(m_curationBar)})
             filter->setEnabled(view != 2);
     });
     split->addWidget(m_tree);
@@ -731,7 +742,8 @@ void LibraryWindow::onIndexingFinished()
             const library::ClipRow* shown = m_model->clipById(c.id);
             if (!shown || shown->relPath != c.relPath || shown->missing != c.missing
                 || shown->keyposes != c.keyposes || shown->problem != c.problem
-                || shown->analysed != c.analysed || shown->edited != c.edited)
+                || shown->analysed != c.analysed || shown->edited != c.edited
+                || shown->rating != c.rating || shown->label != c.label || shown->tags != c.tags)
                 m_model->upsertClip(c);
         }
         std::vector<std::int64_t> gone;
@@ -804,6 +816,7 @@ void LibraryWindow::readFilterWidgets()
     f.problemsOnly = m_problemsOnly->isChecked();
     const QModelIndex folder = m_tree->currentIndex();
     f.folder = folder.isValid() ? folder.data(FolderTreeModel::FolderRole).toString() : QString();
+    m_curationBar->readInto(f);
     m_proxy->setFilter(f);
     updateCounts();
     m_grid->scheduleThumbnails();
@@ -825,6 +838,7 @@ void LibraryWindow::setFilter(const LibraryFilter& f)
         m_problemsOnly->setChecked(f.problemsOnly);
         const QModelIndex folder = m_folders->indexOfFolder(f.folder);
         m_tree->setCurrentIndex(f.folder.isEmpty() ? QModelIndex() : folder);
+        m_curationBar->showFilter(f);
     }
     readFilterWidgets();
 }
@@ -833,8 +847,16 @@ void LibraryWindow::updateCounts()
 {
     const QLocale locale;
     int problems = 0;
-    for (const library::ClipRow& c : m_model->clips())
+    std::map<QString, QString> tags; // by lower case: each tag once, sorted (as Library::allTags)
+    for (const library::ClipRow& c : m_model->clips()) {
         problems += !c.problem.empty() || c.missing;
+        for (const std::string& t : c.tags)
+            tags.emplace(QString::fromStdString(t).toLower(), QString::fromStdString(t));
+    }
+    QStringList offered;
+    for (const auto& [key, tag] : tags)
+        offered << tag;
+    m_curationBar->setTags(offered);
     QString text = tr("%1 clips · %2 shown").arg(locale.toString(m_model->rowCount()),
                                                  locale.toString(m_proxy->rowCount()));
     if (problems > 0)
@@ -846,6 +868,173 @@ void LibraryWindow::updateCounts()
             ? tr("No clip in this library has a problem: every file was read and analysed.")
             : tr("No clip matches the filters."));
     m_emptyNote->setVisible(none);
+}
+
+// ---- curating (issue 17) ----
+
+// The Curate menu: its actions' keys (0–5 rating, Alt+0–5 label, Ctrl+T tags) act on the grid or
+// the table only, so that typing in the filter text stays typing. Ctrl+F focuses that text.
+void LibraryWindow::buildCurating()
+{
+    QMenu* curate = menuBar()->addMenu(tr("C&urate"));
+    curate->setObjectName(QStringLiteral("menuCurate"));
+    CurationActions actions;
+    actions.rate = [this](int n) { rateClips(n); };
+    actions.label = [this](library::ColourLabel l) { toggleLabel(l); };
+    actions.editTags = [this] { editTags(); };
+    addCurationMenus(*curate, nullptr, actions);
+    std::vector<QAction*> all;
+    for (QAction* a : curate->actions()) {
+        if (a->menu())
+            for (QAction* sub : a->menu()->actions())
+                all.push_back(sub);
+        else
+            all.push_back(a);
+    }
+    for (QAction* a : all) {
+        a->setCheckable(false); // acts on the selection; the tile and table show the state
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        m_views->addAction(a);
+    }
+    curate->addSeparator();
+    QAction* find = curate->addAction(tr("&Find in Library"), this, [this] {
+        m_text->setFocus(Qt::ShortcutFocusReason);
+        m_text->selectAll();
+    });
+    find->setObjectName(QStringLiteral("actionFindInLibrary"));
+    find->setShortcut(QKeySequence::Find);
+    find->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    m_pages->widget(0)->addAction(find);
+    QAction* clear = curate->addAction(tr("&Clear Filters"), this, &LibraryWindow::clearFilters);
+    clear->setObjectName(QStringLiteral("actionClearFilters"));
+
+    // The tile's context menu and the table's: Rating ▸, Label ▸, Tags… for the clicked clip,
+    // or for the selection when it holds the clicked clip.
+    auto extend = [this](QMenu& menu, qint64 clip) {
+        std::vector<qint64> clips = selectedClips();
+        if (std::find(clips.begin(), clips.end(), clip) == clips.end())
+            clips = {clip};
+        CurationActions a;
+        a.rate = [this, clips](int n) { rateClips(n, clips); };
+        a.label = [this, clips](library::ColourLabel l) { toggleLabel(l, clips); };
+        a.editTags = [this, clips] { editTags(clips); };
+        addCurationMenus(menu, m_model->clipById(clip), a);
+    };
+    m_grid->setMenuExtender(extend);
+    m_table->setContextMenuPolicy(Qt::CustomContextMenu);
+    connect(m_table, &QWidget::customContextMenuRequested, this, [this, extend](const QPoint& at) {
+        const qint64 clip = m_proxy->idAt(m_table->indexAt(at).row());
+        if (clip < 0)
+            return;
+        QMenu menu(this);
+        extend(menu, clip);
+        menu.exec(m_table->viewport()->mapToGlobal(at));
+    });
+}
+
+std::vector<qint64> LibraryWindow::selectedClips() const
+{
+    std::vector<qint64> out;
+    const QItemSelectionModel* selection = m_grid->selectionModel();
+    for (const QModelIndex& index : selection->selectedIndexes())
+        if (index.column() == 0)
+            out.push_back(m_proxy->idAt(index.row()));
+    const QModelIndex current = selection->currentIndex();
+    if (out.empty() && current.isValid())
+        out.push_back(m_proxy->idAt(current.row()));
+    std::erase(out, qint64(-1));
+    return out;
+}
+
+void LibraryWindow::refreshRows(const std::vector<qint64>& clips)
+{
+    for (qint64 id : clips)
+        if (const std::optional<library::ClipRow> row = m_lib->clip(id))
+            m_model->upsertClip(*row);
+    updateCounts();
+}
+
+template <class F> void LibraryWindow::curate(const std::vector<qint64>& clips, F&& write)
+{
+    if (!m_lib || clips.empty())
+        return;
+    try {
+        write(std::vector<std::int64_t>(clips.begin(), clips.end()));
+        refreshRows(clips);
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("Not stored: %1").arg(QString::fromUtf8(e.what())), 15000);
+    }
+}
+
+void LibraryWindow::rateClips(int stars, std::vector<qint64> clips)
+{
+    if (clips.empty())
+        clips = selectedClips();
+    curate(clips, [&](const std::vector<std::int64_t>& ids) { m_lib->setRating(ids, stars); });
+}
+
+void LibraryWindow::toggleLabel(library::ColourLabel label, std::vector<qint64> clips)
+{
+    if (clips.empty())
+        clips = selectedClips();
+    bool all = true;
+    for (qint64 id : clips) {
+        const library::ClipRow* row = m_model->clipById(id);
+        all = all && row && row->label == label;
+    }
+    const library::ColourLabel set = all ? library::ColourLabel::None : label;
+    curate(clips, [&](const std::vector<std::int64_t>& ids) { m_lib->setLabel(ids, set); });
+}
+
+void LibraryWindow::changeTags(const QStringList& add, const QStringList& remove,
+                               std::vector<qint64> clips)
+{
+    if (clips.empty())
+        clips = selectedClips();
+    curate(clips, [&](const std::vector<std::int64_t>& ids) {
+        for (const QString& t : add)
+            m_lib->addTag(ids, t.toStdString());
+        for (const QString& t : remove)
+            m_lib->removeTag(ids, t.toStdString());
+    });
+}
+
+void LibraryWindow::editTags(std::vector<qint64> clips)
+{
+    if (clips.empty())
+        clips = selectedClips();
+    if (clips.empty() || !m_interactive)
+        return;
+    // The tags every clip has, as a comma-separated list to edit; only what the user changed
+    // is stored (a tag added or removed is one row each).
+    std::vector<std::string> common;
+    if (const library::ClipRow* first = m_model->clipById(clips.front()))
+        common = first->tags;
+    for (qint64 id : clips) {
+        const library::ClipRow* row = m_model->clipById(id);
+        std::erase_if(common, [&](const std::string& t) {
+            return !row || std::none_of(row->tags.begin(), row->tags.end(), [&](const std::string& o) {
+                return library::sameTag(o, t);
+            });
+        });
+    }
+    QStringList text;
+    for (const std::string& t : common)
+        text << QString::fromStdString(t);
+    bool ok = false;
+    const QString edited = QInputDialog::getText(this, tr("Tags"),
+        clips.size() == 1 ? tr("Tags, separated by commas:")
+                          : tr("Tags of all %1 clips, separated by commas:").arg(clips.size()),
+        QLineEdit::Normal, text.join(QStringLiteral(", ")), &ok);
+    if (!ok)
+        return;
+    const TagChanges c = tagChanges(common, edited);
+    changeTags(c.add, c.remove, clips);
+}
+
+void LibraryWindow::clearFilters()
+{
+    setFilter(LibraryFilter {});
 }
 
 void LibraryWindow::setGridMode(bool grid)

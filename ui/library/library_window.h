@@ -35,6 +35,7 @@ class IndexProgressWidget;
 class LibraryGridView;
 class LibraryModel;
 class ClipView;
+class CurationFilterBar;
 class SimilarView;
 class ThumbnailScheduler;
 
@@ -76,6 +77,9 @@ public:
     QString lastMessage() const { return m_lastMessage; }
 
     void setFilter(const LibraryFilter& filter);  // the filter widgets follow
+    CurationFilterBar* curationFilters() const { return m_curationBar; }
+    // The clips curating acts on: the selected ones, else the current one (proxy order).
+    std::vector<qint64> selectedClips() const;
     void setGridMode(bool grid);
     bool isGridMode() const;
 
@@ -93,6 +97,14 @@ public slots:
     // into its document (EditsStore/TruthStore::mergeOutside) and the tiles re-read off the UI
     // thread. Runs every second and when the window is activated (issue 14).
     void checkOutsideChanges();
+    // Curating (issue 17), stored for `clips` (default: selectedClips()) in one transaction
+    // each; the tiles follow at once. Errors go to the status bar.
+    void rateClips(int stars, std::vector<qint64> clips = {});
+    // Sets `label`, or none when every clip has it already (darktable's toggle).
+    void toggleLabel(library::ColourLabel label, std::vector<qint64> clips = {});
+    void changeTags(const QStringList& add, const QStringList& remove, std::vector<qint64> clips = {});
+    void editTags(std::vector<qint64> clips = {}); // the "Tags…" dialog
+    void clearFilters();
 
 signals:
     void libraryOpened();
@@ -131,6 +143,9 @@ private:
     void walk(int steps);
     bool showsCurrentClip() const;
     void showMessage(const QString& title, const QString& text);
+    void buildCurating();
+    void refreshRows(const std::vector<qint64>& clips);
+    template <class F> void curate(const std::vector<qint64>& clips, F&& write);
 
     // Library state.
     QString m_root;
@@ -191,6 +206,7 @@ private:
     QComboBox* m_format = nullptr;
     QCheckBox* m_editedOnly = nullptr;
     QCheckBox* m_problemsOnly = nullptr;
+    CurationFilterBar* m_curationBar = nullptr;
     QComboBox* m_sortColumn = nullptr;
     QToolButton* m_sortOrder = nullptr;
     QLabel* m_counts = nullptr;
