@@ -180,12 +180,14 @@ void paintCurationMarks(QPainter* p, const QRect& tile, const QRect& infoRect,
     if (clip.rating > 0) {
         const QString stars = LibraryModel::starsText(clip.rating);
         p->save();
-        p->setPen(QColor(200, 140, 0));
-        p->drawText(infoRect, Qt::AlignRight | Qt::AlignVCenter, stars.left(clip.rating));
-        const int filled = p->fontMetrics().horizontalAdvance(stars.left(clip.rating));
+        // Filled stars first, then the empty ones, the row ending at the tile's right edge.
+        const QString empty = stars.mid(clip.rating);
         p->setPen(palette.placeholderText().color());
-        p->drawText(infoRect.adjusted(0, 0, -filled, 0), Qt::AlignRight | Qt::AlignVCenter,
-                    stars.mid(clip.rating));
+        p->drawText(infoRect, Qt::AlignRight | Qt::AlignVCenter, empty);
+        const int emptyWidth = empty.isEmpty() ? 0 : p->fontMetrics().horizontalAdvance(empty);
+        p->setPen(QColor(200, 140, 0));
+        p->drawText(infoRect.adjusted(0, 0, -emptyWidth, 0), Qt::AlignRight | Qt::AlignVCenter,
+                    stars.left(clip.rating));
         p->restore();
     }
 }
