@@ -1104,7 +1104,7 @@ std::optional<ClipRow> Library::clip(std::int64_t id) const
     const KeyposeEdits edits = m->store->edits(id);
     auto e = cache.find(id);
     return m->row(*c, e == cache.end() ? nullptr : &e->second, &edits, m->store->tags(id),
-        m->store->truthDocument(id).has_value());
+        m->store->hasTruth(id));
 }
 
 std::optional<ClipRow> Library::clipByPath(const std::string& relPath) const

@@ -990,6 +990,13 @@ std::vector<std::int64_t> Store::clipsWithTruth() const
     return out;
 }
 
+bool Store::hasTruth(std::int64_t id) const
+{
+    Stmt s(m_db, "SELECT 1 FROM truth WHERE clip_id = ?1");
+    s.bind(1, id);
+    return s.step();
+}
+
 void Store::deleteClip(std::int64_t id)
 {
     Stmt(m_db, "DELETE FROM clips WHERE id = ?1").bind(1, id).run();

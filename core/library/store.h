@@ -110,6 +110,7 @@ public:
     std::vector<std::string> tags(std::int64_t id) const; // sorted without regard to case
     std::map<std::int64_t, std::vector<std::string>> allTags() const;
     std::vector<std::int64_t> clipsWithTruth() const;
+    bool hasTruth(std::int64_t id) const; // without reading the document
     void deleteClip(std::int64_t id); // edits and overrides go with it (foreign keys)
 
     KeyposeEdits edits(std::int64_t id) const;
