@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -28,10 +29,17 @@ using library::ClipRow;
 using library::Library;
 
 // Finds a clip by relative path, by a path to the file, or by a file name that is unique.
-ClipRow resolveClip(const Library& lib, const std::string& text)
+// `rows` (optional): the library's rows read once, for commands that name many clips.
+ClipRow resolveClip(const Library& lib, const std::string& text,
+                    const std::vector<ClipRow>* rows = nullptr)
 {
-    if (auto row = lib.clipByPath(text))
+    if (rows) {
+        for (const ClipRow& r : *rows)
+            if (r.relPath == text)
+                return r;
+    } else if (auto row = lib.clipByPath(text)) {
         return *row;
+    }
     std::error_code ec;
     if (fs::exists(text, ec)) {
         const fs::path rel
@@ -40,7 +48,7 @@ ClipRow resolveClip(const Library& lib, const std::string& text)
             return *row;
     }
     std::vector<ClipRow> named;
-    for (const ClipRow& r : lib.clips())
+    for (const ClipRow& r : rows ? *rows : lib.clips())
         if (fs::path(r.relPath).filename() == text)
             named.push_back(r);
     if (named.size() == 1)
@@ -484,9 +492,11 @@ int runTag(const LibraryOptions& o)
         for (const std::string& t : o.removeTags)
             remove.push_back(library::normaliseTag(t));
         auto lib = Library::open(o.dir, o.db);
+        // The rows read once: naming 2,500 clips took 57 s with a read of the library per clip.
+        const std::vector<ClipRow> before = lib->clips();
         std::vector<std::int64_t> ids;
         for (const std::string& c : o.clips)
-            ids.push_back(resolveClip(*lib, c).id);
+            ids.push_back(resolveClip(*lib, c, &before).id);
         // One transaction per option, one row per clip: tags another process adds meanwhile,
         // and its rating or label of other clips, are kept.
         if (o.setRating)
@@ -497,10 +507,13 @@ int runTag(const LibraryOptions& o)
             lib->addTag(ids, t);
         for (const std::string& t : remove)
             lib->removeTag(ids, t);
-        for (std::int64_t id : ids) {
-            const ClipRow row = *lib->clip(id);
-            std::printf("%s\t%s\n", escapeText(row.relPath).c_str(), curationText(row).c_str());
-        }
+        std::map<std::int64_t, ClipRow> after;
+        for (ClipRow& r : lib->clips())
+            after[r.id] = std::move(r);
+        for (std::int64_t id : ids)
+            if (const auto row = after.find(id); row != after.end())
+                std::printf("%s\t%s\n", escapeText(row->second.relPath).c_str(),
+                            curationText(row->second).c_str());
         return 0;
     });
 }

@@ -104,11 +104,20 @@ static_assert(Store::kLibraryApplicationId == 1263555397);
 // Version 5 (issue 17): curating. A rating and a colour label are columns of the clip, beside
 // its note (each change one UPDATE of that column: a rating and a label set at once by two
 // writers both land); tags are one row each, unique per clip without regard to ASCII case.
-// The clips triggers already bump `generation` for the columns; `tags` gets its own.
+// The clips triggers already bump `generation` for the columns; `tags` gets its own. The values
+// are checked by triggers rather than CHECK constraints: quick_check, run at every open,
+// evaluates CHECKs on every row (2,500 clips: quick_check 0.5 → 2.1 ms), never triggers.
 constexpr const char* kMigrateV4toV5 = R"sql(
-ALTER TABLE clips ADD COLUMN rating INTEGER NOT NULL DEFAULT 0 CHECK(rating BETWEEN 0 AND 5);
-ALTER TABLE clips ADD COLUMN label TEXT NOT NULL DEFAULT 'none'
-  CHECK(label IN ('none', 'red', 'yellow', 'green', 'blue', 'purple'));
+ALTER TABLE clips ADD COLUMN rating INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE clips ADD COLUMN label TEXT NOT NULL DEFAULT 'none';
+CREATE TRIGGER clips_curation_insert BEFORE INSERT ON clips
+  WHEN NEW.rating NOT BETWEEN 0 AND 5
+    OR NEW.label NOT IN ('none', 'red', 'yellow', 'green', 'blue', 'purple')
+  BEGIN SELECT RAISE(ABORT, 'a rating is 0 to 5, a label none, red, yellow, green, blue or purple'); END;
+CREATE TRIGGER clips_curation_update BEFORE UPDATE OF rating, label ON clips
+  WHEN NEW.rating NOT BETWEEN 0 AND 5
+    OR NEW.label NOT IN ('none', 'red', 'yellow', 'green', 'blue', 'purple')
+  BEGIN SELECT RAISE(ABORT, 'a rating is 0 to 5, a label none, red, yellow, green, blue or purple'); END;
 CREATE TABLE tags(
   clip_id INTEGER NOT NULL REFERENCES clips(id) ON DELETE CASCADE,
   tag TEXT NOT NULL COLLATE NOCASE,
