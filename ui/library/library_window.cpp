@@ -948,9 +948,17 @@ std::vector<qint64> LibraryWindow::selectedClips() const
 
 void LibraryWindow::refreshRows(const std::vector<qint64>& clips)
 {
-    for (qint64 id : clips)
-        if (const std::optional<library::ClipRow> row = m_lib->clip(id))
-            m_model->upsertClip(*row);
+    // Library::clip reads every cache entry: for many clips one clips() is cheaper.
+    if (clips.size() > 8) {
+        const std::set<qint64> wanted(clips.begin(), clips.end());
+        for (const library::ClipRow& row : m_lib->clips())
+            if (wanted.count(row.id))
+                m_model->upsertClip(row);
+    } else {
+        for (qint64 id : clips)
+            if (const std::optional<library::ClipRow> row = m_lib->clip(id))
+                m_model->upsertClip(*row);
+    }
     updateCounts();
 }
 
