@@ -234,7 +234,8 @@ void LibraryWindow::buildLibraryPage()
     auto* bar = new QHBoxLayout;
     m_text = new QLineEdit(page);
     m_text->setObjectName(QStringLiteral("libraryFilterText"));
-    m_text->setPlaceholderText(tr("Filter by name or path"));
+    m_text->setPlaceholderText(tr("Filter by name, path or tag"));
+    m_text->setToolTip(tr("Matches the path and the tags (Ctrl+F)"));
     m_text->setClearButtonEnabled(true);
     m_minDuration = new QDoubleSpinBox(page);
     m_maxDuration = new QDoubleSpinBox(page);
