@@ -162,7 +162,8 @@ library::ColourLabel labelOption(const std::string& option, const std::string& n
 }
 
 // `list --tag/--rating-min/--label`: the clips that pass every filter given.
-bool passesFilters(const ClipRow& r, const LibraryOptions& o, std::optional<library::ColourLabel> label)
+bool passesFilters(
+    const ClipRow& r, const LibraryOptions& o, std::optional<library::ColourLabel> label)
 {
     if (r.rating < o.ratingMin)
         return false;

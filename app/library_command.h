@@ -1,5 +1,6 @@
-// `keypose-cli index | list | edit | similar | forget | truth | tag`: the library index from the command line
-// (docs/library.md). Each returns the process exit code: 2 when the library cannot be used.
+// `keypose-cli index | list | edit | similar | forget | truth | tag`: the library index from the
+// command line (docs/library.md). Each returns the process exit code: 2 when the library cannot
+// be used.
 #pragma once
 
 #include "core/evaluation/truth.h"

@@ -54,7 +54,8 @@ std::string normaliseTag(const std::string& text)
         throw LibraryError("tag '" + excerpt(text) + "': error: a tag cannot be empty");
     for (unsigned char c : tag) {
         if (c == ',')
-            throw LibraryError(quoted + ": error: a tag cannot hold a comma (commas separate tags)");
+            throw LibraryError(
+                quoted + ": error: a tag cannot hold a comma (commas separate tags)");
         if (c == '\n' || c == '\r')
             throw LibraryError(quoted + ": error: a tag cannot hold a line break");
         if (c < 0x20 || c == 0x7f)
@@ -66,9 +67,8 @@ std::string normaliseTag(const std::string& text)
 bool sameTag(const std::string& a, const std::string& b)
 {
     return a.size() == b.size()
-        && std::equal(a.begin(), a.end(), b.begin(), [](unsigned char x, unsigned char y) {
-               return std::tolower(x) == std::tolower(y);
-           });
+        && std::equal(a.begin(), a.end(), b.begin(),
+            [](unsigned char x, unsigned char y) { return std::tolower(x) == std::tolower(y); });
 }
 
 } // namespace keypose::library

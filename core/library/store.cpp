@@ -113,19 +113,24 @@ ALTER TABLE clips ADD COLUMN label TEXT NOT NULL DEFAULT 'none';
 CREATE TRIGGER clips_curation_insert BEFORE INSERT ON clips
   WHEN NEW.rating NOT BETWEEN 0 AND 5
     OR NEW.label NOT IN ('none', 'red', 'yellow', 'green', 'blue', 'purple')
-  BEGIN SELECT RAISE(ABORT, 'a rating is 0 to 5, a label none, red, yellow, green, blue or purple'); END;
+  BEGIN SELECT RAISE(ABORT, 'a rating is 0 to 5; a label none, red, yellow, green, blue, purple');
+  END;
 CREATE TRIGGER clips_curation_update BEFORE UPDATE OF rating, label ON clips
   WHEN NEW.rating NOT BETWEEN 0 AND 5
     OR NEW.label NOT IN ('none', 'red', 'yellow', 'green', 'blue', 'purple')
-  BEGIN SELECT RAISE(ABORT, 'a rating is 0 to 5, a label none, red, yellow, green, blue or purple'); END;
+  BEGIN SELECT RAISE(ABORT, 'a rating is 0 to 5; a label none, red, yellow, green, blue, purple');
+  END;
 CREATE TABLE tags(
   clip_id INTEGER NOT NULL REFERENCES clips(id) ON DELETE CASCADE,
   tag TEXT NOT NULL COLLATE NOCASE,
   PRIMARY KEY(clip_id, tag));
 CREATE INDEX tags_tag ON tags(tag);
-CREATE TRIGGER tags_insert AFTER INSERT ON tags BEGIN UPDATE generation SET value = value + 1; END;
-CREATE TRIGGER tags_update AFTER UPDATE ON tags BEGIN UPDATE generation SET value = value + 1; END;
-CREATE TRIGGER tags_delete AFTER DELETE ON tags BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER tags_insert AFTER INSERT ON tags
+  BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER tags_update AFTER UPDATE ON tags
+  BEGIN UPDATE generation SET value = value + 1; END;
+CREATE TRIGGER tags_delete AFTER DELETE ON tags
+  BEGIN UPDATE generation SET value = value + 1; END;
 PRAGMA user_version = 5;
 )sql";
 

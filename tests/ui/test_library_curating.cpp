@@ -38,8 +38,8 @@ using library::ColourLabel;
 
 namespace {
 
-const char* const kClips[] = {"bvh/07_01.bvh", "bvh/07_02.bvh", "bvh/02_01.bvh",
-                              "bvh/08_01.bvh", "bvh/09_01.bvh", "bvh/13_10.bvh"};
+const char* const kClips[] = { "bvh/07_01.bvh", "bvh/07_02.bvh", "bvh/02_01.bvh", "bvh/08_01.bvh",
+    "bvh/09_01.bvh", "bvh/13_10.bvh" };
 
 bool waitFor(QSignalSpy& spy, int ms)
 {
@@ -94,8 +94,8 @@ void TestLibraryCurating::initTestCase()
     for (const char* rel : kClips) {
         const QString target = QDir(m_root).filePath(QLatin1String(rel));
         QDir().mkpath(QFileInfo(target).absolutePath());
-        QVERIFY2(QFile::copy(QDir(keypose::test::mocapDir()).filePath(QLatin1String(rel)), target),
-                 rel);
+        QVERIFY2(
+            QFile::copy(QDir(keypose::test::mocapDir()).filePath(QLatin1String(rel)), target), rel);
     }
     m_window = std::make_unique<LibraryWindow>();
     m_window->setInteractive(false);
@@ -148,7 +148,8 @@ void TestLibraryCurating::keyThreeOnATileStoresRatingThree()
     QCOMPARE(second()->curation(id).rating, 3);
     // Typing digits in the text filter stays typing: no rating changes.
     m_window->findChild<QLineEdit*>(QStringLiteral("libraryFilterText"))->setFocus();
-    QTest::keyClick(m_window->findChild<QLineEdit*>(QStringLiteral("libraryFilterText")), Qt::Key_1);
+    QTest::keyClick(
+        m_window->findChild<QLineEdit*>(QStringLiteral("libraryFilterText")), Qt::Key_1);
     QCOMPARE(second()->curation(id).rating, 3);
     m_window->setFilter(LibraryFilter {});
 }
@@ -188,8 +189,8 @@ void TestLibraryCurating::contextMenuRatesTheClickedClip()
             menu->close();
         }
     });
-    QContextMenuEvent event(QContextMenuEvent::Mouse, rect.center(),
-                            w.grid()->viewport()->mapToGlobal(rect.center()));
+    QContextMenuEvent event(
+        QContextMenuEvent::Mouse, rect.center(), w.grid()->viewport()->mapToGlobal(rect.center()));
     QApplication::sendEvent(w.grid()->viewport(), &event);
     QVERIFY(found);
     QCOMPARE(second()->curation(id).rating, 4);
@@ -199,12 +200,12 @@ void TestLibraryCurating::filtersShowExactlyTheClipsThatPass()
 {
     LibraryWindow& w = *m_window;
     // More state, from the window and from another writer.
-    w.changeTags({QStringLiteral("walk")}, {}, {idOf("bvh/07_01.bvh"), idOf("bvh/07_02.bvh")});
-    w.rateClips(1, {idOf("bvh/08_01.bvh")});
+    w.changeTags({ QStringLiteral("walk") }, {}, { idOf("bvh/07_01.bvh"), idOf("bvh/07_02.bvh") });
+    w.rateClips(1, { idOf("bvh/08_01.bvh") });
     {
         auto other = second();
         other->setNote(idOf("bvh/09_01.bvh"), "too short");
-        other->changeTruthMarks(idOf("bvh/13_10.bvh"), {10, 40}, {});
+        other->changeTruthMarks(idOf("bvh/13_10.bvh"), { 10, 40 }, {});
     }
     QSignalSpy refreshed(&w, &LibraryWindow::tilesRefreshed);
     w.checkOutsideChanges();
@@ -222,33 +223,33 @@ void TestLibraryCurating::filtersShowExactlyTheClipsThatPass()
     // Rating ≥ 3 through the combo box, as a person picks it.
     bar->ratingBox()->setCurrentIndex(bar->ratingBox()->findData(3));
     const auto rated = expect([](const library::ClipRow& r) { return r.rating >= 3; });
-    QCOMPARE(rated, (std::set<std::string> {"bvh/07_01.bvh", "bvh/02_01.bvh"}));
+    QCOMPARE(rated, (std::set<std::string> { "bvh/07_01.bvh", "bvh/02_01.bvh" }));
     QCOMPARE(shownPaths(w), rated);
     bar->ratingBox()->setCurrentIndex(bar->ratingBox()->findData(1));
     QCOMPARE(shownPaths(w), expect([](const library::ClipRow& r) { return r.rating >= 1; }));
     bar->ratingBox()->setCurrentIndex(0);
     bar->labelBox()->setCurrentIndex(bar->labelBox()->findData(int(ColourLabel::Green)));
-    QCOMPARE(shownPaths(w), (std::set<std::string> {"bvh/07_02.bvh"}));
+    QCOMPARE(shownPaths(w), (std::set<std::string> { "bvh/07_02.bvh" }));
     bar->labelBox()->setCurrentIndex(bar->labelBox()->findData(int(ColourLabel::None)));
     QCOMPARE(shownPaths(w),
-             expect([](const library::ClipRow& r) { return r.label == ColourLabel::None; }));
+        expect([](const library::ClipRow& r) { return r.label == ColourLabel::None; }));
     bar->labelBox()->setCurrentIndex(0);
     const int walk = bar->tagBox()->findText(QStringLiteral("walk"));
     QVERIFY2(walk > 0, "the tag filter offers the library's tags");
     bar->tagBox()->setCurrentIndex(walk);
-    QCOMPARE(shownPaths(w), (std::set<std::string> {"bvh/07_01.bvh", "bvh/07_02.bvh"}));
+    QCOMPARE(shownPaths(w), (std::set<std::string> { "bvh/07_01.bvh", "bvh/07_02.bvh" }));
     bar->tagBox()->setCurrentIndex(0);
     bar->truthBox()->setChecked(true);
-    QCOMPARE(shownPaths(w), (std::set<std::string> {"bvh/13_10.bvh"}));
+    QCOMPARE(shownPaths(w), (std::set<std::string> { "bvh/13_10.bvh" }));
     bar->truthBox()->setChecked(false);
     bar->notesBox()->setChecked(true);
-    QCOMPARE(shownPaths(w), (std::set<std::string> {"bvh/09_01.bvh"}));
+    QCOMPARE(shownPaths(w), (std::set<std::string> { "bvh/09_01.bvh" }));
     bar->notesBox()->setChecked(false);
     // The text filter matches tags too (no path holds "wal").
     LibraryFilter f;
     f.text = QStringLiteral("WAL");
     w.setFilter(f);
-    QCOMPARE(shownPaths(w), (std::set<std::string> {"bvh/07_01.bvh", "bvh/07_02.bvh"}));
+    QCOMPARE(shownPaths(w), (std::set<std::string> { "bvh/07_01.bvh", "bvh/07_02.bvh" }));
     w.setFilter(LibraryFilter {});
     QCOMPARE(int(shownPaths(w).size()), int(std::size(kClips)));
 }
@@ -259,25 +260,31 @@ void TestLibraryCurating::tagFromTheCommandLineShowsAfterThePoll()
     const qint64 id = idOf("bvh/08_01.bvh");
     QProcess cli;
     cli.start(QStringLiteral(KEYPOSE_CLI),
-              {QStringLiteral("tag"), m_root, QStringLiteral("bvh/08_01.bvh"), QStringLiteral("--add"),
-               QStringLiteral("from the shell"), QStringLiteral("--label"), QStringLiteral("purple")});
+        { QStringLiteral("tag"), m_root, QStringLiteral("bvh/08_01.bvh"), QStringLiteral("--add"),
+            QStringLiteral("from the shell"), QStringLiteral("--label"),
+            QStringLiteral("purple") });
     QVERIFY(cli.waitForFinished(60000));
     QCOMPARE(cli.exitCode(), 0);
     // No call from the test: the window's own one-second poll notices.
-    QVERIFY(QTest::qWaitFor([&] {
-        const library::ClipRow* row = w.model()->clipById(id);
-        return row && row->tags == std::vector<std::string> {"from the shell"}
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+            const library::ClipRow* row = w.model()->clipById(id);
+            return row && row->tags == std::vector<std::string> { "from the shell" }
             && row->label == ColourLabel::Purple;
-    }, 10000));
+        },
+        10000));
     const QModelIndex index = w.filterModel()->indexOfId(id);
-    QVERIFY(index.data(Qt::ToolTipRole).toString().contains(QStringLiteral("tags: from the shell")));
-    QVERIFY(QTest::qWaitFor([&] {
-        return w.curationFilters()->tagBox()->findText(QStringLiteral("from the shell")) > 0;
-    }, 5000));
+    QVERIFY(
+        index.data(Qt::ToolTipRole).toString().contains(QStringLiteral("tags: from the shell")));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+            return w.curationFilters()->tagBox()->findText(QStringLiteral("from the shell")) > 0;
+        },
+        5000));
     LibraryFilter f;
     f.tag = QStringLiteral("FROM THE SHELL");
     w.setFilter(f);
-    QCOMPARE(shownPaths(w), (std::set<std::string> {"bvh/08_01.bvh"}));
+    QCOMPARE(shownPaths(w), (std::set<std::string> { "bvh/08_01.bvh" }));
     w.setFilter(LibraryFilter {});
 }
 
@@ -313,10 +320,13 @@ void TestLibraryCurating::tableColumnsSortByRating()
     LibraryWindow& w = *m_window;
     w.setGridMode(false);
     QHeaderView* header = w.table()->horizontalHeader();
-    QCOMPARE(w.model()->headerData(LibraryModel::RatingColumn, Qt::Horizontal, Qt::DisplayRole)
-                 .toString(), QStringLiteral("Rating"));
-    QCOMPARE(w.model()->headerData(LibraryModel::TagsColumn, Qt::Horizontal, Qt::DisplayRole)
-                 .toString(), QStringLiteral("Tags"));
+    QCOMPARE(w.model()
+                 ->headerData(LibraryModel::RatingColumn, Qt::Horizontal, Qt::DisplayRole)
+                 .toString(),
+        QStringLiteral("Rating"));
+    QCOMPARE(
+        w.model()->headerData(LibraryModel::TagsColumn, Qt::Horizontal, Qt::DisplayRole).toString(),
+        QStringLiteral("Tags"));
     header->setSortIndicator(LibraryModel::RatingColumn, Qt::DescendingOrder);
     std::vector<int> ratings;
     for (int r = 0; r < w.filterModel()->rowCount(); ++r)
@@ -324,21 +334,21 @@ void TestLibraryCurating::tableColumnsSortByRating()
     QVERIFY(std::is_sorted(ratings.rbegin(), ratings.rend()));
     QCOMPARE(ratings.front(), 4); // 02_01 (the context menu's)
     QCOMPARE(w.filterModel()->index(0, LibraryModel::RatingColumn).data().toString(),
-             QStringLiteral("★★★★☆"));
+        QStringLiteral("★★★★☆"));
     header->setSortIndicator(LibraryModel::PathColumn, Qt::AscendingOrder);
     w.setGridMode(true);
 }
 
 void TestLibraryCurating::tagChangesAreOnlyWhatWasEdited()
 {
-    const std::vector<std::string> now {"Heel strike", "walk"};
+    const std::vector<std::string> now { "Heel strike", "walk" };
     TagChanges c = tagChanges(now, QStringLiteral("walk, heel STRIKE"));
     QVERIFY(c.add.isEmpty() && c.remove.isEmpty());
     c = tagChanges(now, QStringLiteral(" walk ,, run ,Run"));
-    QCOMPARE(c.add, QStringList {QStringLiteral("run")});
-    QCOMPARE(c.remove, QStringList {QStringLiteral("Heel strike")});
+    QCOMPARE(c.add, QStringList { QStringLiteral("run") });
+    QCOMPARE(c.remove, QStringList { QStringLiteral("Heel strike") });
     c = tagChanges(now, QString());
-    QCOMPARE(c.remove, (QStringList {QStringLiteral("Heel strike"), QStringLiteral("walk")}));
+    QCOMPARE(c.remove, (QStringList { QStringLiteral("Heel strike"), QStringLiteral("walk") }));
 }
 
 void TestLibraryCurating::screenshotOfTheTaggedFilteredGrid()
@@ -347,21 +357,23 @@ void TestLibraryCurating::screenshotOfTheTaggedFilteredGrid()
     if (path.isEmpty())
         QSKIP("KEYPOSE_CURATING_SCREENSHOT not set");
     LibraryWindow& w = *m_window;
-    w.rateClips(5, {idOf("bvh/13_10.bvh")});
-    w.toggleLabel(ColourLabel::Yellow, {idOf("bvh/02_01.bvh")});
+    w.rateClips(5, { idOf("bvh/13_10.bvh") });
+    w.toggleLabel(ColourLabel::Yellow, { idOf("bvh/02_01.bvh") });
     w.setGridMode(true);
     LibraryFilter f;
     f.minRating = 1;
     w.setFilter(f);
     w.grid()->hoverAt(w.filterModel()->indexOfId(idOf("bvh/07_01.bvh")).row(), 0.5);
     // Until every shown tile's thumbnails are in (rendered off the UI thread).
-    (void)QTest::qWaitFor([&] {
-        for (int r = 0; r < w.filterModel()->rowCount(); ++r)
-            for (int frame : w.grid()->stripFramesAt(r))
-                if (!w.thumbnails()->find({w.filterModel()->idAt(r), frame}))
-                    return false;
-        return true;
-    }, 60000);
+    (void)QTest::qWaitFor(
+        [&] {
+            for (int r = 0; r < w.filterModel()->rowCount(); ++r)
+                for (int frame : w.grid()->stripFramesAt(r))
+                    if (!w.thumbnails()->find({ w.filterModel()->idAt(r), frame }))
+                        return false;
+            return true;
+        },
+        60000);
     QTest::qWait(300);
     QVERIFY(w.grab().save(path));
 }

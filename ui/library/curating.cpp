@@ -39,7 +39,8 @@ CurationFilterBar::CurationFilterBar(QWidget* parent)
     for (int l = 0; l <= int(ColourLabel::Purple); ++l) {
         const auto label = ColourLabel(l);
         const QColor colour = LibraryModel::labelColour(label);
-        m_label->addItem(label == ColourLabel::None ? tr("No label") : LibraryModel::labelText(label), l);
+        m_label->addItem(
+            label == ColourLabel::None ? tr("No label") : LibraryModel::labelText(label), l);
         if (colour.isValid())
             m_label->setItemData(m_label->count() - 1, colour, Qt::DecorationRole);
     }
@@ -58,9 +59,9 @@ CurationFilterBar::CurationFilterBar(QWidget* parent)
     row->addWidget(m_notes);
     row->addStretch(1);
     row->addWidget(m_clear);
-    for (QComboBox* box : {m_rating, m_label, m_tag})
+    for (QComboBox* box : { m_rating, m_label, m_tag })
         connect(box, &QComboBox::currentIndexChanged, this, &CurationFilterBar::changed);
-    for (QCheckBox* box : {m_truth, m_notes})
+    for (QCheckBox* box : { m_truth, m_notes })
         connect(box, &QCheckBox::toggled, this, &CurationFilterBar::changed);
     connect(m_clear, &QPushButton::clicked, this, &CurationFilterBar::clearRequested);
 }
@@ -81,7 +82,8 @@ void CurationFilterBar::showFilter(const LibraryFilter& f)
     m_label->setCurrentIndex(std::max(0, m_label->findData(f.label)));
     if (!f.tag.isEmpty() && m_tag->findText(f.tag, Qt::MatchFixedString) < 0)
         m_tag->addItem(f.tag); // a filter set before its tag is known (tests, a later index)
-    m_tag->setCurrentIndex(f.tag.isEmpty() ? 0 : std::max(0, m_tag->findText(f.tag, Qt::MatchFixedString)));
+    m_tag->setCurrentIndex(
+        f.tag.isEmpty() ? 0 : std::max(0, m_tag->findText(f.tag, Qt::MatchFixedString)));
     m_truth->setChecked(f.truthOnly);
     m_notes->setChecked(f.notesOnly);
 }
@@ -101,7 +103,8 @@ void CurationFilterBar::setTags(const QStringList& tags)
     m_tag->clear();
     m_tag->addItem(tr("Any tag"));
     m_tag->addItems(items);
-    m_tag->setCurrentIndex(chosen.isEmpty() ? 0 : std::max(0, m_tag->findText(chosen, Qt::MatchFixedString)));
+    m_tag->setCurrentIndex(
+        chosen.isEmpty() ? 0 : std::max(0, m_tag->findText(chosen, Qt::MatchFixedString)));
 }
 
 void addCurationMenus(QMenu& menu, const library::ClipRow* current, const CurationActions& actions)
@@ -110,9 +113,9 @@ void addCurationMenus(QMenu& menu, const library::ClipRow* current, const Curati
     rating->setObjectName(QStringLiteral("menuRating"));
     auto* ratings = new QActionGroup(rating);
     for (int n = 0; n <= library::kMaxRating; ++n) {
-        QAction* a = rating->addAction(n == 0 ? QObject::tr("No Stars")
-                                              : LibraryModel::starsText(n),
-                                       [rate = actions.rate, n] { rate(n); });
+        QAction* a
+            = rating->addAction(n == 0 ? QObject::tr("No Stars") : LibraryModel::starsText(n),
+                [rate = actions.rate, n] { rate(n); });
         a->setObjectName(QStringLiteral("actionRate%1").arg(n));
         a->setShortcut(QKeySequence(Qt::Key_0 + n));
         a->setCheckable(true);
@@ -163,7 +166,7 @@ TagChanges tagChanges(const std::vector<std::string>& current, const QString& te
 }
 
 void paintCurationMarks(QPainter* p, const QRect& tile, const QRect& infoRect,
-                        const library::ClipRow& clip, const QPalette& palette)
+    const library::ClipRow& clip, const QPalette& palette)
 {
     const QColor colour = LibraryModel::labelColour(clip.label);
     if (colour.isValid()) {
@@ -187,9 +190,9 @@ void paintCurationMarks(QPainter* p, const QRect& tile, const QRect& infoRect,
         const int emptyWidth = empty.isEmpty() ? 0 : p->fontMetrics().horizontalAdvance(empty);
         p->setPen(QColor(200, 140, 0));
         p->drawText(infoRect.adjusted(0, 0, -emptyWidth, 0), Qt::AlignRight | Qt::AlignVCenter,
-                    stars.left(clip.rating));
+            stars.left(clip.rating));
         p->restore();
     }
 }
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

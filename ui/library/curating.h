@@ -53,9 +53,9 @@ private:
 };
 
 struct CurationActions {
-    std::function<void(int)> rate;                    // 0–5
+    std::function<void(int)> rate; // 0–5
     std::function<void(library::ColourLabel)> label;
-    std::function<void()> editTags;                   // opens "Tags…"
+    std::function<void()> editTags; // opens "Tags…"
 };
 // Rating ▸ (0–5 stars), Label ▸ (none and the five colours) and Tags… appended to `menu`;
 // `current` (may be null) has its rating and label checked.
@@ -71,6 +71,6 @@ TagChanges tagChanges(const std::vector<std::string>& current, const QString& te
 // On a tile: the colour label as a coloured corner (top right of `tile`) and the stars at the
 // right end of `infoRect`. Nothing for a clip with neither.
 void paintCurationMarks(QPainter* p, const QRect& tile, const QRect& infoRect,
-                        const library::ClipRow& clip, const QPalette& palette);
+    const library::ClipRow& clip, const QPalette& palette);
 
-}  // namespace keypose::ui
+} // namespace keypose::ui

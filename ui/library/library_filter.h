@@ -1,7 +1,8 @@
 // What the library shows: a QSortFilterProxyModel over LibraryModel with the window's filters
-// (text in name, path or tags, duration and keypose-count ranges, format, edited only, problems only,
-// a folder of the tree, rating ≥ N, colour label, tag, has ground truth, has a note) and sorting by any column on its SortRole. Its row order is the order
-// that next / previous clip walks.
+// (text in name, path or tags, duration and keypose-count ranges, format, edited only, problems
+// only, a folder of the tree, rating ≥ N, colour label, tag, has ground truth, has a note) and
+// sorting by any column on its SortRole. Its row order is the order that next / previous clip
+// walks.
 #pragma once
 
 #include "core/library/library.h"

@@ -210,7 +210,8 @@ QVariant LibraryModel::data(const QModelIndex& index, int role) const
         default: return {};
         }
     }
-    if (role == Qt::DecorationRole && column == LabelColumn && c->label != library::ColourLabel::None)
+    if (role == Qt::DecorationRole && column == LabelColumn
+        && c->label != library::ColourLabel::None)
         return labelColour(c->label);
     if (role == Qt::TextAlignmentRole) {
         const bool number = column == FramesColumn || column == FpsColumn
@@ -233,7 +234,8 @@ QVariant LibraryModel::data(const QModelIndex& index, int role) const
     case EditedColumn: return c->edited ? tr("edited") : QString();
     case ProblemsColumn: return problemText(*c);
     case RatingColumn: return c->rating > 0 ? starsText(c->rating) : QString();
-    case LabelColumn: return c->label != library::ColourLabel::None ? labelText(c->label) : QString();
+    case LabelColumn:
+        return c->label != library::ColourLabel::None ? labelText(c->label) : QString();
     case TagsColumn: return tagsText(*c);
     default: return {};
     }

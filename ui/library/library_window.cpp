@@ -1022,9 +1022,9 @@ void LibraryWindow::editTags(std::vector<qint64> clips)
     for (qint64 id : clips) {
         const library::ClipRow* row = m_model->clipById(id);
         std::erase_if(common, [&](const std::string& t) {
-            return !row || std::none_of(row->tags.begin(), row->tags.end(), [&](const std::string& o) {
-                return library::sameTag(o, t);
-            });
+            return !row
+                || std::none_of(row->tags.begin(), row->tags.end(),
+                                [&](const std::string& o) { return library::sameTag(o, t); });
         });
     }
     QStringList text;

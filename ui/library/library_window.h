@@ -102,7 +102,8 @@ public slots:
     void rateClips(int stars, std::vector<qint64> clips = {});
     // Sets `label`, or none when every clip has it already (darktable's toggle).
     void toggleLabel(library::ColourLabel label, std::vector<qint64> clips = {});
-    void changeTags(const QStringList& add, const QStringList& remove, std::vector<qint64> clips = {});
+    void changeTags(const QStringList& add, const QStringList& remove,
+                    std::vector<qint64> clips = {});
     void editTags(std::vector<qint64> clips = {}); // the "Tags…" dialog
     void clearFilters();
 
