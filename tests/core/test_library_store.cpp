@@ -387,6 +387,31 @@ TEST_F(StoreTest, RatingsLabelsAndTagsAreOneRowEachAndSeenByAnotherLibraryObject
     EXPECT_FALSE(changed());
 }
 
+TEST_F(StoreTest, CurationFollowsAMovedClipAndGoesWithAForgottenOne)
+{
+    auto lib = Library::open(root.string());
+    lib->index();
+    const std::int64_t id = lib->clipByPath(kClips[0])->id;
+    lib->setRating({ id }, 2);
+    lib->setLabel({ id }, ColourLabel::Purple);
+    lib->addTag({ id }, "moved");
+    // Renamed into another folder: the same clip (content hash), its curating with it.
+    fs::create_directories(root / "elsewhere");
+    fs::rename(root / kClips[0], root / "elsewhere" / "walk.bvh");
+    EXPECT_EQ(lib->index().moved, 1);
+    const auto row = lib->clipByPath("elsewhere/walk.bvh");
+    ASSERT_TRUE(row);
+    EXPECT_EQ(row->id, id);
+    EXPECT_EQ(lib->curation(id), (Curation { 2, ColourLabel::Purple, { "moved" } }));
+    // Gone for good: `forget` drops its tag rows too (foreign key, on delete cascade).
+    fs::remove(root / "elsewhere" / "walk.bvh");
+    lib->index();
+    ASSERT_TRUE(lib->forget(id));
+    lib.reset();
+    Raw raw(db() / "library.db");
+    EXPECT_EQ(raw.one("SELECT count(*) FROM tags"), "0");
+}
+
 TEST(Curation, LabelNamesAndTagsReadAsWritten)
 {
     for (const std::string& name : labelNames())
