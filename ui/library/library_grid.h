@@ -12,8 +12,11 @@
 #include <QStyledItemDelegate>
 #include <QTimer>
 #include <algorithm>
+#include <functional>
 #include <iterator>
 #include <vector>
+
+class QMenu;
 
 namespace keypose::ui {
 
@@ -94,6 +97,11 @@ public:
     // Coalesced: asks the scheduler after the event loop's current round.
     void scheduleThumbnails();
     void requestThumbnailsNow();
+    // Appends the window's entries (Rating ▸, Label ▸, Tags…) to a tile's context menu.
+    void setMenuExtender(std::function<void(QMenu&, qint64 clip)> extender)
+    {
+        m_menuExtender = std::move(extender);
+    }
 
 signals:
     void openRequested(qint64 clip, int frame);                   // frame -1: the start
@@ -121,6 +129,7 @@ private:
     std::vector<ThumbnailKey> m_lastRequest;
     TileLayout m_layout;
     int m_wheelDelta = 0;  // Ctrl+wheel, in eighths of a degree not yet turned into a step
+    std::function<void(QMenu&, qint64)> m_menuExtender;
 };
 
 class TileDelegate : public QStyledItemDelegate {
