@@ -327,7 +327,7 @@ TEST_F(StoreTest, OpensAVersion4DatabaseAndMigratesItToVersion5)
     // A clip from before v5: no stars, no label, no tags.
     EXPECT_EQ(lib->curation(7), Curation {});
     const std::uint64_t stamp = lib->userDataStamp();
-    lib->addTag({ 7 }, "walk");
+    Library::open(root.string())->addTag({ 7 }, "walk");
     EXPECT_NE(lib->userDataStamp(), stamp); // the new table's triggers bump the generation
     lib->setRating({ 7 }, 4);
     lib->setLabel({ 7 }, ColourLabel::Green);
@@ -366,7 +366,8 @@ TEST_F(StoreTest, RatingsLabelsAndTagsAreOneRowEachAndSeenByAnotherLibraryObject
     a->setRating({ walk, other }, 3);
     EXPECT_TRUE(changed());
     b->setLabel({ walk }, ColourLabel::Red); // another writer, another column of the same row
-    EXPECT_TRUE(changed());
+    EXPECT_FALSE(changed());                 // b's own write: b has nothing to re-read
+    EXPECT_NE(a->curation(walk).label, ColourLabel::None);
     a->setRating({ other }, 5);
     a->addTag({ walk }, "  Heel strike\t");
     EXPECT_TRUE(changed());

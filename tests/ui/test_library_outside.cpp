@@ -182,7 +182,9 @@ void TestLibraryOutside::outsideTruthMergedAndKept()
     t.category = "walk";
     t.frames = {n / 5, 2 * n / 5};
     t.madeBy = "outside";
-    w.library()->setTruth(id, t); // the window's own Library object, as the CLI's would be
+    // Another Library object (its own connection), as the CLI's would be: the window's own
+    // writes are not outside changes.
+    library::Library::open(m_root.toStdString())->setTruth(id, t);
     QSignalSpy merged(&w, &LibraryWindow::outsideChangesMerged);
     QVERIFY(QTest::qWaitFor([&] { return doc->truth().has_value(); }, 5000));
     QCOMPARE(doc->truth()->frames, t.frames);
