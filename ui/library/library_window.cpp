@@ -170,6 +170,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
     buildClipPage();
     buildMenus();
     buildCurating();
+    addHelpMenu(this);  // last in the menu bar; the clip window's Help (issue 17)
     attachDemoBanner(this);  // shown while the demo library is open (issue 21)
 
     m_drainTimer.setInterval(100);
@@ -600,7 +601,6 @@ void LibraryWindow::buildMenus()
     };
     connect(m_pages, &QStackedWidget::currentChanged, this, pageShown);
     pageShown(m_pages->currentIndex());
-    addHelpMenu(this);  // the clip window's Help (issue 17)
 }
 
 // ---- opening ----
