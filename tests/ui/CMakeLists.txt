@@ -62,7 +62,8 @@ add_executable(keypose_ui_health_tests test_clip_health.cpp
 target_link_libraries(keypose_ui_health_tests PRIVATE keypose_core Qt6::Widgets Qt6::Test)
 target_include_directories(keypose_ui_health_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(keypose_ui_health_tests PRIVATE
-  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
+  KEYPOSE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_test(NAME keypose_ui_health_tests COMMAND keypose_ui_health_tests)
 set_tests_properties(keypose_ui_health_tests PROPERTIES LABELS ui TIMEOUT 120
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

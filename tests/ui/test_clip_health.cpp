@@ -98,6 +98,36 @@ private slots:
         QCOMPARE(warnings->horizontalScrollBar()->maximum(), 0);
     }
 
+    // Issue 18: joint names that contradict the roles (a left role on a joint named right) are a
+    // warning; the window's badge and the dialog's marked rows must show it too.
+    void namesAgainstTheRolesNeedAttention()
+    {
+        const QString fixture = QStringLiteral(KEYPOSE_TEST_DATA_DIR "/roles/kinect_v2.bvh");
+        Clip clip = loadClip(fixture.toStdString());
+        const Analysis sound = analyze(clip);
+        QVERIFY(!clipHealthNeedsAttention(sound));  // the Kinect names and shape agree
+        Skeleton& s = clip.skeleton;
+        std::swap(s.names[size_t(s.find("ElbowLeft"))], s.names[size_t(s.find("ElbowRight"))]);
+        const Analysis a = analyze(clip);
+        const auto conflict = std::find_if(a.warnings.begin(), a.warnings.end(),
+            [](const Warning& w) { return w.code == "role-name-conflict"; });
+        QVERIFY(conflict != a.warnings.end());
+        QVERIFY(clipHealthNeedsAttention(a));
+        ClipHealthDialog dialog(clip, a);
+        auto* list = dialog.findChild<QListWidget*>("warnings");
+        int marked = 0;
+        for (int i = 0; i < list->count(); ++i) {
+            const bool attention = list->item(i)->toolTip() == "role-name-conflict"
+                || list->item(i)->toolTip() == "role-head-below-hips"
+                || list->item(i)->toolTip() == "role-stand-in"
+                || list->item(i)->toolTip() == "sides-guessed";
+            QCOMPARE(!list->item(i)->icon().isNull(), attention);
+            marked += attention;
+        }
+        QVERIFY(marked >= 2);  // the two swapped elbows
+        QVERIFY(clipHealthFacts(clip, a).attention);
+    }
+
     void zUpAndGenericFilesSayWhatTheyAre()
     {
         const QString dab = wildFile("fair-animdraw__dab.bvh");

@@ -9,6 +9,7 @@
 #include <QLabel>
 #include <QListWidget>
 #include <QPushButton>
+#include <QStyle>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -56,9 +57,13 @@ bool clipHealthNeedsAttention(const Analysis& a)
 {
     if (a.roles.generic || a.roles.scheme == "by structure" || !a.roles.up.detected)
         return true;
-    return std::any_of(a.warnings.begin(), a.warnings.end(), [](const Warning& w) {
-        return w.code == "role-stand-in" || w.code == "sides-guessed";
-    });
+    return std::any_of(a.warnings.begin(), a.warnings.end(), warningNeedsAttention);
+}
+
+bool warningNeedsAttention(const Warning& w)
+{
+    return w.code == "role-stand-in" || w.code == "sides-guessed"
+        || w.code == "role-name-conflict" || w.code == "role-head-below-hips";
 }
 
 ClipHealthFacts clipHealthFacts(const Clip& clip, const Analysis& a)
@@ -205,8 +210,12 @@ ClipHealthDialog::ClipHealthDialog(const Clip& clip, const Analysis& a, QWidget*
     m_warnings->setTextElideMode(Qt::ElideNone);
     m_warnings->setResizeMode(QListView::Adjust);
     m_warnings->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    for (const Warning& w : a.warnings)
-        m_warnings->addItem(QString::fromStdString(w.message));
+    for (const Warning& w : a.warnings) {
+        auto* item = new QListWidgetItem(QString::fromStdString(w.message), m_warnings);
+        item->setToolTip(QString::fromStdString(w.code));  // docs/formats.md, "Warning codes"
+        if (warningNeedsAttention(w))  // a role may be wrong: marked, and worth a look
+            item->setIcon(style()->standardIcon(QStyle::SP_MessageBoxWarning));
+    }
     if (a.warnings.empty())
         m_warnings->addItem(tr("No warnings."));
 

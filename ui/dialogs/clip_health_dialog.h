@@ -33,8 +33,13 @@ struct ClipHealthFacts {
 };
 ClipHealthFacts clipHealthFacts(const Clip& clip, const Analysis& analysis);
 // True when the window should show a badge: a role stand-in, roles by structure, generic mode,
-// guessed sides or an up axis that had to be assumed.
+// guessed sides, an up axis that had to be assumed, or joint names that contradict the roles
+// (issue 18: role-name-conflict, role-head-below-hips).
 bool clipHealthNeedsAttention(const Analysis& analysis);
+// The warnings that say a role may be wrong (the list marks them): role-stand-in,
+// sides-guessed, role-name-conflict, role-head-below-hips. Names that overrode the shape
+// (role-name-override) are a decision taken on the names' word, not a doubt.
+bool warningNeedsAttention(const Warning& warning);
 
 class ClipHealthDialog : public QDialog {
     Q_OBJECT
