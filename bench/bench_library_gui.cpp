@@ -119,7 +119,8 @@ int main(int argc, char** argv)
     clock.start();
     w.openLibrary(root);
     w.show();
-    QTest::qWaitFor([&] { return watch.at >= 0; }, 60000);
+    if (!QTest::qWaitFor([&] { return watch.at >= 0; }, 60000))
+        std::fprintf(stderr, "bench: timed out waiting for the first screen; the figure below is wrong\n");
     const double firstScreenMs = watch.at / 1e6;
     const int clips = w.model()->rowCount();
     std::printf("library: %s, %d clips\n", qPrintable(root), clips);
@@ -156,7 +157,8 @@ int main(int argc, char** argv)
     last = clock.nsecsElapsed();
     heartbeat.start();
     scroller.start();
-    QTest::qWaitFor([&] { return done; }, 600000);
+    if (!QTest::qWaitFor([&] { return done; }, 600000))
+        std::fprintf(stderr, "bench: timed out waiting for the index; the figure below is wrong\n");
     heartbeat.stop();
     scroller.stop();
     const double scrollSeconds = (clock.nsecsElapsed() - scrollStart) / 1e9;
@@ -243,13 +245,15 @@ int main(int argc, char** argv)
     // Warm-up (GL context, shaders) on one thumbnail, then the timed batch.
     QSignalSpy idle(&scheduler, &ThumbnailScheduler::idle);
     scheduler.request({keys.front()});
-    QTest::qWaitFor([&] { return !idle.isEmpty(); }, 60000);
+    if (!QTest::qWaitFor([&] { return !idle.isEmpty(); }, 60000))
+        std::fprintf(stderr, "bench: timed out waiting for the thumbnails; the figure below is wrong\n");
     idle.clear();
     QElapsedTimer t;
     t.start();
     std::vector<ThumbnailKey> batch(keys.begin() + 1, keys.end());
     scheduler.request(batch);
-    QTest::qWaitFor([&] { return !idle.isEmpty(); }, 600000);
+    if (!QTest::qWaitFor([&] { return !idle.isEmpty(); }, 600000))
+        std::fprintf(stderr, "bench: timed out waiting for the thumbnails; the figure below is wrong\n");
     const double seconds = t.nsecsElapsed() / 1e9;
     std::printf("(3) thumbnails at 160 px (read clip + render + PNG, %d workers): %d in %.2f s = "
                 "%.0f/s (target >= 200)\n",
