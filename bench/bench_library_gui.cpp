@@ -23,6 +23,7 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QScrollBar>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -89,6 +90,11 @@ int main(int argc, char** argv)
     setDefaultSurfaceFormat();
     QApplication app(argc, argv);
     QStandardPaths::setTestModeEnabled(true);
+    // KEYPOSE_BENCH_TILE_SIZE=200: (1) and (2) at that thumbnail size (issue 17: the largest).
+    const int tileSize = qEnvironmentVariableIsSet("KEYPOSE_BENCH_TILE_SIZE")
+        ? qEnvironmentVariableIntValue("KEYPOSE_BENCH_TILE_SIZE")
+        : TileLayout::kDefaultThumb;
+    QSettings().setValue(QStringLiteral("library/tileSize"), tileSize);
     QTemporaryDir temp;
     QString root = argc > 1 ? QFileInfo(QString::fromLocal8Bit(argv[1])).absoluteFilePath()
                             : QString();
@@ -123,7 +129,8 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "bench: timed out waiting for the first screen; the figure below is wrong\n");
     const double firstScreenMs = watch.at / 1e6;
     const int clips = w.model()->rowCount();
-    std::printf("library: %s, %d clips\n", qPrintable(root), clips);
+    std::printf("library: %s, %d clips, tiles of %d px thumbnails\n", qPrintable(root), clips,
+                w.grid()->thumbSize());
     std::printf("(1) re-open to the first screen of tiles: %.0f ms (target <= 300; databases "
                 "open and rows read after %.0f ms)\n",
                 firstScreenMs, openedAt / 1e6);
