@@ -92,10 +92,16 @@ if(SETPRIV AND KEYPOSE_UID STREQUAL "0")
   set_tests_properties(keypose_ui_ground_truth_unprivileged PROPERTIES LABELS ui TIMEOUT 120)
 endif()
 
+# Issue 15's legibility defects (owner: defects15): tick labels apart at the default size, a
+# near-static clip's speed axis, the contact sheet with no keyposes, the library's filter box;
+# GL (Xvfb), label "gl".
+keypose_ui_test(keypose_ui_legibility_tests test_legibility.cpp gl 300)
+target_link_libraries(keypose_ui_legibility_tests PRIVATE keypose_library_ui)
+
 # The windows read and write Qt's settings (recent libraries, the last library, splitters): in
 # test mode one file for every test process. Tests that open a window take turns with it, so one
 # test's "recent library" never becomes another's first run (ctest -j2 in CI).
 set_tests_properties(keypose_ui_window_tests keypose_ui_clip_window_tests
   keypose_ui_error_curve_tests keypose_ui_ground_truth_tests keypose_library_window_tests
   keypose_library_outside_tests keypose_demo_library_window_tests keypose_library_curating_tests
-  PROPERTIES RESOURCE_LOCK qt_settings)
+  keypose_ui_legibility_tests PROPERTIES RESOURCE_LOCK qt_settings)

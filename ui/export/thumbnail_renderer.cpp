@@ -11,6 +11,7 @@
 
 #include <QDir>
 #include <QFileInfo>
+#include <QFontMetrics>
 #include <QGuiApplication>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
@@ -272,23 +273,36 @@ public:
             cell = cell.scaled(QSize(1, 1) * std::max(64, int(cell.width()
                     * std::sqrt(64e6 / area))), Qt::KeepAspectRatio);
         m_cell = cell;
-        m_page = QImage(kPad + m_cols * (m_cell.width() + kPad),
+        // The page is at least as wide as its title (issue 15: a clip with a long name and one
+        // or no keypose had its title cut at the cell's width).
+        QFont font;
+        font.setPixelSize(16);
+        font.setBold(true);
+        const QString title = n == 0
+            ? QStringLiteral("%1 — no keyposes").arg(QString::fromStdString(clip.name()))
+            : QStringLiteral("%1 — %2 keyposes").arg(QString::fromStdString(clip.name())).arg(n);
+        const int titleWidth = QFontMetrics(font).horizontalAdvance(title) + 2;
+        m_page = QImage(std::max(kPad + m_cols * (m_cell.width() + kPad), titleWidth + 2 * kPad),
             kTitle + kPad + rows * (m_cell.height() + kLabel + kPad), QImage::Format_RGB32);
         m_page.fill(QColor(250, 250, 248));
         m_painter.begin(&m_page);
         m_painter.setRenderHint(QPainter::Antialiasing);
         m_painter.setRenderHint(QPainter::SmoothPixmapTransform);
-        QFont font = m_painter.font();
-        font.setPixelSize(16);
-        font.setBold(true);
         m_painter.setFont(font);
         m_painter.setPen(QColor(40, 44, 52));
         m_painter.drawText(QRect(kPad, 0, m_page.width() - 2 * kPad, kTitle),
-            Qt::AlignVCenter | Qt::AlignLeft,
-            QStringLiteral("%1 — %2 keyposes").arg(QString::fromStdString(clip.name())).arg(n));
+            Qt::AlignVCenter | Qt::AlignLeft, title);
         font.setPixelSize(13);
         font.setBold(false);
         m_painter.setFont(font);
+        if (n == 0) {
+            // No keyposes (all removed, or a still clip): the one cell says so, not left blank.
+            const QRect r(kPad, kTitle + kPad, m_page.width() - 2 * kPad, m_cell.height());
+            m_painter.setPen(QColor(200, 202, 208));
+            m_painter.drawRect(r.adjusted(0, 0, -1, -1));
+            m_painter.setPen(QColor(90, 94, 102));
+            m_painter.drawText(r, Qt::AlignCenter, QStringLiteral("no keyposes"));
+        }
     }
 
     void add(int i, int frame, const QImage& image)

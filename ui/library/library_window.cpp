@@ -271,7 +271,10 @@ void LibraryWindow::buildLibraryPage()
     m_sortOrder->setToolTip(tr("Ascending / descending"));
     m_counts = new QLabel(page);
     m_counts->setObjectName(QStringLiteral("libraryCounts"));
-    bar->addWidget(m_text, 2);
+    // A width of its own (issue 15: with a stretch it gave up what the counter took as the
+    // library grew); the stretch below takes what the bar has left.
+    m_text->setFixedWidth(m_text->fontMetrics().averageCharWidth() * 34);
+    bar->addWidget(m_text);
     bar->addWidget(new QLabel(tr("Duration"), page));
     bar->addWidget(m_minDuration);
     bar->addWidget(new QLabel(QStringLiteral("–"), page));

@@ -335,7 +335,8 @@ ScaleSpacePlot::ScaleSpacePlot(KeyposeDocument* document, QWidget* parent)
     m_colorScale->setGradient(viridisGradient());
     m_colorScale->setBarWidth(10);
     m_colorScale->axis()->setLabel(tr("u(f)"));
-    m_colorScale->axis()->setTicker(QSharedPointer<QCPAxisTicker>(new QCPAxisTicker));
+    // Its numbers a label height apart at least: a fixed tick count overlapped them (issue 15).
+    installSpacedTicker(this, m_colorScale->axis());
     m_colorScale->axis()->ticker()->setTickCount(3);
     // Inside the axis rect (top right), so this pane keeps the same time-axis width as the others.
     axisRect()->insetLayout()->addElement(m_colorScale, QRectF(0.955, 0.04, 0.04, 0.6));

@@ -19,6 +19,7 @@ SpeedPlot::SpeedPlot(KeyposeDocument* document, QWidget* parent)
     yAxis->setLabel(tr("speed V [bh/s]"));
     yAxis->setTickLabelPadding(3);
     yAxis->setLabelPadding(2);
+    installSpacedTicker(this, yAxis);
     xAxis->setTickLabels(false);
 
     m_speed = addGraph();
@@ -155,7 +156,10 @@ void SpeedPlot::setFilteredScales(const std::vector<double>& hz)
         }
     }
     refreshDetail();
-    const double pad = 0.08 * std::max(y.size(), 1e-6);
+    // At least kMinSpeedSpan tall: a still clip's V (float noise, ~1e-9 bh/s) is a flat line at
+    // 0, not noise blown up to ±7.5·10⁻⁸ whose long tick labels the fixed margin clipped.
+    y.upper = std::max(y.upper, y.lower + kMinSpeedSpan);
+    const double pad = 0.08 * y.size();
     yAxis->setRange(std::min(0.0, y.lower - pad), y.upper + pad);
     updateMarkersFor(false); // with the new y range
     queueReplot(this);  // the curves changed: every layer

@@ -19,6 +19,7 @@ class SpeedPlot : public TimePlot {
     Q_OBJECT
 public:
     explicit SpeedPlot(KeyposeDocument* document, QWidget* parent = nullptr);
+    static constexpr double kMinSpeedSpan = 0.1; // bh/s: the y axis is never shorter
 
     void setSelectedCandidate(int candidate);  // -1: none
     int selectedCandidate() const { return m_selectedCandidate; }

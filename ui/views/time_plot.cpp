@@ -249,6 +249,43 @@ void decimateMinMax(const double* v, int n, int first, double fps, const QCPRang
         add(i); // the one after the range
 }
 
+int SpacedTicker::axisLength(const QCPAxis* axis)
+{
+    const QCPAxisRect* rect = axis->axisRect();
+    return axis->orientation() == Qt::Vertical ? rect->height() : rect->width();
+}
+
+double SpacedTicker::getTickStep(const QCPRange& range)
+{
+    const double step = QCPAxisTicker::getTickStep(range);
+    m_length = axisLength(m_axis);
+    if (m_length <= 0 || !(range.size() > 0))
+        return step;
+    const QFontMetrics metrics(m_axis->tickLabelFont());
+    const int label = m_axis->orientation() == Qt::Vertical
+        ? metrics.height()
+        : metrics.horizontalAdvance(QStringLiteral("-0.000"));
+    const double least = range.size() * (label + kLabelGap) / m_length;
+    if (step >= least)
+        return step;
+    // The smallest readable step (1, 2, 2.5 or 5 times a power of ten) at least `least`.
+    const double power = std::pow(10.0, std::floor(std::log10(least)));
+    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+        if (m * power >= least * (1 - 1e-9))
+            return m * power;
+    return 10.0 * power;
+}
+
+void installSpacedTicker(QCustomPlot* plot, QCPAxis* axis)
+{
+    auto ticker = QSharedPointer<SpacedTicker>::create(axis);
+    axis->setTicker(ticker);
+    QObject::connect(plot, &QCustomPlot::afterLayout, plot, [plot, axis, t = ticker] {
+        if (t->lengthUsed() != SpacedTicker::axisLength(axis))
+            queueReplot(plot); // the ticks were made for the previous layout's length
+    });
+}
+
 QCPColorGradient viridisGradient()
 {
     QCPColorGradient g;

@@ -91,6 +91,28 @@ void queueReplot(QCustomPlot* plot);
 void decimateMinMax(const double* v, int n, int first, double fps, const QCPRange& range,
                     int columns, QVector<double>& t, QVector<double>& y);
 
+// A ticker whose step keeps neighbouring tick labels of `axis` apart: at least one label
+// height plus a small gap (kLabelGap) at the axis' current length, else QCustomPlot's own
+// step. Issue 15: at the default size the speed axis' and the colour scale's numbers
+// overlapped (a fixed tick count does not know how short a pane is). The axis' length is the
+// last layout's (QCustomPlot makes ticks before it lays out), so installSpacedTicker also
+// replots once more when a layout changed it.
+class SpacedTicker : public QCPAxisTicker {
+public:
+    static constexpr int kLabelGap = 4;
+    explicit SpacedTicker(QCPAxis* axis) : m_axis(axis) {}
+    int lengthUsed() const { return m_length; } // pixels the last ticks were made for
+    static int axisLength(const QCPAxis* axis);
+
+protected:
+    double getTickStep(const QCPRange& range) override;
+
+private:
+    QCPAxis* m_axis;
+    int m_length = -1;
+};
+void installSpacedTicker(QCustomPlot* plot, QCPAxis* axis);
+
 // The viridis colour map (perceptually uniform, readable with colour-blindness).
 QCPColorGradient viridisGradient();
 
