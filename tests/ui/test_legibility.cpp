@@ -90,13 +90,12 @@ QSize tickLabelSize(const QCPAxis* axis, const QString& text)
     const QFont font = axis->tickLabelFont();
     const QString e = axis->parentPlot()->locale().exponential();
     const int at = text.indexOf(e);
-    const bool beautiful = axis->numberFormat().contains(QLatin1Char('b')) && at > 0
-        && text.at(at - 1).isDigit();
+    const bool beautiful
+        = axis->numberFormat().contains(QLatin1Char('b')) && at > 0 && text.at(at - 1).isDigit();
     if (!beautiful)
         return QFontMetrics(font).boundingRect(0, 0, 0, 0, Qt::TextDontClip, text).size();
     QString base = text.left(at);
-    const bool logOne
-        = axis->scaleType() == QCPAxis::stLogarithmic && base == QLatin1String("1");
+    const bool logOne = axis->scaleType() == QCPAxis::stLogarithmic && base == QLatin1String("1");
     base = logOne ? QStringLiteral("10")
                   : base + QChar(axis->numberFormat().contains(QLatin1Char('c')) ? 215 : 183)
             + QStringLiteral("10");
@@ -136,7 +135,7 @@ std::vector<Label> tickLabels(const QCPAxis* axis)
         const int gap = axis->offset() + axis->tickLengthOut() + axis->tickLabelPadding();
         const int x = axis->axisType() == QCPAxis::atLeft ? rect.left() - gap - size.width()
                                                           : rect.right() + 1 + gap;
-        out.push_back({texts[i], QRect(QPoint(x, y), size)});
+        out.push_back({ texts[i], QRect(QPoint(x, y), size) });
     }
     return out;
 }
@@ -147,23 +146,30 @@ int leftAxisLabelLeft(const QCPAxis* axis)
     int widest = 0;
     for (const Label& l : tickLabels(axis))
         widest = std::max(widest, l.rect.width());
-    const int height
-        = QFontMetrics(axis->labelFont()).boundingRect(0, 0, 0, 0, Qt::TextDontClip, axis->label())
-              .height();
+    const int height = QFontMetrics(axis->labelFont())
+                           .boundingRect(0, 0, 0, 0, Qt::TextDontClip, axis->label())
+                           .height();
     return axis->axisRect()->rect().left() - axis->offset() - axis->tickLengthOut()
         - axis->tickLabelPadding() - widest - axis->labelPadding() - height;
 }
 
 // No two labels overlap or touch and each lies inside `widget`; `what` names the axis in a failure.
-bool labelsLegible(const std::vector<Label>& labels, const QWidget* widget, const QString& what,
-                   QString& why)
+bool labelsLegible(
+    const std::vector<Label>& labels, const QWidget* widget, const QString& what, QString& why)
 {
     QStringList all;
     for (const Label& l : labels)
-        all << QStringLiteral("%1 at (%2,%3 %4x%5)").arg(l.text).arg(l.rect.x()).arg(l.rect.y())
-                   .arg(l.rect.width()).arg(l.rect.height());
-    const QString context = QStringLiteral("%1 in a %2x%3 pane: %4").arg(what)
-        .arg(widget->width()).arg(widget->height()).arg(all.join(QStringLiteral(", ")));
+        all << QStringLiteral("%1 at (%2,%3 %4x%5)")
+                   .arg(l.text)
+                   .arg(l.rect.x())
+                   .arg(l.rect.y())
+                   .arg(l.rect.width())
+                   .arg(l.rect.height());
+    const QString context = QStringLiteral("%1 in a %2x%3 pane: %4")
+                                .arg(what)
+                                .arg(widget->width())
+                                .arg(widget->height())
+                                .arg(all.join(QStringLiteral(", ")));
     if (labels.size() < 2) {
         why = QStringLiteral("fewer than two tick labels on ") + context;
         return false;
@@ -177,7 +183,8 @@ bool labelsLegible(const std::vector<Label>& labels, const QWidget* widget, cons
             // At least 2 px apart: labels that touch read as one run of digits.
             if (labels[i].rect.adjusted(0, -1, 0, 1).intersects(labels[j].rect)) {
                 why = QStringLiteral("'%1' and '%2' touch or overlap; ")
-                          .arg(labels[i].text, labels[j].text) + context;
+                          .arg(labels[i].text, labels[j].text)
+                    + context;
                 return false;
             }
     }
@@ -219,13 +226,12 @@ void TestLegibility::plotLabelsApartAtTheDefaultSize()
     QString why;
     SpeedPlot* speed = w.clipView()->speedPlot();
     QVERIFY2(labelsLegible(tickLabels(speed->yAxis), speed, QStringLiteral("speed axis"), why),
-             qPrintable(why));
+        qPrintable(why));
     ScaleSpacePlot* scale = w.clipView()->scaleSpacePlot();
     QCPColorScale* colours = colourScale(scale);
     QVERIFY(colours);
-    QVERIFY2(labelsLegible(tickLabels(colours->axis()), scale, QStringLiteral("colour scale"),
-                           why),
-             qPrintable(why));
+    QVERIFY2(labelsLegible(tickLabels(colours->axis()), scale, QStringLiteral("colour scale"), why),
+        qPrintable(why));
 }
 
 // The same panes on the library window's clip page, at that window's default size (smaller).
@@ -252,13 +258,12 @@ void TestLegibility::libraryClipPageLabelsApartAtTheDefaultSize()
     QString why;
     SpeedPlot* speed = w.clipView()->speedPlot();
     QVERIFY2(labelsLegible(tickLabels(speed->yAxis), speed, QStringLiteral("speed axis"), why),
-             qPrintable(why));
+        qPrintable(why));
     ScaleSpacePlot* scale = w.clipView()->scaleSpacePlot();
     QCPColorScale* colours = colourScale(scale);
     QVERIFY(colours);
-    QVERIFY2(labelsLegible(tickLabels(colours->axis()), scale, QStringLiteral("colour scale"),
-                           why),
-             qPrintable(why));
+    QVERIFY2(labelsLegible(tickLabels(colours->axis()), scale, QStringLiteral("colour scale"), why),
+        qPrintable(why));
 }
 
 void TestLegibility::nearStaticSpeedAxisNotClipped()
@@ -275,7 +280,7 @@ void TestLegibility::nearStaticSpeedAxisNotClipped()
     SpeedPlot* speed = w.clipView()->speedPlot();
     QString why;
     QVERIFY2(labelsLegible(tickLabels(speed->yAxis), speed, QStringLiteral("speed axis"), why),
-             qPrintable(why));
+        qPrintable(why));
     const int left = leftAxisLabelLeft(speed->yAxis);
     QVERIFY2(left >= 0, qPrintable(QStringLiteral("the axis title starts at x = %1").arg(left)));
 }
@@ -302,8 +307,8 @@ void TestLegibility::contactSheetOfAClipWithNoKeyposes()
     const QString title = QStringLiteral("%1 — no keyposes").arg(QFileInfo(path).fileName());
     const int needed = QFontMetrics(font).horizontalAdvance(title) + 2 * 10;
     QVERIFY2(sheet.width() >= needed,
-             qPrintable(QStringLiteral("sheet %1 px wide, title needs %2").arg(sheet.width())
-                            .arg(needed)));
+        qPrintable(
+            QStringLiteral("sheet %1 px wide, title needs %2").arg(sheet.width()).arg(needed)));
     // Under the 36 px title row: the "no keyposes" line drawn, dark pixels, not a blank page.
     int dark = 0;
     for (int y = 36; y < sheet.height(); ++y)

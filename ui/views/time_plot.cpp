@@ -270,7 +270,7 @@ double SpacedTicker::getTickStep(const QCPRange& range)
         return step;
     // The smallest readable step (1, 2, 2.5 or 5 times a power of ten) at least `least`.
     const double power = std::pow(10.0, std::floor(std::log10(least)));
-    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+    for (double m : { 1.0, 2.0, 2.5, 5.0, 10.0 })
         if (m * power >= least * (1 - 1e-9))
             return m * power;
     return 10.0 * power;

@@ -100,7 +100,10 @@ void decimateMinMax(const double* v, int n, int first, double fps, const QCPRang
 class SpacedTicker : public QCPAxisTicker {
 public:
     static constexpr int kLabelGap = 4;
-    explicit SpacedTicker(QCPAxis* axis) : m_axis(axis) {}
+    explicit SpacedTicker(QCPAxis* axis)
+        : m_axis(axis)
+    {
+    }
     int lengthUsed() const { return m_length; } // pixels the last ticks were made for
     static int axisLength(const QCPAxis* axis);
 
