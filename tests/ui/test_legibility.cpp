@@ -228,6 +228,8 @@ void TestLegibility::plotLabelsApartAtTheDefaultSize()
     QVERIFY2(labelsLegible(tickLabels(speed->yAxis), speed, QStringLiteral("speed axis"), why),
         qPrintable(why));
     ScaleSpacePlot* scale = w.clipView()->scaleSpacePlot();
+    QVERIFY2(labelsLegible(tickLabels(scale->yAxis), scale, QStringLiteral("scale axis"), why),
+             qPrintable(why));
     QCPColorScale* colours = colourScale(scale);
     QVERIFY(colours);
     QVERIFY2(labelsLegible(tickLabels(colours->axis()), scale, QStringLiteral("colour scale"), why),
@@ -260,6 +262,8 @@ void TestLegibility::libraryClipPageLabelsApartAtTheDefaultSize()
     QVERIFY2(labelsLegible(tickLabels(speed->yAxis), speed, QStringLiteral("speed axis"), why),
         qPrintable(why));
     ScaleSpacePlot* scale = w.clipView()->scaleSpacePlot();
+    QVERIFY2(labelsLegible(tickLabels(scale->yAxis), scale, QStringLiteral("scale axis"), why),
+             qPrintable(why));
     QCPColorScale* colours = colourScale(scale);
     QVERIFY(colours);
     QVERIFY2(labelsLegible(tickLabels(colours->axis()), scale, QStringLiteral("colour scale"), why),

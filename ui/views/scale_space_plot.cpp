@@ -2,7 +2,9 @@
 
 #include "ui/models/keypose_document.h"
 
+#include <QFontMetrics>
 #include <QHash>
+#include <QMap>
 #include <algorithm>
 #include <cmath>
 
@@ -314,9 +316,30 @@ ScaleSpacePlot::ScaleSpacePlot(KeyposeDocument* document, QWidget* parent)
     yAxis->setLabelPadding(2);
     yAxis->setScaleType(QCPAxis::stLogarithmic);
     QSharedPointer<QCPAxisTickerText> ticker(new QCPAxisTickerText);
-    for (double f : {0.2, 0.5, 1.0, 2.0, 4.0, 8.0})
-        ticker->addTick(f, QString::number(f));
     yAxis->setTicker(ticker);
+    // The scales labelled from the lowest up, each one only where it is a label height and a gap
+    // above the last one kept (issue 15: on the library's clip page 0.5 and 1 overlapped).
+    const auto thin = [this, ticker] {
+        const int least = QFontMetrics(yAxis->tickLabelFont()).height() + SpacedTicker::kLabelGap;
+        QMap<double, QString> kept;
+        double last = 0.0;
+        for (double f : { 0.2, 0.5, 1.0, 2.0, 4.0, 8.0 }) {
+            const double y = yAxis->coordToPixel(f);
+            if (kept.isEmpty() || last - y >= least || axisRect()->height() <= 0) {
+                kept.insert(f, QString::number(f));
+                last = y;
+            }
+        }
+        if (kept == ticker->ticks())
+            return false;
+        ticker->setTicks(kept);
+        return true;
+    };
+    thin();
+    connect(this, &QCustomPlot::afterLayout, this, [this, thin] {
+        if (thin())
+            queueReplot(this); // the ticks were made for the previous layout's height
+    });
     yAxis->setSubTicks(false);
     yAxis->setRange(0.18, 9.0);
 
