@@ -73,3 +73,17 @@ set_tests_properties(keypose_help_menu_tests PROPERTIES LABELS gl TIMEOUT 120
 if(KEYPOSE_SANITIZE)
   set_property(TEST keypose_help_menu_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+
+# test_library_batch: multi-selection and batch actions on it (issue 17): Ctrl/Shift-click,
+# Shift+arrows, Ctrl+A, curating keys on a selection, batch thumbnails / contact sheets compared
+# with `keypose-cli thumbnails`, keypose lists, a missing file, Cancel; GL (Xvfb), label "gl".
+add_executable(keypose_library_batch_tests test_library_batch.cpp)
+target_link_libraries(keypose_library_batch_tests PRIVATE keypose_library_ui Qt6::Test)
+target_compile_definitions(keypose_library_batch_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}" KEYPOSE_CLI="$<TARGET_FILE:keypose-cli>")
+add_dependencies(keypose_library_batch_tests keypose-cli)
+add_test(NAME keypose_library_batch_tests COMMAND keypose_library_batch_tests)
+set_tests_properties(keypose_library_batch_tests PROPERTIES LABELS gl TIMEOUT 300)
+if(KEYPOSE_SANITIZE)
+  set_property(TEST keypose_library_batch_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()

@@ -371,6 +371,13 @@ QStringList exportThumbnails(const Clip& clip, const std::vector<int>& frames, c
     return exportWith(renderer, clip, frames, dir, options, sheet, progress);
 }
 
+QStringList exportThumbnails(ThumbnailRenderer& renderer, const Clip& clip,
+    const std::vector<int>& frames, const QString& dir, const ThumbnailOptions& options,
+    bool sheet, const ExportProgress& progress)
+{
+    return exportWith(renderer, clip, frames, dir, options, sheet, progress);
+}
+
 QFuture<QStringList> exportThumbnailsInBackground(std::shared_ptr<const Clip> clip,
     std::vector<int> frames, QString dir, ThumbnailOptions options, bool sheet,
     ExportProgress progress)

@@ -62,6 +62,11 @@ QStringList exportThumbnails(const Clip& clip, const std::vector<int>& frames, c
                              const ThumbnailOptions& options, bool sheet,
                              const ExportProgress& progress = {});
 
+// The same with `renderer` (one renderer for many clips: the library's batch export).
+QStringList exportThumbnails(ThumbnailRenderer& renderer, const Clip& clip,
+    const std::vector<int>& frames, const QString& dir, const ThumbnailOptions& options,
+    bool sheet, const ExportProgress& progress = {});
+
 // The same on a thread of its own, so the window keeps painting: call on the GUI thread; the
 // clip is shared, so it may be replaced meanwhile. `progress` runs on the export's thread.
 // The future holds the files written, or the exception; cancelling it stops before the next

@@ -16,6 +16,8 @@ add_library(keypose_library_ui STATIC
   demo_banner.cpp
   library_drawn.cpp
   curating.cpp
+  batch_actions.cpp
+  library_window_batch.cpp
 )
 target_link_libraries(keypose_library_ui PUBLIC keypose_library keypose_ui keypose_render Qt6::Widgets
   Qt6::Concurrent)

@@ -74,7 +74,10 @@ LibraryGridView::LibraryGridView(QWidget* parent)
     setFlow(LeftToRight);
     setSpacing(0);
     setGridSize(m_layout.cell());
-    setSelectionMode(SingleSelection);
+    // One selection with the table (issue 17): Ctrl/Shift-click, Shift+arrows, Ctrl+A and a
+    // rubber band from an empty spot.
+    setSelectionMode(ExtendedSelection);
+    setSelectionRectVisible(true);
     setMouseTracking(true);
     setVerticalScrollMode(ScrollPerPixel);
     verticalScrollBar()->setSingleStep(24);
@@ -104,6 +107,60 @@ void LibraryGridView::setModel(QAbstractItemModel* model)
     connect(model, &QAbstractItemModel::rowsInserted, this, &LibraryGridView::scheduleThumbnails);
     connect(model, &QAbstractItemModel::rowsRemoved, this, &LibraryGridView::scheduleThumbnails);
     connect(model, &QAbstractItemModel::dataChanged, this, &LibraryGridView::scheduleThumbnails);
+    // The anchor of Shift-selections: where the current tile was last put without Shift.
+    connect(selectionModel(), &QItemSelectionModel::currentChanged, this,
+            [this](const QModelIndex& current) {
+                if (!m_extending)
+                    m_anchor = current;
+            });
+}
+
+void LibraryGridView::selectRangeTo(const QModelIndex& index, bool add, const QItemSelection& before)
+{
+    if (!index.isValid() || !selectionModel())
+        return;
+    const int from = m_anchor.isValid() ? m_anchor.row() : index.row();
+    QItemSelection s = add ? before : QItemSelection();
+    s.merge(QItemSelection(model()->index(std::min(from, index.row()), modelColumn()),
+                           model()->index(std::max(from, index.row()), modelColumn())),
+            QItemSelectionModel::Select);
+    // Replaces what Qt's own Shift handling selected (and its pending "current" range).
+    selectionModel()->select(s, QItemSelectionModel::ClearAndSelect);
+}
+
+// Shift+click and Shift+arrows select the tiles from the anchor to the current one in the shown
+// (reading) order, as file managers do; Qt's icon mode would take the rectangle between the two
+// tiles' centres. Ctrl+Shift adds the range to the selection.
+void LibraryGridView::mousePressEvent(QMouseEvent* event)
+{
+    const bool shift = event->modifiers() & Qt::ShiftModifier;
+    const QItemSelection before = selectionModel() ? selectionModel()->selection() : QItemSelection();
+    const QModelIndex index = indexAt(event->position().toPoint());
+    m_extending = shift;
+    QListView::mousePressEvent(event);
+    m_extending = false;
+    if (event->button() != Qt::LeftButton || !index.isValid())
+        return;
+    if (shift)
+        selectRangeTo(index, event->modifiers() & Qt::ControlModifier, before);
+    else
+        m_anchor = index;
+}
+
+void LibraryGridView::keyPressEvent(QKeyEvent* event)
+{
+    const bool shift = event->modifiers() & Qt::ShiftModifier;
+    const QModelIndex current = currentIndex();
+    const QItemSelection before = selectionModel() ? selectionModel()->selection() : QItemSelection();
+    m_extending = shift;
+    QListView::keyPressEvent(event);
+    m_extending = false;
+    if (currentIndex() == current)
+        return;
+    if (shift)
+        selectRangeTo(currentIndex(), event->modifiers() & Qt::ControlModifier, before);
+    else
+        m_anchor = currentIndex();
 }
 
 const library::ClipRow* LibraryGridView::clipAtRow(int row) const

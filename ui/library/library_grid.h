@@ -115,11 +115,15 @@ protected:
     void scrollContentsBy(int dx, int dy) override;
     void wheelEvent(QWheelEvent* event) override;
     void contextMenuEvent(QContextMenuEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
 
 private:
     void onThumbnailReady(qint64 clip, int frame);
     const library::ClipRow* clipAtRow(int row) const;
     void updateTileLayout();  // refits the tiles to the width; a new cell size relayouts
+    // Selects m_anchor..index in row order; `add`: to `before`, else instead of it.
+    void selectRangeTo(const QModelIndex& index, bool add, const QItemSelection& before);
 
     ThumbnailScheduler* m_scheduler = nullptr;
     QTimer m_requestTimer;
@@ -130,6 +134,8 @@ private:
     TileLayout m_layout;
     int m_wheelDelta = 0;  // Ctrl+wheel, in eighths of a degree not yet turned into a step
     std::function<void(QMenu&, qint64)> m_menuExtender;
+    QPersistentModelIndex m_anchor; // Shift-selections run from here
+    bool m_extending = false;       // a Shift press or key is moving the current tile
 };
 
 class TileDelegate : public QStyledItemDelegate {

@@ -170,6 +170,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
     buildClipPage();
     buildMenus();
     buildCurating();
+    buildBatch();
     attachDemoBanner(this);  // shown while the demo library is open (issue 21)
 
     m_drainTimer.setInterval(100);
@@ -349,7 +350,7 @@ void LibraryWindow::buildLibraryPage()
     m_table->setSelectionModel(m_grid->selectionModel());  // one selection, two views
     m_table->setSortingEnabled(true);
     m_table->setSelectionBehavior(QAbstractItemView::SelectRows);
-    m_table->setSelectionMode(QAbstractItemView::SingleSelection);
+    m_table->setSelectionMode(QAbstractItemView::ExtendedSelection); // Ctrl/Shift, Ctrl+A
     m_table->verticalHeader()->hide();
     m_table->verticalHeader()->setDefaultSectionSize(m_table->fontMetrics().height() + 6);
     // The path can be widened by hand, and elides in the middle, keeping the file name (issue
@@ -909,6 +910,12 @@ void LibraryWindow::updateCounts()
                                                  locale.toString(m_proxy->rowCount()));
     if (problems > 0)
         text += problems == 1 ? tr(" · 1 problem") : tr(" · %1 problems").arg(problems);
+    // The grid selects column 0 only, the table whole rows: count column 0.
+    int selected = 0;
+    for (const QModelIndex& index : m_grid->selectionModel()->selectedIndexes())
+        selected += index.column() == 0;
+    if (selected > 0)
+        text += tr(" · %1 selected").arg(locale.toString(selected));
     m_counts->setText(text);
     const bool none = m_proxy->rowCount() == 0 && m_model->rowCount() > 0;
     m_emptyNote->setText(!none ? QString()
@@ -967,6 +974,15 @@ void LibraryWindow::buildCurating()
         a.label = [this, clips](library::ColourLabel l) { toggleLabel(l, clips); };
         a.editTags = [this, clips] { editTags(clips); };
         addCurationMenus(menu, m_model->clipById(clip), a);
+        // The batch actions, when the clicked clip is one of the selection (issue 17).
+        if (m_grid->selectionModel()->isSelected(m_proxy->indexOfId(clip))) {
+            menu.addSeparator();
+            BatchActions b;
+            b.run = [this, clips](BatchKind k) { chooseBatchFolder(k, clips); };
+            b.copyPaths = [this, clips] { copyClipPaths(clips); };
+            b.reveal = [this, clips] { revealClips(clips); };
+            addBatchMenu(menu, int(clips.size()), b);
+        }
     };
     m_grid->setMenuExtender(extend);
     m_table->setContextMenuPolicy(Qt::CustomContextMenu);
@@ -984,9 +1000,13 @@ std::vector<qint64> LibraryWindow::selectedClips() const
 {
     std::vector<qint64> out;
     const QItemSelectionModel* selection = m_grid->selectionModel();
+    std::vector<int> rows; // in the shown order, whatever order they were picked in
     for (const QModelIndex& index : selection->selectedIndexes())
         if (index.column() == 0)
-            out.push_back(m_proxy->idAt(index.row()));
+            rows.push_back(index.row());
+    std::sort(rows.begin(), rows.end());
+    for (int row : rows)
+        out.push_back(m_proxy->idAt(row));
     const QModelIndex current = selection->currentIndex();
     if (out.empty() && current.isValid())
         out.push_back(m_proxy->idAt(current.row()));

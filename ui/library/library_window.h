@@ -5,6 +5,7 @@
 #pragma once
 
 #include "core/library/library.h"
+#include "ui/library/batch_actions.h"
 #include "ui/library/library_filter.h"
 
 #include <QFutureWatcher>
@@ -69,6 +70,8 @@ public:
     SimilarView* similarView() const { return m_similar; }
     ThumbnailScheduler* thumbnails() const { return m_thumbnails.get(); }
     ClipView* clipView() const { return m_clipView; }
+    BatchRunner* batch() const { return m_batch; }
+    BatchProgressWidget* batchProgress() const { return m_batchProgress; }
     // Whether an opened clip takes the library's cached analysis (default) or is analysed again
     // (bench/: the figure before issue 15).
     void setReadsCachedAnalysis(bool on) { m_readsCachedAnalysis = on; }
@@ -108,6 +111,15 @@ public slots:
     void changeTags(const QStringList& add, const QStringList& remove,
                     std::vector<qint64> clips = {});
     void editTags(std::vector<qint64> clips = {}); // the "Tags…" dialog
+    // Batch actions (issue 17) on `clips` (default: selectedClips()), in the background: the
+    // status bar shows progress and Cancel, the end a summary (lastMessage() when one failed).
+    // False when a batch already runs or there is nothing to do.
+    bool startBatch(BatchKind kind, const QString& folder, std::vector<qint64> clips = {});
+    void chooseBatchFolder(BatchKind kind, std::vector<qint64> clips = {}); // a folder dialog
+    // The clips' paths, one per line, put on the clipboard (and returned).
+    QString copyClipPaths(std::vector<qint64> clips = {});
+    // The folders holding the clips, opened in the file manager when interactive (returned).
+    QList<QUrl> revealClips(std::vector<qint64> clips = {});
     void clearFilters();
 
 signals:
@@ -149,6 +161,9 @@ private:
     void showMessage(const QString& title, const QString& text);
     void buildCurating();
     void refreshRows(const std::vector<qint64>& clips);
+    void buildBatch();
+    void onBatchFinished();
+    std::vector<library::ClipRow> rowsOf(const std::vector<qint64>& clips) const;
     template <class F> void curate(const std::vector<qint64>& clips, F&& write);
 
     // Library state.
@@ -228,6 +243,8 @@ private:
     QAction* m_rescanAction = nullptr;
     QAction* m_similarAction = nullptr;
     QSlider* m_tileSlider = nullptr;  // the status bar's tile size (issue 17)
+    BatchRunner* m_batch = nullptr;
+    BatchProgressWidget* m_batchProgress = nullptr;
 };
 
 }  // namespace keypose::ui
