@@ -67,7 +67,7 @@ void TestHelpMenu::libraryWindowListsItsShortcuts()
     const std::pair<const char*, const char*> expected[] = {
         {"Keyboard Shortcuts", "F1"}, {"Grid", "Ctrl+1"}, {"Table", "Ctrl+2"},
         {"Larger Tiles", "Ctrl+="}, {"Smaller Tiles", "Ctrl+-"}, {"Default Tile Size", "Ctrl+0"},
-        {"Quit", "Ctrl+Q"}};
+        {"Quit", "Ctrl+Q"}, {"Select All", "Ctrl+A"}};
     for (const auto& [action, keys] : expected)
         QVERIFY2(listed(entries, QLatin1String(action), QLatin1String(keys)),
                  qPrintable(QStringLiteral("%1 (%2) missing from:\n%3")

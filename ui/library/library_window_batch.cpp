@@ -31,7 +31,8 @@ void LibraryWindow::buildBatch()
     // The Selection menu acts on the selection as it is when an entry is picked.
     QMenu* menu = menuBar()->addMenu(tr("&Selection"));
     menu->setObjectName(QStringLiteral("menuSelection"));
-    connect(menu, &QMenu::aboutToShow, this, [this, menu] {
+    // Built now (the Help menu lists its keys) and again as it opens (the count in its texts).
+    auto fill = [this, menu] {
         menu->clear();
         QAction* all = menu->addAction(tr("Select &All"), this, [this] {
             isGridMode() ? m_grid->selectAll() : m_table->selectAll();
@@ -44,7 +45,9 @@ void LibraryWindow::buildBatch()
         a.copyPaths = [this] { copyClipPaths(); };
         a.reveal = [this] { revealClips(); };
         addBatchMenu(*menu, int(selectedClips().size()), a);
-    });
+    };
+    fill();
+    connect(menu, &QMenu::aboutToShow, this, fill);
 }
 
 std::vector<library::ClipRow> LibraryWindow::rowsOf(const std::vector<qint64>& clips) const
