@@ -48,9 +48,9 @@ template <> char* toString(const std::set<int>& rows)
 
 namespace {
 
-const char* const kClips[] = { "bvh/02_01.bvh", "bvh/02_03.bvh", "bvh/05_20.bvh",
-    "bvh/07_01.bvh", "bvh/07_02.bvh", "bvh/07_03.bvh", "bvh/08_01.bvh", "bvh/09_01.bvh",
-    "bvh/12_01.bvh", "bvh/13_10.bvh" };
+const char* const kClips[]
+    = { "bvh/02_01.bvh", "bvh/02_03.bvh", "bvh/05_20.bvh", "bvh/07_01.bvh", "bvh/07_02.bvh",
+          "bvh/07_03.bvh", "bvh/08_01.bvh", "bvh/09_01.bvh", "bvh/12_01.bvh", "bvh/13_10.bvh" };
 
 bool waitFor(QSignalSpy& spy, int ms)
 {
@@ -89,6 +89,7 @@ private slots:
     void ctrlAndShiftClickSelectInTheShownOrder();
     void shiftArrowsExtendFromTheAnchor();
     void ctrlASelectsEveryShownClip();
+    void rubberBandSelectsTheTilesItCrosses();
     void ratingKeyOnAThreeClipSelectionStoresOnThoseThree();
     void contextMenuOffersBatchForASelectedClip();
     void batchThumbnailsEqualTheCommandLine();
@@ -153,7 +154,10 @@ void TestLibraryBatch::init()
     m_window->grid()->clearSelection();
 }
 
-qint64 TestLibraryBatch::idOf(const char* rel) const { return rowOf(rel).id; }
+qint64 TestLibraryBatch::idOf(const char* rel) const
+{
+    return rowOf(rel).id;
+}
 
 const library::ClipRow& TestLibraryBatch::rowOf(const char* rel) const
 {
@@ -216,18 +220,19 @@ void TestLibraryBatch::ctrlAndShiftClickSelectInTheShownOrder()
     // The grid wraps: rows 0..9 run over more than one line of tiles.
     QVERIFY(centreOf(7).y() > centreOf(0).y());
     click(0);
-    QCOMPARE(selectedRows(), (std::set<int> {0}));
+    QCOMPARE(selectedRows(), (std::set<int> { 0 }));
     click(2, Qt::ControlModifier);
     click(4, Qt::ControlModifier);
-    QCOMPARE(selectedRows(), (std::set<int> {0, 2, 4}));
+    QCOMPARE(selectedRows(), (std::set<int> { 0, 2, 4 }));
     // Shift: from the last clicked tile (4) to 7, in the shown order, replacing the rest.
     click(7, Qt::ShiftModifier);
-    QCOMPARE(selectedRows(), (std::set<int> {4, 5, 6, 7}));
+    QCOMPARE(selectedRows(), (std::set<int> { 4, 5, 6, 7 }));
     // Ctrl+Shift adds the range 4..1.
     click(1, Qt::ControlModifier | Qt::ShiftModifier);
-    QCOMPARE(selectedRows(), (std::set<int> {1, 2, 3, 4, 5, 6, 7}));
+    QCOMPARE(selectedRows(), (std::set<int> { 1, 2, 3, 4, 5, 6, 7 }));
     QVERIFY2(m_window->findChild<QLabel*>(QStringLiteral("libraryCounts"))
-                 ->text().contains(QStringLiteral("7 selected")),
+                 ->text()
+                 .contains(QStringLiteral("7 selected")),
         qPrintable(m_window->findChild<QLabel*>(QStringLiteral("libraryCounts"))->text()));
     QCOMPARE(m_window->selectedClips().size(), size_t(7));
     // Opening still opens the current (last clicked) clip.
@@ -245,14 +250,14 @@ void TestLibraryBatch::shiftArrowsExtendFromTheAnchor()
         columns += centreOf(r).y() == centreOf(0).y();
     QVERIFY(columns >= 2 && columns < 9);
     QTest::keyClick(g, Qt::Key_Right, Qt::ShiftModifier);
-    QCOMPARE(selectedRows(), (std::set<int> {1, 2}));
+    QCOMPARE(selectedRows(), (std::set<int> { 1, 2 }));
     QTest::keyClick(g, Qt::Key_Down, Qt::ShiftModifier); // one line down: row 2 + columns
     std::set<int> expected;
     for (int r = 1; r <= 2 + columns; ++r)
         expected.insert(r);
     QCOMPARE(selectedRows(), expected);
     QTest::keyClick(g, Qt::Key_Left); // no Shift: one tile again
-    QCOMPARE(selectedRows(), (std::set<int> {1 + columns}));
+    QCOMPARE(selectedRows(), (std::set<int> { 1 + columns }));
 }
 
 void TestLibraryBatch::ctrlASelectsEveryShownClip()
@@ -270,6 +275,29 @@ void TestLibraryBatch::ctrlASelectsEveryShownClip()
     QTest::keyClick(m_window->grid(), Qt::Key_A, Qt::ControlModifier);
     const std::vector<qint64> got = m_window->selectedClips();
     QCOMPARE(std::set<qint64>(got.begin(), got.end()), expected);
+}
+
+void TestLibraryBatch::rubberBandSelectsTheTilesItCrosses()
+{
+    LibraryGridView* g = m_window->grid();
+    g->scrollToTop();
+    const int n = m_window->filterModel()->rowCount();
+    const QRect last = g->visualRect(m_window->filterModel()->index(n - 1, 0));
+    // From the empty spot below the last line of tiles, up to the middle of the second tile.
+    const QPoint from(g->viewport()->width() - 4, last.bottom() + 20);
+    QVERIFY(from.y() < g->viewport()->height() && !g->indexAt(from).isValid());
+    const QPoint to = g->visualRect(m_window->filterModel()->index(1, 0)).center();
+    std::set<int> expected; // the tiles the rectangle touches, from their rectangles
+    const QRect band = QRect(from, to).normalized();
+    for (int r = 0; r < n; ++r)
+        if (g->visualRect(m_window->filterModel()->index(r, 0)).intersects(band))
+            expected.insert(r);
+    QVERIFY(expected.size() >= 3 && int(expected.size()) < n);
+    QTest::mousePress(g->viewport(), Qt::LeftButton, {}, from);
+    for (int i = 1; i <= 10; ++i)
+        QTest::mouseMove(g->viewport(), from + (to - from) * i / 10);
+    QTest::mouseRelease(g->viewport(), Qt::LeftButton, {}, to);
+    QCOMPARE(selectedRows(), expected);
 }
 
 void TestLibraryBatch::ratingKeyOnAThreeClipSelectionStoresOnThoseThree()
@@ -312,8 +340,8 @@ void TestLibraryBatch::contextMenuOffersBatchForASelectedClip()
             }
         });
         const QPoint at = centreOf(row);
-        QContextMenuEvent event(QContextMenuEvent::Mouse, at,
-                                m_window->grid()->viewport()->mapToGlobal(at));
+        QContextMenuEvent event(
+            QContextMenuEvent::Mouse, at, m_window->grid()->viewport()->mapToGlobal(at));
         QApplication::sendEvent(m_window->grid()->viewport(), &event);
         return std::make_pair(batch, text);
     };
@@ -368,8 +396,8 @@ void TestLibraryBatch::batchContactSheetsEqualTheCommandLine()
     QVERIFY2(r.failures.isEmpty(), qPrintable(r.failures.join('\n')));
     // One sheet per clip and nothing else (no thumbnails, no scratch folder left).
     QCOMPARE(filesUnder(out.path()),
-        (std::set<QString> { QStringLiteral("bvh/05_20_sheet.png"),
-                             QStringLiteral("bvh/12_01_sheet.png") }));
+        (std::set<QString> {
+            QStringLiteral("bvh/05_20_sheet.png"), QStringLiteral("bvh/12_01_sheet.png") }));
     for (const char* rel : picked) {
         QTemporaryDir cliOut;
         QVERIFY(runCli(QDir(m_root).filePath(QLatin1String(rel)), cliOut.path(), true));
@@ -438,9 +466,9 @@ void TestLibraryBatch::aMissingFileFailsAloneAndTheOthersExport()
     QCOMPARE(r.done, 3);
     QCOMPARE(r.failures.size(), 1);
     QVERIFY2(r.failures[0].startsWith(QStringLiteral("gone/08_01_copy.bvh: ")),
-             qPrintable(r.failures[0]));
+        qPrintable(r.failures[0]));
     QVERIFY2(r.summary().startsWith(QStringLiteral("1 of 3 failed: gone/08_01_copy.bvh")),
-             qPrintable(r.summary()));
+        qPrintable(r.summary()));
     QCOMPARE(m_window->lastMessage(), r.summary());
     // The clips before and after it were exported whole.
     std::set<QString> expected;
@@ -459,11 +487,13 @@ void TestLibraryBatch::cancelStopsAfterTheCurrentClip()
     // Cancel at the first progress signal, on the batch's own thread: the clip it announces is
     // still done, none after it.
     int signals_ = 0;
-    const QMetaObject::Connection c = connect(batch, &BatchRunner::progress, batch,
+    const QMetaObject::Connection c = connect(
+        batch, &BatchRunner::progress, batch,
         [&](int, int, const QString&) {
             if (signals_++ == 0)
                 batch->cancel();
-        }, Qt::DirectConnection);
+        },
+        Qt::DirectConnection);
     QTemporaryDir out;
     const BatchReport r = runBatch(BatchKind::Thumbnails, out.path(), ids);
     disconnect(c);
@@ -503,7 +533,8 @@ void TestLibraryBatch::screenshotOfABatchOnAMultiSelection()
         [&] {
             for (int r = 0; r < w.filterModel()->rowCount(); ++r)
                 for (int frame : w.grid()->stripFramesAt(r))
-                    if (!w.thumbnails()->find({ w.filterModel()->idAt(r), frame }))
+                    if (!w.filterModel()->clipAt(r)->missing
+                        && !w.thumbnails()->find({ w.filterModel()->idAt(r), frame }))
                         return false;
             return true;
         },

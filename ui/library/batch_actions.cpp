@@ -30,10 +30,14 @@ namespace {
 QString kindVerb(BatchKind kind)
 {
     switch (kind) {
-    case BatchKind::Thumbnails: return BatchRunner::tr("Exporting thumbnails");
-    case BatchKind::ContactSheets: return BatchRunner::tr("Exporting contact sheets");
-    case BatchKind::KeyposesJson: return BatchRunner::tr("Exporting keyposes (JSON)");
-    case BatchKind::KeyposesCsv: return BatchRunner::tr("Exporting keyposes (CSV)");
+    case BatchKind::Thumbnails:
+        return BatchRunner::tr("Exporting thumbnails");
+    case BatchKind::ContactSheets:
+        return BatchRunner::tr("Exporting contact sheets");
+    case BatchKind::KeyposesJson:
+        return BatchRunner::tr("Exporting keyposes (JSON)");
+    case BatchKind::KeyposesCsv:
+        return BatchRunner::tr("Exporting keyposes (CSV)");
     }
     return {};
 }
@@ -64,7 +68,7 @@ QString BatchReport::summary() const
     if (!failures.isEmpty())
         return BatchRunner::tr("%1 of %2 failed: %3")
             .arg(locale.toString(int(failures.size())), locale.toString(total),
-                 failures.join(QStringLiteral("; ")));
+                failures.join(QStringLiteral("; ")));
     return total == 1 ? BatchRunner::tr("1 clip done")
                       : BatchRunner::tr("%1 clips done").arg(locale.toString(total));
 }
@@ -111,9 +115,9 @@ struct BatchRunner::Job {
     library::Location where;
     std::vector<library::ClipRow> clips;
     BatchOptions options;
-    std::unique_ptr<library::Library> lib;        // opened where the clips are read
-    std::unique_ptr<ThumbnailRenderer> renderer;  // made where it draws
-    QOffscreenSurface* surface = nullptr;         // threaded: made on the GUI thread
+    std::unique_ptr<library::Library> lib; // opened where the clips are read
+    std::unique_ptr<ThumbnailRenderer> renderer; // made where it draws
+    QOffscreenSurface* surface = nullptr; // threaded: made on the GUI thread
     size_t next = 0;
 
     void prepare()
@@ -158,7 +162,7 @@ struct BatchRunner::Job {
             QDir(scratch).removeRecursively();
             if (!moved)
                 throw std::runtime_error("cannot write " + sheet.toStdString());
-            return {sheet};
+            return { sheet };
         }
         // The clip window's keypose list: the cached analysis with the library's edits.
         const std::optional<Analysis> analysis = lib->analysis(row.id);
@@ -167,10 +171,10 @@ struct BatchRunner::Job {
         KeyposeDocument document;
         document.reset(std::make_shared<const Analysis>(*analysis), lib->edits(row.id));
         const bool json = options.kind == BatchKind::KeyposesJson;
-        const QString path = base
-            + (json ? QStringLiteral("_keyposes.json") : QStringLiteral("_keyposes.csv"));
+        const QString path
+            = base + (json ? QStringLiteral("_keyposes.json") : QStringLiteral("_keyposes.csv"));
         writeText(path, json ? keyposeListJson(document) : keyposeListCsv(document));
-        return {path};
+        return { path };
     }
 };
 
@@ -187,7 +191,7 @@ BatchRunner::~BatchRunner()
 }
 
 bool BatchRunner::start(const library::Location& where, std::vector<library::ClipRow> clips,
-                        const BatchOptions& options)
+    const BatchOptions& options)
 {
     if (m_running || clips.empty())
         return false;
@@ -318,14 +322,17 @@ void BatchProgressWidget::setProgress(BatchKind kind, int done, int total, const
     m_bar->setRange(0, std::max(1, total));
     m_bar->setValue(done);
     const QLocale locale;
-    QString text = tr("%1 %2 / %3").arg(kindVerb(kind), locale.toString(done),
-                                        locale.toString(total));
+    QString text
+        = tr("%1 %2 / %3").arg(kindVerb(kind), locale.toString(done), locale.toString(total));
     if (!clip.isEmpty())
         text += QStringLiteral(" · ") + clip;
     m_label->setText(text);
 }
 
-QString BatchProgressWidget::text() const { return m_label->text(); }
+QString BatchProgressWidget::text() const
+{
+    return m_label->text();
+}
 
 // ---- menu ----
 

@@ -33,16 +33,16 @@ enum class BatchKind { Thumbnails, ContactSheets, KeyposesJson, KeyposesCsv };
 
 struct BatchOptions {
     BatchKind kind = BatchKind::Thumbnails;
-    QString folder;          // where everything goes (created if missing)
-    QSize size {320, 320};   // thumbnails and sheet cells: `keypose-cli thumbnails`' default
+    QString folder; // where everything goes (created if missing)
+    QSize size { 320, 320 }; // thumbnails and sheet cells: `keypose-cli thumbnails`' default
 };
 
 struct BatchReport {
     BatchKind kind = BatchKind::Thumbnails;
-    int total = 0;          // clips asked for
-    int done = 0;           // clips attempted (succeeded or failed) before the end or Cancel
-    QStringList written;    // every file written
-    QStringList failures;   // "relPath: why", in selection order
+    int total = 0; // clips asked for
+    int done = 0; // clips attempted (succeeded or failed) before the end or Cancel
+    QStringList written; // every file written
+    QStringList failures; // "relPath: why", in selection order
     bool cancelled = false;
     // "3 clips done", "2 of 5 failed: a.bvh: …; b.bvh: …", "Cancelled: 3 of 10 clips done".
     QString summary() const;
@@ -69,7 +69,7 @@ public:
 
     // Call on the GUI thread. False (nothing started) while a batch runs or with no clips.
     bool start(const library::Location& where, std::vector<library::ClipRow> clips,
-               const BatchOptions& options);
+        const BatchOptions& options);
     // Any thread: stops after the current clip.
     void cancel() { m_cancel = true; }
     bool isRunning() const { return m_running; }
@@ -86,7 +86,7 @@ private:
     void finish(); // GUI thread
     void stepInline(); // the GUI-thread fallback: one clip per call
 
-    std::atomic<bool> m_cancel {false};
+    std::atomic<bool> m_cancel { false };
     bool m_running = false;
     BatchReport m_report;
     std::unique_ptr<Job> m_job;

@@ -115,7 +115,8 @@ void LibraryGridView::setModel(QAbstractItemModel* model)
             });
 }
 
-void LibraryGridView::selectRangeTo(const QModelIndex& index, bool add, const QItemSelection& before)
+void LibraryGridView::selectRangeTo(
+    const QModelIndex& index, bool add, const QItemSelection& before)
 {
     if (!index.isValid() || !selectionModel())
         return;
@@ -134,7 +135,8 @@ void LibraryGridView::selectRangeTo(const QModelIndex& index, bool add, const QI
 void LibraryGridView::mousePressEvent(QMouseEvent* event)
 {
     const bool shift = event->modifiers() & Qt::ShiftModifier;
-    const QItemSelection before = selectionModel() ? selectionModel()->selection() : QItemSelection();
+    const QItemSelection before
+        = selectionModel() ? selectionModel()->selection() : QItemSelection();
     const QModelIndex index = indexAt(event->position().toPoint());
     m_extending = shift;
     QListView::mousePressEvent(event);
@@ -151,7 +153,8 @@ void LibraryGridView::keyPressEvent(QKeyEvent* event)
 {
     const bool shift = event->modifiers() & Qt::ShiftModifier;
     const QModelIndex current = currentIndex();
-    const QItemSelection before = selectionModel() ? selectionModel()->selection() : QItemSelection();
+    const QItemSelection before
+        = selectionModel() ? selectionModel()->selection() : QItemSelection();
     m_extending = shift;
     QListView::keyPressEvent(event);
     m_extending = false;

@@ -27,16 +27,15 @@ void LibraryWindow::buildBatch()
     });
     connect(m_batch, &BatchRunner::finished, this, &LibraryWindow::onBatchFinished);
     connect(m_grid->selectionModel(), &QItemSelectionModel::selectionChanged, this,
-            &LibraryWindow::updateCounts);
+        &LibraryWindow::updateCounts);
     // The Selection menu acts on the selection as it is when an entry is picked.
     QMenu* menu = menuBar()->addMenu(tr("&Selection"));
     menu->setObjectName(QStringLiteral("menuSelection"));
     // Built now (the Help menu lists its keys) and again as it opens (the count in its texts).
     auto fill = [this, menu] {
         menu->clear();
-        QAction* all = menu->addAction(tr("Select &All"), this, [this] {
-            isGridMode() ? m_grid->selectAll() : m_table->selectAll();
-        });
+        QAction* all = menu->addAction(tr("Select &All"), this,
+            [this] { isGridMode() ? m_grid->selectAll() : m_table->selectAll(); });
         all->setShortcut(QKeySequence::SelectAll); // shown; the views handle the key themselves
         all->setShortcutContext(Qt::WidgetShortcut);
         menu->addSeparator();
