@@ -97,6 +97,7 @@ private slots:
     void batchKeyposeListsHoldTheModelsKeyposes();
     void aMissingFileFailsAloneAndTheOthersExport();
     void cancelStopsAfterTheCurrentClip();
+    void destroyingTheRunnerMidBatchStopsIt();
     void copyPathsAndRevealFolders();
     void screenshotOfABatchOnAMultiSelection();
 
@@ -507,6 +508,34 @@ void TestLibraryBatch::cancelStopsAfterTheCurrentClip()
         expected.insert(QString::fromLatin1(kClips[0]).chopped(4) + QLatin1Char('/') + name);
     QCOMPARE(filesUnder(out.path()), expected);
     QVERIFY(m_window->batchProgress()->isHidden());
+}
+
+void TestLibraryBatch::destroyingTheRunnerMidBatchStopsIt()
+{
+    std::vector<library::ClipRow> rows;
+    for (const char* rel : kClips)
+        rows.push_back(rowOf(rel));
+    QTemporaryDir out;
+    auto runner = std::make_unique<BatchRunner>();
+    std::atomic<int> announced { 0 };
+    connect(
+        runner.get(), &BatchRunner::progress, runner.get(),
+        [&](int, int, const QString&) { ++announced; }, Qt::DirectConnection);
+    BatchOptions options;
+    options.folder = out.path();
+    QVERIFY(runner->start(m_window->library()->location(), rows, options));
+    QVERIFY(!runner->start(m_window->library()->location(), rows, options)); // one at a time
+    QVERIFY(QTest::qWaitFor([&] { return announced > 0; }, 60000));
+    runner.reset(); // cancels; waits for the current clip only
+    const int seen = announced;
+    QVERIFY2(seen < 10, qPrintable(QString::number(seen)));
+    // No clip was begun after the destructor returned; at most the ones announced have files.
+    std::set<QString> folders;
+    for (const QString& f : filesUnder(out.path()))
+        folders.insert(QFileInfo(f).path());
+    QVERIFY(int(folders.size()) <= seen);
+    QTest::qWait(200);
+    QCOMPARE(int(announced), seen);
 }
 
 void TestLibraryBatch::copyPathsAndRevealFolders()

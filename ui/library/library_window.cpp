@@ -220,6 +220,8 @@ LibraryWindow::~LibraryWindow()
     m_indexing.waitForFinished();
     m_searchWarmup.waitForFinished();
     m_thumbnails.reset();  // stops the worker before the libraries go
+    delete m_batch; // stops a batch after its current clip, before the widgets it reports to go
+    m_batch = nullptr;
 }
 
 void LibraryWindow::setInteractive(bool on)
