@@ -87,3 +87,15 @@ set_tests_properties(keypose_library_batch_tests PROPERTIES LABELS gl TIMEOUT 30
 if(KEYPOSE_SANITIZE)
   set_property(TEST keypose_library_batch_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
+# The batch into a read-only folder, for real (as nobody); its own X server open to every user.
+if(SETPRIV AND XVFB_RUN AND KEYPOSE_UID STREQUAL "0")
+  add_test(NAME keypose_library_batch_unprivileged
+    COMMAND ${XVFB_RUN} -a -s "-ac -screen 0 1600x1000x24"
+      ${SETPRIV} --reuid=nobody --regid=nogroup --clear-groups env HOME=/tmp
+      $<TARGET_FILE:keypose_library_batch_tests> batchIntoAReadOnlyFolderFailsEachClip)
+  set_tests_properties(keypose_library_batch_unprivileged PROPERTIES LABELS gl TIMEOUT 300)
+  if(KEYPOSE_SANITIZE)
+    set_property(TEST keypose_library_batch_unprivileged APPEND PROPERTY ENVIRONMENT
+      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+endif()

@@ -32,6 +32,7 @@
 #include <QTimer>
 #include <QtTest>
 #include <set>
+#include <unistd.h>
 
 using namespace keypose;
 using namespace keypose::ui;
@@ -99,6 +100,7 @@ private slots:
     void cancelStopsAfterTheCurrentClip();
     void destroyingTheRunnerMidBatchStopsIt();
     void copyPathsAndRevealFolders();
+    void batchIntoAReadOnlyFolderFailsEachClip();
     void screenshotOfABatchOnAMultiSelection();
 
 private:
@@ -125,6 +127,8 @@ void TestLibraryBatch::initTestCase()
     KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", probe);
     QStandardPaths::setTestModeEnabled(true);
     QVERIFY(m_dir.isValid());
+    // The library's databases in this run's folder (also as nobody, whose HOME is /tmp).
+    qputenv("XDG_DATA_HOME", m_dir.filePath(QStringLiteral("data")).toLocal8Bit());
     m_root = m_dir.filePath(QStringLiteral("lib"));
     for (const char* rel : kClips) {
         const QString target = QDir(m_root).filePath(QLatin1String(rel));
@@ -547,6 +551,35 @@ void TestLibraryBatch::copyPathsAndRevealFolders()
     QCOMPARE(QApplication::clipboard()->text(), expected);
     // Both in bvh/: one folder to open.
     QCOMPARE(m_window->revealClips(ids), (QList<QUrl> { QUrl::fromLocalFile(root + "/bvh") }));
+}
+
+void TestLibraryBatch::batchIntoAReadOnlyFolderFailsEachClip()
+{
+    if (geteuid() == 0)
+        QSKIP("root ignores permissions; keypose_library_batch_unprivileged runs this as nobody");
+    QTemporaryDir out;
+    QVERIFY(QFile::setPermissions(out.path(), QFile::ReadOwner | QFile::ExeOwner));
+    auto restore = qScopeGuard([&] {
+        QFile::setPermissions(out.path(), QFile::ReadOwner | QFile::WriteOwner | QFile::ExeOwner);
+    });
+    const char* picked[] = { "bvh/02_01.bvh", "bvh/07_02.bvh", "bvh/09_01.bvh" };
+    std::vector<qint64> ids;
+    for (const char* rel : picked)
+        ids.push_back(idOf(rel));
+    const BatchReport r = runBatch(BatchKind::Thumbnails, out.path(), ids);
+    QCOMPARE(r.done, 3);
+    QCOMPARE(r.failures.size(), 3);
+    for (int i = 0; i < 3; ++i)
+        QVERIFY2(r.failures[i].startsWith(QLatin1String(picked[i]) + QStringLiteral(": ")),
+            qPrintable(r.failures[i]));
+    QVERIFY2(r.summary().startsWith(QStringLiteral("3 of 3 failed: bvh/02_01.bvh: ")),
+        qPrintable(r.summary()));
+    QCOMPARE(m_window->lastMessage(), r.summary());
+    QVERIFY(filesUnder(out.path()).empty());
+    // The keypose lists too (temp file + rename into the folder).
+    const BatchReport lists = runBatch(BatchKind::KeyposesJson, out.path(), ids);
+    QCOMPARE(lists.failures.size(), 3);
+    QVERIFY(filesUnder(out.path()).empty());
 }
 
 void TestLibraryBatch::screenshotOfABatchOnAMultiSelection()

@@ -62,6 +62,8 @@ void writeText(const QString& path, const QString& text)
 QString BatchReport::summary() const
 {
     const QLocale locale;
+    if (!error.isEmpty())
+        return BatchRunner::tr("Nothing exported: %1").arg(error);
     if (cancelled)
         return BatchRunner::tr("Cancelled: %1 of %2 clips done")
             .arg(locale.toString(done), locale.toString(total));
@@ -207,7 +209,7 @@ bool BatchRunner::start(const library::Location& where, std::vector<library::Cli
     m_job->clips = std::move(clips);
     m_job->options = options;
     if (!QDir().mkpath(options.folder)) {
-        m_report.failures << tr("cannot create the folder %1").arg(options.folder);
+        m_report.error = tr("cannot create the folder %1").arg(options.folder);
         QTimer::singleShot(0, this, &BatchRunner::finish);
         return true;
     }
@@ -229,7 +231,7 @@ bool BatchRunner::start(const library::Location& where, std::vector<library::Cli
         try {
             job.prepare();
         } catch (const std::exception& e) {
-            r.failures << QString::fromUtf8(e.what());
+            r.error = QString::fromUtf8(e.what());
             r.done = 0;
             QMetaObject::invokeMethod(this, &BatchRunner::finish, Qt::QueuedConnection);
             return;
@@ -265,7 +267,7 @@ void BatchRunner::stepInline()
         if (!job.lib)
             job.prepare();
     } catch (const std::exception& e) {
-        r.failures << QString::fromUtf8(e.what());
+        r.error = QString::fromUtf8(e.what());
         finish();
         return;
     }

@@ -44,7 +44,9 @@ struct BatchReport {
     QStringList written; // every file written
     QStringList failures; // "relPath: why", in selection order
     bool cancelled = false;
-    // "3 clips done", "2 of 5 failed: a.bvh: …; b.bvh: …", "Cancelled: 3 of 10 clips done".
+    QString error; // the batch could not start (no output folder, no library, no OpenGL)
+    // "3 clips done", "2 of 5 failed: a.bvh: …; b.bvh: …", "Cancelled: 3 of 10 clips done",
+    // "Nothing exported: why".
     QString summary() const;
 };
 

@@ -90,7 +90,7 @@ void LibraryWindow::onBatchFinished()
     m_batchProgress->hide();
     const BatchReport& r = m_batch->lastReport();
     statusBar()->showMessage(r.summary(), 30000);
-    if (!r.failures.isEmpty())
+    if (!r.failures.isEmpty() || !r.error.isEmpty())
         showMessage(tr("Batch export"), r.summary());
     else
         m_lastMessage = r.summary();
