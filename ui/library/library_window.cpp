@@ -171,6 +171,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
     buildMenus();
     buildCurating();
     buildBatch();
+    addHelpMenu(this);  // last in the menu bar; the clip window's Help (issue 17)
     attachDemoBanner(this);  // shown while the demo library is open (issue 21)
 
     m_drainTimer.setInterval(100);
@@ -603,7 +604,6 @@ void LibraryWindow::buildMenus()
     };
     connect(m_pages, &QStackedWidget::currentChanged, this, pageShown);
     pageShown(m_pages->currentIndex());
-    addHelpMenu(this);  // the clip window's Help (issue 17)
 }
 
 // ---- opening ----
