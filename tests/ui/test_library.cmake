@@ -83,7 +83,9 @@ target_compile_definitions(keypose_library_batch_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}" KEYPOSE_CLI="$<TARGET_FILE:keypose-cli>")
 add_dependencies(keypose_library_batch_tests keypose-cli)
 add_test(NAME keypose_library_batch_tests COMMAND keypose_library_batch_tests)
-set_tests_properties(keypose_library_batch_tests PROPERTIES LABELS gl TIMEOUT 300)
+# It presses keys: it takes its turn with the other window tests (one Xvfb, one active window).
+set_tests_properties(keypose_library_batch_tests PROPERTIES LABELS gl TIMEOUT 300
+  RESOURCE_LOCK qt_settings)
 if(KEYPOSE_SANITIZE)
   set_property(TEST keypose_library_batch_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()

@@ -311,8 +311,10 @@ void TestLibraryBatch::ratingKeyOnAThreeClipSelectionStoresOnThoseThree()
     click(m_window->filterModel()->indexOfId(idOf("bvh/08_01.bvh")).row(), Qt::ControlModifier);
     click(m_window->filterModel()->indexOfId(idOf("bvh/13_10.bvh")).row(), Qt::ControlModifier);
     QCOMPARE(m_window->selectedClips().size(), size_t(3));
+    m_window->activateWindow();  // another test's window may have been activated meanwhile
+    QVERIFY(QTest::qWaitForWindowActive(m_window.get()));
     m_window->grid()->setFocus();
-    QVERIFY(QTest::qWaitFor([&] { return m_window->grid()->hasFocus(); }, 2000));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->grid()->hasFocus(); }, 5000));
     QTest::keyClick(m_window->grid(), Qt::Key_4);
     const std::set<std::string> rated { "bvh/02_03.bvh", "bvh/08_01.bvh", "bvh/13_10.bvh" };
     for (const library::ClipRow& r : second()->clips())

@@ -124,9 +124,13 @@ void TestLibraryCurating::selectTile(qint64 id)
     w.setGridMode(true);
     const QModelIndex index = w.filterModel()->indexOfId(id);
     QVERIFY(index.isValid());
+    // The window tests share one X server (ctest -j2 under one Xvfb): another test's window
+    // may have been activated since; keys need this window active.
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
     w.grid()->setFocus();
     w.grid()->selectionModel()->setCurrentIndex(index, QItemSelectionModel::ClearAndSelect);
-    QVERIFY(QTest::qWaitFor([&] { return w.grid()->hasFocus(); }, 2000));
+    QVERIFY(QTest::qWaitFor([&] { return w.grid()->hasFocus(); }, 5000));
 }
 
 void TestLibraryCurating::keyThreeOnATileStoresRatingThree()
@@ -293,8 +297,10 @@ void TestLibraryCurating::ctrlFFocusesTheTextAndClearResetsEveryFilter()
     LibraryWindow& w = *m_window;
     auto* text = w.findChild<QLineEdit*>(QStringLiteral("libraryFilterText"));
     QVERIFY(text);
+    w.activateWindow();  // as in selectTile
+    QVERIFY(QTest::qWaitForWindowActive(&w));
     w.grid()->setFocus();
-    QVERIFY(QTest::qWaitFor([&] { return w.grid()->hasFocus(); }, 2000));
+    QVERIFY(QTest::qWaitFor([&] { return w.grid()->hasFocus(); }, 5000));
     QTest::keyClick(w.grid(), Qt::Key_F, Qt::ControlModifier);
     QVERIFY(text->hasFocus());
     LibraryFilter f;
