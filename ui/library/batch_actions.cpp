@@ -301,39 +301,18 @@ void BatchRunner::finish()
 // ---- the status bar's progress ----
 
 BatchProgressWidget::BatchProgressWidget(QWidget* parent)
-    : QWidget(parent)
-    , m_bar(new QProgressBar(this))
-    , m_label(new QLabel(this))
-    , m_cancel(new QPushButton(tr("Cancel"), this))
+    : ProgressStrip(QStringLiteral("batchProgress"), QStringLiteral("cancelBatch"), parent)
 {
-    setObjectName(QStringLiteral("batchProgress"));
-    m_cancel->setObjectName(QStringLiteral("cancelBatch"));
-    auto* layout = new QHBoxLayout(this);
-    layout->setContentsMargins(0, 0, 0, 0);
-    m_bar->setMaximumWidth(200);
-    m_bar->setTextVisible(false);
-    m_label->setMinimumWidth(320);
-    layout->addWidget(m_label, 1);
-    layout->addWidget(m_bar);
-    layout->addWidget(m_cancel);
-    connect(m_cancel, &QPushButton::clicked, this, &BatchProgressWidget::cancelRequested);
 }
 
 void BatchProgressWidget::setProgress(BatchKind kind, int done, int total, const QString& clip)
 {
-    m_bar->setRange(0, std::max(1, total));
-    m_bar->setValue(done);
     const QLocale locale;
     QString text
         = tr("%1 %2 / %3").arg(kindVerb(kind), locale.toString(done), locale.toString(total));
     if (!clip.isEmpty())
         text += QStringLiteral(" · ") + clip;
-    m_label->setText(text);
-}
-
-QString BatchProgressWidget::text() const
-{
-    return m_label->text();
+    setState(done, total, text);
 }
 
 // ---- menu ----

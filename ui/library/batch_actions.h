@@ -7,6 +7,7 @@
 #pragma once
 
 #include "core/library/library.h"
+#include "ui/library/index_progress.h"
 
 #include <QList>
 #include <QObject>
@@ -98,20 +99,11 @@ private:
 
 // The status bar's batch progress: "Exporting thumbnails 3 / 10 · bvh/07_01.bvh", a bar and
 // Cancel.
-class BatchProgressWidget : public QWidget {
+class BatchProgressWidget : public ProgressStrip {
     Q_OBJECT
 public:
     explicit BatchProgressWidget(QWidget* parent = nullptr);
     void setProgress(BatchKind kind, int done, int total, const QString& clip);
-    QString text() const;
-
-signals:
-    void cancelRequested();
-
-private:
-    QProgressBar* m_bar;
-    QLabel* m_label;
-    QPushButton* m_cancel;
 };
 
 struct BatchActions {

@@ -9,14 +9,14 @@
 
 namespace keypose::ui {
 
-IndexProgressWidget::IndexProgressWidget(QWidget* parent)
+ProgressStrip::ProgressStrip(const QString& name, const QString& cancelName, QWidget* parent)
     : QWidget(parent)
     , m_bar(new QProgressBar(this))
     , m_label(new QLabel(this))
     , m_cancel(new QPushButton(tr("Cancel"), this))
 {
-    setObjectName(QStringLiteral("indexProgress"));
-    m_cancel->setObjectName(QStringLiteral("cancelIndexing"));
+    setObjectName(name);
+    m_cancel->setObjectName(cancelName);
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     m_bar->setMaximumWidth(200);
@@ -25,7 +25,21 @@ IndexProgressWidget::IndexProgressWidget(QWidget* parent)
     layout->addWidget(m_label, 1);
     layout->addWidget(m_bar);
     layout->addWidget(m_cancel);
-    connect(m_cancel, &QPushButton::clicked, this, &IndexProgressWidget::cancelRequested);
+    connect(m_cancel, &QPushButton::clicked, this, &ProgressStrip::cancelRequested);
+}
+
+void ProgressStrip::setState(int done, int total, const QString& text)
+{
+    m_bar->setRange(0, std::max(1, total));
+    m_bar->setValue(done);
+    m_label->setText(text);
+}
+
+QString ProgressStrip::text() const { return m_label->text(); }
+
+IndexProgressWidget::IndexProgressWidget(QWidget* parent)
+    : ProgressStrip(QStringLiteral("indexProgress"), QStringLiteral("cancelIndexing"), parent)
+{
 }
 
 QString IndexProgressWidget::formatTimeLeft(double seconds)
@@ -41,8 +55,6 @@ QString IndexProgressWidget::formatTimeLeft(double seconds)
 
 void IndexProgressWidget::setProgress(const library::IndexProgress& p)
 {
-    m_bar->setRange(0, std::max(1, p.total));
-    m_bar->setValue(p.done);
     const QLocale locale;
     QString text = tr("Indexing %1 / %2").arg(locale.toString(p.done), locale.toString(p.total));
     if (!p.current.empty())
@@ -50,9 +62,7 @@ void IndexProgressWidget::setProgress(const library::IndexProgress& p)
     const QString left = formatTimeLeft(p.secondsLeft);
     if (!left.isEmpty())
         text += tr(" · %1 left").arg(left);
-    m_label->setText(text);
+    setState(p.done, p.total, text);
 }
-
-QString IndexProgressWidget::text() const { return m_label->text(); }
 
 }  // namespace keypose::ui
