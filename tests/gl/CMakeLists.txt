@@ -17,7 +17,9 @@ target_compile_definitions(keypose_gl_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
   KEYPOSE_GL_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/reference")
 add_test(NAME keypose_gl_tests COMMAND keypose_gl_tests)
-set_tests_properties(keypose_gl_tests PROPERTIES LABELS gl TIMEOUT 300)
+# It compares what the screen shows with a grab: alone, so that another test's window on the same
+# Xvfb (ctest -j2) cannot cover the one it reads (as keypose_ui_window_tests).
+set_tests_properties(keypose_gl_tests PROPERTIES LABELS gl TIMEOUT 300 RUN_SERIAL TRUE)
 if(KEYPOSE_SANITIZE)
   # LeakSanitizer's tracer crashes on Mesa llvmpipe's worker threads at exit ("Tracer caught
   # signal 11"); ASan and UBSan stay on, leak checking stays on for every non-GL test.

@@ -460,9 +460,13 @@ void TestClipWindow::openWhileLoadingSupersedes()
     w.setParams(slowParams());
     QSignalSpy ready(&w, &MainWindow::clipReady);
     QSignalSpy failed(&w, &MainWindow::loadFailed);
-    w.openClip(repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 40));
-    QTest::qWait(200);
     const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
+    w.openClip(repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 40));
+    // The first is still loading when the second is asked for. (It waited 200 ms here: on a
+    // quiet machine the engine now reads and analyses the 40-fold clip in less, so the first
+    // was shown and the test failed.)
+    QTest::qWait(20);
+    QVERIFY2(ready.isEmpty() && w.isBusy(), "the first clip loaded before the second was asked");
     w.openClip(a);
     QVERIFY(waitReady(w, ready, failed));
     QCOMPARE(w.clipPath(), a);

@@ -13,6 +13,7 @@
 #include "ui/library/library_window.h"
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
+#include "ui/session/clip_actions.h"
 #include "ui/session/clip_session.h"
 #include "ui/session/clip_view.h"
 #include "ui/session/edits_store.h"
@@ -34,6 +35,7 @@
 #include <QFile>
 #include <QImage>
 #include <QMenu>
+#include <QMenuBar>
 #include <QMouseEvent>
 #include <QTimer>
 #include <atomic>
@@ -126,6 +128,7 @@ private slots:
     void filtersAreOffOnTheSimilarPosesPage();
     void pathColumnCanBeWidened();
     void tileSizeZoomsFillsTheRowAndIsRemembered();
+    void clipPageHasTheClipWindowsMenus();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -747,6 +750,62 @@ void TestLibraryWindow::tileSizeZoomsFillsTheRowAndIsRemembered()
     LibraryWindow again;
     QCOMPARE(again.grid()->thumbSize(), 200);
     QCOMPARE(again.tileSizeSlider()->value(), TileLayout::sizeIndex(200));
+}
+
+// Issue 15: opened from the library, a clip had no Edit or Playback menu and the View menu was the
+// library's. On the clip page the clip window's Edit, View and Playback menus show (the same
+// actions as the clip view's keys), and Clip holds Info and Re-analyse; on the library page they
+// are hidden again.
+void TestLibraryWindow::clipPageHasTheClipWindowsMenus()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow w;
+    QVERIFY(openIndexed(w, root));
+    auto shown = [&] {
+        QStringList titles;
+        for (QAction* a : w.menuBar()->actions())
+            if (a->isVisible())
+                titles << a->text().remove(QLatin1Char('&'));
+        return titles;
+    };
+    auto* libraryView = w.findChild<QMenu*>(QStringLiteral("menuLibraryView"));
+    auto* clipView = w.findChild<QMenu*>(QStringLiteral("menuClipView"));
+    auto* clipEdit = w.findChild<QMenu*>(QStringLiteral("menuClipEdit"));
+    auto* playback = w.findChild<QMenu*>(QStringLiteral("menuClipPlayback"));
+    QVERIFY(libraryView && clipView && clipEdit && playback);
+    QVERIFY2(!shown().contains(QStringLiteral("Edit")) && !shown().contains(QStringLiteral("Playback")),
+             qPrintable(shown().join(QLatin1Char(' '))));
+    QVERIFY(libraryView->menuAction()->isVisible());
+
+    QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
+    w.openClip(w.model()->clips().front().id);
+    QVERIFY(waitFor(clipOpened, 60000));
+    const QStringList onClip = shown();
+    for (const char* title : {"File", "Edit", "View", "Clip", "Playback", "Help"})
+        QVERIFY2(onClip.contains(QLatin1String(title)), qPrintable(onClip.join(QLatin1Char(' '))));
+    QCOMPARE(onClip.count(QStringLiteral("View")), 1);  // the clip's, not the library's
+    QVERIFY(!libraryView->menuAction()->isVisible() && clipView->menuAction()->isVisible());
+    ClipActions* a = w.clipView()->clipActions();
+    QVERIFY(clipEdit->actions().contains(a->undo));
+    QVERIFY(clipView->actions().contains(a->errorCurve));
+    QVERIFY(playback->actions().contains(a->play));
+    QVERIFY(a->info->isVisible());
+    // The menu's Undo is the document's: an edit made through it is undone through it.
+    const std::vector<int> before = w.clipView()->document()->keyposes();
+    QVERIFY(!before.empty());
+    w.clipView()->playback()->seekFrame(before.front());
+    a->toggle->trigger();
+    QVERIFY(w.clipView()->document()->keyposes() != before);
+    QVERIFY(a->undo->isEnabled());
+    a->undo->trigger();
+    QCOMPARE(w.clipView()->document()->keyposes(), before);
+
+    w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"))->trigger();
+    QVERIFY(!w.isShowingClip());
+    QVERIFY(!shown().contains(QStringLiteral("Playback")));
+    QVERIFY(libraryView->menuAction()->isVisible() && !clipView->menuAction()->isVisible());
 }
 
 int main(int argc, char** argv)

@@ -600,10 +600,34 @@ void LibraryWindow::buildMenus()
 
     QMenu* clip = menuBar()->addMenu(tr("&Clip"));
     clip->addActions({m_backAction, m_previousAction, m_nextAction, m_similarAction});
+
+    // The clip page has the clip window's Edit, View and Playback menus and its Clip entries
+    // (issue 15), from the clip view's one set of actions; on the library page they are hidden
+    // and the library's View shows. Parameters and Reset Layout belong to the standalone window
+    // (the library's parameters are the library's): left out here.
+    ClipActions* a = m_clipView->clipActions();
+    const ClipActions::Menus clipMenus = a->makeMenus(this, m_clipView->filteredCurvesMenu());
+    clipMenus.edit->removeAction(a->settings);
+    clipMenus.view->removeAction(a->resetLayout);
+    menuBar()->insertMenu(view->menuAction(), clipMenus.edit);
+    menuBar()->insertMenu(clip->menuAction(), clipMenus.view);
+    menuBar()->addMenu(clipMenus.playback);
+    QAction* clipPart = clip->addSeparator();
+    clip->addActions({a->info, a->reanalyse});
+    clipMenus.edit->setObjectName(QStringLiteral("menuClipEdit"));
+    clipMenus.view->setObjectName(QStringLiteral("menuClipView"));
+    clipMenus.playback->setObjectName(QStringLiteral("menuClipPlayback"));
+    view->setObjectName(QStringLiteral("menuLibraryView"));
     // Back to Library only where there is a way back: from the clip page (issue 15).
-    auto pageShown = [this](int page) {
+    auto pageShown = [this, view, clipMenus, clipPart, a](int page) {
         m_backAction->setEnabled(page == 1);
         m_tileSlider->setVisible(page == 0);
+        view->menuAction()->setVisible(page == 0);
+        for (QMenu* m : {clipMenus.edit, clipMenus.view, clipMenus.playback})
+            m->menuAction()->setVisible(page == 1);
+        clipPart->setVisible(page == 1);
+        a->info->setVisible(page == 1);
+        a->reanalyse->setVisible(page == 1);
     };
     connect(m_pages, &QStackedWidget::currentChanged, this, pageShown);
     pageShown(m_pages->currentIndex());

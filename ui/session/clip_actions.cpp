@@ -132,7 +132,14 @@ void ClipActions::fillFileMenu(QMenu* file) const
 
 void ClipActions::fillMenuBar(QMenuBar* bar, QMenu* filtered) const
 {
-    QMenu* edit = bar->addMenu(tr("&Edit"));
+    const Menus m = makeMenus(bar, filtered);
+    for (QMenu* menu : {m.edit, m.view, m.clip, m.playback})
+        bar->addMenu(menu);
+}
+
+ClipActions::Menus ClipActions::makeMenus(QWidget* parent, QMenu* filtered) const
+{
+    auto* edit = new QMenu(tr("&Edit"), parent);
     edit->addActions({ undo, redo });
     edit->addSeparator();
     edit->addActions({ toggle, add, remove, reset });
@@ -140,7 +147,7 @@ void ClipActions::fillMenuBar(QMenuBar* bar, QMenu* filtered) const
     edit->addSeparator();
     edit->addAction(settings);
 
-    QMenu* view = bar->addMenu(tr("&View"));
+    auto* view = new QMenu(tr("&View"), parent);
     view->addActions({ fitAll, zoomIn, zoomOut });
     view->addMenu(filtered);
     view->addAction(errorCurve);
@@ -149,14 +156,15 @@ void ClipActions::fillMenuBar(QMenuBar* bar, QMenu* filtered) const
     view->addSeparator();
     view->addAction(resetLayout);
 
-    QMenu* clip = bar->addMenu(tr("&Clip"));
+    auto* clip = new QMenu(tr("&Clip"), parent);
     clip->addActions({ info, reanalyse, settings });
 
-    QMenu* playback = bar->addMenu(tr("&Playback"));
+    auto* playback = new QMenu(tr("&Playback"), parent);
     playback->addActions(
         { play, stepBack, stepForward, previousKeypose, nextKeypose, goStart, goEnd });
     playback->addSeparator();
     playback->addActions({ slower, faster, loop });
+    return { edit, view, clip, playback };
 }
 
 void ClipActions::fillToolBar(QToolBar* bar) const

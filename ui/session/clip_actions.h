@@ -23,6 +23,15 @@ public:
     // Menus of a window hosting the clip view; `fileBefore` / `fileAfter` are the host's own
     // file actions (open, recent … ; quit), the filtered-curves submenu is the view's.
     void fillMenuBar(QMenuBar* bar, QMenu* filtered) const;
+    // The menus fillMenuBar adds — Edit, View, Clip, Playback — made as children of `parent`, for
+    // a window that places them itself (the library window's clip page).
+    struct Menus {
+        QMenu* edit;
+        QMenu* view;
+        QMenu* clip;
+        QMenu* playback;
+    };
+    Menus makeMenus(QWidget* parent, QMenu* filtered) const;
     void fillFileMenu(QMenu* file) const; // save, save as, export
     void fillToolBar(QToolBar* bar) const; // the transport; the host adds the rest
 
