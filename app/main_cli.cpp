@@ -3,6 +3,7 @@
 #include "app/compare_command.h"
 #include "app/demo_command.h"
 #include "app/eval_command.h"
+#include "app/export_command.h"
 #include "app/library_command.h"
 #include "core/kinematics/joint_roles.h"
 #include "core/formats/gltf.h"
@@ -229,6 +230,23 @@ int main(int argc, char** argv)
     dl->add_flag("--if-stale", demoIfStale,
                  "Only when OUT is not a demo library of this generator version");
 
+    // ---- clips out as BVH (core/io/clip_export; docs/formats.md "Export") ----
+    keypose::cli::ExportOptions exportOpts;
+    CLI::App* ex = app.add_subcommand("export", "Write a clip as BVH, trimmed to a range, or as "
+                                                "its keyposes alone (a blocking pass)");
+    ex->add_option("clip", exportOpts.clip, "BVH, AMC or glTF clip (file.glb#animation)")
+        ->required()
+        ->check(kExistingClip);
+    ex->add_option("--bvh", exportOpts.bvhPath, "Output BVH file (written atomically)")->required();
+    ex->add_option("--range", exportOpts.range,
+        "Frames FIRST:LAST, 0-based as `analyze` prints them, both included (either may be empty)");
+    CLI::Option* exKeyframes = ex->add_flag("--keyframes", exportOpts.keyframes,
+        "The clip rebuilt from its keyposes (edits in <clip>.keypose.json applied): rotations "
+        "by slerp, positions linearly");
+    ex->add_flag("--hold", exportOpts.hold, "With --keyframes: each keypose held until the next")
+        ->needs(exKeyframes);
+    addCommon(ex);
+
 #ifdef KEYPOSE_HAVE_THUMBNAILS
     std::string thumbClip, outDir, size = "320x320";
     bool sheet = false;
@@ -290,6 +308,11 @@ int main(int argc, char** argv)
     }
     if (an->parsed())
         return keypose::cli::runAnalyze(analyze);
+    if (ex->parsed()) {
+        exportOpts.load = analyze.load;
+        exportOpts.params = analyze.params;
+        return keypose::cli::runExport(exportOpts);
+    }
     if (ix->parsed()) {
         if (followOn || followOff)
             lib.followLinks = followOn ? 1 : 0;

@@ -32,6 +32,7 @@ add_library(keypose_core STATIC
   keypose/edit_script.cpp
   keypose/directional.cpp
   io/analysis_json.cpp
+  io/clip_export.cpp
   evaluation/fmeasure.cpp
   evaluation/truth.cpp
   evaluation/curve_simplification.cpp

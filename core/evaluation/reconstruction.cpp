@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace keypose {
@@ -26,18 +27,18 @@ bool hasAxisFrame(const Skeleton& s, int j)
 // the keypose's own world pose (the rebuilt frame at the keypose and the frames held).
 struct KeyState {
     int frame = 0;
-    std::vector<Eigen::Quaterniond> rotations;
-    std::vector<Eigen::Vector3d> translations;
+    LocalPose local;
     Pose pose;
 };
 
-KeyState keyState(const Clip& clip, int frame)
+} // namespace
+
+LocalPose localPose(const Clip& clip, int frame)
 {
     const Skeleton& s = clip.skeleton;
     const int n = s.jointCount();
     const float* row = rowOf(clip, frame);
-    KeyState k;
-    k.frame = frame;
+    LocalPose k;
     k.rotations.resize(n);
     k.translations.resize(n);
     for (int j = 0; j < n; ++j) {
@@ -64,7 +65,17 @@ KeyState keyState(const Clip& clip, int frame)
         k.rotations[j] = q.normalized();
         k.translations[j] = t;
     }
-    computePose(s, row, k.pose);
+    return k;
+}
+
+namespace {
+
+KeyState keyState(const Clip& clip, int frame)
+{
+    KeyState k;
+    k.frame = frame;
+    k.local = localPose(clip, frame);
+    computePose(clip.skeleton, rowOf(clip, frame), k.pose);
     return k;
 }
 
@@ -78,13 +89,13 @@ struct Segment {
 
 void prepareSegment(const KeyState& a, const KeyState& b, Segment& seg)
 {
-    const std::size_t n = a.rotations.size();
+    const std::size_t n = a.local.rotations.size();
     seg.qb.resize(n);
     seg.theta.resize(n);
     seg.invSin.resize(n);
     for (std::size_t j = 0; j < n; ++j) {
-        double d = a.rotations[j].dot(b.rotations[j]);
-        seg.qb[j] = b.rotations[j];
+        double d = a.local.rotations[j].dot(b.local.rotations[j]);
+        seg.qb[j] = b.local.rotations[j];
         if (d < 0) {
             d = -d;
             seg.qb[j].coeffs() = -seg.qb[j].coeffs();
@@ -99,28 +110,42 @@ void prepareSegment(const KeyState& a, const KeyState& b, Segment& seg)
     }
 }
 
-// World positions of the frame a fraction t of the way from keypose a to keypose b.
-void interpolate(const Skeleton& s, const KeyState& a, const KeyState& b, const Segment& seg,
-    double t, std::vector<Eigen::Matrix3d>& rot, std::vector<Eigen::Vector3d>& pos)
+// The local state of the frame a fraction t of the way from keypose a to keypose b: the one slerp.
+void interpolateLocal(
+    const KeyState& a, const KeyState& b, const Segment& seg, double t, LocalPose& out)
 {
-    const int n = s.jointCount();
-    for (int j = 0; j < n; ++j) {
-        Eigen::Quaterniond q;
+    const std::size_t n = a.local.rotations.size();
+    out.rotations.resize(n);
+    out.translations.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        Eigen::Quaterniond& q = out.rotations[j];
         if (seg.invSin[j] == 0.0) {
-            q.coeffs() = (1.0 - t) * a.rotations[j].coeffs() + t * seg.qb[j].coeffs();
+            q.coeffs() = (1.0 - t) * a.local.rotations[j].coeffs() + t * seg.qb[j].coeffs();
             q.normalize();
         } else {
             const double w0 = std::sin((1.0 - t) * seg.theta[j]) * seg.invSin[j];
             const double w1 = std::sin(t * seg.theta[j]) * seg.invSin[j];
-            q.coeffs() = w0 * a.rotations[j].coeffs() + w1 * seg.qb[j].coeffs();
+            q.coeffs() = w0 * a.local.rotations[j].coeffs() + w1 * seg.qb[j].coeffs();
         }
-        const Eigen::Vector3d tr = (1.0 - t) * a.translations[j] + t * b.translations[j];
+        out.translations[j] = (1.0 - t) * a.local.translations[j] + t * b.local.translations[j];
+    }
+}
+
+// World positions of the frame a fraction t of the way from keypose a to keypose b.
+void interpolate(const Skeleton& s, const KeyState& a, const KeyState& b, const Segment& seg,
+    double t, LocalPose& local, std::vector<Eigen::Matrix3d>& rot, std::vector<Eigen::Vector3d>& pos)
+{
+    interpolateLocal(a, b, seg, t, local);
+    const int n = s.jointCount();
+    for (int j = 0; j < n; ++j) {
+        const Eigen::Matrix3d r = local.rotations[j].toRotationMatrix();
+        const Eigen::Vector3d& tr = local.translations[j];
         const int p = s.parents[j];
         if (p < 0) {
-            rot[j] = q.toRotationMatrix();
+            rot[j] = r;
             pos[j] = tr;
         } else {
-            rot[j] = rot[p] * q.toRotationMatrix();
+            rot[j] = rot[p] * r;
             pos[j] = pos[p] + rot[p] * tr;
         }
     }
@@ -135,19 +160,17 @@ std::vector<int> cleanKeyposes(const Clip& clip, std::vector<int> keyposes)
     return keyposes;
 }
 
-// Walks the frames of the rebuilt clip in time order, handing each frame's world positions to
-// `visit(frame, positions)`.
-template <class Visit>
-void rebuild(const Clip& clip, const std::vector<int>& keys, int first, int last, Visit&& visit)
+// Walks frames first … last of the rebuilt clip in time order. A frame at a keypose, or held before
+// the first / after the last, is handed to `atKey(frame, state)`; a frame between two keyposes to
+// `between(frame, a, b, segment, t)`, the segment prepared once per pair.
+template <class AtKey, class Between>
+void walk(const Clip& clip, const std::vector<int>& keys, int first, int last, AtKey&& atKey,
+    Between&& between)
 {
-    const Skeleton& s = clip.skeleton;
-    const int n = s.jointCount();
     std::vector<KeyState> states;
     states.reserve(keys.size());
     for (int k : keys)
         states.push_back(keyState(clip, k));
-    std::vector<Eigen::Matrix3d> rot(n);
-    std::vector<Eigen::Vector3d> pos(n);
     Segment seg;
     std::size_t next = std::lower_bound(keys.begin(), keys.end(), first) - keys.begin();
     std::size_t prepared = 0; // segment (next − 1, next) prepared when prepared == next
@@ -155,11 +178,11 @@ void rebuild(const Clip& clip, const std::vector<int>& keys, int first, int last
         while (next < keys.size() && keys[next] < f)
             ++next;
         if (next < keys.size() && keys[next] == f) {
-            visit(f, states[next].pose.positions);
+            atKey(f, states[next]);
         } else if (next == 0) {
-            visit(f, states.front().pose.positions); // before the first keypose: held
+            atKey(f, states.front()); // before the first keypose: held
         } else if (next == keys.size()) {
-            visit(f, states.back().pose.positions); // after the last: held
+            atKey(f, states.back()); // after the last: held
         } else {
             const KeyState& a = states[next - 1];
             const KeyState& b = states[next];
@@ -167,10 +190,26 @@ void rebuild(const Clip& clip, const std::vector<int>& keys, int first, int last
                 prepareSegment(a, b, seg);
                 prepared = next;
             }
-            interpolate(s, a, b, seg, double(f - a.frame) / double(b.frame - a.frame), rot, pos);
-            visit(f, pos);
+            between(f, a, b, seg, double(f - a.frame) / double(b.frame - a.frame));
         }
     }
+}
+
+// The rebuilt clip's world positions, `visit(frame, positions)` per frame.
+template <class Visit>
+void rebuild(const Clip& clip, const std::vector<int>& keys, int first, int last, Visit&& visit)
+{
+    const int n = clip.skeleton.jointCount();
+    std::vector<Eigen::Matrix3d> rot(n);
+    std::vector<Eigen::Vector3d> pos(n);
+    LocalPose local;
+    walk(
+        clip, keys, first, last,
+        [&](int f, const KeyState& k) { visit(f, k.pose.positions); },
+        [&](int f, const KeyState& a, const KeyState& b, const Segment& seg, double t) {
+            interpolate(clip.skeleton, a, b, seg, t, local, rot, pos);
+            visit(f, pos);
+        });
 }
 
 } // namespace
@@ -259,6 +298,24 @@ Pose rebuiltPose(const Clip& clip, const std::vector<int>& keyposes, int frame)
     rebuild(clip, keys, frame, frame,
         [&](int, const std::vector<Eigen::Vector3d>& positions) { out.positions = positions; });
     return out;
+}
+
+void rebuildLocal(const Clip& clip, const std::vector<int>& keyposes, int first, int last,
+    const std::function<void(int frame, int keypose, const LocalPose& local)>& visit)
+{
+    const std::vector<int> keys = cleanKeyposes(clip, keyposes);
+    first = std::max(first, 0);
+    last = std::min(last, clip.motion.frameCount() - 1);
+    if (keys.empty())
+        return;
+    LocalPose local;
+    walk(
+        clip, keys, first, last,
+        [&](int f, const KeyState& k) { visit(f, k.frame, k.local); },
+        [&](int f, const KeyState& a, const KeyState& b, const Segment& seg, double t) {
+            interpolateLocal(a, b, seg, t, local);
+            visit(f, -1, local);
+        });
 }
 
 std::vector<int> uniformKeyposes(int first, int last, int count)

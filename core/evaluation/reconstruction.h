@@ -15,6 +15,8 @@
 #include "core/model/clip.h"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <functional>
 #include <vector>
 
 namespace keypose {
@@ -73,6 +75,22 @@ Reconstruction reconstruct(
 
 // One rebuilt frame (any frame of the clip), for tests and inspection.
 Pose rebuiltPose(const Clip& clip, const std::vector<int>& keyposes, int frame);
+
+// One frame's local joint state, what the slerp interpolates: per joint the local rotation as
+// computePose applies it (C · R_ch1 R_ch2 R_ch3 · Cᵀ, identity without rotation channels) and the
+// translation from the parent (the OFFSET with the position channels put in).
+struct LocalPose {
+    std::vector<Eigen::Quaterniond> rotations;
+    std::vector<Eigen::Vector3d> translations;
+};
+LocalPose localPose(const Clip& clip, int frame);
+
+// The rebuilt clip's local states for frames first … last (clamped to the clip), in time order
+// (core/io/clip_export writes them as BVH): `visit(frame, keypose, local)` with `keypose` the
+// keypose frame whose state this is (at a keypose, or held before the first / after the last), or
+// −1 for a frame interpolated between two. No keyposes: nothing is visited.
+void rebuildLocal(const Clip& clip, const std::vector<int>& keyposes, int first, int last,
+    const std::function<void(int frame, int keypose, const LocalPose& local)>& visit);
 
 // Uniform sampling, the baseline with the same number of keyposes: `count` frames of first … last
 // with the first and last included, frame i = first + round(i · (last − first) / (count − 1))

@@ -1,6 +1,7 @@
 #include "core/formats/clip_writer.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,8 +15,9 @@ namespace {
 
 void appendNumber(std::string& out, double v, int decimals = 4)
 {
-    char buf[64];
-    if (v > -0.5e-4 && v < 0.5e-4)
+    char buf[400];
+    const double half = 0.5 * std::pow(10.0, -decimals);
+    if (v > -half && v < half)
         v = 0.0; // no "-0.0000"
     const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
     out.append(buf, r.ptr);
@@ -30,13 +32,13 @@ std::vector<std::vector<int>> childrenOf(const Skeleton& s)
 }
 
 void writeJoint(const Skeleton& s, const std::vector<std::vector<int>>& children, int j, int depth,
-    std::string& out)
+    int decimals, std::string& out)
 {
     const std::string pad(2 * depth, ' ');
     auto offset = [&](const std::string& indent) {
         out += indent + "OFFSET ";
         for (int k = 0; k < 3; ++k) {
-            appendNumber(out, s.offsets[j][k], 5);
+            appendNumber(out, s.offsets[j][k], decimals + 1);
             out += k < 2 ? " " : "\n";
         }
     };
@@ -53,7 +55,7 @@ void writeJoint(const Skeleton& s, const std::vector<std::vector<int>>& children
         out += " " + std::string(channelName(c));
     out += "\n";
     for (int c : children[j])
-        writeJoint(s, children, c, depth + 1, out);
+        writeJoint(s, children, c, depth + 1, decimals, out);
     out += pad + "}\n";
 }
 
@@ -71,14 +73,16 @@ void checkDepthFirst(const Skeleton& s)
 
 } // namespace
 
-std::string bvhText(const Clip& clip)
+std::string bvhText(const Clip& clip, int decimals)
 {
+    if (decimals < 0 || decimals > 12)
+        throw std::invalid_argument("bvhText: 0 to 12 decimals");
     const Skeleton& s = clip.skeleton;
     if (s.jointCount() == 0)
         throw std::invalid_argument("a BVH needs at least one joint");
     checkDepthFirst(s);
     std::string out = "HIERARCHY\n";
-    writeJoint(s, childrenOf(s), 0, 0, out);
+    writeJoint(s, childrenOf(s), 0, 0, decimals, out);
     const int frames = clip.motion.frameCount();
     out += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: ";
     appendNumber(out, clip.motion.frameTime, 7);
@@ -88,7 +92,7 @@ std::string bvhText(const Clip& clip)
     for (int f = 0; f < frames; ++f) {
         const float* row = clip.motion.values.row(f).data();
         for (int c = 0; c < cols; ++c) {
-            appendNumber(out, row[c]);
+            appendNumber(out, row[c], decimals);
             out += c + 1 < cols ? ' ' : '\n';
         }
     }

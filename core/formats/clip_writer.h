@@ -10,8 +10,8 @@
 namespace keypose {
 
 // BVH text of `clip`: the hierarchy in joint order (which must be depth-first, as the readers
-// produce), channels as in the skeleton, values with 4 decimals.
-std::string bvhText(const Clip& clip);
+// produce), channels as in the skeleton, values with `decimals` decimals (offsets with one more).
+std::string bvhText(const Clip& clip, int decimals = 4);
 
 // ASF + AMC text of `clip`, whose skeleton has the shape loadAsf builds: joint 0 "root" with
 // channels Xposition Yposition Zposition Zrotation Yrotation Xrotation, then one joint per bone at
