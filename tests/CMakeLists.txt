@@ -34,6 +34,7 @@ add_executable(keypose_core_tests
   core/test_directional.cpp
   core/test_comparison_methods.cpp
   core/test_reconstruction.cpp
+  core/test_clip_export.cpp
   core/test_presets.cpp
   core/test_edit_merge.cpp
   core/test_safe_open.cpp
@@ -157,6 +158,23 @@ endif()
 add_test(NAME cli_eval
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_eval_cli.py $<TARGET_FILE:keypose-cli>)
 set_tests_properties(cli_eval PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")
+
+# keypose-cli export (issue 16; docs/formats.md "Export"): every shared walk (BVH, ASF/AMC) and
+# a glTF clip as BVH, --keyframes / --hold / --range, read back by the reference's reader (its FK
+# of the original; between keyposes scipy's slerp); bad ranges, the input as output, an
+# unwritable folder as uid 65534. Label "cli".
+add_test(NAME cli_export
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_export_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_export PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")
+# The same exports imported by Blender (headless, ~2 s a clip): joint positions at the keyposes
+# within 1e-4 body heights of the original's. Labels "cli;blender" (ctest -L blender); Blender
+# missing fails under CI=true (exit 77 = skipped elsewhere).
+add_test(NAME cli_export_blender
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_export_cli.py $<TARGET_FILE:keypose-cli> --blender)
+set_tests_properties(cli_export_blender PROPERTIES LABELS "cli;blender" TIMEOUT 600
+  SKIP_RETURN_CODE 77
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")
 
 # keypose-cli on C3D marker files (issue 16): analyze the shared samples, Plug-in Gait roles,
