@@ -53,6 +53,7 @@ add_library(keypose_ui STATIC
   views/method_overlay.cpp
   views/ranking_view.cpp
   dialogs/export_dialog.cpp
+  dialogs/bvh_export_dialog.cpp
   dialogs/settings_dialog.cpp
   dialogs/clip_health_dialog.cpp
   dialogs/help_menu.cpp
@@ -62,6 +63,7 @@ add_library(keypose_ui STATIC
   session/playback_controller.cpp
   session/clip_actions.cpp
   session/clip_view.cpp
+  session/bvh_export.cpp
   main_window.cpp
   ${PROJECT_SOURCE_DIR}/resources/keypose.qrc
 )

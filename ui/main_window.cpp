@@ -1,5 +1,7 @@
 #include "ui/main_window.h"
 
+#include "ui/session/bvh_export.h"
+
 #include "ui/dialogs/help_menu.h"
 #include <set>
 
@@ -157,6 +159,13 @@ void MainWindow::buildMenus()
     file->addAction(m_demoAction);
     file->addSeparator();
     m_view->clipActions()->fillFileMenu(file);
+    // The clip as BVH, the keyposes as keyframes (what the user sees: edits applied).
+    m_bvhExport = new BvhExportMenu(this, file, [this] {
+        return BvhExportSource{ document()->sharedClip(), clipPath(), document()->keyposes() };
+    });
+    for (auto signal : { &KeyposeDocument::clipChanged, &KeyposeDocument::analysisChanged,
+             &KeyposeDocument::editsChanged })
+        connect(document(), signal, m_bvhExport, &BvhExportMenu::updateEnabled);
     file->addSeparator();
     file->addAction(m_quitAction);
     updateRecentMenu();

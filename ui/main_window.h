@@ -31,6 +31,7 @@ class RoleMappingStore;
 
 namespace keypose::ui {
 
+class BvhExportMenu;
 class KeyposeDocument;
 class RankingModel;
 class RankingView;
@@ -88,6 +89,8 @@ public:
     void startExport(const ExportSettings& settings);
     bool isExporting() const;
     QMessageBox* exportNotice() const { return m_exportNotice; }
+    // File ▸ Export ▸ Clip as BVH… / Keyposes as Keyframes… (ui/session/bvh_export).
+    BvhExportMenu* bvhExport() const { return m_bvhExport; }
 
 public slots:
     // A role mapping chosen in Clip ▸ Info: remembered for the open clip's skeleton (same joint
@@ -152,6 +155,7 @@ private:
     bool m_saveFailureShown = false; // the notice comes once per clip, the status bar each time
     QPointer<QMessageBox> m_saveNotice;
     QPointer<QMessageBox> m_exportNotice;
+    BvhExportMenu* m_bvhExport = nullptr;
 
     QLabel* m_clipInfo = nullptr;
     QLabel* m_frameLabel = nullptr;

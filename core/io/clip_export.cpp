@@ -246,6 +246,7 @@ Clip exportedClip(const Clip& source, const ExportOptions& options)
             throw ExportCancelled();
     };
 
+    report(0); // before any work: a cancel asked before the export ran is seen here
     switch (options.motion) {
     case ExportMotion::Clip:
         for (int f = first; f <= last; ++f) {

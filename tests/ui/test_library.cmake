@@ -101,3 +101,17 @@ if(SETPRIV AND XVFB_RUN AND KEYPOSE_UID STREQUAL "0")
       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
 endif()
+
+# test_bvh_export (issue 16): File ▸ Export ▸ Clip as BVH / Keyposes as Keyframes in the clip
+# window (edits applied, a range, Cancel, a failed write) and the library's Selection ▸ Export as
+# BVH / as Keyframes; files read back against the originals. GL (Xvfb), label "gl".
+add_executable(keypose_bvh_export_tests test_bvh_export.cpp)
+target_link_libraries(keypose_bvh_export_tests PRIVATE keypose_library_ui Qt6::Test)
+target_compile_definitions(keypose_bvh_export_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+add_test(NAME keypose_bvh_export_tests COMMAND keypose_bvh_export_tests)
+set_tests_properties(keypose_bvh_export_tests PROPERTIES LABELS gl TIMEOUT 300
+  RESOURCE_LOCK qt_settings)
+if(KEYPOSE_SANITIZE)
+  set_property(TEST keypose_bvh_export_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()

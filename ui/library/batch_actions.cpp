@@ -1,5 +1,6 @@
 #include "ui/library/batch_actions.h"
 
+#include "core/io/clip_export.h"
 #include "core/kinematics/upright.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "ui/models/keypose_document.h"
@@ -38,6 +39,10 @@ QString kindVerb(BatchKind kind)
         return BatchRunner::tr("Exporting keyposes (JSON)");
     case BatchKind::KeyposesCsv:
         return BatchRunner::tr("Exporting keyposes (CSV)");
+    case BatchKind::Bvh:
+        return BatchRunner::tr("Exporting as BVH");
+    case BatchKind::Keyframes:
+        return BatchRunner::tr("Exporting keyframes (BVH)");
     }
     return {};
 }
@@ -55,6 +60,17 @@ void writeText(const QString& path, const QString& text)
     if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit())
         throw std::runtime_error(
             QStringLiteral("cannot write %1: %2").arg(path, file.errorString()).toStdString());
+}
+
+// Is `folder` the library root or under it (symbolic links resolved as far as they exist)?
+bool folderInside(const QString& folder, const std::string& root)
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path f = fs::weakly_canonical(fs::absolute(QFile::encodeName(folder).toStdString()), ec);
+    const fs::path r = fs::weakly_canonical(fs::absolute(root), ec);
+    const fs::path rel = f.lexically_relative(r);
+    return !rel.empty() && *rel.begin() != "..";
 }
 
 } // namespace
@@ -138,6 +154,24 @@ struct BatchRunner::Job {
         if (!row.analysed)
             throw std::runtime_error(row.problem.empty() ? "not analysed yet" : row.problem);
         const QString base = batchOutputBase(options.folder, row.relPath);
+        if (options.kind == BatchKind::Bvh || options.kind == BatchKind::Keyframes) {
+            // As `keypose-cli export`: the clip as read (not the upright drawn copy), atomic,
+            // its own file refused; the keyposes the tiles show.
+            const Clip clip = lib->load(row.id);
+            ExportOptions o;
+            if (options.kind == BatchKind::Keyframes) {
+                if (row.keyposes.empty())
+                    throw std::runtime_error("no keyposes to export as keyframes");
+                o.motion = ExportMotion::Keyframes;
+                o.keyposes = row.keyposes;
+            }
+            const QString path = base
+                + (options.kind == BatchKind::Keyframes ? QStringLiteral("_keyframes.bvh")
+                                                        : QStringLiteral(".bvh"));
+            QDir().mkpath(QFileInfo(path).absolutePath());
+            exportBvh(clip, QFile::encodeName(path).toStdString(), o);
+            return { path };
+        }
         if (needsPictures(options.kind)) {
             // Library::load checks the file (inside the library, regular); the same clip and
             // keyposes as `keypose-cli thumbnails --library`.
@@ -208,6 +242,15 @@ bool BatchRunner::start(const library::Location& where, std::vector<library::Cli
     m_job->where = where;
     m_job->clips = std::move(clips);
     m_job->options = options;
+    if ((options.kind == BatchKind::Bvh || options.kind == BatchKind::Keyframes)
+        && folderInside(options.folder, where.root)) {
+        // Exports written into the library would be indexed as clips (and could take a clip's
+        // name): refused before anything is written.
+        m_report.error = tr("choose a folder outside the library for BVH files (%1 is inside it)")
+                             .arg(options.folder);
+        QTimer::singleShot(0, this, &BatchRunner::finish);
+        return true;
+    }
     if (!QDir().mkpath(options.folder)) {
         m_report.error = tr("cannot create the folder %1").arg(options.folder);
         QTimer::singleShot(0, this, &BatchRunner::finish);
@@ -337,6 +380,9 @@ void addBatchMenu(QMenu& menu, int count, const BatchActions& actions)
         run(BatchKind::KeyposesJson));
     add(BatchRunner::tr("Export Keyposes of %1 as CSV…"), "actionBatchCsv",
         run(BatchKind::KeyposesCsv));
+    add(BatchRunner::tr("Export %1 as BVH…"), "actionBatchBvh", run(BatchKind::Bvh));
+    add(BatchRunner::tr("Export Keyposes of %1 as Keyframes (BVH)…"), "actionBatchKeyframes",
+        run(BatchKind::Keyframes));
     menu.addSeparator();
     add(BatchRunner::tr("Copy Paths of %1"), "actionCopyPaths", actions.copyPaths);
     add(BatchRunner::tr("Reveal %1 in File Manager"), "actionReveal", actions.reveal);

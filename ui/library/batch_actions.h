@@ -30,7 +30,10 @@ class QPushButton;
 
 namespace keypose::ui {
 
-enum class BatchKind { Thumbnails, ContactSheets, KeyposesJson, KeyposesCsv };
+// Bvh / Keyframes: each clip as BVH, OUT/<relPath without extension>.bvh / _keyframes.bvh
+// (core/io/clip_export, as `keypose-cli export`; the keyposes as the library holds them, edits
+// applied), into a folder outside the library (else the exports would be indexed as clips).
+enum class BatchKind { Thumbnails, ContactSheets, KeyposesJson, KeyposesCsv, Bvh, Keyframes };
 
 struct BatchOptions {
     BatchKind kind = BatchKind::Thumbnails;
@@ -112,7 +115,8 @@ struct BatchActions {
     std::function<void()> reveal;
 };
 // "Export Keypose Thumbnails…", "Export Contact Sheets…", "Export Keyposes as JSON…" / "CSV…",
-// "Copy Paths", "Reveal in File Manager" appended to `menu`, for `count` clips.
+// "Export as BVH…", "Export Keyposes as Keyframes (BVH)…", "Copy Paths", "Reveal in File
+// Manager" appended to `menu`, for `count` clips.
 void addBatchMenu(QMenu& menu, int count, const BatchActions& actions);
 
 } // namespace keypose::ui
