@@ -13,13 +13,16 @@
 #include "ui/library/batch_actions.h"
 #include "ui/library/library_model.h"
 #include "ui/library/library_window.h"
+#include "ui/dialogs/bvh_export_dialog.h"
 #include "ui/main_window.h"
 #include "ui/models/keypose_document.h"
 #include "ui/session/bvh_export.h"
 
 #include <QAction>
 #include <QFile>
+#include <QLineEdit>
 #include <QMenu>
+#include <QPainter>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSemaphore>
@@ -75,6 +78,7 @@ private slots:
     void cancelWritesNothing();
     void aFailedWriteSaysSoAndKeepsTheOldFile();
     void libraryExportsTheSelectionAsBvhAndKeyframes();
+    void screenshotsOfTheMenuAndDialog();
 
 private:
     bool waitExport(QSignalSpy& spy) { return QTest::qWaitFor([&] { return !spy.isEmpty(); }, 60000); }
@@ -279,6 +283,49 @@ void TestBvhExport::libraryExportsTheSelectionAsBvhAndKeyframes()
     QVERIFY(QTest::qWaitFor([&] { return !finished.isEmpty(); }, 30000));
     QVERIFY(runner->lastReport().error.contains(QStringLiteral("outside the library")));
     QVERIFY(!QDir(root + "/out").exists());
+}
+
+// KEYPOSE_BVH_SCREENSHOT=DIR: DIR/bvh_export_menu.png (File ▸ Export open) and
+// DIR/bvh_export_dialog.png (Keyposes as Keyframes…), to look at.
+void TestBvhExport::screenshotsOfTheMenuAndDialog()
+{
+    const QString dir = qEnvironmentVariable("KEYPOSE_BVH_SCREENSHOT");
+    if (dir.isEmpty())
+        QSKIP("KEYPOSE_BVH_SCREENSHOT not set");
+    QMenu* file = m_window->menuBar()->findChild<QMenu*>();
+    for (QMenu* m : m_window->menuBar()->findChildren<QMenu*>())
+        if (m->title() == QStringLiteral("&File"))
+            file = m;
+    QMenu* sub = m_window->menuBar()->findChild<QMenu*>(QStringLiteral("exportBvhMenu"));
+    QVERIFY(file && sub);
+    file->popup(m_window->mapToGlobal(QPoint(10, 30)));
+    QTest::qWait(200);
+    sub->popup(file->mapToGlobal(QPoint(file->width(), file->actionGeometry(sub->menuAction()).top())));
+    QTest::qWait(300);
+    QImage shot(file->width() + sub->width() + 10, std::max(file->height(), sub->height() + 200),
+        QImage::Format_ARGB32);
+    shot.fill(Qt::white);
+    {
+        QPainter p(&shot);
+        p.drawPixmap(0, 0, file->grab());
+        p.drawPixmap(file->width() + 10, file->actionGeometry(sub->menuAction()).top(), sub->grab());
+    }
+    QVERIFY(shot.save(dir + "/bvh_export_menu.png"));
+    sub->hide();
+    file->hide();
+    BvhExportRequest r;
+    r.path = m_dir.filePath(QStringLiteral("07_01_keyframes.bvh"));
+    r.last = m_window->clip()->motion.frameCount() - 1;
+    r.keyframes = true;
+    BvhExportDialog dialog(r, m_window->clip()->motion.frameCount(),
+        int(m_window->document()->keyposes().size()), m_clip, m_window.get());
+    dialog.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+    QTest::qWait(200);
+    QVERIFY(dialog.grab().save(dir + "/bvh_export_dialog.png"));
+    dialog.findChild<QLineEdit*>(QStringLiteral("bvhPath"))->setText(m_clip);
+    QTest::qWait(100);
+    QVERIFY(dialog.grab().save(dir + "/bvh_export_dialog_refused.png"));
 }
 
 QTEST_MAIN(TestBvhExport)

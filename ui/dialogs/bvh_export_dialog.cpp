@@ -63,9 +63,9 @@ BvhExportDialog::BvhExportDialog(const BvhExportRequest& initial, int frames, in
                               "(rotations by slerp, positions linearly)"));
         form->addRow(tr("Between keyposes:"), m_hold);
         form->addRow(QString(),
-            new QLabel(tr("%n keypose(s), with your edits; before the first and after the last "
-                          "the nearest is held",
-                nullptr, keyposes)));
+            new QLabel((keyposes == 1 ? tr("1 keypose") : tr("%1 keyposes").arg(keyposes))
+                + tr(", with your edits; before the first and after the last the nearest is "
+                     "held")));
     }
 
     m_problem = new QLabel;
