@@ -4,6 +4,12 @@
 #include "core/formats/clip_loader.h"
 #include "core/keypose/extractor.h"
 #include "core/keypose/directional.h"
+#include "core/kinematics/batch_trig.h"
+#include "core/kinematics/forward_kinematics.h"
+#include "core/kinematics/joint_roles.h"
+#include "core/kinematics/pose_features.h"
+
+#include <cmath>
 
 #include <benchmark/benchmark.h>
 #include <cstdlib>
@@ -108,6 +114,68 @@ void BM_Analyze2000Frames(benchmark::State& state)
     reportStages(state, last);
 }
 BENCHMARK(BM_Analyze2000Frames)->Unit(benchmark::kMillisecond);
+
+// Step 1 alone on the same clip (the analysis' `kinematics_ms`): the principal-joint series.
+void BM_PrincipalSeries2000Frames(benchmark::State& state)
+{
+    const keypose::Clip& clip = clip2000();
+    const keypose::RoleMap roles = keypose::findRoles(clip.skeleton);
+    const double height = keypose::restBodyHeight(clip.skeleton, roles);
+    for (auto _ : state) {
+        Eigen::MatrixXd x = keypose::principalJointSeries(clip, roles, 0, 1999, height);
+        benchmark::DoNotOptimize(x.data());
+    }
+}
+BENCHMARK(BM_PrincipalSeries2000Frames)->Unit(benchmark::kMillisecond);
+
+// The same series by the views' per-frame path (computePose with std::sin / std::cos on the whole
+// skeleton): what the reduced skeleton and the batched sin / cos (kinematics/batch_trig.h) save.
+void BM_PrincipalSeriesPerFrame2000Frames(benchmark::State& state)
+{
+    const keypose::Clip& clip = clip2000();
+    const keypose::RoleMap roles = keypose::findRoles(clip.skeleton);
+    keypose::Pose pose;
+    Eigen::MatrixXd x(2000, 3 * static_cast<int>(roles.featureJoints.size()));
+    for (auto _ : state) {
+        for (int f = 0; f < 2000; ++f) {
+            keypose::computePose(clip.skeleton, clip.motion.values.row(f).data(), pose);
+            const Eigen::Matrix3d rt = pose.rotations[roles.pelvis].transpose();
+            for (std::size_t r = 0; r < roles.featureJoints.size(); ++r)
+                x.row(f).segment<3>(3 * static_cast<int>(r)) =
+                    (rt * (pose.positions[roles.featureJoints[r]] - pose.positions[roles.pelvis]))
+                        .transpose();
+        }
+        benchmark::DoNotOptimize(x.data());
+    }
+}
+BENCHMARK(BM_PrincipalSeriesPerFrame2000Frames)->Unit(benchmark::kMillisecond);
+
+// sin and cos of every value of the clip (2,000 × its channels): libmvec vs std::sin / std::cos.
+void sinCosBench(benchmark::State& state, bool batch)
+{
+    const keypose::Clip& clip = clip2000();
+    std::vector<float> deg(clip.motion.values.data(),
+                           clip.motion.values.data() + clip.motion.values.size());
+    std::vector<double> s(deg.size()), c(deg.size());
+    for (auto _ : state) {
+        if (batch) {
+            keypose::sinCosDegrees(deg.data(), deg.size(), s.data(), c.data());
+        } else {
+            for (std::size_t i = 0; i < deg.size(); ++i) {
+                const double a = deg[i] * (3.14159265358979323846 / 180.0);
+                s[i] = std::sin(a);
+                c[i] = std::cos(a);
+            }
+        }
+        benchmark::DoNotOptimize(s.data());
+        benchmark::DoNotOptimize(c.data());
+    }
+    state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * deg.size()));
+}
+void BM_SinCosBatch(benchmark::State& state) { sinCosBench(state, true); }
+void BM_SinCosStd(benchmark::State& state) { sinCosBench(state, false); }
+BENCHMARK(BM_SinCosBatch)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SinCosStd)->Unit(benchmark::kMillisecond);
 
 // The same with lead-in/out detection on (the default), which runs FK on 2 × 600 more frames.
 void BM_Analyze2000FramesDefault(benchmark::State& state)

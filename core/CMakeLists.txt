@@ -19,6 +19,8 @@ add_library(keypose_core STATIC
   formats/gltf.cpp
   formats/clip_loader.cpp
   formats/safe_open.cpp
+  kinematics/batch_trig.cpp
+  kinematics/block_kinematics.cpp
   kinematics/forward_kinematics.cpp
   kinematics/pose_features.cpp
   keypose/params.cpp
@@ -52,6 +54,14 @@ add_library(keypose_core STATIC
 target_include_directories(keypose_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(keypose_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(keypose_core PRIVATE $<$<CONFIG:Release>:-O3>)
+# Vectorised sin/cos for the analysis' forward kinematics (kinematics/batch_trig.h): glibc declares
+# libmvec's variants only under -ffast-math, and GCC vectorises that loop only at -O3. The unit
+# holds one multiply and the calls, so fast-math changes nothing else there.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(kinematics/batch_trig.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffast-math")
+  find_library(KEYPOSE_MVEC_LIB mvec REQUIRED)
+  target_link_libraries(keypose_core PRIVATE ${KEYPOSE_MVEC_LIB})
+endif()
 
 # keypose_library: the library index (docs/library.md) — SQLite (C API) and xxHash, no Qt.
 find_package(SQLite3 REQUIRED)

@@ -1,5 +1,7 @@
 #include "core/kinematics/pose_features.h"
 
+#include "core/kinematics/batch_trig.h"
+#include "core/kinematics/block_kinematics.h"
 #include "core/kinematics/forward_kinematics.h"
 
 #include <Eigen/Dense>
@@ -22,19 +24,6 @@ std::vector<bool> neededJoints(const Skeleton& skeleton, const RoleMap& roles)
         mark(j);
     mark(roles.pelvis);
     return needed;
-}
-
-// Feature-joint positions of one frame in the pelvis frame: R_rootᵀ (p − root_pos) (Eq. 1).
-void localPositions(const Pose& pose, const RoleMap& roles, double scale, double* out)
-{
-    const Eigen::Vector3d& root = pose.positions[roles.pelvis];
-    const Eigen::Matrix3d& rootRot = pose.rotations[roles.pelvis];
-    for (size_t r = 0; r < roles.featureJoints.size(); ++r) {
-        const Eigen::Vector3d local =
-            rootRot.transpose() * (pose.positions[roles.featureJoints[r]] - root);
-        for (int a = 0; a < 3; ++a)
-            out[3 * r + a] = local[a] * scale;
-    }
 }
 
 }  // namespace
@@ -134,7 +123,7 @@ Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int
     Eigen::MatrixXd series(n, width);
     const std::vector<bool> needed = neededJoints(clip.skeleton, roles);
     // FK only over the joints the method needs: a skeleton restricted to them keeps the
-    // parent-before-child order, so computePose runs unchanged on it.
+    // parent-before-child order, so FK (computeBlockPoses) runs unchanged on it.
     // A leaf of the reduced skeleton (a toe, a finger, the head) needs its position only, which
     // its own rotation does not change: its rotation channels are left out (exact, and a third
     // fewer sin/cos). The pelvis keeps its rotation: positions are expressed in its frame.
@@ -162,8 +151,8 @@ Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int
                                        std::move(channels), clip.skeleton.endSite[j]);
         reduced.axes.back() = clip.skeleton.axes[j];
     }
-    // No joint with an axis frame (every BVH): computePose then skips its per-joint identity
-    // test (a 3×3 comparison per joint and frame); the identity path is the same arithmetic.
+    // No joint with an axis frame (every BVH): FK then skips its per-joint identity test; the
+    // identity path is the same arithmetic.
     if (std::all_of(reduced.axes.begin(), reduced.axes.end(),
                     [](const Eigen::Matrix3d& a) { return a == Eigen::Matrix3d::Identity(); }))
         reduced.axes.clear();
@@ -173,17 +162,50 @@ Eigen::MatrixXd principalJointSeries(const Clip& clip, const RoleMap& roles, int
     local.pelvis = newIndex[roles.pelvis];
 
     const double scale = height > 0 ? 1.0 / height : 1.0;
-    Pose pose;
-    std::vector<float> row(columns.size());
-    std::vector<double> buffer(width);
-    for (int i = 0; i < n; ++i) {
-        const float* src = clip.motion.values.row(first + i).data();
-        for (size_t c = 0; c < columns.size(); ++c)
-            row[c] = src[columns[c]];
-        computePose(reduced, row.data(), pose);
-        localPositions(pose, local, scale, buffer.data());
-        for (int c = 0; c < width; ++c)
-            series(i, c) = buffer[c];
+    // Frames in blocks (docs/method.md, "Speed of step 1"): a block's channels gathered channel
+    // by channel, their sin / cos in one vectorised pass (batch_trig), FK as loops over the
+    // block's frames (block_kinematics), then Eq. 1 the same way. A block bounds the buffers on an
+    // hour-long clip; 128 frames keep them (~300 KB for a CMU skeleton) in the L2 cache.
+    constexpr int kBlock = 128;
+    const int channelCount = static_cast<int>(columns.size());
+    std::vector<float> values(static_cast<std::size_t>(kBlock) * channelCount);
+    std::vector<double> sines(values.size()), cosines(values.size());
+    BlockPoses poses;
+    std::vector<double> local3(3 * kBlock);
+    for (int b = 0; b < n; b += kBlock) {
+        const int m = std::min(kBlock, n - b);
+        for (int i = 0; i < m; ++i) {
+            const float* src = clip.motion.values.row(first + b + i).data();
+            for (int c = 0; c < channelCount; ++c)
+                values[static_cast<std::size_t>(c) * kBlock + i] = src[columns[c]];
+        }
+        // Whole block capacity (a short last block's tail is stale but finite: never read).
+        sinCosDegrees(values.data(), values.size(), sines.data(), cosines.data());
+        computeBlockPoses(reduced, values.data(), cosines.data(), sines.data(), m, kBlock, poses);
+        // Eq. 1: R_rootᵀ (p − root_pos), over the height.
+        const int root = local.pelvis;
+        for (std::size_t r = 0; r < local.featureJoints.size(); ++r) {
+            const int f = local.featureJoints[r];
+            for (int a = 0; a < 3; ++a) {
+                const double* r0 = poses.rotation(root, a);
+                const double* r1 = poses.rotation(root, 3 + a);
+                const double* r2 = poses.rotation(root, 6 + a);
+                const double* d0 = poses.position(f, 0);
+                const double* d1 = poses.position(f, 1);
+                const double* d2 = poses.position(f, 2);
+                const double* o0 = poses.position(root, 0);
+                const double* o1 = poses.position(root, 1);
+                const double* o2 = poses.position(root, 2);
+                double* dst = local3.data() + static_cast<std::size_t>(a) * kBlock;
+                for (int i = 0; i < m; ++i)
+                    dst[i] = (r0[i] * (d0[i] - o0[i]) + r1[i] * (d1[i] - o1[i]) +
+                              r2[i] * (d2[i] - o2[i])) *
+                             scale;
+            }
+            for (int a = 0; a < 3; ++a)
+                for (int i = 0; i < m; ++i)
+                    series(b + i, 3 * static_cast<int>(r) + a) = local3[a * kBlock + i];
+        }
     }
     return series;
 }

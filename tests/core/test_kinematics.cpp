@@ -237,3 +237,82 @@ TEST(PoseFeatures, GenericSeriesIsEveryJointInTheRootFrameOverTheExtent)
 
 }  // namespace
 }  // namespace keypose
+
+#include "core/kinematics/batch_trig.h"
+#include "core/kinematics/joint_roles.h"
+
+#include <cmath>
+#include <limits>
+
+namespace keypose {
+namespace {
+
+// The vectorised sin / cos (libmvec) against std::sin / std::cos, within glibc's documented 4 ULP,
+// on every rotation value of a real clip and on lengths that are not a multiple of the vector
+// width (the loops' scalar tails), and on hand-picked angles (quadrant edges, large, tiny).
+TEST(BatchTrig, AgreesWithStdSinCosOnARealClipsAngles)
+{
+    KEYPOSE_REQUIRE_MOCAP("bvh/13_10.bvh", path);
+    const Clip clip = loadBvh(path.string());
+    std::vector<float> degrees;
+    for (int j = 0; j < clip.skeleton.jointCount(); ++j)
+        for (std::size_t k = 0; k < clip.skeleton.channels[j].size(); ++k)
+            if (isRotation(clip.skeleton.channels[j][k]))
+                for (int f = 0; f < clip.motion.frameCount(); ++f)
+                    degrees.push_back(clip.motion.values(f, clip.skeleton.firstChannel[j] + k));
+    for (float d : { 0.0f, 90.0f, -90.0f, 180.0f, -180.0f, 360.0f, 45.0f, 1e-30f, -1e-7f, 12345.678f,
+             -98765.4f, 1e6f })
+        degrees.push_back(d);
+    ASSERT_GT(degrees.size(), 100000u);
+    const double ulp = std::numeric_limits<double>::epsilon();
+    for (std::size_t n : { std::size_t(0), std::size_t(1), std::size_t(3), std::size_t(7),
+             degrees.size() }) {
+        std::vector<double> s(n + 1, -7.0), c(n + 1, -7.0);
+        sinCosDegrees(degrees.data() + (degrees.size() - n), n, s.data(), c.data());
+        double worst = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double a = static_cast<double>(degrees[degrees.size() - n + i]) *
+                             (3.14159265358979323846 / 180.0);
+            worst = std::max({ worst, std::abs(s[i] - std::sin(a)), std::abs(c[i] - std::cos(a)) });
+        }
+        EXPECT_LE(worst, 4 * ulp) << "n = " << n;
+        EXPECT_EQ(s[n], -7.0) << "wrote past the end";
+        EXPECT_EQ(c[n], -7.0) << "wrote past the end";
+    }
+}
+
+// principalJointSeries (blocks of frames, vectorised sin / cos, reduced skeleton) against full FK
+// of every frame (poseAt: std::sin / std::cos, the whole skeleton), over clips longer than one
+// block, a BVH and an ASF/AMC (axis frames), in the pelvis frame over the body height (Eq. 1).
+TEST(PoseFeatures, PrincipalSeriesEqualsFullForwardKinematicsOnEveryFrame)
+{
+    KEYPOSE_REQUIRE_MOCAP("bvh/131_01.bvh", bvhPath);
+    KEYPOSE_REQUIRE_MOCAP("asf-amc/131_04.amc", amcPath);
+    KEYPOSE_REQUIRE_MOCAP("asf-amc/131.asf", asfPath);
+    for (const Clip& clip : { loadBvh(bvhPath.string()),
+             loadAsfAmc(asfPath.string(), amcPath.string()) }) {
+        const RoleMap roles = findRoles(clip.skeleton);
+        ASSERT_FALSE(roles.generic) << clip.name();
+        const double height = restBodyHeight(clip.skeleton, roles);
+        const int first = 3, last = clip.motion.frameCount() - 2;
+        ASSERT_GT(last - first + 1, 600) << "the clip should span more than one block";
+        const Eigen::MatrixXd series = principalJointSeries(clip, roles, first, last, height);
+        ASSERT_EQ(series.rows(), last - first + 1);
+        double worst = 0;
+        for (int f = first; f <= last; ++f) {
+            const Pose pose = poseAt(clip, f);
+            const Eigen::Vector3d& root = pose.positions[roles.pelvis];
+            for (std::size_t r = 0; r < roles.featureJoints.size(); ++r) {
+                const Eigen::Vector3d want = pose.rotations[roles.pelvis].transpose() *
+                                             (pose.positions[roles.featureJoints[r]] - root) / height;
+                for (int a = 0; a < 3; ++a)
+                    worst = std::max(worst, std::abs(series(f - first, 3 * r + a) - want[a]));
+            }
+        }
+        // Body heights; a few ULP of trig through a 10-joint chain is ~1e-15.
+        EXPECT_LT(worst, 1e-12) << clip.name();
+    }
+}
+
+}  // namespace
+}  // namespace keypose
