@@ -7,7 +7,10 @@
 #include "ui/library/library_drawn.h"
 #include "ui/library/library_window.h"
 #include "ui/main_window.h"
+#include "ui/models/keypose_document.h"
+#include "ui/session/clip_view.h"
 #include "ui/views/ranking_view.h"
+#include "ui/views/time_plot.h"
 
 #ifdef KEYPOSE_HAVE_RENDER
 #include "ui/render/gl_format.h"
@@ -53,7 +56,11 @@ int main(int argc, char** argv)
                                            "ground truth, written once per user)."));
     QCommandLineOption demoClip(QStringLiteral("demo-clip"),
                                 QStringLiteral("Open the built-in demo walk in the clip window."));
-    parser.addOptions({asf, screenshot, size, frame, select, db, demo, demoClip});
+    QCommandLineOption span(QStringLiteral("span"),
+                            QStringLiteral("Zoom the time panes to this many seconds around the "
+                                           "start frame."),
+                            QStringLiteral("seconds"));
+    parser.addOptions({asf, screenshot, size, frame, select, db, demo, demoClip, span});
     const auto names = [] {
         QCoreApplication::setOrganizationName(QStringLiteral("Keypose"));
         QCoreApplication::setApplicationName(QStringLiteral("keypose"));
@@ -132,6 +139,12 @@ int main(int argc, char** argv)
         }
         if (parser.isSet(frame))
             window.seekFrame(parser.value(frame).toInt());
+        if (parser.isSet(span)) {
+            keypose::ui::TimeAxisGroup* axis = window.clipView()->timeAxis();
+            const double seconds = parser.value(span).toDouble();
+            const double at = window.document()->analysis()->timeOf(window.currentFrame());
+            axis->setRange(QCPRange(at - seconds / 2, at + seconds / 2));
+        }
     });
     if (shooting) {
         const QString file = parser.value(screenshot);

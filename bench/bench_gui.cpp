@@ -4,14 +4,20 @@
 // over 50 toggles; (3) playback frames painted per second; (4) with a long clip, from the end of
 // the analysis (the worker pool goes idle) to a usable window: the clip's first frame drawn, the
 // strip's thumbnails in view arrived, and the event loop answering (longest stall printed);
-// (5) peak memory (max RSS). Not a timed test; prints the figures. Targets: (1) ≤ 1 s,
-// (2) ≤ 30 ms, (3) ≥ 60 frames/s, (4) ≤ 2 s, (5) ≤ 2× keypose-cli's peak on the same clip.
+// (5) peak memory (max RSS); (6) the time window (issue 17): one zoom step and one pan step of
+// the time panes until the speed plot, the scale-space plot and the timeline have repainted,
+// medians, at the whole clip and at a 30 s window. Not a timed test; prints the figures. Targets:
+// (1) ≤ 1 s, (2) ≤ 30 ms, (3) ≥ 60 frames/s, (4) ≤ 2 s, (5) ≤ 2× keypose-cli's peak on the same
+// clip, (6) ≤ 33 ms (30 steps/s while wheeling or dragging).
 //   xvfb-run -a -s "-screen 0 1600x1000x24" build/bench/keypose_bench_gui [clip] [--in-place]
 // --in-place: use the clip where it is (a generated temporary file), not a copy.
 #include "ui/main_window.h"
 #include "ui/models/keypose_document.h"
 #include "ui/models/ranking_model.h"
 #include "ui/render/gl_format.h"
+#include "ui/session/clip_view.h"
+#include "ui/views/time_plot.h"
+#include "ui/views/timeline.h"
 #include "ui/views/scale_space_plot.h"
 #include "ui/views/skeleton_view.h"
 #include "ui/views/speed_plot.h"
@@ -29,6 +35,7 @@
 #include <QWindow>
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <sys/resource.h>
 #include <thread>
 #include <chrono>
@@ -264,6 +271,57 @@ int main(int argc, char** argv)
                 "in %.1f s (%.0f fps clip)  [target >= 60 frames/s]\n",
                 painted / seconds, window.currentFrame() - startFrame, seconds,
                 a->fps);
+
+    // (6) The time window: zoom and pan steps, each until the three time panes have painted.
+    auto* axis = window.clipView()->timeAxis();
+    bool timelineDone = false;
+    PaintWatch timelineWatch(&timelineDone);
+    window.clipView()->timeline()->installEventFilter(&timelineWatch);
+    const auto step = [&](const std::function<void()>& change) {
+        speedDone = scaleDone = timelineDone = false;
+        clock.start();
+        change();
+        while (!(speedDone && scaleDone && timelineDone) && clock.elapsed() < 5000)
+            QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+        return clock.nsecsElapsed() / 1e6;
+    };
+    const auto settle = [] {
+        for (int i = 0; i < 10; ++i)
+            QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    };
+    const double duration = std::max(1, a->frames - 1) / a->fps, middle = duration / 2;
+    const auto measure = [&](const char* where, bool whole) {
+        std::vector<double> zoomMs, panMs;
+        if (whole)
+            axis->fitAll();
+        else
+            axis->setRange(QCPRange(middle - 15.0, middle + 15.0));
+        settle();
+        for (int i = 0; i < 22; ++i) { // in, out, in, out … about the middle: the same two spans
+            const double ms = step([&] { axis->zoomAbout(middle, i % 2 ? 1 / 1.25 : 1.25); });
+            if (i >= 2)
+                zoomMs.push_back(ms);
+        }
+        if (whole)
+            axis->zoomAbout(middle, 1.25); // at fit all a pan has nowhere to go
+        settle();
+        for (int i = 0; i < 22; ++i) { // 10 % of the span a step, forth then back
+            const double shift = (i < 11 ? 0.1 : -0.1) * axis->range().size();
+            const double ms = step([&] { axis->panBy(shift); });
+            if (i >= 2)
+                panMs.push_back(ms);
+        }
+        std::printf("time window at %s (%.0f s shown): zoom step -> 3 time panes repainted median "
+                    "%.1f ms (max %.1f), pan step median %.1f ms (max %.1f)  [target <= 33 ms]\n",
+                    where, axis->range().size(), percentile(zoomMs, 0.5), percentile(zoomMs, 1.0),
+                    percentile(panMs, 0.5), percentile(panMs, 1.0));
+    };
+    window.resize(1600, 1000);
+    settle();
+    measure("the whole clip", true);
+    measure("a 30 s window", false);
+    axis->fitAll();
+
     std::printf("peak memory (max RSS) of the window: %.0f MB  [target <= 2x keypose-cli's "
                 "peak on the same clip]\n",
                 peakRssMb());

@@ -45,6 +45,8 @@ add_library(keypose_ui STATIC
   commands/keypose_commands.cpp
   commands/truth_commands.cpp
   views/time_plot.cpp
+  views/time_window.cpp
+  views/time_overview.cpp
   views/speed_plot.cpp
   views/error_plot.cpp
   views/scale_space_plot.cpp

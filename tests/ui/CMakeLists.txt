@@ -29,6 +29,10 @@ keypose_ui_test(keypose_ui_clip_window_tests test_clip_window.cpp gl 300)
 # The reconstruction-error curve under the speed plot (issue 18; owner: recon).
 keypose_ui_test(keypose_ui_error_curve_tests test_error_curve.cpp gl 120)
 
+# The clip view's time window (issue 17; owner: timewin): zoom, pan, follow, fit all, one range
+# for every pane, ghosts in the window, thinning on a long clip; GL (Xvfb).
+keypose_ui_test(keypose_ui_time_window_tests test_time_window.cpp gl 300)
+
 # The read-only-folder case for real: tests run as root, who writes anywhere, so the store's
 # test runs once more as an unprivileged user (issue 7).
 find_program(SETPRIV setpriv)
@@ -103,6 +107,6 @@ target_link_libraries(keypose_ui_legibility_tests PRIVATE keypose_library_ui)
 # test mode one file for every test process. Tests that open a window take turns with it, so one
 # test's "recent library" never becomes another's first run (ctest -j2 in CI).
 set_tests_properties(keypose_ui_window_tests keypose_ui_clip_window_tests
-  keypose_ui_error_curve_tests keypose_ui_ground_truth_tests keypose_library_window_tests
+  keypose_ui_error_curve_tests keypose_ui_time_window_tests keypose_ui_ground_truth_tests keypose_library_window_tests
   keypose_library_outside_tests keypose_demo_library_window_tests keypose_library_curating_tests
   keypose_ui_legibility_tests PROPERTIES RESOURCE_LOCK qt_settings)

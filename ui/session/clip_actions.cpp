@@ -72,11 +72,18 @@ ClipActions::ClipActions(QWidget* owner, QUndoStack* undoStack)
         { QKeySequence(QKeySequence::Preferences), QKeySequence(Qt::CTRL | Qt::Key_Comma) });
     settings->setMenuRole(QAction::PreferencesRole);
 
-    fitAll = make("FitAll", tr("&Fit All"), none, { QKeySequence(Qt::CTRL | Qt::Key_0) });
+    // Backslash, as video editors' "zoom to sequence": Ctrl+0 is the library's tile size.
+    fitAll = make("FitAll", tr("&Fit All"), none, { QKeySequence(Qt::Key_Backslash) },
+        tr("Show the whole clip in the time panes (\\)"));
     zoomIn = make(
         "ZoomIn", tr("Zoom &In Time"), none, QKeySequence::keyBindings(QKeySequence::ZoomIn));
     zoomOut = make(
         "ZoomOut", tr("Zoom &Out Time"), none, QKeySequence::keyBindings(QKeySequence::ZoomOut));
+    followPlayhead = make("FollowPlayhead", tr("Follow &Playhead"), none, { Qt::Key_P },
+        tr("While playing, the zoomed-in time panes page along with the playhead (P); a pan "
+           "by hand turns it off, Play turns it on"));
+    followPlayhead->setCheckable(true);
+    followPlayhead->setChecked(true);
     frameSkeleton = make("FrameSkeleton", tr("Frame &Skeleton"), none, { Qt::Key_F });
     ghosts = make("Ghosts", tr("Keypose &Ghosts"), none, { Qt::Key_G },
         tr("Show faint keypose ghosts in the 3-D view (G)"));
@@ -148,7 +155,7 @@ ClipActions::Menus ClipActions::makeMenus(QWidget* parent, QMenu* filtered) cons
     edit->addAction(settings);
 
     auto* view = new QMenu(tr("&View"), parent);
-    view->addActions({ fitAll, zoomIn, zoomOut });
+    view->addActions({ fitAll, zoomIn, zoomOut, followPlayhead });
     view->addMenu(filtered);
     view->addAction(errorCurve);
     view->addSeparator();

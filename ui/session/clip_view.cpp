@@ -18,6 +18,7 @@
 #include "ui/views/ranking_view.h"
 #include "ui/views/scale_space_plot.h"
 #include "ui/views/speed_plot.h"
+#include "ui/views/time_overview.h"
 #include "ui/views/timeline.h"
 
 #ifdef KEYPOSE_HAVE_RENDER
@@ -267,8 +268,16 @@ void ClipView::buildPanes()
     m_scalePlot->setMinimumHeight(130);
     m_timeAxis->addPlot(m_speedPlot);
     m_timeAxis->addPlot(m_scalePlot);
-    connect(m_timeAxis, &TimeAxisGroup::rangeChanged, this,
-        [this](const QCPRange& r) { m_timeline->setRange(r.lower, r.upper); });
+    // One time window for every time pane (issue 17): the plots, the timeline and the overview
+    // ask TimeAxisGroup to zoom or pan; its range comes back to all of them from here.
+    m_overview = new TimeOverview(m_document);
+    m_overview->hide(); // a clip at fit all looks as before the time window
+    connect(m_timeAxis, &TimeAxisGroup::rangeChanged, this, &ClipView::onTimeRangeChanged);
+    connect(m_timeline, &Timeline::zoomRequested, m_timeAxis, &TimeAxisGroup::zoomAbout);
+    connect(m_timeline, &Timeline::panRequested, m_timeAxis, &TimeAxisGroup::panBy);
+    connect(m_overview, &TimeOverview::zoomRequested, m_timeAxis, &TimeAxisGroup::zoomAbout);
+    connect(m_overview, &TimeOverview::panRequested, m_timeAxis, &TimeAxisGroup::panBy);
+    connect(m_overview, &TimeOverview::centreRequested, m_timeAxis, &TimeAxisGroup::centreOn);
     for (TimePlot* plot : { static_cast<TimePlot*>(m_speedPlot),
              static_cast<TimePlot*>(m_errorPlot), static_cast<TimePlot*>(m_scalePlot) })
         connect(plot, &TimePlot::seekRequested, m_playback, &PlaybackController::seekTime);
@@ -305,6 +314,7 @@ void ClipView::buildPanes()
     bottomLayout->setContentsMargins(0, 0, 0, 0);
     bottomLayout->setSpacing(0);
     bottomLayout->addWidget(buildEvaluationBar());
+    bottomLayout->addWidget(m_overview);
     bottomLayout->addWidget(m_timeline);
     connect(m_timeline, &Timeline::truthMoveRequested, this, &ClipView::moveTruth);
     bottomLayout->addWidget(m_plotSplitter, 1);
@@ -374,6 +384,13 @@ void ClipView::connectActions()
             m_errorPlot->setCursorTime(m_speedPlot->cursorTime());
     });
     connect(a->fitAll, &QAction::triggered, this, [this] { m_timeAxis->fitAll(); });
+    // Follow the playhead: Play and P turn it on, a pan by hand turns it off.
+    connect(a->followPlayhead, &QAction::toggled, m_timeAxis, &TimeAxisGroup::setFollow);
+    connect(m_timeAxis, &TimeAxisGroup::followChanged, a->followPlayhead, &QAction::setChecked);
+    connect(p, &PlaybackController::playingChanged, this, [this](bool playing) {
+        if (playing)
+            m_timeAxis->setFollow(true);
+    });
     connect(a->zoomIn, &QAction::triggered, this, [this] { m_timeAxis->zoom(1.5); });
     connect(a->zoomOut, &QAction::triggered, this, [this] { m_timeAxis->zoom(1 / 1.5); });
 #ifdef KEYPOSE_HAVE_RENDER
@@ -444,8 +461,7 @@ void ClipView::onOpened(double milliseconds, const QString& editsProblem)
 {
     const Analysis* a = m_document->analysis();
     m_playback->resetForNewClip();
-    m_timeAxis->setDuration(std::max(1, a->frames - 1) / a->fps);
-    m_timeAxis->fitAll();
+    m_timeAxis->setClip(std::max(1, a->frames - 1) / a->fps, a->fps);
 #ifdef KEYPOSE_HAVE_RENDER
     m_skeletonView->frameSkeleton();
 #endif
@@ -740,10 +756,10 @@ void ClipView::onEditsChanged()
     updateScore();
 #ifdef KEYPOSE_HAVE_RENDER
     const std::vector<int>& keys = m_document->keyposes();
-    m_skeletonView->setKeyposeFrames(keys);
     if (!m_waitingFirstFrame)
         m_strip->setKeyposes(keys);
 #endif
+    updateGhostKeys(true);
     m_actions->reset->setEnabled(!m_document->edits().empty());
 }
 
@@ -759,10 +775,38 @@ void ClipView::onFrameChanged(int frame)
         m_errorPlot->setCursorTime(t);
     m_scalePlot->setCursorTime(t);
     m_timeline->setCursorTime(t);
-    // Keep the cursor in sight while playing or stepping in a zoomed-in view: page the range.
+    m_overview->setCursorTime(t);
+    // Playing with follow on pages the window along; a jump out of view shows the frame.
+    m_timeAxis->showPlayhead(t, m_playback->isPlaying());
+}
+
+void ClipView::onTimeRangeChanged()
+{
     const QCPRange r = m_timeAxis->range();
-    if (t < r.lower || t > r.upper)
-        m_timeAxis->setRange(QCPRange(t - 0.1 * r.size(), t + 0.9 * r.size()));
+    m_timeline->setRange(r.lower, r.upper);
+    m_overview->setSpan(r.lower, r.upper);
+    m_overview->setVisible(m_document->analysis() && !m_timeAxis->window().showsAll());
+    updateGhostKeys();
+}
+
+void ClipView::updateGhostKeys(bool always)
+{
+    // Ghosts only for the keyposes inside the time window (issue 17): zoomed in, the 3-D view
+    // shows the poses the panes show; at fit all every keypose, as before. Handed on only when
+    // the set changes (a new set rebuilds the view's ghost layer).
+    std::vector<int> keys;
+    if (const Analysis* a = m_document->analysis()) {
+        const QCPRange r = m_timeAxis->range();
+        for (int frame : m_document->keyposes())
+            if (r.contains(a->timeOf(frame)))
+                keys.push_back(frame);
+    }
+    if (keys == m_ghostKeys && !always)
+        return;
+    m_ghostKeys = std::move(keys);
+#ifdef KEYPOSE_HAVE_RENDER
+    m_skeletonView->setKeyposeFrames(m_ghostKeys);
+#endif
 }
 
 DiscardAnswer ClipView::ask(const QString& clipName, const QString& why)

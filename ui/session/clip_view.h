@@ -45,6 +45,7 @@ class ScaleSpacePlot;
 class SkeletonView;
 class SpeedPlot;
 class TimeAxisGroup;
+class TimeOverview;
 class Timeline;
 class TruthStore;
 
@@ -89,6 +90,13 @@ public:
     TruthStore* truthStore() const { return m_truthStore; }
     MethodOverlay* methodOverlay() const { return m_methodOverlay; }
     Timeline* timeline() const { return m_timeline; }
+    // The time window every time pane shows (issue 17) and the overview strip of the whole clip
+    // (shown while the window shows less than all of it).
+    TimeAxisGroup* timeAxis() const { return m_timeAxis; }
+    TimeOverview* timeOverview() const { return m_overview; }
+    // The keyposes handed to the 3-D view as ghosts: those inside the time window (the view
+    // keeps at most its own window's worth of them, SkeletonView::ghostFrames).
+    const std::vector<int>& ghostCandidates() const { return m_ghostKeys; }
     // P, R and F of the keyposes after edits against the ground truth; nullopt without a truth
     // that can be scored (none, or one mark without a tolerance).
     std::optional<Score> truthScore() const;
@@ -173,6 +181,8 @@ private:
     void onFrameChanged(int frame);
     void onRowSelected(int row);
     void showSelection(int candidate);
+    void onTimeRangeChanged();
+    void updateGhostKeys(bool always = false);
     void rebuildFilteredMenu();
     void applyFilteredScales();
     DiscardAnswer ask(const QString& clipName, const QString& why);
@@ -207,6 +217,8 @@ private:
     ScaleSpacePlot* m_scalePlot = nullptr;
     Timeline* m_timeline = nullptr;
     TimeAxisGroup* m_timeAxis = nullptr;
+    TimeOverview* m_overview = nullptr;
+    std::vector<int> m_ghostKeys;
     QSplitter* m_mainSplitter = nullptr;
     QSplitter* m_topSplitter = nullptr;
     QSplitter* m_plotSplitter = nullptr;

@@ -194,6 +194,11 @@ std::vector<int> SpeedPlot::methodFramesShown() const
     return out;
 }
 
+int SpeedPlot::candidatesDrawn() const
+{
+    return m_candidates->dataCount();
+}
+
 void SpeedPlot::updateMarkers()
 {
     updateMarkersFor(true);
@@ -227,7 +232,18 @@ void SpeedPlot::updateMarkersFor(bool replotLayer)
     QSet<qint64> candidateCells, keyCells, methodCells;
     if (a && !replotLayer) { // the candidates depend on the range and size only, not on edits
         const auto keep = keeper(candidateCells);
+        // Candidates only while they are readable (issue 17): when those in view are on average
+        // closer than kMinCandidateSpacing px, a row of circles would be a solid bar, so none are
+        // drawn (the curve's dips still show them); keyposes are always drawn.
+        const auto inView = [&](const Candidate& c) { return a->timeOf(c.frame) < xr.lower; };
+        const auto first = std::partition_point(a->candidates.begin(), a->candidates.end(), inView);
+        const auto last = std::partition_point(first, a->candidates.end(),
+            [&](const Candidate& c) { return a->timeOf(c.frame) <= xr.upper; });
+        const double pixels = std::max(1, width() - kLeftMargin - kRightMargin);
+        m_candidatesShown = last - first == 0 || pixels / double(last - first) >= kMinCandidateSpacing;
         for (const Candidate& c : a->candidates) {
+            if (!m_candidatesShown)
+                break;
             const double t = a->timeOf(c.frame), v = speedAt(c.frame);
             if (keep(t, v)) {
                 ct.push_back(t);

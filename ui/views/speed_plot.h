@@ -20,6 +20,10 @@ class SpeedPlot : public TimePlot {
 public:
     explicit SpeedPlot(KeyposeDocument* document, QWidget* parent = nullptr);
     static constexpr double kMinSpeedSpan = 0.1; // bh/s: the y axis is never shorter
+    // Candidates are drawn only while those in view are at least this far apart on average.
+    static constexpr double kMinCandidateSpacing = 4.0; // px
+    bool candidatesShown() const { return m_candidatesShown; }
+    int candidatesDrawn() const; // circles drawn (tests)
 
     void setSelectedCandidate(int candidate);  // -1: none
     int selectedCandidate() const { return m_selectedCandidate; }
@@ -52,6 +56,7 @@ private:
     std::vector<double> m_filteredHz;
     std::vector<Eigen::VectorXd> m_filteredData; // F[V, hz] per overlay, every sample
     int m_selectedCandidate = -1;
+    bool m_candidatesShown = true;
 };
 
 }  // namespace keypose::ui

@@ -1,8 +1,10 @@
 #include "ui/views/time_plot.h"
 
 #include <QTimer>
+#include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace keypose::ui {
 
@@ -10,9 +12,8 @@ TimePlot::TimePlot(QWidget* parent) : QCustomPlot(parent)
 {
     axisRect()->setAutoMargins(QCP::msTop | QCP::msBottom);
     axisRect()->setMargins(QMargins(kLeftMargin, 0, kRightMargin, 0));
-    setInteractions(QCP::iRangeZoom);
-    axisRect()->setRangeZoom(Qt::Horizontal);
-    axisRect()->setRangeZoomFactor(0.85);
+    // No QCustomPlot range interaction: the wheel and drags ask TimeAxisGroup (one window).
+    setInteractions({});
     setNoAntialiasingOnDrag(true);
 
     addLayer(QStringLiteral("cursor"), layer(QStringLiteral("main")), QCustomPlot::limAbove);
@@ -82,8 +83,7 @@ void TimePlot::mousePressEvent(QMouseEvent* event)
     }
     if (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton) {
         m_panning = true;
-        m_panStart = event->pos();
-        m_panRange = xAxis->range();
+        m_panLastX = event->pos().x();
         setCursor(Qt::ClosedHandCursor);
         event->accept();
         return;
@@ -98,10 +98,11 @@ void TimePlot::mouseMoveEvent(QMouseEvent* event)
         return;
     }
     if (m_panning) {
-        const double perPixel = m_panRange.size() / std::max(1, axisRect()->width());
-        const double shift = -(event->pos().x() - m_panStart.x()) * perPixel;
-        xAxis->setRange(m_panRange.lower + shift, m_panRange.upper + shift);
-        queueReplot(this);
+        // The clip moves with the pointer: a drag to the right shows earlier time.
+        const double perPixel = xAxis->range().size() / std::max(1, axisRect()->width());
+        const int dx = event->pos().x() - std::exchange(m_panLastX, event->pos().x());
+        if (dx != 0)
+            emit panRequested(-dx * perPixel);
         return;
     }
     QCustomPlot::mouseMoveEvent(event);
@@ -123,52 +124,128 @@ void TimePlot::mouseDoubleClickEvent(QMouseEvent* event)
     event->accept();
 }
 
+void TimePlot::wheelEvent(QWheelEvent* event)
+{
+    const TimeWheel wheel = readTimeWheel(event);
+    if (wheel.pan != 0.0)
+        emit panRequested(wheel.pan * xAxis->range().size());
+    else if (wheel.zoom != 1.0)
+        emit zoomRequested(xAxis->pixelToCoord(event->position().x()), wheel.zoom);
+    event->accept();
+}
+
+TimeWheel readTimeWheel(const QWheelEvent* event)
+{
+    // One notch is 120 eighths of a degree; touchpads send fractions of it.
+    constexpr double kZoomPerNotch = 1.25, kPanPerNotch = 0.1;
+    const QPoint d = event->angleDelta();
+    TimeWheel w;
+    const bool shift = event->modifiers() & Qt::ShiftModifier;
+    if (shift || std::abs(d.x()) > std::abs(d.y())) {
+        // Shift+wheel: Qt swaps the axes on some platforms; take whichever moved.
+        const int delta = std::abs(d.x()) > std::abs(d.y()) ? -d.x() : -d.y();
+        w.pan = kPanPerNotch * delta / 120.0;
+    } else if (d.y() != 0) {
+        w.zoom = std::pow(kZoomPerNotch, d.y() / 120.0);
+    }
+    return w;
+}
+
 TimeAxisGroup::TimeAxisGroup(QObject* parent) : QObject(parent) {}
 
 void TimeAxisGroup::addPlot(TimePlot* plot)
 {
     m_plots.push_back(plot);
-    plot->xAxis->setRange(m_range);
+    plot->xAxis->setRange(range());
     connect(plot->xAxis, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
             &TimeAxisGroup::setRange);
     connect(plot, &TimePlot::fitAllRequested, this, &TimeAxisGroup::fitAll);
+    connect(plot, &TimePlot::zoomRequested, this, &TimeAxisGroup::zoomAbout);
+    connect(plot, &TimePlot::panRequested, this, &TimeAxisGroup::panBy);
 }
 
-void TimeAxisGroup::setDuration(double seconds) { m_duration = std::max(seconds, 1e-3); }
-
-void TimeAxisGroup::setRange(const QCPRange& range)
+void TimeAxisGroup::setClip(double seconds, double fps)
 {
-    if (m_updating)
-        return;
-    // Never zoom in below 5 frames' worth at 120 fps nor out beyond 4× the clip.
-    QCPRange r = range;
-    const double minSize = 0.04, maxSize = 4.0 * m_duration + 1.0;
-    if (r.size() < minSize)
-        r = QCPRange(r.center() - minSize / 2, r.center() + minSize / 2);
-    if (r.size() > maxSize)
-        r = QCPRange(r.center() - maxSize / 2, r.center() + maxSize / 2);
+    const bool followed = m_window.follow;
+    m_window.setClip(seconds, fps);
+    apply();
+    if (!followed)
+        emit followChanged(true);
+}
+
+void TimeAxisGroup::apply()
+{
+    const QCPRange r = range();
     m_updating = true;
-    m_range = r;
     for (TimePlot* plot : m_plots) {
-        if (plot->xAxis->range() != r) {
+        if (plot->xAxis->range() != r)
             plot->xAxis->setRange(r);
-        }
         queueReplot(plot);
     }
     m_updating = false;
     emit rangeChanged(r);
 }
 
+void TimeAxisGroup::setRange(const QCPRange& range)
+{
+    if (m_updating)
+        return;
+    m_window.set(range.lower, range.upper);
+    apply();
+}
+
 void TimeAxisGroup::fitAll()
 {
-    const double pad = m_duration * 0.01;
-    setRange(QCPRange(-pad, m_duration + pad));
+    m_window.fitAll();
+    apply();
 }
 
 void TimeAxisGroup::zoom(double factor)
 {
-    const double c = m_range.center(), half = m_range.size() / 2 / factor;
-    setRange(QCPRange(c - half, c + half));
+    const double at = m_window.contains(m_playhead) ? m_playhead
+                                                    : 0.5 * (m_window.lower + m_window.upper);
+    zoomAbout(at, factor);
+}
+
+void TimeAxisGroup::zoomAbout(double seconds, double factor)
+{
+    const TimeWindow before = m_window;
+    m_window.zoomAbout(seconds, factor);
+    if (m_window.lower != before.lower || m_window.upper != before.upper)
+        apply();
+}
+
+void TimeAxisGroup::panBy(double seconds)
+{
+    const TimeWindow before = m_window;
+    m_window.panBy(seconds);
+    if (before.follow)
+        emit followChanged(false);
+    if (m_window.lower != before.lower)
+        apply();
+}
+
+void TimeAxisGroup::centreOn(double seconds)
+{
+    panBy(seconds - 0.5 * (m_window.lower + m_window.upper));
+}
+
+void TimeAxisGroup::setFollow(bool on)
+{
+    if (m_window.follow == on)
+        return;
+    m_window.follow = on;
+    emit followChanged(on);
+    if (on && m_window.reveal(m_playhead))
+        apply();
+}
+
+void TimeAxisGroup::showPlayhead(double seconds, bool playing)
+{
+    m_playhead = seconds;
+    const bool moved = playing ? m_window.keepInside(seconds) : m_window.reveal(seconds);
+    if (moved)
+        apply();
 }
 
 void queueReplot(QCustomPlot* plot)

@@ -3,6 +3,8 @@
 // left/right margins, so a given time is at the same x pixel in every pane.
 #pragma once
 
+#include "ui/views/time_window.h"
+
 #include <qcustomplot.h>
 
 #include <QObject>
@@ -20,18 +22,22 @@ public:
 
     void setCursorTime(double seconds);
     double cursorTime() const { return m_cursorTime; }
-    // Interaction: left click/drag seeks, wheel zooms time, right or middle drag pans,
-    // double click fits the whole clip.
+    // Interaction: left click/drag seeks, wheel zooms time about the pointer, Shift+wheel (or
+    // a horizontal wheel) and right or middle drag pan, double click fits the whole clip. The
+    // plot asks; TimeAxisGroup moves the one time window.
 
 signals:
     void seekRequested(double seconds);
     void fitAllRequested();
+    void zoomRequested(double atSeconds, double factor); // factor > 1 zooms in
+    void panRequested(double seconds);
 
 protected:
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
     void mouseDoubleClickEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
     void changeEvent(QEvent* event) override;
     // Colours from the widget palette, so the plots follow a dark or light desktop theme.
     virtual void applyPalette();
@@ -43,31 +49,56 @@ private:
     double m_cursorTime = 0.0;
     bool m_seeking = false;
     bool m_panning = false;
-    QPoint m_panStart;
-    QCPRange m_panRange;
+    int m_panLastX = 0;
 };
 
-// Keeps the x ranges of its plots equal; the timeline listens to rangeChanged.
+// A wheel event as the time panes read it (plots, timeline, overview): `zoom` > 1 zooms in by
+// one notch per 120 eighths of a degree; with Shift or a horizontal wheel, `pan` is the share
+// of the visible span to move by (10 % per notch, positive = later).
+struct TimeWheel {
+    double zoom = 1.0;
+    double pan = 0.0;
+};
+TimeWheel readTimeWheel(const QWheelEvent* event);
+
+// The one time window of the clip view (issue 17): holds the TimeWindow and sets its range on
+// every plot; the timeline and the overview listen to rangeChanged. Every change of the visible
+// span goes through here (a plot's own xAxis->setRange is clamped and shared too).
 class TimeAxisGroup : public QObject {
     Q_OBJECT
 public:
     explicit TimeAxisGroup(QObject* parent = nullptr);
     void addPlot(TimePlot* plot);
-    void setDuration(double seconds);  // the clip's length; fitAll shows [0, seconds]
-    QCPRange range() const { return m_range; }
+    // A new clip: its length (last frame time) and frame rate; fits all and follows.
+    void setClip(double seconds, double fps);
+    void setDuration(double seconds) { setClip(seconds, m_window.fps); }
+    QCPRange range() const { return QCPRange(m_window.lower, m_window.upper); }
+    const TimeWindow& window() const { return m_window; }
+    bool follows() const { return m_window.follow; }
 
 public slots:
     void setRange(const QCPRange& range);
     void fitAll();
-    void zoom(double factor);  // > 1 zooms in, about the centre
+    void zoom(double factor);  // > 1 zooms in, about the playhead when in view, else the centre
+    void zoomAbout(double seconds, double factor);
+    void panBy(double seconds); // a pan by hand: follow turns off
+    void centreOn(double seconds); // the overview's click: a pan by hand too
+    void setFollow(bool on);
+    void setPlayhead(double seconds) { m_playhead = seconds; }
+    // The playhead moved: pages when following and `playing`, reveals it when it jumped out
+    // of view while not playing.
+    void showPlayhead(double seconds, bool playing);
 
 signals:
     void rangeChanged(const QCPRange& range);
+    void followChanged(bool on);
 
 private:
+    void apply();
+
     std::vector<TimePlot*> m_plots;
-    QCPRange m_range{0.0, 1.0};
-    double m_duration = 1.0;
+    TimeWindow m_window;
+    double m_playhead = 0.0;
     bool m_updating = false;
 };
 

@@ -6,6 +6,7 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QWheelEvent>
 #include <algorithm>
 #include <utility>
 #include <cmath>
@@ -176,7 +177,16 @@ void Timeline::paintEvent(QPaintEvent*)
     const int columns = std::max(1, right - left + 17);
     std::vector<bool> ticked(size_t(columns), false);
     p.setPen(QPen(candidateColour(), 1.2));
-    for (const Candidate& c : a->candidates) {
+    // Candidate ticks only while they are readable (issue 17): at under kMinCandidateSpacing px
+    // apart on average the ticks would fill the track solid; keyposes are always drawn.
+    const auto before = std::partition_point(a->candidates.begin(), a->candidates.end(),
+        [&](const Candidate& c) { return a->timeOf(c.frame) < m_lower; });
+    const auto after = std::partition_point(before, a->candidates.end(),
+        [&](const Candidate& c) { return a->timeOf(c.frame) <= m_upper; });
+    m_candidatesShown = after - before == 0
+        || double(right - left) / double(after - before) >= kMinCandidateSpacing;
+    for (auto it = m_candidatesShown ? before : after; it != after; ++it) {
+        const Candidate& c = *it;
         const double x = xOf(a->timeOf(c.frame));
         const int column = int(std::floor(x)) - (left - 8);
         if (column < 0 || column >= columns || ticked[size_t(column)])
@@ -191,11 +201,23 @@ void Timeline::paintEvent(QPaintEvent*)
     const std::vector<int>& keys = m_document->keyposes();
     auto first = std::lower_bound(keys.begin(), keys.end(),
                                   int(std::floor(timeAt(left - 8) * a->fps)));
+    // Denser than kMinTriangleSpacing px on average (an hour at fit all), the triangles would
+    // merge into a bar: each keypose column gets a thin line of the keypose colour instead.
+    const auto last = std::upper_bound(first, keys.end(), int(std::ceil(timeAt(right + 8) * a->fps)));
+    m_keyposeTriangles = last - first == 0
+        || double(right - left) / double(last - first) >= kMinTriangleSpacing;
     double lastX = -1e9;
     for (auto it = first; it != keys.end(); ++it) {
         const double x = xOf(a->timeOf(*it));
         if (x > right + 8)
             break;
+        if (!m_keyposeTriangles) {
+            if (std::floor(x) != std::floor(lastX))
+                p.fillRect(QRectF(std::floor(x), trackTop + 1, 1.0, trackBottom - trackTop),
+                           keyposeColour());
+            lastX = x;
+            continue;
+        }
         if (x - lastX < 2.0)
             continue;
         lastX = x;
@@ -255,6 +277,16 @@ void Timeline::mouseReleaseEvent(QMouseEvent* event)
     // Onto another mark: nothing moves (two marks never merge by accident).
     if (to != from && !m_document->isTruthFrame(to))
         emit truthMoveRequested(from, to);
+}
+
+void Timeline::wheelEvent(QWheelEvent* event)
+{
+    const TimeWheel wheel = readTimeWheel(event);
+    if (wheel.pan != 0.0)
+        emit panRequested(wheel.pan * (m_upper - m_lower));
+    else if (wheel.zoom != 1.0)
+        emit zoomRequested(timeAt(event->position().x()), wheel.zoom);
+    event->accept();
 }
 
 }  // namespace keypose::ui

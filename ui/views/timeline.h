@@ -27,17 +27,27 @@ public:
     QSize minimumSizeHint() const override { return {100, 30 + kRowsHeight}; }
 
     static constexpr int kRowsHeight = 24; // the method row and the truth row
+    // Candidate ticks are drawn only while those in view are at least this far apart on average.
+    static constexpr double kMinCandidateSpacing = 3.0; // px
+    bool candidatesShown() const { return m_candidatesShown; } // at the last paint
+    // Keyposes are triangles while at least this far apart on average, else one line per column.
+    static constexpr double kMinTriangleSpacing = 6.0; // px
+    bool keyposeTriangles() const { return m_keyposeTriangles; } // at the last paint
 
 signals:
     void seekRequested(double seconds);
     // A ground-truth mark dragged from one frame to another (released on a free frame).
     void truthMoveRequested(int from, int to);
+    // The wheel, as in the plots (zoom about the pointer; Shift: pan).
+    void zoomRequested(double atSeconds, double factor);
+    void panRequested(double seconds);
 
 protected:
     void paintEvent(QPaintEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
 
 private:
     double xOf(double seconds) const;
@@ -50,6 +60,8 @@ private:
     std::vector<int> m_methodFrames;
     int m_dragFrom = -1; // the truth mark being dragged, -1: none
     int m_dragTo = -1;
+    bool m_candidatesShown = true;
+    bool m_keyposeTriangles = true;
 };
 
 }  // namespace keypose::ui
