@@ -146,9 +146,10 @@ void TestTimeWindow::windowRules()
     QVERIFY(!w.keepInside(1.8));
     QVERIFY(w.keepInside(1.95));
     QVERIFY(near(w.lower, 1.95 - 0.2) && near(w.span(), 2.0));
-    // Backwards (a step back past the start of the window): 90 % in.
-    QVERIFY(w.keepInside(1.0));
-    QVERIFY(near(w.lower, 1.0 - 1.8));
+    // Backwards (a step back under 5 % of the window, [1.75, 3.75]): 90 % in.
+    QVERIFY(!w.keepInside(1.9));
+    QVERIFY(w.keepInside(1.8));
+    QVERIFY(near(w.lower, 1.8 - 1.8) && near(w.span(), 2.0));
     // Off, it never moves; a jump out of view is revealed, centred.
     w.follow = false;
     QVERIFY(!w.keepInside(10.0));
@@ -406,6 +407,7 @@ void TestTimeWindow::ghostsAreTheKeyposesInTheWindow()
     for (int g : skeleton->ghostFrames())
         QVERIFY2(std::binary_search(inside.begin(), inside.end(), g), "a ghost outside the window");
     QVERIFY(!skeleton->ghostFrames().empty());
+    QCOMPARE(skeleton->maxGhosts(), SkeletonView::kMaxGhosts); // 26 keyposes: all, as before
     // An edit inside the window is a ghost at once.
     int free = -1;
     for (int f = int(std::ceil((a->timeOf(mid) - 1.5) * a->fps)); f < mid; ++f)
@@ -476,6 +478,18 @@ void TestTimeWindow::denseCandidatesThinOutOnALongClip()
     QVERIFY(drawnCandidates() > 0);
     QTRY_VERIFY(view->timeline()->candidatesShown());
     QVERIFY(view->timeline()->keyposeTriangles());
+    // Ghosts on a clip with more keyposes than the view's limit: at most kLongClipGhosts, all in
+    // the window, the nearest the playhead (within the view's ±10 s).
+    const std::vector<int>& keys = view->document()->keyposes();
+    QVERIFY(int(keys.size()) > SkeletonView::kMaxGhosts);
+    auto* skeleton = qobject_cast<SkeletonView*>(view->skeletonWidget());
+    QVERIFY(skeleton);
+    QCOMPARE(skeleton->maxGhosts(), ClipView::kLongClipGhosts);
+    view->playback()->seekFrame(int(115.0 * a->fps));
+    const std::vector<int> ghosts = skeleton->ghostFrames();
+    QVERIFY(!ghosts.empty() && int(ghosts.size()) <= ClipView::kLongClipGhosts);
+    for (int g : ghosts)
+        QVERIFY(view->timeAxis()->range().contains(a->timeOf(g)));
 }
 
 QTEST_MAIN(TestTimeWindow)

@@ -39,7 +39,8 @@ public:
     QAction *undo, *redo, *toggle, *add, *remove, *reset, *settings;
     QAction* markTruth; // ground truth: mark / unmark the current frame (T)
     // The time window (issue 17): fit all (\), zoom about the playhead, follow the playhead (P).
-    QAction *fitAll, *zoomIn, *zoomOut, *followPlayhead, *frameSkeleton, *ghosts, *follow, *resetLayout;
+    QAction *fitAll, *zoomIn, *zoomOut, *followPlayhead, *frameSkeleton, *ghosts, *follow,
+        *resetLayout;
     QAction* errorCurve; // the reconstruction-error pane under the speed plot (issue 18)
     QAction *info, *reanalyse;
     QAction *play, *stepBack, *stepForward, *previousKeypose, *nextKeypose, *goStart, *goEnd,

@@ -805,6 +805,12 @@ void ClipView::updateGhostKeys(bool always)
         return;
     m_ghostKeys = std::move(keys);
 #ifdef KEYPOSE_HAVE_RENDER
+    // A clip with more keyposes than the view's limit (an hour's thousands, where 48 ghosts
+    // within ±10 s overlap into a cloud) keeps the kLongClipGhosts nearest the playhead; a
+    // clip with fewer shows them all, as before.
+    m_skeletonView->setMaxGhosts(int(m_document->keyposes().size()) > SkeletonView::kMaxGhosts
+            ? kLongClipGhosts
+            : SkeletonView::kMaxGhosts);
     m_skeletonView->setKeyposeFrames(m_ghostKeys);
 #endif
 }

@@ -95,8 +95,10 @@ public:
     TimeAxisGroup* timeAxis() const { return m_timeAxis; }
     TimeOverview* timeOverview() const { return m_overview; }
     // The keyposes handed to the 3-D view as ghosts: those inside the time window (the view
-    // keeps at most its own window's worth of them, SkeletonView::ghostFrames).
+    // keeps at most its own window's worth of them, SkeletonView::ghostFrames); a clip with more
+    // keyposes than SkeletonView::kMaxGhosts has at most kLongClipGhosts drawn.
     const std::vector<int>& ghostCandidates() const { return m_ghostKeys; }
+    static constexpr int kLongClipGhosts = 16;
     // P, R and F of the keyposes after edits against the ground truth; nullopt without a truth
     // that can be scored (none, or one mark without a tolerance).
     std::optional<Score> truthScore() const;

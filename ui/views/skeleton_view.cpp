@@ -139,6 +139,7 @@ struct SkeletonView::Impl {
     std::vector<int> keyframes; // sorted
     std::vector<int> ghostSet; // the keyframes drawn as ghosts (ghostBatch holds them)
     double ghostWindow = kGhostWindowSeconds;
+    int maxGhosts = kMaxGhosts;
     bool ghosts = true;
     bool follow = false;
 
@@ -310,11 +311,11 @@ struct SkeletonView::Impl {
         auto first = std::lower_bound(keyframes.begin(), keyframes.end(), lo);
         auto last = std::upper_bound(keyframes.begin(), keyframes.end(), hi);
         std::vector<int> out(first, last);
-        if (int(out.size()) > kMaxGhosts) {
+        if (int(out.size()) > maxGhosts) {
             const double c = centre * fps;
             std::stable_sort(out.begin(), out.end(),
                 [c](int a, int b) { return std::abs(a - c) < std::abs(b - c); });
-            out.resize(kMaxGhosts);
+            out.resize(size_t(std::max(0, maxGhosts)));
             std::sort(out.begin(), out.end());
         }
         return out;
@@ -466,6 +467,20 @@ void SkeletonView::setGhostWindow(double seconds)
     m_impl->ghostWindow = std::max(0.0, seconds);
     m_impl->ghostsDirty = true;
     changed();
+}
+
+void SkeletonView::setMaxGhosts(int count)
+{
+    if (m_impl->maxGhosts == count)
+        return;
+    m_impl->maxGhosts = std::max(0, count);
+    m_impl->ghostsDirty = true;
+    changed();
+}
+
+int SkeletonView::maxGhosts() const
+{
+    return m_impl->maxGhosts;
 }
 
 double SkeletonView::ghostWindow() const

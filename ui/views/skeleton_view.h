@@ -47,6 +47,9 @@ public:
     static constexpr int kMaxGhosts = 48;
     void setGhostWindow(double seconds);
     double ghostWindow() const;
+    // At most this many ghosts (default kMaxGhosts), those nearest the window's centre.
+    void setMaxGhosts(int count);
+    int maxGhosts() const;
     // The frames drawn as ghosts for the current frame (sorted; empty with ghosts hidden).
     std::vector<int> ghostFrames() const;
     void setGhostsVisible(bool on);

@@ -240,7 +240,8 @@ void SpeedPlot::updateMarkersFor(bool replotLayer)
         const auto last = std::partition_point(first, a->candidates.end(),
             [&](const Candidate& c) { return a->timeOf(c.frame) <= xr.upper; });
         const double pixels = std::max(1, width() - kLeftMargin - kRightMargin);
-        m_candidatesShown = last - first == 0 || pixels / double(last - first) >= kMinCandidateSpacing;
+        m_candidatesShown
+            = last - first == 0 || pixels / double(last - first) >= kMinCandidateSpacing;
         for (const Candidate& c : a->candidates) {
             if (!m_candidatesShown)
                 break;

@@ -127,12 +127,18 @@ void TimeOverview::paintEvent(QPaintEvent*)
         if (m_bandHigh[c] < 0)
             continue;
         const double x = left + c + 0.5;
-        p.drawLine(QPointF(x, bottom - m_bandLow[c] * h), QPointF(x, bottom - m_bandHigh[c] * h - 0.5));
+        p.drawLine(QPointF(x, bottom - m_bandLow[c] * h),
+                   QPointF(x, bottom - m_bandHigh[c] * h - 0.5));
     }
-    // Keyposes: a short tick at the top, one per pixel column.
+    // Keyposes: a short tick at the top, one per pixel column, while they are on average at
+    // least kMinKeyposeSpacing px apart (an hour's thousands would be one orange bar).
     p.setPen(QPen(keyposeColour(), 1));
     int lastColumn = -1;
+    const double perKeypose
+        = double(right - left) / std::max<size_t>(1, m_document->keyposes().size());
     for (int frame : m_document->keyposes()) {
+        if (perKeypose < kMinKeyposeSpacing)
+            break;
         const int x = int(std::floor(xOf(a->timeOf(frame))));
         if (x == lastColumn)
             continue;

@@ -1,9 +1,9 @@
 // The overview strip (issue 17): the whole clip across the time panes' margins — its speed as a
-// min/max band per pixel column, a tick per keypose column — with the time window's span marked
-// and the playhead. Shown by the clip view only while the window shows less than the whole clip
-// (so a clip at fit all looks as before). Press and drag moves the span (its centre follows the
-// pointer; a pan by hand, so follow turns off); the wheel zooms about the pointer's time, as in
-// the plots. Draws what it is handed; TimeAxisGroup owns the span.
+// min/max band per pixel column, a tick per keypose column while they are apart — with the time
+// window's span marked and the playhead. Shown by the clip view only while the window shows less
+// than the whole clip (so a clip at fit all looks as before). Press and drag moves the span (its
+// centre follows the pointer; a pan by hand, so follow turns off); the wheel zooms about the
+// pointer's time, as in the plots. Draws what it is handed; TimeAxisGroup owns the span.
 #pragma once
 
 #include <QWidget>
@@ -17,6 +17,7 @@ class TimeOverview : public QWidget {
     Q_OBJECT
 public:
     static constexpr int kHeight = 26;
+    static constexpr double kMinKeyposeSpacing = 3.0; // px, on average, for keypose ticks
     explicit TimeOverview(KeyposeDocument* document, QWidget* parent = nullptr);
 
     void setSpan(double lower, double upper); // the time window

@@ -203,7 +203,8 @@ void Timeline::paintEvent(QPaintEvent*)
                                   int(std::floor(timeAt(left - 8) * a->fps)));
     // Denser than kMinTriangleSpacing px on average (an hour at fit all), the triangles would
     // merge into a bar: each keypose column gets a thin line of the keypose colour instead.
-    const auto last = std::upper_bound(first, keys.end(), int(std::ceil(timeAt(right + 8) * a->fps)));
+    const auto last
+        = std::upper_bound(first, keys.end(), int(std::ceil(timeAt(right + 8) * a->fps)));
     m_keyposeTriangles = last - first == 0
         || double(right - left) / double(last - first) >= kMinTriangleSpacing;
     double lastX = -1e9;
