@@ -277,12 +277,26 @@ int main(int argc, char** argv)
     bool timelineDone = false;
     PaintWatch timelineWatch(&timelineDone);
     window.clipView()->timeline()->installEventFilter(&timelineWatch);
+    // Each pane's paint time is taken too: the slowest pane is the step's figure.
+    std::vector<double> speedPaint, scalePaint, timelinePaint;
     const auto step = [&](const std::function<void()>& change) {
         speedDone = scaleDone = timelineDone = false;
+        double speedAt = -1, scaleAt = -1, timelineAt = -1;
         clock.start();
         change();
-        while (!(speedDone && scaleDone && timelineDone) && clock.elapsed() < 5000)
+        while (!(speedDone && scaleDone && timelineDone) && clock.elapsed() < 5000) {
             QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+            const double now = clock.nsecsElapsed() / 1e6;
+            if (speedDone && speedAt < 0)
+                speedAt = now;
+            if (scaleDone && scaleAt < 0)
+                scaleAt = now;
+            if (timelineDone && timelineAt < 0)
+                timelineAt = now;
+        }
+        speedPaint.push_back(speedAt);
+        scalePaint.push_back(scaleAt);
+        timelinePaint.push_back(timelineAt);
         return clock.nsecsElapsed() / 1e6;
     };
     const auto settle = [] {
@@ -292,6 +306,7 @@ int main(int argc, char** argv)
     const double duration = std::max(1, a->frames - 1) / a->fps, middle = duration / 2;
     const auto measure = [&](const char* where, bool whole) {
         std::vector<double> zoomMs, panMs;
+        speedPaint.clear(), scalePaint.clear(), timelinePaint.clear();
         if (whole)
             axis->fitAll();
         else
@@ -305,8 +320,8 @@ int main(int argc, char** argv)
         if (whole)
             axis->zoomAbout(middle, 1.25); // at fit all a pan has nowhere to go
         settle();
-        for (int i = 0; i < 22; ++i) { // 10 % of the span a step, forth then back
-            const double shift = (i < 11 ? 0.1 : -0.1) * axis->range().size();
+        for (int i = 0; i < 22; ++i) { // 10 % of the span a step, forth and back (never clamped)
+            const double shift = (i % 2 ? -0.1 : 0.1) * axis->range().size();
             const double ms = step([&] { axis->panBy(shift); });
             if (i >= 2)
                 panMs.push_back(ms);
@@ -315,6 +330,10 @@ int main(int argc, char** argv)
                     "%.1f ms (max %.1f), pan step median %.1f ms (max %.1f)  [target <= 33 ms]\n",
                     where, axis->range().size(), percentile(zoomMs, 0.5), percentile(zoomMs, 1.0),
                     percentile(panMs, 0.5), percentile(panMs, 1.0));
+        std::printf("  medians over both: speed plot painted by %.1f ms, scale-space plot by %.1f "
+                    "ms, timeline by %.1f ms\n",
+                    percentile(speedPaint, 0.5), percentile(scalePaint, 0.5),
+                    percentile(timelinePaint, 0.5));
     };
     window.resize(1600, 1000);
     settle();
