@@ -190,6 +190,15 @@ void TestTimeWindow::defaultIsTheWholeClipAndWheelZoomsAboutThePointer()
     QCOMPARE(view->timeAxis()->range().upper, all.upper);
     QVERIFY(!view->timeOverview()->isVisible());
     checkOneRange(view);
+    // …with every candidate and keypose marker as before: they are far enough apart (counted
+    // here) for the thinning never to start on a 20-second clip.
+    const double plotWidth
+        = view->speedPlot()->width() - TimePlot::kLeftMargin - TimePlot::kRightMargin;
+    QVERIFY(plotWidth / double(a.candidates.size()) >= SpeedPlot::kMinCandidateSpacing);
+    QVERIFY(view->speedPlot()->candidatesShown());
+    QVERIFY(view->speedPlot()->candidatesDrawn() > 0);
+    QTRY_VERIFY(view->timeline()->candidatesShown());
+    QVERIFY(view->timeline()->keyposeTriangles());
 
     // The wheel over the speed plot at a third of its width: that time stays under the pointer.
     SpeedPlot* speed = view->speedPlot();
