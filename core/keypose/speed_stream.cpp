@@ -4,9 +4,16 @@
 #include "core/signal/hp_filter.h"
 
 #include <algorithm>
+#include <future>
+#include <thread>
 #include <sstream>
 
 namespace keypose {
+
+namespace {
+// As the bank (scale_levels.cpp): series this long filter on two threads.
+constexpr Eigen::Index kParallelRows = 100000;
+}  // namespace
 
 Eigen::VectorXd speedStream(Eigen::Ref<Eigen::MatrixXd> rows, double fc, double dt,
                             Warnings& warnings)
@@ -17,6 +24,16 @@ Eigen::VectorXd speedStream(Eigen::Ref<Eigen::MatrixXd> rows, double fc, double 
         s << "position low-pass skipped: fc = " << fc << " Hz is at or above the Nyquist frequency "
           << 0.5 / dt << " Hz";
         warnings.push_back({"lowpass-skipped", s.str(), 0});
+    } else if (rows.rows() >= kParallelRows && rows.cols() >= 16 &&
+               std::thread::hardware_concurrency() >= 2) {
+        // An hour-long clip: the columns' solves split over two threads, each column solved
+        // exactly as alone (hpLowPassColumns is column by column, bit for bit).
+        const Eigen::Index left = (rows.cols() / 2 + 7) / 8 * 8;  // whole interleaved groups
+        auto right = std::async(std::launch::async, [&] {
+            hpLowPassColumns(rows.rightCols(rows.cols() - left), fc, dt);
+        });
+        hpLowPassColumns(rows.leftCols(left), fc, dt);
+        right.get();
     } else {
         hpLowPassColumns(rows, fc, dt);
     }

@@ -208,3 +208,107 @@ TEST(LeadTrim, TheMaximumIsATime)
 
 }  // namespace
 }  // namespace keypose
+
+#include "core/keypose/scale_levels.h"
+#include "core/signal/extrema.h"
+#include "core/signal/hp_filter.h"
+#include "core/signal/scales.h"
+
+#include <random>
+#include <stdexcept>
+
+namespace keypose {
+namespace {
+
+// A positive speed-like series of n samples at 120 fps: a random walk's magnitude plus a gait.
+std::vector<double> longSpeed(int n)
+{
+    std::mt19937 rng(7);
+    std::normal_distribution<double> g;
+    std::vector<double> v(n);
+    double w = 0;
+    for (int i = 0; i < n; ++i) {
+        w = 0.999 * w + 0.05 * g(rng);
+        v[i] = 1.0 + std::abs(w) + 0.5 * std::sin(i / 19.0);
+    }
+    return v;
+}
+
+// Step 5 over 100,000+ samples takes the two-thread path; every level must equal the method's
+// definition computed independently, one scale at a time (hpLowPass on a copy, minima above the
+// floor, u = |F[V,f] − F[V,f/2]|, Eq. 4), bit for bit.
+TEST(ScaleLevels, TheTwoThreadBankEqualsOneScaleAtATime)
+{
+    const std::vector<double> v = longSpeed(120000);
+    const double dt = 1.0 / 120.0, floor = 1e-9;
+    const std::vector<double> hz = scaleList(8.0, 0.2, 0.95);
+    ASSERT_EQ(hz.size(), 72u);
+    Warnings warnings;
+    const BankLevels bank = scaleLevels(v, hz, dt, floor, 5, warnings);
+    ASSERT_EQ(bank.levels.size(), hz.size());
+    EXPECT_TRUE(warnings.empty());
+    for (std::size_t i = 0; i < hz.size(); ++i) {
+        std::vector<double> fine = v, half = v;
+        hpLowPass(fine, hz[i], dt);
+        hpLowPass(half, hz[i] / 2, dt);
+        const std::vector<int> at = localMinima({fine.data(), fine.size()}, floor);
+        ASSERT_EQ(bank.samples[i], at) << "scale " << i;
+        ASSERT_EQ(bank.levels[i].minima.size(), at.size());
+        EXPECT_EQ(bank.levels[i].hz, hz[i]);
+        for (std::size_t m = 0; m < at.size(); ++m) {
+            EXPECT_EQ(bank.levels[i].minima[m], at[m] + 5);
+            EXPECT_EQ(bank.levels[i].u[m], std::abs(fine[at[m]] - half[at[m]])) << "scale " << i;
+        }
+    }
+}
+
+// Steps 2–3 over 100,000+ rows take the two-thread path: each column low-passed alone
+// (hpLowPass on a copy) and V as the norm of the row difference over dt, computed here by hand.
+TEST(SpeedStream, TheTwoThreadFilterEqualsColumnByColumn)
+{
+    const int n = 100500, cols = 48;
+    Eigen::MatrixXd x(n, cols);
+    for (int c = 0; c < cols; ++c) {
+        const std::vector<double> y = longSpeed(n);
+        for (int i = 0; i < n; ++i)
+            x(i, c) = y[(i + 97 * c) % n] * (c + 1);
+    }
+    Eigen::MatrixXd filtered = x;
+    Warnings warnings;
+    const double dt = 1.0 / 120.0;
+    const Eigen::VectorXd v = speedStream(filtered, 10.0, dt, warnings);
+    ASSERT_EQ(v.size(), n - 1);
+    std::vector<std::vector<double>> want(cols);
+    for (int c = 0; c < cols; ++c) {
+        want[c].assign(x.col(c).data(), x.col(c).data() + n);
+        hpLowPass(want[c], 10.0, dt);
+        for (int i = 0; i < n; ++i)
+            ASSERT_EQ(filtered(i, c), want[c][i]) << "column " << c << " row " << i;
+    }
+    for (int i : { 0, 1, n / 2, n - 2 }) {
+        double sum = 0;
+        for (int c = 0; c < cols; ++c)
+            sum += (want[c][i + 1] - want[c][i]) * (want[c][i + 1] - want[c][i]);
+        EXPECT_NEAR(v[i], std::sqrt(sum) / dt, 1e-12 * std::max(1.0, v[i]));
+    }
+}
+
+// A cancel (the checkpoint throws) on the two-thread path leaves as that exception, after the
+// helper thread stopped — no crash, no hang, no second exception.
+TEST(ScaleLevels, ACancelInTheTwoThreadBankPropagates)
+{
+    const std::vector<double> v = longSpeed(110000);
+    Warnings warnings;
+    int calls = 0;
+    EXPECT_THROW(scaleLevels(v, scaleList(8.0, 0.2, 0.95), 1.0 / 120.0, 1e-9, 0, warnings,
+                             [&](double done) {
+                                 ++calls;
+                                 if (done > 0.3)
+                                     throw std::runtime_error("cancelled");
+                             }),
+                 std::runtime_error);
+    EXPECT_GE(calls, 2);
+}
+
+}  // namespace
+}  // namespace keypose
