@@ -420,7 +420,12 @@ int runSimilar(const LibraryOptions& o)
         } catch (const std::exception&) {
             throw library::LibraryError(o.query + ": error: the frame must be a whole number");
         }
-        const auto matches = lib->similar(row.id, frame, o.top, o.mirror);
+        Library::SimilarOptions options;
+        options.top = o.top;
+        options.mirror = o.mirror;
+        options.excludeQueryClip = o.excludeClip;
+        options.bestPerClip = o.bestPerClip;
+        const auto matches = lib->similar(row.id, frame, options);
         std::map<std::int64_t, std::string> paths;
         for (const ClipRow& r : lib->clips())
             paths[r.id] = r.relPath;
@@ -435,7 +440,8 @@ int runSimilar(const LibraryOptions& o)
             nlohmann::json query = { { "frame", frame } };
             addPath(query, "clip", row.relPath);
             const nlohmann::json doc
-                = { { "query", query }, { "mirror", o.mirror }, { "matches", out } };
+                = { { "query", query }, { "mirror", o.mirror }, { "exclude_clip", o.excludeClip },
+                      { "best_per_clip", o.bestPerClip }, { "matches", out } };
             if (!writeOutput(o.json, dumpJson(doc)))
                 return 1;
             if (o.json == "-")

@@ -36,6 +36,8 @@ struct LibraryOptions {
     std::string query; // CLIP:FRAME
     int top = 20;
     bool mirror = false;
+    bool excludeClip = false; // no match from the query's own clip
+    bool bestPerClip = false; // each clip's nearest keypose only
     // forget
     std::vector<std::string> clips;
     bool allMissing = false;

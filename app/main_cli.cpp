@@ -135,6 +135,9 @@ int main(int argc, char** argv)
         ->check(CLI::Range(1, 1000000))
         ->capture_default_str();
     si->add_flag("--mirror", lib.mirror, "Also match the left-right mirrored pose");
+    si->add_flag("--exclude-clip", lib.excludeClip, "Leave out the query's own clip");
+    si->add_flag("--best-per-clip", lib.bestPerClip,
+                 "Only each clip's nearest keypose (one match per clip)");
     si->add_option("--json", lib.json, "Write the matches as JSON to FILE ('-' = stdout)");
     CLI::App* fg =
         app.add_subcommand("forget", "Drop missing clips and their edits from a library");

@@ -10,6 +10,7 @@
 //   xvfb-run -a -s "-screen 0 1600x1000x24" build/bench/keypose_bench_library_gui [LIBRARY_DIR]
 // LIBRARY_DIR should be indexed already (keypose-cli index DIR); without it a temporary copy of
 // the shared clips is indexed first (opened twice: the figure is for the second opening).
+#include "ui/library/hover_player.h"
 #include "ui/library/library_grid.h"
 #include "ui/library/library_model.h"
 #include "ui/library/library_window.h"
@@ -181,6 +182,41 @@ int main(int argc, char** argv)
                 w.thumbnails()->cachedCount() - cachedBefore);
     std::printf("(4) peak memory with the library open and scrolled: %.0f MB (target <= 500)\n",
                 peakRssKb() / 1024.0);
+
+    // (6) Hover playback (issue 17): a tile in view plays its clip for 3 s; the frames the
+    // player hands to the tile per second (rendered off the UI thread) and the longest UI stall
+    // meanwhile.
+    {
+        w.setHoverPlays(true);
+        bar->setValue(0);
+        QTest::qWait(300);
+        HoverPlayer* player = w.hoverPlayer();
+        const std::vector<int> rows = w.grid()->visibleRows();
+        if (!rows.empty()) {
+            w.grid()->hoverAt(rows.front(), 0.5);
+            QTest::qWaitFor([&] { return player->delivered() > 0; }, 10000);
+            const int before = player->delivered();
+            qint64 worstHover = 0, lastBeat = clock.nsecsElapsed();
+            QTimer beat;
+            beat.setInterval(0);
+            QObject::connect(&beat, &QTimer::timeout, [&] {
+                const qint64 now = clock.nsecsElapsed();
+                worstHover = std::max(worstHover, now - lastBeat);
+                lastBeat = now;
+            });
+            const qint64 start = clock.nsecsElapsed();
+            beat.start();
+            QTest::qWait(3000);
+            beat.stop();
+            const double seconds = (clock.nsecsElapsed() - start) / 1e9;
+            std::printf("(6) hover playback at %d px: %.1f frames/s delivered to the tile "
+                        "(target ~24), longest UI stall meanwhile %.1f ms\n",
+                        w.grid()->thumbSize(), (player->delivered() - before) / seconds,
+                        worstHover / 1e6);
+            w.grid()->hoverAt(-1, 0);
+        }
+        w.setHoverPlays(false);
+    }
 
     // (5) Opening a library clip of about 2,000 frames whose analysis is cached: openClip() to
     // the 3-D view's first drawn frame, reading the cached analysis (issue 15) and with the

@@ -1521,6 +1521,21 @@ void Library::setClipParam(
     tx.commit();
 }
 
+void Library::changeClipParams(std::int64_t id, const NameValues& changes)
+{
+    std::lock_guard lock(m->mutex);
+    Store::Transaction tx(*m->store);
+    if (!m->store->clip(id))
+        throw LibraryError("no clip with id " + std::to_string(id));
+    // Checked with what is stored now, inside the write transaction.
+    Params check = m->paramsFor(*m->store, id);
+    applyValues(check, changes); // throws AnalysisError on a bad name or value
+    check.validate();
+    for (const auto& [name, value] : changes)
+        m->store->setClipParam(id, name, value);
+    tx.commit();
+}
+
 std::optional<std::vector<unsigned char>> Library::thumbnail(
     std::int64_t id, int frame, int size) const
 {
@@ -1550,6 +1565,16 @@ bool Library::searchPrepared() const
 std::vector<Library::Match> Library::similar(
     std::int64_t clipId, int frame, int top, bool mirror) const
 {
+    SimilarOptions options;
+    options.top = top;
+    options.mirror = mirror;
+    return similar(clipId, frame, options);
+}
+
+std::vector<Library::Match> Library::similar(
+    std::int64_t clipId, int frame, const SimilarOptions& options) const
+{
+    const bool mirror = options.mirror;
     std::unique_lock lock(m->mutex);
     m->loadSearchData();
     const std::map<std::int64_t, KeyposeEdits> edits = m->store->allEdits();
@@ -1604,6 +1629,8 @@ std::vector<Library::Match> Library::similar(
         }
         if (!keyposes.count(e.frame))
             continue;
+        if (options.excludeQueryClip && e.clip == clipId)
+            continue;
         const float* v = m->values.data() + i * kDescriptorSize;
         const double d = descriptorDistance(query.data(), v);
         Match match { e.clip, e.frame, d, false };
@@ -1614,11 +1641,33 @@ std::vector<Library::Match> Library::similar(
         }
         out.push_back(match);
     }
-    const size_t n = std::min(out.size(), static_cast<size_t>(std::max(0, top)));
     auto byDistance = [](const Match& a, const Match& b) {
         return a.distance != b.distance ? a.distance < b.distance
                                         : std::tie(a.clip, a.frame) < std::tie(b.clip, b.frame);
     };
+    if (options.accept) {
+        // Asked once per clip, not per keypose (the window's predicate looks a row up).
+        std::map<std::int64_t, bool> allowed;
+        std::erase_if(out, [&](const Match& mt) {
+            auto [it, fresh] = allowed.try_emplace(mt.clip, false);
+            if (fresh)
+                it->second = options.accept(mt.clip);
+            return !it->second;
+        });
+    }
+    if (options.bestPerClip) {
+        // Each clip's nearest keypose (ties: the earlier frame, as byDistance orders them).
+        std::map<std::int64_t, Match> best;
+        for (const Match& mt : out) {
+            auto [it, fresh] = best.try_emplace(mt.clip, mt);
+            if (!fresh && byDistance(mt, it->second))
+                it->second = mt;
+        }
+        out.clear();
+        for (const auto& [id, mt] : best)
+            out.push_back(mt);
+    }
+    const size_t n = std::min(out.size(), static_cast<size_t>(std::max(0, options.top)));
     std::partial_sort(out.begin(), out.begin() + n, out.end(), byDistance);
     out.resize(n);
     return out;

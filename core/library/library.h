@@ -219,6 +219,12 @@ public:
     // AnalysisError when invalid.
     void setClipParam(
         std::int64_t id, const std::string& name, const std::optional<std::string>& value);
+    // Several of the clip's overrides, one row each, in one transaction, validated together
+    // with the clip's other parameters (the library window's Re-analyse with Parameters…);
+    // the clip's other overrides are kept. AnalysisError when invalid, LibraryError for an
+    // unknown clip; nothing stored then.
+    void changeClipParams(
+        std::int64_t id, const std::vector<std::pair<std::string, std::string>>& changes);
 
     // Thumbnails cache (PNG bytes), keyed by clip, frame, size; the GUI renders them.
     std::optional<std::vector<unsigned char>> thumbnail(std::int64_t id, int frame, int size) const;
@@ -234,6 +240,19 @@ public:
     };
     std::vector<Match> similar(
         std::int64_t clip, int frame, int top = 50, bool mirror = false) const;
+    // What a search keeps (issue 17: the first 18 of 60 results came from the query's clip).
+    // Applied in this order: `accept`, then the query's clip left out, then one match per clip
+    // (its nearest keypose), then the first `top` by distance.
+    struct SimilarOptions {
+        int top = 50;
+        bool mirror = false;
+        bool excludeQueryClip = false; // no match from the query's own clip
+        bool bestPerClip = false;      // only each clip's nearest keypose
+        // The clips allowed (the library window's filters); empty: every clip. Called once per
+        // clip under the library's lock: it must not call back into this Library.
+        std::function<bool(std::int64_t clip)> accept;
+    };
+    std::vector<Match> similar(std::int64_t clip, int frame, const SimilarOptions& options) const;
     // Loads the search data (every descriptor) now, so that the first similar() is as fast as
     // the next ones; the library window calls it on a worker right after opening. True once the
     // data is loaded and this object has not written to cache.db since (another process's

@@ -875,6 +875,91 @@ TEST_F(LibraryTest, AKeyposeAddedByHandAtAnyFrameIsSearchedToo)
     }
     EXPECT_TRUE(contains(lib->similar(other.id, other.keyposes[0], 100000)));
 }
+// Issue 17: leave out the query's clip, one match per clip, a count, a filter. Hand-worked on
+// real clips: 05_20 copied byte for byte is a second clip whose every keypose is the query's
+// own pose at distance 0; the rest is checked against the full ranking filtered by hand.
+TEST_F(LibraryTest, SimilarOptionsExcludeTheQueryClipKeepTheBestPerClipAndCount)
+{
+    copyClips(kSmall);
+    fs::copy_file(root / "bvh/05_20.bvh", root / "bvh/05_20_copy.bvh");
+    auto lib = Library::open(root.string());
+    ASSERT_EQ(lib->index().failed, 0);
+    const ClipRow q = *lib->clipByPath("bvh/05_20.bvh");
+    const ClipRow copy = *lib->clipByPath("bvh/05_20_copy.bvh");
+    ASSERT_EQ(copy.keyposes, q.keyposes);
+    ASSERT_GE(q.keyposes.size(), 3u);
+    const int f = q.keyposes[1];
+    int searchable = 0; // clips with keyposes (every layout of kSmall is human)
+    for (const ClipRow& r : lib->clips())
+        searchable += !r.keyposes.empty();
+    ASSERT_EQ(searchable, 6); // kSmall's five clips (07.asf is the 07_02.amc's skeleton) + copy
+
+    // Without options: the query's own clip gives one match per keypose, the copy as many.
+    const auto all = lib->similar(q.id, f, 100000, false);
+    auto from = [](const std::vector<Library::Match>& ms, std::int64_t id) {
+        return std::count_if(ms.begin(), ms.end(), [&](const auto& m) { return m.clip == id; });
+    };
+    EXPECT_EQ(from(all, q.id), static_cast<long>(q.keyposes.size()));
+
+    Library::SimilarOptions o;
+    o.top = 100000;
+    o.excludeQueryClip = true;
+    const auto excluded = lib->similar(q.id, f, o);
+    EXPECT_EQ(from(excluded, q.id), 0);
+    EXPECT_EQ(excluded.size(), all.size() - q.keyposes.size());
+    ASSERT_FALSE(excluded.empty());
+    EXPECT_EQ(excluded[0].clip, copy.id); // the copy's same frame, exactly the same pose
+    EXPECT_EQ(excluded[0].frame, f);
+    EXPECT_NEAR(excluded[0].distance, 0.0, 1e-9);
+
+    o.bestPerClip = true;
+    const auto best = lib->similar(q.id, f, o);
+    EXPECT_EQ(static_cast<int>(best.size()), searchable - 1); // one per clip, the query's out
+    // Each is that clip's minimum in the full ranking (the second path).
+    for (const auto& m : best) {
+        double minimum = 1e300;
+        for (const auto& a : all)
+            if (a.clip == m.clip)
+                minimum = std::min(minimum, a.distance);
+        EXPECT_EQ(m.distance, minimum);
+        EXPECT_NE(m.clip, q.id);
+    }
+    for (size_t i = 1; i < best.size(); ++i)
+        EXPECT_LE(best[i - 1].distance, best[i].distance);
+
+    // The count: the first N of the same list.
+    o.top = 3;
+    const auto three = lib->similar(q.id, f, o);
+    ASSERT_EQ(three.size(), 3u);
+    for (size_t i = 0; i < 3; ++i)
+        EXPECT_EQ(three[i].clip, best[i].clip);
+
+    // A filter (the window's): only the BVH clips under bvh/, asked once per clip.
+    std::map<std::int64_t, std::string> path;
+    for (const ClipRow& r : lib->clips())
+        path[r.id] = r.relPath;
+    std::map<std::int64_t, int> asked;
+    o.top = 100000;
+    o.bestPerClip = false;
+    o.excludeQueryClip = false;
+    o.accept = [&](std::int64_t id) {
+        ++asked[id];
+        return path[id].rfind("bvh/", 0) == 0;
+    };
+    const auto filtered = lib->similar(q.id, f, o);
+    std::vector<Library::Match> byHand;
+    for (const auto& a : all)
+        if (path[a.clip].rfind("bvh/", 0) == 0)
+            byHand.push_back(a);
+    ASSERT_EQ(filtered.size(), byHand.size());
+    for (size_t i = 0; i < byHand.size(); ++i) {
+        EXPECT_EQ(filtered[i].clip, byHand[i].clip);
+        EXPECT_EQ(filtered[i].frame, byHand[i].frame);
+    }
+    for (const auto& [id, n] : asked)
+        EXPECT_EQ(n, 1) << path[id];
+}
+
 TEST_F(LibraryTest, PreparedSearchGivesTheSameAnswers)
 {
     copyClips(kSmall);

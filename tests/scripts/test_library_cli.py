@@ -103,6 +103,33 @@ try:
     check("own pose first", m[0]["clip"] == "bvh/07_01.bvh" and m[0]["frame"] == auto[1]
           and m[0]["distance"] == 0, str(m[0]))
     check("ranked by distance", [x["distance"] for x in m] == sorted(x["distance"] for x in m))
+    # Issue 17's options, against the full ranking filtered by hand (a second path).
+    r = run("similar", lib, "bvh/07_01.bvh:%d" % auto[1], "--top", "1000000", "--json", "-")
+    full = json.loads(r.stdout)["matches"]
+    check("the full ranking holds the query's clip several times",
+          sum(x["clip"] == "bvh/07_01.bvh" for x in full) == len(auto), str(len(full)))
+    nearest = {}
+    for x in full:
+        if x["clip"] != "bvh/07_01.bvh" and x["clip"] not in nearest:
+            nearest[x["clip"]] = x  # full is sorted: the first of a clip is its nearest
+    byhand = sorted(nearest.values(), key=lambda x: (x["distance"], x["id"], x["frame"]))[:7]
+    r = run("similar", lib, "bvh/07_01.bvh:%d" % auto[1], "--top", "7", "--exclude-clip",
+            "--best-per-clip", "--json", "-")
+    check("similar --exclude-clip --best-per-clip exits 0", r.returncode == 0, r.stderr)
+    doc = json.loads(r.stdout)
+    m = doc["matches"]
+    check("--top 7 gives 7", len(m) == 7, str(len(m)))
+    check("--exclude-clip: nothing from the query's clip",
+          all(x["clip"] != "bvh/07_01.bvh" for x in m), str(m))
+    check("--best-per-clip: each clip once", len({x["clip"] for x in m}) == len(m), str(m))
+    check("the same as the full ranking filtered by hand",
+          [(x["clip"], x["frame"]) for x in m] == [(x["clip"], x["frame"]) for x in byhand],
+          str(m) + " vs " + str(byhand))
+    check("the options are in the JSON", doc["exclude_clip"] and doc["best_per_clip"])
+    r = run("similar", lib, "bvh/07_01.bvh:%d" % auto[1], "--top", "3", "--exclude-clip")
+    lines = r.stdout.strip().splitlines()
+    check("text output: 3 lines, none of the query's clip",
+          len(lines) == 3 and not any("07_01.bvh" in ln for ln in lines), r.stdout)
     r = run("similar", lib, "bvh/07_01.bvh:x")
     check("bad CLIP:FRAME: exit 2", r.returncode == 2, r.stderr)
 

@@ -101,3 +101,17 @@ if(SETPRIV AND XVFB_RUN AND KEYPOSE_UID STREQUAL "0")
       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
 endif()
+
+# test_library_browse: the rest of issue 17's asset-browser items: Find Similar's options and
+# the filter bar on its results, Clip ▸ Notes…, Re-analyse with Parameters… on a selection,
+# hover playback; GL (Xvfb), label "gl". QSettings: with the other window tests.
+add_executable(keypose_library_browse_tests test_library_browse.cpp)
+target_link_libraries(keypose_library_browse_tests PRIVATE keypose_library_ui Qt6::Test)
+target_compile_definitions(keypose_library_browse_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}")
+add_test(NAME keypose_library_browse_tests COMMAND keypose_library_browse_tests)
+set_tests_properties(keypose_library_browse_tests PROPERTIES LABELS gl TIMEOUT 400
+  RESOURCE_LOCK qt_settings)
+if(KEYPOSE_SANITIZE)
+  set_property(TEST keypose_library_browse_tests APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()

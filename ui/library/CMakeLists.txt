@@ -18,6 +18,9 @@ add_library(keypose_library_ui STATIC
   curating.cpp
   batch_actions.cpp
   library_window_batch.cpp
+  library_window_notes.cpp
+  notes_editor.cpp
+  hover_player.cpp
 )
 target_link_libraries(keypose_library_ui PUBLIC keypose_library keypose_ui keypose_render Qt6::Widgets
   Qt6::Concurrent)

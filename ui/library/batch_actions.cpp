@@ -1,5 +1,7 @@
 #include "ui/library/batch_actions.h"
 
+#include <algorithm>
+
 #include "core/kinematics/upright.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "ui/models/keypose_document.h"
@@ -340,6 +342,25 @@ void addBatchMenu(QMenu& menu, int count, const BatchActions& actions)
     menu.addSeparator();
     add(BatchRunner::tr("Copy Paths of %1"), "actionCopyPaths", actions.copyPaths);
     add(BatchRunner::tr("Reveal %1 in File Manager"), "actionReveal", actions.reveal);
+    if (actions.reanalyse) {
+        menu.addSeparator();
+        add(BatchRunner::tr("Re-analyse %1 with Parameters…"), "actionBatchReanalyse",
+            actions.reanalyse);
+    }
+}
+
+std::vector<std::pair<std::string, std::string>> paramChanges(
+    const Params& before, const Params& after)
+{
+    const auto a = before.list();
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& [name, value] : after.list()) {
+        const auto was = std::find_if(
+            a.begin(), a.end(), [&](const auto& p) { return p.first == name; });
+        if (was == a.end() || was->second != value)
+            out.emplace_back(name, value);
+    }
+    return out;
 }
 
 } // namespace keypose::ui

@@ -110,9 +110,16 @@ struct BatchActions {
     std::function<void(BatchKind)> run; // asks for a folder, then runs
     std::function<void()> copyPaths;
     std::function<void()> reveal;
+    std::function<void()> reanalyse; // Re-analyse with Parameters… (left out when empty)
 };
 // "Export Keypose Thumbnails…", "Export Contact Sheets…", "Export Keyposes as JSON…" / "CSV…",
-// "Copy Paths", "Reveal in File Manager" appended to `menu`, for `count` clips.
+// "Copy Paths", "Reveal in File Manager", "Re-analyse with Parameters…" appended to `menu`, for
+// `count` clips.
 void addBatchMenu(QMenu& menu, int count, const BatchActions& actions);
+
+// The parameters `after` changes from `before`, as NAME=VALUE (Params::list's names and text):
+// what Re-analyse with Parameters… stores for each clip, so a clip's other overrides stay.
+std::vector<std::pair<std::string, std::string>> paramChanges(
+    const Params& before, const Params& after);
 
 } // namespace keypose::ui

@@ -1,4 +1,5 @@
 #include "ui/library/library_grid.h"
+#include "ui/library/hover_player.h"
 
 #include "ui/library/curating.h"
 #include "ui/library/library_filter.h"
@@ -306,17 +307,57 @@ void LibraryGridView::onThumbnailReady(qint64 clip, int frame)
         viewport()->update(r);
 }
 
+void LibraryGridView::setHoverPlayer(HoverPlayer* player, std::function<QString(qint64)> pathOf)
+{
+    m_player = player;
+    m_pathOf = std::move(pathOf);
+    connect(player, &HoverPlayer::frameReady, viewport(), [this](qint64 clip) {
+        const auto* proxy = qobject_cast<const LibraryFilterModel*>(model());
+        if (const QModelIndex index = proxy ? proxy->indexOfId(clip) : QModelIndex();
+            index.isValid())
+            viewport()->update(visualRect(index));
+    });
+}
+
+void LibraryGridView::setHoverPlays(bool plays)
+{
+    if (plays == m_hoverPlays)
+        return;
+    m_hoverPlays = plays;
+    const int row = m_hoverRow;
+    hoverAt(-1, 0); // the hover starts again in the new mode at the next mouse move
+    if (row >= 0)
+        hoverAt(row, 0);
+}
+
+void LibraryGridView::updateHoverPlayback()
+{
+    if (!m_player)
+        return;
+    const library::ClipRow* c = m_hoverPlays ? clipAtRow(m_hoverRow) : nullptr;
+    if (!c || c->missing || !c->problem.empty() || !m_pathOf) {
+        m_player->stop();
+        return;
+    }
+    const qreal dpr = devicePixelRatioF();
+    m_player->play(c->id, m_pathOf(c->id), QSize(m_layout.thumb, m_layout.thumb) * dpr);
+}
+
 void LibraryGridView::hoverAt(int row, double fraction)
 {
     const library::ClipRow* c = clipAtRow(row);
-    const TileLayout::Hover hover
+    TileLayout::Hover hover
         = c ? m_layout.hoverAt(int(c->keyposes.size()), fraction) : TileLayout::Hover {};
+    if (m_hoverPlays)
+        hover = {}; // playing: the strip stays as it is, no keypose stepped to
     if (row == m_hoverRow && hover.keypose == m_hoverKeypose && hover.first == m_hoverFirst)
         return;
     const int oldRow = m_hoverRow;
     m_hoverRow = c ? row : -1;
     m_hoverKeypose = c ? hover.keypose : -1;
     m_hoverFirst = c ? hover.first : 0;
+    if (oldRow != m_hoverRow)
+        updateHoverPlayback(); // stops at once when the pointer left the tile
     if (oldRow >= 0 && model() && oldRow < model()->rowCount())
         viewport()->update(visualRect(model()->index(oldRow, 0)));
     if (m_hoverRow >= 0) {
@@ -468,6 +509,14 @@ void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
                 p->drawRect(QRectF(cell).adjusted(1, 1, -1, -1));
             }
         }
+        // Hover playback: the motion at real speed over the first cell, while it plays.
+        if (HoverPlayer* player = m_grid->hoverPlayer();
+            hovered && player && player->clip() == c->id && !player->image().isNull()) {
+            const QRect cell(strip.topLeft(), QSize(layout.thumb, layout.thumb));
+            p->drawImage(cell, player->image());
+            p->setPen(QPen(pal.highlight().color(), 2));
+            p->drawRect(QRectF(cell).adjusted(1, 1, -1, -1));
+        }
         // "+N": the keyposes the strip has no room for (the pointer scrolls to them).
         if (const int hidden = int(c->keyposes.size()) - int(frames.size()); hidden > 0) {
             QFont small = option.font;
@@ -518,6 +567,9 @@ void TileDelegate::paint(QPainter* p, const QStyleOptionViewItem& option,
                                 : tr("%1 keyposes").arg(c->keyposes.size()));
     if (hoverFrame >= 0)
         info += tr(" · frame %1").arg(hoverFrame);
+    else if (HoverPlayer* player = m_grid->hoverPlayer();
+             hovered && player && player->clip() == c->id && player->frame() >= 0)
+        info += tr(" · ▶ %1").arg(player->frame());
     p->drawText(infoRect, Qt::AlignLeft | Qt::AlignVCenter, info);
     paintCurationMarks(p, tile, infoRect, *c, pal);
     p->restore();

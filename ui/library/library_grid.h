@@ -63,6 +63,8 @@ struct TileLayout {
     Hover hoverAt(int count, double fraction) const;
 };
 
+class HoverPlayer;
+
 class LibraryGridView : public QListView {
     Q_OBJECT
 public:
@@ -97,6 +99,13 @@ public:
     // Coalesced: asks the scheduler after the event loop's current round.
     void scheduleThumbnails();
     void requestThumbnailsNow();
+    // Hover playback (issue 17): with `plays`, the hovered tile plays its clip's motion
+    // through `player` (borrowed) in its first strip cell instead of stepping keyposes;
+    // `pathOf` gives a clip's file. Leaving the tile (or the grid) stops it at once.
+    void setHoverPlayer(HoverPlayer* player, std::function<QString(qint64 clip)> pathOf);
+    void setHoverPlays(bool plays);
+    bool hoverPlays() const { return m_hoverPlays; }
+    HoverPlayer* hoverPlayer() const { return m_player; }
     // Appends the window's entries (Rating ▸, Label ▸, Tags…) to a tile's context menu.
     void setMenuExtender(std::function<void(QMenu&, qint64 clip)> extender)
     {
@@ -134,6 +143,10 @@ private:
     TileLayout m_layout;
     int m_wheelDelta = 0;  // Ctrl+wheel, in eighths of a degree not yet turned into a step
     std::function<void(QMenu&, qint64)> m_menuExtender;
+    HoverPlayer* m_player = nullptr;
+    std::function<QString(qint64)> m_pathOf;
+    bool m_hoverPlays = false;
+    void updateHoverPlayback();
     QPersistentModelIndex m_anchor; // Shift-selections run from here
     bool m_extending = false;       // a Shift press or key is moving the current tile
 };

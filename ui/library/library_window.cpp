@@ -10,6 +10,7 @@
 #include "ui/library/index_progress.h"
 #include "ui/library/library_grid.h"
 #include "ui/library/library_model.h"
+#include "ui/library/notes_editor.h"
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
 #include "ui/dialogs/help_menu.h"
@@ -54,6 +55,7 @@
 #include <QToolButton>
 #include <QTreeView>
 #include <QVBoxLayout>
+#include <unordered_set>
 #include <QtConcurrent/QtConcurrentRun>
 #include <sys/stat.h>
 #include <cmath>
@@ -171,6 +173,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
     buildMenus();
     buildCurating();
     buildBatch();
+    buildNotes();
     addHelpMenu(this);  // last in the menu bar; the clip window's Help (issue 17)
     attachDemoBanner(this);  // shown while the demo library is open (issue 21)
 
@@ -229,6 +232,8 @@ void LibraryWindow::setInteractive(bool on)
 {
     m_interactive = on;
     m_clipView->setInteractive(on);
+    if (m_notes)
+        m_notes->setInteractive(on);
 }
 
 // ---- building ----
@@ -391,6 +396,9 @@ void LibraryWindow::buildLibraryPage()
     m_similarTitle = new QLabel(similarPage);
     similarBar->addWidget(similarBack);
     similarBar->addWidget(m_similarTitle, 1);
+    m_similarOptions = new SimilarOptionsBar(similarPage);
+    similarBar->addWidget(m_similarOptions);
+    connect(m_similarOptions, &SimilarOptionsBar::changed, this, &LibraryWindow::rerunSimilar);
     similarLayout->addLayout(similarBar);
     m_similar = new SimilarView(similarPage);
     m_similar->setScheduler(m_thumbnails.get());
@@ -403,14 +411,12 @@ void LibraryWindow::buildLibraryPage()
     m_views->addWidget(m_grid);
     m_views->addWidget(m_table);
     m_views->addWidget(similarPage);
-    // The filters act on the grid and the table, not on pose-search results: off while those
-    // are shown (issue 15: they stayed active and changed the count without filtering).
+    // The filters act on pose-search results too (issue 17: results only from clips that pass,
+    // the search re-run on a change, rerunSimilar); only the sort is off there (results are by
+    // distance). Issue 15 had them all off: they changed the count without filtering.
     connect(m_views, &QStackedWidget::currentChanged, this, [this](int view) {
-        for (QWidget* filter : std::initializer_list<QWidget*> {m_text, m_minDuration,
-                 m_maxDuration, m_minKeyposes, m_maxKeyposes, m_format, m_editedOnly,
-                 m_problemsOnly, m_sortColumn, m_sortOrder, m_tree,
-                 static_cast<QWidget*>(m_curationBar)})
-            filter->setEnabled(view != 2);
+        for (QWidget* sort : std::initializer_list<QWidget*> {m_sortColumn, m_sortOrder})
+            sort->setEnabled(view != 2);
     });
     split->addWidget(m_tree);
     split->addWidget(m_views);
@@ -597,6 +603,7 @@ void LibraryWindow::buildMenus()
         m_pages->widget(0)->addAction(a);
         a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     }
+    buildHoverMenu(view);
 
     QMenu* clip = menuBar()->addMenu(tr("&Clip"));
     clip->addActions({m_backAction, m_previousAction, m_nextAction, m_similarAction});
@@ -613,7 +620,8 @@ void LibraryWindow::buildMenus()
     menuBar()->insertMenu(clip->menuAction(), clipMenus.view);
     menuBar()->addMenu(clipMenus.playback);
     QAction* clipPart = clip->addSeparator();
-    clip->addActions({a->info, a->reanalyse});
+    clip->addActions({a->info, a->notes, a->reanalyse});
+    clip->setToolTipsVisible(true);
     clipMenus.edit->setObjectName(QStringLiteral("menuClipEdit"));
     clipMenus.view->setObjectName(QStringLiteral("menuClipView"));
     clipMenus.playback->setObjectName(QStringLiteral("menuClipPlayback"));
@@ -627,6 +635,7 @@ void LibraryWindow::buildMenus()
             m->menuAction()->setVisible(page == 1);
         clipPart->setVisible(page == 1);
         a->info->setVisible(page == 1);
+        a->notes->setVisible(page == 1);
         a->reanalyse->setVisible(page == 1);
     };
     connect(m_pages, &QStackedWidget::currentChanged, this, pageShown);
@@ -898,6 +907,7 @@ void LibraryWindow::readFilterWidgets()
     m_proxy->setFilter(f);
     updateCounts();
     m_grid->scheduleThumbnails();
+    rerunSimilar(); // when the results page is shown
 }
 
 void LibraryWindow::setFilter(const LibraryFilter& f)
@@ -1167,7 +1177,11 @@ void LibraryWindow::openClip(qint64 clip, int frame)
                                               : QString::fromStdString(row->problem), 10000);
         return;
     }
+    if (!leaveNotes(clip))
+        return;
     m_currentClip = clip;
+    if (m_notes && m_notes->isVisible())
+        editNotes(); // the editor follows next / previous clip
     m_pendingFrame = frame;
     m_clipLoaded = false;
     m_clipTitle->setText(QStringLiteral("  %1").arg(QString::fromStdString(row->relPath)));
@@ -1250,6 +1264,8 @@ void LibraryWindow::showLibrary()
     // Leaving the clip view: its edits are stored first (or the person says what to do).
     if (isShowingClip() && !m_clipView->confirmDiscardEdits())
         return;
+    if (!leaveNotes(-1))
+        return;
     m_pages->setCurrentIndex(0);
     // The library as it was left: same scroll position; the clip last shown is selected and,
     // if next / previous walked off the screen, scrolled into view.
@@ -1279,9 +1295,32 @@ void LibraryWindow::findSimilar(qint64 clip, int frame, bool mirror)
 {
     if (!m_lib || frame < 0)
         return;
+    m_similarQuery = {clip, frame, mirror};
+    runSimilar();
+}
+
+void LibraryWindow::rerunSimilar()
+{
+    if (m_similarQuery.clip >= 0 && m_views && m_views->currentIndex() == 2)
+        runSimilar();
+}
+
+void LibraryWindow::runSimilar()
+{
+    const auto [clip, frame, mirror] = m_similarQuery;
+    library::Library::SimilarOptions options = m_similarOptions->options();
+    options.mirror = mirror;
+    // The shown clips: the filter bar and the folder tree filter the results (issue 17).
+    const bool filtered = !(m_proxy->filter() == LibraryFilter {});
+    std::unordered_set<qint64> shown;
+    if (filtered) {
+        for (int r = 0; r < m_proxy->rowCount(); ++r)
+            shown.insert(m_proxy->idAt(r));
+        options.accept = [&shown](std::int64_t id) { return shown.count(id) > 0; };
+    }
     std::vector<library::Library::Match> matches;
     try {
-        matches = m_lib->similar(clip, frame, 60, mirror);
+        matches = m_lib->similar(clip, frame, options);
     } catch (const std::exception& e) {
         statusBar()->showMessage(tr("Pose search failed: %1").arg(QString::fromUtf8(e.what())));
         return;
@@ -1292,11 +1331,13 @@ void LibraryWindow::findSimilar(qint64 clip, int frame, bool mirror)
         results.push_back({m, row ? QString::fromStdString(row->relPath) : QString::number(m.clip)});
     }
     const library::ClipRow* source = m_model->clipById(clip);
-    m_similarTitle->setText(tr("Poses like %1, frame %2%3 — %4 results")
+    m_similarTitle->setText(tr("Poses like %1, frame %2%3 — %4 results%5")
                                 .arg(source ? QString::fromStdString(source->relPath) : QString())
                                 .arg(frame)
                                 .arg(mirror ? tr(" (mirrored too)") : QString())
-                                .arg(results.size()));
+                                .arg(results.size())
+                                .arg(filtered ? tr(" from the clips the filters show")
+                                              : QString()));
     m_pages->setCurrentIndex(0);
     m_views->setCurrentIndex(2);
     m_similar->showResults(std::move(results));
@@ -1342,6 +1383,7 @@ void LibraryWindow::checkOutsideChanges()
                 8000);
         }
     }
+    mergeOutsideNote();
     emit outsideChangesMerged(m_currentClip, frames);
     m_outsideRows.setFuture(QtConcurrent::run([lib = m_lib] {
         try {
@@ -1361,6 +1403,10 @@ void LibraryWindow::changeEvent(QEvent* event)
 
 void LibraryWindow::closeEvent(QCloseEvent* event)
 {
+    if (!leaveNotes(-1)) {
+        event->ignore();
+        return;
+    }
     m_clipView->store()->flush();
     cancelIndexing();
     event->accept();

@@ -39,6 +39,9 @@ class LibraryGridView;
 class LibraryModel;
 class ClipView;
 class CurationFilterBar;
+class HoverPlayer;
+class NotesEditor;
+class SimilarOptionsBar;
 class SimilarView;
 class ThumbnailScheduler;
 
@@ -68,10 +71,15 @@ public:
     LibraryGridView* grid() const { return m_grid; }
     QTableView* table() const { return m_table; }
     SimilarView* similarView() const { return m_similar; }
+    SimilarOptionsBar* similarOptions() const { return m_similarOptions; }
     ThumbnailScheduler* thumbnails() const { return m_thumbnails.get(); }
     ClipView* clipView() const { return m_clipView; }
     BatchRunner* batch() const { return m_batch; }
     BatchProgressWidget* batchProgress() const { return m_batchProgress; }
+    HoverPlayer* hoverPlayer() const { return m_hoverPlayer; }
+    // View ▸ Hover: Step Keyposes / Play Motion (QSettings "library/hoverPlays").
+    void setHoverPlays(bool plays);
+    NotesEditor* notes() const { return m_notes; } // null until Clip ▸ Notes… first opens it
     // Whether an opened clip takes the library's cached analysis (default) or is analysed again
     // (bench/: the figure before issue 15).
     void setReadsCachedAnalysis(bool on) { m_readsCachedAnalysis = on; }
@@ -96,7 +104,10 @@ public slots:
     void previousClip();
     void rescan();
     void cancelIndexing();
+    // The results page with the options of its bar and the filters (issue 17); a change of
+    // either re-runs the last search (rerunSimilar).
     void findSimilar(qint64 clip, int frame, bool mirror);
+    void rerunSimilar();
     void showOpenFolderDialog();
     // Another process (a script, another window) may have changed the library's user data:
     // when Library::userDataStamp() moved, the open clip's edits and ground truth are merged
@@ -121,6 +132,16 @@ public slots:
     // The folders holding the clips, opened in the file manager when interactive (returned).
     QList<QUrl> revealClips(std::vector<qint64> clips = {});
     void clearFilters();
+    // Selection ▸ Re-analyse with Parameters… (issue 17): the parameters dialog once (the first
+    // clip's values), then reanalyseClips with what was changed there.
+    void chooseReanalyseParams(std::vector<qint64> clips = {});
+    // `changes` (NAME=VALUE) stored for each clip, one transaction per clip, then the indexer
+    // re-analyses them in the background (progress, Cancel; tiles update). Returns the clips
+    // stored; the others (a bad value, a clip gone) are named in a message.
+    int reanalyseClips(const std::vector<std::pair<std::string, std::string>>& changes,
+                       std::vector<qint64> clips = {});
+    // Clip ▸ Notes… (issue 17): the open clip's note in a window of its own, stored on Save.
+    void editNotes();
 
 signals:
     void libraryOpened();
@@ -162,6 +183,11 @@ private:
     void buildCurating();
     void refreshRows(const std::vector<qint64>& clips);
     void buildBatch();
+    void buildNotes();
+    void buildHoverMenu(QMenu* view);
+    NotesEditor* notesEditor();
+    bool leaveNotes(qint64 next); // the notes editor asks before its clip goes; false: stay
+    void mergeOutsideNote();
     void onBatchFinished();
     std::vector<library::ClipRow> rowsOf(const std::vector<qint64>& clips) const;
     template <class F> void curate(const std::vector<qint64>& clips, F&& write);
@@ -216,6 +242,13 @@ private:
     QTableView* m_table = nullptr;
     SimilarView* m_similar = nullptr;
     QLabel* m_similarTitle = nullptr;
+    SimilarOptionsBar* m_similarOptions = nullptr;
+    struct SimilarQuery {
+        qint64 clip = -1;
+        int frame = -1;
+        bool mirror = false;
+    } m_similarQuery;
+    void runSimilar();
     QTreeView* m_tree = nullptr;
     QLineEdit* m_text = nullptr;
     QDoubleSpinBox* m_minDuration = nullptr;
@@ -245,6 +278,9 @@ private:
     QSlider* m_tileSlider = nullptr;  // the status bar's tile size (issue 17)
     BatchRunner* m_batch = nullptr;
     BatchProgressWidget* m_batchProgress = nullptr;
+    NotesEditor* m_notes = nullptr;
+    HoverPlayer* m_hoverPlayer = nullptr;
+    QAction* m_hoverPlayAction = nullptr;
 };
 
 }  // namespace keypose::ui

@@ -3,6 +3,7 @@
 #include "ui/library/library_grid.h"
 #include "ui/library/library_model.h"
 #include "ui/library/library_window.h"
+#include "ui/dialogs/settings_dialog.h"
 
 #include <QApplication>
 #include <QClipboard>
@@ -43,6 +44,7 @@ void LibraryWindow::buildBatch()
         a.run = [this](BatchKind k) { chooseBatchFolder(k); };
         a.copyPaths = [this] { copyClipPaths(); };
         a.reveal = [this] { revealClips(); };
+        a.reanalyse = [this] { chooseReanalyseParams(); };
         addBatchMenu(*menu, int(selectedClips().size()), a);
     };
     fill();
@@ -120,6 +122,75 @@ QList<QUrl> LibraryWindow::revealClips(std::vector<qint64> clips)
         for (const QUrl& url : urls)
             QDesktopServices::openUrl(url);
     return urls;
+}
+
+void LibraryWindow::chooseReanalyseParams(std::vector<qint64> clips)
+{
+    if (clips.empty())
+        clips = selectedClips();
+    if (!m_lib || clips.empty())
+        return;
+    // The dialog opens once, on the first clip's parameters; what the person changes there is
+    // stored for every clip (each keeps its other overrides).
+    Params base;
+    try {
+        base = m_lib->clipParams(clips.front());
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("The parameters could not be read: %1")
+                                     .arg(QString::fromUtf8(e.what())), 10000);
+        return;
+    }
+    SettingsDialog dialog(base, this);
+    dialog.setWindowTitle(clips.size() == 1 ? tr("Re-analyse 1 Clip with Parameters")
+                                            : tr("Re-analyse %1 Clips with Parameters")
+                                                  .arg(clips.size()));
+    if (dialog.exec() != QDialog::Accepted)
+        return;
+    const auto changes = paramChanges(base, dialog.params());
+    if (changes.empty()) {
+        statusBar()->showMessage(tr("No parameter changed: nothing re-analysed"), 8000);
+        return;
+    }
+    reanalyseClips(changes, clips); // after the dialog has closed
+}
+
+int LibraryWindow::reanalyseClips(
+    const std::vector<std::pair<std::string, std::string>>& changes, std::vector<qint64> clips)
+{
+    if (clips.empty())
+        clips = selectedClips();
+    if (!m_lib || clips.empty() || changes.empty())
+        return 0;
+    int stored = 0;
+    QStringList failures;
+    for (qint64 id : clips) {
+        try {
+            m_lib->changeClipParams(id, changes); // one transaction per clip
+            ++stored;
+        } catch (const std::exception& e) {
+            const library::ClipRow* row = m_model->clipById(id);
+            failures << QStringLiteral("%1: %2").arg(
+                row ? QString::fromStdString(row->relPath) : QString::number(id),
+                QString::fromUtf8(e.what()));
+        }
+    }
+    QStringList names;
+    for (const auto& [name, value] : changes)
+        names << QStringLiteral("%1=%2").arg(QString::fromStdString(name),
+                                             QString::fromStdString(value));
+    if (!failures.isEmpty())
+        showMessage(tr("Re-analyse with parameters"),
+            tr("%1 of %2 clips not changed: %3").arg(failures.size()).arg(clips.size())
+                .arg(failures.join(QStringLiteral("; "))));
+    if (stored > 0) {
+        // Their stored results no longer match their inputs: the indexer re-analyses exactly
+        // them (and anything else stale), in the background with the progress strip's Cancel;
+        // the tiles follow as each clip is done.
+        startIndexing();
+        statusBar()->showMessage(tr("%1 stored for %2 clips; re-analysing")
+                                     .arg(names.join(QStringLiteral(", "))).arg(stored), 10000);
+    }
+    return stored;
 }
 
 } // namespace keypose::ui

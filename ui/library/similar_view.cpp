@@ -1,6 +1,9 @@
 #include "ui/library/similar_view.h"
 
+#include <QHBoxLayout>
+#include <QLabel>
 #include <QPainter>
+#include <QSettings>
 
 namespace keypose::ui {
 
@@ -56,7 +59,61 @@ private:
     ThumbnailScheduler** m_scheduler;
 };
 
+const char* const kExcludeKey = "library/similarExcludeClip";
+const char* const kBestKey = "library/similarBestPerClip";
+const char* const kCountKey = "library/similarCount";
+constexpr int kDefaultCount = 60;
+
 }  // namespace
+
+SimilarOptionsBar::SimilarOptionsBar(QWidget* parent)
+    : QWidget(parent)
+    , m_exclude(new QCheckBox(tr("Exclude this clip"), this))
+    , m_best(new QCheckBox(tr("Best per clip"), this))
+    , m_count(new QSpinBox(this))
+{
+    setObjectName(QStringLiteral("similarOptions"));
+    m_exclude->setObjectName(QStringLiteral("similarExcludeClip"));
+    m_exclude->setToolTip(tr("Leave out the poses of the clip searched from"));
+    m_best->setObjectName(QStringLiteral("similarBestPerClip"));
+    m_best->setToolTip(tr("Show only each clip's nearest keypose"));
+    m_count->setObjectName(QStringLiteral("similarCount"));
+    m_count->setRange(1, 1000);
+    m_count->setToolTip(tr("How many results"));
+    const QSettings settings;
+    m_exclude->setChecked(settings.value(QLatin1String(kExcludeKey), false).toBool());
+    m_best->setChecked(settings.value(QLatin1String(kBestKey), false).toBool());
+    m_count->setValue(settings.value(QLatin1String(kCountKey), kDefaultCount).toInt());
+    auto* layout = new QHBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(m_exclude);
+    layout->addWidget(m_best);
+    auto* label = new QLabel(tr("Results"), this);
+    label->setBuddy(m_count);
+    layout->addWidget(label);
+    layout->addWidget(m_count);
+    connect(m_exclude, &QCheckBox::toggled, this, [this](bool on) {
+        QSettings().setValue(QLatin1String(kExcludeKey), on);
+        emit changed();
+    });
+    connect(m_best, &QCheckBox::toggled, this, [this](bool on) {
+        QSettings().setValue(QLatin1String(kBestKey), on);
+        emit changed();
+    });
+    connect(m_count, &QSpinBox::valueChanged, this, [this](int n) {
+        QSettings().setValue(QLatin1String(kCountKey), n);
+        emit changed();
+    });
+}
+
+library::Library::SimilarOptions SimilarOptionsBar::options() const
+{
+    library::Library::SimilarOptions o;
+    o.top = m_count->value();
+    o.excludeQueryClip = m_exclude->isChecked();
+    o.bestPerClip = m_best->isChecked();
+    return o;
+}
 
 void SimilarModel::setResults(std::vector<Result> results)
 {

@@ -6,7 +6,9 @@
 #include "ui/library/thumbnail_scheduler.h"
 
 #include <QAbstractListModel>
+#include <QCheckBox>
 #include <QListView>
+#include <QSpinBox>
 #include <QStyledItemDelegate>
 #include <functional>
 #include <vector>
@@ -29,6 +31,27 @@ public:
 
 private:
     std::vector<Result> m_results;
+};
+
+// The results page's options (issue 17): "Exclude this clip", "Best per clip" and the number
+// of results, remembered in QSettings ("library/similar…"); changed() re-runs the search.
+class SimilarOptionsBar : public QWidget {
+    Q_OBJECT
+public:
+    explicit SimilarOptionsBar(QWidget* parent = nullptr);
+    // top, excludeQueryClip, bestPerClip as shown (mirror and accept are the caller's).
+    library::Library::SimilarOptions options() const;
+    QCheckBox* excludeBox() const { return m_exclude; }
+    QCheckBox* bestBox() const { return m_best; }
+    QSpinBox* countBox() const { return m_count; }
+
+signals:
+    void changed();
+
+private:
+    QCheckBox* m_exclude;
+    QCheckBox* m_best;
+    QSpinBox* m_count;
 };
 
 class SimilarView : public QListView {

@@ -12,6 +12,12 @@
 
 namespace keypose::ui {
 
+QString ClipActions::notesOffTip()
+{
+    return tr("Notes are kept by a library: open the clip's folder with File ▸ Open Folder… to "
+              "write one (Ctrl+Shift+N)");
+}
+
 ClipActions::ClipActions(QWidget* owner, QUndoStack* undoStack)
     : QObject(owner)
 {
@@ -94,6 +100,13 @@ ClipActions::ClipActions(QWidget* owner, QUndoStack* undoStack)
 
     info = make("ClipInfo", tr("Clip &Information…"), QStyle::SP_MessageBoxInformation,
         { QKeySequence(Qt::CTRL | Qt::Key_I) });
+    // Notes are a library's (library.db): the library window enables this for its clips. A
+    // clip window of a single file has no place for them (no sidecar field, issue 17): off,
+    // saying why.
+    notes = make("Notes", tr("&Notes…"), none, { QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_N) },
+        notesOffTip());
+    notes->setStatusTip(notes->toolTip());
+    notes->setEnabled(false);
     reanalyse
         = make("Reanalyse", tr("&Re-analyse"), QStyle::SP_BrowserReload, { QKeySequence::Refresh });
 
@@ -157,7 +170,8 @@ ClipActions::Menus ClipActions::makeMenus(QWidget* parent, QMenu* filtered) cons
     view->addAction(resetLayout);
 
     auto* clip = new QMenu(tr("&Clip"), parent);
-    clip->addActions({ info, reanalyse, settings });
+    clip->addActions({ info, notes, reanalyse, settings });
+    clip->setToolTipsVisible(true); // why Notes… is off in a clip window
 
     auto* playback = new QMenu(tr("&Playback"), parent);
     playback->addActions(

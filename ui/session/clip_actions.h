@@ -41,6 +41,9 @@ public:
     QAction *fitAll, *zoomIn, *zoomOut, *frameSkeleton, *ghosts, *follow, *resetLayout;
     QAction* errorCurve; // the reconstruction-error pane under the speed plot (issue 18)
     QAction *info, *reanalyse;
+    // Clip ▸ Notes… (Ctrl+Shift+N): off unless a library window hosts the view (issue 17).
+    QAction* notes;
+    static QString notesOffTip(); // its tooltip while off
     QAction *play, *stepBack, *stepForward, *previousKeypose, *nextKeypose, *goStart, *goEnd,
         *faster, *slower, *loop;
 };
