@@ -145,7 +145,7 @@ void TestLibraryBrowse::similarOptionsLeaveOutTheClipKeepOnePerClipAndCount()
     SimilarOptionsBar* bar = m_window->similarOptions();
     bar->excludeBox()->setChecked(false);
     bar->bestBox()->setChecked(false);
-    bar->countBox()->setValue(60);
+    bar->countBox()->setValue(1000); // every keypose of the eight clips
     const qint64 query = idOf("bvh/07_01.bvh");
     const library::ClipRow row = *m_window->model()->clipById(query);
     const int frame = row.keyposes.at(1);
@@ -248,7 +248,7 @@ void TestLibraryBrowse::notesAreStoredOnSaveAndCancelForgets()
     const QString text = QStringLiteral("Walk, left foot slides at 2 s — fix\nsecond line ✓");
     editor->editor()->setPlainText(text);
     QVERIFY(editor->isModified());
-    QCOMPARE(second()->clip(id)->note, std::string()); // nothing stored while typing
+    QVERIFY(second()->clip(id)->note.empty()); // nothing stored while typing
     editor->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Save)->click();
     QVERIFY(!editor->isVisible());
     QCOMPARE(QString::fromStdString(second()->clip(id)->note), text);
@@ -269,7 +269,7 @@ void TestLibraryBrowse::notesAreStoredOnSaveAndCancelForgets()
     QSignalSpy opened(m_window.get(), &LibraryWindow::clipOpened);
     m_window->nextClip();
     QVERIFY(waitFor(opened, 60000));
-    QCOMPARE(second()->clip(id)->note, std::string("changed, then walked on"));
+    QVERIFY(second()->clip(id)->note == "changed, then walked on");
     QCOMPARE(editor->clip(), m_window->currentClip());
     QVERIFY(editor->isVisible());
     m_window->showLibrary();
@@ -283,20 +283,28 @@ void TestLibraryBrowse::outsideNoteIsMergedAndTypedTextKept()
     m_window->checkOutsideChanges(); // the stamp as it is now
     m_window->editNotes();
     NotesEditor* editor = m_window->notes();
-    // Nobody typed: another writer's note is shown.
+    // Nobody typed: another writer's note is shown (the poll, as its timer runs it; a poll
+    // still reading the rows of the last one waits for the next).
+    auto poll = [&](const QString& until) {
+        return QTest::qWaitFor([&] {
+            m_window->checkOutsideChanges();
+            return editor->editor()->toPlainText() == until
+                || editor->statusLabel()->text().contains(until);
+        }, 10000);
+    };
     second()->setNote(id, "from a script");
-    m_window->checkOutsideChanges();
+    QVERIFY(poll(QStringLiteral("from a script")));
     QCOMPARE(editor->editor()->toPlainText(), QStringLiteral("from a script"));
     QVERIFY(!editor->isModified());
     // Typed here, then another writer: ours kept and said; Save stores ours.
     editor->editor()->setPlainText(QStringLiteral("mine"));
     second()->setNote(id, "theirs");
-    m_window->checkOutsideChanges();
+    QVERIFY(poll(QStringLiteral("theirs")));
     QCOMPARE(editor->editor()->toPlainText(), QStringLiteral("mine"));
     QVERIFY(editor->statusLabel()->isVisibleTo(editor));
     QVERIFY(editor->statusLabel()->text().contains(QStringLiteral("theirs")));
     QVERIFY(editor->save());
-    QCOMPARE(second()->clip(id)->note, std::string("mine"));
+    QVERIFY(second()->clip(id)->note == "mine");
     editor->hide();
 }
 
@@ -355,12 +363,12 @@ void TestLibraryBrowse::reanalyseWithParametersStoresAndReanalysesTheSelection()
         QCOMPARE(p.fmax, 6.0);
         // The tile's keyposes are analyze() of the file with those parameters, done here.
         const Analysis a = analyze(lib->load(id), p);
-        QCOMPARE(m_window->model()->clipById(id)->keyposes, a.keyposes);
+        QVERIFY(m_window->model()->clipById(id)->keyposes == a.keyposes);
         changed += a.keyposes != before[id];
     }
     QVERIFY(changed > 0); // k = 1.2 instead of 2.75 cuts the tree elsewhere
     QCOMPARE(lib->clipParams(other).k, Params {}.k);
-    QCOMPARE(m_window->model()->clipById(other)->keyposes, otherBefore);
+    QVERIFY(m_window->model()->clipById(other)->keyposes == otherBefore);
     // A bad value stores nothing and says which clips.
     QCOMPARE(m_window->reanalyseClips({ { "k", "-1" } }, chosen), 0);
     QVERIFY(m_window->lastMessage().contains(QStringLiteral("3 of 3")));
@@ -384,10 +392,10 @@ void TestLibraryBrowse::paramChangesListOnlyWhatChanged()
     b.leadIn = 0;
     const auto c = paramChanges(a, b);
     QCOMPARE(c.size(), size_t(2));
-    QCOMPARE(c[0].first, std::string("k"));
-    QCOMPARE(c[0].second, std::string("3.5"));
-    QCOMPARE(c[1].first, std::string("leadin"));
-    QCOMPARE(c[1].second, std::string("off"));
+    QVERIFY(c[0].first == "k");
+    QVERIFY2(c[0].second == "3.5", c[0].second.c_str());
+    QVERIFY(c[1].first == "leadin");
+    QVERIFY2(c[1].second == "off", c[1].second.c_str());
 }
 
 void TestLibraryBrowse::hoverPlaysAtRealSpeedAndStopsAtOnceOnLeave()
@@ -420,7 +428,9 @@ void TestLibraryBrowse::hoverPlaysAtRealSpeedAndStopsAtOnceOnLeave()
     const int frameCount = clip.frames;
     const double expected = (lastAt - firstAt) / 1000.0 * clip.fps;
     const double seen = std::fmod(lastFrame - firstFrame + frameCount, frameCount);
-    QVERIFY2(std::abs(seen - std::fmod(expected, frameCount)) < 0.25 * clip.fps + 2,
+    double off = std::abs(seen - std::fmod(expected, frameCount));
+    off = std::min(off, frameCount - off); // on the loop
+    QVERIFY2(off < 0.25 * clip.fps + 2,
         qPrintable(QStringLiteral("advanced %1 frames, expected %2").arg(seen).arg(expected)));
     qInfo("hover playback at 200 px: %d frames in %.2f s (%.1f fps)", delivered,
         clock.elapsed() / 1000.0, delivered * 1000.0 / clock.elapsed());
