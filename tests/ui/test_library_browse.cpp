@@ -25,6 +25,7 @@
 #include <QDialogButtonBox>
 #include <QElapsedTimer>
 #include <QLabel>
+#include <QMenu>
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QScreen>
@@ -378,7 +379,7 @@ void TestLibraryBrowse::reanalyseWithParametersStoresAndReanalysesTheSelection()
         m_window->filterModel()->indexOfId(chosen[0]), QItemSelectionModel::ClearAndSelect);
     QMenu* menu = m_window->findChild<QMenu*>(QStringLiteral("menuSelection"));
     QVERIFY(menu);
-    QMetaObject::invokeMethod(menu, "aboutToShow");
+    emit menu->aboutToShow(); // the menu fills itself as it opens
     QAction* entry = menu->findChild<QAction*>(QStringLiteral("actionBatchReanalyse"));
     QVERIFY(entry);
     QVERIFY(entry->text().contains(QStringLiteral("1 clip")));
