@@ -13,6 +13,7 @@ NotesEditor::NotesEditor(Saver saver, QWidget* parent)
     : QDialog(parent)
     , m_saver(std::move(saver))
     , m_editor(new QPlainTextEdit(this))
+    , m_heading(new QLabel(this))
     , m_status(new QLabel(this))
     , m_buttons(new QDialogButtonBox(QDialogButtonBox::Save | QDialogButtonBox::Cancel, this))
 {
@@ -25,6 +26,9 @@ NotesEditor::NotesEditor(Saver saver, QWidget* parent)
     m_status->setWordWrap(true);
     m_status->hide();
     auto* layout = new QVBoxLayout(this);
+    m_heading->setObjectName(QStringLiteral("notesHeading"));
+    m_heading->setTextFormat(Qt::PlainText);
+    layout->addWidget(m_heading);
     layout->addWidget(m_editor, 1);
     layout->addWidget(m_status);
     layout->addWidget(m_buttons);
@@ -120,7 +124,10 @@ void NotesEditor::reject()
 
 void NotesEditor::updateTitle()
 {
-    setWindowTitle(tr("Notes — %1%2").arg(m_name, isModified() ? QStringLiteral(" *") : QString()));
+    const QString changed = isModified() ? QStringLiteral(" *") : QString();
+    setWindowTitle(tr("Notes — %1%2").arg(m_name, changed));
+    m_heading->setText(tr("Note of %1%2 — stored in the library when you press Save")
+                           .arg(m_name, isModified() ? tr(" (changed)") : QString()));
 }
 
 } // namespace keypose::ui

@@ -59,6 +59,7 @@ private:
     QString m_base; // the stored note as last read or written
     bool m_interactive = true;
     QPlainTextEdit* m_editor;
+    QLabel* m_heading; // "Note of CLIP" (no window manager shows the title: Xvfb, some kiosks)
     QLabel* m_status;
     QDialogButtonBox* m_buttons;
 };
