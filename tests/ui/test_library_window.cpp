@@ -125,7 +125,7 @@ private slots:
     void undoRedoButtonsKeepTheirText();
     void backToLibraryOnlyFromTheClipPage();
     void problemsOnlyWithNoneSaysSo();
-    void filtersAreOffOnTheSimilarPosesPage();
+    void filtersFilterTheSimilarPosesPage();
     void pathColumnCanBeWidened();
     void tileSizeZoomsFillsTheRowAndIsRemembered();
     void clipPageHasTheClipWindowsMenus();
@@ -610,9 +610,10 @@ void TestLibraryWindow::problemsOnlyWithNoneSaysSo()
     QVERIFY(!note->isVisible());
 }
 
-// Issue 15: the filter bar stayed active on the Similar Poses page (and changed its count
-// without filtering the results).
-void TestLibraryWindow::filtersAreOffOnTheSimilarPosesPage()
+// Issue 15: the filter bar stayed active on the Similar Poses page and changed its count
+// without filtering the results. Issue 17: it filters them (the search re-run); only the sort,
+// which the results do not follow (they are by distance), is off there.
+void TestLibraryWindow::filtersFilterTheSimilarPosesPage()
 {
     QTemporaryDir dir;
     const QString root = smallLibrary(dir, m_root);
@@ -628,8 +629,14 @@ void TestLibraryWindow::filtersAreOffOnTheSimilarPosesPage()
     w.findSimilar(c.id, c.keyposes.front(), false);
     auto* similar = w.findChild<SimilarView*>();
     QVERIFY(similar && similar->isVisible());
-    QVERIFY(!text->isEnabled());
-    QVERIFY(!tree->isEnabled());
+    QVERIFY(text->isEnabled() && tree->isEnabled());
+    const QString name = QFileInfo(QString::fromStdString(c.relPath)).fileName();
+    text->setText(name); // only the query's clip passes
+    const auto& results = similar->resultModel()->results();
+    QVERIFY(!results.empty());
+    for (const auto& r : results)
+        QCOMPARE(r.match.clip, c.id);
+    text->clear();
     w.setGridMode(true); // "◀ Clips"
     QVERIFY(text->isEnabled() && tree->isEnabled());
 }
