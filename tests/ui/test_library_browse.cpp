@@ -22,7 +22,10 @@
 
 #include <QAction>
 #include <QCheckBox>
+#include <QApplication>
 #include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QTimer>
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QMenu>
@@ -383,6 +386,27 @@ void TestLibraryBrowse::reanalyseWithParametersStoresAndReanalysesTheSelection()
     QAction* entry = menu->findChild<QAction*>(QStringLiteral("actionBatchReanalyse"));
     QVERIFY(entry);
     QVERIFY(entry->text().contains(QStringLiteral("1 clip")));
+
+    // The entry opens the parameters dialog once, on the first clip's values; what is changed
+    // there (k 1.2 → 1.9) is stored for the clip and it is re-analysed.
+    QString title;
+    QTimer::singleShot(0, this, [&] {
+        auto* dialog = qobject_cast<QDialog*>(QApplication::activeModalWidget());
+        if (!dialog)
+            return;
+        title = dialog->windowTitle();
+        for (QDoubleSpinBox* box : dialog->findChildren<QDoubleSpinBox*>())
+            if (std::abs(box->value() - 1.2) < 1e-9) // k as stored for the clip
+                box->setValue(1.9);
+        dialog->accept();
+    });
+    QSignalSpy again(m_window.get(), &LibraryWindow::indexingFinished);
+    entry->trigger();
+    QCOMPARE(title, QStringLiteral("Re-analyse 1 Clip with Parameters"));
+    QVERIFY(waitFor(again, 180000));
+    QCOMPARE(second()->clipParams(chosen[0]).k, 1.9);
+    QCOMPARE(second()->clipParams(chosen[0]).fmax, 6.0); // not changed in the dialog: kept
+    QCOMPARE(second()->clipParams(chosen[1]).k, 1.2);    // not selected
 }
 
 void TestLibraryBrowse::paramChangesListOnlyWhatChanged()
