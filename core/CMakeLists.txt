@@ -17,6 +17,7 @@ add_library(keypose_core STATIC
   formats/c3d.cpp
   formats/marker_clip.cpp
   formats/gltf.cpp
+  formats/fbx.cpp
   formats/clip_loader.cpp
   formats/safe_open.cpp
   kinematics/forward_kinematics.cpp
@@ -50,7 +51,9 @@ add_library(keypose_core STATIC
   keypose/ward_mojena.cpp
 )
 target_include_directories(keypose_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(keypose_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+find_package(ZLIB REQUIRED)
+target_link_libraries(keypose_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE ZLIB::ZLIB)
 target_compile_options(keypose_core PRIVATE $<$<CONFIG:Release>:-O3>)
 
 # keypose_library: the library index (docs/library.md) — SQLite (C API) and xxHash, no Qt.

@@ -54,7 +54,8 @@ bool isClipFile(const QString& path)
 {
     const QString suffix = QFileInfo(path).suffix().toLower();
     return suffix == QLatin1String("bvh") || suffix == QLatin1String("amc")
-        || suffix == QLatin1String("gltf") || suffix == QLatin1String("glb");
+        || suffix == QLatin1String("gltf") || suffix == QLatin1String("glb")
+        || suffix == QLatin1String("fbx");
 }
 
 } // namespace
@@ -112,13 +113,13 @@ void MainWindow::buildActions()
     const auto none = QStyle::StandardPixmap(-1);
     m_openAction = make("Open", tr("&Open…"), QStyle::SP_DialogOpenButton);
     m_openAction->setShortcut(QKeySequence::Open);
-    m_openAction->setToolTip(tr("Open a BVH, ASF/AMC or glTF clip (Ctrl+O)"));
+    m_openAction->setToolTip(tr("Open a BVH, ASF/AMC, glTF or FBX clip (Ctrl+O)"));
     connect(m_openAction, &QAction::triggered, this, [this] {
         QSettings settings;
         const QString path = QFileDialog::getOpenFileName(this, tr("Open Motion Clip"),
             settings.value("lastDir").toString(),
-            tr("Motion clips (*.bvh *.amc *.gltf *.glb);;BVH (*.bvh);;ASF/AMC (*.amc);;"
-               "glTF (*.gltf *.glb);;All files (*)"));
+            tr("Motion clips (*.bvh *.amc *.gltf *.glb *.fbx);;BVH (*.bvh);;ASF/AMC (*.amc);;"
+               "glTF (*.gltf *.glb);;FBX (*.fbx);;All files (*)"));
         if (!path.isEmpty()) {
             settings.setValue("lastDir", QFileInfo(path).absolutePath());
             openClip(path);
@@ -649,6 +650,8 @@ void MainWindow::showClipInfo()
                                     .arg(a->firstFrame)
                                     .arg(a->lastFrame)});
     facts.append({tr("Joints"), QString::number(c->skeleton.jointCount())});
+    for (const auto& [label, text] : c->facts) // what the reader found (FBX: takes, unit, up)
+        facts.append({QString::fromStdString(label), QString::fromStdString(text)});
     facts.append({tr("Keyposes"), tr("%1 automatic of %2 candidates (%3 clusters), %4 after edits")
                                       .arg(a->keyposes.size())
                                       .arg(a->candidates.size())

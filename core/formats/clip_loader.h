@@ -16,7 +16,8 @@ struct LoadOptions {
 };
 
 // .bvh, .amc (+ its .asf), .c3d (markers, core/formats/c3d.h), .gltf or .glb ("file.glb#Walk"
-// or "#1": one animation; the first by default). Throws ParseError.
+// or "#1": one animation; the first by default), .fbx ("walk.fbx#Take 001" or "#0": one take;
+// the first with curves by default). Throws ParseError.
 Clip loadClip(const std::string& path, const LoadOptions& options = {});
 
 }  // namespace keypose

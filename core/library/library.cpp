@@ -127,8 +127,8 @@ struct Scan {
     std::vector<std::pair<std::string, std::string>> skipped; // relPath, why
 };
 
-// Every .bvh, .amc, .c3d, .gltf and .glb under the root (a glTF is indexed by its first
-// animation); hidden folders (.keypose, .git) are skipped, and so are
+// Every .bvh, .amc, .c3d, .gltf, .glb and .fbx under the root (a glTF is indexed by its first
+// animation, an FBX by its first take with curves); hidden folders (.keypose, .git) are skipped, and so are
 // (reported, docs/library.md "Hostile folders") clip names that are not regular files (a FIFO
 // or device would block whoever reads it) and, unless `followLinks`, symlinks whose target is
 // outside the library. Folder links are never followed (the walk's default). Only
@@ -156,7 +156,8 @@ Scan scan(const std::string& root, bool followLinks)
         if (fs::is_directory(link))
             continue;
         const std::string ext = lower(p.extension().string());
-        if (ext != ".bvh" && ext != ".amc" && ext != ".c3d" && ext != ".gltf" && ext != ".glb")
+        if (ext != ".bvh" && ext != ".amc" && ext != ".c3d" && ext != ".gltf" && ext != ".glb"
+            && ext != ".fbx")
             continue;
         // The walk yields root/…: strip the prefix (fs::relative resolves symlinks per file).
         const std::string rel = p.generic_string().substr(rootPrefix.size());
@@ -184,7 +185,11 @@ Scan scan(const std::string& root, bool followLinks)
         FileStat f;
         f.link = fs::is_symlink(link);
         f.relPath = rel;
-        f.format = ext == ".bvh" ? "bvh" : ext == ".amc" ? "asf-amc" : ext == ".c3d" ? "c3d" : "gltf";
+        f.format = ext == ".bvh" ? "bvh"
+            : ext == ".amc"        ? "asf-amc"
+            : ext == ".c3d"        ? "c3d"
+            : ext == ".fbx"        ? "fbx"
+                                   : "gltf";
         f.size = st.st_size;
         f.mtimeNs
             = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;

@@ -11,7 +11,7 @@
 
 namespace keypose {
 
-enum class ClipFormat { Bvh, AsfAmc, C3d, Gltf, Generated };
+enum class ClipFormat { Bvh, AsfAmc, C3d, Gltf, Fbx, Generated };
 
 // Frames first..last (0-based motion rows) of one joint that held no measurement (a C3D marker
 // not seen): the motion holds filled values there, for analysis only.
@@ -38,6 +38,9 @@ struct Clip {
     std::vector<MarkerGap> gaps;
     std::string markerSet;
     std::map<std::string, std::string> roleHints;
+    // What the reader found about the file (label, text) for Clip ▸ Info: FBX's version, takes,
+    // declared unit and up axis. Empty for the other formats.
+    std::vector<std::pair<std::string, std::string>> facts;
 
     // File name without the folder, e.g. "07_01.bvh".
     std::string name() const;
