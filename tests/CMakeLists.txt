@@ -8,6 +8,7 @@ add_executable(keypose_core_tests
   core/test_asf_amc.cpp
   core/test_c3d.cpp
   core/test_gltf.cpp
+  core/test_fbx.cpp
   core/test_kinematics.cpp
   core/test_malformed.cpp
   core/test_text_reader.cpp
@@ -49,6 +50,17 @@ target_compile_definitions(keypose_core_tests PRIVATE
   KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   KEYPOSE_DEFAULT_REFERENCE_DIR="${KEYPOSE_REFERENCE_DIR}")
 gtest_discover_tests(keypose_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
+# FBX round trip through Blender (BVH -> FBX at test time, tests/scripts/bvh_to_fbx_blender.py).
+# Label "blender"; a missing Blender fails under CI=true.
+add_executable(keypose_blender_tests core/test_main.cpp core/test_fbx_blender.cpp)
+target_link_libraries(keypose_blender_tests PRIVATE keypose_core GTest::gtest)
+target_compile_definitions(keypose_blender_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
+  KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  KEYPOSE_TEST_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+gtest_discover_tests(keypose_blender_tests PROPERTIES LABELS blender DISCOVERY_TIMEOUT 60
+  TIMEOUT 600)
 
 # keypose-cli end to end on real clips and broken variants made at test time. Label "cli".
 add_test(NAME cli_end_to_end
@@ -164,6 +176,13 @@ set_tests_properties(cli_eval PROPERTIES LABELS cli TIMEOUT 300
 add_test(NAME cli_c3d
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_c3d_cli.py $<TARGET_FILE:keypose-cli>)
 set_tests_properties(cli_c3d PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
+
+# FBX end to end: analyze the shared animated files (frames, rate, a take by name), a truncated
+# copy refused with its byte offset, index/list with format "fbx". Label "cli".
+add_test(NAME cli_fbx
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fbx_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_fbx PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
 
 # keypose-cli demo-library end to end, and eval on the generated library (issue 21). Label "cli".

@@ -1413,7 +1413,6 @@ Clip parseFbx(std::string_view bytes, const std::string& name, const std::string
     // gives the FBX world positions at every frame (exact for rigid joints and constant uniform
     // scale; non-uniform or animated scale is warned about).
     std::vector<char> moves(sel.order.size(), 0);
-    std::vector<char> animatedScale(sel.order.size(), 0);
     if (td)
         for (std::size_t k = 0; k < sel.order.size(); ++k) {
             const auto it = td->channels.find(sel.order[k]);
@@ -1428,26 +1427,14 @@ Clip parseFbx(std::string_view bytes, const std::string& name, const std::string
                             > 1e-6 * (1 + std::abs(v)))
                             moves[k] = 1;
                 }
-                const int s = it->second[static_cast<std::size_t>(kS * 3 + a)];
-                if (s >= 0) {
-                    const Curve& cv = scene.curves[static_cast<std::size_t>(s)];
-                    for (double v : cv.values)
-                        if (std::abs(v - scene.models[static_cast<std::size_t>(sel.order[k])].s[a]) > 1e-6)
-                            animatedScale[k] = 1;
-                }
             }
         }
     bool nonUniform = false;
     for (std::size_t k = 0; k < sel.order.size(); ++k) {
         const Vec3& s = rest[static_cast<std::size_t>(sel.order[k])].scale;
-        nonUniform = nonUniform || std::abs(s.x() - s.y()) > 1e-6 * std::abs(s.x())
-            || std::abs(s.x() - s.z()) > 1e-6 * std::abs(s.x());
+        nonUniform = nonUniform || std::abs(s.x() - s.y()) > 1e-4 * std::abs(s.x())
+            || std::abs(s.x() - s.z()) > 1e-4 * std::abs(s.x());
     }
-    if (nonUniform || std::any_of(animatedScale.begin(), animatedScale.end(), [](char c) { return c; }))
-        warnings.push_back({ "fbx-scale",
-            "non-uniform or animated node scale: joint positions follow translations and "
-            "rotations only",
-            0 });
 
     Clip clip;
     clip.format = ClipFormat::Fbx;
@@ -1498,6 +1485,7 @@ Clip parseFbx(std::string_view bytes, const std::string& name, const std::string
     clip.motion.values.resize(frames, columns);
     std::vector<Vec3> previous(sel.order.size(), Vec3::Zero());
     std::vector<Mat3> g(sel.order.size());
+    bool scaleMoves = false;
     for (int f = 0; f < frames; ++f) {
         evaluate(scene, td, start + f / scene.fps, now);
         float* row = clip.motion.values.row(f).data();
@@ -1531,7 +1519,17 @@ Clip parseFbx(std::string_view bytes, const std::string& name, const std::string
         if (sel.synthetic)
             for (int a = 0; a < 3; ++a)
                 row[a] = 0.0f;
+        for (std::size_t k = 0; k < sel.order.size() && !scaleMoves; ++k) {
+            const std::size_t m = static_cast<std::size_t>(sel.order[k]);
+            scaleMoves = (now[m].scale - rest[m].scale).cwiseAbs().maxCoeff()
+                > 1e-4 * rest[m].scale.cwiseAbs().maxCoeff();
+        }
     }
+    if (nonUniform || scaleMoves)
+        warnings.push_back({ "fbx-scale",
+            std::string(nonUniform ? "non-uniform" : "animated")
+                + " node scale: joint positions follow translations and rotations only",
+            0 });
 
     // What Clip ▸ Info shows about the file.
     std::string takes;
@@ -1577,7 +1575,7 @@ std::vector<FbxNodeWorld> fbxWorldTransforms(
     std::vector<FbxNodeWorld> out;
     for (std::size_t m = 0; m < world.size(); ++m)
         out.push_back({ loaded.scene.models[m].name, loaded.scene.models[m].type, world[m].rotation,
-            world[m].position });
+            world[m].position, world[m].scale });
     return out;
 }
 

@@ -41,6 +41,7 @@ struct FbxNodeWorld {
     std::string type;           // LimbNode, Null, Mesh, …
     Eigen::Matrix3d rotation;   // world rotation (scale removed)
     Eigen::Vector3d position;   // world position of the node's origin, file units
+    Eigen::Vector3d scale;      // world scale per axis
 };
 std::vector<FbxNodeWorld> fbxWorldTransforms(std::string_view bytes, const std::string& name,
     double seconds, const std::string& take = {});

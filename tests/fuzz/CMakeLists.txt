@@ -7,7 +7,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 foreach(harness fuzz_bvh fuzz_asf_amc fuzz_truth fuzz_edits fuzz_role_mappings fuzz_edit_script
-    fuzz_analyze fuzz_c3d fuzz_gltf)
+    fuzz_analyze fuzz_c3d fuzz_gltf fuzz_fbx)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE keypose_core keypose_fuzz_targets)
   target_compile_options(${harness} PRIVATE -fsanitize=fuzzer,address,undefined)

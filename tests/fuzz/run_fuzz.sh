@@ -30,7 +30,7 @@ BUILD="$ROOT/build-fuzz"
 MOCAP="${KEYPOSE_MOCAP_DIR:-$ROOT/../shared/mocap}"
 MAXLEN=65536
 ALL=(fuzz_bvh fuzz_asf_amc fuzz_c3d fuzz_gltf fuzz_truth fuzz_edits fuzz_role_mappings
-    fuzz_edit_script fuzz_analyze)
+    fuzz_edit_script fuzz_analyze fuzz_fbx)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -gt 0 ] || TARGETS=("${ALL[@]}")
 
@@ -128,6 +128,11 @@ one() {
         fuzz_asf_amc) run fuzz_asf_amc asf_amc.dict corpus-asf-amc "$MAXLEN" ;;
         fuzz_c3d) run fuzz_c3d c3d.dict corpus-c3d "$MAXLEN" ;;
         fuzz_gltf) run fuzz_gltf gltf.dict corpus-gltf "$MAXLEN" ;;
+        fuzz_fbx)  # the committed seeds (make_seeds.py: small binary and ASCII scenes)
+            mkdir -p "$BUILD/corpus-fuzz_fbx"
+            cp "$ROOT/tests/data/fuzz/fuzz_fbx"/* "$BUILD/corpus-fuzz_fbx/"
+            run fuzz_fbx fbx.dict corpus-fuzz_fbx 16384
+            ;;
         *)
             local dict="${1#fuzz_}.dict"
             mkdir -p "$BUILD/corpus-$1"

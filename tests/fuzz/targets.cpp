@@ -2,9 +2,11 @@
 
 #include "core/evaluation/fmeasure.h"
 #include "core/evaluation/truth.h"
+#include "core/formats/fbx.h"
 #include "core/keypose/edit_script.h"
 #include "core/keypose/edits.h"
 #include "core/keypose/extractor.h"
+#include "core/kinematics/forward_kinematics.h"
 #include "core/kinematics/joint_roles.h"
 #include "core/kinematics/role_mapping_store.h"
 #include "core/model/demo_clip.h"
@@ -246,6 +248,30 @@ void analyzeInput(const std::uint8_t* data, std::size_t size)
         require(k >= a.firstFrame && k <= a.lastFrame, "keyposes inside the used frames");
     for (const Candidate& c : a.candidates)
         require(c.frame >= 0 && c.frame < frames, "candidates inside the clip");
+}
+
+void fbxInput(const std::uint8_t* data, std::size_t size)
+{
+    // 2 M values as for glTF: a take's span amplifies (one key at 10,000 s is 240,000 frames).
+    ParseLimits limits;
+    limits.maxValues = 2'000'000;
+    Clip clip;
+    try {
+        clip = parseFbx(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.fbx",
+            {}, limits);
+    } catch (const ParseError&) {
+        return;
+    }
+    require(clip.motion.frameCount() >= 1, "an FBX clip has at least one frame");
+    require(clip.motion.values.cols() == clip.skeleton.channelCount(),
+        "one motion column per channel");
+    require(clip.skeleton.jointCount() >= 1, "an FBX clip has a joint");
+    for (Eigen::Index k = 0; k < clip.motion.values.size(); ++k)
+        require(std::isfinite(clip.motion.values.data()[k]), "motion values are finite");
+    require(clip.motion.frameTime > 0 && std::isfinite(clip.motion.frameTime), "frame time > 0");
+    Pose pose;
+    computePose(clip.skeleton, clip.motion.values.data(), pose);
+    computePose(clip.skeleton, clip.motion.values.row(clip.motion.frameCount() - 1).data(), pose);
 }
 
 } // namespace keypose::fuzz

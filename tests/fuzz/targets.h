@@ -32,6 +32,9 @@ void editScriptInput(const std::uint8_t* data, std::size_t size);
 // values; frame count ≤ 256, frame time from the bytes), with parameters from the bytes
 // (Params::set, AnalysisError); its keyposes lie inside the clip.
 void analyzeInput(const std::uint8_t* data, std::size_t size);
+// parseFbx (ParseError), binary or ASCII by the bytes' magic; what it returns has one row per
+// frame, a column per channel, every value finite, and FK of its first and last rows runs.
+void fbxInput(const std::uint8_t* data, std::size_t size);
 
 struct Target {
     const char* name; // the harness and its corpus folder, tests/data/fuzz/<name>
@@ -43,6 +46,7 @@ inline constexpr Target kTargets[] = {
     { "fuzz_role_mappings", roleMappingsInput },
     { "fuzz_edit_script", editScriptInput },
     { "fuzz_analyze", analyzeInput },
+    { "fuzz_fbx", fbxInput },
 };
 
 } // namespace keypose::fuzz

@@ -11,6 +11,7 @@ import glob
 import json
 import os
 import struct
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -202,6 +203,183 @@ def analyze_seeds():
         0, 0, (0, 0, 0), 0) + joint(0, 0, (0, 1, 0), 4) + joint(1, 0, (0, 1, 0), 3)))
 
 
+# ---- FBX: small scenes written here, ASCII (7400 and the 6100 layout) and binary (7400 with
+# 32-bit record headers, 7500 with 64-bit ones; arrays raw and zlib'd). ----------------------
+
+def fbx_ascii(stack_curves=True, extra_objects="", extra_links="", take2=True):
+    out = ["; FBX 7.4.0 project file", "FBXHeaderExtension:  {", "\tFBXVersion: 7400", "}",
+           "GlobalSettings:  {", "\tProperties70:  {", '\t\tP: "UpAxis", "int", "Integer", "",1',
+           '\t\tP: "UnitScaleFactor", "double", "Number", "",1',
+           '\t\tP: "TimeMode", "enum", "", "",6', "\t}", "}",
+           "Definitions:  {", "}", "Objects:  {"]
+    out += ['\tModel: 10, "Model::Hips", "LimbNode" {', "\t\tProperties70:  {",
+            '\t\t\tP: "Lcl Translation", "Lcl Translation", "", "A",0,100,0',
+            '\t\t\tP: "PreRotation", "Vector3D", "Vector", "",0,0,90',
+            '\t\t\tP: "RotationOrder", "enum", "", "",4', "\t\t}", "\t}",
+            '\tModel: 11, "Model::Spine", "LimbNode" {', "\t\tProperties70:  {",
+            '\t\t\tP: "Lcl Translation", "Lcl Translation", "", "A",0,10,0',
+            '\t\t\tP: "RotationPivot", "Vector3D", "Vector", "",0,0.5,0',
+            '\t\t\tP: "Lcl Scaling", "Lcl Scaling", "", "A",0.5,0.5,0.5',
+            '\t\t\tP: "InheritType", "enum", "", "",2', "\t\t}", "\t}",
+            '\tModel: 12, "Model::Head_end", "LimbNode" {', "\t\tProperties70:  {",
+            '\t\t\tP: "Lcl Translation", "Lcl Translation", "", "A",0,20,0', "\t\t}", "\t}"]
+    if take2:
+        out += ['\tAnimationStack: 20, "AnimStack::Take 001", "" {', "\t}",
+                '\tAnimationLayer: 21, "AnimLayer::BaseLayer", "" {', "\t}"]
+    out += ['\tAnimationStack: 30, "AnimStack::mixamo.com", "" {', "\t\tProperties70:  {",
+            '\t\t\tP: "LocalStop", "KTime", "Time", "",46186158000', "\t\t}", "\t}",
+            '\tAnimationLayer: 31, "AnimLayer::BaseLayer", "" {', "\t}",
+            '\tAnimationCurveNode: 32, "AnimCurveNode::R", "" {', "\t\tProperties70:  {",
+            '\t\t\tP: "d|X", "Number", "", "A",0', "\t\t}", "\t}"]
+    if stack_curves:
+        out += ['\tAnimationCurve: 33, "AnimCurve::", "" {', "\t\tKeyTime: *3 {",
+                "\t\t\ta: 0,23093079000,46186158000", "\t\t}", "\t\tKeyValueFloat: *3 {",
+                "\t\t\ta: 0,45,90", "\t\t}", "\t\tKeyAttrFlags: *2 {", "\t\t\ta: 1028,2",
+                "\t\t}", "\t\tKeyAttrRefCount: *2 {", "\t\t\ta: 1,2", "\t\t}", "\t}"]
+    out += [extra_objects, "}", "Connections:  {", '\tC: "OO",10,0', '\tC: "OO",11,10',
+            '\tC: "OO",12,11', '\tC: "OO",21,20', '\tC: "OO",31,30', '\tC: "OO",32,31',
+            '\tC: "OP",32,11, "Lcl Rotation"', '\tC: "OP",33,32, "d|X"', extra_links, "}", ""]
+    return "\n".join(out)
+
+
+FBX6 = """; FBX 6.1.0 project file
+FBXHeaderExtension:  {
+	FBXVersion: 6100
+}
+Objects:  {
+	Model: "Model::Bone001", "Limb" {
+		Properties60:  {
+			Property: "Lcl Translation", "Lcl Translation", "A+",1,2,3
+			Property: "RotationOrder", "enum", "",5
+		}
+	}
+	Model: "Model::Bone002", "LimbNode" {
+		Properties60:  {
+			Property: "Lcl Translation", "Lcl Translation", "A+",10,0,0
+		}
+	}
+	GlobalSettings:  {
+		Properties60:  {
+			Property: "UpAxis", "int", "",2
+			Property: "TimeMode", "enum", "",14
+			Property: "CustomFrameRate", "double", "",12.5
+		}
+	}
+}
+Connections:  {
+	Connect: "OO", "Model::Bone001", "Model::Scene"
+	Connect: "OO", "Model::Bone002", "Model::Bone001"
+}
+Takes:  {
+	Take: "Take 001" {
+		LocalTime: 0,46186158000
+		Model: "Model::Bone001" {
+			Channel: "Transform" {
+				Channel: "R" {
+					Channel: "Z" {
+						Default: 0
+						KeyCount: 4
+						Key: 0,0,U,a,n,11546539500,10,U,s,0,0,r,0.333,
+						23093079000,20,C,n,46186158000,40,L
+					}
+				}
+			}
+		}
+	}
+}
+"""
+
+
+def fbx_binary(version, compress):
+    wide = version >= 7500
+    hw = 8 if wide else 4
+
+    def prop(v):
+        if isinstance(v, str):
+            b = v.encode("latin-1")
+            return b"S" + struct.pack("<I", len(b)) + b
+        if isinstance(v, float):
+            return b"D" + struct.pack("<d", v)
+        if isinstance(v, int):
+            return b"L" + struct.pack("<q", v)
+        kind, values = v  # ("f" | "d" | "l" | "i", [...])
+        raw = struct.pack("<%d%s" % (len(values), {"f": "f", "d": "d", "l": "q", "i": "i"}[kind]),
+                          *values)
+        data = zlib.compress(raw) if compress else raw
+        return kind.encode() + struct.pack("<III", len(values), 1 if compress else 0,
+                                           len(data)) + data
+
+    def node(name, props=(), children=(), at=0):
+        body_props = b"".join(prop(p) for p in props)
+        header = hw * 3 + 1 + len(name)
+        kids = b""
+        offset = at + header + len(body_props)
+        for c in children:
+            k = node(*c, at=offset)
+            kids += k
+            offset += len(k)
+        if children:
+            kids += b"\0" * (hw * 3 + 1)
+        end = at + header + len(body_props) + len(kids)
+        fmt = "<QQQ" if wide else "<III"
+        return (struct.pack(fmt, end, len(props), len(body_props)) + bytes([len(name)])
+                + name.encode() + body_props + kids)
+
+    def p70(*items):
+        return ("Properties70", (), [("P", it) for it in items])
+
+    top = [
+        ("FBXHeaderExtension", (), [("FBXVersion", (version,))]),
+        ("GlobalSettings", (), [p70(("UpAxis", "int", "Integer", "", 1),
+                                    ("TimeMode", "enum", "", "", 11),
+                                    ("UnitScaleFactor", "double", "Number", "", 100.0))]),
+        ("Objects", (), [
+            ("Model", (100, "Root\x00\x01Model", "Null"), [p70(
+                ("Lcl Scaling", "Lcl Scaling", "", "A", 0.01, 0.01, 0.01))]),
+            ("Model", (101, "Hips\x00\x01Model", "LimbNode"), [p70(
+                ("Lcl Translation", "Lcl Translation", "", "A", 0.0, 90.0, 0.0),
+                ("PostRotation", "Vector3D", "Vector", "", 0.0, 30.0, 0.0))]),
+            ("Model", (102, "Leg\x00\x01Model", "LimbNode"), [p70(
+                ("Lcl Translation", "Lcl Translation", "", "A", 10.0, -40.0, 0.0))]),
+            ("AnimationStack", (200, "Walk\x00\x01AnimStack", ""), [p70(
+                ("LocalStart", "KTime", "Time", "", 0),
+                ("LocalStop", "KTime", "Time", "", 46186158000 // 2))]),
+            ("AnimationLayer", (201, "Base\x00\x01AnimLayer", ""), []),
+            ("AnimationCurveNode", (202, "T\x00\x01AnimCurveNode", ""), []),
+            ("AnimationCurve", (203, "\x00\x01AnimCurve", ""), [
+                ("KeyTime", (("l", [0, 46186158000 // 4, 46186158000 // 2]),)),
+                ("KeyValueFloat", (("f", [90.0, 95.0, 90.0]),))]),
+        ]),
+        ("Connections", (), [("C", ("OO", 100, 0)), ("C", ("OO", 101, 100)),
+                             ("C", ("OO", 102, 101)), ("C", ("OO", 201, 200)),
+                             ("C", ("OO", 202, 201)), ("C", ("OP", 202, 101, "Lcl Translation")),
+                             ("C", ("OP", 203, 202, "d|Y"))]),
+    ]
+    out = b"Kaydara FBX Binary  \x00\x1a\x00" + struct.pack("<I", version)
+    for t in top:
+        out += node(*t, at=len(out))
+    return out + b"\0" * (hw * 3 + 1) + b"\0" * 16
+
+
+def fbx_seeds():
+    t = "fuzz_fbx"
+    write(t, "ascii-mixamo", fbx_ascii())
+    write(t, "ascii-one-take", fbx_ascii(take2=False))
+    write(t, "ascii-no-curves", fbx_ascii(stack_curves=False))
+    write(t, "ascii-custom-rate", fbx_ascii().replace(
+        '"TimeMode", "enum", "", "",6',
+        '"TimeMode", "enum", "", "",14\n\t\tP: "CustomFrameRate", "double", "Number", "",7.5'))
+    write(t, "ascii-mesh-only", fbx_ascii().replace('"LimbNode"', '"Mesh"'))
+    write(t, "ascii-6100", FBX6)
+    write(t, "ascii-6100-no-takes", FBX6[:FBX6.index("Takes:")])
+    write(t, "ascii-truncated", fbx_ascii()[:700])
+    write(t, "binary-7400-raw", fbx_binary(7400, False))
+    write(t, "binary-7400-zlib", fbx_binary(7400, True))
+    write(t, "binary-7500-raw", fbx_binary(7500, False))
+    write(t, "binary-7700-zlib", fbx_binary(7700, True))
+    write(t, "binary-truncated", fbx_binary(7400, True)[:300])
+
+
 if __name__ == "__main__":
     clear_seeds()
     truth_seeds()
@@ -209,5 +387,6 @@ if __name__ == "__main__":
     role_mapping_seeds()
     edit_script_seeds()
     analyze_seeds()
+    fbx_seeds()
     for d in sorted(glob.glob(os.path.join(HERE, "fuzz_*"))):
         print(os.path.basename(d), len(os.listdir(d)), "files")
