@@ -9,6 +9,7 @@
 #include "tests/core/test_support.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -418,8 +419,12 @@ TEST(Fbx, BrokenAsciiVariantsAreRefusedWithTheLine)
     std::string e = errorOf(quote, "quote.fbx");
     EXPECT_FALSE(e.empty());
     // Keys: times and values disagree in number (line of the curve).
-    e = errorOf(mixamoLike("0"), "keys.fbx");
-    EXPECT_NE(e.find("keys.fbx:57: error: curve has 2 key times but 1 values"), std::string::npos) << e;
+    const std::string fewer = mixamoLike("0");
+    const int curveLine = 1
+        + static_cast<int>(std::count(fewer.begin(), fewer.begin() + fewer.find("AnimationCurve: 33"), '\n'));
+    e = errorOf(fewer, "keys.fbx");
+    EXPECT_NE(e.find("keys.fbx:" + std::to_string(curveLine) + ": error: curve has 2 key times but 1 values"),
+        std::string::npos) << e;
     // A value that is not a number where one is required.
     e = errorOf(mixamoLike("0,nonsense"), "word.fbx");
     EXPECT_NE(e.find("word.fbx:"), std::string::npos) << e;

@@ -12,6 +12,7 @@
 #include "tests/core/test_support.h"
 
 #include <cstdlib>
+#include <iostream>
 
 namespace keypose {
 namespace {
@@ -83,8 +84,14 @@ TEST(FbxBlender, CmuWalksGiveTheBvhsPositionsAndKeyposes)
         const Analysis a = analyze(bvh, Params {});
         const Analysis b = analyze(fbx, Params {});
         ASSERT_EQ(b.keyposes.size(), a.keyposes.size());
-        for (std::size_t k = 0; k < a.keyposes.size(); ++k)
+        int shift = 0;
+        for (std::size_t k = 0; k < a.keyposes.size(); ++k) {
             EXPECT_LE(std::abs(a.keyposes[k] - b.keyposes[k]), 2) << "keypose " << k;
+            shift = std::max(shift, std::abs(a.keyposes[k] - b.keyposes[k]));
+        }
+        std::cout << c << ": " << bvh.motion.frameCount() << " frames, largest position difference "
+                  << worst << " body heights, " << a.keyposes.size()
+                  << " keyposes, largest shift " << shift << " frames\n";
     }
 }
 
