@@ -553,6 +553,7 @@ struct TakeData {
 
 struct Scene {
     std::vector<Model> models;
+    std::vector<int> order; // models with every parent before its children
     std::vector<Curve> curves;
     std::vector<TakeData> takes;
     double fps = 0;
@@ -562,6 +563,12 @@ struct Scene {
     bool haveTimeMode = false;
     Warnings warnings;
 };
+
+// An enum or int property as an int; -1 when it is not a whole number in range (never UB).
+int enumValue(double v)
+{
+    return std::isfinite(v) && v >= -1e6 && v <= 1e6 && v == std::floor(v) ? static_cast<int>(v) : -1;
+}
 
 std::string cleanName(const std::string& raw)
 {
@@ -631,6 +638,17 @@ public:
         else
             readModern(*objects, connections);
         checkTree();
+        // Evaluation order: by depth (a child may come before its parent in the file).
+        std::vector<int> depth(m_scene.models.size(), 0);
+        for (std::size_t m = 0; m < m_scene.models.size(); ++m)
+            for (int p = m_scene.models[m].parent; p >= 0;
+                 p = m_scene.models[static_cast<std::size_t>(p)].parent)
+                ++depth[m];
+        m_scene.order.resize(m_scene.models.size());
+        for (std::size_t m = 0; m < m_scene.order.size(); ++m)
+            m_scene.order[m] = static_cast<int>(m);
+        std::stable_sort(m_scene.order.begin(), m_scene.order.end(),
+            [&](int a, int b) { return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)]; });
         if (!(m_scene.fps > 0))
             m_scene.fps = 30;
         return std::move(m_scene);
@@ -679,7 +697,7 @@ private:
         const Node* p = g ? propertiesOf(*g) : nullptr;
         if (!p)
             return;
-        m_scene.upAxis = static_cast<int>(number(p, "UpAxis", 1));
+        m_scene.upAxis = enumValue(number(p, "UpAxis", 1));
         m_scene.upSign = number(p, "UpAxisSign", 1) < 0 ? -1 : 1;
         if (m_scene.upAxis < 0 || m_scene.upAxis > 2)
             m_scene.upAxis = 1;
@@ -688,7 +706,7 @@ private:
         std::size_t n = 0;
         if (findProperty(p, "TimeMode", n) && n > 0) {
             m_scene.haveTimeMode = true;
-            m_scene.timeMode = static_cast<int>(number(p, "TimeMode", 0));
+            m_scene.timeMode = enumValue(number(p, "TimeMode", 0));
         }
         // FbxTime::EMode; 14 = custom (CustomFrameRate), 0 = default (30 in the FBX SDK).
         static const std::map<int, double> kRates { { 0, 30 }, { 1, 120 }, { 2, 100 }, { 3, 60 },
@@ -748,11 +766,11 @@ private:
         m.rotationPivot = v3("RotationPivot", Vec3::Zero());
         m.scalingOffset = v3("ScalingOffset", Vec3::Zero());
         m.scalingPivot = v3("ScalingPivot", Vec3::Zero());
-        m.rotationOrder = static_cast<int>(num("RotationOrder", 0));
+        m.rotationOrder = enumValue(num("RotationOrder", 0));
         if (m.rotationOrder < 0 || m.rotationOrder > 6)
             m_doc.fail(obj, "model '" + m.name + "': expected RotationOrder 0–6, found "
                 + std::to_string(m.rotationOrder));
-        m.inheritType = static_cast<int>(num("InheritType", 1));
+        m.inheritType = enumValue(num("InheritType", 1));
         if (m.inheritType < 0 || m.inheritType > 2)
             m.inheritType = 1;
         if (static_cast<int>(m_scene.models.size()) >= m_limits.maxJoints * 16)
@@ -1153,10 +1171,15 @@ Vec3 eulerZyx(const Mat3& r, const Vec3& previous, bool havePrevious)
     return out;
 }
 
-void evaluate(const Scene& scene, const TakeData* take, double t, std::vector<World>& world)
+// `needed`: the models to evaluate (the skeleton and the nodes above it), or null for all.
+void evaluate(const Scene& scene, const TakeData* take, double t, std::vector<World>& world,
+    const std::vector<char>* needed = nullptr)
 {
     world.resize(scene.models.size());
-    for (std::size_t m = 0; m < scene.models.size(); ++m) {
+    for (const int mi : scene.order) {
+        const std::size_t m = static_cast<std::size_t>(mi);
+        if (needed && !(*needed)[m])
+            continue;
         const Model& md = scene.models[m];
         Vec3 trs[3] = { md.t, md.r, md.s };
         if (take) {
@@ -1405,8 +1428,14 @@ Clip parseFbx(std::string_view bytes, const std::string& name, const std::string
     if (jointCount > static_cast<std::size_t>(limits.maxJoints))
         throw ParseError(name, 0, 0, "expected at most " + std::to_string(limits.maxJoints)
             + " joints, found " + std::to_string(jointCount));
+    std::vector<char> needed = sel.inSet; // the skeleton and every node above it
+    for (std::size_t m = 0; m < needed.size(); ++m)
+        if (sel.inSet[m])
+            for (int p = scene.models[m].parent; p >= 0 && !needed[static_cast<std::size_t>(p)];
+                 p = scene.models[static_cast<std::size_t>(p)].parent)
+                needed[static_cast<std::size_t>(p)] = 1;
     std::vector<World> rest, now;
-    evaluate(scene, nullptr, 0, rest);
+    evaluate(scene, nullptr, 0, rest, &needed);
     const int base = sel.synthetic ? 1 : 0;
     // Skeleton expressed relative to the rest pose (as the glTF reader does): offsets are rest
     // world differences, channels hold G_parentᵀ·G_j with G_j = R_j(t)·R_j(rest)ᵀ, so that FK
@@ -1487,7 +1516,7 @@ Clip parseFbx(std::string_view bytes, const std::string& name, const std::string
     std::vector<Mat3> g(sel.order.size());
     bool scaleMoves = false;
     for (int f = 0; f < frames; ++f) {
-        evaluate(scene, td, start + f / scene.fps, now);
+        evaluate(scene, td, start + f / scene.fps, now, &needed);
         float* row = clip.motion.values.row(f).data();
         for (std::size_t k = 0; k < sel.order.size(); ++k) {
             const std::size_t m = static_cast<std::size_t>(sel.order[k]);

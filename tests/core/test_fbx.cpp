@@ -317,6 +317,27 @@ TEST(Fbx, TheFirstTakeWithCurvesIsReadAndTakesAreChosenByNameOrIndex)
     }
 }
 
+TEST(Fbx, AChildListedBeforeItsParentGetsTheSamePose)
+{
+    const std::string inOrder = mixamoLike();
+    // The head's Model object moved in front of the hips'.
+    std::string reordered = inOrder;
+    const std::size_t head = reordered.find("\tModel: 12");
+    const std::size_t stack = reordered.find("\tAnimationStack: 20");
+    const std::string headText = reordered.substr(head, stack - head);
+    reordered.erase(head, stack - head);
+    reordered.insert(reordered.find("\tModel: 10"), headText);
+    ASSERT_NE(reordered, inOrder);
+    const Clip a = parseFbx(inOrder, "a.fbx");
+    const Clip b = parseFbx(reordered, "b.fbx");
+    ASSERT_EQ(a.skeleton.names, b.skeleton.names);
+    for (int f : { 0, 15, 30 }) {
+        const Pose pa = poseAt(a, f), pb = poseAt(b, f);
+        for (int j = 0; j < a.skeleton.jointCount(); ++j)
+            EXPECT_LT((pa.positions[j] - pb.positions[j]).norm(), 1e-9) << f << " " << j;
+    }
+}
+
 // ---- Broken variants --------------------------------------------------------------------------
 
 std::string errorOf(const std::string& bytes, const std::string& name)

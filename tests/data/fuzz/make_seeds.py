@@ -369,6 +369,10 @@ def fbx_seeds():
     write(t, "ascii-custom-rate", fbx_ascii().replace(
         '"TimeMode", "enum", "", "",6',
         '"TimeMode", "enum", "", "",14\n\t\tP: "CustomFrameRate", "double", "Number", "",7.5'))
+    # Found by the first fuzz_fbx run: an enum beyond int (UBSan: float-cast-overflow).
+    write(t, "ascii-huge-enum", fbx_ascii().replace('"UpAxis", "int", "Integer", "",1',
+                                                    '"UpAxis", "int", "Integer", "",7.06502e+16')
+          .replace('"RotationOrder", "enum", "", "",4', '"RotationOrder", "enum", "", "",-1e300'))
     write(t, "ascii-mesh-only", fbx_ascii().replace('"LimbNode"', '"Mesh"'))
     write(t, "ascii-6100", FBX6)
     write(t, "ascii-6100-no-takes", FBX6[:FBX6.index("Takes:")])
