@@ -650,8 +650,7 @@ void MainWindow::showClipInfo()
                                     .arg(a->firstFrame)
                                     .arg(a->lastFrame)});
     facts.append({tr("Joints"), QString::number(c->skeleton.jointCount())});
-    for (const auto& [label, text] : c->facts) // what the reader found (FBX: takes, unit, up)
-        facts.append({QString::fromStdString(label), QString::fromStdString(text)});
+    facts.append(clipFileFacts(*c)); // what the reader found (FBX: takes, unit, up axis)
     facts.append({tr("Keyposes"), tr("%1 automatic of %2 candidates (%3 clusters), %4 after edits")
                                       .arg(a->keyposes.size())
                                       .arg(a->candidates.size())

@@ -69,6 +69,28 @@ private slots:
             dialog.grab().save(QDir(keep).filePath("clip_health.png"));
     }
 
+    // Issue 16: an FBX says its version, its takes, the take read, the declared unit and up
+    // axis (rows from the reader, as the window passes them).
+    void fbxFileSaysItsTakesUnitAndUpAxis()
+    {
+        KEYPOSE_QREQUIRE_MOCAP("../formats/fbx/ufbx_max_transformed_skin_6100_ascii.fbx", path);
+        const Clip clip = loadClip(path.toStdString());
+        const Analysis a = analyze(clip);
+        ClipHealthDialog dialog(clip, a, nullptr, clipFileFacts(clip));
+        QStringList rows;
+        for (QLabel* l : dialog.findChildren<QLabel*>("fact"))
+            rows << l->accessibleName() + ": " + l->text();
+        QVERIFY2(rows.contains("Format: FBX 6100 ASCII"), qPrintable(rows.join(" | ")));
+        QVERIFY2(rows.contains("Takes: 'Take 001' (101 frames)"), qPrintable(rows.join(" | ")));
+        QVERIFY2(rows.contains("Take read: Take 001"), qPrintable(rows.join(" | ")));
+        QVERIFY2(rows.contains("File unit: UnitScaleFactor 1 (1 unit = 1 cm)"), qPrintable(rows.join(" | ")));
+        QVERIFY2(rows.contains("File up axis: +Z (UpAxis 2)"), qPrintable(rows.join(" | ")));
+        QCOMPARE(text(dialog, "unit"), QString("centimetres"));
+        QVERIFY(text(dialog, "frameRate").startsWith("30 fps, 101 frames"));
+        if (const QString keep = qEnvironmentVariable("KEYPOSE_KEEP_RENDERS"); !keep.isEmpty())
+            dialog.grab().save(QDir(keep).filePath("clip_health_fbx.png"));
+    }
+
     // Issue 15: Clip Info's warnings did not wrap. In a narrow dialog each warning is read
     // whole: wider than the list, it takes several lines, and nothing scrolls sideways.
     void warningsWrap()

@@ -53,6 +53,14 @@ QString rotationOrder(const std::vector<Channel>& channels)
 
 }  // namespace
 
+ClipFacts clipFileFacts(const Clip& clip)
+{
+    ClipFacts facts;
+    for (const auto& [label, text] : clip.facts)
+        facts.append({QString::fromStdString(label), QString::fromStdString(text)});
+    return facts;
+}
+
 bool clipHealthNeedsAttention(const Analysis& a)
 {
     if (a.roles.generic || a.roles.scheme == "by structure" || !a.roles.up.detected)

@@ -26,6 +26,10 @@ using RoleMapping = std::map<std::string, std::string>;  // role name -> joint n
 // Rows the window adds above the clip's health (file, frames, keyposes, where edits live).
 using ClipFacts = QList<QPair<QString, QString>>;
 
+// What the reader found about the file (Clip::facts: FBX version, takes, declared unit and up
+// axis), as rows for the dialog.
+ClipFacts clipFileFacts(const Clip& clip);
+
 // The facts the dialog shows, as plain text lines (also what a test or the badge tooltip reads).
 struct ClipHealthFacts {
     QString scheme, upAxis, unit, bodyHeight, frameRate, leadInOut, rotationOrders, channelLayout;
