@@ -252,9 +252,11 @@ void analyzeInput(const std::uint8_t* data, std::size_t size)
 
 void fbxInput(const std::uint8_t* data, std::size_t size)
 {
-    // 2 M values as for glTF: a take's span amplifies (one key at 10,000 s is 240,000 frames).
+    // 250,000 values: a take's span amplifies (fuzz_fbx's second run: one key at 997 s made
+    // 29,924 frames x 9 channels, 0.05 s in Release but over libFuzzer's 10 s under ASan on the
+    // loaded machine; kept as a corpus file). Above the cap the reader refuses, which is tested.
     ParseLimits limits;
-    limits.maxValues = 2'000'000;
+    limits.maxValues = 250'000;
     Clip clip;
     try {
         clip = parseFbx(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.fbx",
