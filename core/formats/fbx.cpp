@@ -857,7 +857,7 @@ private:
                     Curve& cv = m_scene.curves[static_cast<std::size_t>(index)];
                     std::size_t key = 0;
                     for (std::size_t a = 0; a < flags.size() && a < refs.size(); ++a) {
-                        const bool constant = (static_cast<std::int64_t>(flags[a]) & 0x2) != 0;
+                        const bool constant = (enumValue(std::fmod(flags[a], 65536.0)) & 0x2) != 0;
                         const double nref = std::clamp(refs[a], 0.0, 1e12);
                         for (double k = 0; k < nref && key < cv.constant.size(); ++k, ++key)
                             cv.constant[key] = constant;
@@ -1340,7 +1340,7 @@ Loaded readScene(std::string_view bytes, const std::string& name, const ParseLim
         if (const Node* h = doc.root().child("FBXHeaderExtension"))
             if (const Node* v = h->child("FBXVersion"))
                 if (!v->props.empty() && v->props[0].isNumber())
-                    out.version = static_cast<int>(v->props[0].number());
+                    out.version = enumValue(v->props[0].number());
     out.scene = SceneReader(doc, limits).read();
     out.selection = selectSkeleton(out.scene);
     if (out.selection.order.empty())
