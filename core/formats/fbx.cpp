@@ -169,7 +169,7 @@ private:
                 fail(start, "record ends at byte " + std::to_string(recordEnd)
                     + ", expected it after its start and within " + std::to_string(end));
             const std::size_t rEnd = static_cast<std::size_t>(recordEnd);
-            if (rEnd - pos < nameLen)
+            if (rEnd < pos || rEnd - pos < nameLen) // an end inside its own header, or the name
                 fail(pos, "record name runs past the record's end");
             Node node;
             node.where = start;

@@ -424,6 +424,13 @@ TEST(Fbx, BrokenBinaryVariantsAreRefusedWithTheByteOffset)
         std::memcpy(bad.data() + 27, &far, 4);
         EXPECT_NE(errorOf(bad, "end.fbx").find("end.fbx: error: byte 27:"), std::string::npos);
     }
+    // A record end inside its own header (found by fuzz_fbx: the name was read past the buffer).
+    {
+        std::string bad = good;
+        const std::uint32_t inside = 27 + 5;
+        std::memcpy(bad.data() + 27, &inside, 4);
+        EXPECT_NE(errorOf(bad, "hdr.fbx").find("hdr.fbx: error: byte "), std::string::npos);
+    }
 }
 
 TEST(Fbx, BrokenAsciiVariantsAreRefusedWithTheLine)
