@@ -17,6 +17,7 @@ add_library(keypose_core STATIC
   formats/c3d.cpp
   formats/marker_clip.cpp
   formats/gltf.cpp
+  formats/fbx.cpp
   formats/clip_loader.cpp
   formats/safe_open.cpp
   kinematics/batch_trig.cpp
@@ -53,7 +54,9 @@ add_library(keypose_core STATIC
   keypose/ward_mojena.cpp
 )
 target_include_directories(keypose_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(keypose_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+find_package(ZLIB REQUIRED)
+target_link_libraries(keypose_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE ZLIB::ZLIB)
 target_compile_options(keypose_core PRIVATE $<$<CONFIG:Release>:-O3>)
 # Vectorised sin/cos for the analysis' forward kinematics (kinematics/batch_trig.h): glibc declares
 # libmvec's variants only under -ffast-math, and GCC vectorises that loop only at -O3. The unit
