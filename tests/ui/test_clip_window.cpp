@@ -426,18 +426,19 @@ void TestClipWindow::plotsFollowSelectionAfterReset()
 
 // Closing the window while a long clip is analysed: the analysis ran to its end in a process
 // without a window. Now the window cancels it (AnalyzeControl::cancel) and the pool is idle at
-// once. Its full analysis takes seconds (about 12,700 frames at 440 scales).
+// once. Its full analysis takes about a second on a quiet machine (about 50,700 frames at 440
+// scales; at 12,700 frames the faster engine of issue 18 finished within the old 300 ms wait).
 void TestClipWindow::closingCancelsTheAnalysis()
 {
     KEYPOSE_QREQUIRE_MOCAP("bvh/07_01.bvh", source);
     QTemporaryDir dir;
-    const QString longClip = repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 40);
+    const QString longClip = repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 160);
     QVERIFY(!longClip.isEmpty());
     auto* w = new MainWindow;
     w->setInteractive(false);
     w->setParams(slowParams());
     w->openClip(longClip);
-    QTest::qWait(300); // the worker is reading or analysing
+    QTest::qWait(100); // the worker is reading or analysing
     QVERIFY(w->isBusy());
     delete w;
     // The destructor waited for the cancelled job: the pool's thread is only returning.
@@ -462,8 +463,8 @@ void TestClipWindow::openWhileLoadingSupersedes()
     QSignalSpy ready(&w, &MainWindow::clipReady);
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
-    w.openClip(repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 40));
-    // The first is still loading when the second is asked for. (It waited 200 ms here: on a
+    w.openClip(repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 160));
+    // The first (160-fold) is still loading when the second is asked for. (It waited 200 ms here: on a
     // quiet machine the engine now reads and analyses the 40-fold clip in less, so the first
     // was shown and the test failed.)
     QTest::qWait(20);
@@ -553,7 +554,7 @@ void TestClipWindow::progressAndCancel()
     const QString shown = w.clipPath();
     QSignalSpy progress(w.clipView()->session(), &ClipSession::progress);
     QSignalSpy ready(&w, &MainWindow::clipReady);
-    w.openClip(repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 40));
+    w.openClip(repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 160));
     auto* bar = w.findChild<QProgressBar*>(QStringLiteral("jobProgress"));
     auto* cancel = w.findChild<QToolButton*>(QStringLiteral("cancelJob"));
     QVERIFY(bar && cancel);
