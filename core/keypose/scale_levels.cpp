@@ -3,8 +3,8 @@
 #include "core/signal/extrema.h"
 #include "core/signal/hp_filter.h"
 
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <future>
 #include <sstream>
 #include <thread>
@@ -75,7 +75,7 @@ BankLevels scaleLevels(std::span<const double> v, const std::vector<double>& hz,
     out.samples.resize(hz.size());
     const Bank bank{v, hz, dt, floor, firstFrame, out};
     for (double f : hz)
-        if (!bank.filtered(f / 2) || !bank.filtered(f)) {
+        if (!bank.filtered(f)) {  // (f/2 is unfiltered only when f is): warn once
             std::ostringstream s;
             s.precision(3);
             s << "scales at or above the Nyquist frequency " << 0.5 / dt
@@ -91,37 +91,33 @@ BankLevels scaleLevels(std::span<const double> v, const std::vector<double>& hz,
     // same; each scale's result is computed exactly as on one thread.
     const std::size_t block = twoThreads ? 4 : 8;
     const auto rows = static_cast<Eigen::Index>(v.size());
-    if (!twoThreads) {
-        Eigen::MatrixXd columns(rows, static_cast<Eigen::Index>(2 * block));
-        for (std::size_t b0 = 0; b0 < hz.size(); b0 += block) {
-            if (betweenBlocks)
-                betweenBlocks(double(b0) / double(hz.size()));
-            bank.solveBlock(b0, std::min(block, hz.size() - b0), columns);
-        }
-        return out;
-    }
-    // Blocks alternate between this thread (even) and a helper (odd). Only this thread calls
-    // `betweenBlocks`; if it throws (a cancel), the helper's future is still waited for before
-    // the exception leaves (std::async's future joins in its destructor).
+    // On two threads blocks alternate between this thread (even) and a helper (odd). Only this
+    // thread calls `betweenBlocks`; if it throws (a cancel), the helper is stopped and waited for
+    // before the exception leaves.
+    const std::size_t stride = twoThreads ? 2 * block : block;
     std::atomic<bool> stop{false};
-    auto oddBlocks = std::async(std::launch::async, [&] {
-        Eigen::MatrixXd columns(rows, static_cast<Eigen::Index>(2 * block));
-        for (std::size_t b0 = block; b0 < hz.size() && !stop; b0 += 2 * block)
-            bank.solveBlock(b0, std::min(block, hz.size() - b0), columns);
-    });
+    std::future<void> oddBlocks;
+    if (twoThreads)
+        oddBlocks = std::async(std::launch::async, [&] {
+            Eigen::MatrixXd columns(rows, static_cast<Eigen::Index>(2 * block));
+            for (std::size_t b0 = block; b0 < hz.size() && !stop; b0 += stride)
+                bank.solveBlock(b0, std::min(block, hz.size() - b0), columns);
+        });
     try {
         Eigen::MatrixXd columns(rows, static_cast<Eigen::Index>(2 * block));
-        for (std::size_t b0 = 0; b0 < hz.size(); b0 += 2 * block) {
+        for (std::size_t b0 = 0; b0 < hz.size(); b0 += stride) {
             if (betweenBlocks)
                 betweenBlocks(double(b0) / double(hz.size()));
             bank.solveBlock(b0, std::min(block, hz.size() - b0), columns);
         }
     } catch (...) {
         stop = true;
-        oddBlocks.wait();
+        if (oddBlocks.valid())
+            oddBlocks.wait();
         throw;
     }
-    oddBlocks.get();  // rethrows the helper's exception, if any
+    if (oddBlocks.valid())
+        oddBlocks.get();  // rethrows the helper's exception, if any
     return out;
 }
 
