@@ -442,7 +442,9 @@ void TestLibraryBrowse::hoverPlaysAtRealSpeedAndStopsAtOnceOnLeave()
     QVERIFY(waitFor(frames, 20000, 3));
     const qint64 firstAt = clock.elapsed();
     const int firstFrame = player->frame();
-    QTest::qWait(1500);
+    const int firstDelivered = player->delivered();
+    // Some frames later (a condition, not a fixed wait): enough to see the clip advance.
+    QVERIFY(QTest::qWaitFor([&] { return player->delivered() >= firstDelivered + 12; }, 20000));
     const int delivered = player->delivered();
     const qint64 lastAt = clock.elapsed();
     const int lastFrame = player->frame();

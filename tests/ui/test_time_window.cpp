@@ -474,9 +474,8 @@ void TestTimeWindow::denseCandidatesThinOutOnALongClip()
     };
     const auto drawnCandidates = [&] { return speed->candidatesDrawn(); };
     QTRY_VERIFY(speed->isVisible());
-    QTest::qWait(100);
+    QTRY_VERIFY(!speed->candidatesShown());
     QVERIFY2(spacing() < SpeedPlot::kMinCandidateSpacing, "5 minutes at fit all are dense");
-    QVERIFY(!speed->candidatesShown());
     QCOMPARE(drawnCandidates(), 0);
     QTRY_VERIFY(!view->timeline()->candidatesShown());
     QVERIFY(!view->timeline()->keyposeTriangles());
