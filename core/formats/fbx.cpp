@@ -1,5 +1,7 @@
 #include "core/formats/fbx.h"
 
+#include "core/kinematics/forward_kinematics.h"
+
 #include "core/formats/safe_open.h"
 
 #include <Eigen/Geometry>
@@ -1149,27 +1151,6 @@ struct World {
     Vec3 position = Vec3::Zero();
 };
 
-// Degrees (z, y, x) with R = Rz·Ry·Rx, moved by whole turns to lie nearest `previous` (as the
-// glTF reader does).
-Vec3 eulerZyx(const Mat3& r, const Vec3& previous, bool havePrevious)
-{
-    constexpr double kToDeg = 180.0 / 3.14159265358979323846;
-    const double sy = std::clamp(-r(2, 0), -1.0, 1.0);
-    const double y = std::asin(sy);
-    double z, x;
-    if (std::abs(sy) < 0.9999999) {
-        z = std::atan2(r(1, 0), r(0, 0));
-        x = std::atan2(r(2, 1), r(2, 2));
-    } else {
-        z = std::atan2(-r(0, 1), r(1, 1));
-        x = 0;
-    }
-    Vec3 out(z * kToDeg, y * kToDeg, x * kToDeg);
-    if (havePrevious)
-        for (int i = 0; i < 3; ++i)
-            out[i] += 360.0 * std::round((previous[i] - out[i]) / 360.0);
-    return out;
-}
 
 // `needed`: the models to evaluate (the skeleton and the nodes above it), or null for all.
 void evaluate(const Scene& scene, const TakeData* take, double t, std::vector<World>& world,
@@ -1539,7 +1520,7 @@ Clip parseFbx(std::string_view bytes, const std::string& name, const std::string
                 }
             }
             if (!clip.skeleton.endSite[static_cast<std::size_t>(joint)]) {
-                const Vec3 e = eulerZyx(gp.transpose() * g[k], previous[k], f > 0);
+                const Vec3 e = zyxDegreesNear(gp.transpose() * g[k], previous[k], f > 0);
                 previous[k] = e;
                 for (int a = 0; a < 3; ++a)
                     *v++ = std::isfinite(e[a]) ? static_cast<float>(e[a]) : 0.0f;

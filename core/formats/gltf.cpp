@@ -1,5 +1,7 @@
 #include "core/formats/gltf.h"
 
+#include "core/kinematics/forward_kinematics.h"
+
 #include "core/formats/safe_open.h"
 
 #include <Eigen/Geometry>
@@ -573,27 +575,6 @@ Eigen::Vector4d sample(const Sampler& s, double t)
     return finish(vec(k, valueAt));
 }
 
-// Degrees (z, y, x) with R = Rz·Ry·Rx, each angle moved by whole turns to lie nearest `previous`
-// so that a channel never jumps by 360°.
-Vec3 eulerZyx(const Eigen::Matrix3d& r, const Vec3& previous, bool havePrevious)
-{
-    constexpr double kDeg = 180.0 / 3.14159265358979323846;
-    const double sy = std::clamp(-r(2, 0), -1.0, 1.0);
-    const double y = std::asin(sy);
-    double z, x;
-    if (std::abs(sy) < 0.9999999) {
-        z = std::atan2(r(1, 0), r(0, 0));
-        x = std::atan2(r(2, 1), r(2, 2));
-    } else { // gimbal lock: put it all on z
-        z = std::atan2(-r(0, 1), r(1, 1));
-        x = 0;
-    }
-    Vec3 out(z * kDeg, y * kDeg, x * kDeg);
-    if (havePrevious)
-        for (int i = 0; i < 3; ++i)
-            out[i] += 360.0 * std::round((previous[i] - out[i]) / 360.0);
-    return out;
-}
 
 struct Joint {
     int node;
@@ -984,7 +965,8 @@ Clip parseGltf(std::string_view bytes, const std::string& name, const std::strin
                 }
             }
             if (jt.node >= 0) {
-                const Vec3 e = eulerZyx(rot.normalized().toRotationMatrix(), previous[j], f > 0);
+                const Vec3 e =
+                    zyxDegreesNear(rot.normalized().toRotationMatrix(), previous[j], f > 0);
                 previous[j] = e;
                 for (int a = 0; a < 3; ++a)
                     *v++ = static_cast<float>(e[a]);

@@ -1,5 +1,6 @@
 #include "core/kinematics/forward_kinematics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -109,6 +110,27 @@ Pose restPose(const Skeleton& skeleton)
         pose.positions[j] = p < 0 ? t : Eigen::Vector3d(pose.positions[p] + pose.rotations[p] * t);
     }
     return pose;
+}
+
+Eigen::Vector3d zyxDegreesNear(const Eigen::Matrix3d& r, const Eigen::Vector3d& previous,
+                               bool havePrevious)
+{
+    constexpr double kDeg = 180.0 / 3.14159265358979323846;
+    const double sy = std::clamp(-r(2, 0), -1.0, 1.0);
+    const double y = std::asin(sy);
+    double z, x;
+    if (std::abs(sy) < 0.9999999) {
+        z = std::atan2(r(1, 0), r(0, 0));
+        x = std::atan2(r(2, 1), r(2, 2));
+    } else { // gimbal lock: put it all on z
+        z = std::atan2(-r(0, 1), r(1, 1));
+        x = 0;
+    }
+    Eigen::Vector3d out(z * kDeg, y * kDeg, x * kDeg);
+    if (havePrevious)
+        for (int i = 0; i < 3; ++i)
+            out[i] += 360.0 * std::round((previous[i] - out[i]) / 360.0);
+    return out;
 }
 
 }  // namespace keypose

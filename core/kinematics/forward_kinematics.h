@@ -27,4 +27,10 @@ Pose poseAt(const Clip& clip, int frame);
 // Every rotation zero, position channels equal to the offsets.
 Pose restPose(const Skeleton& skeleton);
 
+// The BVH channels Zrotation Yrotation Xrotation of a rotation: degrees (z, y, x) with
+// R = Rz·Ry·Rx (at gimbal lock all on z), each moved by whole turns to lie nearest `previous`
+// when `havePrevious`, so that a channel never jumps by 360° (the glTF and FBX readers).
+Eigen::Vector3d zyxDegreesNear(const Eigen::Matrix3d& r, const Eigen::Vector3d& previous,
+                               bool havePrevious);
+
 }  // namespace keypose
