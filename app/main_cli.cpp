@@ -6,8 +6,7 @@
 #include "app/export_command.h"
 #include "app/library_command.h"
 #include "core/kinematics/joint_roles.h"
-#include "core/formats/fbx.h"
-#include "core/formats/gltf.h"
+#include "core/formats/reader_registry.h"
 #include "core/model/error.h"
 
 #ifdef KEYPOSE_HAVE_THUMBNAILS
@@ -26,9 +25,7 @@ namespace {
 // clip per animation, FBX: one per take).
 const CLI::Validator kExistingClip(
     [](std::string& value) {
-        const std::string gltf = keypose::splitGltfReference(value).first;
-        return CLI::ExistingFile(
-            gltf != value ? gltf : keypose::splitFbxReference(value).first);
+        return CLI::ExistingFile(keypose::splitClipReference(value).first);
     },
     "CLIP");
 

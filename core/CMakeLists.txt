@@ -18,7 +18,7 @@ add_library(keypose_core STATIC
   formats/marker_clip.cpp
   formats/gltf.cpp
   formats/fbx.cpp
-  formats/clip_loader.cpp
+  formats/reader_registry.cpp
   formats/safe_open.cpp
   kinematics/batch_trig.cpp
   kinematics/block_kinematics.cpp

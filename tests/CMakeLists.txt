@@ -9,6 +9,7 @@ add_executable(keypose_core_tests
   core/test_c3d.cpp
   core/test_gltf.cpp
   core/test_fbx.cpp
+  core/test_reader_registry.cpp
   core/test_kinematics.cpp
   core/test_malformed.cpp
   core/test_text_reader.cpp

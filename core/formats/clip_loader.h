@@ -1,4 +1,5 @@
-// One entry point for every supported format, chosen by file extension.
+// One entry point for every supported format, chosen by file extension through the reader
+// registry (reader_registry.h, which defines loadClip).
 #pragma once
 
 #include "core/formats/limits.h"

@@ -2,7 +2,7 @@
 
 #include "core/evaluation/reconstruction.h"
 #include "core/formats/clip_writer.h"
-#include "core/formats/gltf.h"
+#include "core/formats/reader_registry.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -292,7 +292,7 @@ void exportBvh(const Clip& source, const std::string& outPath, const ExportOptio
     namespace fs = std::filesystem;
     std::error_code ec;
     for (const std::string& input :
-        { splitGltfReference(source.path).first, source.skeletonPath }) {
+        { splitClipReference(source.path).first, source.skeletonPath }) {
         if (input.empty())
             continue;
         const bool same = fs::exists(outPath, ec) ? fs::equivalent(input, outPath, ec)
