@@ -16,6 +16,7 @@ add_library(keypose_render STATIC
   render/skeleton_mesh.cpp
   render/skeleton_renderer.cpp
   views/skeleton_view.cpp
+  views/skeleton_view_impl.cpp
   views/keypose_strip.cpp
   export/thumbnail_renderer.cpp
   export/thumbnail_worker.cpp

@@ -673,22 +673,22 @@ void GlTests::cachedPlaybackMatchesFullRedraw()
     view.show();
     QVERIFY(QTest::qWaitForWindowExposed(&view));
     QTRY_VERIFY_WITH_TIMEOUT(drawn.count() >= 1, 10000);
-    view.setFrameCapture(true);
+    view.probe().setCapture(true);
     int compared = 0;
     double worst = 0;
     const auto playFrames = [&](int from, int to, int step) {
         for (int f = from; f < to; f += step) {
             const int before = drawn.count();
-            const SkeletonView::PathCounts was = view.pathCounts();
+            const SkeletonView::PathCounts was = view.probe().counts();
             view.setFrame(f);
             QTRY_VERIFY_WITH_TIMEOUT(drawn.count() > before, 5000);
             // The antialiased frame at rest, or a fast frame drawn from scratch (the first
             // after a camera or ghost change: ghosts drawn over the live pose, as at rest):
             // not the cached path.
-            if (view.capturedFrameWasStill() || view.pathCounts().direct > was.direct)
+            if (view.probe().capturedWasStill() || view.probe().counts().direct > was.direct)
                 continue;
-            const QImage shown = view.capturedFrame();
-            const QImage full = view.renderUncached();
+            const QImage shown = view.probe().captured();
+            const QImage full = view.probe().renderUncached();
             QVERIFY(!shown.isNull() && !full.isNull());
             const Difference d = compare(shown, full);
             worst = std::max(worst, d.fractionDiffering);
@@ -713,7 +713,7 @@ void GlTests::cachedPlaybackMatchesFullRedraw()
     playFrames(100, 160, 3);
     view.setKeyposeFrames({ 56, 186, 249, 300 }); // new ghosts: the layer is rebuilt
     playFrames(160, 220, 3);
-    const SkeletonView::PathCounts counts = view.pathCounts();
+    const SkeletonView::PathCounts counts = view.probe().counts();
     qInfo("compared %d frames (worst %.4f%% of pixels): direct %d, built %d, reused %d, "
           "partial %d",
         compared, 100 * worst, counts.direct, counts.layerBuilt, counts.layerReused,

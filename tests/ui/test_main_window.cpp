@@ -374,22 +374,22 @@ void TestMainWindow::viewTakesClicksAndKeepsShortcuts()
     QTest::keyClick(w.windowHandle(), Qt::Key_Right); // through the focus widget and shortcuts
     QCOMPARE(w.currentFrame(), 1);
     QSignalSpy viewDrawn(view, &SkeletonView::frameDrawn);
-    const int stillBefore = view->pathCounts().still;
+    const int stillBefore = view->probe().counts().still;
     QTest::keyClick(w.windowHandle(), Qt::Key_End);
     QCOMPARE(w.currentFrame(), w.clip()->motion.frameCount() - 1);
     // The fast frame, then the antialiased still frame once the view rests (what
     // snapshot() draws); slow under the sanitizers and on a loaded machine, where a quiet
     // 300 ms alone did not prove that the still frame had come (CI saw the fast one).
     QTRY_VERIFY_WITH_TIMEOUT(viewDrawn.count() >= 2, 20000);
-    QTRY_VERIFY_WITH_TIMEOUT(view->pathCounts().still > stillBefore, 20000);
+    QTRY_VERIFY_WITH_TIMEOUT(view->probe().counts().still > stillBefore, 20000);
     // At rest means: no frame for a while and the last one was the still picture (a late fast
     // frame, e.g. a deferred ghost-layer change, is followed by another still one).
     for (int round = 0; round < 10; ++round) {
         keypose::test::waitUntilViewRests(viewDrawn);
-        if (view->lastFrameWasStill())
+        if (view->probe().lastWasStill())
             break;
     }
-    QVERIFY(view->lastFrameWasStill());
+    QVERIFY(view->probe().lastWasStill());
     const QImage shot = w.snapshot().convertToFormat(QImage::Format_RGB32);
     const QRect area(view->mapTo(&w, QPoint(0, 0)) * shot.devicePixelRatio(),
         view->size() * shot.devicePixelRatio());

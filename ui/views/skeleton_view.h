@@ -67,8 +67,8 @@ public:
     // Checking the cached playback path (tests/gl): with capture on, each frame drawn on the
     // surface is read back right after it was drawn (what the cache composed, before the
     // swap); renderUncached() draws the current frame from scratch, in the same order (grid and
-    // ghosts, then shadow and live pose) without the layer, offscreen. pathCounts() says which
-    // path the frames took.
+    // ghosts, then shadow and live pose) without the layer, offscreen. counts() says which
+    // path the frames took. One object so that the view's own interface stays the view's.
     struct PathCounts {
         int direct = 0;        // fast frame drawn from scratch
         int layerBuilt = 0;    // fast frame that (re)built the grid/ghost layer
@@ -76,14 +76,23 @@ public:
         int partialRestores = 0; // of those, restored only the previous pose's rectangle
         int still = 0;         // antialiased frames at rest
     };
-    PathCounts pathCounts() const;
-    void setFrameCapture(bool on);
-    QImage capturedFrame() const; // the last frame drawn on the surface (null without capture)
-    bool capturedFrameWasStill() const;
-    // Whether the last frame drawn on the surface was the antialiased picture at rest (what
-    // grabFramebuffer() draws), for tests comparing the screen with a snapshot.
-    bool lastFrameWasStill() const;
-    QImage renderUncached();
+    class PathProbe {
+    public:
+        PathCounts counts() const;
+        void setCapture(bool on);
+        QImage captured() const; // the last frame drawn on the surface (null without capture)
+        bool capturedWasStill() const;
+        // Whether the last frame drawn on the surface was the antialiased picture at rest
+        // (what grabFramebuffer() draws), for tests comparing the screen with a snapshot.
+        bool lastWasStill() const;
+        QImage renderUncached();
+
+    private:
+        friend class SkeletonView;
+        explicit PathProbe(SkeletonView* view) : m_view(view) {}
+        SkeletonView* m_view;
+    };
+    PathProbe probe() { return PathProbe(this); }
 
     // The camera, for "same camera as the view" exports (ThumbnailOptions::viewMatrix/fovY).
     QMatrix4x4 viewMatrix() const;
