@@ -3,6 +3,7 @@
 #include "app/compare_command.h"
 #include "app/demo_command.h"
 #include "app/eval_command.h"
+#include "app/align_command.h"
 #include "app/export_command.h"
 #include "app/library_command.h"
 #include "core/kinematics/joint_roles.h"
@@ -251,6 +252,19 @@ int main(int argc, char** argv)
         ->needs(exKeyframes);
     addCommon(ex);
 
+    // ---- clips aligned on their keyposes (core/keypose/alignment; docs/method.md) ----
+    keypose::cli::AlignCommandOptions alignOpts;
+    CLI::App* al = app.add_subcommand("align", "Match the keyposes of two or more clips by pose "
+                                                "(the first clip's time is the common time)");
+    al->add_option("clips", alignOpts.clips, "Two to four clips (file.glb#animation, file.fbx#take)")
+        ->required()
+        ->expected(2, 16)
+        ->check(kExistingClip);
+    al->add_flag("--mirror", alignOpts.mirror,
+        "A clip may match as its mirror (left and right swapped) when that fits better");
+    al->add_option("--json", alignOpts.jsonPath, "Write the alignment as JSON to FILE ('-' = stdout)");
+    addCommon(al);
+
 #ifdef KEYPOSE_HAVE_THUMBNAILS
     std::string thumbClip, outDir, size = "320x320";
     bool sheet = false;
@@ -312,6 +326,11 @@ int main(int argc, char** argv)
     }
     if (an->parsed())
         return keypose::cli::runAnalyze(analyze);
+    if (al->parsed()) {
+        alignOpts.load = analyze.load;
+        alignOpts.params = analyze.params;
+        return keypose::cli::runAlign(alignOpts);
+    }
     if (ex->parsed()) {
         exportOpts.load = analyze.load;
         exportOpts.params = analyze.params;

@@ -2,6 +2,7 @@
 // 2,000-frame 120 fps clip. Run through bench/run, which prints medians.
 #include "core/formats/bvh.h"
 #include "core/formats/clip_loader.h"
+#include "core/keypose/alignment.h"
 #include "core/keypose/extractor.h"
 #include "core/keypose/directional.h"
 #include "core/kinematics/batch_trig.h"
@@ -114,6 +115,32 @@ void BM_Analyze2000Frames(benchmark::State& state)
     reportStages(state, last);
 }
 BENCHMARK(BM_Analyze2000Frames)->Unit(benchmark::kMillisecond);
+
+// Two 2,000-frame clips aligned on their keyposes (issue 19, target <= 10 ms): the keyposes'
+// descriptors (FK of those frames) and the DP, both ways mirrored; the analyses are done before
+// (a library has them cached). The second clip: 2,000 frames of another subject's take (94_01).
+void BM_AlignTwo2000FrameClips(benchmark::State& state)
+{
+    const keypose::Clip& a = clip2000();
+    static const keypose::Clip b = [] {
+        keypose::Clip c = keypose::loadClip((mocapDir() / "bvh" / "94_01.bvh").string());
+        c.motion.values = c.motion.values.middleRows(1, 2000).eval();
+        return c;
+    }();
+    const keypose::Analysis aa = keypose::analyze(a, keypose::Params {});
+    const keypose::Analysis ab = keypose::analyze(b, keypose::Params {});
+    keypose::AlignOptions options;
+    options.mirror = true;
+    for (auto _ : state) {
+        const keypose::Alignment al = keypose::alignClips(
+            { keypose::alignedClip(a, aa.roles, aa.keyposes),
+                keypose::alignedClip(b, ab.roles, ab.keyposes) },
+            options);
+        benchmark::DoNotOptimize(al.rows.data());
+    }
+    state.counters["keyposes"] = double(aa.keyposes.size() + ab.keyposes.size());
+}
+BENCHMARK(BM_AlignTwo2000FrameClips)->Unit(benchmark::kMillisecond);
 
 // Step 1 alone on the same clip (the analysis' `kinematics_ms`): the principal-joint series.
 void BM_PrincipalSeries2000Frames(benchmark::State& state)

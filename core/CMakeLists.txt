@@ -24,6 +24,8 @@ add_library(keypose_core STATIC
   kinematics/block_kinematics.cpp
   kinematics/forward_kinematics.cpp
   kinematics/pose_features.cpp
+  kinematics/pose_descriptor.cpp
+  keypose/alignment.cpp
   keypose/params.cpp
   keypose/extractor.cpp
   keypose/lead_trim.cpp
@@ -73,7 +75,6 @@ find_library(KEYPOSE_XXHASH_LIB xxhash REQUIRED)
 add_library(keypose_library STATIC
   library/store.cpp
   library/analysis_codec.cpp
-  library/pose_descriptor.cpp
   library/library.cpp
   library/curation.cpp
 )

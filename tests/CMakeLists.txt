@@ -10,6 +10,7 @@ add_executable(keypose_core_tests
   core/test_gltf.cpp
   core/test_fbx.cpp
   core/test_reader_registry.cpp
+  core/test_alignment.cpp
   core/test_kinematics.cpp
   core/test_malformed.cpp
   core/test_text_reader.cpp
@@ -189,6 +190,14 @@ add_test(NAME cli_export_blender
 set_tests_properties(cli_export_blender PROPERTIES LABELS "cli;blender" TIMEOUT 600
   SKIP_RETURN_CODE 77
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")
+
+# keypose-cli align (issue 19): real walks two and three at once against analyze's keyposes, a
+# clip against itself, bad input (one clip, no human roles, an unwritable --json as uid 65534).
+# Label "cli".
+add_test(NAME cli_align
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_align_cli.py $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_align PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
 
 # keypose-cli on C3D marker files (issue 16): analyze the shared samples, Plug-in Gait roles,
 # a broken copy refused with its byte offset, index/list with format "c3d". Label "cli".

@@ -2,9 +2,10 @@
 // exports them as FBX (tests/scripts/bvh_to_fbx_blender.py, in a temporary folder); the FBX read
 // here gives the BVH's frames and rate, the same joint positions (within 1e-4 body heights, at
 // Blender's scale: 1 BVH unit = 1 Blender metre = 100 FBX centimetres) and the same keyposes
-// (within 2 frames). Label "blender"; under CI=true a missing Blender or clip is a failure.
+// (within 2 frames), and the BVH and the FBX align keypose to keypose. Label "blender"; under CI=true a missing Blender or clip is a failure.
 #include "core/formats/bvh.h"
 #include "core/formats/fbx.h"
+#include "core/keypose/alignment.h"
 #include "core/keypose/extractor.h"
 #include "core/kinematics/forward_kinematics.h"
 #include "core/kinematics/joint_roles.h"
@@ -89,6 +90,17 @@ TEST(FbxBlender, CmuWalksGiveTheBvhsPositionsAndKeyposes)
             EXPECT_LE(std::abs(a.keyposes[k] - b.keyposes[k]), 2) << "keypose " << k;
             shift = std::max(shift, std::abs(a.keyposes[k] - b.keyposes[k]));
         }
+        // Aligned on their keyposes (issue 19), across the two formats: one to one, each keypose
+        // with its twin, at a pose distance of the positions' difference (~0).
+        const Alignment al = alignClips({ alignedClip(bvh, a.roles, a.keyposes),
+            alignedClip(fbx, b.roles, b.keyposes) });
+        EXPECT_EQ(al.matched, int(a.keyposes.size()));
+        ASSERT_EQ(al.rows.size(), a.keyposes.size());
+        for (std::size_t k = 0; k < al.rows.size(); ++k) {
+            EXPECT_EQ(al.rows[k][0], a.keyposes[k]);
+            EXPECT_EQ(al.rows[k][1], b.keyposes[k]);
+        }
+        EXPECT_LT(al.meanDistance, 0.01);
         std::cout << c << ": " << bvh.motion.frameCount() << " frames, largest position difference "
                   << worst << " body heights, " << a.keyposes.size()
                   << " keyposes, largest shift " << shift << " frames\n";

@@ -1,10 +1,10 @@
-#include "core/library/pose_descriptor.h"
+#include "core/kinematics/pose_descriptor.h"
 
 #include "core/kinematics/upright.h"
 
 #include <cmath>
 
-namespace keypose::library {
+namespace keypose {
 
 Descriptor poseDescriptor(const Pose& pose, const RoleMap& roles, double height)
 {
@@ -58,4 +58,4 @@ double descriptorDistance(const float* a, const float* b)
     return std::sqrt(sum / kRoleCount);
 }
 
-} // namespace keypose::library
+} // namespace keypose
