@@ -14,28 +14,6 @@
 namespace keypose::cli {
 namespace {
 
-struct Loaded {
-    std::string name;
-    double fps = 0;
-    int frames = 0;
-    AlignedClip aligned;
-};
-
-Loaded loadOne(const std::string& path, const AlignCommandOptions& options)
-{
-    const Clip clip = loadClip(path, options.load);
-    const Analysis analysis = analyze(clip, options.params);
-    // What the user sees: the automatic keyposes with the sidecar's edits applied.
-    const std::vector<int> keyposes
-        = applyEdits(analysis.keyposes, loadEdits(sidecarPath(path)));
-    Loaded out;
-    out.name = std::filesystem::path(path).filename().string();
-    out.fps = clip.motion.fps();
-    out.frames = clip.motion.frameCount();
-    out.aligned = alignedClip(clip, analysis.roles, keyposes);
-    return out;
-}
-
 std::string cell(int frame, double fps)
 {
     if (frame < 0)
@@ -47,16 +25,38 @@ std::string cell(int frame, double fps)
 
 } // namespace
 
+AlignmentInput loadForAlignment(
+    const std::string& path, const LoadOptions& load, const Params& params)
+{
+    AlignmentInput out;
+    out.clip = loadClip(path, load);
+    const Analysis analysis = analyze(out.clip, params);
+    // What the user sees: the automatic keyposes with the sidecar's edits applied.
+    const std::vector<int> keyposes
+        = applyEdits(analysis.keyposes, loadEdits(sidecarPath(path)));
+    out.up = analysis.roles.up;
+    out.aligned = alignedClip(out.clip, analysis.roles, keyposes);
+    return out;
+}
+
 int runAlign(const AlignCommandOptions& options)
 {
     if (options.clips.size() < 2) {
         std::fprintf(stderr, "keypose-cli: error: align needs at least two clips\n");
         return 2;
     }
+    struct Loaded {
+        std::string name;
+        double fps = 0;
+        int frames = 0;
+        AlignedClip aligned;
+    };
     std::vector<Loaded> clips;
     for (const std::string& path : options.clips) {
         try {
-            clips.push_back(loadOne(path, options));
+            AlignmentInput in = loadForAlignment(path, options.load, options.params);
+            clips.push_back({ std::filesystem::path(path).filename().string(),
+                in.clip.motion.fps(), in.clip.motion.frameCount(), std::move(in.aligned) });
         } catch (const ParseError& e) {
             std::fprintf(stderr, "%s\n", e.what());
             return 1;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/formats/clip_loader.h"
+#include "core/keypose/alignment.h"
 #include "core/keypose/params.h"
 
 #include <string>
@@ -17,6 +18,16 @@ struct AlignCommandOptions {
     LoadOptions load;
     Params params;
 };
+
+// One clip read for an alignment: its keyposes as the user sees them (the analysis with the
+// sidecar's edits applied) and their poses. Throws ParseError / std::exception naming the clip.
+struct AlignmentInput {
+    Clip clip;
+    UpAxis up; // the analysis' up axis (uprightForDrawing)
+    AlignedClip aligned;
+};
+AlignmentInput loadForAlignment(
+    const std::string& path, const LoadOptions& load, const Params& params);
 
 // Prints the matched keyposes (frames and times per clip), the time map and the mean pose
 // distance. 0 on success, 1 when a clip cannot be read or has no human joint roles.

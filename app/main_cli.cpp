@@ -271,6 +271,14 @@ int main(int argc, char** argv)
     CLI::App* th = app.add_subcommand("thumbnails", "Render the keyposes of a clip as PNG images");
     std::string thumbLibrary, thumbDb;
     th->add_option("clip", thumbClip, "BVH, AMC or glTF clip")->check(kExistingClip);
+    std::vector<std::string> thumbAlign;
+    bool thumbMirror = false;
+    th->add_option("--align", thumbAlign,
+           "Two to four clips aligned on their keyposes: OUT/aligned.png, a row per clip and a "
+           "column per matched keypose (as `align` matches them)")
+        ->expected(2, 4)
+        ->check(kExistingClip);
+    th->add_flag("--mirror", thumbMirror, "With --align: a clip may match as its mirror");
     th->add_option("--library", thumbLibrary,
                    "An indexed library: a folder per clip in OUT, keyposes after edits")
         ->check(CLI::ExistingDirectory);
@@ -368,10 +376,14 @@ int main(int argc, char** argv)
                          size.c_str());
             return 2;
         }
-        if (thumbClip.empty() == thumbLibrary.empty()) {
-            std::fprintf(stderr, "keypose-cli: error: thumbnails needs a CLIP or --library DIR\n");
+        if (int(!thumbClip.empty()) + int(!thumbLibrary.empty()) + int(!thumbAlign.empty()) != 1) {
+            std::fprintf(stderr,
+                "keypose-cli: error: thumbnails needs one of a CLIP, --library DIR or --align A B\n");
             return 2;
         }
+        if (!thumbAlign.empty())
+            return keypose::runAlignedThumbnailsCommand(
+                thumbAlign, outDir, w, h, thumbMirror, analyze.load, analyze.params);
         if (!thumbLibrary.empty())
             return keypose::runLibraryThumbnailsCommand(thumbLibrary, thumbDb, outDir, w, h, sheet);
         return runThumbnailsCommand(thumbClip, outDir, w, h, sheet, analyze.load, analyze.params);

@@ -1,16 +1,21 @@
 #include "app/thumbnails_command.h"
 
+#include "app/align_command.h"
 #include "app/escape_text.h"
 #include "app/stop_signal.h"
 #include "core/keypose/edits.h"
 #include "core/keypose/extractor.h"
 #include "core/kinematics/upright.h"
 #include "core/library/library.h"
+#include "ui/export/aligned_sheet.h"
 #include "ui/export/thumbnail_renderer.h"
 #include "ui/render/gl_format.h"
 #include "ui/render/headless_gl.h"
 
+#include <QDir>
 #include <QGuiApplication>
+#include <QSaveFile>
+#include <QBuffer>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -130,6 +135,60 @@ int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string
         }
     }
     return failures ? 1 : 0;
+}
+
+int runAlignedThumbnailsCommand(const std::vector<std::string>& clips, const std::string& outDir,
+    int width, int height, bool mirror, const LoadOptions& loadOptions, const Params& params)
+{
+    std::unique_ptr<QGuiApplication> app;
+    if (!ensureGuiApplication(app))
+        return 1;
+    std::vector<cli::AlignmentInput> inputs;
+    for (const std::string& path : clips) {
+        try {
+            inputs.push_back(cli::loadForAlignment(path, loadOptions, params));
+        } catch (const ParseError& e) {
+            std::cerr << e.what() << '\n';
+            return 1;
+        } catch (const std::exception& e) {
+            const std::string what = e.what();
+            std::cerr << (what.rfind(path, 0) == 0 ? what : path + ": error: " + what) << '\n';
+            return 1;
+        }
+    }
+    std::vector<AlignedClip> aligned;
+    std::vector<Clip> drawn;
+    QStringList names;
+    for (const cli::AlignmentInput& in : inputs) {
+        aligned.push_back(in.aligned);
+        drawn.push_back(uprightForDrawing(in.clip, in.up));
+        names << QString::fromStdString(std::filesystem::path(in.clip.path).filename().string());
+    }
+    AlignOptions alignOptions;
+    alignOptions.mirror = mirror;
+    const Alignment alignment = alignClips(aligned, alignOptions);
+    std::vector<const Clip*> pointers;
+    for (const Clip& c : drawn)
+        pointers.push_back(&c);
+    const QString dir = QString::fromStdString(outDir);
+    const QString path = QDir(dir).filePath(QStringLiteral("aligned.png"));
+    try {
+        if (!QDir(dir).exists() && !QDir().mkpath(dir))
+            throw std::runtime_error("cannot create the folder");
+        ui::ThumbnailRenderer renderer;
+        ui::ThumbnailOptions options;
+        options.size = QSize(width, height);
+        const QImage page = ui::alignedSheet(renderer, pointers, names, alignment, options);
+        // Written whole or not at all.
+        QSaveFile file(path);
+        if (!file.open(QIODevice::WriteOnly) || !page.save(&file, "PNG") || !file.commit())
+            throw std::runtime_error(file.errorString().toStdString());
+    } catch (const std::exception& e) {
+        std::cerr << path.toStdString() << ": error: " << e.what() << '\n';
+        return 1;
+    }
+    std::cout << path.toStdString() << '\n';
+    return 0;
 }
 
 } // namespace keypose

@@ -5,6 +5,7 @@
 #include "core/keypose/params.h"
 
 #include <string>
+#include <vector>
 
 namespace keypose {
 
@@ -21,5 +22,11 @@ int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir,
 // 0 when every analysed clip was rendered, 1 when one failed, 2 when the library is unusable.
 int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string& dbDir,
     const std::string& outDir, int width, int height, bool sheet);
+
+// `keypose-cli thumbnails --align A B [C D] --out DIR [--sheet]` (issue 19): DIR/aligned.png, one
+// row per clip and one column per matched keypose (app/align_command's alignment; `mirror` as
+// align --mirror). 0, or 1 when a clip cannot be read or the sheet written.
+int runAlignedThumbnailsCommand(const std::vector<std::string>& clips, const std::string& outDir,
+    int width, int height, bool mirror, const LoadOptions& loadOptions, const Params& params);
 
 } // namespace keypose

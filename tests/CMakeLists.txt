@@ -192,10 +192,11 @@ set_tests_properties(cli_export_blender PROPERTIES LABELS "cli;blender" TIMEOUT 
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")
 
 # keypose-cli align (issue 19): real walks two and three at once against analyze's keyposes, a
-# clip against itself, bad input (one clip, no human roles, an unwritable --json as uid 65534).
-# Label "cli".
+# clip against itself, bad input (one clip, no human roles, an unwritable --json as uid 65534);
+# with the GUI, thumbnails --align's sheet cell by cell. Label "cli".
 add_test(NAME cli_align
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_align_cli.py $<TARGET_FILE:keypose-cli>)
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_align_cli.py $<TARGET_FILE:keypose-cli>
+    --gui $<IF:$<BOOL:${KEYPOSE_GUI}>,ON,OFF>)
 set_tests_properties(cli_align PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR}")
 

@@ -19,6 +19,7 @@ add_library(keypose_render STATIC
   views/skeleton_view_impl.cpp
   views/keypose_strip.cpp
   export/thumbnail_renderer.cpp
+  export/aligned_sheet.cpp
   export/thumbnail_worker.cpp
 )
 # EGL (libegl-dev, Mesa's libegl-mesa0): contexts with no display at all (render/headless_gl).

@@ -5,7 +5,10 @@ against itself pairs every keypose with itself at distance 0 and an identity tim
 table has a line per row; bad input (one clip, a missing file, a skeleton with no human roles, an
 unwritable --json folder as uid 65534) exits non-zero with a message and writes nothing.
 
-    test_align_cli.py PATH/TO/keypose-cli
+    test_align_cli.py PATH/TO/keypose-cli [--gui ON|OFF]
+
+With the GUI built, `thumbnails --align` too: DIR/aligned.png has a row per clip and a column per
+alignment row, a drawn cell where the JSON has a keypose and an empty one where it has null.
 
 Exits non-zero on the first failure."""
 import json
@@ -20,6 +23,7 @@ sys.path.insert(0, HERE)
 from cli_check import check, clip, configure, finish, run  # noqa: E402
 
 CLI = os.path.abspath(sys.argv[1])
+GUI = len(sys.argv) > 3 and sys.argv[2] == "--gui" and sys.argv[3] == "ON"
 MOCAP = os.environ.get("KEYPOSE_MOCAP_DIR") or os.path.join(HERE, "..", "..", "..", "shared", "mocap")
 configure(CLI, MOCAP)
 
@@ -78,6 +82,28 @@ try:
           and len(doc["pairs"]) == len(expected[a]))
     check("self: distance 0", doc["mean_distance"] < 1e-9, str(doc["mean_distance"]))
     check("self: identity time map", all(abs(t - u) < 1e-12 for t, u in doc["clips"][1]["time_map"]))
+
+    if GUI:
+        from PIL import Image
+        out = os.path.join(tmp, "sheet")
+        r = run("align", a, clip("bvh/12_01.bvh"), "--json", os.path.join(tmp, "two.json"))
+        doc = json.load(open(os.path.join(tmp, "two.json")))
+        r = run("thumbnails", "--align", a, clip("bvh/12_01.bvh"), "--out", out, "--size", "128x128")
+        check("thumbnails --align: exits 0", r.returncode == 0, r.stderr)
+        im = Image.open(os.path.join(out, "aligned.png")).convert("RGB")
+        cols, rows = len(doc["pairs"]), 2
+        step, cell, top, row_step = 138, 128, 40, 128 + 24 + 10  # cells 128 px, 10 px apart, labels 24 px
+        check("aligned sheet: a row per clip", im.size[1] == top + rows * row_step, str(im.size))
+        for r_ in range(rows):
+            for c_ in range(cols):
+                x0 = im.size[0] - (cols - c_) * step
+                y0 = top + r_ * row_step
+                inner = im.crop((x0 + 3, y0 + 3, x0 + cell - 3, y0 + cell - 3))
+                colours = inner.getcolors(maxcolors=1 << 16) or [(0, (0, 0, 0))] * 99
+                drawn = len(colours) > 20
+                want = doc["pairs"][c_][r_] is not None
+                check("aligned sheet: cell (%d, %d) %s" % (r_, c_, "drawn" if want else "empty"),
+                      drawn == want, "%d colours" % len(colours))
 
     # Bad input.
     r = run("align", a)
