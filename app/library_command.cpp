@@ -37,14 +37,14 @@ ClipRow resolveClip(const Library& lib, const std::string& text,
         for (const ClipRow& r : *rows)
             if (r.relPath == text)
                 return r;
-    } else if (auto row = lib.clipByPath(text)) {
+    } else if (auto row = lib.files().clipByPath(text)) {
         return *row;
     }
     std::error_code ec;
     if (fs::exists(text, ec)) {
         const fs::path rel
             = fs::relative(fs::weakly_canonical(fs::absolute(text), ec), lib.location().root, ec);
-        if (auto row = lib.clipByPath(rel.generic_string()))
+        if (auto row = lib.files().clipByPath(rel.generic_string()))
             return *row;
     }
     std::vector<ClipRow> named;
@@ -259,9 +259,9 @@ int runIndex(const LibraryOptions& o)
             changes.emplace_back(nv.substr(0, eq), nv.substr(eq + 1));
         }
         if (!changes.empty())
-            lib->changeLibraryParams(changes);
+            lib->settings().changeLibraryParams(changes);
         if (o.followLinks >= 0)
-            lib->setFollowLinks(o.followLinks == 1);
+            lib->settings().setFollowLinks(o.followLinks == 1);
         installStopHandlers();
         library::IndexOptions options;
         options.jobs = o.jobs;
@@ -393,7 +393,7 @@ int runEdit(const LibraryOptions& o)
             lib->resetEdits(row.id);
         lib->changeOverrides(row.id, changes);
         if (!o.exportPath.empty())
-            lib->exportEdits(row.id, o.exportPath == "-" ? std::string() : o.exportPath);
+            lib->files().exportEdits(row.id, o.exportPath == "-" ? std::string() : o.exportPath);
         const ClipRow now = *lib->clip(row.id);
         std::printf("%s: %zu keyposes:", escapeText(now.relPath).c_str(), now.keyposes.size());
         for (int f : now.keyposes)
@@ -425,7 +425,7 @@ int runSimilar(const LibraryOptions& o)
         options.mirror = o.mirror;
         options.excludeQueryClip = o.excludeClip;
         options.bestPerClip = o.bestPerClip;
-        const auto matches = lib->similar(row.id, frame, options);
+        const auto matches = lib->poses().similar(row.id, frame, options);
         std::map<std::int64_t, std::string> paths;
         for (const ClipRow& r : lib->clips())
             paths[r.id] = r.relPath;
@@ -469,7 +469,7 @@ int runForget(const LibraryOptions& o)
             targets.push_back(resolveClip(*lib, c));
         int refused = 0;
         for (const ClipRow& r : targets) {
-            if (lib->forget(r.id)) {
+            if (lib->files().forget(r.id)) {
                 std::printf("forgot %s\n", escapeText(r.relPath).c_str());
             } else {
                 std::fprintf(stderr,
@@ -507,13 +507,13 @@ int runTag(const LibraryOptions& o)
         // One transaction per option, one row per clip: tags another process adds meanwhile,
         // and its rating or label of other clips, are kept.
         if (o.setRating)
-            lib->setRating(ids, o.rating);
+            lib->curating().setRating(ids, o.rating);
         if (label)
-            lib->setLabel(ids, *label);
+            lib->curating().setLabel(ids, *label);
         for (const std::string& t : add)
-            lib->addTag(ids, t);
+            lib->curating().addTag(ids, t);
         for (const std::string& t : remove)
-            lib->removeTag(ids, t);
+            lib->curating().removeTag(ids, t);
         std::map<std::int64_t, ClipRow> after;
         for (ClipRow& r : lib->clips())
             after[r.id] = std::move(r);
@@ -588,7 +588,7 @@ std::optional<GroundTruth> TruthFinder::find(const std::string& clipPath, std::s
         const fs::path rel = fs::relative(fs::weakly_canonical(fs::absolute(clipPath), ec),
                                           m_library->location().root, ec);
         if (!ec && !rel.empty() && *rel.begin() != "..")
-            if (auto row = m_library->clipByPath(rel.generic_string()))
+            if (auto row = m_library->files().clipByPath(rel.generic_string()))
                 if (auto t = m_library->truth(row->id)) {
                     where = m_library->location().dbDir + "/library.db (" + row->relPath + ")";
                     return t;

@@ -39,9 +39,9 @@ void BM_SimilarWarm(benchmark::State& state)
     auto lib = Library::open(libraryDir());
     int keyposes = 0;
     const auto [clip, frame] = query(*lib, keyposes);
-    lib->similar(clip, frame, 50, state.range(0) != 0);
+    lib->poses().similar(clip, frame, 50, state.range(0) != 0);
     for (auto _ : state)
-        benchmark::DoNotOptimize(lib->similar(clip, frame, 50, state.range(0) != 0));
+        benchmark::DoNotOptimize(lib->poses().similar(clip, frame, 50, state.range(0) != 0));
     state.counters["keyposes"] = keyposes;
 }
 BENCHMARK(BM_SimilarWarm)->Arg(0)->Arg(1)->ArgName("mirror")->Unit(benchmark::kMillisecond);
@@ -55,7 +55,7 @@ void BM_SimilarCold(benchmark::State& state)
         int keyposes = 0;
         const auto [clip, frame] = query(*lib, keyposes);
         state.ResumeTiming();
-        benchmark::DoNotOptimize(lib->similar(clip, frame, 50, true));
+        benchmark::DoNotOptimize(lib->poses().similar(clip, frame, 50, true));
     }
 }
 BENCHMARK(BM_SimilarCold)->Unit(benchmark::kMillisecond)->Iterations(5);

@@ -71,9 +71,18 @@ endif()
 find_package(SQLite3 REQUIRED)
 find_library(KEYPOSE_XXHASH_LIB xxhash REQUIRED)
 add_library(keypose_library STATIC
-  library/store.cpp
+  library/sqlite_schema.cpp
+  library/sqlite_store.cpp
+  library/sqlite_store_user.cpp
+  library/sqlite_store_cache.cpp
   library/analysis_codec.cpp
   library/pose_descriptor.cpp
+  library/location.cpp
+  library/scanner.cpp
+  library/library_state.cpp
+  library/indexer.cpp
+  library/pose_index.cpp
+  library/library_parts.cpp
   library/library.cpp
   library/curation.cpp
 )

@@ -6,7 +6,7 @@
 #include "core/kinematics/role_mapping_store.h"
 #include "core/library/library.h"
 #include "core/library/pose_descriptor.h"
-#include "core/library/store.h"
+#include "core/library/sqlite_store.h"
 #include "test_support.h"
 
 #include <Eigen/Geometry>
@@ -233,10 +233,10 @@ TEST_F(LibraryTest, ChangedContentReanalysesExactlyThatClipAndKeepsItsEdits)
     copyClips(kSmall);
     auto lib = Library::open(root.string());
     lib->index();
-    const ClipRow before = *lib->clipByPath(kSmall[0]);
+    const ClipRow before = *lib->files().clipByPath(kSmall[0]);
     KeyposeEdits e;
     e.overrides[10] = true;
-    lib->setEdits(before.id, e);
+    lib->files().setEdits(before.id, e);
     writeFile(root / kSmall[0], trimBvh(readFile(root / kSmall[0]), 17));
     std::vector<std::string> redone;
     IndexOptions options;
@@ -246,7 +246,7 @@ TEST_F(LibraryTest, ChangedContentReanalysesExactlyThatClipAndKeepsItsEdits)
     EXPECT_EQ(s.unchanged, 4);
     EXPECT_EQ(s.analysed, 1);
     EXPECT_EQ(redone, std::vector<std::string> { kSmall[0] });
-    const ClipRow after = *lib->clipByPath(kSmall[0]);
+    const ClipRow after = *lib->files().clipByPath(kSmall[0]);
     EXPECT_EQ(after.id, before.id);
     EXPECT_EQ(after.frames, before.frames - 17);
     EXPECT_EQ(lib->edits(after.id), e);
@@ -257,11 +257,11 @@ TEST_F(LibraryTest, RenamedAndMovedFileKeepsItsIdAndEdits)
     copyClips(kSmall);
     auto lib = Library::open(root.string());
     lib->index();
-    const ClipRow before = *lib->clipByPath(kSmall[0]);
+    const ClipRow before = *lib->files().clipByPath(kSmall[0]);
     KeyposeEdits e;
     e.overrides[before.keyposes.front()] = false;
     e.overrides[3] = true;
-    lib->setEdits(before.id, e);
+    lib->files().setEdits(before.id, e);
     fs::create_directories(root / "walks" / "deeper");
     fs::rename(root / kSmall[0], root / "walks/deeper/renamed.bvh");
     const IndexSummary s = lib->index();
@@ -269,8 +269,8 @@ TEST_F(LibraryTest, RenamedAndMovedFileKeepsItsIdAndEdits)
     EXPECT_EQ(s.added, 0);
     EXPECT_EQ(s.missing, 0);
     EXPECT_EQ(s.analysed, 0); // same content, same parameters: the cached result still holds
-    EXPECT_FALSE(lib->clipByPath(kSmall[0]));
-    const auto after = lib->clipByPath("walks/deeper/renamed.bvh");
+    EXPECT_FALSE(lib->files().clipByPath(kSmall[0]));
+    const auto after = lib->files().clipByPath("walks/deeper/renamed.bvh");
     ASSERT_TRUE(after);
     EXPECT_EQ(after->id, before.id);
     EXPECT_EQ(lib->edits(after->id), e);
@@ -282,11 +282,11 @@ TEST_F(LibraryTest, DeletedFileIsMarkedMissingAndKeepsEditsUntilForgotten)
     copyClips(kSmall);
     auto lib = Library::open(root.string());
     lib->index();
-    const ClipRow row = *lib->clipByPath(kSmall[1]);
+    const ClipRow row = *lib->files().clipByPath(kSmall[1]);
     KeyposeEdits e;
     e.overrides[7] = true;
-    lib->setEdits(row.id, e);
-    EXPECT_FALSE(lib->forget(row.id)); // still there
+    lib->files().setEdits(row.id, e);
+    EXPECT_FALSE(lib->files().forget(row.id)); // still there
     fs::remove(root / kSmall[1]);
     const IndexSummary s = lib->index();
     EXPECT_EQ(s.missing, 1);
@@ -303,7 +303,7 @@ TEST_F(LibraryTest, DeletedFileIsMarkedMissingAndKeepsEditsUntilForgotten)
     EXPECT_EQ(lib->edits(row.id), e);
     fs::remove(root / kSmall[1]);
     lib->index();
-    EXPECT_TRUE(lib->forget(row.id));
+    EXPECT_TRUE(lib->files().forget(row.id));
     EXPECT_FALSE(lib->clip(row.id));
     EXPECT_TRUE(lib->edits(row.id).empty());
 }
@@ -371,7 +371,7 @@ TEST_F(LibraryTest, TruncatedLibraryDatabaseIsAClearErrorAndKeptAside)
         lib->index();
         KeyposeEdits e;
         e.overrides[1] = true;
-        lib->setEdits(1, e);
+        lib->files().setEdits(1, e);
     }
     const std::string whole = readFile(db() / "library.db");
     ASSERT_GT(whole.size(), 8192u);
@@ -411,9 +411,9 @@ TEST_F(LibraryTest, DeletedOrDamagedCacheIsRebuiltSilently)
     {
         auto lib = Library::open(root.string());
         lib->index();
-        id = lib->clipByPath(kSmall[2])->id;
+        id = lib->files().clipByPath(kSmall[2])->id;
         e.overrides[2] = true;
-        lib->setEdits(id, e);
+        lib->files().setEdits(id, e);
     }
     for (int round = 0; round < 2; ++round) {
         SCOPED_TRACE(round ? "garbage" : "deleted");
@@ -454,7 +454,7 @@ TEST_F(LibraryTest, OpensAVersion1DatabaseAndMigratesIt)
     }();
     sqlite3* raw = nullptr;
     ASSERT_EQ(sqlite3_open((db() / "library.db").c_str(), &raw), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(raw, Store::libraryDdlV1(), nullptr, nullptr, nullptr), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, SqliteStore::libraryDdlV1(), nullptr, nullptr, nullptr), SQLITE_OK);
     const std::string insert
         = "INSERT INTO clips(id, rel_path, format, size, mtime_ns, content_hash) VALUES(42, '"
         + kSmall[0] + "', 'bvh', 1, 1, '" + hashOf07_01
@@ -474,7 +474,7 @@ TEST_F(LibraryTest, OpensAVersion1DatabaseAndMigratesIt)
     EXPECT_EQ(s.changed, 1); // new content hash, same clip
     EXPECT_EQ(s.added, 4);
     lib->setNote(42, "heel strikes");
-    lib->setLibraryParams(Params {});
+    lib->settings().setLibraryParams(Params {});
     EXPECT_EQ(lib->clip(42)->note, "heel strikes");
     EXPECT_EQ(lib->clip(42)->keyposes, applyEdits(lib->clip(42)->automatic, expected));
     lib.reset();
@@ -482,7 +482,7 @@ TEST_F(LibraryTest, OpensAVersion1DatabaseAndMigratesIt)
     sqlite3_stmt* st = nullptr;
     sqlite3_prepare_v2(raw, "PRAGMA user_version", -1, &st, nullptr);
     ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
-    EXPECT_EQ(sqlite3_column_int(st, 0), Store::kLibraryVersion);
+    EXPECT_EQ(sqlite3_column_int(st, 0), SqliteStore::kLibraryVersion);
     sqlite3_finalize(st);
     sqlite3_close(raw);
 }
@@ -494,13 +494,13 @@ TEST_F(LibraryTest, ParametersPerLibraryAndPerClipAreStoredWithEachResult)
     lib->index();
     Params p;
     p.k = 1.5;
-    lib->setLibraryParams(p);
-    EXPECT_EQ(lib->libraryParams().k, 1.5);
-    const std::int64_t id = lib->clipByPath(kSmall[0])->id;
-    lib->setClipOverrides(id, { { "fmin", "0.5" } });
+    lib->settings().setLibraryParams(p);
+    EXPECT_EQ(lib->settings().libraryParams().k, 1.5);
+    const std::int64_t id = lib->files().clipByPath(kSmall[0])->id;
+    lib->settings().setClipOverrides(id, { { "fmin", "0.5" } });
     EXPECT_EQ(lib->clipParams(id).fmin, 0.5);
     EXPECT_EQ(lib->clipParams(id).k, 1.5);
-    EXPECT_THROW(lib->setClipOverrides(id, { { "nonsense", "1" } }), AnalysisError);
+    EXPECT_THROW(lib->settings().setClipOverrides(id, { { "nonsense", "1" } }), AnalysisError);
     EXPECT_FALSE(lib->analysis(id)); // stale: the parameters changed
     EXPECT_EQ(lib->index().analysed, 5);
     const auto a = lib->analysis(id);
@@ -528,7 +528,7 @@ TEST_F(LibraryTest, RoleMappingForASkeletonAppliesToEveryClipOfItLibraryWide)
     EXPECT_EQ(lib->index().analysed, 5); // the mapping file changed: every result is stale
     const int finger = static_cast<int>(Role::LFinger);
     for (const char* rel : { "bvh/07_01.bvh", "bvh/07_02.bvh" }) {
-        const auto a = lib->analysis(lib->clipByPath(rel)->id);
+        const auto a = lib->analysis(lib->files().clipByPath(rel)->id);
         ASSERT_TRUE(a) << rel;
         EXPECT_EQ(a->roleJoints[finger], "lMid1") << rel;
         Params direct;
@@ -537,7 +537,7 @@ TEST_F(LibraryTest, RoleMappingForASkeletonAppliesToEveryClipOfItLibraryWide)
     }
     // Another skeleton (CMU MotionBuilder names, Bandai Namco) keeps its own roles.
     for (const std::string& rel : { std::string("bvh/05_20.bvh"), kSmall[5] }) {
-        const auto a = lib->analysis(lib->clipByPath(rel)->id);
+        const auto a = lib->analysis(lib->files().clipByPath(rel)->id);
         ASSERT_TRUE(a) << rel;
         EXPECT_EQ(a->roleJoints, analyze(loadClip((root / rel).string())).roleJoints) << rel;
     }
@@ -552,11 +552,11 @@ TEST_F(LibraryTest, SidecarEditsAreImportedAndCanBeExported)
     saveEdits(sidecarPath((root / kSmall[2]).string()), "07_02.bvh", e);
     auto lib = Library::open(root.string());
     lib->index();
-    const ClipRow row = *lib->clipByPath(kSmall[2]);
+    const ClipRow row = *lib->files().clipByPath(kSmall[2]);
     EXPECT_EQ(lib->edits(row.id), e);
     EXPECT_TRUE(row.edited);
     const fs::path out = tmp.path / "out.keypose.json";
-    lib->exportEdits(row.id, out.string());
+    lib->files().exportEdits(row.id, out.string());
     EXPECT_EQ(loadEdits(out.string()), e);
 }
 
@@ -566,10 +566,10 @@ TEST_F(LibraryTest, ThumbnailsAreCachedPerClipFrameAndSize)
     auto lib = Library::open(root.string());
     lib->index();
     const std::vector<unsigned char> png = { 0x89, 'P', 'N', 'G', 0, 1, 2 };
-    lib->storeThumbnail(1, 56, 160, png);
-    EXPECT_EQ(lib->thumbnail(1, 56, 160), png);
-    EXPECT_FALSE(lib->thumbnail(1, 56, 320));
-    EXPECT_FALSE(lib->thumbnail(1, 57, 160));
+    lib->thumbnails().storeThumbnail(1, 56, 160, png);
+    EXPECT_EQ(lib->thumbnails().thumbnail(1, 56, 160), png);
+    EXPECT_FALSE(lib->thumbnails().thumbnail(1, 56, 320));
+    EXPECT_FALSE(lib->thumbnails().thumbnail(1, 57, 160));
 }
 
 TEST_F(LibraryTest, ReadOnlyFolderFallsBackToThePerUserFolder)
@@ -714,7 +714,7 @@ TEST_F(LibraryTest, SimilarPosesOwnPoseFirstAndMirroredClipWithMirror)
     int checked = 0;
     for (const ClipRow& r : lib->clips())
         for (int f : r.keyposes) {
-            const auto m = lib->similar(r.id, f, 3);
+            const auto m = lib->poses().similar(r.id, f, 3);
             ASSERT_FALSE(m.empty());
             EXPECT_NEAR(m[0].distance, 0.0, 1e-9) << r.relPath << ":" << f;
             const bool self = m[0].clip == r.id && m[0].frame == f;
@@ -724,8 +724,8 @@ TEST_F(LibraryTest, SimilarPosesOwnPoseFirstAndMirroredClipWithMirror)
         }
     EXPECT_GT(checked, 20);
 
-    const ClipRow orig = *lib->clipByPath("bvh/05_20.bvh");
-    const ClipRow mirror = *lib->clipByPath("bvh/05_20_mirrored.bvh");
+    const ClipRow orig = *lib->files().clipByPath("bvh/05_20.bvh");
+    const ClipRow mirror = *lib->files().clipByPath("bvh/05_20_mirrored.bvh");
     // Speed is the same in a mirror: the same keyposes.
     ASSERT_EQ(mirror.keyposes, orig.keyposes);
     int better = 0;
@@ -736,8 +736,8 @@ TEST_F(LibraryTest, SimilarPosesOwnPoseFirstAndMirroredClipWithMirror)
                     return std::pair<int, Library::Match>(static_cast<int>(i), ms[i]);
             return std::pair<int, Library::Match>(-1, {});
         };
-        const auto with = rank(lib->similar(orig.id, f, 1000, true));
-        const auto without = rank(lib->similar(orig.id, f, 1000, false));
+        const auto with = rank(lib->poses().similar(orig.id, f, 1000, true));
+        const auto without = rank(lib->poses().similar(orig.id, f, 1000, false));
         ASSERT_GE(with.first, 0);
         EXPECT_LE(with.first, 1) << "frame " << f; // itself and its mirror image come first
         EXPECT_TRUE(with.second.mirrored);
@@ -753,13 +753,13 @@ TEST_F(LibraryTest, SimilarForAFrameThatIsNotStoredReadsTheClip)
     copyClips(kSmall);
     auto lib = Library::open(root.string());
     lib->index();
-    const ClipRow r = *lib->clipByPath(kSmall[0]);
+    const ClipRow r = *lib->files().clipByPath(kSmall[0]);
     const int f = r.keyposes[1] + 1; // next to a keypose: the nearest is that keypose or its twin
-    const auto m = lib->similar(r.id, f, 5);
+    const auto m = lib->poses().similar(r.id, f, 5);
     ASSERT_FALSE(m.empty());
     EXPECT_GT(m[0].distance, 0);
     EXPECT_LT(m[0].distance, 0.02);
-    EXPECT_THROW(lib->similar(r.id, 1 << 24, 5), LibraryError);
+    EXPECT_THROW(lib->poses().similar(r.id, 1 << 24, 5), LibraryError);
 }
 
 
@@ -790,14 +790,14 @@ TEST_F(LibraryTest, SimilarPosesAreTheSameForAZUpCopyOfAClip)
     auto lib = Library::open(root.string());
     const IndexSummary s = lib->index();
     ASSERT_EQ(s.failed, 0) << s.failures[0].second;
-    const ClipRow orig = *lib->clipByPath("bvh/07_01.bvh");
-    const ClipRow zup = *lib->clipByPath("bvh/07_01_zup.bvh");
+    const ClipRow orig = *lib->files().clipByPath("bvh/07_01.bvh");
+    const ClipRow zup = *lib->files().clipByPath("bvh/07_01_zup.bvh");
     ASSERT_EQ(lib->analysis(zup.id)->roles.up.axis, 2); // the copy really is Z up
     ASSERT_FALSE(orig.keyposes.empty());
     for (int f : orig.keyposes) {
         // The Z-up copy's pose at the same frame is the same pose: found at (almost) distance 0
         // among the two nearest (the pose itself is the other).
-        const auto m = lib->similar(orig.id, f, 2);
+        const auto m = lib->poses().similar(orig.id, f, 2);
         ASSERT_EQ(m.size(), 2u);
         bool found = false;
         for (const auto& x : m)
@@ -814,7 +814,7 @@ TEST_F(LibraryTest, AKeyposeAddedByHandAtAnyFrameIsSearchedToo)
     copyClips(kSmall);
     auto lib = Library::open(root.string());
     lib->index();
-    const ClipRow r = *lib->clipByPath(kSmall[0]);
+    const ClipRow r = *lib->files().clipByPath(kSmall[0]);
     const Analysis a = *lib->analysis(r.id);
     // A frame that is neither a keypose nor a candidate (no descriptor was stored for it).
     std::set<int> stored(a.keyposes.begin(), a.keyposes.end());
@@ -829,7 +829,7 @@ TEST_F(LibraryTest, AKeyposeAddedByHandAtAnyFrameIsSearchedToo)
     ASSERT_GE(added, 0);
     KeyposeEdits edits;
     edits.overrides[added] = true;
-    lib->setEdits(r.id, edits);
+    lib->files().setEdits(r.id, edits);
     auto contains = [&](const std::vector<Library::Match>& ms) {
         for (const auto& m : ms)
             if (m.clip == r.id && m.frame == added)
@@ -837,21 +837,21 @@ TEST_F(LibraryTest, AKeyposeAddedByHandAtAnyFrameIsSearchedToo)
         return false;
     };
     // Its own pose finds it first; another clip's keypose finds it among every keypose.
-    const auto self = lib->similar(r.id, added, 1);
+    const auto self = lib->poses().similar(r.id, added, 1);
     ASSERT_EQ(self.size(), 1u);
     EXPECT_EQ(self[0].frame, added);
     EXPECT_NEAR(self[0].distance, 0.0, 1e-9);
-    const ClipRow other = *lib->clipByPath(kSmall[2]);
-    EXPECT_TRUE(contains(lib->similar(other.id, other.keyposes[0], 100000)));
+    const ClipRow other = *lib->files().clipByPath(kSmall[2]);
+    EXPECT_TRUE(contains(lib->poses().similar(other.id, other.keyposes[0], 100000)));
     // A second library object (another process) finds it too; a removed edit drops it.
     {
         auto again = Library::open(root.string());
-        EXPECT_TRUE(contains(again->similar(other.id, other.keyposes[0], 100000)));
+        EXPECT_TRUE(contains(again->poses().similar(other.id, other.keyposes[0], 100000)));
     }
-    lib->setEdits(r.id, {});
-    EXPECT_FALSE(contains(lib->similar(other.id, other.keyposes[0], 100000)));
+    lib->files().setEdits(r.id, {});
+    EXPECT_FALSE(contains(lib->poses().similar(other.id, other.keyposes[0], 100000)));
     // Re-indexing from scratch (cache deleted) stores it at index time, with the edit back.
-    lib->setEdits(r.id, edits);
+    lib->files().setEdits(r.id, edits);
     lib.reset();
     fs::remove(db() / "cache.db");
     lib = Library::open(root.string());
@@ -873,7 +873,7 @@ TEST_F(LibraryTest, AKeyposeAddedByHandAtAnyFrameIsSearchedToo)
         sqlite3_finalize(st);
         sqlite3_close(cache);
     }
-    EXPECT_TRUE(contains(lib->similar(other.id, other.keyposes[0], 100000)));
+    EXPECT_TRUE(contains(lib->poses().similar(other.id, other.keyposes[0], 100000)));
 }
 // Issue 17: leave out the query's clip, one match per clip, a count, a filter. Hand-worked on
 // real clips: 05_20 copied byte for byte is a second clip whose every keypose is the query's
@@ -884,8 +884,8 @@ TEST_F(LibraryTest, SimilarOptionsExcludeTheQueryClipKeepTheBestPerClipAndCount)
     fs::copy_file(root / "bvh/05_20.bvh", root / "bvh/05_20_copy.bvh");
     auto lib = Library::open(root.string());
     ASSERT_EQ(lib->index().failed, 0);
-    const ClipRow q = *lib->clipByPath("bvh/05_20.bvh");
-    const ClipRow copy = *lib->clipByPath("bvh/05_20_copy.bvh");
+    const ClipRow q = *lib->files().clipByPath("bvh/05_20.bvh");
+    const ClipRow copy = *lib->files().clipByPath("bvh/05_20_copy.bvh");
     ASSERT_EQ(copy.keyposes, q.keyposes);
     ASSERT_GE(q.keyposes.size(), 3u);
     const int f = q.keyposes[1];
@@ -895,7 +895,7 @@ TEST_F(LibraryTest, SimilarOptionsExcludeTheQueryClipKeepTheBestPerClipAndCount)
     ASSERT_EQ(searchable, 6); // kSmall's five clips (07.asf is the 07_02.amc's skeleton) + copy
 
     // Without options: the query's own clip gives one match per keypose, the copy as many.
-    const auto all = lib->similar(q.id, f, 100000, false);
+    const auto all = lib->poses().similar(q.id, f, 100000, false);
     auto from = [](const std::vector<Library::Match>& ms, std::int64_t id) {
         return std::count_if(ms.begin(), ms.end(), [&](const auto& m) { return m.clip == id; });
     };
@@ -904,7 +904,7 @@ TEST_F(LibraryTest, SimilarOptionsExcludeTheQueryClipKeepTheBestPerClipAndCount)
     Library::SimilarOptions o;
     o.top = 100000;
     o.excludeQueryClip = true;
-    const auto excluded = lib->similar(q.id, f, o);
+    const auto excluded = lib->poses().similar(q.id, f, o);
     EXPECT_EQ(from(excluded, q.id), 0);
     EXPECT_EQ(excluded.size(), all.size() - q.keyposes.size());
     ASSERT_FALSE(excluded.empty());
@@ -913,7 +913,7 @@ TEST_F(LibraryTest, SimilarOptionsExcludeTheQueryClipKeepTheBestPerClipAndCount)
     EXPECT_NEAR(excluded[0].distance, 0.0, 1e-9);
 
     o.bestPerClip = true;
-    const auto best = lib->similar(q.id, f, o);
+    const auto best = lib->poses().similar(q.id, f, o);
     EXPECT_EQ(static_cast<int>(best.size()), searchable - 1); // one per clip, the query's out
     // Each is that clip's minimum in the full ranking (the second path).
     for (const auto& m : best) {
@@ -929,7 +929,7 @@ TEST_F(LibraryTest, SimilarOptionsExcludeTheQueryClipKeepTheBestPerClipAndCount)
 
     // The count: the first N of the same list.
     o.top = 3;
-    const auto three = lib->similar(q.id, f, o);
+    const auto three = lib->poses().similar(q.id, f, o);
     ASSERT_EQ(three.size(), 3u);
     for (size_t i = 0; i < 3; ++i)
         EXPECT_EQ(three[i].clip, best[i].clip);
@@ -946,7 +946,7 @@ TEST_F(LibraryTest, SimilarOptionsExcludeTheQueryClipKeepTheBestPerClipAndCount)
         ++asked[id];
         return path[id].rfind("bvh/", 0) == 0;
     };
-    const auto filtered = lib->similar(q.id, f, o);
+    const auto filtered = lib->poses().similar(q.id, f, o);
     std::vector<Library::Match> byHand;
     for (const auto& a : all)
         if (path[a.clip].rfind("bvh/", 0) == 0)
@@ -966,13 +966,13 @@ TEST_F(LibraryTest, PreparedSearchGivesTheSameAnswers)
     Library::open(root.string())->index();
     auto cold = Library::open(root.string());
     auto prepared = Library::open(root.string());
-    EXPECT_FALSE(prepared->searchPrepared());
-    prepared->prepareSearch();
-    EXPECT_TRUE(prepared->searchPrepared());
+    EXPECT_FALSE(prepared->poses().searchPrepared());
+    prepared->poses().prepareSearch();
+    EXPECT_TRUE(prepared->poses().searchPrepared());
     for (const ClipRow& r : cold->clips())
         for (int f : r.keyposes) {
-            const auto a = cold->similar(r.id, f, 10, true);
-            const auto b = prepared->similar(r.id, f, 10, true);
+            const auto a = cold->poses().similar(r.id, f, 10, true);
+            const auto b = prepared->poses().similar(r.id, f, 10, true);
             ASSERT_EQ(a.size(), b.size());
             for (size_t i = 0; i < a.size(); ++i) {
                 EXPECT_EQ(a[i].clip, b[i].clip);
@@ -980,7 +980,7 @@ TEST_F(LibraryTest, PreparedSearchGivesTheSameAnswers)
                 EXPECT_EQ(a[i].distance, b[i].distance);
             }
         }
-    EXPECT_TRUE(prepared->searchPrepared());
+    EXPECT_TRUE(prepared->poses().searchPrepared());
 }
 
 } // namespace

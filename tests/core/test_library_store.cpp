@@ -3,7 +3,7 @@
 // name, a damaged cache rebuilt. Temporary copies of the shared clips; nothing is kept.
 #include "core/kinematics/role_mapping_store.h"
 #include "core/library/library.h"
-#include "core/library/store.h"
+#include "core/library/sqlite_store.h"
 #include "test_support.h"
 
 #include <atomic>
@@ -102,10 +102,10 @@ TEST_F(StoreTest, SetOverrideAndChangeOverridesStoreExactlyTheseFrames)
 {
     auto lib = Library::open(root.string());
     lib->index();
-    const std::int64_t id = lib->clipByPath(kClips[0])->id;
+    const std::int64_t id = lib->files().clipByPath(kClips[0])->id;
     KeyposeEdits start;
     start.overrides = { { 5, true }, { 9, false } };
-    lib->setEdits(id, start);
+    lib->files().setEdits(id, start);
     const auto before = std::chrono::system_clock::now();
     lib->setOverride(id, 12, true);
     lib->setOverride(id, 5, std::nullopt);
@@ -145,21 +145,21 @@ TEST_F(StoreTest, UserDataStampChangesForWritesOfAnotherLibraryObject)
 {
     auto lib = Library::open(root.string());
     lib->index();
-    const std::int64_t id = lib->clipByPath(kClips[0])->id;
+    const std::int64_t id = lib->files().clipByPath(kClips[0])->id;
     auto other = Library::open(root.string()); // its own connection, as another process
     std::uint64_t stamp = lib->userDataStamp();
     EXPECT_EQ(lib->userDataStamp(), stamp); // nothing written: the same
     // Cache writes are not user data.
-    other->storeThumbnail(id, 0, 64, { 1, 2, 3 });
+    other->thumbnails().storeThumbnail(id, 0, 64, { 1, 2, 3 });
     EXPECT_EQ(lib->userDataStamp(), stamp);
     const std::vector<std::function<void()>> writes = {
         [&] { other->setOverride(id, 3, true); },
         [&] { other->setOverride(id, 3, false); },
         [&] { other->changeOverrides(id, { { 3, std::nullopt } }); },
         [&] { other->setNote(id, "a note"); },
-        [&] { other->setLibraryParam("k", "1.25"); },
+        [&] { other->settings().setLibraryParam("k", "1.25"); },
         [&] { other->changeTruthMarks(id, { 10, 50 }, {}); },
-        [&] { other->setClipOverrides(id, { { "fc", "5" } }); },
+        [&] { other->settings().setClipOverrides(id, { { "fc", "5" } }); },
         [&] { other->roleMappings()->remember("0123456789abcdef", { { "head", "Head" } }); },
     };
     for (size_t i = 0; i < writes.size(); ++i) {
@@ -177,14 +177,14 @@ TEST_F(StoreTest, UserDataStampIgnoresTheLibrarysOwnWrites)
 {
     auto lib = Library::open(root.string());
     lib->index();
-    const std::int64_t id = lib->clipByPath(kClips[0])->id;
+    const std::int64_t id = lib->files().clipByPath(kClips[0])->id;
     auto other = Library::open(root.string());
     const std::uint64_t stamp = lib->userDataStamp();
     lib->setOverride(id, 3, true);
     lib->changeOverrides(id, { { 4, true }, { 3, std::nullopt } });
     lib->setNote(id, "mine");
     lib->changeTruthMarks(id, { 10, 50 }, {});
-    lib->setLibraryParam("k", "1.5");
+    lib->settings().setLibraryParam("k", "1.5");
     EXPECT_EQ(lib->userDataStamp(), stamp);
     // Another's write between two own ones still shows, and stays shown after more own ones.
     other->setOverride(id, 9, true);
@@ -203,7 +203,7 @@ TEST_F(StoreTest, ChangeTruthMarksKeepsMarksOfAnotherWriter)
 {
     auto a = Library::open(root.string());
     a->index();
-    const std::int64_t id = a->clipByPath(kClips[0])->id;
+    const std::int64_t id = a->files().clipByPath(kClips[0])->id;
     auto b = Library::open(root.string());
     GroundTruth t;
     t.clip = "07_01.bvh";
@@ -218,7 +218,7 @@ TEST_F(StoreTest, ChangeTruthMarksKeepsMarksOfAnotherWriter)
     EXPECT_EQ(stored->frames, (std::vector<int> { 10, 25, 70, 90 }));
     EXPECT_EQ(stored->category, "walk");
     // A clip with no truth yet gets one naming it.
-    const std::int64_t id2 = a->clipByPath(kClips[1])->id;
+    const std::int64_t id2 = a->files().clipByPath(kClips[1])->id;
     b->changeTruthMarks(id2, { 4, 8 }, {});
     EXPECT_EQ(a->truth(id2)->frames, (std::vector<int> { 4, 8 }));
     EXPECT_EQ(a->truth(id2)->clip, "05_20.bvh");
@@ -228,19 +228,19 @@ TEST_F(StoreTest, SetLibraryParamChangesOneRowAndKeepsAnotherWritersParameter)
 {
     auto a = Library::open(root.string());
     auto b = Library::open(root.string());
-    a->setLibraryParam("k", "1.5");
-    b->setLibraryParam("fc", "4");
-    EXPECT_EQ(a->libraryParams().k, 1.5);
-    EXPECT_EQ(a->libraryParams().fc, 4);
-    EXPECT_THROW(a->setLibraryParam("no_such_param", "1"), std::exception);
+    a->settings().setLibraryParam("k", "1.5");
+    b->settings().setLibraryParam("fc", "4");
+    EXPECT_EQ(a->settings().libraryParams().k, 1.5);
+    EXPECT_EQ(a->settings().libraryParams().fc, 4);
+    EXPECT_THROW(a->settings().setLibraryParam("no_such_param", "1"), std::exception);
     // A clip's override the same way: one row each, another writer's kept.
     a->index();
-    const std::int64_t id = a->clipByPath(kClips[0])->id;
-    a->setClipParam(id, "k", "2.5");
-    b->setClipParam(id, "fmax", "6");
+    const std::int64_t id = a->files().clipByPath(kClips[0])->id;
+    a->settings().setClipParam(id, "k", "2.5");
+    b->settings().setClipParam(id, "fmax", "6");
     EXPECT_EQ(a->clipParams(id).k, 2.5);
     EXPECT_EQ(a->clipParams(id).fmax, 6);
-    b->setClipParam(id, "k", std::nullopt);
+    b->settings().setClipParam(id, "k", std::nullopt);
     EXPECT_EQ(a->clipParams(id).k, 1.5); // back to the library's
     EXPECT_EQ(a->clipParams(id).fmax, 6);
     Raw raw(db() / "library.db");
@@ -261,9 +261,9 @@ TEST_F(StoreTest, OpensAVersion3DatabaseAndMigratesItToVersion4)
         document.insert(at, "'");
     {
         Raw raw(db() / "library.db", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-        ASSERT_EQ(raw.exec(Store::libraryDdlV1()), SQLITE_OK);
-        ASSERT_EQ(raw.exec(Store::libraryMigrationV1toV2()), SQLITE_OK);
-        ASSERT_EQ(raw.exec(Store::libraryMigrationV2toV3()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(SqliteStore::libraryDdlV1()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(SqliteStore::libraryMigrationV1toV2()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(SqliteStore::libraryMigrationV2toV3()), SQLITE_OK);
         ASSERT_EQ(raw.exec("INSERT INTO clips(id, rel_path, format, size, mtime_ns, content_hash, "
                            "note) VALUES(7, '" + kClips[0] + "', 'bvh', 1, 1, '"
                       + std::string(32, '0') + "', 'kept');"
@@ -281,7 +281,7 @@ TEST_F(StoreTest, OpensAVersion3DatabaseAndMigratesItToVersion4)
     KeyposeEdits expected;
     expected.overrides = { { 11, true }, { 56, false } };
     EXPECT_EQ(lib->edits(7), expected);
-    EXPECT_EQ(lib->libraryParams().k, 1.75);
+    EXPECT_EQ(lib->settings().libraryParams().k, 1.75);
     ASSERT_TRUE(lib->truth(7));
     EXPECT_EQ(lib->truth(7)->frames, (std::vector<int> { 3, 30 }));
     const std::uint64_t stamp = lib->userDataStamp();
@@ -289,8 +289,8 @@ TEST_F(StoreTest, OpensAVersion3DatabaseAndMigratesItToVersion4)
     EXPECT_NE(lib->userDataStamp(), stamp);
     lib.reset();
     Raw raw(db() / "library.db");
-    EXPECT_EQ(raw.one("PRAGMA user_version"), std::to_string(Store::kLibraryVersion));
-    EXPECT_EQ(raw.one("PRAGMA application_id"), std::to_string(Store::kLibraryApplicationId));
+    EXPECT_EQ(raw.one("PRAGMA user_version"), std::to_string(SqliteStore::kLibraryVersion));
+    EXPECT_EQ(raw.one("PRAGMA application_id"), std::to_string(SqliteStore::kLibraryApplicationId));
     EXPECT_EQ(raw.one("SELECT value FROM meta WHERE key = 'format'"), "keypose-library");
     // Rows from before v4 have no time of change (0); the new one has.
     EXPECT_EQ(raw.one("SELECT changed_at FROM edits WHERE frame = 11"), "0");
@@ -302,10 +302,10 @@ TEST_F(StoreTest, OpensAVersion4DatabaseAndMigratesItToVersion5)
     fs::create_directories(db());
     {
         Raw raw(db() / "library.db", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-        ASSERT_EQ(raw.exec(Store::libraryDdlV1()), SQLITE_OK);
-        ASSERT_EQ(raw.exec(Store::libraryMigrationV1toV2()), SQLITE_OK);
-        ASSERT_EQ(raw.exec(Store::libraryMigrationV2toV3()), SQLITE_OK);
-        ASSERT_EQ(raw.exec(Store::libraryMigrationV3toV4()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(SqliteStore::libraryDdlV1()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(SqliteStore::libraryMigrationV1toV2()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(SqliteStore::libraryMigrationV2toV3()), SQLITE_OK);
+        ASSERT_EQ(raw.exec(SqliteStore::libraryMigrationV3toV4()), SQLITE_OK);
         ASSERT_EQ(raw.exec("INSERT INTO clips(id, rel_path, format, size, mtime_ns, content_hash, "
                            "note) VALUES(7, '" + kClips[0] + "', 'bvh', 1, 1, '"
                       + std::string(32, '0') + "', 'kept');"
@@ -325,12 +325,12 @@ TEST_F(StoreTest, OpensAVersion4DatabaseAndMigratesItToVersion5)
     EXPECT_EQ(lib->edits(7), expected);
     EXPECT_EQ(lib->clipParams(7).fc, 5);
     // A clip from before v5: no stars, no label, no tags.
-    EXPECT_EQ(lib->curation(7), Curation {});
+    EXPECT_EQ(lib->curating().curation(7), Curation {});
     const std::uint64_t stamp = lib->userDataStamp();
-    Library::open(root.string())->addTag({ 7 }, "walk");
+    Library::open(root.string())->curating().addTag({ 7 }, "walk");
     EXPECT_NE(lib->userDataStamp(), stamp); // the new table's triggers bump the generation
-    lib->setRating({ 7 }, 4);
-    lib->setLabel({ 7 }, ColourLabel::Green);
+    lib->curating().setRating({ 7 }, 4);
+    lib->curating().setLabel({ 7 }, ColourLabel::Green);
     lib.reset();
     Raw raw(db() / "library.db");
     EXPECT_EQ(raw.one("PRAGMA user_version"), "5");
@@ -353,8 +353,8 @@ TEST_F(StoreTest, RatingsLabelsAndTagsAreOneRowEachAndSeenByAnotherLibraryObject
 {
     auto a = Library::open(root.string());
     a->index();
-    const std::int64_t walk = a->clipByPath(kClips[0])->id;
-    const std::int64_t other = a->clipByPath(kClips[1])->id;
+    const std::int64_t walk = a->files().clipByPath(kClips[0])->id;
+    const std::int64_t other = a->files().clipByPath(kClips[1])->id;
     auto b = Library::open(root.string()); // its own connection, as another process
     std::uint64_t stamp = b->userDataStamp();
     const auto changed = [&] {
@@ -363,24 +363,25 @@ TEST_F(StoreTest, RatingsLabelsAndTagsAreOneRowEachAndSeenByAnotherLibraryObject
         stamp = now;
         return moved;
     };
-    a->setRating({ walk, other }, 3);
+    a->curating().setRating({ walk, other }, 3);
     EXPECT_TRUE(changed());
-    b->setLabel({ walk }, ColourLabel::Red); // another writer, another column of the same row
+    // another writer, another column of the same row
+    b->curating().setLabel({ walk }, ColourLabel::Red);
     EXPECT_FALSE(changed());                 // b's own write: b has nothing to re-read
-    EXPECT_NE(a->curation(walk).label, ColourLabel::None);
-    a->setRating({ other }, 5);
-    a->addTag({ walk }, "  Heel strike\t");
+    EXPECT_NE(a->curating().curation(walk).label, ColourLabel::None);
+    a->curating().setRating({ other }, 5);
+    a->curating().addTag({ walk }, "  Heel strike\t");
     EXPECT_TRUE(changed());
-    b->addTag({ walk, other }, "heel STRIKE"); // the same tag: kept once, first spelling
-    b->addTag({ walk }, "Ground truth ✓");
-    a->removeTag({ other }, "HEEL strike");
+    b->curating().addTag({ walk, other }, "heel STRIKE"); // the same tag: kept once, first spelling
+    b->curating().addTag({ walk }, "Ground truth ✓");
+    a->curating().removeTag({ other }, "HEEL strike");
     EXPECT_TRUE(changed());
 
     // By hand: walk 3 stars, red, {Ground truth ✓, Heel strike}; other 5 stars, no tags.
     const Curation expectWalk { 3, ColourLabel::Red, { "Ground truth ✓", "Heel strike" } };
     const Curation expectOther { 5, ColourLabel::None, {} };
-    EXPECT_EQ(b->curation(walk), expectWalk);
-    EXPECT_EQ(a->curation(other), expectOther);
+    EXPECT_EQ(b->curating().curation(walk), expectWalk);
+    EXPECT_EQ(a->curating().curation(other), expectOther);
     const ClipRow row = *b->clip(walk);
     EXPECT_EQ(row.rating, 3);
     EXPECT_EQ(row.label, ColourLabel::Red);
@@ -393,7 +394,7 @@ TEST_F(StoreTest, RatingsLabelsAndTagsAreOneRowEachAndSeenByAnotherLibraryObject
         EXPECT_EQ(r.tags, r.id == walk ? expectWalk.tags : std::vector<std::string> {});
         EXPECT_EQ(r.rating, r.id == walk ? 3 : 5);
     }
-    EXPECT_EQ(a->allTags(), expectWalk.tags);
+    EXPECT_EQ(a->curating().allTags(), expectWalk.tags);
 
     // An independent view of the rows.
     Raw raw(db() / "library.db");
@@ -404,15 +405,15 @@ TEST_F(StoreTest, RatingsLabelsAndTagsAreOneRowEachAndSeenByAnotherLibraryObject
 
     stamp = b->userDataStamp();
     // Refused, with nothing stored: a bad rating, a bad tag, an unknown clip among good ones.
-    EXPECT_THROW(a->setRating({ walk }, 6), LibraryError);
-    EXPECT_THROW(a->setRating({ walk }, -1), LibraryError);
-    EXPECT_THROW(a->addTag({ walk }, "a,b"), LibraryError);
-    EXPECT_THROW(a->addTag({ walk }, "two\nlines"), LibraryError);
-    EXPECT_THROW(a->addTag({ walk }, " \t "), LibraryError);
-    EXPECT_THROW(a->setRating({ walk, 999 }, 1), LibraryError);
-    EXPECT_THROW(a->addTag({ walk, 999 }, "x"), LibraryError);
-    EXPECT_THROW(a->curation(999), LibraryError);
-    EXPECT_EQ(b->curation(walk), expectWalk);
+    EXPECT_THROW(a->curating().setRating({ walk }, 6), LibraryError);
+    EXPECT_THROW(a->curating().setRating({ walk }, -1), LibraryError);
+    EXPECT_THROW(a->curating().addTag({ walk }, "a,b"), LibraryError);
+    EXPECT_THROW(a->curating().addTag({ walk }, "two\nlines"), LibraryError);
+    EXPECT_THROW(a->curating().addTag({ walk }, " \t "), LibraryError);
+    EXPECT_THROW(a->curating().setRating({ walk, 999 }, 1), LibraryError);
+    EXPECT_THROW(a->curating().addTag({ walk, 999 }, "x"), LibraryError);
+    EXPECT_THROW(a->curating().curation(999), LibraryError);
+    EXPECT_EQ(b->curating().curation(walk), expectWalk);
     EXPECT_FALSE(changed());
 }
 
@@ -420,22 +421,22 @@ TEST_F(StoreTest, CurationFollowsAMovedClipAndGoesWithAForgottenOne)
 {
     auto lib = Library::open(root.string());
     lib->index();
-    const std::int64_t id = lib->clipByPath(kClips[0])->id;
-    lib->setRating({ id }, 2);
-    lib->setLabel({ id }, ColourLabel::Purple);
-    lib->addTag({ id }, "moved");
+    const std::int64_t id = lib->files().clipByPath(kClips[0])->id;
+    lib->curating().setRating({ id }, 2);
+    lib->curating().setLabel({ id }, ColourLabel::Purple);
+    lib->curating().addTag({ id }, "moved");
     // Renamed into another folder: the same clip (content hash), its curating with it.
     fs::create_directories(root / "elsewhere");
     fs::rename(root / kClips[0], root / "elsewhere" / "walk.bvh");
     EXPECT_EQ(lib->index().moved, 1);
-    const auto row = lib->clipByPath("elsewhere/walk.bvh");
+    const auto row = lib->files().clipByPath("elsewhere/walk.bvh");
     ASSERT_TRUE(row);
     EXPECT_EQ(row->id, id);
-    EXPECT_EQ(lib->curation(id), (Curation { 2, ColourLabel::Purple, { "moved" } }));
+    EXPECT_EQ(lib->curating().curation(id), (Curation { 2, ColourLabel::Purple, { "moved" } }));
     // Gone for good: `forget` drops its tag rows too (foreign key, on delete cascade).
     fs::remove(root / "elsewhere" / "walk.bvh");
     lib->index();
-    ASSERT_TRUE(lib->forget(id));
+    ASSERT_TRUE(lib->files().forget(id));
     lib.reset();
     Raw raw(db() / "library.db");
     EXPECT_EQ(raw.one("SELECT count(*) FROM tags"), "0");
@@ -490,7 +491,7 @@ TEST_F(StoreTest, ALockedLibraryIsWaitedForNotSetAside)
     {
         auto lib = Library::open(root.string());
         lib->index();
-        id = lib->clipByPath(kClips[0])->id;
+        id = lib->files().clipByPath(kClips[0])->id;
         lib->changeOverrides(id, { { 3, true }, { 8, false } });
         edits = lib->edits(id);
     }
@@ -515,7 +516,7 @@ TEST_F(StoreTest, ALibraryBusyLongerThanTheTimeoutIsABusyErrorNotDamage)
     {
         auto lib = Library::open(root.string());
         lib->index();
-        id = lib->clipByPath(kClips[0])->id;
+        id = lib->files().clipByPath(kClips[0])->id;
         lib->setOverride(id, 5, true);
     }
     const BusyTimeout timeout("200");
@@ -543,7 +544,7 @@ TEST_F(StoreTest, CorruptionTwiceInOneSecondIsSetAsideUnderTwoNames)
 {
     std::vector<std::string> garbage;
     for (int round = 0; round < 2; ++round) {
-        Library::open(root.string())->setLibraryParam("k", round ? "2" : "1");
+        Library::open(root.string())->settings().setLibraryParam("k", round ? "2" : "1");
         std::string bytes(40000, '\0');
         for (size_t i = 0; i < bytes.size(); ++i)
             bytes[i] = static_cast<char>(((i + round * 7919) * 2654435761u) >> 13);
@@ -609,8 +610,8 @@ TEST_F(StoreTest, ANewLibraryHasOurApplicationIdAndNoTemporaryFileLeft)
 {
     Library::open(root.string());
     Raw raw(db() / "library.db");
-    EXPECT_EQ(raw.one("PRAGMA application_id"), std::to_string(Store::kLibraryApplicationId));
-    EXPECT_EQ(raw.one("PRAGMA user_version"), std::to_string(Store::kLibraryVersion));
+    EXPECT_EQ(raw.one("PRAGMA application_id"), std::to_string(SqliteStore::kLibraryApplicationId));
+    EXPECT_EQ(raw.one("PRAGMA user_version"), std::to_string(SqliteStore::kLibraryVersion));
     EXPECT_EQ(raw.one("SELECT value FROM meta WHERE key = 'format'"), "keypose-library");
     EXPECT_EQ(filesWith(".new-"), std::vector<std::string> {});
 }
@@ -624,7 +625,7 @@ TEST_F(StoreTest, ADamagedCacheIsRebuiltAndTheEditsKept)
     {
         auto lib = Library::open(root.string());
         lib->index();
-        id = lib->clipByPath(kClips[0])->id;
+        id = lib->files().clipByPath(kClips[0])->id;
         lib->changeOverrides(id, { { 2, true }, { 9, true } });
         edits = lib->edits(id);
     }
@@ -674,7 +675,7 @@ TEST_F(StoreTest, ADamagedCacheIsRebuiltAndTheEditsKept)
         EXPECT_EQ(s.failed, 0);
         EXPECT_TRUE(lib->clip(id)->analysed);
         EXPECT_EQ(lib->edits(id), edits);
-        EXPECT_NO_THROW(lib->similar(id, lib->clip(id)->keyposes.front(), 5));
+        EXPECT_NO_THROW(lib->poses().similar(id, lib->clip(id)->keyposes.front(), 5));
         lib.reset();
         Raw raw(db() / "cache.db");
         EXPECT_EQ(raw.one("PRAGMA integrity_check"), "ok");
@@ -696,10 +697,11 @@ TEST_F(StoreTest, ACacheDamagedWhileOpenIsRebuiltByTheNextRead)
     {
         auto lib = Library::open(root.string());
         lib->index();
-        id = lib->clipByPath(kClips[0])->id;
+        id = lib->files().clipByPath(kClips[0])->id;
         lib->setOverride(id, 4, true);
         for (int f = 0; f < 40; ++f)
-            lib->storeThumbnail(id, f, 96, std::vector<unsigned char>(3000, static_cast<unsigned char>(f)));
+            lib->thumbnails().storeThumbnail(
+                id, f, 96, std::vector<unsigned char>(3000, static_cast<unsigned char>(f)));
     }
     auto lib = Library::open(root.string());
     const std::string bytes = readFile(db() / "cache.db");
@@ -713,14 +715,14 @@ TEST_F(StoreTest, ACacheDamagedWhileOpenIsRebuiltByTheNextRead)
         f.write(g.data(), static_cast<std::streamsize>(g.size()));
     }
     std::optional<std::vector<unsigned char>> png;
-    EXPECT_NO_THROW(png = lib->thumbnail(id, 3, 96));
+    EXPECT_NO_THROW(png = lib->thumbnails().thumbnail(id, 3, 96));
     EXPECT_FALSE(png); // a new, empty cache
     EXPECT_NO_THROW(lib->clips());
     EXPECT_EQ(lib->edits(id).overrides, (std::map<int, bool> { { 4, true } }));
     const IndexSummary s = lib->index();
     EXPECT_EQ(s.analysed, static_cast<int>(kClips.size()));
     EXPECT_EQ(s.failed, 0);
-    EXPECT_FALSE(lib->similar(id, 4, 3).empty());
+    EXPECT_FALSE(lib->poses().similar(id, 4, 3).empty());
     lib.reset();
     Raw raw(db() / "cache.db");
     EXPECT_EQ(raw.one("PRAGMA integrity_check"), "ok");

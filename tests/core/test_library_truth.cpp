@@ -4,7 +4,7 @@
 // truth is refused and leaves the stored one.
 #include "core/evaluation/truth.h"
 #include "core/library/library.h"
-#include "core/library/store.h"
+#include "core/library/sqlite_store.h"
 #include "core/model/error.h"
 #include "test_support.h"
 
@@ -87,8 +87,8 @@ void expectSameTruth(const GroundTruth& a, const GroundTruth& b)
 TEST_F(TruthLibraryTest, Version2DatabaseMigratesKeepingEditsAndNotesAndStoresTruth)
 {
     fs::create_directories(libraryDb().parent_path());
-    exec(Store::libraryDdlV1()); // a version-2 file, as the release before schema 3 left it
-    exec(Store::libraryMigrationV1toV2());
+    exec(SqliteStore::libraryDdlV1()); // a version-2 file, as the release before schema 3 left it
+    exec(SqliteStore::libraryMigrationV1toV2());
     exec("INSERT INTO clips(id, rel_path, format, size, mtime_ns, content_hash, note) VALUES(7, "
          "'bvh/07_01.bvh', 'bvh', 1, 1, '" + std::string(32, '0') + "', 'left heel');"
          "INSERT INTO edits(clip_id, frame, keypose) VALUES(7, 80, 1);");
@@ -102,8 +102,8 @@ TEST_F(TruthLibraryTest, Version2DatabaseMigratesKeepingEditsAndNotesAndStoresTr
         lib->setTruth(7, truth);
     }
     // Migrated through v3 (truth) to the current schema (v4 since issue 14).
-    EXPECT_EQ(scalar("PRAGMA user_version"), std::to_string(Store::kLibraryVersion));
-    EXPECT_GE(Store::kLibraryVersion, 3);
+    EXPECT_EQ(scalar("PRAGMA user_version"), std::to_string(SqliteStore::kLibraryVersion));
+    EXPECT_GE(SqliteStore::kLibraryVersion, 3);
     // The row holds the file format's document: the format's own reader reads it.
     const std::string document = scalar("SELECT document FROM truth WHERE clip_id = 7");
     expectSameTruth(truthFromJsonText(document, "row"), truth);
@@ -118,7 +118,7 @@ TEST_F(TruthLibraryTest, SetTruthReplacesDeletesAndRefusesWhatCannotBeReadBack)
 {
     auto lib = Library::open(root.string());
     lib->index();
-    const std::optional<ClipRow> row = lib->clipByPath("bvh/07_01.bvh");
+    const std::optional<ClipRow> row = lib->files().clipByPath("bvh/07_01.bvh");
     ASSERT_TRUE(row);
     GroundTruth truth = shippedTruth();
     lib->setTruth(row->id, truth);

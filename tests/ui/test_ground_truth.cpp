@@ -389,7 +389,7 @@ void TestGroundTruth::libraryClipTruthGoesToTheDatabaseAndSurvivesReopening()
         QVERIFY(QTest::qWaitFor([&] { return !opened.isEmpty(); }, 30000));
         QVERIFY(QTest::qWaitFor([&] { return !indexed.isEmpty(); }, 120000));
         const auto lib = library::Library::open(root.toStdString());
-        id = lib->clipByPath("07_01.bvh")->id;
+        id = lib->files().clipByPath("07_01.bvh")->id;
         QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
         w.openClip(id);
         QVERIFY(QTest::qWaitFor([&] { return !clipOpened.isEmpty(); }, 60000));

@@ -179,7 +179,7 @@ void TestLibraryBrowse::similarOptionsLeaveOutTheClipKeepOnePerClipAndCount()
     o.top = 5;
     o.excludeQueryClip = true;
     o.bestPerClip = true;
-    const auto expected = lib->similar(query, frame, o);
+    const auto expected = lib->poses().similar(query, frame, o);
     QCOMPARE(best.size(), expected.size());
     for (size_t i = 0; i < best.size(); ++i) {
         QCOMPARE(best[i].clip, expected[i].clip);

@@ -114,7 +114,7 @@ void TestLibraryCurating::initTestCase()
 
 qint64 TestLibraryCurating::idOf(const char* rel) const
 {
-    const std::optional<library::ClipRow> row = m_window->library()->clipByPath(rel);
+    const std::optional<library::ClipRow> row = m_window->library()->files().clipByPath(rel);
     return row ? row->id : -1;
 }
 
@@ -137,24 +137,24 @@ void TestLibraryCurating::keyThreeOnATileStoresRatingThree()
 {
     const qint64 id = idOf("bvh/07_01.bvh");
     selectTile(id);
-    QCOMPARE(second()->curation(id).rating, 0);
+    QCOMPARE(second()->curating().curation(id).rating, 0);
     QTest::keyClick(m_window->grid(), Qt::Key_3);
-    QCOMPARE(second()->curation(id).rating, 3);
+    QCOMPARE(second()->curating().curation(id).rating, 3);
     // The other clips are untouched, and the tile shows it at once.
     for (const library::ClipRow& r : second()->clips())
         QCOMPARE(r.rating, r.id == id ? 3 : 0);
     QCOMPARE(m_window->model()->clipById(id)->rating, 3);
     QTest::keyClick(m_window->grid(), Qt::Key_5);
-    QCOMPARE(second()->curation(id).rating, 5);
+    QCOMPARE(second()->curating().curation(id).rating, 5);
     QTest::keyClick(m_window->grid(), Qt::Key_0);
-    QCOMPARE(second()->curation(id).rating, 0);
+    QCOMPARE(second()->curating().curation(id).rating, 0);
     QTest::keyClick(m_window->grid(), Qt::Key_3);
-    QCOMPARE(second()->curation(id).rating, 3);
+    QCOMPARE(second()->curating().curation(id).rating, 3);
     // Typing digits in the text filter stays typing: no rating changes.
     m_window->findChild<QLineEdit*>(QStringLiteral("libraryFilterText"))->setFocus();
     QTest::keyClick(
         m_window->findChild<QLineEdit*>(QStringLiteral("libraryFilterText")), Qt::Key_1);
-    QCOMPARE(second()->curation(id).rating, 3);
+    QCOMPARE(second()->curating().curation(id).rating, 3);
     m_window->setFilter(LibraryFilter {});
 }
 
@@ -163,13 +163,13 @@ void TestLibraryCurating::altDigitsToggleTheColourLabel()
     const qint64 id = idOf("bvh/07_02.bvh");
     selectTile(id);
     QTest::keyClick(m_window->grid(), Qt::Key_1, Qt::AltModifier);
-    QCOMPARE(second()->curation(id).label, ColourLabel::Red);
+    QCOMPARE(second()->curating().curation(id).label, ColourLabel::Red);
     QTest::keyClick(m_window->grid(), Qt::Key_4, Qt::AltModifier);
-    QCOMPARE(second()->curation(id).label, ColourLabel::Blue);
+    QCOMPARE(second()->curating().curation(id).label, ColourLabel::Blue);
     QTest::keyClick(m_window->grid(), Qt::Key_4, Qt::AltModifier); // again: off (darktable)
-    QCOMPARE(second()->curation(id).label, ColourLabel::None);
+    QCOMPARE(second()->curating().curation(id).label, ColourLabel::None);
     QTest::keyClick(m_window->grid(), Qt::Key_3, Qt::AltModifier);
-    QCOMPARE(second()->curation(id).label, ColourLabel::Green);
+    QCOMPARE(second()->curating().curation(id).label, ColourLabel::Green);
     QCOMPARE(m_window->model()->clipById(id)->label, ColourLabel::Green);
 }
 
@@ -197,7 +197,7 @@ void TestLibraryCurating::contextMenuRatesTheClickedClip()
         QContextMenuEvent::Mouse, rect.center(), w.grid()->viewport()->mapToGlobal(rect.center()));
     QApplication::sendEvent(w.grid()->viewport(), &event);
     QVERIFY(found);
-    QCOMPARE(second()->curation(id).rating, 4);
+    QCOMPARE(second()->curating().curation(id).rating, 4);
 }
 
 void TestLibraryCurating::filtersShowExactlyTheClipsThatPass()

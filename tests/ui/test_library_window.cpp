@@ -196,7 +196,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     const ThumbnailKey key {first->id, first->keyposes.front()};
     QVERIFY(QTest::qWaitFor([&] { return w.thumbnails()->find(key) != nullptr; }, 60000));
     QVERIFY(w.thumbnails()->available());
-    const auto png = w.library()->thumbnail(key.clip, key.frame, 160);
+    const auto png = w.library()->thumbnails().thumbnail(key.clip, key.frame, 160);
     QVERIFY(png.has_value());
     QImage stored;
     QVERIFY(stored.loadFromData(png->data(), int(png->size()), "PNG"));
@@ -461,7 +461,7 @@ void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
     QVERIFY(!root.isEmpty());
     {
         auto lib = library::Library::open(root.toStdString());
-        lib->changeLibraryParams({{"k", "2.5"}, {"fc", "6"}});
+        lib->settings().changeLibraryParams({{"k", "2.5"}, {"fc", "6"}});
     }
     Params params;
     params.set("k", "2.5");

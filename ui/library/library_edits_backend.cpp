@@ -14,7 +14,7 @@ LibraryEditsBackend::LibraryEditsBackend(std::shared_ptr<library::Library> libra
 std::int64_t LibraryEditsBackend::clipId(const QString& clipPath) const
 {
     const QString rel = QDir(m_root).relativeFilePath(clipPath);
-    const std::optional<library::ClipRow> row = m_library->clipByPath(rel.toStdString());
+    const std::optional<library::ClipRow> row = m_library->files().clipByPath(rel.toStdString());
     if (!row)
         throw std::runtime_error(QStringLiteral("%1 is not a clip of the library %2")
                                      .arg(rel, QDir::toNativeSeparators(m_root))

@@ -148,7 +148,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
         std::shared_ptr<library::Library> lib = holder->get();
         if (!lib)
             return std::nullopt;
-        const auto png = lib->thumbnail(id, frame, size);
+        const auto png = lib->thumbnails().thumbnail(id, frame, size);
         if (!png)
             return std::nullopt;
         return QByteArray(reinterpret_cast<const char*>(png->data()), qsizetype(png->size()));
@@ -156,7 +156,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
     source.store = [holder](std::int64_t id, int frame, int size, const QByteArray& png) {
         std::shared_ptr<library::Library> lib = holder->get();
         if (lib)
-            lib->storeThumbnail(id, frame, size,
+            lib->thumbnails().storeThumbnail(id, frame, size,
                                 std::vector<unsigned char>(png.begin(), png.end()));
     };
     const qreal dpr = qApp->primaryScreen() ? qApp->primaryScreen()->devicePixelRatio() : 1.0;
@@ -703,7 +703,7 @@ void LibraryWindow::applyOpened(const std::shared_ptr<Opened>& o)
     // now, so that the first "Find Similar Poses" answers as fast as the next ones.
     m_searchWarmup = QtConcurrent::run([lib = m_lib] {
         try {
-            lib->prepareSearch();
+            lib->poses().prepareSearch();
         } catch (const std::exception&) { // a damaged cache: the search itself will say so
         }
     });
@@ -1085,7 +1085,8 @@ void LibraryWindow::rateClips(int stars, std::vector<qint64> clips)
 {
     if (clips.empty())
         clips = selectedClips();
-    curate(clips, [&](const std::vector<std::int64_t>& ids) { m_lib->setRating(ids, stars); });
+    curate(clips,
+        [&](const std::vector<std::int64_t>& ids) { m_lib->curating().setRating(ids, stars); });
 }
 
 void LibraryWindow::toggleLabel(library::ColourLabel label, std::vector<qint64> clips)
@@ -1098,7 +1099,8 @@ void LibraryWindow::toggleLabel(library::ColourLabel label, std::vector<qint64> 
         all = all && row && row->label == label;
     }
     const library::ColourLabel set = all ? library::ColourLabel::None : label;
-    curate(clips, [&](const std::vector<std::int64_t>& ids) { m_lib->setLabel(ids, set); });
+    curate(clips,
+        [&](const std::vector<std::int64_t>& ids) { m_lib->curating().setLabel(ids, set); });
 }
 
 void LibraryWindow::changeTags(const QStringList& add, const QStringList& remove,
@@ -1108,9 +1110,9 @@ void LibraryWindow::changeTags(const QStringList& add, const QStringList& remove
         clips = selectedClips();
     curate(clips, [&](const std::vector<std::int64_t>& ids) {
         for (const QString& t : add)
-            m_lib->addTag(ids, t.toStdString());
+            m_lib->curating().addTag(ids, t.toStdString());
         for (const QString& t : remove)
-            m_lib->removeTag(ids, t.toStdString());
+            m_lib->curating().removeTag(ids, t.toStdString());
     });
 }
 
@@ -1320,7 +1322,7 @@ void LibraryWindow::runSimilar()
     }
     std::vector<library::Library::Match> matches;
     try {
-        matches = m_lib->similar(clip, frame, options);
+        matches = m_lib->poses().similar(clip, frame, options);
     } catch (const std::exception& e) {
         statusBar()->showMessage(tr("Pose search failed: %1").arg(QString::fromUtf8(e.what())));
         return;

@@ -165,7 +165,7 @@ int LibraryWindow::reanalyseClips(
     QStringList failures;
     for (qint64 id : clips) {
         try {
-            m_lib->changeClipParams(id, changes); // one transaction per clip
+            m_lib->settings().changeClipParams(id, changes); // one transaction per clip
             ++stored;
         } catch (const std::exception& e) {
             const library::ClipRow* row = m_model->clipById(id);
