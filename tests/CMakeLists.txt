@@ -92,7 +92,8 @@ endif()
 # The library index (core/library) on temporary copies of the shared clips. Label "core".
 find_package(SQLite3 REQUIRED)
 add_executable(keypose_library_tests core/test_main.cpp core/test_library.cpp
-  core/test_library_truth.cpp core/test_library_store.cpp core/test_library_paths.cpp)
+  core/test_library_truth.cpp core/test_library_store.cpp core/test_library_paths.cpp
+  core/test_library_parts.cpp)
 target_link_libraries(keypose_library_tests PRIVATE keypose_library SQLite::SQLite3 GTest::gtest)
 target_sources(keypose_library_tests PRIVATE core/test_analysis_codec.cpp)
 target_compile_definitions(keypose_library_tests PRIVATE
