@@ -7,11 +7,15 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace keypose {
 
 struct LoadOptions {
     std::string asfPath;          // for .amc: explicit skeleton (else findAsfFor)
+    // The reader's companion files as companionFiles() found them (the caller checked them):
+    // used instead of looking again. Empty: the reader looks.
+    std::vector<std::string> companions;
     std::optional<double> fps;    // overrides the file's rate (AMC default 120)
     ParseLimits limits;
 };

@@ -52,7 +52,9 @@ Clip readFbx(const std::string& file, const std::string& part, const LoadOptions
 // AMC has no rate of its own: 120 fps (the CMU capture rate) unless one is given.
 Clip readAmc(const std::string& file, const std::string&, const LoadOptions& options)
 {
-    const std::string asf = options.asfPath.empty() ? findAsfFor(file) : options.asfPath;
+    const std::string asf = !options.asfPath.empty() ? options.asfPath
+        : !options.companions.empty()                ? options.companions.front()
+                                                     : findAsfFor(file);
     return loadAsfAmc(asf, file, options.fps.value_or(120.0), options.limits);
 }
 
@@ -98,6 +100,11 @@ std::pair<std::string, std::string> splitClipReference(const std::string& path)
 const ClipReader* readerFor(const std::string& path)
 {
     return byExtension(lowerExtension(splitClipReference(path).first));
+}
+
+const ClipReader* readerForFile(const std::string& file)
+{
+    return byExtension(lowerExtension(file));
 }
 
 std::vector<std::string> companionFiles(const std::string& path)

@@ -40,6 +40,10 @@ const std::vector<ClipReader>& clipReaders();
 // nullptr when none reads it.
 const ClipReader* readerFor(const std::string& path);
 
+// The reader of a file by its own extension (case ignored; a '#' is part of the name): what a
+// folder scan asks of each file name. nullptr when none reads it.
+const ClipReader* readerForFile(const std::string& file);
+
 // "walk.fbx#Take 001" → {"walk.fbx", "Take 001"}; a '#' that does not follow the extension of a
 // reader with parts is part of the file name ({path, ""}).
 std::pair<std::string, std::string> splitClipReference(const std::string& path);
