@@ -52,11 +52,18 @@ add_library(keypose_core STATIC
   signal/scales.cpp
   keypose/matching.cpp
   keypose/ward_mojena.cpp
+  clipdata/clip_home.cpp
+  clipdata/per_user.cpp
+  clipdata/folder_home.cpp
+  clipdata/demo_home.cpp
+  clipdata/clip_pipeline.cpp
 )
 target_include_directories(keypose_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(ZLIB REQUIRED)
+# xxHash: the per-user annotation folder's names (clipdata/per_user, as library/ names its folders).
+find_library(KEYPOSE_XXHASH_LIB xxhash REQUIRED)
 target_link_libraries(keypose_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE ZLIB::ZLIB)
+  PRIVATE ZLIB::ZLIB ${KEYPOSE_XXHASH_LIB})
 target_compile_options(keypose_core PRIVATE $<$<CONFIG:Release>:-O3>)
 # Vectorised sin/cos for the analysis' forward kinematics (kinematics/batch_trig.h): glibc declares
 # libmvec's variants only under -ffast-math, and GCC vectorises that loop only at -O3. The unit
@@ -69,13 +76,13 @@ endif()
 
 # keypose_library: the library index (docs/library.md) — SQLite (C API) and xxHash, no Qt.
 find_package(SQLite3 REQUIRED)
-find_library(KEYPOSE_XXHASH_LIB xxhash REQUIRED)
 add_library(keypose_library STATIC
   library/store.cpp
   library/analysis_codec.cpp
   library/pose_descriptor.cpp
   library/library.cpp
   library/curation.cpp
+  library/library_home.cpp
 )
 target_link_libraries(keypose_library PUBLIC keypose_core PRIVATE SQLite::SQLite3 ${KEYPOSE_XXHASH_LIB})
 target_compile_options(keypose_library PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -60,8 +60,7 @@ add_library(keypose_ui STATIC
   dialogs/clip_health_dialog.cpp
   dialogs/help_menu.cpp
   session/clip_session.cpp
-  session/edits_store.cpp
-  session/truth_store.cpp
+  session/annotation_store.cpp
   session/playback_controller.cpp
   session/clip_actions.cpp
   session/clip_view.cpp

@@ -5,7 +5,6 @@
 #include "ui/dialogs/help_menu.h"
 #include <set>
 
-#include "ui/session/truth_store.h"
 
 #include "core/keypose/analysis.h"
 #include "core/kinematics/role_mapping_store.h"
@@ -14,9 +13,8 @@
 #include "ui/models/keypose_document.h"
 #include "ui/session/clip_actions.h"
 #include "ui/session/clip_session.h"
-#include "ui/session/edits_store.h"
+#include "ui/session/annotation_store.h"
 #include "ui/session/playback_controller.h"
-#include "ui/session/truth_store.h"
 
 #include <QAction>
 #include <QApplication>
@@ -94,7 +92,7 @@ MainWindow::~MainWindow()
     m_view->document()->undoStack()->disconnect(this);
     m_view->document()->disconnect(this);
     m_view->session()->disconnect(this);
-    m_view->store()->disconnect(this);
+    m_view->annotations()->disconnect(this);
     m_view->playback()->disconnect(this);
     m_view->disconnect(this);
 }
@@ -252,7 +250,7 @@ void MainWindow::buildStatusBar()
 void MainWindow::connectView()
 {
     ClipSession* session = m_view->session();
-    EditsStore* store = m_view->store();
+    AnnotationStore* store = m_view->annotations();
     PlaybackController* playback = m_view->playback();
     connect(m_view, &ClipView::clipReady, this, &MainWindow::onClipReady);
     connect(m_view, &ClipView::loadFailed, this, &MainWindow::loadFailed);
@@ -330,9 +328,16 @@ void MainWindow::connectView()
             m_saveNotice->close();
     });
 
-    connect(store, &EditsStore::saved, this, &MainWindow::editsSaved);
-    connect(store, &EditsStore::saveFailed, this, &MainWindow::onSaveFailed);
-    connect(store, &EditsStore::stateChanged, this, &MainWindow::updateTitle);
+    connect(store, &AnnotationStore::saved, this, [this](AnnotationKind kind, const QString& at) {
+        if (kind == AnnotationKind::Edits)
+            emit editsSaved(at);
+    });
+    connect(store, &AnnotationStore::saveFailed, this,
+        [this](AnnotationKind kind, const QString& error) {
+            if (kind == AnnotationKind::Edits)
+                onSaveFailed(error);
+        });
+    connect(store, &AnnotationStore::stateChanged, this, &MainWindow::updateTitle);
     connect(m_view->document(), &KeyposeDocument::editsChanged, this, [this] {
         updateClipInfo();
         updateTitle();
@@ -435,7 +440,7 @@ QString MainWindow::clipPath() const
 }
 QString MainWindow::sidecarFile() const
 {
-    return m_view->store()->location();
+    return m_view->annotations()->location(AnnotationKind::Edits);
 }
 int MainWindow::currentFrame() const
 {
@@ -447,7 +452,7 @@ bool MainWindow::isPlaying() const
 }
 bool MainWindow::hasUnsavedEdits() const
 {
-    return clip() && m_view->store()->hasUnsavedEdits();
+    return clip() && m_view->annotations()->hasUnsaved(AnnotationKind::Edits);
 }
 const Params& MainWindow::params() const
 {
@@ -577,7 +582,7 @@ bool MainWindow::saveEdits()
         return false;
     if (clipPath().isEmpty())
         return saveEditsAs();
-    return m_view->store()->save();
+    return m_view->annotations()->save(AnnotationKind::Edits);
 }
 
 bool MainWindow::saveEditsAs()
@@ -591,7 +596,7 @@ bool MainWindow::saveEditsAs()
     if (path.isEmpty())
         return false;
     try {
-        m_view->store()->saveCopy(path);
+        m_view->annotations()->saveCopy(path);
     } catch (const std::exception& e) {
         showMessage(tr("Edits not saved"), tr("Could not write %1: %2").arg(path, e.what()), true);
         return false;
@@ -667,7 +672,7 @@ void MainWindow::showClipInfo()
                                       .arg(document()->keyposes().size())});
     facts.append({tr("Edits file"),
                   path.isEmpty() ? tr("none (generated clip)")
-                                 : sidecarFile() + (m_view->store()->isFallback()
+                                 : sidecarFile() + (m_view->annotations()->isFallback(AnnotationKind::Edits)
                                                         ? tr(" (per-user: the clip's folder is read-only)")
                                                         : QString())});
     // The dialog is closed before the mapping is stored and the clip re-analysed: nothing is
@@ -795,8 +800,9 @@ void MainWindow::updateRecentMenu()
 
 bool MainWindow::mergeOutsideChanges()
 {
-    const std::set<int> frames = m_view->store()->mergeOutside();
-    const bool truth = m_view->truthStore()->mergeOutside();
+    const AnnotationStore::Merged merged = m_view->annotations()->mergeOutside();
+    const std::set<int>& frames = merged.frames;
+    const bool truth = merged.truth;
     if (!frames.empty() || truth)
         statusBar()->showMessage(tr("Changes made outside this window were merged"), 8000);
     return !frames.empty() || truth;

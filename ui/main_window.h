@@ -110,7 +110,7 @@ public slots:
     void showExportDialog();
     void showSettingsDialog();
     // The sidecar and truth file may have been changed by a script or another window: merged
-    // into the document (EditsStore/TruthStore::mergeOutside). Runs when the window is
+    // into the document (AnnotationStore::mergeOutside). Runs when the window is
     // activated; true when the document changed.
     bool mergeOutsideChanges();
 

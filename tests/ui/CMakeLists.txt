@@ -1,6 +1,6 @@
 # UI tests, one executable per file, each linking keypose_ui:
 #   label "ui" (QT_QPA_PLATFORM=offscreen, no GL): test_ranking_model (models + undo),
-#     test_edits_store (where and when edits are written);
+#     test_annotation_store (where and when edits and ground truth are written);
 #   label "gl" (need a GL context: Xvfb): test_main_window (the whole window on a real clip),
 #     test_clip_window (the window's data paths, issue 9, each reproduced first).
 set(CMAKE_AUTOMOC ON)
@@ -20,7 +20,7 @@ function(keypose_ui_test name source label timeout)
 endfunction()
 
 keypose_ui_test(keypose_ui_model_tests test_ranking_model.cpp ui 120)
-keypose_ui_test(keypose_ui_edits_store_tests test_edits_store.cpp ui 120)
+keypose_ui_test(keypose_ui_annotation_store_tests test_annotation_store.cpp ui 120)
 keypose_ui_test(keypose_ui_window_tests test_main_window.cpp gl 300)
 # It compares the screen with a snapshot: alone, so that parallel GL tests on a loaded (or
 # sanitized) build cannot starve the X server between the two reads.
@@ -38,11 +38,11 @@ keypose_ui_test(keypose_ui_time_window_tests test_time_window.cpp gl 300)
 find_program(SETPRIV setpriv)
 execute_process(COMMAND id -u OUTPUT_VARIABLE KEYPOSE_UID OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(SETPRIV AND KEYPOSE_UID STREQUAL "0")
-  add_test(NAME keypose_ui_edits_store_unprivileged
+  add_test(NAME keypose_ui_annotation_store_unprivileged
     COMMAND ${SETPRIV} --reuid=nobody --regid=nogroup --clear-groups
       env HOME=/tmp QT_QPA_PLATFORM=offscreen
-      $<TARGET_FILE:keypose_ui_edits_store_tests> realReadOnlyFolder)
-  set_tests_properties(keypose_ui_edits_store_unprivileged PROPERTIES LABELS ui TIMEOUT 120)
+      $<TARGET_FILE:keypose_ui_annotation_store_tests> realReadOnlyFolder)
+  set_tests_properties(keypose_ui_annotation_store_unprivileged PROPERTIES LABELS ui TIMEOUT 120)
 endif()
 # The background export into a read-only folder, for real (as nobody). It needs GL, so it runs
 # its own X server, open to every user (-ac): nobody cannot read root's X authority file.

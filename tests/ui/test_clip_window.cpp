@@ -16,7 +16,7 @@
 #include "ui/models/ranking_model.h"
 #include "ui/session/clip_session.h"
 #include "ui/session/clip_view.h"
-#include "ui/session/edits_store.h"
+#include "ui/session/annotation_store.h"
 #include "ui/session/playback_controller.h"
 #include "ui/views/descent_plot.h"
 #include "ui/views/ranking_view.h"
@@ -694,13 +694,12 @@ void TestClipWindow::readOnlyFolderUsesThePerUserStore()
     QTemporaryDir dir, perUser;
     const QString a = copyMocap(dir, QStringLiteral("bvh/07_01.bvh"));
     const QString folder = QFileInfo(a).absolutePath();
-    auto readOnly = [folder](const QString& f) { return f != folder; };
+    auto readOnly = [folder](const std::string& f) { return QString::fromStdString(f) != folder; };
     std::map<int, bool> expected;
     {
         MainWindow w;
         w.setInteractive(true);
-        w.clipView()->store()->setBackend(
-            std::make_unique<SidecarBackend>(perUser.path(), readOnly));
+        w.clipView()->annotations()->setHome(makeFolderHome(perUser.path(), readOnly));
         bool modal = false;
         QTimer watcher;
         connect(&watcher, &QTimer::timeout, this, [&] {
@@ -725,8 +724,7 @@ void TestClipWindow::readOnlyFolderUsesThePerUserStore()
     }
     MainWindow again;
     again.setInteractive(false);
-    again.clipView()->store()->setBackend(
-        std::make_unique<SidecarBackend>(perUser.path(), readOnly));
+    again.clipView()->annotations()->setHome(makeFolderHome(perUser.path(), readOnly));
     QVERIFY(openAndWait(again, a));
     QCOMPARE(again.document()->edits().overrides, expected);
 }

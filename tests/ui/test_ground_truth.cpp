@@ -20,7 +20,7 @@
 #include "ui/session/clip_actions.h"
 #include "ui/session/clip_view.h"
 #include "ui/session/playback_controller.h"
-#include "ui/session/truth_store.h"
+#include "ui/session/annotation_store.h"
 #include "ui/views/method_overlay.h"
 #include "ui/views/speed_plot.h"
 #include "ui/views/timeline.h"
@@ -139,7 +139,7 @@ void TestGroundTruth::markMoveUnmarkWithUndoAndTheFileReadsBack()
         if (a != view->clipActions()->markTruth)
             QVERIFY2(!a->shortcuts().contains(QKeySequence(Qt::Key_T)), qPrintable(a->text()));
 
-    QSignalSpy saved(view->truthStore(), &TruthStore::saved);
+    QSignalSpy saved(view->annotations(), &AnnotationStore::saved);
     for (int frame : f) {
         view->playback()->seekFrame(frame);
         QTest::keyClick(&w, Qt::Key_T);
@@ -190,7 +190,7 @@ void TestGroundTruth::markMoveUnmarkWithUndoAndTheFileReadsBack()
     }
     QVERIFY(QTest::qWaitFor([&] { return QFileInfo::exists(file); }, 5000));
     QVERIFY(QTest::qWaitFor([&] { return framesOnDisk(file) == states.back(); }, 5000));
-    QVERIFY(!view->truthStore()->hasUnsavedTruth());
+    QVERIFY(!view->annotations()->hasUnsaved(AnnotationKind::Truth));
     QVERIFY(!saved.isEmpty());
 
     // Reopening the clip shows what was stored.
@@ -300,13 +300,15 @@ void TestGroundTruth::realReadOnlyFolder()
     const std::shared_ptr<const Analysis> analysis = std::make_shared<Analysis>(analyze(*loaded));
 
     KeyposeDocument doc;
-    TruthStore store(&doc);
-    store.setBackend(std::make_unique<TruthFileBackend>(perUser.filePath("truth")));
-    QVERIFY(!store.open(clip, nullptr));
+    AnnotationStore store(&doc);
+    store.setHome(makeFolderHome(perUser.filePath("truth")));
+    const ClipRef ref { clip.toStdString() };
+    store.open(ref, nullptr);
+    QVERIFY(!store.storedTruth());
     doc.reset(loaded, analysis, {});
-    QVERIFY(store.isFallback());
-    QSignalSpy saved(&store, &TruthStore::saved);
-    QSignalSpy failed(&store, &TruthStore::saveFailed);
+    QVERIFY(store.isFallback(AnnotationKind::Truth));
+    QSignalSpy saved(&store, &AnnotationStore::saved);
+    QSignalSpy failed(&store, &AnnotationStore::saveFailed);
     GroundTruth fresh;
     fresh.clip = "07_01.bvh";
     fresh.category = "walk";
@@ -314,17 +316,20 @@ void TestGroundTruth::realReadOnlyFolder()
     const std::vector<int> f = threeFrames(*analysis);
     for (int frame : f)
         doc.undoStack()->push(new SetTruthFrameCommand(&doc, frame, true, fresh));
-    QVERIFY(QTest::qWaitFor([&] { return !saved.isEmpty() && !store.hasUnsavedTruth(); }, 5000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return !saved.isEmpty() && !store.hasUnsaved(AnnotationKind::Truth); }, 5000));
     QVERIFY(failed.isEmpty());
     const QString besideFile = QString::fromStdString(truthPathFor(clip.toStdString()));
     QVERIFY(!QFileInfo::exists(besideFile));
-    QVERIFY(store.location().startsWith(perUser.filePath("truth")));
-    QCOMPARE(framesOnDisk(store.location()), f);
+    const QString location = store.location(AnnotationKind::Truth);
+    QVERIFY(location.startsWith(perUser.filePath("truth")));
+    QCOMPARE(framesOnDisk(location), f);
     // A second store (the next session) reads it back from the per-user file.
     KeyposeDocument doc2;
-    TruthStore again(&doc2);
-    again.setBackend(std::make_unique<TruthFileBackend>(perUser.filePath("truth")));
-    const std::optional<GroundTruth> back = again.open(clip, nullptr);
+    AnnotationStore again(&doc2);
+    again.setHome(makeFolderHome(perUser.filePath("truth")));
+    again.open(ref, nullptr);
+    const std::optional<GroundTruth> back = again.storedTruth();
     QVERIFY(back);
     QCOMPARE(back->frames, f);
 }
@@ -394,14 +399,14 @@ void TestGroundTruth::libraryClipTruthGoesToTheDatabaseAndSurvivesReopening()
         w.openClip(id);
         QVERIFY(QTest::qWaitFor([&] { return !clipOpened.isEmpty(); }, 60000));
         ClipView* view = w.clipView();
-        QSignalSpy saved(view->truthStore(), &TruthStore::saved);
+        QSignalSpy saved(view->annotations(), &AnnotationStore::saved);
         f = threeFrames(*view->document()->analysis());
         for (int frame : f) {
             view->playback()->seekFrame(frame);
             view->toggleTruthAtCurrentFrame();
         }
-        QVERIFY(QTest::qWaitFor([&] { return !view->truthStore()->hasUnsavedTruth(); }, 5000));
-        QVERIFY(view->truthStore()->location().contains("library.db"));
+        QVERIFY(QTest::qWaitFor([&] { return !view->annotations()->hasUnsaved(AnnotationKind::Truth); }, 5000));
+        QVERIFY(view->annotations()->location(AnnotationKind::Truth).contains("library.db"));
         // In library.db (read by a second connection), not beside the clip.
         const std::optional<GroundTruth> stored = lib->truth(id);
         QVERIFY(stored);

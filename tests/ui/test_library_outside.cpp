@@ -10,9 +10,8 @@
 #include "ui/library/library_window.h"
 #include "ui/models/keypose_document.h"
 #include "ui/session/clip_view.h"
-#include "ui/session/edits_store.h"
+#include "ui/session/annotation_store.h"
 #include "ui/session/playback_controller.h"
-#include "ui/session/truth_store.h"
 
 #include <QDirIterator>
 #include <QElapsedTimer>
@@ -133,7 +132,7 @@ void TestLibraryOutside::outsideEditsMergedAndKept()
     QVERIFY(doc->isKeypose(mine));
     QVERIFY(doc->isKeypose(theirs));
     QVERIFY(!doc->isKeypose(theirsRemoved));
-    QVERIFY(!w.clipView()->store()->hasUnsavedEdits());
+    QVERIFY(!w.clipView()->annotations()->hasUnsaved(AnnotationKind::Edits));
 
     // The window's next edit stores its own frame only: the outside ones stay in the database.
     const int mine2 = (automatic[2] + automatic[3]) / 2;
@@ -192,7 +191,7 @@ void TestLibraryOutside::outsideTruthMergedAndKept()
     // The window marks a third frame; meanwhile another writer marks a fourth.
     const int mine = 3 * n / 5;
     const int theirs = 4 * n / 5;
-    QSignalSpy saved(w.clipView()->truthStore(), &TruthStore::saved);
+    QSignalSpy saved(w.clipView()->annotations(), &AnnotationStore::saved);
     {
         auto other = library::Library::open(m_root.toStdString());
         GroundTruth more = *other->truth(id);
@@ -351,7 +350,7 @@ void TestLibraryOutside::windowAndScriptsSoak()
     QCOMPARE(acknowledged, writerRuns * int(scriptFrames.size()));
     QVERIFY2(listFailures == 0, qPrintable(listError));
     QVERIFY(listRuns >= 2);
-    QVERIFY(w.clipView()->store()->flush());
+    QVERIFY(w.clipView()->annotations()->flush(AnnotationKind::Edits));
     const bool scriptOn = writerRuns % 2 == 1; // the last run added
 
     // Everything acknowledged is stored; the window shows it once it has merged.

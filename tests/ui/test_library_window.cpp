@@ -16,7 +16,7 @@
 #include "ui/session/clip_actions.h"
 #include "ui/session/clip_session.h"
 #include "ui/session/clip_view.h"
-#include "ui/session/edits_store.h"
+#include "ui/session/annotation_store.h"
 #include "ui/session/playback_controller.h"
 #include "ui/models/ranking_model.h"
 #include "ui/views/ranking_view.h"
@@ -269,7 +269,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(clipOpened.takeFirst().at(0).toLongLong(), id);
     QVERIFY(w.isShowingClip());
-    QVERIFY(w.clipView()->store()->clipPath().endsWith(QString::fromStdString(before.relPath)));
+    QVERIFY(w.clipView()->annotations()->clipPath().endsWith(QString::fromStdString(before.relPath)));
     QCOMPARE(w.clipView()->document()->keyposes(), before.keyposes);
 
     // Edit: a keypose at a frame between two of them.
@@ -281,7 +281,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     QVERIFY(waitFor(stored2, 10000));
     QCOMPARE(w.library()->edits(id).overrides.count(frame), size_t(1));
     // The library database is the one place: no sidecar beside the clip.
-    QVERIFY(!QFileInfo::exists(w.clipView()->store()->clipPath() + QStringLiteral(".keypose.json")));
+    QVERIFY(!QFileInfo::exists(w.clipView()->annotations()->clipPath() + QStringLiteral(".keypose.json")));
 
     // Back: the library again, the tile's count one more, marked edited, and still selected.
     QAction* back = w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"));
@@ -306,7 +306,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     next->trigger();
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), expectedNext);
-    QVERIFY(w.clipView()->store()->clipPath().endsWith(
+    QVERIFY(w.clipView()->annotations()->clipPath().endsWith(
         QString::fromStdString(w.model()->clipById(expectedNext)->relPath)));
     QAction* previous = w.findChild<QAction*>(QStringLiteral("actionPreviousClip"));
     clipOpened.clear();

@@ -54,7 +54,7 @@ void ResetEditsCommand::redo()
 void ResetEditsCommand::undo()
 {
     // Only the overrides this reset cleared come back: a frame another writer changed since
-    // (merged by EditsStore::mergeOutside) keeps its value.
+    // (merged by AnnotationStore::mergeOutside) keeps its value.
     KeyposeEdits edits = m_document->edits();
     for (const auto& [frame, on] : m_previous.overrides)
         edits.overrides[frame] = on;

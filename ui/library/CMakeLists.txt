@@ -10,8 +10,6 @@ add_library(keypose_library_ui STATIC
   library_grid.cpp
   index_progress.cpp
   similar_view.cpp
-  library_edits_backend.cpp
-  library_truth_backend.cpp
   library_window.cpp
   demo_banner.cpp
   library_drawn.cpp

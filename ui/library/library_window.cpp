@@ -14,13 +14,11 @@
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
 #include "ui/dialogs/help_menu.h"
-#include "ui/library/library_edits_backend.h"
-#include "ui/library/library_truth_backend.h"
 #include "ui/models/keypose_document.h"
 #include "ui/session/clip_actions.h"
 #include "ui/session/clip_view.h"
-#include "ui/session/edits_store.h"
-#include "ui/session/truth_store.h"
+#include "core/library/library_home.h"
+#include "ui/session/annotation_store.h"
 #include "ui/session/playback_controller.h"
 
 #include <QAction>
@@ -484,9 +482,9 @@ void LibraryWindow::buildClipPage()
     m_clipTitle = new QLabel(bar);
     layout->addWidget(bar);
 
-    // The clip view component; its edits go to the library database through the edits
-    // backend set when a library opens (EditsStore saves from a queued slot, never inside an
-    // undo command).
+    // The clip view component; its edits and truth go to the library database through the
+    // clip home set when a library opens (AnnotationStore saves from a queued slot, never
+    // inside an undo command).
     m_clipView = new ClipView(page);
     // A keypose's menu in the strip and the ranking: pose search over the whole library.
     m_clipView->setFrameMenuExtender([this](QMenu& menu, int frame) {
@@ -530,10 +528,16 @@ void LibraryWindow::buildClipPage()
     connect(m_clipView, &ClipView::clipReady, this, &LibraryWindow::onClipReady);
     connect(m_clipView->document(), &KeyposeDocument::editsChanged, this,
             &LibraryWindow::onEditsChanged);
-    connect(m_clipView->store(), &EditsStore::saved, this, &LibraryWindow::onEditsSaved);
-    connect(m_clipView->store(), &EditsStore::saveFailed, this, [this](const QString& error) {
-        statusBar()->showMessage(tr("Edits NOT stored: %1").arg(error));
-    });
+    connect(m_clipView->annotations(), &AnnotationStore::saved, this,
+        [this](AnnotationKind kind, const QString&) {
+            if (kind == AnnotationKind::Edits)
+                onEditsSaved();
+        });
+    connect(m_clipView->annotations(), &AnnotationStore::saveFailed, this,
+        [this](AnnotationKind kind, const QString& error) {
+            if (kind == AnnotationKind::Edits)
+                statusBar()->showMessage(tr("Edits NOT stored: %1").arg(error));
+        });
     connect(m_clipView, &ClipView::statusMessage, this,
             [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
     connect(m_clipView, &ClipView::notice, this,
@@ -678,8 +682,7 @@ void LibraryWindow::applyOpened(const std::shared_ptr<Opened>& o)
     m_root = o->root;
     m_lib = o->lib;
     m_thumbLib->set(o->root.toStdString(), o->dbDir.toStdString());
-    m_clipView->store()->setBackend(std::make_unique<LibraryEditsBackend>(m_lib, m_root));
-    m_clipView->truthStore()->setBackend(std::make_unique<LibraryTruthBackend>(m_lib, m_root));
+    m_clipView->annotations()->setHome(std::make_shared<library::LibraryHome>(m_lib));
     // Role mappings are library-wide: the clip view and the indexer read the same store.
     m_clipView->session()->setMappingStore(m_lib->roleMappings());
     m_currentClip = -1;
@@ -1219,20 +1222,20 @@ void LibraryWindow::openClip(qint64 clip, int frame)
             }
             return nullptr;
         };
-    m_clipView->openClip(m_currentPath, params, std::move(stored));
+    m_clipView->openClip(m_currentPath, params, std::move(stored), clip);
 }
 
 bool LibraryWindow::showsCurrentClip() const
 {
     return m_currentClip >= 0 && m_lib
-        && QFileInfo(m_clipView->store()->clipPath()) == QFileInfo(m_currentPath);
+        && QFileInfo(m_clipView->annotations()->clipPath()) == QFileInfo(m_currentPath);
 }
 
 void LibraryWindow::onClipReady()
 {
     if (!showsCurrentClip())
         return;
-    // The edits came from the library database (LibraryEditsBackend) with the clip.
+    // The edits came from the library database (LibraryHome) with the clip.
     KeyposeDocument* doc = m_clipView->document();
     if (!m_clipLoaded) {
         m_clipLoaded = true;
@@ -1368,8 +1371,9 @@ void LibraryWindow::checkOutsideChanges()
     int frames = 0;
     if (m_clipLoaded && showsCurrentClip()) {
         // Merged from here, outside any undo command: the stores read the database again.
-        const std::set<int> changed = m_clipView->store()->mergeOutside();
-        const bool truth = m_clipView->truthStore()->mergeOutside();
+        const AnnotationStore::Merged merged = m_clipView->annotations()->mergeOutside();
+        const std::set<int>& changed = merged.frames;
+        const bool truth = merged.truth;
         frames = int(changed.size());
         if (!changed.empty() || truth) {
             QStringList list;
@@ -1407,7 +1411,7 @@ void LibraryWindow::closeEvent(QCloseEvent* event)
         event->ignore();
         return;
     }
-    m_clipView->store()->flush();
+    m_clipView->annotations()->flush(AnnotationKind::Edits);
     cancelIndexing();
     event->accept();
 }

@@ -111,7 +111,7 @@ public slots:
     void showOpenFolderDialog();
     // Another process (a script, another window) may have changed the library's user data:
     // when Library::userDataStamp() moved, the open clip's edits and ground truth are merged
-    // into its document (EditsStore/TruthStore::mergeOutside) and the tiles re-read off the UI
+    // into its document (AnnotationStore::mergeOutside) and the tiles re-read off the UI
     // thread. Runs every second and when the window is activated (issue 14).
     void checkOutsideChanges();
     // Curating (issue 17), stored for `clips` (default: selectedClips()) in one transaction

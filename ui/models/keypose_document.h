@@ -1,7 +1,7 @@
 // The open clip, its analysis and the person's keypose edits, its ground truth (issue 8), and the
 // undo stack that changes them: the one source of truth for what every view shows. Only undo
 // commands call setEdits() and setTruth() (and the clip view, once, when a clip's stored truth
-// is read, and the stores when they merge another writer's changes — EditsStore::mergeOutside).
+// is read, and the stores when they merge another writer's changes — AnnotationStore::mergeOutside).
 #pragma once
 
 #include "core/evaluation/truth.h"

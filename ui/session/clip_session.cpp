@@ -1,12 +1,13 @@
 #include "ui/session/clip_session.h"
 
+#include "core/clipdata/clip_home.h"
 #include "core/kinematics/role_mapping_store.h"
 
 #include "core/formats/clip_loader.h"
 #include "core/keypose/extractor.h"
 #include "core/model/demo_clip.h"
 #include "ui/models/keypose_document.h"
-#include "ui/session/edits_store.h"
+#include "ui/session/annotation_store.h"
 
 #include <QFileInfo>
 #include <QFutureWatcher>
@@ -34,7 +35,7 @@ struct ClipSession::Result {
     double milliseconds = 0.0;
 };
 
-ClipSession::ClipSession(KeyposeDocument* document, EditsStore* store, QObject* parent)
+ClipSession::ClipSession(KeyposeDocument* document, AnnotationStore* store, QObject* parent)
     : QObject(parent)
     , m_document(document)
     , m_store(store)
@@ -59,11 +60,11 @@ void ClipSession::open(const QString& path, const QString& asfPath)
     start({.kind = Kind::Open, .path = path, .asfPath = asfPath, .params = m_params});
 }
 
-void ClipSession::open(
-    const QString& path, const QString& asfPath, const Params& params, StoredAnalysis stored)
+void ClipSession::open(const QString& path, const QString& asfPath, const Params& params,
+    StoredAnalysis stored, std::optional<std::int64_t> libraryId)
 {
     start({.kind = Kind::Open, .path = path, .asfPath = asfPath, .params = params,
-        .ownParams = true, .stored = std::move(stored)});
+        .ownParams = true, .stored = std::move(stored), .libraryId = libraryId});
 }
 
 void ClipSession::openDemo()
@@ -148,16 +149,8 @@ void ClipSession::start(Job job)
                 lastReport = now;
                 report(fraction, QString::fromUtf8(step));
             };
-            Params used = params;
-            if (mappings && used.roleMap.empty()) {
-                // A mapping the user set for this skeleton (same joint names and hierarchy).
-                // An unreadable store is not this clip's problem: analyse without it.
-                try {
-                    if (auto m = mappings->lookup(skeletonSignature(clip->skeleton)))
-                        used.roleMap = *m;
-                } catch (const std::exception&) {
-                }
-            }
+            // A mapping the user set for this skeleton (same joint names and hierarchy).
+            const Params used = withRememberedMapping(params, clip->skeleton, mappings.get());
             if (stored)
                 r.analysis = stored();
             if (r.analysis && r.analysis->frames != clip->motion.frameCount())
@@ -228,7 +221,9 @@ void ClipSession::apply(const Job& job, Result r)
         return;
     // The stored edits are read now, not by the worker: a re-opened clip gets the last save.
     QString problem;
-    KeyposeEdits edits = m_store->open(job.path, r.clip->name(), &problem);
+    const ClipRef ref { job.kind == Kind::Demo ? std::string() : job.path.toStdString(),
+        job.libraryId, job.asfPath.toStdString() };
+    KeyposeEdits edits = m_store->open(ref, &problem);
     m_clipPath = job.path;
     m_asfPath = job.asfPath;
     if (job.ownParams) {

@@ -3,6 +3,7 @@
 // clip itself lives in the document beside its analysis (KeyposeDocument::clip()).
 #pragma once
 
+#include "core/clipdata/clip_ref.h"
 #include "core/keypose/extractor.h"
 #include "core/keypose/params.h"
 #include "core/model/clip.h"
@@ -22,13 +23,13 @@ class RoleMappingStore;
 
 namespace keypose::ui {
 
-class EditsStore;
+class AnnotationStore;
 class KeyposeDocument;
 
 class ClipSession : public QObject {
     Q_OBJECT
 public:
-    ClipSession(KeyposeDocument* document, EditsStore* store, QObject* parent = nullptr);
+    ClipSession(KeyposeDocument* document, AnnotationStore* store, QObject* parent = nullptr);
     // Cancels every job still running and waits for it (a cancelled analysis stops at its next
     // step), so no worker outlives the window.
     ~ClipSession() override;
@@ -42,9 +43,10 @@ public:
     // Opens `path` with `params`, which become the session's once it opens (a library clip: the
     // library's parameters and the clip's overrides; their frame rate is the one read). When
     // `stored` gives an analysis of as many frames as the file has, it is shown as it is: the
-    // clip is not analysed again (issue 15). Re-analysing later uses `params`.
+    // clip is not analysed again (issue 15). Re-analysing later uses `params`. `libraryId`:
+    // the clip's id in the library its annotations live in (ClipRef), when it has one.
     void open(const QString& path, const QString& asfPath, const Params& params,
-              StoredAnalysis stored);
+              StoredAnalysis stored, std::optional<std::int64_t> libraryId = {});
     void openDemo();
     // New parameters. While a clip is opening, that open restarts with them (it is not
     // dropped); otherwise the open clip is re-analysed, keeping its edits.
@@ -93,13 +95,14 @@ private:
         Params params;
         bool ownParams = false; // params given with the open: the session's once it opens
         StoredAnalysis stored;
+        std::optional<std::int64_t> libraryId;
         std::shared_ptr<std::atomic<bool>> cancel;
     };
     void start(Job job); // job.id and job.cancel are set here
     void apply(const Job& job, Result result);
 
     KeyposeDocument* m_document;
-    EditsStore* m_store;
+    AnnotationStore* m_store;
     Params m_params;
     QString m_clipPath;
     QString m_asfPath;

@@ -9,9 +9,8 @@
 #include "ui/models/ranking_model.h"
 #include "ui/session/clip_actions.h"
 #include "ui/session/clip_session.h"
-#include "ui/session/edits_store.h"
+#include "ui/session/annotation_store.h"
 #include "ui/session/playback_controller.h"
-#include "ui/session/truth_store.h"
 #include "ui/views/descent_plot.h"
 #include "ui/views/error_plot.h"
 #include "ui/views/method_overlay.h"
@@ -75,9 +74,8 @@ ClipView::ClipView(QWidget* parent)
     : QWidget(parent)
     , m_document(new KeyposeDocument(this))
     , m_rankingModel(new RankingModel(m_document, this))
-    , m_store(new EditsStore(m_document, this))
-    , m_truthStore(new TruthStore(m_document, this))
-    , m_session(new ClipSession(m_document, m_store, this))
+    , m_annotations(new AnnotationStore(m_document, this))
+    , m_session(new ClipSession(m_document, m_annotations, this))
     , m_playback(new PlaybackController(m_document, this))
     , m_actions(new ClipActions(this, m_document->undoStack()))
 {
@@ -110,12 +108,16 @@ ClipView::ClipView(QWidget* parent)
     connect(m_methodOverlay, &MethodOverlay::failed, this, [this](const QString& error) {
         emit statusMessage(tr("%1 failed: %2").arg(m_methodOverlay->method(), error), 8000);
     });
-    connect(m_truthStore, &TruthStore::saveFailed, this, [this](const QString& error) {
-        emit statusMessage(tr("Ground truth not saved: %1").arg(error), 8000);
-    });
-    connect(m_truthStore, &TruthStore::stateChanged, this, &ClipView::updateScore);
-    connect(m_truthStore, &TruthStore::saved, this, [this](const QString& location) {
-        if (m_truthStore->isFallback() && !m_truthFallbackSaid) {
+    connect(m_annotations, &AnnotationStore::saveFailed, this,
+        [this](AnnotationKind kind, const QString& error) {
+            if (kind == AnnotationKind::Truth)
+                emit statusMessage(tr("Ground truth not saved: %1").arg(error), 8000);
+        });
+    connect(m_annotations, &AnnotationStore::stateChanged, this, &ClipView::updateScore);
+    connect(m_annotations, &AnnotationStore::saved, this,
+        [this](AnnotationKind kind, const QString& location) {
+        if (kind == AnnotationKind::Truth && m_annotations->isFallback(kind)
+            && !m_truthFallbackSaid) {
             m_truthFallbackSaid = true;
             emit statusMessage(tr("The clip's folder is read-only: ground truth is kept in %1")
                                    .arg(QDir::toNativeSeparators(location)),
@@ -154,8 +156,7 @@ ClipView::~ClipView()
     // picture; its thread is waited for (it reads the clip and calls this view).
     stopExport();
     delete m_session;
-    delete m_store;
-    delete m_truthStore;
+    delete m_annotations;
     delete m_methodOverlay; // waits for a running comparison
     // The document is a child and outlives this body: disconnect it from the views first.
     m_document->undoStack()->disconnect(this);
@@ -420,10 +421,10 @@ void ClipView::openClip(const QString& path, const QString& asfPath)
 }
 
 void ClipView::openClip(const QString& path, const Params& params,
-    std::function<std::shared_ptr<const Analysis>()> stored)
+    std::function<std::shared_ptr<const Analysis>()> stored, std::optional<std::int64_t> libraryId)
 {
     openWith(path, {}, [&](const QString& p, const QString& asf) {
-        m_session->open(p, asf, params, std::move(stored));
+        m_session->open(p, asf, params, std::move(stored), libraryId);
     });
 }
 
@@ -468,16 +469,18 @@ void ClipView::onOpened(double milliseconds, const QString& editsProblem)
     m_playback->seekFrame(a->firstFrame);
     applyFilteredScales();
     // The clip's stored ground truth, read now on the UI thread like its edits.
-    QString truthProblem;
+    // (AnnotationStore::open read it with the edits).
+    const QString truthProblem = m_annotations->readProblem(AnnotationKind::Truth);
     m_truthFallbackSaid = false;
-    m_document->setTruth(m_truthStore->open(m_session->clipPath(), &truthProblem));
+    m_document->setTruth(m_annotations->storedTruth());
     emit statusMessage(tr("Opened %1 in %2 ms")
                            .arg(QString::fromStdString(m_document->clip()->name()))
                            .arg(milliseconds, 0, 'f', 0),
         5000);
-    if (m_store->isFallback())
+    if (m_annotations->isFallback(AnnotationKind::Edits))
         emit statusMessage(tr("The clip's folder is read-only: edits are kept in %1")
-                               .arg(QDir::toNativeSeparators(m_store->location())),
+                               .arg(QDir::toNativeSeparators(
+                                   m_annotations->location(AnnotationKind::Edits))),
             8000);
     if (!editsProblem.isEmpty())
         emit notice(tr("Edits not read"),
@@ -702,7 +705,8 @@ QString ClipView::scoreText() const
         } catch (const AnalysisError&) {
         }
     }
-    if (m_truthStore->hasUnsavedTruth() && !m_truthStore->lastError().isEmpty())
+    if (m_annotations->hasUnsaved(AnnotationKind::Truth)
+        && !m_annotations->lastError(AnnotationKind::Truth).isEmpty())
         text += tr(" · not saved");
     return text;
 }
@@ -712,10 +716,11 @@ void ClipView::updateScore()
     if (!m_scoreLabel)
         return;
     m_scoreLabel->setText(scoreText());
-    const QString where = m_truthStore->location();
-    m_scoreLabel->setToolTip(m_truthStore->lastError().isEmpty()
+    const QString where = m_annotations->location(AnnotationKind::Truth);
+    const QString error = m_annotations->lastError(AnnotationKind::Truth);
+    m_scoreLabel->setToolTip(error.isEmpty()
             ? (where.isEmpty() ? QString() : tr("Ground truth: %1").arg(where))
-            : tr("Ground truth not saved: %1").arg(m_truthStore->lastError()));
+            : tr("Ground truth not saved: %1").arg(error));
 }
 
 void ClipView::onTruthChanged()
@@ -834,16 +839,18 @@ bool ClipView::confirmDiscardEdits()
 {
     // The ground truth is written first; a truth that cannot be written is said in the status
     // bar and, like the edits' failure, never blocks behind a dialog of its own.
-    if (m_document->clip() && !m_truthStore->flush() && !m_truthStore->clipPath().isEmpty())
-        emit statusMessage(
-            tr("Ground truth of %1 not saved: %2")
-                .arg(QString::fromStdString(m_document->clip()->name()), m_truthStore->lastError()),
+    constexpr AnnotationKind edits = AnnotationKind::Edits, truth = AnnotationKind::Truth;
+    if (m_document->clip() && !m_annotations->flush(truth) && !m_annotations->clip().isDemo())
+        emit statusMessage(tr("Ground truth of %1 not saved: %2")
+                               .arg(QString::fromStdString(m_document->clip()->name()),
+                                   m_annotations->lastError(truth)),
             8000);
-    if (!m_document->clip() || m_store->flush())
+    if (!m_document->clip() || m_annotations->flush(edits))
         return true; // nothing open, or everything stored now
     if (m_discarded && *m_discarded == m_document->edits())
         return true;
-    switch (ask(QString::fromStdString(m_document->clip()->name()), m_store->lastError())) {
+    switch (ask(QString::fromStdString(m_document->clip()->name()),
+        m_annotations->lastError(edits))) {
     case DiscardAnswer::Discard:
         m_discarded = m_document->edits();
         return true;
@@ -852,19 +859,20 @@ bool ClipView::confirmDiscardEdits()
     case DiscardAnswer::Save:
         break;
     }
-    if (m_store->save())
+    if (m_annotations->save(edits))
         return true;
     if (!m_interactive)
         return false;
     // The usual place cannot take them (or there is none, for the demo clip): ask where.
-    const QString start = m_store->location().isEmpty() ? QDir::homePath() + "/demo.keypose.json"
-                                                        : m_store->location();
+    const QString start = m_annotations->location(edits).isEmpty()
+        ? QDir::homePath() + "/demo.keypose.json"
+        : m_annotations->location(edits);
     const QString path = QFileDialog::getSaveFileName(
         this, tr("Save Edits As"), start, tr("Keypose edits (*.json)"));
     if (path.isEmpty())
         return false;
     try {
-        m_store->saveCopy(path);
+        m_annotations->saveCopy(path);
         return true;
     } catch (const std::exception& e) {
         emit notice(tr("Edits not saved"), tr("Could not write %1: %2").arg(path, e.what()), true);

@@ -33,7 +33,7 @@ namespace keypose::ui {
 class ClipActions;
 class ClipSession;
 class DescentPlot;
-class EditsStore;
+class AnnotationStore;
 class ErrorPlot;
 class KeyposeDocument;
 class KeyposeStrip;
@@ -47,7 +47,6 @@ class SpeedPlot;
 class TimeAxisGroup;
 class TimeOverview;
 class Timeline;
-class TruthStore;
 
 // The answer to "the edits of CLIP are not saved": what to do before the clip is replaced or
 // the window closes.
@@ -69,7 +68,8 @@ public:
     // A library clip: opened with the library's `params` and, when `stored` gives one, its
     // stored analysis instead of analysing again (ClipSession::open).
     void openClip(const QString& path, const Params& params,
-                  std::function<std::shared_ptr<const Analysis>()> stored);
+                  std::function<std::shared_ptr<const Analysis>()> stored,
+                  std::optional<std::int64_t> libraryId = {});
     void openDemo();
 
     // Tests, benchmarks and screenshots: no modal dialogs; messages go to notice() only.
@@ -84,10 +84,9 @@ public:
     KeyposeDocument* document() const { return m_document; }
     RankingModel* rankingModel() const { return m_rankingModel; }
     ClipSession* session() const { return m_session; }
-    EditsStore* store() const { return m_store; }
-    // Ground truth (issue 8): where it is kept (a host sets its backend like the edits'), and
-    // the method switch's second row of keyposes.
-    TruthStore* truthStore() const { return m_truthStore; }
+    // The clip's edits and ground truth (issue 8, 15): where they are kept (a host sets the
+    // clip's home: AnnotationStore::setHome) and when they are written.
+    AnnotationStore* annotations() const { return m_annotations; }
     MethodOverlay* methodOverlay() const { return m_methodOverlay; }
     Timeline* timeline() const { return m_timeline; }
     // The time window every time pane shows (issue 17) and the overview strip of the whole clip
@@ -192,8 +191,7 @@ private:
     KeyposeDocument* m_document;
     RankingModel* m_rankingModel;
     FrameMenuExtender m_frameMenuExtender;
-    EditsStore* m_store;
-    TruthStore* m_truthStore;
+    AnnotationStore* m_annotations;
     ClipSession* m_session;
     PlaybackController* m_playback;
     ClipActions* m_actions;
