@@ -36,7 +36,8 @@ endif()
 # ---- keypose-cli (owner: lead) — keep this block last: it links the thumbnail command if built ----
 find_package(CLI11 REQUIRED)
 add_executable(keypose-cli main_cli.cpp analyze_command.cpp library_command.cpp
-  eval_command.cpp compare_command.cpp demo_command.cpp export_command.cpp)
+  eval_command.cpp compare_command.cpp demo_command.cpp export_command.cpp cli_output.cpp
+  clip_homes.cpp)
 target_link_libraries(keypose-cli PRIVATE keypose_core keypose_library CLI11::CLI11)
 if(TARGET keypose_thumbnails_cmd)
   target_link_libraries(keypose-cli PRIVATE keypose_thumbnails_cmd)

@@ -1,5 +1,7 @@
 #include "app/analyze_command.h"
 
+#include "core/clipdata/clip_pipeline.h"
+#include "core/clipdata/folder_home.h"
 #include "core/io/analysis_json.h"
 #include "core/keypose/extractor.h"
 #include "core/kinematics/role_mapping_store.h"
@@ -24,27 +26,22 @@ struct Outcome {
     std::string error;  // "file:line: error: ..." when the clip failed
 };
 
-Outcome analyseOne(const std::string& path, const AnalyzeOptions& options, RoleMappingStore* store)
+Outcome analyseOne(const std::string& path, const AnalyzeOptions& options, const FolderHome& home)
 {
     Outcome out;
     try {
-        const auto t0 = std::chrono::steady_clock::now();
-        const Clip clip = loadClip(path, options.load);
-        const double loadMs =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        // A mapping given is remembered for the clip's skeleton; a clip given none gets the one
-        // remembered for its skeleton, if any.
-        // (remembered only once it analysed: a mapping naming joints the skeleton lacks is not).
-        Params params = options.params;
-        const std::string signature = store ? skeletonSignature(clip.skeleton) : std::string();
-        if (store && params.roleMap.empty())
-            if (auto remembered = store->lookup(signature))
-                params.roleMap = *remembered;
-        out.analysis = analyze(clip, params);
-        if (store && !options.params.roleMap.empty())
-            store->remember(signature, options.params.roleMap);
-        out.analysis->timings.load = loadMs;
-        out.analysis->timings.total += loadMs;
+        // The one pipeline (core/clipdata/clip_pipeline): load, the mapping remembered for the
+        // clip's skeleton when it is given none, analyse.
+        PipelineOptions pipeline;
+        pipeline.strictMappings = true; // --mapping-store named: its damage is the clip's error
+        OpenedClip opened = openClip(home, ClipRef(path), options.params, pipeline);
+        out.analysis = std::move(*opened.analysis);
+        // A mapping given is remembered for the clip's skeleton (only once it analysed: a
+        // mapping naming joints the skeleton lacks is not).
+        if (const auto store = home.roleMappings(); store && !options.params.roleMap.empty())
+            store->remember(skeletonSignature(opened.clip->skeleton), options.params.roleMap);
+        out.analysis->timings.load = opened.loadMs;
+        out.analysis->timings.total += opened.loadMs;
     } catch (const ParseError& e) {
         out.error = e.what();
     } catch (const AnalysisError& e) {
@@ -99,9 +96,11 @@ int runAnalyze(const AnalyzeOptions& options)
 {
     const int n = static_cast<int>(options.clips.size());
     std::vector<Outcome> outcomes(n);
-    std::unique_ptr<RoleMappingStore> store;
+    FolderHomeOptions homeOptions;
+    homeOptions.load = options.load;
     if (!options.mappingStore.empty())
-        store = std::make_unique<RoleMappingStore>(options.mappingStore);
+        homeOptions.mappings = std::make_shared<RoleMappingStore>(options.mappingStore);
+    const FolderHome home(std::move(homeOptions));
     int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency());
     jobs = std::clamp(jobs, 1, std::max(1, n));
 
@@ -109,7 +108,7 @@ int runAnalyze(const AnalyzeOptions& options)
     std::atomic<int> next{0};
     auto worker = [&] {
         for (int i = next++; i < n; i = next++) {
-            outcomes[i] = analyseOne(options.clips[i], options, store.get());
+            outcomes[i] = analyseOne(options.clips[i], options, home);
             bar.step(options.clips[i]);
         }
     };

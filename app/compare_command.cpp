@@ -1,8 +1,9 @@
 #include "app/compare_command.h"
 
-#include "app/library_command.h"
+#include "app/cli_output.h"
+#include "app/clip_homes.h"
 
-#include "app/eval_command.h" // choosePreset
+#include "core/clipdata/clip_pipeline.h"
 #include "core/evaluation/fmeasure.h"
 #include "core/evaluation/methods.h"
 #include "core/evaluation/presets.h"
@@ -69,13 +70,13 @@ std::map<std::string, PaperCount> loadPaperCounts(const std::string& dir)
     return out;
 }
 
-Row compareOne(const std::string& path, const CompareOptions& options, const TruthFinder& truths)
+Row compareOne(const std::string& path, const CompareOptions& options, const ClipHomes& homes)
 {
     Row row;
     row.clip = path;
     row.name = fs::path(path).filename().string();
     try {
-        row.truth = truths.find(path, row.truthPath);
+        row.truth = homes.findTruth(path, row.truthPath);
         if (row.truth) {
             row.category = row.truth->category;
         } else {
@@ -96,8 +97,10 @@ Row compareOne(const std::string& path, const CompareOptions& options, const Tru
             std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), warning.c_str());
         row.preset = preset ? preset->category : "";
 
-        const Clip clip = loadClip(path, options.load);
-        const Analysis a = analyze(clip, options.params); // once: every method reads it
+        // Once: every method reads it (the one pipeline, core/clipdata/clip_pipeline).
+        const OpenedClip opened = openClip(homes.folder(), homes.refOf(path), options.params);
+        const Clip& clip = *opened.clip;
+        const Analysis& a = *opened.analysis;
         const ReconstructionSpan span = reconstructionSpan(a);
         const ReconstructionBase base = reconstructionBase(clip, span); // shared by the methods
         for (const KeyposeMethod& m : keyposeMethods()) {
@@ -207,12 +210,13 @@ int runCompare(const CompareOptions& options)
         return 2;
     }
     const std::vector<KeyposeMethod>& methods = keyposeMethods();
-    const auto truths = TruthFinder::open(options.truthDir, options.libraryDir, options.dbDir);
-    if (!truths)
+    const auto homes
+        = ClipHomes::open(options.truthDir, options.libraryDir, options.dbDir, options.load);
+    if (!homes)
         return 2;
     std::vector<Row> rows;
     for (const std::string& clip : options.clips)
-        rows.push_back(compareOne(clip, options, *truths));
+        rows.push_back(compareOne(clip, options, *homes));
 
     // Per category and method: the mean of the clips' P / R / F (as Fig. 9 averages clips).
     std::map<std::string, std::vector<Mean>> means;

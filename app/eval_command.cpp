@@ -1,7 +1,9 @@
 #include "app/eval_command.h"
 
-#include "app/library_command.h"
+#include "app/cli_output.h"
+#include "app/clip_homes.h"
 
+#include "core/clipdata/clip_pipeline.h"
 #include "core/evaluation/fmeasure.h"
 #include "core/evaluation/truth.h"
 #include "core/keypose/extractor.h"
@@ -30,17 +32,18 @@ struct Row {
     std::string error;
 };
 
-Row evalOne(const std::string& path, const EvalOptions& options, const TruthFinder& truths)
+Row evalOne(const std::string& path, const EvalOptions& options, const ClipHomes& homes)
 {
     Row row;
     row.method = options.method;
     row.clip = path;
     try {
-        row.truth = truths.find(path, row.truthPath);
+        row.truth = homes.findTruth(path, row.truthPath);
         if (!row.truth)
             throw std::runtime_error(row.truthPath + ": error: no ground truth for " + path);
-        const Clip clip = loadClip(path, options.load);
-        const Analysis a = analyze(clip, options.params);
+        const OpenedClip opened = openClip(homes.folder(), homes.refOf(path), options.params);
+        const Clip& clip = *opened.clip;
+        const Analysis& a = *opened.analysis;
         std::string warning;
         const Preset* preset = choosePreset(options.preset, row.truth->category, &warning);
         if (!warning.empty())
@@ -92,56 +95,6 @@ nlohmann::json rowJson(const Row& r)
 
 } // namespace
 
-nlohmann::json reconstructionJson(const ReconstructionError& e)
-{
-    auto figure = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-    return { { "mean", figure(e.mean) }, { "max", figure(e.max) },
-        { "velocity", figure(e.velocity) } };
-}
-
-std::string currentClipError(const std::string& clipPath)
-{
-    try {
-        throw;
-    } catch (const ParseError& e) {
-        return e.what();
-    } catch (const AnalysisError& e) {
-        return clipPath + ": error: " + e.what();
-    } catch (const std::exception& e) {
-        return e.what();
-    }
-}
-
-int writeJsonOutput(const nlohmann::json& doc, const std::string& path)
-{
-    std::ofstream file;
-    if (path != "-")
-        file.open(path, std::ios::binary | std::ios::trunc);
-    std::ostream& out = path == "-" ? std::cout : file;
-    out << doc.dump(1) << "\n";
-    out.flush();
-    if (!out) {
-        std::fprintf(stderr, "%s: error: cannot write the JSON output\n", path.c_str());
-        return 1;
-    }
-    return 0;
-}
-
-const Preset* choosePreset(
-    const std::string& option, const std::string& category, std::string* warning)
-{
-    if (option.empty())
-        return nullptr;
-    if (option != "auto")
-        return &preset(option);
-    for (const Preset& p : presets())
-        if (p.category == category)
-            return &p;
-    if (warning)
-        *warning = "no preset for category '" + category + "': the methods' defaults";
-    return nullptr;
-}
-
 int runEval(const EvalOptions& options)
 {
     try { // a wrong method or parameter name is the user's error, before any clip is read
@@ -153,12 +106,13 @@ int runEval(const EvalOptions& options)
         std::fprintf(stderr, "error: %s\n", e.what());
         return 2;
     }
-    const auto truths = TruthFinder::open(options.truthDir, options.libraryDir, options.dbDir);
-    if (!truths)
+    const auto homes
+        = ClipHomes::open(options.truthDir, options.libraryDir, options.dbDir, options.load);
+    if (!homes)
         return 2;
     std::vector<Row> rows;
     for (const std::string& clip : options.clips)
-        rows.push_back(evalOne(clip, options, *truths));
+        rows.push_back(evalOne(clip, options, *homes));
 
     FILE* table = options.jsonPath == "-" ? stderr : stdout;
     int width = 4;

@@ -30,22 +30,6 @@ struct EvalOptions {
     Params params;
 };
 
-// The preset `option` names for a clip of `category`: null for "", the category's preset for
-// "auto" (null, with `warning` set, when the category has none), else presets()'s `option`
-// (std::invalid_argument when unknown).
-const Preset* choosePreset(
-    const std::string& option, const std::string& category, std::string* warning = nullptr);
-
-// Inside a catch block for one clip: the message of the exception being handled, as
-// "file:line:column: error: …" (ParseError), "CLIP: error: …" (AnalysisError) or its what().
-std::string currentClipError(const std::string& clipPath);
-
-// {"mean": …, "max": …, "velocity": …} (null figures when nothing was rebuilt: no keypose).
-nlohmann::json reconstructionJson(const ReconstructionError& error);
-
-// Writes `doc` to `path` ("-" = stdout); 0, or 1 with "PATH: error: …" on stderr.
-int writeJsonOutput(const nlohmann::json& doc, const std::string& path);
-
 // Prints a table of P / R / F per clip and their mean. Returns 0 when every clip was scored,
 // 1 when one failed (no ground truth, unreadable clip: "file:line: error: …" on stderr).
 int runEval(const EvalOptions& options);

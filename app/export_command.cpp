@@ -1,5 +1,7 @@
 #include "app/export_command.h"
 
+#include "core/clipdata/clip_pipeline.h"
+#include "core/clipdata/folder_home.h"
 #include "core/io/clip_export.h"
 #include "core/keypose/edits.h"
 #include "core/keypose/extractor.h"
@@ -16,7 +18,12 @@ int runExport(const ExportOptions& options)
     Clip clip;
     keypose::ExportOptions out;
     try {
-        clip = loadClip(path, options.load);
+        // The one pipeline's steps (core/clipdata/clip_pipeline) over the clip's folder home.
+        FolderHomeOptions homeOptions;
+        homeOptions.load = options.load;
+        const FolderHome home(std::move(homeOptions));
+        const ClipRef ref(path);
+        clip = loadStep(home, ref, options.params);
         if (!options.range.empty()) {
             const FrameRange r = parseFrameRange(options.range, clip.motion.frameCount());
             out.first = r.first;
@@ -24,8 +31,9 @@ int runExport(const ExportOptions& options)
         }
         if (options.keyframes) {
             // What the user sees: the automatic keyposes with the sidecar's edits applied.
-            const Analysis analysis = analyze(clip, options.params);
-            out.keyposes = applyEdits(analysis.keyposes, loadEdits(sidecarPath(path)));
+            const std::shared_ptr<Analysis> analysis = analyseStep(
+                home, ref, clip, options.params, mappingStep(home, options.params, clip), {});
+            out.keyposes = applyEdits(analysis->keyposes, home.edits(ref));
             out.motion = options.hold ? ExportMotion::Hold : ExportMotion::Keyframes;
         }
     } catch (const ParseError& e) {

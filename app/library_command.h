@@ -68,24 +68,4 @@ int runTag(const LibraryOptions& o);
 // truth in library.db (docs/formats.md "Ground truth"); with no option, prints it.
 int runTruth(const LibraryOptions& o);
 
-// Where `eval` and `compare` find a clip's ground truth: with a library, the truth stored in its
-// library.db for a clip of that library; otherwise (or when none is stored there)
-// "<clip>.truth.json" in the truth folder or beside the clip.
-class TruthFinder {
-public:
-    // Throws LibraryError when `libraryDir` is given but is not an indexed library.
-    TruthFinder(std::string truthDir, const std::string& libraryDir = {},
-                const std::string& dbDir = {});
-    ~TruthFinder();
-    // The same, or null after printing why on stderr.
-    static std::unique_ptr<TruthFinder> open(std::string truthDir, const std::string& libraryDir,
-                                             const std::string& dbDir);
-    // Fills `where` with the place it came from or, when nothing was found, the file looked for.
-    std::optional<GroundTruth> find(const std::string& clipPath, std::string& where) const;
-
-private:
-    std::string m_truthDir;
-    std::unique_ptr<library::Library> m_library;
-};
-
 } // namespace keypose::cli

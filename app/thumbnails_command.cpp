@@ -2,7 +2,10 @@
 
 #include "app/escape_text.h"
 #include "app/stop_signal.h"
+#include "core/clipdata/clip_pipeline.h"
+#include "core/clipdata/folder_home.h"
 #include "core/keypose/edits.h"
+#include "core/library/library_home.h"
 #include "core/keypose/extractor.h"
 #include "core/kinematics/upright.h"
 #include "core/library/library.h"
@@ -61,15 +64,19 @@ int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir,
         return 1;
     }
     try {
-        const Clip clip = loadClip(clipPath, loadOptions);
-        const Analysis analysis = analyze(clip, params);
-        const std::string sidecar = sidecarPath(clipPath);
-        const std::vector<int> frames = applyEdits(analysis.keyposes, loadEdits(sidecar));
+        // The one pipeline (core/clipdata/clip_pipeline): load, analyse, upright for drawing.
+        FolderHomeOptions homeOptions;
+        homeOptions.load = loadOptions;
+        const FolderHome home(std::move(homeOptions));
+        const ClipRef ref(clipPath);
+        PipelineOptions pipeline;
+        pipeline.upright = true;
+        const OpenedClip opened = openClip(home, ref, params, pipeline);
+        const std::vector<int> frames = applyEdits(opened.analysis->keyposes, home.edits(ref));
         ui::ThumbnailOptions options;
         options.size = QSize(width, height);
-        const QStringList written
-            = ui::exportThumbnails(uprightForDrawing(clip, analysis.roles.up), frames, QString::fromStdString(outDir),
-                                   options, sheet);
+        const QStringList written = ui::exportThumbnails(
+            *opened.drawClip, frames, QString::fromStdString(outDir), options, sheet);
         for (const QString& f : written)
             std::cout << f.toStdString() << '\n';
         return 0;
@@ -94,11 +101,12 @@ int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string
         std::cerr << "keypose-cli: " << e.what() << '\n';
         return 2;
     }
+    const library::LibraryHome home(std::shared_ptr<library::Library>(std::move(lib)));
     ui::ThumbnailOptions options;
     options.size = QSize(width, height);
     int failures = 0;
     cli::installStopHandlers(); // stops between clips; PNGs already written stay
-    for (const library::ClipRow& row : lib->clips()) {
+    for (const library::ClipRow& row : home.library()->clips()) {
         if (cli::stopRequested())
             return cli::stopExitCode();
         const std::string name = cli::escapeText(row.relPath);
@@ -117,8 +125,9 @@ int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string
             if (!library::insideRoot(outDir, rel))
                 throw library::LibraryError(
                     "invalid clip: its stored path leads outside the library and --out (skipped)");
-            // Library::load: a regular file inside the library, at the clip's frame rate.
-            const Clip clip = uprightForDrawing(lib->load(row.id));
+            // Library::load (LibraryHome, the pipeline's load step): a regular file inside the
+            // library, at the clip's frame rate.
+            const Clip clip = uprightForDrawing(loadStep(home, home.refOf(row), {}));
             const fs::path dir = fs::path(outDir) / rel;
             const QStringList written = ui::exportThumbnails(
                 clip, row.keyposes, QString::fromStdString(dir.string()), options, sheet);

@@ -39,18 +39,29 @@ add_executable(keypose_core_tests
   core/test_presets.cpp
   core/test_edit_merge.cpp
   core/test_safe_open.cpp
+  core/test_folder_home.cpp
 )
 # The fuzz harnesses' bodies (tests/fuzz/targets.h): the fuzz binaries and the corpus test share
 # them, so the corpus in tests/data/fuzz runs in every build, not only under KEYPOSE_FUZZ.
 add_library(keypose_fuzz_targets STATIC fuzz/targets.cpp)
 target_link_libraries(keypose_fuzz_targets PUBLIC keypose_core)
 
-target_link_libraries(keypose_core_tests PRIVATE keypose_core keypose_fuzz_targets GTest::gtest)
+target_link_libraries(keypose_core_tests PRIVATE keypose_core keypose_fuzz_targets GTest::gtest
+  ${KEYPOSE_XXHASH_LIB})
 target_compile_definitions(keypose_core_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
   KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   KEYPOSE_DEFAULT_REFERENCE_DIR="${KEYPOSE_REFERENCE_DIR}")
 gtest_discover_tests(keypose_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+# The folder home's read-only case for real: tests run as root, who writes anywhere (issue 15).
+find_program(KEYPOSE_SETPRIV setpriv)
+execute_process(COMMAND id -u OUTPUT_VARIABLE KEYPOSE_CORE_UID OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(KEYPOSE_SETPRIV AND KEYPOSE_CORE_UID STREQUAL "0")
+  add_test(NAME keypose_folder_home_unprivileged
+    COMMAND ${KEYPOSE_SETPRIV} --reuid=nobody --regid=nogroup --clear-groups env HOME=/tmp
+      $<TARGET_FILE:keypose_core_tests> --gtest_filter=FolderHomeTest.RealReadOnlyFolder)
+  set_tests_properties(keypose_folder_home_unprivileged PROPERTIES LABELS core TIMEOUT 60)
+endif()
 
 # FBX round trip through Blender (BVH -> FBX at test time, tests/scripts/bvh_to_fbx_blender.py).
 # Label "blender"; a missing Blender fails under CI=true.
@@ -92,7 +103,8 @@ endif()
 # The library index (core/library) on temporary copies of the shared clips. Label "core".
 find_package(SQLite3 REQUIRED)
 add_executable(keypose_library_tests core/test_main.cpp core/test_library.cpp
-  core/test_library_truth.cpp core/test_library_store.cpp core/test_library_paths.cpp)
+  core/test_library_truth.cpp core/test_library_store.cpp core/test_library_paths.cpp
+  core/test_library_home.cpp)
 target_link_libraries(keypose_library_tests PRIVATE keypose_library SQLite::SQLite3 GTest::gtest)
 target_sources(keypose_library_tests PRIVATE core/test_analysis_codec.cpp)
 target_compile_definitions(keypose_library_tests PRIVATE

@@ -18,13 +18,15 @@ const char* annotationName(AnnotationKind kind)
 }
 
 Params withRememberedMapping(Params params, const Skeleton& skeleton,
-                             const RoleMappingStore* mappings)
+                             const RoleMappingStore* mappings, bool strict)
 {
     if (mappings && params.roleMap.empty()) {
         try {
             if (auto m = mappings->lookup(skeletonSignature(skeleton)))
                 params.roleMap = *m;
         } catch (const std::exception&) {
+            if (strict)
+                throw;
         }
     }
     return params;

@@ -72,9 +72,10 @@ public:
 
 // The one lookup of a remembered role mapping: `params` as given when they carry a mapping of
 // their own, else with the mapping remembered for the clip's skeleton (same joint names and
-// hierarchy). An unreadable mapping file is not this clip's problem: params unchanged.
+// hierarchy). An unreadable mapping file is not this clip's problem: params unchanged — unless
+// `strict` (the CLI's explicit --mapping-store), when its ParseError is thrown.
 Params withRememberedMapping(Params params, const Skeleton& skeleton,
-                             const RoleMappingStore* mappings);
+                             const RoleMappingStore* mappings, bool strict = false);
 
 // Field by field (GroundTruth has no operator==).
 bool sameTruth(const std::optional<GroundTruth>& a, const std::optional<GroundTruth>& b);

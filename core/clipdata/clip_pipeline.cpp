@@ -11,13 +11,13 @@ Clip loadStep(const ClipHome& home, const ClipRef& ref, const Params& params)
     return home.load(ref, params);
 }
 
-Params mappingStep(const ClipHome& home, const Params& params, const Clip& clip)
+Params mappingStep(const ClipHome& home, const Params& params, const Clip& clip, bool strict)
 {
     const std::shared_ptr<RoleMappingStore> mappings = home.roleMappings();
-    return withRememberedMapping(params, clip.skeleton, mappings.get());
+    return withRememberedMapping(params, clip.skeleton, mappings.get(), strict);
 }
 
-std::shared_ptr<const Analysis> analyseStep(const ClipHome& home, const ClipRef& ref,
+std::shared_ptr<Analysis> analyseStep(const ClipHome& home, const ClipRef& ref,
     const Clip& clip, const Params& asked, const Params& analysed,
     const PipelineOptions& options, bool* fromCache)
 {
@@ -28,11 +28,11 @@ std::shared_ptr<const Analysis> analyseStep(const ClipHome& home, const ClipRef&
             a && a->frames == clip.motion.frameCount()) {
             if (fromCache)
                 *fromCache = true;
-            return std::make_shared<const Analysis>(std::move(*a));
+            return std::make_shared<Analysis>(std::move(*a));
         }
     }
     const Analyser analyse = options.analyse ? options.analyse : Analyser(&keypose::analyze);
-    return std::make_shared<const Analysis>(analyse(clip, analysed, options.control));
+    return std::make_shared<Analysis>(analyse(clip, analysed, options.control));
 }
 
 std::shared_ptr<const Clip> drawStep(std::shared_ptr<const Clip> clip, const UpAxis& up)
@@ -50,7 +50,7 @@ OpenedClip openClip(const ClipHome& home, const ClipRef& ref, const Params& para
     const auto t0 = steady_clock::now();
     out.clip = std::make_shared<const Clip>(loadStep(home, ref, params));
     out.loadMs = duration<double, std::milli>(steady_clock::now() - t0).count();
-    out.params = mappingStep(home, params, *out.clip);
+    out.params = mappingStep(home, params, *out.clip, options.strictMappings);
     out.analysis = analyseStep(home, ref, *out.clip, params, out.params, options, &out.fromCache);
     if (options.upright)
         out.drawClip = drawStep(out.clip, out.analysis->roles.up);

@@ -20,12 +20,13 @@ struct PipelineOptions {
     AnalyzeControl control; // cancel flag and progress, handed to the analyser
     bool useCache = true; // take the home's cached analysis when there is one
     bool upright = false; // make OpenedClip::drawClip
+    bool strictMappings = false; // an unreadable mapping store fails the clip (the CLI)
 };
 
 struct OpenedClip {
     std::shared_ptr<const Clip> clip;
     Params params; // as analysed: the ones asked for, with the remembered role mapping
-    std::shared_ptr<const Analysis> analysis;
+    std::shared_ptr<Analysis> analysis; // not shared yet: the caller may adjust it
     bool fromCache = false; // the home's stored analysis, not analysed now
     // The clip as it is drawn (upright, the clip itself when +Y is already up); null unless
     // PipelineOptions::upright.
@@ -37,11 +38,12 @@ struct OpenedClip {
 Clip loadStep(const ClipHome& home, const ClipRef& ref, const Params& params);
 // Step 3: `params`, with the role mapping remembered for the clip's skeleton when they carry
 // none (withRememberedMapping over the home's store).
-Params mappingStep(const ClipHome& home, const Params& params, const Clip& clip);
+Params mappingStep(
+    const ClipHome& home, const Params& params, const Clip& clip, bool strict = false);
 // Step 4: the home's cached analysis when asked for and it has as many frames as the clip
 // (else another version of the file), otherwise `analyse(clip, analysed, control)`. Sets
 // `fromCache`.
-std::shared_ptr<const Analysis> analyseStep(const ClipHome& home, const ClipRef& ref,
+std::shared_ptr<Analysis> analyseStep(const ClipHome& home, const ClipRef& ref,
     const Clip& clip, const Params& asked, const Params& analysed,
     const PipelineOptions& options, bool* fromCache = nullptr);
 // Step 5: the upright copy every view draws (the clip itself when +Y is up).

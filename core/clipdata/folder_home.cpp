@@ -49,8 +49,9 @@ FolderHome::FolderHome(FolderHomeOptions options)
 
 Clip FolderHome::load(const ClipRef& ref, const Params& params) const
 {
-    LoadOptions options;
-    options.asfPath = ref.asfPath;
+    LoadOptions options = m_options.load;
+    if (!ref.asfPath.empty())
+        options.asfPath = ref.asfPath;
     if (params.fps > 0)
         options.fps = params.fps;
     return loadClip(ref.path, options);

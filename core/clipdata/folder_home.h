@@ -24,6 +24,7 @@ struct FolderHomeOptions {
     std::shared_ptr<RoleMappingStore> mappings; // role mappings remembered per skeleton
     Params params; // the parameters its clips are analysed with
     std::string truthFolder; // truth read from (and written to) this folder instead of beside
+    LoadOptions load; // how its clips are read (limits; ClipRef::asfPath and Params::fps win)
 };
 
 class FolderHome : public ClipHome {
@@ -52,10 +53,10 @@ public:
     // The usual place beside the clip, and the per-user one.
     std::string besidePath(const std::string& clipPath, AnnotationKind kind) const;
     std::string perUserPath(const std::string& clipPath, AnnotationKind kind) const;
-
-private:
     // The file an annotation is read from now ("" when there is none).
     std::string readPath(const std::string& clipPath, AnnotationKind kind) const;
+
+private:
     void prepareWrite(const std::string& clipPath, AnnotationKind kind) const;
 
     FolderHomeOptions m_options;

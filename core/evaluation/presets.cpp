@@ -203,4 +203,19 @@ std::string presetSource(const Preset& preset, std::string_view method, std::str
     return {};
 }
 
+const Preset* choosePreset(
+    const std::string& option, const std::string& category, std::string* warning)
+{
+    if (option.empty())
+        return nullptr;
+    if (option != "auto")
+        return &preset(option);
+    for (const Preset& p : presets())
+        if (p.category == category)
+            return &p;
+    if (warning)
+        *warning = "no preset for category '" + category + "': the methods' defaults";
+    return nullptr;
+}
+
 } // namespace keypose

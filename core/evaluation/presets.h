@@ -44,4 +44,10 @@ MethodSettings presetMethodSettings(
 // Where presetSettings()'s value of `parameter` came from; "" when the preset does not set it.
 std::string presetSource(const Preset& preset, std::string_view method, std::string_view parameter);
 
+// The preset `option` names for a clip of `category` (`keypose-cli eval` and `compare
+// --preset`): null for "", the category's preset for "auto" (null, with `warning` set, when the
+// category has none), else presets()'s `option` (std::invalid_argument when unknown).
+const Preset* choosePreset(
+    const std::string& option, const std::string& category, std::string* warning = nullptr);
+
 } // namespace keypose

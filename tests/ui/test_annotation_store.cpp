@@ -204,13 +204,15 @@ void TestAnnotationStore::perUserStoreForAReadOnlyFolder()
 void TestAnnotationStore::realReadOnlyFolder()
 {
     if (geteuid() == 0)
-        QSKIP("root ignores permissions; keypose_ui_edits_store_unprivileged runs this as nobody");
+        QSKIP("root ignores permissions; keypose_ui_annotation_store_unprivileged runs this as nobody");
     QTemporaryDir dir, perUser;
     const QString clip = dir.filePath("07_01.bvh");
     QVERIFY(QFile::copy(m_source, clip));
     QVERIFY(QFile::setPermissions(
         dir.path(), QFile::ReadOwner | QFile::ExeOwner | QFile::ReadOther | QFile::ExeOther));
-    FolderHome backend(FolderHomeOptions { .perUserRoot = perUser.filePath("edits").toStdString() });
+    FolderHomeOptions options;
+    options.perUserRoot = perUser.filePath("edits").toStdString();
+    FolderHome backend(options);
     KeyposeDocument doc;
     AnnotationStore store(&doc);
     store.setHome(makeFolderHome(perUser.filePath("edits")));
@@ -385,6 +387,7 @@ void TestAnnotationStore::sha1FilesOfAnOlderKeyposeAreMigrated()
     GroundTruth oldMarks;
     oldMarks.clip = "walk.bvh";
     oldMarks.category = "walk";
+    oldMarks.madeBy = "a person";
     oldMarks.frames = { 10, 40 };
     saveTruth(oldTruth.toStdString(), oldMarks);
 
@@ -428,6 +431,7 @@ void TestAnnotationStore::oneStoreWritesBothKinds()
     GroundTruth fresh;
     fresh.clip = "clip.bvh";
     fresh.category = "walk";
+    fresh.madeBy = "a person";
     doc.undoStack()->push(new SetKeyposeCommand(&doc, k[0], false));
     doc.undoStack()->push(new SetTruthFrameCommand(&doc, k[0], true, fresh));
     doc.undoStack()->push(new SetTruthFrameCommand(&doc, k[1], true, fresh));

@@ -1208,18 +1208,13 @@ void LibraryWindow::openClip(qint64 clip, int frame)
     }
     std::function<std::shared_ptr<const Analysis>()> stored;
     if (m_readsCachedAnalysis)
-        stored = [lib = m_lib, clip, path = m_currentPath.toStdString(), size = row->size,
-                     mtime = row->mtimeNs]() -> std::shared_ptr<const Analysis> {
-            // Only for the file the row describes: one changed since it was indexed is analysed.
-            struct stat st {};
-            if (::stat(path.c_str(), &st) != 0 || st.st_size != size
-                || std::int64_t(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec != mtime)
-                return nullptr;
-            try {
-                if (std::optional<Analysis> a = lib->analysis(clip))
-                    return std::make_shared<const Analysis>(std::move(*a));
-            } catch (const std::exception&) { // a damaged or busy cache: analyse instead
-            }
+        stored = [home = std::make_shared<library::LibraryHome>(m_lib),
+                     ref = ClipRef(m_currentPath.toStdString(), clip),
+                     params]() -> std::shared_ptr<const Analysis> {
+            // Only for the file the row describes and these parameters (LibraryHome): one
+            // changed since it was indexed is analysed.
+            if (std::optional<Analysis> a = home->cachedAnalysis(ref, params))
+                return std::make_shared<const Analysis>(std::move(*a));
             return nullptr;
         };
     m_clipView->openClip(m_currentPath, params, std::move(stored), clip);
