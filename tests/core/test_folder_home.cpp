@@ -192,8 +192,8 @@ TEST_F(FolderHomeTest, PipelineCountsAnalysesAndAppliesTheRememberedMapping)
     FolderHome home(homeOptions(tmp / "per-user", {}, mappings));
     const ClipRef ref(path);
     const Clip probe = loadClip(path);
-    ASSERT_GE(probe.skeleton.find("Head"), 0);
-    const std::map<std::string, std::string> mapping { { "head", "Head" } };
+    ASSERT_GE(probe.skeleton.find("head"), 0);
+    const std::map<std::string, std::string> mapping { { "Head", "head" } };
     mappings->remember(skeletonSignature(probe.skeleton), mapping);
 
     int calls = 0;
@@ -222,7 +222,7 @@ TEST_F(FolderHomeTest, PipelineCountsAnalysesAndAppliesTheRememberedMapping)
     EXPECT_EQ(opened.analysis->keyposes, analyze(byHand, withMap).keyposes);
     // A mapping of the clip's own wins over the remembered one.
     Params own;
-    own.roleMap = { { "head", "Neck" } };
+    own.roleMap = { { "Head", "neck" } };
     EXPECT_EQ(mappingStep(home, own, probe).roleMap, own.roleMap);
     options.upright = true;
     EXPECT_TRUE(openClip(home, ref, options).drawClip);
