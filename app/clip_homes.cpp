@@ -19,21 +19,22 @@ FolderHomeOptions folderOptions(std::string truthDir, LoadOptions load)
 
 } // namespace
 
-ClipHomes::ClipHomes(std::string truthDir, const std::string& libraryDir,
-                     const std::string& dbDir, LoadOptions load)
+ClipHomes::ClipHomes(
+    std::string truthDir, const std::string& libraryDir, const std::string& dbDir, LoadOptions load)
     : m_folder(folderOptions(std::move(truthDir), std::move(load)))
 {
     if (libraryDir.empty())
         return;
     const library::Location loc = library::locate(libraryDir, dbDir);
     if (!fs::exists(fs::path(loc.dbDir) / "library.db"))
-        throw library::LibraryError(libraryDir + ": error: not an indexed library (no library.db in "
-                                    + loc.dbDir + "; run 'keypose-cli index " + libraryDir + "')");
+        throw library::LibraryError(libraryDir
+            + ": error: not an indexed library (no library.db in " + loc.dbDir
+            + "; run 'keypose-cli index " + libraryDir + "')");
     m_library = std::make_unique<library::LibraryHome>(library::Library::open(libraryDir, dbDir));
 }
 
-std::unique_ptr<ClipHomes> ClipHomes::open(std::string truthDir, const std::string& libraryDir,
-                                           const std::string& dbDir, LoadOptions load)
+std::unique_ptr<ClipHomes> ClipHomes::open(
+    std::string truthDir, const std::string& libraryDir, const std::string& dbDir, LoadOptions load)
 {
     try {
         return std::make_unique<ClipHomes>(std::move(truthDir), libraryDir, dbDir, std::move(load));
@@ -48,8 +49,8 @@ ClipRef ClipHomes::refOf(const std::string& clipPath) const
     return ClipRef(clipPath);
 }
 
-std::optional<GroundTruth> ClipHomes::findTruth(const std::string& clipPath,
-                                                std::string& where) const
+std::optional<GroundTruth> ClipHomes::findTruth(
+    const std::string& clipPath, std::string& where) const
 {
     const ClipRef ref = refOf(clipPath);
     if (m_library) {

@@ -17,10 +17,10 @@ class ClipHomes {
 public:
     // Throws LibraryError when `libraryDir` is given but is not an indexed library.
     ClipHomes(std::string truthDir, const std::string& libraryDir = {},
-              const std::string& dbDir = {}, LoadOptions load = {});
+        const std::string& dbDir = {}, LoadOptions load = {});
     // The same, or null after printing why on stderr.
     static std::unique_ptr<ClipHomes> open(std::string truthDir, const std::string& libraryDir,
-                                           const std::string& dbDir, LoadOptions load = {});
+        const std::string& dbDir, LoadOptions load = {});
 
     const FolderHome& folder() const { return m_folder; }
     // A clip argument's ref (its .asf when --asf was given).

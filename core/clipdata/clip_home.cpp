@@ -17,8 +17,8 @@ const char* annotationName(AnnotationKind kind)
     return kind == AnnotationKind::Edits ? "edits" : "ground truth";
 }
 
-Params withRememberedMapping(Params params, const Skeleton& skeleton,
-                             const RoleMappingStore* mappings, bool strict)
+Params withRememberedMapping(
+    Params params, const Skeleton& skeleton, const RoleMappingStore* mappings, bool strict)
 {
     if (mappings && params.roleMap.empty()) {
         try {

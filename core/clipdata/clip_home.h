@@ -40,8 +40,8 @@ public:
     virtual Params params(const ClipRef& ref) const = 0;
     // The stored automatic result for these parameters, or nullopt when there is none or it is
     // stale (another version of the file, other parameters).
-    virtual std::optional<Analysis> cachedAnalysis(const ClipRef& ref, const Params& params) const
-        = 0;
+    virtual std::optional<Analysis> cachedAnalysis(
+        const ClipRef& ref, const Params& params) const = 0;
 
     // Where an annotation of the clip is read and written, as a person would name it (empty:
     // nowhere, the demo); true when that is not the usual place (a read-only folder's
@@ -58,7 +58,8 @@ public:
     // The change from `base` (what the caller last read or stored) to `local` applied to what
     // is stored now (mergeTruth), atomically; no marks left removes the stored truth.
     virtual void changeTruth(const ClipRef& ref, const std::optional<GroundTruth>& base,
-                             const std::optional<GroundTruth>& local) = 0;
+        const std::optional<GroundTruth>& local)
+        = 0;
 
     // The user's note ("" when none; a folder keeps none).
     virtual std::string note(const ClipRef& ref) const = 0;
@@ -74,8 +75,8 @@ public:
 // their own, else with the mapping remembered for the clip's skeleton (same joint names and
 // hierarchy). An unreadable mapping file is not this clip's problem: params unchanged — unless
 // `strict` (the CLI's explicit --mapping-store), when its ParseError is thrown.
-Params withRememberedMapping(Params params, const Skeleton& skeleton,
-                             const RoleMappingStore* mappings, bool strict = false);
+Params withRememberedMapping(
+    Params params, const Skeleton& skeleton, const RoleMappingStore* mappings, bool strict = false);
 
 // Field by field (GroundTruth has no operator==).
 bool sameTruth(const std::optional<GroundTruth>& a, const std::optional<GroundTruth>& b);

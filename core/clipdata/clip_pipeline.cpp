@@ -17,9 +17,8 @@ Params mappingStep(const ClipHome& home, const Params& params, const Clip& clip,
     return withRememberedMapping(params, clip.skeleton, mappings.get(), strict);
 }
 
-std::shared_ptr<Analysis> analyseStep(const ClipHome& home, const ClipRef& ref,
-    const Clip& clip, const Params& asked, const Params& analysed,
-    const PipelineOptions& options, bool* fromCache)
+std::shared_ptr<Analysis> analyseStep(const ClipHome& home, const ClipRef& ref, const Clip& clip,
+    const Params& asked, const Params& analysed, const PipelineOptions& options, bool* fromCache)
 {
     if (fromCache)
         *fromCache = false;
@@ -42,8 +41,8 @@ std::shared_ptr<const Clip> drawStep(std::shared_ptr<const Clip> clip, const UpA
     return std::make_shared<const Clip>(uprightClip(*clip, up));
 }
 
-OpenedClip openClip(const ClipHome& home, const ClipRef& ref, const Params& params,
-                    const PipelineOptions& options)
+OpenedClip openClip(
+    const ClipHome& home, const ClipRef& ref, const Params& params, const PipelineOptions& options)
 {
     using namespace std::chrono;
     OpenedClip out;

@@ -43,16 +43,15 @@ Params mappingStep(
 // Step 4: the home's cached analysis when asked for and it has as many frames as the clip
 // (else another version of the file), otherwise `analyse(clip, analysed, control)`. Sets
 // `fromCache`.
-std::shared_ptr<Analysis> analyseStep(const ClipHome& home, const ClipRef& ref,
-    const Clip& clip, const Params& asked, const Params& analysed,
-    const PipelineOptions& options, bool* fromCache = nullptr);
+std::shared_ptr<Analysis> analyseStep(const ClipHome& home, const ClipRef& ref, const Clip& clip,
+    const Params& asked, const Params& analysed, const PipelineOptions& options,
+    bool* fromCache = nullptr);
 // Step 5: the upright copy every view draws (the clip itself when +Y is up).
 std::shared_ptr<const Clip> drawStep(std::shared_ptr<const Clip> clip, const UpAxis& up);
 
 // Every step, with `params` (the home's own, home.params(ref), when not given).
 OpenedClip openClip(const ClipHome& home, const ClipRef& ref, const Params& params,
-                    const PipelineOptions& options = {});
-OpenedClip openClip(const ClipHome& home, const ClipRef& ref,
-                    const PipelineOptions& options = {});
+    const PipelineOptions& options = {});
+OpenedClip openClip(const ClipHome& home, const ClipRef& ref, const PipelineOptions& options = {});
 
 } // namespace keypose

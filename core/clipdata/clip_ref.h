@@ -11,9 +11,11 @@ namespace keypose {
 
 struct ClipRef {
     ClipRef() = default;
-    explicit ClipRef(std::string path, std::optional<std::int64_t> libraryId = {},
-                     std::string asfPath = {})
-        : path(std::move(path)), libraryId(libraryId), asfPath(std::move(asfPath))
+    explicit ClipRef(
+        std::string path, std::optional<std::int64_t> libraryId = {}, std::string asfPath = {})
+        : path(std::move(path))
+        , libraryId(libraryId)
+        , asfPath(std::move(asfPath))
     {
     }
 

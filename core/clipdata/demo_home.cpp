@@ -27,8 +27,8 @@ std::optional<GroundTruth> DemoHome::truth(const ClipRef&) const
     return m_truth;
 }
 
-void DemoHome::changeTruth(const ClipRef&, const std::optional<GroundTruth>& base,
-                           const std::optional<GroundTruth>& local)
+void DemoHome::changeTruth(
+    const ClipRef&, const std::optional<GroundTruth>& base, const std::optional<GroundTruth>& local)
 {
     std::lock_guard lock(m_mutex);
     m_truth = mergeTruth(base, local, m_truth);

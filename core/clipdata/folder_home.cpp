@@ -42,9 +42,8 @@ FolderHome::FolderHome(FolderHomeOptions options)
         m_privateBase = base.privateBase;
     }
     if (!m_options.writable)
-        m_options.writable = [](const std::string& folder) {
-            return ::access(folder.c_str(), W_OK | X_OK) == 0;
-        };
+        m_options.writable
+            = [](const std::string& folder) { return ::access(folder.c_str(), W_OK | X_OK) == 0; };
 }
 
 Clip FolderHome::load(const ClipRef& ref, const Params& params) const
@@ -69,8 +68,7 @@ std::string FolderHome::perUserPath(const std::string& clipPath, AnnotationKind 
     // Keyed by the absolute path; the clip's name in front keeps the folder readable.
     const std::string absolute = absoluteOf(clipPath);
     return (fs::path(m_options.perUserRoot)
-               / (fs::path(absolute).filename().string() + "-" + xxh3Hex(absolute)
-                   + suffixOf(kind)))
+        / (fs::path(absolute).filename().string() + "-" + xxh3Hex(absolute) + suffixOf(kind)))
         .string();
 }
 
@@ -93,7 +91,9 @@ std::string FolderHome::location(const ClipRef& ref, AnnotationKind kind) const
 std::string FolderHome::readPath(const std::string& clipPath, AnnotationKind kind) const
 {
     const ClipRef ref { clipPath };
-    if (!isFallback(ref, kind)) {
+    // A truth folder named on purpose (`eval --truth DIR`) is the only place looked at.
+    const bool named = kind == AnnotationKind::Truth && !m_options.truthFolder.empty();
+    if (!isFallback(ref, kind) || named) {
         const std::string beside = besidePath(clipPath, kind);
         return exists(beside) ? beside : std::string();
     }
@@ -161,7 +161,7 @@ void FolderHome::changeEdits(const ClipRef& ref, const EditChanges& changes)
 }
 
 void FolderHome::changeTruth(const ClipRef& ref, const std::optional<GroundTruth>& base,
-                             const std::optional<GroundTruth>& local)
+    const std::optional<GroundTruth>& local)
 {
     if (ref.isDemo())
         throw std::runtime_error("the demo clip has no folder");
@@ -184,7 +184,8 @@ void FolderHome::changeTruth(const ClipRef& ref, const std::optional<GroundTruth
             throw std::runtime_error("cannot remove " + path);
         if (fallback && m_options.legacyPath) {
             // The older scheme's file would be read again: the user removed every mark.
-            const std::string old = m_options.legacyPath(absoluteOf(ref.path), AnnotationKind::Truth);
+            const std::string old
+                = m_options.legacyPath(absoluteOf(ref.path), AnnotationKind::Truth);
             if (exists(old) && !fs::remove(old, ec))
                 throw std::runtime_error("cannot remove " + old);
         }

@@ -43,7 +43,7 @@ public:
     void changeEdits(const ClipRef& ref, const EditChanges& changes) override;
     std::optional<GroundTruth> truth(const ClipRef& ref) const override;
     void changeTruth(const ClipRef& ref, const std::optional<GroundTruth>& base,
-                     const std::optional<GroundTruth>& local) override;
+        const std::optional<GroundTruth>& local) override;
     std::string note(const ClipRef&) const override { return {}; }
     // A folder keeps no notes: std::runtime_error.
     void setNote(const ClipRef& ref, const std::string& note) override;

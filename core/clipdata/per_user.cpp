@@ -62,8 +62,8 @@ void makePerUserFolder(const std::string& folder, const std::string& privateBase
     std::error_code ec;
     fs::create_directories(folder, ec);
     if (ec || !fs::is_directory(folder))
-        throw std::runtime_error("cannot create " + folder
-            + (ec ? ": " + ec.message() : std::string()));
+        throw std::runtime_error(
+            "cannot create " + folder + (ec ? ": " + ec.message() : std::string()));
 }
 
 } // namespace keypose

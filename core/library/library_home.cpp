@@ -32,12 +32,13 @@ std::int64_t LibraryHome::idOf(const ClipRef& ref) const
         return *ref.libraryId;
     std::error_code ec;
     const fs::path abs = fs::weakly_canonical(fs::absolute(ref.path), ec);
-    const fs::path rel = fs::relative(ec ? fs::absolute(ref.path) : abs,
-                                      m_library->location().root, ec);
+    const fs::path rel
+        = fs::relative(ec ? fs::absolute(ref.path) : abs, m_library->location().root, ec);
     if (!ec && !rel.empty() && *rel.begin() != "..")
         if (const std::optional<ClipRow> row = m_library->clipByPath(rel.generic_string()))
             return row->id;
-    throw LibraryError(ref.path + ": error: not a clip of the library " + m_library->location().root);
+    throw LibraryError(
+        ref.path + ": error: not a clip of the library " + m_library->location().root);
 }
 
 Clip LibraryHome::load(const ClipRef& ref, const Params&) const
@@ -91,7 +92,7 @@ std::optional<GroundTruth> LibraryHome::truth(const ClipRef& ref) const
 }
 
 void LibraryHome::changeTruth(const ClipRef& ref, const std::optional<GroundTruth>& base,
-                              const std::optional<GroundTruth>& local)
+    const std::optional<GroundTruth>& local)
 {
     m_library->changeTruth(idOf(ref), base, local); // the merge in one write transaction
 }

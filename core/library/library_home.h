@@ -36,7 +36,7 @@ public:
     void changeEdits(const ClipRef& ref, const EditChanges& changes) override;
     std::optional<GroundTruth> truth(const ClipRef& ref) const override;
     void changeTruth(const ClipRef& ref, const std::optional<GroundTruth>& base,
-                     const std::optional<GroundTruth>& local) override;
+        const std::optional<GroundTruth>& local) override;
     std::string note(const ClipRef& ref) const override;
     void setNote(const ClipRef& ref, const std::string& note) override;
     std::shared_ptr<RoleMappingStore> roleMappings() const override;

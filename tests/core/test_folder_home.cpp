@@ -83,7 +83,8 @@ TEST_F(FolderHomeTest, ReadsAndWritesHandMadeSidecarsBesideTheClip)
     EXPECT_EQ(home.location(ref, AnnotationKind::Edits), (tmp / "walk.bvh.keypose.json").string());
     EXPECT_EQ(home.location(ref, AnnotationKind::Truth), (tmp / "walk.bvh.truth.json").string());
     const KeyposeEdits edits = home.edits(ref);
-    EXPECT_EQ(edits.overrides, (std::map<int, bool> { { 12, true }, { 40, false }, { 41, false } }));
+    EXPECT_EQ(
+        edits.overrides, (std::map<int, bool> { { 12, true }, { 40, false }, { 41, false } }));
     ASSERT_TRUE(home.truth(ref));
     EXPECT_EQ(home.truth(ref)->frames, (std::vector<int> { 10, 30, 50 }));
 
@@ -102,7 +103,8 @@ TEST_F(FolderHomeTest, ReadsAndWritesHandMadeSidecarsBesideTheClip)
         R"({"format": "keypose-truth", "version": 1, "clip": "walk.bvh", "category": "walk",)"
         R"( "made_by": "a person", "frames": [10, 30, 50, 60]})");
     home.changeTruth(ref, base, local);
-    EXPECT_EQ(readJson(tmp / "walk.bvh.truth.json")["frames"], nlohmann::json({ 10, 30, 50, 60, 90 }));
+    EXPECT_EQ(
+        readJson(tmp / "walk.bvh.truth.json")["frames"], nlohmann::json({ 10, 30, 50, 60, 90 }));
     // No marks left removes the file.
     home.changeTruth(ref, *home.truth(ref), marks({}));
     EXPECT_FALSE(fs::exists(tmp / "walk.bvh.truth.json"));
@@ -157,7 +159,8 @@ TEST_F(FolderHomeTest, RealReadOnlyFolder)
     EXPECT_FALSE(fs::exists(tmp / "ro" / "walk.bvh.keypose.json"));
     EXPECT_FALSE(fs::exists(tmp / "ro" / "walk.bvh.truth.json"));
     EXPECT_EQ(readJson(home.location(ref, AnnotationKind::Edits))["added"], nlohmann::json({ 3 }));
-    EXPECT_EQ(readJson(home.location(ref, AnnotationKind::Truth))["frames"], nlohmann::json({ 5, 9 }));
+    EXPECT_EQ(
+        readJson(home.location(ref, AnnotationKind::Truth))["frames"], nlohmann::json({ 5, 9 }));
     // A folder home for a writable folder that the user cannot write says so.
     FolderHome pretend(homeOptions(tmp / "per-user", [](const std::string&) { return true; }));
     try {

@@ -130,7 +130,9 @@ TEST_F(LibraryHomeTest, OpensWithTheTilesKeyposesWithoutAnalysingAgain)
     EXPECT_FALSE(defaults.fromCache);
     // The file changed since it was indexed (its mtime): analysed again.
     const std::string path = (root / first.relPath).string();
-    struct utimbuf times { 1'000'000'000, 1'000'000'000 };
+    struct utimbuf times {
+        1'000'000'000, 1'000'000'000
+    };
     ASSERT_EQ(::utime(path.c_str(), &times), 0);
     const OpenedClip changed = openClip(home, home.refOf(first), pipeline);
     EXPECT_EQ(calls, 2);

@@ -3,15 +3,15 @@
 // is not writable, keyed by the absolute path; an older Keypose's SHA-1-named files read and
 // migrated), that saving happens after push() returned and never inside it, and what a failed
 // save does. The document holds a real clip's analysis (bvh/07_01.bvh).
+#include "core/clipdata/folder_home.h"
+#include "core/evaluation/truth.h"
 #include "core/formats/clip_loader.h"
 #include "core/keypose/edits.h"
 #include "core/keypose/extractor.h"
 #include "tests/qt_test_support.h"
 #include "ui/commands/keypose_commands.h"
-#include "ui/models/keypose_document.h"
-#include "core/clipdata/folder_home.h"
-#include "core/evaluation/truth.h"
 #include "ui/commands/truth_commands.h"
+#include "ui/models/keypose_document.h"
 #include "ui/session/annotation_store.h"
 
 #include <QCryptographicHash>
@@ -57,7 +57,7 @@ public:
     }
     std::optional<GroundTruth> truth(const ClipRef&) const override { return storedTruth; }
     void changeTruth(const ClipRef&, const std::optional<GroundTruth>& base,
-                     const std::optional<GroundTruth>& local) override
+        const std::optional<GroundTruth>& local) override
     {
         ++truthWrites;
         if (failing)
@@ -93,7 +93,7 @@ struct MemoryFixture {
 };
 
 FolderHome folderHome(const QString& perUserRoot, std::function<bool(const std::string&)> writable,
-                      QString legacyRoot = {})
+    QString legacyRoot = {})
 {
     FolderHomeOptions options;
     options.perUserRoot = perUserRoot.toStdString();
@@ -107,7 +107,10 @@ FolderHome folderHome(const QString& perUserRoot, std::function<bool(const std::
     return FolderHome(std::move(options));
 }
 
-bool always(const std::string&) { return true; }
+bool always(const std::string&)
+{
+    return true;
+}
 
 } // namespace
 
@@ -204,7 +207,8 @@ void TestAnnotationStore::perUserStoreForAReadOnlyFolder()
 void TestAnnotationStore::realReadOnlyFolder()
 {
     if (geteuid() == 0)
-        QSKIP("root ignores permissions; keypose_ui_annotation_store_unprivileged runs this as nobody");
+        QSKIP("root ignores permissions; keypose_ui_annotation_store_unprivileged runs this as "
+              "nobody");
     QTemporaryDir dir, perUser;
     const QString clip = dir.filePath("07_01.bvh");
     QVERIFY(QFile::copy(m_source, clip));
@@ -344,8 +348,8 @@ void TestAnnotationStore::outsideChangesMergedNotErased()
     doc.undoStack()->undo();
     QVERIFY(store.flush(AnnotationKind::Edits));
     QVERIFY(doc.isKeypose(mine) && !doc.isKeypose(theirs));
-    QCOMPARE(backend->stored.value("clip.bvh").overrides,
-        (std::map<int, bool> { { theirs, false } }));
+    QCOMPARE(
+        backend->stored.value("clip.bvh").overrides, (std::map<int, bool> { { theirs, false } }));
     QVERIFY(store.mergeOutside().frames.empty()); // nothing new outside
 }
 
@@ -374,10 +378,13 @@ void TestAnnotationStore::sha1FilesOfAnOlderKeyposeAreMigrated()
     QTemporaryDir dir, perUser, legacy;
     QVERIFY(QDir(dir.path()).mkpath("ro"));
     const QString clip = dir.filePath("ro/walk.bvh");
-    const auto readOnly = [](const std::string& f) { return !QString::fromStdString(f).endsWith("/ro"); };
+    const auto readOnly
+        = [](const std::string& f) { return !QString::fromStdString(f).endsWith("/ro"); };
     // The old scheme restated by hand: <root>/edits|truth/<name>-<16 hex of SHA-1>.<suffix>.
     const QByteArray sha1 = QCryptographicHash::hash(
-        QFileInfo(clip).absoluteFilePath().toUtf8(), QCryptographicHash::Sha1).toHex().left(16);
+        QFileInfo(clip).absoluteFilePath().toUtf8(), QCryptographicHash::Sha1)
+                                .toHex()
+                                .left(16);
     const QString oldEdits = legacy.filePath("edits/walk.bvh-" + sha1 + ".keypose.json");
     const QString oldTruth = legacy.filePath("truth/walk.bvh-" + sha1 + ".truth.json");
     QVERIFY(QDir(legacy.path()).mkpath("edits") && QDir(legacy.path()).mkpath("truth"));
@@ -435,9 +442,12 @@ void TestAnnotationStore::oneStoreWritesBothKinds()
     doc.undoStack()->push(new SetKeyposeCommand(&doc, k[0], false));
     doc.undoStack()->push(new SetTruthFrameCommand(&doc, k[0], true, fresh));
     doc.undoStack()->push(new SetTruthFrameCommand(&doc, k[1], true, fresh));
-    QVERIFY(QTest::qWaitFor([&] {
-        return !store.hasUnsaved(AnnotationKind::Edits) && !store.hasUnsaved(AnnotationKind::Truth);
-    }, 5000));
+    QVERIFY(QTest::qWaitFor(
+        [&] {
+            return !store.hasUnsaved(AnnotationKind::Edits)
+                && !store.hasUnsaved(AnnotationKind::Truth);
+        },
+        5000));
     QCOMPARE(home->stored.value("clip.bvh").overrides, (std::map<int, bool> { { k[0], false } }));
     QVERIFY(home->storedTruth);
     QCOMPARE(home->storedTruth->frames, (std::vector<int> { k[0], k[1] }));

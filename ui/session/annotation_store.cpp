@@ -82,8 +82,8 @@ AnnotationStore::AnnotationStore(KeyposeDocument* document, QObject* parent)
         if (!wrote)
             emit stateChanged();
     });
-    connect(document->undoStack(), &QUndoStack::indexChanged, &m_pending,
-        qOverload<>(&QTimer::start));
+    connect(
+        document->undoStack(), &QUndoStack::indexChanged, &m_pending, qOverload<>(&QTimer::start));
 }
 
 AnnotationStore::~AnnotationStore()

@@ -78,7 +78,7 @@ void ClipSession::setParams(const Params& params)
     emit paramsChanged();
     if (isOpening()) // the open goes on, with these (a stored analysis is for other ones)
         start({.kind = m_job->kind, .path = m_job->path, .asfPath = m_job->asfPath,
-            .params = m_params});
+            .params = m_params, .libraryId = m_job->libraryId});
     else if (hasClip())
         start({.kind = Kind::Reanalyse, .path = m_clipPath, .asfPath = m_asfPath,
             .params = m_params});
