@@ -96,3 +96,24 @@ TEST(Presets, UntunedDistancesKeepTable4sRatioToTheWalk)
 
 } // namespace
 } // namespace keypose
+
+namespace keypose {
+namespace {
+
+// choosePreset (moved from the CLI to core, issue 15): "" none, "auto" the category's preset
+// (none and a warning for an unknown category), a name that preset, an unknown name refused.
+TEST(ChoosePreset, NoneAutoOrNamed)
+{
+    EXPECT_EQ(choosePreset("", "walk"), nullptr);
+    const Preset& first = presets().front();
+    std::string warning;
+    EXPECT_EQ(choosePreset("auto", first.category, &warning), &first);
+    EXPECT_TRUE(warning.empty());
+    EXPECT_EQ(choosePreset("auto", "no-such-category", &warning), nullptr);
+    EXPECT_NE(warning.find("no-such-category"), std::string::npos);
+    EXPECT_EQ(choosePreset(first.category, "anything"), &first);
+    EXPECT_THROW(choosePreset("no-such-preset", "walk"), std::invalid_argument);
+}
+
+} // namespace
+} // namespace keypose
