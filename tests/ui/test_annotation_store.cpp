@@ -203,7 +203,7 @@ void TestAnnotationStore::perUserStoreForAReadOnlyFolder()
 }
 
 // The same without a probe, on a folder that really is read-only: run as an unprivileged user
-// (root writes anywhere). ctest runs it so, under setpriv, as keypose_ui_edits_store_unprivileged.
+// (root writes anywhere). ctest runs it so, under setpriv, as keypose_ui_annotation_store_unprivileged.
 void TestAnnotationStore::realReadOnlyFolder()
 {
     if (geteuid() == 0)
