@@ -1,9 +1,8 @@
 #include "app/align_command.h"
 
+#include "core/clipdata/clip_alignment.h"
+#include "core/clipdata/folder_home.h"
 #include "core/formats/clip_writer.h"
-#include "core/keypose/alignment.h"
-#include "core/keypose/edits.h"
-#include "core/keypose/extractor.h"
 
 #include <nlohmann/json.hpp>
 
@@ -25,20 +24,6 @@ std::string cell(int frame, double fps)
 
 } // namespace
 
-AlignmentInput loadForAlignment(
-    const std::string& path, const LoadOptions& load, const Params& params)
-{
-    AlignmentInput out;
-    out.clip = loadClip(path, load);
-    const Analysis analysis = analyze(out.clip, params);
-    // What the user sees: the automatic keyposes with the sidecar's edits applied.
-    const std::vector<int> keyposes
-        = applyEdits(analysis.keyposes, loadEdits(sidecarPath(path)));
-    out.up = analysis.roles.up;
-    out.aligned = alignedClip(out.clip, analysis.roles, keyposes);
-    return out;
-}
-
 int runAlign(const AlignCommandOptions& options)
 {
     if (options.clips.size() < 2) {
@@ -52,11 +37,16 @@ int runAlign(const AlignCommandOptions& options)
         AlignedClip aligned;
     };
     std::vector<Loaded> clips;
+    // The one pipeline over the clips' folder home (sidecar edits applied, as the window shows).
+    FolderHomeOptions homeOptions;
+    homeOptions.load = options.load;
+    const FolderHome home(std::move(homeOptions));
     for (const std::string& path : options.clips) {
         try {
-            AlignmentInput in = loadForAlignment(path, options.load, options.params);
+            AlignmentInput in = openForAlignment(home, ClipRef(path), options.params);
             clips.push_back({ std::filesystem::path(path).filename().string(),
-                in.clip.motion.fps(), in.clip.motion.frameCount(), std::move(in.aligned) });
+                in.opened.clip->motion.fps(), in.opened.clip->motion.frameCount(),
+                std::move(in.aligned) });
         } catch (const ParseError& e) {
             std::fprintf(stderr, "%s\n", e.what());
             return 1;

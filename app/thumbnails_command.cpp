@@ -1,9 +1,12 @@
 #include "app/thumbnails_command.h"
 
-#include "app/align_command.h"
 #include "app/escape_text.h"
+#include "core/clipdata/clip_alignment.h"
 #include "app/stop_signal.h"
+#include "core/clipdata/clip_pipeline.h"
+#include "core/clipdata/folder_home.h"
 #include "core/keypose/edits.h"
+#include "core/library/library_home.h"
 #include "core/keypose/extractor.h"
 #include "core/kinematics/upright.h"
 #include "core/library/library.h"
@@ -66,15 +69,19 @@ int runThumbnailsCommand(const std::string& clipPath, const std::string& outDir,
         return 1;
     }
     try {
-        const Clip clip = loadClip(clipPath, loadOptions);
-        const Analysis analysis = analyze(clip, params);
-        const std::string sidecar = sidecarPath(clipPath);
-        const std::vector<int> frames = applyEdits(analysis.keyposes, loadEdits(sidecar));
+        // The one pipeline (core/clipdata/clip_pipeline): load, analyse, upright for drawing.
+        FolderHomeOptions homeOptions;
+        homeOptions.load = loadOptions;
+        const FolderHome home(std::move(homeOptions));
+        const ClipRef ref(clipPath);
+        PipelineOptions pipeline;
+        pipeline.upright = true;
+        const OpenedClip opened = openClip(home, ref, params, pipeline);
+        const std::vector<int> frames = applyEdits(opened.analysis->keyposes, home.edits(ref));
         ui::ThumbnailOptions options;
         options.size = QSize(width, height);
-        const QStringList written
-            = ui::exportThumbnails(uprightForDrawing(clip, analysis.roles.up), frames, QString::fromStdString(outDir),
-                                   options, sheet);
+        const QStringList written = ui::exportThumbnails(
+            *opened.drawClip, frames, QString::fromStdString(outDir), options, sheet);
         for (const QString& f : written)
             std::cout << f.toStdString() << '\n';
         return 0;
@@ -99,11 +106,12 @@ int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string
         std::cerr << "keypose-cli: " << e.what() << '\n';
         return 2;
     }
+    const library::LibraryHome home(std::shared_ptr<library::Library>(std::move(lib)));
     ui::ThumbnailOptions options;
     options.size = QSize(width, height);
     int failures = 0;
     cli::installStopHandlers(); // stops between clips; PNGs already written stay
-    for (const library::ClipRow& row : lib->clips()) {
+    for (const library::ClipRow& row : home.library()->clips()) {
         if (cli::stopRequested())
             return cli::stopExitCode();
         const std::string name = cli::escapeText(row.relPath);
@@ -122,8 +130,9 @@ int runLibraryThumbnailsCommand(const std::string& libraryDir, const std::string
             if (!library::insideRoot(outDir, rel))
                 throw library::LibraryError(
                     "invalid clip: its stored path leads outside the library and --out (skipped)");
-            // Library::load: a regular file inside the library, at the clip's frame rate.
-            const Clip clip = uprightForDrawing(lib->load(row.id));
+            // Library::load (LibraryHome, the pipeline's load step): a regular file inside the
+            // library, at the clip's frame rate.
+            const Clip clip = uprightForDrawing(loadStep(home, home.refOf(row), {}));
             const fs::path dir = fs::path(outDir) / rel;
             const QStringList written = ui::exportThumbnails(
                 clip, row.keyposes, QString::fromStdString(dir.string()), options, sheet);
@@ -143,10 +152,13 @@ int runAlignedThumbnailsCommand(const std::vector<std::string>& clips, const std
     std::unique_ptr<QGuiApplication> app;
     if (!ensureGuiApplication(app))
         return 1;
-    std::vector<cli::AlignmentInput> inputs;
+    std::vector<AlignmentInput> inputs;
+    FolderHomeOptions homeOptions;
+    homeOptions.load = loadOptions;
+    const FolderHome home(std::move(homeOptions));
     for (const std::string& path : clips) {
         try {
-            inputs.push_back(cli::loadForAlignment(path, loadOptions, params));
+            inputs.push_back(openForAlignment(home, ClipRef(path), params));
         } catch (const ParseError& e) {
             std::cerr << e.what() << '\n';
             return 1;
@@ -157,19 +169,17 @@ int runAlignedThumbnailsCommand(const std::vector<std::string>& clips, const std
         }
     }
     std::vector<AlignedClip> aligned;
-    std::vector<Clip> drawn;
+    std::vector<const Clip*> pointers;
     QStringList names;
-    for (const cli::AlignmentInput& in : inputs) {
+    for (const AlignmentInput& in : inputs) {
         aligned.push_back(in.aligned);
-        drawn.push_back(uprightForDrawing(in.clip, in.up));
-        names << QString::fromStdString(std::filesystem::path(in.clip.path).filename().string());
+        pointers.push_back(in.opened.drawClip.get());
+        names << QString::fromStdString(
+            std::filesystem::path(in.opened.clip->path).filename().string());
     }
     AlignOptions alignOptions;
     alignOptions.mirror = mirror;
     const Alignment alignment = alignClips(aligned, alignOptions);
-    std::vector<const Clip*> pointers;
-    for (const Clip& c : drawn)
-        pointers.push_back(&c);
     const QString dir = QString::fromStdString(outDir);
     const QString path = QDir(dir).filePath(QStringLiteral("aligned.png"));
     try {
