@@ -174,7 +174,7 @@ std::vector<std::int64_t> identifyFiles(Store& store, const std::string& root, b
     const Pool& pool, const std::function<bool()>& cancelled, IndexSummary& summary)
 {
     auto abs = [&](const std::string& rel) { return (fs::path(root) / rel).string(); };
-    // 1. Scan and compare identities: path + size + mtime; a content hash for the rest.
+    // Walk, then compare identities: path + size + mtime; a content hash for the rest.
     Scan walked = scan(root, followLinks);
     const std::vector<FileStat>& files = walked.files;
     summary.skipped = std::move(walked.skipped);
