@@ -1,5 +1,7 @@
-#include "core/formats/reader_registry.h"
 #include "core/library/library_state.h"
+
+#include "core/clipdata/clip_home.h"
+#include "core/formats/reader_registry.h"
 
 #include "core/formats/clip_loader.h"
 #include "core/kinematics/role_mapping_store.h"
@@ -103,17 +105,11 @@ void applyValues(Params& p, const NameValues& values)
         p.set(n, v);
 }
 
-// The role map analyse() would use: the clip's parameters, else the library-wide mapping.
+// The role map analyse() would use: the clip's parameters, else the library-wide mapping — the
+// one lookup every clip's opening uses (core/clipdata: withRememberedMapping).
 Params withMapping(Params params, const Clip& clip, const RoleMappingStore* mappings)
 {
-    if (mappings && params.roleMap.empty()) {
-        try { // an unreadable mapping file is not this clip's problem
-            if (auto m = mappings->lookup(skeletonSignature(clip.skeleton)))
-                params.roleMap = *m;
-        } catch (const std::exception&) {
-        }
-    }
-    return params;
+    return withRememberedMapping(std::move(params), clip.skeleton, mappings);
 }
 
 // The clip as the library reads it: at the library's or the clip's frame rate override. Unless
