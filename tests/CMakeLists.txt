@@ -54,10 +54,16 @@ target_compile_definitions(keypose_core_tests PRIVATE
   KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
   KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   KEYPOSE_DEFAULT_REFERENCE_DIR="${KEYPOSE_REFERENCE_DIR}")
-gtest_discover_tests(keypose_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
-# The folder home's read-only case for real: tests run as root, who writes anywhere (issue 15).
+# The folder home's read-only case for real: tests run as root, who writes anywhere (issue 15);
+# as root it runs only as an unprivileged user (below), not as a skipped test among the others.
 find_program(KEYPOSE_SETPRIV setpriv)
 execute_process(COMMAND id -u OUTPUT_VARIABLE KEYPOSE_CORE_UID OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(KEYPOSE_SETPRIV AND KEYPOSE_CORE_UID STREQUAL "0")
+  gtest_discover_tests(keypose_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60
+    TEST_FILTER "-FolderHomeTest.RealReadOnlyFolder")
+else()
+  gtest_discover_tests(keypose_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+endif()
 if(KEYPOSE_SETPRIV AND KEYPOSE_CORE_UID STREQUAL "0")
   add_test(NAME keypose_folder_home_unprivileged
     COMMAND ${KEYPOSE_SETPRIV} --reuid=nobody --regid=nogroup --clear-groups env HOME=/tmp
