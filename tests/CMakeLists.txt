@@ -187,6 +187,12 @@ add_test(NAME cli_eval
 set_tests_properties(cli_eval PROPERTIES LABELS cli TIMEOUT 300
   ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_REFERENCE_DIR=${KEYPOSE_REFERENCE_DIR}")
 
+# script/sweep-presets's coordinate search and leave-one-out folds on a hand-worked case (three
+# clips, two scored settings: which one each fold picks). No data, no keypose-cli. Label "cli".
+add_test(NAME script_sweep_presets
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_sweep_presets.py)
+set_tests_properties(script_sweep_presets PROPERTIES LABELS cli TIMEOUT 60)
+
 # keypose-cli export (issue 16; docs/formats.md "Export"): every shared walk (BVH, ASF/AMC) and
 # a glTF clip as BVH, --keyframes / --hold / --range, read back by the reference's reader (its FK
 # of the original; between keyposes scipy's slerp); bad ranges, the input as output, an
