@@ -66,4 +66,22 @@ check("mean left-out F", sp.mean([fold[3] for fold in folds]), 0.6 / 3)
 TABLE[2.0] = [0.6, 0.0, 1.0]
 best, f = sp.coordinate_search({"x": 1.0}, lambda s: sp.mean(per_clip(s)), passes=2, log=None)
 check("a tie keeps the start", best, {"x": 1.0})
+# --markdown: the section goes before "## Comparison", and writing it again replaces it (the
+# text around it is kept byte for byte).
+import tempfile  # noqa: E402
+with tempfile.TemporaryDirectory() as tmp:
+    md = os.path.join(tmp, "results.md")
+    before, after = "# Results\n\n## Synthetic\n\ntext\n\n", "## Comparison\n\ntable\n"
+    open(md, "w").write(before + after)
+    table = sp.markdown_table([("walk", "m", {}, 0.9, 12, 0.8, 0.95)])
+    check("the table's row", table.splitlines()[-1], "| walk | m | 12 | 0.950 | 0.900 | 0.800 |")
+    sp.write_section(md, table)
+    once = open(md).read()
+    check("inserted before the comparison", once.startswith(before + sp.HEADING)
+          and once.endswith("\n\n" + after), True)
+    sp.write_section(md, sp.markdown_table([("walk", "m", {}, 0.9, 12, 0.7, 0.95)]))
+    twice = open(md).read()
+    check("one section after a second write", twice.count(sp.HEADING), 1)
+    check("the second write's figures", "| 0.700 |" in twice and "| 0.800 |" not in twice, True)
+    check("the text around it kept", twice.startswith(before) and twice.endswith(after), True)
 sys.exit(1 if failures else 0)
