@@ -4,6 +4,7 @@
 #include "app/stop_signal.h"
 #include "core/keypose/edit_script.h"
 #include "core/library/library.h"
+#include "core/library/pg_store.h"
 #include "core/model/error.h"
 
 #include <algorithm>
@@ -245,10 +246,18 @@ std::optional<bool> overrideFor(const ClipRow& row, int frame, bool on)
 
 } // namespace
 
+int runServerInit(const std::string& url)
+{
+    return guarded([&] {
+        std::printf("%s\n", library::PgStore::initServer(url).c_str());
+        return 0;
+    });
+}
+
 int runIndex(const LibraryOptions& o)
 {
     return guarded([&] {
-        auto lib = Library::open(o.dir, o.db);
+        auto lib = Library::open(o.dir, o.db, o.server);
         // One row per NAME=VALUE, checked together: another process's change of another
         // parameter is kept.
         std::vector<std::pair<std::string, std::string>> changes;
@@ -313,7 +322,7 @@ int runList(const LibraryOptions& o)
         const std::string tag = o.tagFilter.empty() ? "" : library::normaliseTag(o.tagFilter);
         LibraryOptions filters = o;
         filters.tagFilter = tag;
-        auto lib = Library::open(o.dir, o.db);
+        auto lib = Library::open(o.dir, o.db, o.server);
         std::vector<ClipRow> rows = lib->clips();
         std::erase_if(rows, [&](const ClipRow& r) { return !passesFilters(r, filters, label); });
         if (!o.json.empty()) {
@@ -350,7 +359,7 @@ int runList(const LibraryOptions& o)
 int runEdit(const LibraryOptions& o)
 {
     return guarded([&] {
-        auto lib = Library::open(o.dir, o.db);
+        auto lib = Library::open(o.dir, o.db, o.server);
         if (!o.script.empty()) {
             // One transaction per line; "ok N" is printed once line N is committed.
             // Grammar (quoting, comments): core/keypose/edit_script.h. A bad line stops the
@@ -406,7 +415,7 @@ int runEdit(const LibraryOptions& o)
 int runSimilar(const LibraryOptions& o)
 {
     return guarded([&] {
-        auto lib = Library::open(o.dir, o.db);
+        auto lib = Library::open(o.dir, o.db, o.server);
         const auto colon = o.query.rfind(':');
         if (colon == std::string::npos || colon == 0 || colon + 1 == o.query.size())
             throw library::LibraryError(o.query + ": error: expected CLIP:FRAME");
@@ -458,7 +467,7 @@ int runSimilar(const LibraryOptions& o)
 int runForget(const LibraryOptions& o)
 {
     return guarded([&] {
-        auto lib = Library::open(o.dir, o.db);
+        auto lib = Library::open(o.dir, o.db, o.server);
         std::vector<ClipRow> targets;
         if (o.allMissing) {
             for (const ClipRow& r : lib->clips())
@@ -498,7 +507,7 @@ int runTag(const LibraryOptions& o)
             add.push_back(library::normaliseTag(t));
         for (const std::string& t : o.removeTags)
             remove.push_back(library::normaliseTag(t));
-        auto lib = Library::open(o.dir, o.db);
+        auto lib = Library::open(o.dir, o.db, o.server);
         // The rows read once: naming 2,500 clips took 57 s with a read of the library per clip.
         const std::vector<ClipRow> before = lib->clips();
         std::vector<std::int64_t> ids;
@@ -528,7 +537,7 @@ int runTag(const LibraryOptions& o)
 int runTruth(const LibraryOptions& o)
 {
     return guarded([&] {
-        auto lib = Library::open(o.dir, o.db);
+        auto lib = Library::open(o.dir, o.db, o.server);
         const ClipRow row = resolveClip(*lib, o.clip);
         if (!o.importPath.empty()) {
             GroundTruth t = loadTruth(o.importPath); // file:line:column on a malformed file

@@ -19,6 +19,7 @@ namespace keypose::cli {
 struct LibraryOptions {
     std::string dir; // the library folder
     std::string db; // --db: where library.db / cache.db live
+    std::string server; // --server: a PostgreSQL connection string (the user data there)
     int jobs = 0; // index: 0 = one per core
     bool progress = true; // index: bar on a terminal
     bool nice = true; // index: workers at nice +10
@@ -56,6 +57,8 @@ struct LibraryOptions {
 };
 
 int runIndex(const LibraryOptions& o);
+// keypose-cli server init URL: the team library's schema on a PostgreSQL server.
+int runServerInit(const std::string& url);
 int runList(const LibraryOptions& o);
 int runEdit(const LibraryOptions& o);
 int runSimilar(const LibraryOptions& o);

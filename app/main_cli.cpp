@@ -64,12 +64,21 @@ int main(int argc, char** argv)
 
     // ---- the library (docs/library.md) ----
     keypose::cli::LibraryOptions lib;
+    // The team library (docs/library.md "Team library (PostgreSQL)"): a libpq connection string
+    // or service name; its password from ~/.pgpass or the service file, never from here.
+    auto addServer = [&](CLI::App* cmd) {
+        cmd->add_option("--server", lib.server,
+               "PostgreSQL server of the library's user data: a libpq connection string or "
+               "'service=NAME' (password from ~/.pgpass; the cache stays in --db)")
+            ->envname("KEYPOSE_SERVER");
+    };
     auto addDb = [&](CLI::App* cmd) {
         cmd->add_option("dir", lib.dir, "The library folder")
             ->required()
             ->check(CLI::ExistingDirectory);
         cmd->add_option("--db", lib.db, "Folder of library.db and cache.db (default: DIR/.keypose, "
                                         "or a per-user folder when DIR is read-only)");
+        addServer(cmd);
     };
     CLI::App* ix =
         app.add_subcommand("index", "Index a folder of clips: analyse what is new or changed");
@@ -113,6 +122,7 @@ int main(int argc, char** argv)
     tr->add_option("clip", lib.clip, "The clip: its path in the library, or a unique file name")
         ->required();
     tr->add_option("--db", lib.db, "Folder of library.db and cache.db");
+    addServer(tr);
     tr->add_option("--import", lib.importPath, "Store this <clip>.truth.json as the clip's truth")
         ->check(CLI::ExistingFile);
     tr->add_option("--export", lib.truthExportPath, "Write the stored truth to FILE ('-' = stdout)");
@@ -142,6 +152,12 @@ int main(int argc, char** argv)
     si->add_flag("--best-per-clip", lib.bestPerClip,
                  "Only each clip's nearest keypose (one match per clip)");
     si->add_option("--json", lib.json, "Write the matches as JSON to FILE ('-' = stdout)");
+    std::string serverUrl;
+    CLI::App* sv = app.add_subcommand("server", "The team library on a PostgreSQL server");
+    sv->require_subcommand(1);
+    CLI::App* svInit = sv->add_subcommand("init", "Create (or migrate) the library's schema on "
+                                                  "the server");
+    svInit->add_option("url", serverUrl, "libpq connection string or 'service=NAME'")->required();
     CLI::App* fg =
         app.add_subcommand("forget", "Drop missing clips and their edits from a library");
     addDb(fg);
@@ -344,6 +360,8 @@ int main(int argc, char** argv)
         exportOpts.params = analyze.params;
         return keypose::cli::runExport(exportOpts);
     }
+    if (svInit->parsed())
+        return keypose::cli::runServerInit(serverUrl);
     if (ix->parsed()) {
         if (followOn || followOff)
             lib.followLinks = followOn ? 1 : 0;

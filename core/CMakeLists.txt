@@ -94,6 +94,12 @@ add_library(keypose_library STATIC
   library/library.cpp
   library/curation.cpp
   library/library_home.cpp
+  library/pg_store.cpp
+  library/pg_store_user.cpp
 )
-target_link_libraries(keypose_library PUBLIC keypose_core PRIVATE SQLite::SQLite3 ${KEYPOSE_XXHASH_LIB})
+# The team library's server backend (issue 20): libpq (Debian libpq-dev).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
+target_link_libraries(keypose_library PUBLIC keypose_core PRIVATE SQLite::SQLite3 ${KEYPOSE_XXHASH_LIB}
+  PkgConfig::LIBPQ)
 target_compile_options(keypose_library PRIVATE $<$<CONFIG:Release>:-O3>)

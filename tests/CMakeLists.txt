@@ -115,6 +115,35 @@ target_compile_definitions(keypose_library_tests PRIVATE
   KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(keypose_library_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
+# The team library on PostgreSQL (issue 20): a throwaway server for the tests that need it,
+# started once per ctest run (fixture "pg": initdb as uid 65534, a Unix socket in the build
+# folder, no TCP port) and stopped at the end; the tests get it in $KEYPOSE_PG_URL.
+set(KEYPOSE_PG_DIR "${CMAKE_BINARY_DIR}/pgtest")
+set(KEYPOSE_PG_URL "postgresql://keypose@/postgres?host=${KEYPOSE_PG_DIR}") # no spaces: one ENVIRONMENT item
+add_test(NAME pg_server_start
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/pg_test_server.sh start ${KEYPOSE_PG_DIR})
+set_tests_properties(pg_server_start PROPERTIES FIXTURES_SETUP pg LABELS core TIMEOUT 60)
+add_test(NAME pg_server_stop
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/pg_test_server.sh stop ${KEYPOSE_PG_DIR})
+set_tests_properties(pg_server_stop PROPERTIES FIXTURES_CLEANUP pg LABELS core TIMEOUT 60)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TEST_LIBPQ REQUIRED IMPORTED_TARGET libpq)
+add_executable(keypose_library_pg_tests core/test_main.cpp core/test_library_pg.cpp)
+target_link_libraries(keypose_library_pg_tests PRIVATE keypose_library PkgConfig::TEST_LIBPQ
+  GTest::gtest)
+target_compile_definitions(keypose_library_pg_tests PRIVATE
+  KEYPOSE_DEFAULT_MOCAP_DIR="${KEYPOSE_MOCAP_DIR}"
+  KEYPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  KEYPOSE_PG_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/pg_test_server.sh")
+gtest_discover_tests(keypose_library_pg_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core
+  FIXTURES_REQUIRED pg ENVIRONMENT "KEYPOSE_PG_URL=${KEYPOSE_PG_URL}")
+
+add_test(NAME cli_library_server
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_library_server_cli.py
+    $<TARGET_FILE:keypose-cli>)
+set_tests_properties(cli_library_server PROPERTIES LABELS cli TIMEOUT 300 FIXTURES_REQUIRED pg
+  ENVIRONMENT "KEYPOSE_MOCAP_DIR=${KEYPOSE_MOCAP_DIR};KEYPOSE_PG_URL=${KEYPOSE_PG_URL}")
+
 # The library sub-commands end to end: read-only folder as an unprivileged user (setpriv), two
 # processes at once, SIGKILL during scripted edits. Label "cli".
 add_test(NAME cli_library

@@ -4,6 +4,7 @@
 #include "core/library/analysis_codec.h"
 #include "core/library/indexer.h"
 #include "core/library/library_state.h"
+#include "core/library/pg_store.h"
 #include "core/library/sqlite_store.h"
 
 #include <chrono>
@@ -27,7 +28,8 @@ Library::Library()
 }
 Library::~Library() = default;
 
-std::unique_ptr<Library> Library::open(const std::string& root, const std::string& dbDir)
+std::unique_ptr<Library> Library::open(
+    const std::string& root, const std::string& dbDir, const std::string& serverUrl)
 {
     std::unique_ptr<Library> lib(new Library());
     lib->m->location = locate(root, dbDir);
@@ -36,15 +38,21 @@ std::unique_ptr<Library> Library::open(const std::string& root, const std::strin
         throw LibraryError(loc.root + ": error: not a folder");
     prepareDatabaseFolder(loc, dbDir.empty());
     lib->m->realRoot = canonicalOr(loc.root);
-    // The backend: SQLite (store.h is the seam a server backend would be added beside).
-    lib->m->connect = [dbDir = loc.dbDir](bool fullCheck) -> std::unique_ptr<Store> {
-        return std::make_unique<SqliteStore>(dbDir,
-            fullCheck ? SqliteStore::CacheCheck::Full : SqliteStore::CacheCheck::Quick);
-    };
+    // The backend: SQLite, or a PostgreSQL server for the user data (the cache stays local).
+    if (!serverUrl.empty())
+        lib->m->connect = [dbDir = loc.dbDir, serverUrl](bool) -> std::unique_ptr<Store> {
+            return std::make_unique<PgStore>(serverUrl, dbDir);
+        };
+    else
+        lib->m->connect = [dbDir = loc.dbDir](bool fullCheck) -> std::unique_ptr<Store> {
+            return std::make_unique<SqliteStore>(dbDir,
+                fullCheck ? SqliteStore::CacheCheck::Full : SqliteStore::CacheCheck::Quick);
+        };
     lib->m->store = lib->m->connect(false);
     lib->m->followLinks = lib->m->store->meta("follow_links") == "1";
     lib->m->mappings = std::make_shared<RoleMappingStore>(loc.dbDir);
-    if (lib->m->store->meta("root").empty())
+    // The root is this machine's (a server's library is mounted at other paths elsewhere).
+    if (serverUrl.empty() && lib->m->store->meta("root").empty())
         lib->m->store->setMeta("root", loc.root);
     return lib;
 }

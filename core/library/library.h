@@ -36,8 +36,12 @@ class Library {
 public:
     // Opens (creating when needed) both databases. A damaged library.db: throws LibraryError with
     // a clear message, the damaged file renamed aside, never replaced silently. A damaged or
-    // missing cache.db: rebuilt silently.
-    static std::unique_ptr<Library> open(const std::string& root, const std::string& dbDir = {});
+    // missing cache.db: rebuilt silently. With `serverUrl` (a libpq connection string; docs/
+    // library.md "Team library (PostgreSQL)"): clip identities and user data on that server
+    // (PgStore), the cache local under dbDir; unreachable or not initialised: LibraryError
+    // naming the server, never its password.
+    static std::unique_ptr<Library> open(const std::string& root, const std::string& dbDir = {},
+        const std::string& serverUrl = {});
     // Role mappings set per skeleton, library-wide (role_mappings.json beside library.db): the
     // indexer analyses every clip of a mapped skeleton with its mapping, and the library
     // window's clip view uses the same store.

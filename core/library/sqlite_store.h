@@ -106,6 +106,7 @@ public:
     void rebuildCache(const std::string& why) override;
 
 protected:
+    friend class PgStore; // its local cache's transactions go beside the server's
     // A read-only library.db is refused here, before anything is tried.
     void beginWrite() override;
     // Adds the transaction's increase of generation() to ownChanges(): under BEGIN IMMEDIATE
