@@ -97,6 +97,23 @@ std::string connError(pg_conn* c)
     return m;
 }
 
+// A statement's error as one line: the server's primary message (no "ERROR:" prefix, no
+// "LINE 1:" excerpt), else libpq's text.
+std::string resultError(const PGresult* r, pg_conn* c)
+{
+    if (const char* primary = r ? PQresultErrorField(r, PG_DIAG_MESSAGE_PRIMARY) : nullptr)
+        return primary;
+    std::string m = r ? PQresultErrorMessage(r) : "";
+    if (m.empty())
+        return connError(c);
+    while (!m.empty() && (m.back() == '\n' || m.back() == ' '))
+        m.pop_back();
+    for (char& ch : m)
+        if (ch == '\n')
+            ch = ' ';
+    return m;
+}
+
 struct Conn {
     pg_conn* c = nullptr;
     ~Conn()
@@ -126,12 +143,11 @@ void execOn(pg_conn* c, const char* sql, const std::string& name)
 {
     PGresult* r = PQexec(c, sql);
     const auto st = PQresultStatus(r);
-    const std::string err = (st == PGRES_COMMAND_OK || st == PGRES_TUPLES_OK)
-        ? std::string()
-        : std::string(PQresultErrorMessage(r));
+    const bool ok = st == PGRES_COMMAND_OK || st == PGRES_TUPLES_OK;
+    const std::string err = ok ? std::string() : resultError(r, c);
     PQclear(r);
-    if (!err.empty())
-        throw LibraryError("server " + name + ": error: " + err.substr(0, err.find_last_not_of("\n ") + 1));
+    if (!ok)
+        throw LibraryError("server " + name + ": error: " + err);
 }
 
 // The schema's version on the server: 0 when there is none yet (checked without an error, so
@@ -141,7 +157,7 @@ int schemaVersion(pg_conn* c, const std::string& name)
     const auto one = [&](const char* sql) -> std::optional<std::string> {
         PGresult* r = PQexec(c, sql);
         if (PQresultStatus(r) != PGRES_TUPLES_OK) {
-            const std::string err = PQresultErrorMessage(r);
+            const std::string err = resultError(r, c);
             PQclear(r);
             throw LibraryError("server " + name + ": error: " + err);
         }
@@ -239,8 +255,20 @@ void PgStore::fail(const std::string& what) const
     throw LibraryError("server " + m_name + ": error: " + what);
 }
 
+void PgStore::reconnectIfLost() const
+{
+    // A server restart: outside a transaction, the next statement reconnects once (nothing
+    // half-done is lost: an unacknowledged write failed and said so).
+    if (m_inWrite || PQstatus(m_conn) != CONNECTION_BAD)
+        return;
+    PQreset(m_conn);
+    if (PQstatus(m_conn) == CONNECTION_OK)
+        execOn(m_conn, "SET search_path = keypose", m_name);
+}
+
 PgStore::Result PgStore::run(const char* sql, const std::vector<std::string>& params) const
 {
+    reconnectIfLost();
     std::vector<const char*> values;
     values.reserve(params.size());
     for (const auto& p : params)
@@ -249,10 +277,8 @@ PgStore::Result PgStore::run(const char* sql, const std::vector<std::string>& pa
         values.data(), nullptr, nullptr, 0);
     const auto st = PQresultStatus(raw);
     if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) {
-        std::string err = raw ? PQresultErrorMessage(raw) : connError(m_conn);
+        const std::string err = resultError(raw, m_conn);
         PQclear(raw);
-        while (!err.empty() && (err.back() == '\n' || err.back() == ' '))
-            err.pop_back();
         fail(err);
     }
     return Result(raw);
@@ -278,7 +304,12 @@ void PgStore::beginWrite()
 {
     if (m_inWrite)
         throw LibraryError("server " + m_name + ": error: a write transaction is already open");
-    execOn(m_conn, "BEGIN", m_name);
+    reconnectIfLost();
+    try {
+        execOn(m_conn, "BEGIN", m_name);
+    } catch (const LibraryError&) {
+        fail("BEGIN");
+    }
     m_inWrite = true;
     try {
         Result r = run("SELECT value FROM generation WHERE id = 1 FOR UPDATE");

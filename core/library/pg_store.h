@@ -118,6 +118,7 @@ private:
     Result run(const char* sql, const std::vector<std::string>& params = {}) const;
     Result write(const char* sql, const std::vector<std::string>& params = {});
     [[noreturn]] void fail(const std::string& what) const;
+    void reconnectIfLost() const;
 
     pg_conn* m_conn = nullptr;
     std::string m_name; // serverName(url)

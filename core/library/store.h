@@ -1,8 +1,8 @@
 // The library's storage seen through interfaces, one per area (docs/library.md "Parts"): clip
 // identities and curating, the user's other data (edits, parameters, ground truth, meta), and
 // the disposable cache (analyses, pose descriptors, thumbnails). `Store` is all three plus
-// write transactions. SqliteStore (sqlite_store.h) is the one implementation and holds every
-// SQL statement; a server backend (PostgreSQL, issue 20) would be a second one beside it.
+// write transactions. SqliteStore (sqlite_store.h) holds every SQLite statement; PgStore
+// (pg_store.h, issue 20) keeps clips and user data on a PostgreSQL server, its cache local.
 // No implementation hands out its connection.
 #pragma once
 

@@ -219,6 +219,58 @@ TEST_P(LibraryBackendTest, UserDataStampSeesAnotherWriterNotItsOwn)
     EXPECT_NE(lib->userDataStamp(), mid);
 }
 
+TEST_P(LibraryBackendTest, AMovedClipKeepsItsIdEditsAndTruthAForgottenOneTakesThemAlong)
+{
+    auto lib = open();
+    lib->index();
+    const ClipRow before = *lib->files().clipByPath(kClips[0]);
+    KeyposeEdits e;
+    e.overrides = { { 3, true }, { before.automatic.front(), false } };
+    lib->files().setEdits(before.id, e); // replaceEdits: a sidecar's set
+    GroundTruth truth;
+    truth.clip = "renamed.bvh";
+    truth.frames = { 4, 40 };
+    lib->setTruth(before.id, truth);
+    lib->curating().addTag({ before.id }, "moved");
+    fs::create_directories(root / "walks" / "deeper");
+    fs::rename(root / kClips[0], root / "walks/deeper/renamed.bvh");
+    const IndexSummary s = lib->index();
+    EXPECT_EQ(s.moved, 1);
+    EXPECT_EQ(s.added, 0);
+    EXPECT_EQ(s.analysed, 0); // the local cache's result still holds
+    const auto after = open()->files().clipByPath("walks/deeper/renamed.bvh");
+    ASSERT_TRUE(after);
+    EXPECT_EQ(after->id, before.id);
+    EXPECT_EQ(lib->edits(after->id), e);
+    EXPECT_EQ(after->keyposes, applyEdits(before.automatic, e));
+    EXPECT_EQ(lib->truth(after->id)->frames, truth.frames);
+
+    fs::remove(root / "walks/deeper/renamed.bvh");
+    EXPECT_EQ(lib->index().missing, 1);
+    EXPECT_TRUE(lib->clip(before.id)->missing);
+    EXPECT_EQ(lib->edits(before.id), e); // kept while missing
+    EXPECT_TRUE(lib->files().forget(before.id));
+    auto fresh = open();
+    EXPECT_FALSE(fresh->clip(before.id));
+    EXPECT_TRUE(fresh->edits(before.id).empty());
+    EXPECT_FALSE(fresh->truth(before.id));
+    EXPECT_TRUE(fresh->curating().allTags().empty());
+    EXPECT_EQ(fresh->clips().size(), kClips.size() - 1);
+}
+
+TEST_P(LibraryBackendTest, OutOfRangeCuratingIsRefusedAndNothingStored)
+{
+    auto lib = open();
+    lib->index();
+    const std::int64_t id = lib->clips().front().id;
+    lib->curating().setRating({ id }, 2);
+    EXPECT_THROW(lib->curating().setRating({ id }, 6), LibraryError);
+    EXPECT_THROW(lib->curating().setRating({ id, 987654 }, 3), LibraryError); // unknown id
+    EXPECT_EQ(open()->curating().curation(id).rating, 2);
+    EXPECT_THROW(lib->curating().addTag({ id }, "a,b"), LibraryError);
+    EXPECT_TRUE(open()->curating().curation(id).tags.empty());
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, LibraryBackendTest,
     ::testing::Values(Backend::Sqlite, Backend::Postgres),
     [](const auto& info) { return info.param == Backend::Sqlite ? "sqlite" : "postgres"; });
@@ -384,46 +436,40 @@ TEST_F(PgLibraryTest, ServerStoppedMidwayKeepsEveryAcknowledgedEdit)
     PgStore::initServer(trimmed);
     std::map<int, bool> acknowledged;
     std::string error;
-    {
-        auto lib = Library::open(root.string(), {}, trimmed);
-        lib->index();
-        const std::int64_t id = lib->clips().front().id;
-        for (int f = 0; f < 40; ++f) {
-            if (f == 20) { // the server goes away (pg_ctl stop: as an administrator would)
-                const std::string bin = "ls -d /usr/lib/postgresql/*/bin | sort -V | tail -1";
-                const std::string as = ::getuid() == 0
-                    ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
-                ASSERT_EQ(std::system((as + "$(" + bin + ")/pg_ctl -D " + (dir / "data").string()
-                                          + " -m immediate -w stop >/dev/null")
-                                          .c_str()),
-                    0);
-            }
-            try {
-                lib->setOverride(id, f, f % 3 == 0);
-                acknowledged[f] = f % 3 == 0;
-            } catch (const LibraryError& e) {
-                if (error.empty())
-                    error = e.what();
-            }
+    const std::string bin = "$(ls -d /usr/lib/postgresql/*/bin | sort -V | tail -1)";
+    const std::string as
+        = ::getuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+    auto lib = Library::open(root.string(), {}, trimmed);
+    lib->index();
+    const std::int64_t id = lib->clips().front().id;
+    for (int f = 0; f < 40; ++f) {
+        if (f == 20) // the server goes away (as a crash or an administrator would do it)
+            ASSERT_EQ(std::system((as + bin + "/pg_ctl -D " + (dir / "data").string()
+                                      + " -m immediate -w stop >/dev/null")
+                                      .c_str()),
+                0);
+        try {
+            lib->setOverride(id, f, f % 3 == 0);
+            acknowledged[f] = f % 3 == 0;
+        } catch (const LibraryError& e) {
+            if (error.empty())
+                error = e.what();
         }
     }
     EXPECT_EQ(acknowledged.size(), 20u);
     EXPECT_NE(error.find("server host="), std::string::npos) << error;
     EXPECT_NE(error.find("was not stored"), std::string::npos) << error;
-    // Restart (the data folder kept) and look.
-    const std::string bin = "ls -d /usr/lib/postgresql/*/bin | sort -V | tail -1";
-    const std::string as
-        = ::getuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
-    ASSERT_EQ(std::system((as + "$(" + bin + ")/pg_ctl -D " + (dir / "data").string() + " -l "
+    // Restarted (the data folder kept): the same Library reconnects and writes again, and a
+    // new connection finds every acknowledged edit, none of the refused ones.
+    ASSERT_EQ(std::system((as + bin + "/pg_ctl -D " + (dir / "data").string() + " -l "
                               + (dir / "server.log").string() + " -w -o \"-c listen_addresses='' -k "
                               + dir.string() + "\" start >/dev/null")
                               .c_str()),
         0);
-    {
-        auto lib = Library::open(root.string(), {}, trimmed);
-        const KeyposeEdits e = lib->edits(lib->clips().front().id);
-        EXPECT_EQ(e.overrides, acknowledged);
-    }
+    lib->setOverride(id, 100, true);
+    acknowledged[100] = true;
+    lib.reset();
+    EXPECT_EQ(Library::open(root.string(), {}, trimmed)->edits(id).overrides, acknowledged);
     std::system((script + " stop " + dir.string()).c_str());
 }
 
