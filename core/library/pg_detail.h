@@ -30,6 +30,7 @@ public:
     std::int64_t i64(int row, int col) const { return std::strtoll(PQgetvalue(m_r, row, col), nullptr, 10); }
     int i32(int row, int col) const { return static_cast<int>(i64(row, col)); }
     bool boolean(int row, int col) const { return PQgetvalue(m_r, row, col)[0] == 't'; }
+    std::string command() const { return PQcmdStatus(m_r); } // "COMMIT", "ROLLBACK", …
     // Rows changed by an INSERT / UPDATE / DELETE.
     int changed() const { return std::atoi(PQcmdTuples(m_r)); }
 

@@ -114,6 +114,19 @@ std::string resultError(const PGresult* r, pg_conn* c)
     return m;
 }
 
+// The connection is gone (the server stopped, crashed or restarted, the network broke): libpq
+// says so, or the error is libpq's own (no SQLSTATE), or a connection or shutdown class.
+bool connectionLost(const PGresult* r, pg_conn* c)
+{
+    if (PQstatus(c) == CONNECTION_BAD || !r)
+        return true;
+    const char* state = PQresultErrorField(r, PG_DIAG_SQLSTATE);
+    if (!state)
+        return true;
+    const std::string s = state;
+    return s.rfind("08", 0) == 0 || s == "57P01" || s == "57P02" || s == "57P03";
+}
+
 struct Conn {
     pg_conn* c = nullptr;
     ~Conn()
@@ -247,9 +260,9 @@ PgStore::~PgStore()
         PQfinish(m_conn);
 }
 
-void PgStore::fail(const std::string& what) const
+void PgStore::fail(const std::string& what, bool lost) const
 {
-    if (PQstatus(m_conn) == CONNECTION_BAD)
+    if (lost || PQstatus(m_conn) == CONNECTION_BAD)
         throw LibraryError("server " + m_name + ": error: the connection to the server was lost ("
             + connError(m_conn) + "); the last change was not stored");
     throw LibraryError("server " + m_name + ": error: " + what);
@@ -278,8 +291,9 @@ PgStore::Result PgStore::run(const char* sql, const std::vector<std::string>& pa
     const auto st = PQresultStatus(raw);
     if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) {
         const std::string err = resultError(raw, m_conn);
+        const bool lost = connectionLost(raw, m_conn);
         PQclear(raw);
-        fail(err);
+        fail(err, lost);
     }
     return Result(raw);
 }
@@ -304,12 +318,7 @@ void PgStore::beginWrite()
 {
     if (m_inWrite)
         throw LibraryError("server " + m_name + ": error: a write transaction is already open");
-    reconnectIfLost();
-    try {
-        execOn(m_conn, "BEGIN", m_name);
-    } catch (const LibraryError&) {
-        fail("BEGIN");
-    }
+    run("BEGIN"); // reconnects first when the connection was lost
     m_inWrite = true;
     try {
         Result r = run("SELECT value FROM generation WHERE id = 1 FOR UPDATE");
@@ -324,14 +333,21 @@ void PgStore::beginWrite()
 void PgStore::commitWrite()
 {
     const std::int64_t added = generation() - m_writeGeneration;
+    bool committed = false;
     try {
-        execOn(m_conn, "COMMIT", m_name);
-    } catch (const LibraryError&) {
+        committed = run("COMMIT").command() == "COMMIT";
+    } catch (const LibraryError& e) {
         m_cache->rollbackWrite();
         m_inWrite = false;
-        if (PQstatus(m_conn) == CONNECTION_BAD)
-            fail("COMMIT");
+        if (PQstatus(m_conn) == CONNECTION_BAD) // the answer to COMMIT lost: unknown
+            throw LibraryError("server " + m_name + ": error: the connection to the server was "
+                "lost while committing; the last change may or may not be stored");
         throw;
+    }
+    if (!committed) { // an aborted transaction: the server rolled it back
+        m_cache->rollbackWrite();
+        m_inWrite = false;
+        fail("the transaction was rolled back; the last change was not stored");
     }
     m_inWrite = false;
     m_ownChanges += added;

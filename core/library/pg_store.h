@@ -117,7 +117,7 @@ private:
     // Runs one statement with text parameters; a write outside a Transaction runs in its own.
     Result run(const char* sql, const std::vector<std::string>& params = {}) const;
     Result write(const char* sql, const std::vector<std::string>& params = {});
-    [[noreturn]] void fail(const std::string& what) const;
+    [[noreturn]] void fail(const std::string& what, bool lost = false) const;
     void reconnectIfLost() const;
 
     pg_conn* m_conn = nullptr;

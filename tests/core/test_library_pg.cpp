@@ -230,6 +230,7 @@ TEST_P(LibraryBackendTest, AMovedClipKeepsItsIdEditsAndTruthAForgottenOneTakesTh
     GroundTruth truth;
     truth.clip = "renamed.bvh";
     truth.frames = { 4, 40 };
+    truth.madeBy = "test";
     lib->setTruth(before.id, truth);
     lib->curating().addTag({ before.id }, "moved");
     fs::create_directories(root / "walks" / "deeper");
@@ -443,11 +444,12 @@ TEST_F(PgLibraryTest, ServerStoppedMidwayKeepsEveryAcknowledgedEdit)
     lib->index();
     const std::int64_t id = lib->clips().front().id;
     for (int f = 0; f < 40; ++f) {
-        if (f == 20) // the server goes away (as a crash or an administrator would do it)
+        if (f == 20) { // the server goes away (as a crash or an administrator would do it)
             ASSERT_EQ(std::system((as + bin + "/pg_ctl -D " + (dir / "data").string()
                                       + " -m immediate -w stop >/dev/null")
                                       .c_str()),
                 0);
+        }
         try {
             lib->setOverride(id, f, f % 3 == 0);
             acknowledged[f] = f % 3 == 0;
