@@ -135,14 +135,14 @@ int main(int argc, char** argv)
     QObject::connect(&window, &keypose::ui::MainWindow::clipReady, &window, [&] {
         if (parser.isSet(select)) {
             const int row = parser.value(select).toInt() - 1;
-            window.rankingView()->selectRow(row);
+            window.clipView()->rankingView()->selectRow(row);
         }
         if (parser.isSet(frame))
-            window.seekFrame(parser.value(frame).toInt());
+            window.clipDocument()->playback()->seekFrame(parser.value(frame).toInt());
         if (parser.isSet(span)) {
             keypose::ui::TimeAxisGroup* axis = window.clipView()->timeAxis();
             const double seconds = parser.value(span).toDouble();
-            const double at = window.document()->analysis()->timeOf(window.currentFrame());
+            const double at = window.clipDocument()->document()->analysis()->timeOf(window.clipDocument()->playback()->frame());
             axis->setRange(QCPRange(at - seconds / 2, at + seconds / 2));
         }
     });
@@ -169,7 +169,7 @@ int main(int argc, char** argv)
     // UI thread creates the window and its GL context.
     const QStringList args = parser.positionalArguments();
     if (args.isEmpty())
-        window.openDemo();
+        window.clipDocument()->openDemo();
     else
         window.openClip(QFileInfo(args.first()).absoluteFilePath(), parser.value(asf));
     window.show();

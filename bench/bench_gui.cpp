@@ -161,7 +161,7 @@ int main(int argc, char** argv)
                      qPrintable(failure.isEmpty() ? QStringLiteral("no frame drawn") : failure));
         return 1;
     }
-    const keypose::Analysis* a = window.document()->analysis();
+    const keypose::Analysis* a = window.clipDocument()->document()->analysis();
     // Usable: the strip's thumbnails in view have arrived and the event loop answers a 10 ms
     // timer without a stall for 1 s; the longest stall over the 3 s after the first frame.
     auto* strip = window.findChild<keypose::ui::KeyposeStrip*>();
@@ -201,14 +201,14 @@ int main(int argc, char** argv)
 
     // Toggles: the keypose checkbox of the top-ranked row, through the model as a click does.
     // Each measurement ends when both plots have replotted and the 3-D view has painted.
-    auto* model = window.rankingModel();
-    auto* view = qobject_cast<keypose::ui::SkeletonView*>(window.skeletonWidget());
+    auto* model = window.clipView()->rankingModel();
+    auto* view = qobject_cast<keypose::ui::SkeletonView*>(window.clipView()->skeletonWidget());
     bool speedDone = false, scaleDone = false, viewDone = false;
     // A plot repaints either by a full replot or by replotting one buffered layer (markers,
     // highlights): both end in a paint event of the plot widget.
     PaintWatch speedWatch(&speedDone), scaleWatch(&scaleDone);
-    window.speedPlot()->installEventFilter(&speedWatch);
-    window.scaleSpacePlot()->installEventFilter(&scaleWatch);
+    window.clipView()->speedPlot()->installEventFilter(&speedWatch);
+    window.clipView()->scaleSpacePlot()->installEventFilter(&scaleWatch);
     QObject::connect(view, &keypose::ui::SkeletonView::frameDrawn, [&] { viewDone = true; });
     std::vector<double> toggleMs, syncMs, speedMs, scaleMs, viewMs;
     QElapsedTimer clock;
@@ -258,18 +258,18 @@ int main(int argc, char** argv)
         QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
     int painted = 0;
     QObject::connect(view, &keypose::ui::SkeletonView::frameDrawn, [&] { ++painted; });
-    const int startFrame = window.currentFrame();
-    window.setPlaying(true);
+    const int startFrame = window.clipDocument()->playback()->frame();
+    window.clipDocument()->playback()->setPlaying(true);
     QElapsedTimer playClock;
     playClock.start();
     painted = 0;
     while (playClock.elapsed() < 4000)
         QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
     const double seconds = playClock.nsecsElapsed() / 1e9;
-    window.setPlaying(false);
+    window.clipDocument()->playback()->setPlaying(false);
     std::printf("playback in the 1600x1000 window: %.1f frames/s painted, clip advanced %d frames "
                 "in %.1f s (%.0f fps clip)  [target >= 60 frames/s]\n",
-                painted / seconds, window.currentFrame() - startFrame, seconds,
+                painted / seconds, window.clipDocument()->playback()->frame() - startFrame, seconds,
                 a->fps);
 
     // (6) The time window: zoom and pan steps, each until the three time panes have painted.

@@ -236,7 +236,7 @@ int main(int argc, char** argv)
                 const bool useCache = rep % 2 == 0;
                 w.setReadsCachedAnalysis(useCache);
                 QSignalSpy drawn(w.clipView(), &ClipView::firstFrameDrawn);
-                QSignalSpy worker(w.clipView()->session(), &ClipSession::opened);
+                QSignalSpy worker(w.clipDocument()->session(), &ClipSession::opened);
                 QElapsedTimer open;
                 open.start();
                 w.openClip(id);

@@ -64,7 +64,9 @@ add_library(keypose_ui STATIC
   session/truth_store.cpp
   session/playback_controller.cpp
   session/clip_actions.cpp
+  session/clip_document.cpp
   session/clip_view.cpp
+  session/clip_shell.cpp
   session/bvh_export.cpp
   main_window.cpp
   ${PROJECT_SOURCE_DIR}/resources/keypose.qrc

@@ -1,13 +1,21 @@
-// The clip window: a ClipView (ui/session/clip_view.h: the panes and the parts that own the
-// clip, its edits and playback) under a menu bar, a toolbar and a status bar. MainWindow wires
-// them: file and help actions, recent files, drops, dialogs, the title, progress with Cancel,
-// and the window's settings. Layout: docs/ui.md.
+// The clip window: a ClipDocument (ui/session/clip_document.h: the clip, its analysis,
+// annotations, undo stack, playback and export job), a ClipView that draws it, and the shared
+// clip chrome (ClipShell: the clip's menus, toolbar controls, status indicators and dialogs).
+// MainWindow adds its own: open, recent files, drops, the parameters, the title and the window's
+// settings. Callers act on the document and the actions, not through the window. docs/ui.md.
 #pragma once
 
 #include "core/keypose/params.h"
 #include "core/model/clip.h"
-#include "ui/dialogs/export_dialog.h"
+// The parts callers reach through clipDocument(), clipView() and clipShell().
+#include "ui/models/keypose_document.h"
+#include "ui/session/clip_document.h"
+#include "ui/session/clip_session.h"
+#include "ui/session/clip_shell.h"
 #include "ui/session/clip_view.h"
+#include "ui/session/edits_store.h"
+#include "ui/session/playback_controller.h"
+#include "ui/session/truth_store.h"
 
 #include <QMainWindow>
 #include <QMessageBox>
@@ -31,12 +39,7 @@ class RoleMappingStore;
 
 namespace keypose::ui {
 
-class BvhExportMenu;
-class KeyposeDocument;
-class RankingModel;
-class RankingView;
-class SpeedPlot;
-class ScaleSpacePlot;
+class ClipShell;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -44,70 +47,31 @@ public:
     explicit MainWindow(QWidget* parent = nullptr);
     ~MainWindow() override;
 
+    ClipDocument* clipDocument() const { return m_doc; }
     ClipView* clipView() const { return m_view; }
+    ClipShell* clipShell() const { return m_shell; }
     // How File ▸ Open Folder…, Open Recent's libraries and a dropped folder open a library
     // (keypose_ui cannot link the library window: app/main_gui.cpp sets it). Unset: no such items.
     void setFolderOpener(std::function<void(const QString&)> opener);
 
-    // Starts loading + analysing `path` in the background; clipReady() or loadFailed() follows.
-    // An .amc finds its .asf beside it unless `asfPath` is given (or asks, when interactive).
+    // Starts loading + analysing `path` in the background (ClipDocument::openClip); the
+    // document's clipReady() or loadFailed() follows, and the file goes into Open Recent.
     void openClip(const QString& path, const QString& asfPath = {});
-    void openDemo();
-    bool isBusy() const;
-    void cancelJob(); // the running open or re-analysis; what was shown stays
 
     // Tests and benchmarks: no modal message boxes; messages go to lastMessage() and signals.
     void setInteractive(bool on);
-    void setDiscardPrompt(DiscardPrompt prompt) { m_view->setDiscardPrompt(std::move(prompt)); }
-    QString lastMessage() const { return m_lastMessage; }
+    QString lastMessage() const;
 
-    KeyposeDocument* document() const { return m_view->document(); }
-    RankingModel* rankingModel() const { return m_view->rankingModel(); }
-    RankingView* rankingView() const { return m_view->rankingView(); }
-    SpeedPlot* speedPlot() const { return m_view->speedPlot(); }
-    ScaleSpacePlot* scaleSpacePlot() const { return m_view->scaleSpacePlot(); }
-    QWidget* skeletonWidget() const { return m_view->skeletonWidget(); }
-    QWidget* stripWidget() const { return m_view->stripWidget(); }
     // The window as it looks, for screenshots: QWidget::grab() plus the 3-D view's picture,
     // which grab() leaves out when the view is a native child window.
     QImage snapshot();
-    const Clip* clip() const;
-    QString clipPath() const;
-    QString sidecarFile() const; // where the edits are stored; empty for the demo clip
-    int currentFrame() const;
-    bool isPlaying() const;
-    bool hasUnsavedEdits() const;
     const Params& params() const;
-    void setParams(const Params& params); // re-analyses the open (or opening) clip
-    QMessageBox* saveNotice() const { return m_saveNotice; } // the non-modal failed-save notice
-
-    // Writes what `settings` asks into settings.dir; returns the files written. Throws
-    // std::runtime_error (with a message for a person) on failure.
-    QStringList exportKeyposes(const ExportSettings& settings);
-    // The same in the background (what Export Keyposes does): progress and Cancel in the status
-    // bar; the result, or why it failed, in the status bar and a notice that does not block.
-    void startExport(const ExportSettings& settings);
-    bool isExporting() const;
-    QMessageBox* exportNotice() const { return m_exportNotice; }
-    // File ▸ Export ▸ Clip as BVH… / Keyposes as Keyframes… (ui/session/bvh_export).
-    BvhExportMenu* bvhExport() const { return m_bvhExport; }
+    void setParams(const Params& params); // re-analyses the open (or opening) clip; stored
 
 public slots:
     // A role mapping chosen in Clip ▸ Info: remembered for the open clip's skeleton (same joint
     // names and hierarchy) and used for it and every later clip of that skeleton; re-analyses.
     void applyRoleMapping(const std::map<std::string, std::string>& mapping);
-    void seekFrame(int frame);
-    void seekTime(double seconds);
-    void setPlaying(bool on);
-    void togglePlaying();
-    void setPlaybackSpeed(double factor); // 0.1–4
-    void addKeyposeAtCurrentFrame() { m_view->addKeyposeAtCurrentFrame(); }
-    void toggleKeypose() { m_view->toggleKeypose(); }
-    void removeKeypose() { m_view->removeKeypose(); }
-    void resetEdits() { m_view->resetEdits(); }
-    bool saveEdits(); // to the edits store; false (and says why) if it cannot be written
-    bool saveEditsAs();
-    void showExportDialog();
     void showSettingsDialog();
     // The sidecar and truth file may have been changed by a script or another window: merged
     // into the document (EditsStore/TruthStore::mergeOutside). Runs when the window is
@@ -115,6 +79,7 @@ public slots:
     bool mergeOutsideChanges();
 
 signals:
+    // Relayed from the document and the view, for tests and benchmarks.
     void clipReady(); // a clip's analysis is applied to every view
     void loadFailed(const QString& message);
     void firstFrameDrawn(); // the 3-D view painted the clip for the first time
@@ -130,41 +95,21 @@ private:
     void buildActions();
     void buildMenus();
     void buildToolBar();
-    void buildStatusBar();
     void connectView();
     void restoreSettings();
     void saveSettings() const;
-    void onClipReady();
-    void onSaveFailed(const QString& error);
     void updateTitle();
-    void updateClipInfo();
-    void updateFrameLabel();
     void updateRecentMenu();
     void addRecentFile(const QString& path);
     void showMessage(const QString& title, const QString& text, bool error);
-    void showClipInfo();
 
+    ClipDocument* m_doc;
     ClipView* m_view;
+    ClipShell* m_shell;
     std::shared_ptr<RoleMappingStore> m_mappings;
     std::function<void(const QString&)> m_openFolder;
     QAction* m_openFolderAction = nullptr;
-    bool m_interactive = true;
-    QString m_lastMessage;
-    ExportSettings m_exportSettings;
     QByteArray m_defaultLayout;
-    bool m_saveFailureShown = false; // the notice comes once per clip, the status bar each time
-    QPointer<QMessageBox> m_saveNotice;
-    QPointer<QMessageBox> m_exportNotice;
-    BvhExportMenu* m_bvhExport = nullptr;
-
-    QLabel* m_clipInfo = nullptr;
-    QLabel* m_frameLabel = nullptr;
-    QProgressBar* m_progress = nullptr;
-    QToolButton* m_cancelButton = nullptr;
-    QProgressBar* m_exportProgress = nullptr;
-    QToolButton* m_exportCancel = nullptr;
-    QToolButton* m_warningsButton = nullptr;
-    QComboBox* m_speedCombo = nullptr;
     QMenu* m_recentMenu = nullptr;
 
     // The window's own actions (object names "action<Name>"); the clip's are in ClipActions.

@@ -101,12 +101,12 @@ void TestBvhExport::initTestCase()
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
     m_window->openClip(m_clip);
-    QVERIFY(QTest::qWaitFor([&] { return m_window->document()->analysis() != nullptr; }, 60000));
+    QVERIFY(QTest::qWaitFor([&] { return m_window->clipDocument()->document()->analysis() != nullptr; }, 60000));
 }
 
 void TestBvhExport::clipWindowExportsKeyframesWithTheEdits()
 {
-    KeyposeDocument* doc = m_window->document();
+    KeyposeDocument* doc = m_window->clipDocument()->document();
     const std::vector<int> automatic = doc->keyposes();
     QVERIFY(automatic.size() >= 3);
     // The user's edit: a keypose added between the first two.
@@ -125,7 +125,7 @@ void TestBvhExport::clipWindowExportsKeyframesWithTheEdits()
     QVERIFY(clipAction->isEnabled() && keyAction->isEnabled());
     QCOMPARE(keyAction->text(), QStringLiteral("Keyposes as &Keyframes…"));
 
-    BvhExportMenu* bvh = m_window->bvhExport();
+    BvhExportMenu* bvh = m_window->clipShell()->bvhExport();
     QSignalSpy done(bvh->exporter(), &BvhExporter::finished);
     const QString out = m_dir.filePath(QStringLiteral("keyframes.bvh"));
     ExportOptions o;
@@ -150,7 +150,7 @@ void TestBvhExport::clipWindowExportsKeyframesWithTheEdits()
 
 void TestBvhExport::clipWindowExportsARange()
 {
-    BvhExportMenu* bvh = m_window->bvhExport();
+    BvhExportMenu* bvh = m_window->clipShell()->bvhExport();
     QSignalSpy done(bvh->exporter(), &BvhExporter::finished);
     const QString out = m_dir.filePath(QStringLiteral("range.bvh"));
     ExportOptions o;
@@ -162,7 +162,7 @@ void TestBvhExport::clipWindowExportsARange()
     const Clip original = loadClip(m_clip.toStdString());
     const Clip back = parseBvh(readAll(out), "range.bvh");
     QCOMPARE(back.motion.frameCount(), 101);
-    const double tol = 1e-4 * m_window->document()->analysis()->bodyHeight;
+    const double tol = 1e-4 * m_window->clipDocument()->document()->analysis()->bodyHeight;
     for (int f : { 0, 50, 100 })
         QVERIFY(maxDistance(original, 40 + f, back, f) < tol);
     QVERIFY(m_window->statusBar()->currentMessage().contains(QStringLiteral("range.bvh")));
@@ -182,7 +182,7 @@ void TestBvhExport::cancelWritesNothing()
             release.acquire();
         });
     holding.acquire(threads);
-    BvhExportMenu* bvh = m_window->bvhExport();
+    BvhExportMenu* bvh = m_window->clipShell()->bvhExport();
     QSignalSpy done(bvh->exporter(), &BvhExporter::finished);
     const QString out = m_dir.filePath(QStringLiteral("cancelled.bvh"));
     QVERIFY(bvh->startExport(out, ExportOptions {}));
@@ -199,7 +199,7 @@ void TestBvhExport::cancelWritesNothing()
 
 void TestBvhExport::aFailedWriteSaysSoAndKeepsTheOldFile()
 {
-    BvhExportMenu* bvh = m_window->bvhExport();
+    BvhExportMenu* bvh = m_window->clipShell()->bvhExport();
     QSignalSpy done(bvh->exporter(), &BvhExporter::finished);
     // The clip's own file: refused, the clip untouched, a non-modal notice.
     const std::string before = readAll(m_clip);
@@ -315,10 +315,10 @@ void TestBvhExport::screenshotsOfTheMenuAndDialog()
     file->hide();
     BvhExportRequest r;
     r.path = m_dir.filePath(QStringLiteral("07_01_keyframes.bvh"));
-    r.last = m_window->clip()->motion.frameCount() - 1;
+    r.last = m_window->clipDocument()->document()->clip()->motion.frameCount() - 1;
     r.keyframes = true;
-    BvhExportDialog dialog(r, m_window->clip()->motion.frameCount(),
-        int(m_window->document()->keyposes().size()), m_clip, m_window.get());
+    BvhExportDialog dialog(r, m_window->clipDocument()->document()->clip()->motion.frameCount(),
+        int(m_window->clipDocument()->document()->keyposes().size()), m_clip, m_window.get());
     dialog.show();
     QVERIFY(QTest::qWaitForWindowExposed(&dialog));
     QTest::qWait(200);

@@ -109,7 +109,7 @@ Params slowParams()
 bool waitReady(MainWindow& w, QSignalSpy& ready, QSignalSpy& failed, int ms = 60000)
 {
     return QTest::qWaitFor([&] { return !ready.isEmpty() || !failed.isEmpty(); }, ms)
-        && !ready.isEmpty() && !w.isBusy();
+        && !ready.isEmpty() && !w.clipDocument()->session()->isBusy();
 }
 
 bool openAndWait(MainWindow& w, const QString& path)
@@ -202,9 +202,9 @@ void TestClipWindow::paramsWhileOpeningKeepTheOpen()
     p.k = 2.0; // Mojena's constant, kept in Analysis::params
     w.setParams(p);
     QVERIFY(waitReady(w, ready, failed));
-    QCOMPARE(w.clipPath(), b);
-    QCOMPARE(w.document()->analysis()->params.k, 2.0);
-    QCOMPARE(QFileInfo(QString::fromStdString(w.clip()->name())).fileName(),
+    QCOMPARE(w.clipDocument()->session()->clipPath(), b);
+    QCOMPARE(w.clipDocument()->document()->analysis()->params.k, 2.0);
+    QCOMPARE(QFileInfo(QString::fromStdString(w.clipDocument()->document()->clip()->name())).fileName(),
         QStringLiteral("07_02.bvh"));
 }
 
@@ -223,8 +223,8 @@ void TestClipWindow::reanalyseWhileOpeningKeepsTheOpen()
     QVERIFY(reanalyse);
     reanalyse->trigger();
     QVERIFY(waitReady(w, ready, failed));
-    QCOMPARE(w.clipPath(), b);
-    QCOMPARE(w.document()->analysis()->frames, int(w.clip()->motion.frameCount()));
+    QCOMPARE(w.clipDocument()->session()->clipPath(), b);
+    QCOMPARE(w.clipDocument()->document()->analysis()->frames, int(w.clipDocument()->document()->clip()->motion.frameCount()));
 }
 
 // Re-opening the clip that is open: an edit made after the worker read the sidecar but before
@@ -237,11 +237,11 @@ void TestClipWindow::reopenReadsTheSidecarWhenApplied()
     MainWindow w;
     w.setInteractive(false);
     QVERIFY(openAndWait(w, a));
-    KeyposeDocument* doc = w.document();
+    KeyposeDocument* doc = w.clipDocument()->document();
     const int first = doc->keyposes().front();
-    w.seekFrame(first);
-    w.removeKeypose();
-    QVERIFY(QTest::qWaitFor([&] { return !w.hasUnsavedEdits(); }, 5000));
+    w.clipDocument()->playback()->seekFrame(first);
+    w.clipView()->removeKeypose();
+    QVERIFY(QTest::qWaitFor([&] { return !w.clipShell()->hasUnsavedEdits(); }, 5000));
 
     QSignalSpy ready(&w, &MainWindow::clipReady);
     QSignalSpy failed(&w, &MainWindow::loadFailed);
@@ -249,13 +249,13 @@ void TestClipWindow::reopenReadsTheSidecarWhenApplied()
     QVERIFY(waitWorkerDoneWithoutEvents());
     const int second = otherKeypose(*doc, first);
     QVERIFY(second >= 0);
-    w.seekFrame(second);
-    w.removeKeypose(); // made while the re-open's result waits to be applied
+    w.clipDocument()->playback()->seekFrame(second);
+    w.clipView()->removeKeypose(); // made while the re-open's result waits to be applied
     QVERIFY(waitReady(w, ready, failed));
     const std::map<int, bool> both { { first, false }, { second, false } };
     QCOMPARE(doc->edits().overrides, both);
-    QVERIFY(QTest::qWaitFor([&] { return !w.hasUnsavedEdits(); }, 5000));
-    QCOMPARE(loadEdits(w.sidecarFile().toStdString()).overrides, both);
+    QVERIFY(QTest::qWaitFor([&] { return !w.clipShell()->hasUnsavedEdits(); }, 5000));
+    QCOMPARE(loadEdits(w.clipDocument()->store()->location().toStdString()).overrides, both);
 }
 
 // An edit that cannot be stored (the sidecar path is a folder), made while another clip loads:
@@ -289,15 +289,15 @@ void TestClipWindow::editsWhileLoadingAreNotLostSilently()
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     w.openClip(b); // nothing unsaved yet: no prompt
     QCOMPARE(prompts, 0);
-    const int frame = w.document()->keyposes().front();
-    w.seekFrame(frame);
-    w.removeKeypose(); // cannot be stored
-    QVERIFY(QTest::qWaitFor([&] { return !w.isBusy(); }, 60000));
+    const int frame = w.clipDocument()->document()->keyposes().front();
+    w.clipDocument()->playback()->seekFrame(frame);
+    w.clipView()->removeKeypose(); // cannot be stored
+    QVERIFY(QTest::qWaitFor([&] { return !w.clipDocument()->session()->isBusy(); }, 60000));
     QTest::qWait(200);
     QCOMPARE(prompts, 1);
-    QCOMPARE(w.clipPath(), a); // Cancel kept the clip and its edit
-    QVERIFY(!w.document()->isKeypose(frame));
-    QVERIFY(w.hasUnsavedEdits());
+    QCOMPARE(w.clipDocument()->session()->clipPath(), a); // Cancel kept the clip and its edit
+    QVERIFY(!w.clipDocument()->document()->isKeypose(frame));
+    QVERIFY(w.clipShell()->hasUnsavedEdits());
 }
 
 // The autosave ran inside push() (redo → editsChanged → save → setClean): the clean index was
@@ -309,10 +309,10 @@ void TestClipWindow::autosaveAfterPushCleanIndexCurrent()
     MainWindow w;
     w.setInteractive(false);
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
-    QUndoStack* stack = w.document()->undoStack();
+    QUndoStack* stack = w.clipDocument()->document()->undoStack();
     QSignalSpy saved(&w, &MainWindow::editsSaved);
-    w.seekFrame(w.document()->keyposes().front());
-    w.removeKeypose();
+    w.clipDocument()->playback()->seekFrame(w.clipDocument()->document()->keyposes().front());
+    w.clipView()->removeKeypose();
     QVERIFY(QTest::qWaitFor([&] { return !saved.isEmpty(); }, 5000));
     QCOMPARE(stack->index(), 1);
     QCOMPARE(stack->cleanIndex(), 1);
@@ -320,7 +320,7 @@ void TestClipWindow::autosaveAfterPushCleanIndexCurrent()
     stack->undo();
     QVERIFY(QTest::qWaitFor([&] { return saved.count() == 2; }, 5000));
     QCOMPARE(stack->cleanIndex(), 0);
-    QVERIFY(loadEdits(w.sidecarFile().toStdString()).empty());
+    QVERIFY(loadEdits(w.clipDocument()->store()->location().toStdString()).empty());
 }
 
 // A failed autosave opened a modal dialog inside push(); its event loop could let a finishing
@@ -346,20 +346,20 @@ void TestClipWindow::failedSaveOpensNoDialogInsidePush()
     QVERIFY(openAndWait(w, a)); // says (modally) that the stored edits could not be read
     QTest::qWait(100);
     modalLater = false;
-    const int frame = w.document()->keyposes().front();
-    w.seekFrame(frame);
+    const int frame = w.clipDocument()->document()->keyposes().front();
+    w.clipDocument()->playback()->seekFrame(frame);
     pushing = true;
-    w.removeKeypose();
+    w.clipView()->removeKeypose();
     pushing = false;
     QTest::qWait(300); // the queued save runs and fails
     QVERIFY2(!modalInPush, "a modal dialog ran inside QUndoStack::push()");
     QVERIFY2(!modalLater, "a failed autosave opened a modal dialog");
-    QVERIFY(!w.document()->isKeypose(frame));
-    QVERIFY(w.hasUnsavedEdits());
+    QVERIFY(!w.clipDocument()->document()->isKeypose(frame));
+    QVERIFY(w.clipShell()->hasUnsavedEdits());
     QVERIFY(w.isWindowModified());
     QVERIFY2(w.lastMessage().contains(QStringLiteral("not")), qPrintable(w.lastMessage()));
     // The notice does not block, and its Retry stores the edit once the folder is free.
-    QMessageBox* notice = w.saveNotice();
+    QMessageBox* notice = w.clipShell()->saveNotice();
     QVERIFY(notice && notice->isVisible() && !notice->isModal());
     QVERIFY(QDir(QString::fromStdString(sidecarPath(a.toStdString()))).removeRecursively());
     QSignalSpy saved(&w, &MainWindow::editsSaved);
@@ -387,17 +387,17 @@ void TestClipWindow::plotsFollowSelectionAfterReset()
     auto* descent = w.findChild<DescentPlot*>();
     QVERIFY(descent);
     auto shown = [&] {
-        const int row = w.rankingView()->selectedRow();
+        const int row = w.clipView()->rankingView()->selectedRow();
         return row < 0 ? -1
-                       : w.rankingModel()->index(row, 0).data(RankingModel::CandidateRole).toInt();
+                       : w.clipView()->rankingModel()->index(row, 0).data(RankingModel::CandidateRole).toInt();
     };
     // Every pane rings what the table selects.
     auto consistent = [&] {
         const int c = shown();
-        return w.speedPlot()->selectedCandidate() == c
-            && w.scaleSpacePlot()->selectedCandidate() == c && descent->selectedCandidate() == c;
+        return w.clipView()->speedPlot()->selectedCandidate() == c
+            && w.clipView()->scaleSpacePlot()->selectedCandidate() == c && descent->selectedCandidate() == c;
     };
-    w.rankingView()->selectRow(2);
+    w.clipView()->rankingView()->selectRow(2);
     QVERIFY(shown() >= 0);
     QVERIFY(consistent());
 
@@ -411,16 +411,16 @@ void TestClipWindow::plotsFollowSelectionAfterReset()
     QVERIFY2(consistent(),
         qPrintable(QStringLiteral("table %1, speed %2, scale space %3")
                        .arg(shown())
-                       .arg(w.speedPlot()->selectedCandidate())
-                       .arg(w.scaleSpacePlot()->selectedCandidate())));
+                       .arg(w.clipView()->speedPlot()->selectedCandidate())
+                       .arg(w.clipView()->scaleSpacePlot()->selectedCandidate())));
 
     // Another clip: nothing is selected anywhere.
-    w.rankingView()->selectRow(1);
+    w.clipView()->rankingView()->selectRow(1);
     QVERIFY(shown() >= 0);
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_02.bvh"))));
     QCOMPARE(shown(), -1);
-    QCOMPARE(w.speedPlot()->selectedCandidate(), -1);
-    QCOMPARE(w.scaleSpacePlot()->selectedCandidate(), -1);
+    QCOMPARE(w.clipView()->speedPlot()->selectedCandidate(), -1);
+    QCOMPARE(w.clipView()->scaleSpacePlot()->selectedCandidate(), -1);
     QCOMPARE(descent->selectedCandidate(), -1);
 }
 
@@ -439,7 +439,7 @@ void TestClipWindow::closingCancelsTheAnalysis()
     w->setParams(slowParams());
     w->openClip(longClip);
     QTest::qWait(100); // the worker is reading or analysing
-    QVERIFY(w->isBusy());
+    QVERIFY(w->clipDocument()->session()->isBusy());
     delete w;
     // The destructor waited for the cancelled job: the pool's thread is only returning.
     QElapsedTimer clock;
@@ -468,15 +468,15 @@ void TestClipWindow::openWhileLoadingSupersedes()
     // quiet machine the engine now reads and analyses the 40-fold clip in less, so the first
     // was shown and the test failed.)
     QTest::qWait(20);
-    QVERIFY2(ready.isEmpty() && w.isBusy(), "the first clip loaded before the second was asked");
+    QVERIFY2(ready.isEmpty() && w.clipDocument()->session()->isBusy(), "the first clip loaded before the second was asked");
     w.openClip(a);
     QVERIFY(waitReady(w, ready, failed));
-    QCOMPARE(w.clipPath(), a);
+    QCOMPARE(w.clipDocument()->session()->clipPath(), a);
     QVERIFY2(QThreadPool::globalInstance()->waitForDone(20000), "the superseded analysis ran on");
     QTest::qWait(100);
     QCOMPARE(ready.count(), 1);
-    QCOMPARE(w.clipPath(), a);
-    QCOMPARE(w.document()->analysis()->frames, int(w.clip()->motion.frameCount()));
+    QCOMPARE(w.clipDocument()->session()->clipPath(), a);
+    QCOMPARE(w.clipDocument()->document()->analysis()->frames, int(w.clipDocument()->document()->clip()->motion.frameCount()));
 }
 
 // The Save / Discard / Cancel answer is injectable: each answer does what it says.
@@ -492,31 +492,31 @@ void TestClipWindow::discardPromptAnswers()
     w.setInteractive(false);
     DiscardAnswer answer = DiscardAnswer::Cancel;
     QStringList asked;
-    w.setDiscardPrompt([&](const QString& clip, const QString& why) {
+    w.clipDocument()->setDiscardPrompt([&](const QString& clip, const QString& why) {
         asked << clip + QStringLiteral(": ") + why;
         return answer;
     });
     QVERIFY(openAndWait(w, a));
     QVERIFY(asked.isEmpty()); // nothing to ask about
-    const int frame = w.document()->keyposes().front();
-    w.seekFrame(frame);
-    w.removeKeypose();
+    const int frame = w.clipDocument()->document()->keyposes().front();
+    w.clipDocument()->playback()->seekFrame(frame);
+    w.clipView()->removeKeypose();
     QVERIFY(QTest::qWaitFor([&] { return !w.lastMessage().isEmpty(); }, 5000));
 
     // Cancel: nothing starts, the edit stays.
     w.openClip(b);
     QCOMPARE(asked.size(), 1);
     QVERIFY2(asked.first().startsWith(QStringLiteral("07_01.bvh: ")), qPrintable(asked.first()));
-    QVERIFY(!w.isBusy());
-    QCOMPARE(w.clipPath(), a);
-    QVERIFY(!w.document()->isKeypose(frame));
+    QVERIFY(!w.clipDocument()->session()->isBusy());
+    QCOMPARE(w.clipDocument()->session()->clipPath(), a);
+    QVERIFY(!w.clipDocument()->document()->isKeypose(frame));
 
     // Save while the store still fails: the clip stays (nothing lost).
     answer = DiscardAnswer::Save;
     w.openClip(b);
     QCOMPARE(asked.size(), 2);
-    QVERIFY(!w.isBusy());
-    QCOMPARE(w.clipPath(), a);
+    QVERIFY(!w.clipDocument()->session()->isBusy());
+    QCOMPARE(w.clipDocument()->session()->clipPath(), a);
 
     // Once the store can take them, the edits are written before the other clip opens (the
     // flush before asking succeeds: no question).
@@ -529,16 +529,16 @@ void TestClipWindow::discardPromptAnswers()
     // Discard: the demo clip's edits (it has no store) go, and the clip opens.
     QSignalSpy ready(&w, &MainWindow::clipReady);
     QSignalSpy failed(&w, &MainWindow::loadFailed);
-    w.openDemo();
+    w.clipDocument()->openDemo();
     QVERIFY(waitReady(w, ready, failed));
-    QVERIFY(w.clipPath().isEmpty());
-    w.seekFrame(w.document()->keyposes().front());
-    w.removeKeypose();
-    QVERIFY(w.hasUnsavedEdits());
+    QVERIFY(w.clipDocument()->session()->clipPath().isEmpty());
+    w.clipDocument()->playback()->seekFrame(w.clipDocument()->document()->keyposes().front());
+    w.clipView()->removeKeypose();
+    QVERIFY(w.clipShell()->hasUnsavedEdits());
     answer = DiscardAnswer::Discard;
     QVERIFY(openAndWait(w, a));
     QCOMPARE(asked.size(), 3);
-    QCOMPARE(w.clipPath(), a);
+    QCOMPARE(w.clipDocument()->session()->clipPath(), a);
 }
 
 // Cancel stops the analysis of a long clip (the pool is idle soon after), the clip shown stays,
@@ -551,8 +551,8 @@ void TestClipWindow::progressAndCancel()
     w.setInteractive(false);
     w.setParams(slowParams());
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
-    const QString shown = w.clipPath();
-    QSignalSpy progress(w.clipView()->session(), &ClipSession::progress);
+    const QString shown = w.clipDocument()->session()->clipPath();
+    QSignalSpy progress(w.clipDocument()->session(), &ClipSession::progress);
     QSignalSpy ready(&w, &MainWindow::clipReady);
     w.openClip(repeatedClip(dir, QStringLiteral("bvh/07_01.bvh"), 160));
     auto* bar = w.findChild<QProgressBar*>(QStringLiteral("jobProgress"));
@@ -569,12 +569,12 @@ void TestClipWindow::progressAndCancel()
     QVERIFY(!bar->isHidden() && !cancel->isHidden());
     QCOMPARE(bar->maximum(), 1000);
     cancel->click();
-    QVERIFY(!w.isBusy());
+    QVERIFY(!w.clipDocument()->session()->isBusy());
     QVERIFY(bar->isHidden());
     QVERIFY2(QThreadPool::globalInstance()->waitForDone(20000), "the cancelled analysis ran on");
     QTest::qWait(100);
     QVERIFY(ready.isEmpty());
-    QCOMPARE(w.clipPath(), shown);
+    QCOMPARE(w.clipDocument()->session()->clipPath(), shown);
     double last = -1.0;
     for (const QList<QVariant>& p : progress) {
         const double f = p.first().toDouble();
@@ -622,7 +622,7 @@ void TestClipWindow::recentFilesRoundTrip()
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     recent->actions().at(1)->trigger();
     QVERIFY(waitReady(w, ready, failed));
-    QCOMPARE(QFileInfo(w.clipPath()).absoluteFilePath(), QFileInfo(b).absoluteFilePath());
+    QCOMPARE(QFileInfo(w.clipDocument()->session()->clipPath()).absoluteFilePath(), QFileInfo(b).absoluteFilePath());
 }
 
 // Dropping a clip file opens it; other files are refused at the drag.
@@ -650,7 +650,7 @@ void TestClipWindow::dropOpensAClip()
     QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &clip, Qt::LeftButton, {});
     QApplication::sendEvent(&w, &drop);
     QVERIFY(waitReady(w, ready, failed));
-    QCOMPARE(w.clipPath(), a);
+    QCOMPARE(w.clipDocument()->session()->clipPath(), a);
 }
 
 // What the window keeps in QSettings comes back in a new window; a stored parameter that no
@@ -663,7 +663,7 @@ void TestClipWindow::settingsRoundTrip()
     {
         MainWindow w;
         w.setParams(p);
-        w.setPlaybackSpeed(0.5);
+        w.clipDocument()->playback()->setRate(0.5);
         w.findChild<QAction*>(QStringLiteral("actionLoop"))->setChecked(false);
         w.findChild<QAction*>(QStringLiteral("actionGhosts"))->setChecked(false);
         w.findChild<QSplitter*>(QStringLiteral("topSplitter"))->setSizes({ 700, 300 });
@@ -672,9 +672,9 @@ void TestClipWindow::settingsRoundTrip()
         MainWindow w;
         QCOMPARE(w.params().k, 2.4);
         QCOMPARE(w.params().fmin, 0.25);
-        QCOMPARE(w.clipView()->playback()->rate(), 0.5);
+        QCOMPARE(w.clipDocument()->playback()->rate(), 0.5);
         QVERIFY(!w.findChild<QAction*>(QStringLiteral("actionLoop"))->isChecked());
-        QVERIFY(!w.clipView()->playback()->loops());
+        QVERIFY(!w.clipDocument()->playback()->loops());
         QVERIFY(!w.findChild<QAction*>(QStringLiteral("actionGhosts"))->isChecked());
         const QList<int> sizes = w.findChild<QSplitter*>(QStringLiteral("topSplitter"))->sizes();
         QCOMPARE(sizes.size(), 2);
@@ -699,7 +699,7 @@ void TestClipWindow::readOnlyFolderUsesThePerUserStore()
     {
         MainWindow w;
         w.setInteractive(true);
-        w.clipView()->store()->setBackend(
+        w.clipDocument()->store()->setBackend(
             std::make_unique<SidecarBackend>(perUser.path(), readOnly));
         bool modal = false;
         QTimer watcher;
@@ -711,24 +711,24 @@ void TestClipWindow::readOnlyFolderUsesThePerUserStore()
         });
         watcher.start(10);
         QVERIFY(openAndWait(w, a));
-        const int frame = w.document()->keyposes().front();
-        w.seekFrame(frame);
-        w.removeKeypose();
-        QVERIFY(QTest::qWaitFor([&] { return !w.hasUnsavedEdits(); }, 5000));
+        const int frame = w.clipDocument()->document()->keyposes().front();
+        w.clipDocument()->playback()->seekFrame(frame);
+        w.clipView()->removeKeypose();
+        QVERIFY(QTest::qWaitFor([&] { return !w.clipShell()->hasUnsavedEdits(); }, 5000));
         QVERIFY(!modal);
         QVERIFY(!w.isWindowModified());
-        QVERIFY(!w.saveNotice() || !w.saveNotice()->isVisible());
-        QVERIFY(w.sidecarFile().startsWith(perUser.path()));
+        QVERIFY(!w.clipShell()->saveNotice() || !w.clipShell()->saveNotice()->isVisible());
+        QVERIFY(w.clipDocument()->store()->location().startsWith(perUser.path()));
         QVERIFY(!QFileInfo::exists(QString::fromStdString(sidecarPath(a.toStdString()))));
         expected = { { frame, false } };
-        QCOMPARE(loadEdits(w.sidecarFile().toStdString()).overrides, expected);
+        QCOMPARE(loadEdits(w.clipDocument()->store()->location().toStdString()).overrides, expected);
     }
     MainWindow again;
     again.setInteractive(false);
-    again.clipView()->store()->setBackend(
+    again.clipDocument()->store()->setBackend(
         std::make_unique<SidecarBackend>(perUser.path(), readOnly));
     QVERIFY(openAndWait(again, a));
-    QCOMPARE(again.document()->edits().overrides, expected);
+    QCOMPARE(again.clipDocument()->document()->edits().overrides, expected);
 }
 
 // Issue 10: a mapping set for one clip (Clip ▸ Info) is remembered for its skeleton and applied
@@ -742,26 +742,26 @@ void TestClipWindow::roleMappingSetOnceAppliesToTheSameSkeleton()
     w.show();
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
     const int finger = static_cast<int>(Role::LFinger);
-    const std::string before = w.document()->analysis()->roleJoints[finger];
+    const std::string before = w.clipDocument()->document()->analysis()->roleJoints[finger];
     QCOMPARE(before, std::string("lIndex1"));
     // The store lives in the (test-mode) per-user folder: forget the mapping whatever happens.
     RoleMappingStore store(
         QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString());
-    const std::string signature = skeletonSignature(w.document()->clip()->skeleton);
+    const std::string signature = skeletonSignature(w.clipDocument()->document()->clip()->skeleton);
     auto forget = qScopeGuard([&] { store.remember(signature, {}); });
 
     w.applyRoleMapping({ { "LFinger", "lMid1" } });
-    QTRY_COMPARE_WITH_TIMEOUT(w.document()->analysis()->roleJoints[finger], std::string("lMid1"),
+    QTRY_COMPARE_WITH_TIMEOUT(w.clipDocument()->document()->analysis()->roleJoints[finger], std::string("lMid1"),
                               20000);
     QVERIFY(store.lookup(signature).has_value());
 
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_02.bvh"))));
-    QCOMPARE(w.document()->analysis()->roleJoints[finger], std::string("lMid1"));
-    QCOMPARE(w.document()->analysis()->roles.source[finger], RoleSource::User);
+    QCOMPARE(w.clipDocument()->document()->analysis()->roleJoints[finger], std::string("lMid1"));
+    QCOMPARE(w.clipDocument()->document()->analysis()->roles.source[finger], RoleSource::User);
 
     // 05_20 has another skeleton (MotionBuilder names): its own roles.
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/05_20.bvh"))));
-    QVERIFY(w.document()->analysis()->roles.source[finger] != RoleSource::User);
+    QVERIFY(w.clipDocument()->document()->analysis()->roles.source[finger] != RoleSource::User);
 }
 
 // With a folder opener set (app/main_gui.cpp sets the library window's), a dropped folder and
@@ -804,7 +804,7 @@ void TestClipWindow::drawClipComesWithTheAnalysis()
     MainWindow w;
     w.setInteractive(false);
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("../mocap-wild/fair-animdraw__dab.bvh"))));
-    const KeyposeDocument* doc = w.document();
+    const KeyposeDocument* doc = w.clipDocument()->document();
     QVERIFY(doc->drawClip() && doc->drawClip() != doc->clip());
     const Clip file = loadClip(dab.toStdString());
     const Clip expected = uprightClip(file, doc->analysis()->roles.up);
@@ -835,7 +835,7 @@ ExportSettings exportSettings(const QString& dir)
 // Waits for the window's background export to end.
 bool waitExported(MainWindow& w, int ms = 60000)
 {
-    return QTest::qWaitFor([&] { return !w.isExporting(); }, ms);
+    return QTest::qWaitFor([&] { return !w.clipDocument()->isExporting(); }, ms);
 }
 
 // Exports into `dir` in the background, closing every modal dialog that opens meanwhile (and
@@ -851,8 +851,8 @@ bool exportClosingModals(MainWindow& w, const QString& dir, QList<QVariant>* fin
         }
     });
     watcher.start(10);
-    QSignalSpy spy(w.clipView(), &ClipView::exportFinished);
-    w.startExport(exportSettings(dir));
+    QSignalSpy spy(w.clipDocument(), &ClipDocument::exportFinished);
+    w.clipShell()->startExport(exportSettings(dir));
     const bool ended = waitExported(w);
     QTest::qWait(100);
     if (!ended || spy.count() != 1)
@@ -873,21 +873,21 @@ void TestClipWindow::backgroundExportWritesTheSameFiles()
     MainWindow w;
     w.setInteractive(false);
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
-    const QStringList expected = w.exportKeyposes(exportSettings(here.path()));
+    const QStringList expected = w.clipDocument()->exportKeyposes(exportSettings(here.path()), w.clipView()->exportCamera());
     QVERIFY(expected.size() >= 4); // pictures, sheet, JSON, CSV
 
     int ticks = 0;
     QTimer timer;
     connect(&timer, &QTimer::timeout, this, [&] { ++ticks; });
     timer.start(5);
-    QSignalSpy finished(w.clipView(), &ClipView::exportFinished);
-    w.startExport(exportSettings(there.path()));
-    QVERIFY(w.isExporting());
+    QSignalSpy finished(w.clipDocument(), &ClipDocument::exportFinished);
+    w.clipShell()->startExport(exportSettings(there.path()));
+    QVERIFY(w.clipDocument()->isExporting());
     auto* bar = w.findChild<QProgressBar*>(QStringLiteral("exportProgress"));
     auto* cancel = w.findChild<QToolButton*>(QStringLiteral("cancelExport"));
     QVERIFY(bar && cancel);
     QVERIFY(!bar->isHidden() && !cancel->isHidden());
-    QCOMPARE(bar->maximum(), int(w.document()->keyposes().size()));
+    QCOMPARE(bar->maximum(), int(w.clipDocument()->document()->keyposes().size()));
     QVERIFY(waitExported(w));
     QVERIFY(ticks > 0);
     QVERIFY(bar->isHidden() && cancel->isHidden());
@@ -923,7 +923,7 @@ void TestClipWindow::failedExportOpensNoDialog()
     MainWindow w;
     w.setInteractive(true);
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
-    const QStringList expected = w.exportKeyposes(exportSettings(here.path()));
+    const QStringList expected = w.clipDocument()->exportKeyposes(exportSettings(here.path()), w.clipView()->exportCamera());
     const QString blocked = QFileInfo(expected.at(1)).fileName(); // the second picture
     QVERIFY(QDir(there.path()).mkpath(blocked));
     QList<QVariant> finished;
@@ -935,7 +935,7 @@ void TestClipWindow::failedExportOpensNoDialog()
     QVERIFY2(w.lastMessage().startsWith(QStringLiteral("Export failed")),
         qPrintable(w.lastMessage()));
     QVERIFY(w.statusBar()->currentMessage().contains(blocked));
-    QMessageBox* notice = w.exportNotice();
+    QMessageBox* notice = w.clipShell()->exportNotice();
     QVERIFY(notice && notice->isVisible() && !notice->isModal());
     // The lists are not written after a failed picture (as in the synchronous path).
     QVERIFY(QDir(there.path()).entryList({ QStringLiteral("*.json") }).isEmpty());
@@ -964,7 +964,7 @@ void TestClipWindow::exportToARealReadOnlyFolder()
     QVERIFY(finished.at(0).toStringList().isEmpty());
     QVERIFY2(w.lastMessage().startsWith(QStringLiteral("Export failed")),
         qPrintable(w.lastMessage()));
-    QVERIFY(w.exportNotice() && w.exportNotice()->isVisible());
+    QVERIFY(w.clipShell()->exportNotice() && w.clipShell()->exportNotice()->isVisible());
     QVERIFY(QDir(out.path()).entryList(QDir::Files).isEmpty());
 }
 
@@ -977,13 +977,13 @@ void TestClipWindow::closingDuringAnExportStopsIt()
     auto* w = new MainWindow;
     w->setInteractive(false);
     QVERIFY(openAndWait(*w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
-    const int pictures = int(w->document()->keyposes().size());
+    const int pictures = int(w->clipDocument()->document()->keyposes().size());
     QVERIFY(pictures >= 3);
     ExportSettings big = exportSettings(out.path());
     big.size = QSize(1600, 1600); // slow enough to be caught mid-way
     big.sheet = false;
-    w->startExport(big);
-    QVERIFY(w->isExporting());
+    w->clipShell()->startExport(big);
+    QVERIFY(w->clipDocument()->isExporting());
     QVERIFY(QTest::qWaitFor(
         [&] { return !QDir(out.path()).entryList({ QStringLiteral("*.png") }).isEmpty(); },
         60000));
@@ -1008,7 +1008,7 @@ void TestClipWindow::speedLegendHidesNoData()
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
-    SpeedPlot* plot = w.speedPlot();
+    SpeedPlot* plot = w.clipView()->speedPlot();
     plot->setFilteredScales({ 2.0, 0.5 });
     plot->replot();
     const QRect curves = plot->axisRect()->rect();
@@ -1032,28 +1032,28 @@ void TestClipWindow::sidecarChangedOutsideIsMergedNotErased()
     MainWindow w;
     w.setInteractive(false);
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
-    const std::vector<int> k = w.document()->keyposes();
+    const std::vector<int> k = w.clipDocument()->document()->keyposes();
     QVERIFY(k.size() >= 3);
     QSignalSpy saved(&w, &MainWindow::editsSaved);
-    w.seekFrame(k[0]);
-    w.removeKeypose();
+    w.clipDocument()->playback()->seekFrame(k[0]);
+    w.clipView()->removeKeypose();
     QVERIFY(QTest::qWaitFor([&] { return saved.count() == 1; }, 5000));
     // Outside: another writer removes k[1] in the sidecar.
-    const std::string sidecar = w.sidecarFile().toStdString();
+    const std::string sidecar = w.clipDocument()->store()->location().toStdString();
     KeyposeEdits outside = loadEdits(sidecar);
     outside.overrides[k[1]] = false;
     saveEdits(sidecar, "07_01.bvh", outside);
     // The window's next edit, before any merge: the outside frame survives in the file.
-    w.seekFrame(k[2]);
-    w.removeKeypose();
+    w.clipDocument()->playback()->seekFrame(k[2]);
+    w.clipView()->removeKeypose();
     QVERIFY(QTest::qWaitFor([&] { return saved.count() == 2; }, 5000));
     QCOMPARE(loadEdits(sidecar).overrides,
         (std::map<int, bool> { { k[0], false }, { k[1], false }, { k[2], false } }));
     // And the window shows it once merged (activation does the same).
-    QVERIFY(w.document()->isKeypose(k[1]));
+    QVERIFY(w.clipDocument()->document()->isKeypose(k[1]));
     QVERIFY(w.mergeOutsideChanges());
-    QVERIFY(!w.document()->isKeypose(k[1]));
-    QCOMPARE(w.document()->undoStack()->count(), 2); // the merge is not an undo step
+    QVERIFY(!w.clipDocument()->document()->isKeypose(k[1]));
+    QCOMPARE(w.clipDocument()->document()->undoStack()->count(), 2); // the merge is not an undo step
     QVERIFY(!w.isWindowModified());
 }
 

@@ -31,7 +31,7 @@ bool openAndWait(MainWindow& w, const QString& path)
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     w.openClip(path);
     return QTest::qWaitFor([&] { return !ready.isEmpty() || !failed.isEmpty(); }, 60000)
-        && !ready.isEmpty() && !w.isBusy();
+        && !ready.isEmpty() && !w.clipDocument()->session()->isBusy();
 }
 
 std::vector<double> drawnCurve(ErrorPlot* plot)
@@ -74,7 +74,7 @@ void TestErrorCurve::toggleShowsOnePointPerFrameAndFollowsEdits()
 
         toggle->trigger();
         QVERIFY(plot->isVisible());
-        KeyposeDocument* doc = w.clipView()->document();
+        KeyposeDocument* doc = w.clipDocument()->document();
         const Analysis* a = doc->analysis();
         const int frames = a->lastFrame - a->firstFrame + 1;
         QTRY_COMPARE(plot->pointCount(), frames);
@@ -86,7 +86,7 @@ void TestErrorCurve::toggleShowsOnePointPerFrameAndFollowsEdits()
 
         // Remove the middle keypose: the curve is no longer zero there.
         const int k = doc->keyposes()[doc->keyposes().size() / 2];
-        w.clipView()->playback()->seekFrame(k);
+        w.clipDocument()->playback()->seekFrame(k);
         QSignalSpy changed(plot, &ErrorPlot::curveChanged);
         w.clipView()->removeKeypose();
         QVERIFY(!doc->isKeypose(k));

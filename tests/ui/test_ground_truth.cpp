@@ -58,7 +58,7 @@ bool openAndWait(MainWindow& w, const QString& path)
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     w.openClip(path);
     return QTest::qWaitFor([&] { return !ready.isEmpty() || !failed.isEmpty(); }, 60000)
-        && !ready.isEmpty() && !w.isBusy();
+        && !ready.isEmpty() && !w.clipDocument()->session()->isBusy();
 }
 
 // Shows `w` at 1600×1000 without dialogs, active (T and Ctrl+Z go to it).
@@ -82,7 +82,7 @@ std::vector<int> framesOnDisk(const QString& path)
 // The frames the timeline's truth row shows right now.
 std::vector<int> marks(const ClipView* view)
 {
-    const auto& truth = view->document()->truth();
+    const auto& truth = view->clipDocument()->document()->truth();
     return truth ? truth->frames : std::vector<int> {};
 }
 
@@ -127,7 +127,7 @@ void TestGroundTruth::markMoveUnmarkWithUndoAndTheFileReadsBack()
     QVERIFY(showWindow(w));
     QVERIFY(openAndWait(w, clip));
     ClipView* view = w.clipView();
-    KeyposeDocument* doc = view->document();
+    KeyposeDocument* doc = view->clipDocument()->document();
     QVERIFY(!doc->truth());
     QVERIFY(view->scoreText().contains("no ground truth"));
     const QString file = QString::fromStdString(truthPathFor(clip.toStdString()));
@@ -139,9 +139,9 @@ void TestGroundTruth::markMoveUnmarkWithUndoAndTheFileReadsBack()
         if (a != view->clipActions()->markTruth)
             QVERIFY2(!a->shortcuts().contains(QKeySequence(Qt::Key_T)), qPrintable(a->text()));
 
-    QSignalSpy saved(view->truthStore(), &TruthStore::saved);
+    QSignalSpy saved(view->clipDocument()->truthStore(), &TruthStore::saved);
     for (int frame : f) {
-        view->playback()->seekFrame(frame);
+        view->clipDocument()->playback()->seekFrame(frame);
         QTest::keyClick(&w, Qt::Key_T);
     }
     QCOMPARE(marks(view), f);
@@ -171,7 +171,7 @@ void TestGroundTruth::markMoveUnmarkWithUndoAndTheFileReadsBack()
     QVERIFY(QTest::qWaitFor([&] { return framesOnDisk(file) == moved; }, 5000));
 
     // Unmark the first with T at its frame.
-    view->playback()->seekFrame(f[0]);
+    view->clipDocument()->playback()->seekFrame(f[0]);
     QTest::keyClick(&w, Qt::Key_T);
     QCOMPARE(marks(view), (std::vector<int> { to, f[2] }));
 
@@ -190,7 +190,7 @@ void TestGroundTruth::markMoveUnmarkWithUndoAndTheFileReadsBack()
     }
     QVERIFY(QTest::qWaitFor([&] { return QFileInfo::exists(file); }, 5000));
     QVERIFY(QTest::qWaitFor([&] { return framesOnDisk(file) == states.back(); }, 5000));
-    QVERIFY(!view->truthStore()->hasUnsavedTruth());
+    QVERIFY(!view->clipDocument()->truthStore()->hasUnsavedTruth());
     QVERIFY(!saved.isEmpty());
 
     // Reopening the clip shows what was stored.
@@ -212,7 +212,7 @@ void TestGroundTruth::existingTruthShowsOnOpenWithItsCategoryAndLiveF()
     QVERIFY(showWindow(w));
     QVERIFY(openAndWait(w, clip));
     ClipView* view = w.clipView();
-    KeyposeDocument* doc = view->document();
+    KeyposeDocument* doc = view->clipDocument()->document();
     QVERIFY(doc->truth());
     QCOMPARE(doc->truth()->frames, truth.frames);
     auto* category = view->findChild<QComboBox*>("truthCategory");
@@ -233,8 +233,8 @@ void TestGroundTruth::existingTruthShowsOnOpenWithItsCategoryAndLiveF()
         const Score s_ = scoreKeyposes(keyposes, truth.frames, truth.scoreOptions());          \
         QVERIFY2(label->text().contains(figures(s_)),                                          \
             qPrintable(label->text() + " vs " + figures(s_)));                                 \
-        QVERIFY(view->truthScore());                                                           \
-        QCOMPARE(view->truthScore()->f, s_.f);                                                 \
+        QVERIFY(view->clipDocument()->truthScore());                                                           \
+        QCOMPARE(view->clipDocument()->truthScore()->f, s_.f);                                                 \
         QVERIFY(label->text().startsWith(QStringLiteral("%1 kp").arg((keyposes).size())));     \
     } while (false)
     const std::vector<int> automatic = doc->analysis()->keyposes;
@@ -245,7 +245,7 @@ void TestGroundTruth::existingTruthShowsOnOpenWithItsCategoryAndLiveF()
     std::vector<int> after = automatic;
     const int removed = after[after.size() / 2];
     after.erase(after.begin() + std::ptrdiff_t(after.size() / 2));
-    view->playback()->seekFrame(removed);
+    view->clipDocument()->playback()->seekFrame(removed);
     view->removeKeypose();
     QCOMPARE(doc->keyposes(), after);
     EXPECT_SHOWN(after);
@@ -254,29 +254,29 @@ void TestGroundTruth::existingTruthShowsOnOpenWithItsCategoryAndLiveF()
     for (const auto& [d, t] : full.pairs)
         matched = matched || d == removed;
     if (matched)
-        QVERIFY(view->truthScore()->f < full.f);
+        QVERIFY(view->clipDocument()->truthScore()->f < full.f);
     // Add a keypose at a truth frame that is none: the figures follow again.
-    view->playback()->seekFrame(truth.frames.front());
+    view->clipDocument()->playback()->seekFrame(truth.frames.front());
     if (!doc->isKeypose(truth.frames.front())) {
         view->addKeyposeAtCurrentFrame();
         EXPECT_SHOWN(doc->keyposes());
     }
 #undef EXPECT_SHOWN
     // A new mark keeps the existing truth's category and span.
-    view->playback()->seekFrame(truth.frames.back() - 5);
+    view->clipDocument()->playback()->seekFrame(truth.frames.back() - 5);
     view->toggleTruthAtCurrentFrame();
     QCOMPARE(QString::fromStdString(doc->truth()->category), QStringLiteral("walk"));
     QVERIFY(doc->truth()->span);
     QCOMPARE(doc->truth()->span->first, truth.span->first);
     const GroundTruth marked = *doc->truth();
     const Score s = scoreKeyposes(doc->keyposes(), marked.frames, marked.scoreOptions());
-    QCOMPARE(view->truthScore()->f, s.f);
-    QCOMPARE(view->truthScore()->truth, int(truth.frames.size()) + 1);
+    QCOMPARE(view->clipDocument()->truthScore()->f, s.f);
+    QCOMPARE(view->clipDocument()->truthScore()->truth, int(truth.frames.size()) + 1);
 
     const QString shot = QDir(QStandardPaths::writableLocation(QStandardPaths::TempLocation))
                              .filePath("keypose-ground-truth.png");
     view->setCompareMethod("curve-simplification");
-    QVERIFY(QTest::qWaitFor([&] { return !view->methodOverlay()->frames().empty(); }, 20000));
+    QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->methodOverlay()->frames().empty(); }, 20000));
     QTest::qWait(300);
     w.snapshot().save(shot);
     qInfo("screenshot: %s", qPrintable(shot));
@@ -349,23 +349,23 @@ void TestGroundTruth::methodRowShowsCurveSimplificationFrames()
     QCOMPARE(combo->itemText(0), QStringLiteral("none"));
     QVERIFY(combo->findText("adaptive") < 0);
     QVERIFY(combo->findText("curve-simplification") > 0);
-    QSignalSpy changed(view->methodOverlay(), &MethodOverlay::framesChanged);
+    QSignalSpy changed(view->clipDocument()->methodOverlay(), &MethodOverlay::framesChanged);
     combo->setCurrentIndex(combo->findText("curve-simplification"));
     // Off the UI thread: the call returns before the result, which lands later.
-    QVERIFY(view->methodOverlay()->isRunning() || !changed.isEmpty());
-    QVERIFY(QTest::qWaitFor([&] { return !view->methodOverlay()->isRunning(); }, 30000));
-    QCOMPARE(view->methodOverlay()->frames(), expected);
+    QVERIFY(view->clipDocument()->methodOverlay()->isRunning() || !changed.isEmpty());
+    QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->methodOverlay()->isRunning(); }, 30000));
+    QCOMPARE(view->clipDocument()->methodOverlay()->frames(), expected);
     QCOMPARE(view->speedPlot()->methodFramesShown(), expected);
 
     // Another clip: recomputed for it; "none" clears the rows.
     const QString other = copyMocap(dir.path(), "bvh/07_01.bvh");
     QVERIFY(openAndWait(w, other));
-    QVERIFY(QTest::qWaitFor([&] { return !view->methodOverlay()->isRunning(); }, 30000));
+    QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->methodOverlay()->isRunning(); }, 30000));
     const Clip otherClip = loadClip(other.toStdString());
-    QCOMPARE(view->methodOverlay()->frames(),
+    QCOMPARE(view->clipDocument()->methodOverlay()->frames(),
         curveSimplificationKeyposes(otherClip, analyze(otherClip)));
     combo->setCurrentIndex(0);
-    QVERIFY(view->methodOverlay()->frames().empty());
+    QVERIFY(view->clipDocument()->methodOverlay()->frames().empty());
     QVERIFY(view->speedPlot()->methodFramesShown().empty());
 }
 
@@ -394,14 +394,14 @@ void TestGroundTruth::libraryClipTruthGoesToTheDatabaseAndSurvivesReopening()
         w.openClip(id);
         QVERIFY(QTest::qWaitFor([&] { return !clipOpened.isEmpty(); }, 60000));
         ClipView* view = w.clipView();
-        QSignalSpy saved(view->truthStore(), &TruthStore::saved);
-        f = threeFrames(*view->document()->analysis());
+        QSignalSpy saved(view->clipDocument()->truthStore(), &TruthStore::saved);
+        f = threeFrames(*view->clipDocument()->document()->analysis());
         for (int frame : f) {
-            view->playback()->seekFrame(frame);
+            view->clipDocument()->playback()->seekFrame(frame);
             view->toggleTruthAtCurrentFrame();
         }
-        QVERIFY(QTest::qWaitFor([&] { return !view->truthStore()->hasUnsavedTruth(); }, 5000));
-        QVERIFY(view->truthStore()->location().contains("library.db"));
+        QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->truthStore()->hasUnsavedTruth(); }, 5000));
+        QVERIFY(view->clipDocument()->truthStore()->location().contains("library.db"));
         // In library.db (read by a second connection), not beside the clip.
         const std::optional<GroundTruth> stored = lib->truth(id);
         QVERIFY(stored);
@@ -417,8 +417,8 @@ void TestGroundTruth::libraryClipTruthGoesToTheDatabaseAndSurvivesReopening()
     QSignalSpy clipOpened(&w, &LibraryWindow::clipOpened);
     w.openClip(id);
     QVERIFY(QTest::qWaitFor([&] { return !clipOpened.isEmpty(); }, 60000));
-    QVERIFY(w.clipView()->document()->truth());
-    QCOMPARE(w.clipView()->document()->truth()->frames, f);
+    QVERIFY(w.clipDocument()->document()->truth());
+    QCOMPARE(w.clipDocument()->document()->truth()->frames, f);
 }
 
 // Issue 15: "Compare with" showed P/R/F only for the adaptive method. With marks and a compared
@@ -436,16 +436,16 @@ void TestGroundTruth::compareShowsTheComparedMethodsScore()
     QVERIFY(openAndWait(w, clip));
     ClipView* view = w.clipView();
     for (int frame : threeFrames(analysis)) {
-        view->playback()->seekFrame(frame);
+        view->clipDocument()->playback()->seekFrame(frame);
         QTest::keyClick(&w, Qt::Key_T);
     }
     QCOMPARE(marks(view), threeFrames(analysis));
     auto* combo = view->findChild<QComboBox*>("compareMethod");
     QVERIFY(combo);
     combo->setCurrentIndex(combo->findText("curve-simplification"));
-    QVERIFY(QTest::qWaitFor([&] { return !view->methodOverlay()->isRunning(); }, 30000));
-    QCOMPARE(view->methodOverlay()->frames(), other);
-    const GroundTruth& truth = *view->document()->truth();
+    QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->methodOverlay()->isRunning(); }, 30000));
+    QCOMPARE(view->clipDocument()->methodOverlay()->frames(), other);
+    const GroundTruth& truth = *view->clipDocument()->document()->truth();
     const Score s = scoreKeyposes(other, truth.frames, truth.scoreOptions());
     const QString expected = QStringLiteral("curve-simplification: P %1  R %2  F %3")
                                  .arg(s.precision, 0, 'f', 2)
@@ -472,9 +472,9 @@ void TestGroundTruth::categoryChangesAfterTheFirstMark()
     QVERIFY(openAndWait(w, clip));
     ClipView* view = w.clipView();
     const QString file = QString::fromStdString(truthPathFor(clip.toStdString()));
-    const std::vector<int> f = threeFrames(*view->document()->analysis());
+    const std::vector<int> f = threeFrames(*view->clipDocument()->document()->analysis());
     for (int frame : {f[0], f[2]}) { // two: one mark alone is not stored (it cannot be scored)
-        view->playback()->seekFrame(frame);
+        view->clipDocument()->playback()->seekFrame(frame);
         QTest::keyClick(&w, Qt::Key_T);
     }
     const std::vector<int> marked {f[0], f[2]};
@@ -489,11 +489,11 @@ void TestGroundTruth::categoryChangesAfterTheFirstMark()
     // As the person chooses it: the popup's item, which emits activated().
     combo->setCurrentIndex(walk);
     emit combo->activated(walk);
-    QCOMPARE(QString::fromStdString(view->document()->truth()->category), QStringLiteral("walk"));
+    QCOMPARE(QString::fromStdString(view->clipDocument()->document()->truth()->category), QStringLiteral("walk"));
     QVERIFY(QTest::qWaitFor(
         [&] { return loadTruth(file.toStdString()).category == "walk"; }, 5000));
     QCOMPARE(loadTruth(file.toStdString()).frames, marked);
-    view->document()->undoStack()->undo();
+    view->clipDocument()->document()->undoStack()->undo();
     QCOMPARE(combo->currentText(), before);
     QVERIFY(QTest::qWaitFor(
         [&] { return loadTruth(file.toStdString()).category == before.toStdString(); }, 5000));

@@ -42,7 +42,7 @@ bool openAndWait(MainWindow& w, const QString& path)
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     w.openClip(path);
     const bool ok = QTest::qWaitFor([&] { return !ready.isEmpty() || !failed.isEmpty(); }, 60000)
-        && !ready.isEmpty() && !w.isBusy();
+        && !ready.isEmpty() && !w.clipDocument()->session()->isBusy();
     QTest::qWait(400); // queued replots, and the one after a layout changed an axis' length
     return ok;
 }

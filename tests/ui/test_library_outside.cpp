@@ -105,7 +105,7 @@ void TestLibraryOutside::outsideEditsMergedAndKept()
     const qint64 id = idOf(*w.library(), "07_01.bvh");
     QVERIFY(id > 0);
     QVERIFY(openClip(w, id));
-    KeyposeDocument* doc = w.clipView()->document();
+    KeyposeDocument* doc = w.clipDocument()->document();
     const std::vector<int> automatic = doc->automaticKeyposes();
     QVERIFY(automatic.size() >= 4);
     const int mine = (automatic[0] + automatic[1]) / 2; // added in the window
@@ -114,7 +114,7 @@ void TestLibraryOutside::outsideEditsMergedAndKept()
 
     // The window's own edit reaches the database.
     QSignalSpy stored(&w, &LibraryWindow::editsStored);
-    w.clipView()->playback()->seekFrame(mine);
+    w.clipDocument()->playback()->seekFrame(mine);
     w.clipView()->addKeyposeAtCurrentFrame();
     QVERIFY(waitFor(stored, 10000));
 
@@ -133,12 +133,12 @@ void TestLibraryOutside::outsideEditsMergedAndKept()
     QVERIFY(doc->isKeypose(mine));
     QVERIFY(doc->isKeypose(theirs));
     QVERIFY(!doc->isKeypose(theirsRemoved));
-    QVERIFY(!w.clipView()->store()->hasUnsavedEdits());
+    QVERIFY(!w.clipDocument()->store()->hasUnsavedEdits());
 
     // The window's next edit stores its own frame only: the outside ones stay in the database.
     const int mine2 = (automatic[2] + automatic[3]) / 2;
     stored.clear();
-    w.clipView()->playback()->seekFrame(mine2);
+    w.clipDocument()->playback()->seekFrame(mine2);
     w.clipView()->addKeyposeAtCurrentFrame();
     QVERIFY(waitFor(stored, 10000));
     KeyposeEdits db = w.library()->edits(id);
@@ -173,7 +173,7 @@ void TestLibraryOutside::outsideTruthMergedAndKept()
     const qint64 id = idOf(*w.library(), "07_01.bvh");
     if (!w.isShowingClip())
         QVERIFY(openClip(w, id));
-    KeyposeDocument* doc = w.clipView()->document();
+    KeyposeDocument* doc = w.clipDocument()->document();
     const int n = doc->clip()->motion.frameCount();
 
     // Outside: ground truth with two marks.
@@ -192,14 +192,14 @@ void TestLibraryOutside::outsideTruthMergedAndKept()
     // The window marks a third frame; meanwhile another writer marks a fourth.
     const int mine = 3 * n / 5;
     const int theirs = 4 * n / 5;
-    QSignalSpy saved(w.clipView()->truthStore(), &TruthStore::saved);
+    QSignalSpy saved(w.clipDocument()->truthStore(), &TruthStore::saved);
     {
         auto other = library::Library::open(m_root.toStdString());
         GroundTruth more = *other->truth(id);
         more.frames.push_back(theirs);
         other->setTruth(id, more);
     }
-    w.clipView()->playback()->seekFrame(mine);
+    w.clipDocument()->playback()->seekFrame(mine);
     w.clipView()->toggleTruthAtCurrentFrame(); // saved before the window has merged "theirs"
     QVERIFY(waitFor(saved, 10000));
     const std::optional<GroundTruth> db = w.library()->truth(id);
@@ -248,7 +248,7 @@ void TestLibraryOutside::windowAndScriptsSoak()
     const qint64 id = idOf(*w.library(), "07_01.bvh");
     if (!w.isShowingClip())
         QVERIFY(openClip(w, id));
-    KeyposeDocument* doc = w.clipView()->document();
+    KeyposeDocument* doc = w.clipDocument()->document();
     const int frames = doc->clip()->motion.frameCount();
     const std::vector<int> automatic = doc->automaticKeyposes();
     const auto isAutomatic = [&](int f) { return has(automatic, f); };
@@ -351,7 +351,7 @@ void TestLibraryOutside::windowAndScriptsSoak()
     QCOMPARE(acknowledged, writerRuns * int(scriptFrames.size()));
     QVERIFY2(listFailures == 0, qPrintable(listError));
     QVERIFY(listRuns >= 2);
-    QVERIFY(w.clipView()->store()->flush());
+    QVERIFY(w.clipDocument()->store()->flush());
     const bool scriptOn = writerRuns % 2 == 1; // the last run added
 
     // Everything acknowledged is stored; the window shows it once it has merged.

@@ -269,19 +269,19 @@ void TestLibraryWindow::browseEditBackAndNext()
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(clipOpened.takeFirst().at(0).toLongLong(), id);
     QVERIFY(w.isShowingClip());
-    QVERIFY(w.clipView()->store()->clipPath().endsWith(QString::fromStdString(before.relPath)));
-    QCOMPARE(w.clipView()->document()->keyposes(), before.keyposes);
+    QVERIFY(w.clipDocument()->store()->clipPath().endsWith(QString::fromStdString(before.relPath)));
+    QCOMPARE(w.clipDocument()->document()->keyposes(), before.keyposes);
 
     // Edit: a keypose at a frame between two of them.
     QVERIFY(before.keyposes.size() >= 2);
     const int frame = (before.keyposes[0] + before.keyposes[1]) / 2;
     QSignalSpy stored2(&w, &LibraryWindow::editsStored);
-    w.clipView()->playback()->seekFrame(frame);
+    w.clipDocument()->playback()->seekFrame(frame);
     w.clipView()->addKeyposeAtCurrentFrame();
     QVERIFY(waitFor(stored2, 10000));
     QCOMPARE(w.library()->edits(id).overrides.count(frame), size_t(1));
     // The library database is the one place: no sidecar beside the clip.
-    QVERIFY(!QFileInfo::exists(w.clipView()->store()->clipPath() + QStringLiteral(".keypose.json")));
+    QVERIFY(!QFileInfo::exists(w.clipDocument()->store()->clipPath() + QStringLiteral(".keypose.json")));
 
     // Back: the library again, the tile's count one more, marked edited, and still selected.
     QAction* back = w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"));
@@ -306,7 +306,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     next->trigger();
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), expectedNext);
-    QVERIFY(w.clipView()->store()->clipPath().endsWith(
+    QVERIFY(w.clipDocument()->store()->clipPath().endsWith(
         QString::fromStdString(w.model()->clipById(expectedNext)->relPath)));
     QAction* previous = w.findChild<QAction*>(QStringLiteral("actionPreviousClip"));
     clipOpened.clear();
@@ -314,7 +314,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), id);
     // The edit is there when the clip comes back.
-    QCOMPARE(int(w.clipView()->document()->keyposes().size()), m_editedCount);
+    QCOMPARE(int(w.clipDocument()->document()->keyposes().size()), m_editedCount);
     back->trigger();
 }
 
@@ -398,10 +398,10 @@ void TestLibraryWindow::similarPosesOpenTheClipAtTheFrame()
     QTest::mouseClick(w.similarView()->viewport(), Qt::LeftButton, {}, r.center());
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), otherClip);
-    QCOMPARE(w.clipView()->playback()->frame(), otherFrame);
+    QCOMPARE(w.clipDocument()->playback()->frame(), otherFrame);
 
     // In the clip view, a keypose's menu (strip and ranking) searches from that keypose.
-    const std::vector<int> keys = w.clipView()->document()->keyposes();
+    const std::vector<int> keys = w.clipDocument()->document()->keyposes();
     QVERIFY(keys.size() >= 2);
     const int key = keys.back();
     // The real context menus: the popup that opens carries the search (closed by a timer).
@@ -469,7 +469,7 @@ void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
 
     LibraryWindow w;
     std::atomic<int> calls {0};
-    w.clipView()->session()->setAnalyser(
+    w.clipDocument()->session()->setAnalyser(
         [&calls](const Clip& clip, const Params& p, const AnalyzeControl& control) {
             ++calls;
             return analyze(clip, p, control);
@@ -493,9 +493,9 @@ void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
         w.openClip(row.id);
         QVERIFY(waitFor(clipOpened, 60000));
         QCOMPARE(calls.load(), 0); // the cached analysis, not a new one
-        QCOMPARE(w.clipView()->document()->keyposes(), expected);
-        QCOMPARE(w.clipView()->session()->params().k, 2.5);
-        QCOMPARE(w.clipView()->session()->params().fc, 6.0);
+        QCOMPARE(w.clipDocument()->document()->keyposes(), expected);
+        QCOMPARE(w.clipDocument()->session()->params().k, 2.5);
+        QCOMPARE(w.clipDocument()->session()->params().fc, 6.0);
         QCOMPARE(w.model()->clipById(row.id)->keyposes, expected);
     }
     // The parameters matter for these clips: the test would see the defaults' result.
@@ -505,12 +505,12 @@ void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
     const qint64 last = w.currentClip();
     const std::string lastPath = QDir(root)
         .filePath(QString::fromStdString(w.model()->clipById(last)->relPath)).toStdString();
-    QSignalSpy reanalysed(w.clipView()->session(), &ClipSession::reanalysed);
+    QSignalSpy reanalysed(w.clipDocument()->session(), &ClipSession::reanalysed);
     calls = 0;
-    w.clipView()->session()->setParams(Params {});
+    w.clipDocument()->session()->setParams(Params {});
     QVERIFY(waitFor(reanalysed, 60000));
     QCOMPARE(calls.load(), 1);
-    QCOMPARE(w.clipView()->document()->keyposes(), analyze(loadClip(lastPath)).keyposes);
+    QCOMPARE(w.clipDocument()->document()->keyposes(), analyze(loadClip(lastPath)).keyposes);
 }
 
 // Issue 15: the Undo / Redo buttons carried the command's whole text, so the clip page's
@@ -537,9 +537,9 @@ void TestLibraryWindow::undoRedoButtonsKeepTheirText()
     const int undoWidth = undoButton->sizeHint().width();
     const int redoWidth = redoButton->sizeHint().width();
 
-    KeyposeDocument* doc = w.clipView()->document();
+    KeyposeDocument* doc = w.clipDocument()->document();
     QVERIFY(doc->keyposes().size() >= 2);
-    w.clipView()->playback()->seekFrame((doc->keyposes()[0] + doc->keyposes()[1]) / 2);
+    w.clipDocument()->playback()->seekFrame((doc->keyposes()[0] + doc->keyposes()[1]) / 2);
     w.clipView()->addKeyposeAtCurrentFrame();
     QUndoStack* stack = doc->undoStack();
     QVERIFY(!stack->undoText().isEmpty());
@@ -800,14 +800,14 @@ void TestLibraryWindow::clipPageHasTheClipWindowsMenus()
     QVERIFY(playback->actions().contains(a->play));
     QVERIFY(a->info->isVisible());
     // The menu's Undo is the document's: an edit made through it is undone through it.
-    const std::vector<int> before = w.clipView()->document()->keyposes();
+    const std::vector<int> before = w.clipDocument()->document()->keyposes();
     QVERIFY(!before.empty());
-    w.clipView()->playback()->seekFrame(before.front());
+    w.clipDocument()->playback()->seekFrame(before.front());
     a->toggle->trigger();
-    QVERIFY(w.clipView()->document()->keyposes() != before);
+    QVERIFY(w.clipDocument()->document()->keyposes() != before);
     QVERIFY(a->undo->isEnabled());
     a->undo->trigger();
-    QCOMPARE(w.clipView()->document()->keyposes(), before);
+    QCOMPARE(w.clipDocument()->document()->keyposes(), before);
 
     w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"))->trigger();
     QVERIFY(!w.isShowingClip());

@@ -88,20 +88,20 @@ void TestMainWindow::editsUndoSidecarAndReopen()
         w.activateWindow();
         QVERIFY(openAndWait(w, clip));
         QVERIFY(!w.windowTitle().isEmpty());
-        KeyposeDocument* doc = w.document();
+        KeyposeDocument* doc = w.clipDocument()->document();
         automatic = doc->automaticKeyposes();
         QVERIFY(automatic.size() >= 2);
         QCOMPARE(doc->keyposes(), automatic);
         QVERIFY(!w.isWindowModified());
-        RankingView* view = w.rankingView();
-        RankingModel* model = w.rankingModel();
+        RankingView* view = w.clipView()->rankingView();
+        RankingModel* model = w.clipView()->rankingModel();
         QCOMPARE(model->rowCount(), int(doc->analysis()->candidates.size()));
 
         // 1. Remove the strongest keypose with K on its selected row.
         view->setFocus();
         view->selectRow(0);
         const int first = model->frameAt(0);
-        QCOMPARE(w.currentFrame(), first);  // selecting a row seeks
+        QCOMPARE(w.clipDocument()->playback()->frame(), first);  // selecting a row seeks
         QVERIFY(doc->isKeypose(first));
         QTest::keyClick(view, Qt::Key_K);
         QVERIFY(!doc->isKeypose(first));
@@ -127,8 +127,8 @@ void TestMainWindow::editsUndoSidecarAndReopen()
                 manual = f;
                 break;
             }
-        w.seekFrame(manual);
-        QCOMPARE(w.currentFrame(), manual);
+        w.clipDocument()->playback()->seekFrame(manual);
+        QCOMPARE(w.clipDocument()->playback()->frame(), manual);
         const int rows = model->rowCount();
         QTest::keyClick(&w, Qt::Key_A);
         QVERIFY(doc->isKeypose(manual));
@@ -152,8 +152,8 @@ void TestMainWindow::editsUndoSidecarAndReopen()
 
         // Every edit is stored (from a queued slot after push()): the sidecar holds exactly the
         // document's edits.
-        QTRY_VERIFY_WITH_TIMEOUT(!w.hasUnsavedEdits(), 5000);
-        const QString sidecar = w.sidecarFile();
+        QTRY_VERIFY_WITH_TIMEOUT(!w.clipShell()->hasUnsavedEdits(), 5000);
+        const QString sidecar = w.clipDocument()->store()->location();
         QCOMPARE(sidecar, QString::fromStdString(sidecarPath(clip.toStdString())));
         QVERIFY(QFileInfo::exists(sidecar));
         edited = loadEdits(sidecar.toStdString());
@@ -166,16 +166,16 @@ void TestMainWindow::editsUndoSidecarAndReopen()
     MainWindow again;
     again.setInteractive(false);
     QVERIFY(openAndWait(again, clip));
-    QCOMPARE(again.document()->edits(), edited);
+    QCOMPARE(again.clipDocument()->document()->edits(), edited);
     std::vector<int> expected = automatic;
     expected.erase(std::find(expected.begin(), expected.end(), edited.overrides.begin()->first));
-    QCOMPARE(again.document()->keyposes(), expected);
-    QCOMPARE(again.document()->undoStack()->count(), 0);
+    QCOMPARE(again.clipDocument()->document()->keyposes(), expected);
+    QCOMPARE(again.clipDocument()->document()->undoStack()->count(), 0);
     // Reset to the automatic result is one undoable step, and is stored too.
-    again.resetEdits();
-    QCOMPARE(again.document()->keyposes(), automatic);
-    QTRY_VERIFY_WITH_TIMEOUT(!again.hasUnsavedEdits(), 5000);
-    QVERIFY(loadEdits(again.sidecarFile().toStdString()).empty());
+    again.clipDocument()->resetEdits();
+    QCOMPARE(again.clipDocument()->document()->keyposes(), automatic);
+    QTRY_VERIFY_WITH_TIMEOUT(!again.clipShell()->hasUnsavedEdits(), 5000);
+    QVERIFY(loadEdits(again.clipDocument()->store()->location().toStdString()).empty());
 }
 
 void TestMainWindow::failedSaveKeepsEditsAndSaysSo()
@@ -189,11 +189,11 @@ void TestMainWindow::failedSaveKeepsEditsAndSaysSo()
     MainWindow w;
     w.setInteractive(false);
     QVERIFY(openAndWait(w, clip));
-    const int frame = w.document()->automaticKeyposes().front();
-    w.seekFrame(frame);
-    w.removeKeypose();
-    QVERIFY(!w.document()->isKeypose(frame));  // the edit is kept in memory
-    QVERIFY(w.hasUnsavedEdits());
+    const int frame = w.clipDocument()->document()->automaticKeyposes().front();
+    w.clipDocument()->playback()->seekFrame(frame);
+    w.clipView()->removeKeypose();
+    QVERIFY(!w.clipDocument()->document()->isKeypose(frame));  // the edit is kept in memory
+    QVERIFY(w.clipShell()->hasUnsavedEdits());
     QVERIFY(w.isWindowModified());             // "*" in the title
     QTRY_VERIFY_WITH_TIMEOUT(!w.lastMessage().isEmpty(), 5000);  // the queued save failed
     QVERIFY2(!w.lastMessage().isEmpty() && w.lastMessage().contains(QStringLiteral("not")),
@@ -208,7 +208,7 @@ void TestMainWindow::brokenFileShowsParserMessageAndKeepsClip()
     MainWindow w;
     w.setInteractive(false);
     QVERIFY(openAndWait(w, clip));
-    const std::string name = w.clip()->name();
+    const std::string name = w.clipDocument()->document()->clip()->name();
 
     // A copy cut inside the hierarchy is derived at test time (never stored in the repo).
     QFile in(source);
@@ -228,8 +228,8 @@ void TestMainWindow::brokenFileShowsParserMessageAndKeepsClip()
                  message.contains(QStringLiteral("error")),
              qPrintable(message));
     QCOMPARE(w.lastMessage(), message);
-    QVERIFY(w.clip());
-    QCOMPARE(w.clip()->name(), name);  // the app carries on with what it had
+    QVERIFY(w.clipDocument()->document()->clip());
+    QCOMPARE(w.clipDocument()->document()->clip()->name(), name);  // the app carries on with what it had
 }
 
 void TestMainWindow::playbackFollowsWallClock()
@@ -240,30 +240,30 @@ void TestMainWindow::playbackFollowsWallClock()
     w.setInteractive(false);
     w.show();
     QVERIFY(openAndWait(w, copyClip(dir)));
-    w.seekFrame(0);
-    w.setPlaybackSpeed(1.0);
+    w.clipDocument()->playback()->seekFrame(0);
+    w.clipDocument()->playback()->setRate(1.0);
     QElapsedTimer clock;
     clock.start();
-    w.setPlaying(true);
+    w.clipDocument()->playback()->setPlaying(true);
     QTest::qWait(800);
-    const double expected = clock.elapsed() / 1000.0 * w.clip()->motion.fps();
-    w.setPlaying(false);
+    const double expected = clock.elapsed() / 1000.0 * w.clipDocument()->document()->clip()->motion.fps();
+    w.clipDocument()->playback()->setPlaying(false);
     // The position follows elapsed time: never ahead of the wall clock; behind it only by what a
     // starved event loop (a loaded machine) delays the last tick.
-    QVERIFY2(w.currentFrame() <= expected + 3 && w.currentFrame() >= 0.5 * expected,
+    QVERIFY2(w.clipDocument()->playback()->frame() <= expected + 3 && w.clipDocument()->playback()->frame() >= 0.5 * expected,
              qPrintable(QStringLiteral("frame %1, expected about %2")
-                            .arg(w.currentFrame())
+                            .arg(w.clipDocument()->playback()->frame())
                             .arg(expected)));
     // Half speed covers half the frames (counting timer ticks would cover ~100 at any speed).
-    w.seekFrame(0);
-    w.setPlaybackSpeed(0.5);
+    w.clipDocument()->playback()->seekFrame(0);
+    w.clipDocument()->playback()->setRate(0.5);
     clock.restart();
-    w.setPlaying(true);
+    w.clipDocument()->playback()->setPlaying(true);
     QTest::qWait(800);
-    const double half = clock.elapsed() / 1000.0 * w.clip()->motion.fps() * 0.5;
-    w.setPlaying(false);
-    QVERIFY2(w.currentFrame() <= half + 3 && w.currentFrame() >= 0.5 * half,
-             qPrintable(QStringLiteral("frame %1, expected about %2").arg(w.currentFrame()).arg(half)));
+    const double half = clock.elapsed() / 1000.0 * w.clipDocument()->document()->clip()->motion.fps() * 0.5;
+    w.clipDocument()->playback()->setPlaying(false);
+    QVERIFY2(w.clipDocument()->playback()->frame() <= half + 3 && w.clipDocument()->playback()->frame() >= 0.5 * half,
+             qPrintable(QStringLiteral("frame %1, expected about %2").arg(w.clipDocument()->playback()->frame()).arg(half)));
 }
 
 void TestMainWindow::exportsThumbnailsAndLists()
@@ -276,13 +276,13 @@ void TestMainWindow::exportsThumbnailsAndLists()
     MainWindow w;
     w.setInteractive(false);
     QVERIFY(openAndWait(w, copyClip(dir)));
-    const std::vector<int> keys = w.document()->keyposes();
+    const std::vector<int> keys = w.clipDocument()->document()->keyposes();
     QVERIFY(keys.size() >= 2);
     ExportSettings settings;
     settings.dir = dir.filePath(QStringLiteral("export"));
     settings.size = QSize(200, 160);
     settings.sheet = true;
-    const QStringList files = w.exportKeyposes(settings);
+    const QStringList files = w.clipDocument()->exportKeyposes(settings, w.clipView()->exportCamera());
     QStringList pngs;
     for (const QString& f : files) {
         QVERIFY2(QFileInfo::exists(f), qPrintable(f));
@@ -315,7 +315,7 @@ void TestMainWindow::exportsThumbnailsAndLists()
     same.sideView = false;
     same.sheet = false;
     same.json = same.csv = false;
-    const QStringList viewFiles = w.exportKeyposes(same);
+    const QStringList viewFiles = w.clipDocument()->exportKeyposes(same, w.clipView()->exportCamera());
     QCOMPARE(viewFiles.size(), int(keys.size()));
     for (int i = 0; i < viewFiles.size(); ++i) {
         const QImage image(viewFiles[i]);
@@ -363,20 +363,20 @@ void TestMainWindow::viewTakesClicksAndKeepsShortcuts()
     w.activateWindow();
     QVERIFY(openAndWait(w, copyClip(dir)));
     QTRY_VERIFY_WITH_TIMEOUT(!drawn.isEmpty(), 10000);
-    auto* view = qobject_cast<SkeletonView*>(w.skeletonWidget());
+    auto* view = qobject_cast<SkeletonView*>(w.clipView()->skeletonWidget());
     QVERIFY(view);
     if (QWindow* native = view->nativeWindow()) {
         QTest::mouseClick(native, Qt::LeftButton, Qt::NoModifier, QPoint(40, 40));
         QTRY_VERIFY(view->hasFocus());
     }
-    w.seekFrame(0);
-    QVERIFY(!w.isPlaying());
+    w.clipDocument()->playback()->seekFrame(0);
+    QVERIFY(!w.clipDocument()->playback()->isPlaying());
     QTest::keyClick(w.windowHandle(), Qt::Key_Right); // through the focus widget and shortcuts
-    QCOMPARE(w.currentFrame(), 1);
+    QCOMPARE(w.clipDocument()->playback()->frame(), 1);
     QSignalSpy viewDrawn(view, &SkeletonView::frameDrawn);
     const int stillBefore = view->pathCounts().still;
     QTest::keyClick(w.windowHandle(), Qt::Key_End);
-    QCOMPARE(w.currentFrame(), w.clip()->motion.frameCount() - 1);
+    QCOMPARE(w.clipDocument()->playback()->frame(), w.clipDocument()->document()->clip()->motion.frameCount() - 1);
     // The fast frame, then the antialiased still frame once the view rests (what
     // snapshot() draws); slow under the sanitizers and on a loaded machine, where a quiet
     // 300 ms alone did not prove that the still frame had come (CI saw the fast one).

@@ -44,7 +44,7 @@ bool openAndWait(MainWindow& w, const QString& path)
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     w.openClip(path);
     return QTest::qWaitFor([&] { return !ready.isEmpty() || !failed.isEmpty(); }, 120000)
-        && !ready.isEmpty() && !w.isBusy();
+        && !ready.isEmpty() && !w.clipDocument()->session()->isBusy();
 }
 
 bool showWindow(MainWindow& w)
@@ -89,7 +89,7 @@ void checkOneRange(ClipView* view)
         QCOMPARE(plot->xAxis->range().upper, r.upper);
     }
     // The timeline puts a frame at the same x pixel as the plots (shared margins and range).
-    const Analysis* a = view->document()->analysis();
+    const Analysis* a = view->clipDocument()->document()->analysis();
     const int frame = int(std::lround(r.center() * a->fps));
     const double plotX = view->speedPlot()->xAxis->coordToPixel(a->timeOf(frame));
     QVERIFY2(std::fabs(view->timeline()->xOfFrame(frame) - plotX) <= 1.0,
@@ -181,7 +181,7 @@ void TestTimeWindow::defaultIsTheWholeClipAndWheelZoomsAboutThePointer()
     QVERIFY(showWindow(w));
     QVERIFY(openAndWait(w, path));
     ClipView* view = w.clipView();
-    const Analysis& a = *view->document()->analysis();
+    const Analysis& a = *view->clipDocument()->document()->analysis();
     QVERIFY((a.frames - 1) / a.fps > 19.0); // the 20-second clip
 
     // By default: the whole clip, as before the time window; no overview strip.
@@ -240,7 +240,7 @@ void TestTimeWindow::panClampsAtTheEndsAndTurnsFollowOff()
     QVERIFY(showWindow(w));
     QVERIFY(openAndWait(w, path));
     ClipView* view = w.clipView();
-    const QCPRange all = wholeClip(*view->document()->analysis());
+    const QCPRange all = wholeClip(*view->clipDocument()->document()->analysis());
     QAction* follow = w.findChild<QAction*>(QStringLiteral("actionFollowPlayhead"));
     QVERIFY(follow && follow->isChecked());
     view->timeAxis()->setRange(QCPRange(8.0, 11.0));
@@ -295,8 +295,8 @@ void TestTimeWindow::followKeepsThePlayheadInsideWhilePlaying()
     QVERIFY(showWindow(w));
     QVERIFY(openAndWait(w, path));
     ClipView* view = w.clipView();
-    const Analysis* a = view->document()->analysis();
-    PlaybackController* playback = view->playback();
+    const Analysis* a = view->clipDocument()->document()->analysis();
+    PlaybackController* playback = view->clipDocument()->playback();
     QAction* follow = w.findChild<QAction*>(QStringLiteral("actionFollowPlayhead"));
     playback->seekFrame(0);
     view->timeAxis()->setRange(QCPRange(0.0, 2.0));
@@ -356,7 +356,7 @@ void TestTimeWindow::fitAllKeyRestoresTheWholeClip()
     QVERIFY(showWindow(w));
     QVERIFY(openAndWait(w, path));
     ClipView* view = w.clipView();
-    const QCPRange all = wholeClip(*view->document()->analysis());
+    const QCPRange all = wholeClip(*view->clipDocument()->document()->analysis());
     // In the View menu, with its key shown.
     QAction* fit = w.findChild<QAction*>(QStringLiteral("actionFitAll"));
     QVERIFY(fit);
@@ -394,14 +394,14 @@ void TestTimeWindow::ghostsAreTheKeyposesInTheWindow()
     QVERIFY(showWindow(w));
     QVERIFY(openAndWait(w, path));
     ClipView* view = w.clipView();
-    const Analysis* a = view->document()->analysis();
-    const std::vector<int> keys = view->document()->keyposes();
+    const Analysis* a = view->clipDocument()->document()->analysis();
+    const std::vector<int> keys = view->clipDocument()->document()->keyposes();
     QVERIFY(keys.size() >= 6);
     // At fit all every keypose, as before.
     QCOMPARE(view->ghostCandidates(), keys);
     // Zoomed to 4 s around the middle keypose: those whose time is in the window, counted here.
     const int mid = keys[keys.size() / 2];
-    view->playback()->seekFrame(mid);
+    view->clipDocument()->playback()->seekFrame(mid);
     view->timeAxis()->setRange(QCPRange(a->timeOf(mid) - 2.0, a->timeOf(mid) + 2.0));
     const QCPRange r = view->timeAxis()->range();
     QVERIFY(near(r.size(), 4.0, 1e-9));
@@ -420,12 +420,12 @@ void TestTimeWindow::ghostsAreTheKeyposesInTheWindow()
     // An edit inside the window is a ghost at once.
     int free = -1;
     for (int f = int(std::ceil((a->timeOf(mid) - 1.5) * a->fps)); f < mid; ++f)
-        if (!view->document()->isKeypose(f)) {
+        if (!view->clipDocument()->document()->isKeypose(f)) {
             free = f;
             break;
         }
     QVERIFY(free >= 0);
-    view->playback()->seekFrame(free);
+    view->clipDocument()->playback()->seekFrame(free);
     view->addKeyposeAtCurrentFrame();
     const std::vector<int>& now = view->ghostCandidates();
     QVERIFY(std::find(now.begin(), now.end(), free) != now.end());
@@ -460,7 +460,7 @@ void TestTimeWindow::denseCandidatesThinOutOnALongClip()
     QVERIFY(showWindow(w));
     QVERIFY(openAndWait(w, path));
     ClipView* view = w.clipView();
-    const Analysis* a = view->document()->analysis();
+    const Analysis* a = view->clipDocument()->document()->analysis();
     QVERIFY((a->frames - 1) / a->fps > 290.0);
     SpeedPlot* speed = view->speedPlot();
     // What "readable" means, counted here: candidates in view per pixel of the plot.
@@ -488,12 +488,12 @@ void TestTimeWindow::denseCandidatesThinOutOnALongClip()
     QVERIFY(view->timeline()->keyposeTriangles());
     // Ghosts on a clip with more keyposes than the view's limit: at most kLongClipGhosts, all in
     // the window, the nearest the playhead (within the view's ±10 s).
-    const std::vector<int>& keys = view->document()->keyposes();
+    const std::vector<int>& keys = view->clipDocument()->document()->keyposes();
     QVERIFY(int(keys.size()) > SkeletonView::kMaxGhosts);
     auto* skeleton = qobject_cast<SkeletonView*>(view->skeletonWidget());
     QVERIFY(skeleton);
     QCOMPARE(skeleton->maxGhosts(), ClipView::kLongClipGhosts);
-    view->playback()->seekFrame(int(115.0 * a->fps));
+    view->clipDocument()->playback()->seekFrame(int(115.0 * a->fps));
     const std::vector<int> ghosts = skeleton->ghostFrames();
     QVERIFY(!ghosts.empty() && int(ghosts.size()) <= ClipView::kLongClipGhosts);
     for (int g : ghosts)

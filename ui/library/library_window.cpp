@@ -18,6 +18,8 @@
 #include "ui/library/library_truth_backend.h"
 #include "ui/models/keypose_document.h"
 #include "ui/session/clip_actions.h"
+#include "ui/session/clip_document.h"
+#include "ui/session/clip_shell.h"
 #include "ui/session/clip_view.h"
 #include "ui/session/edits_store.h"
 #include "ui/session/truth_store.h"
@@ -199,7 +201,7 @@ LibraryWindow::LibraryWindow(QWidget* parent)
                         continue; // new clips come with the indexer's rows
                     if (row.id == m_currentClip && m_clipLoaded && showsCurrentClip()) {
                         // The open clip's tile follows its document (merged already).
-                        const KeyposeDocument* doc = m_clipView->document();
+                        const KeyposeDocument* doc = m_clipDoc->document();
                         m_model->setKeyposes(row.id, doc->keyposes(), !doc->edits().empty());
                         continue;
                     }
@@ -226,12 +228,17 @@ LibraryWindow::~LibraryWindow()
     m_thumbnails.reset();  // stops the worker before the libraries go
     delete m_batch; // stops a batch after its current clip, before the widgets it reports to go
     m_batch = nullptr;
+    // The shell and the view borrow the clip document: they go first.
+    delete m_clipShell;
+    delete m_clipView;
+    delete m_clipDoc;
 }
 
 void LibraryWindow::setInteractive(bool on)
 {
     m_interactive = on;
-    m_clipView->setInteractive(on);
+    m_clipDoc->setInteractive(on);
+    m_clipShell->setInteractive(on);
     if (m_notes)
         m_notes->setInteractive(on);
 }
@@ -468,8 +475,8 @@ void LibraryWindow::buildClipPage()
                                 QKeySequence(Qt::ALT | Qt::Key_PageDown)});
     m_similarAction = bar->addAction(tr("Find Similar Poses"), this, [this] {
         // The keypose at or before the current frame (pose search covers keyposes).
-        const std::vector<int>& keys = m_clipView->document()->keyposes();
-        const int at = m_clipView->playback()->frame();
+        const std::vector<int>& keys = m_clipDoc->document()->keyposes();
+        const int at = m_clipDoc->playback()->frame();
         int frame = keys.empty() ? -1 : keys.front();
         for (int k : keys)
             if (k <= at)
@@ -484,10 +491,11 @@ void LibraryWindow::buildClipPage()
     m_clipTitle = new QLabel(bar);
     layout->addWidget(bar);
 
-    // The clip view component; its edits go to the library database through the edits
+    // The clip document and its view; its edits go to the library database through the edits
     // backend set when a library opens (EditsStore saves from a queued slot, never inside an
     // undo command).
-    m_clipView = new ClipView(page);
+    m_clipDoc = new ClipDocument(this);
+    m_clipView = new ClipView(m_clipDoc, page);
     // A keypose's menu in the strip and the ranking: pose search over the whole library.
     m_clipView->setFrameMenuExtender([this](QMenu& menu, int frame) {
         QAction* similar = menu.addAction(tr("Find Similar Poses to Frame %1").arg(frame), this,
@@ -498,52 +506,52 @@ void LibraryWindow::buildClipPage()
         mirrored->setObjectName(QStringLiteral("actionFindSimilarMirroredToFrame"));
     });
     layout->addWidget(m_clipView, 1);
+    // The clip window's chrome (issue 15): the same toolbar controls, status indicators and
+    // dialogs as the standalone window, over the view's one set of actions.
+    m_clipShell = new ClipShell(this, m_clipDoc, m_clipView);
     bar->addSeparator();
     ClipActions* actions = m_clipView->clipActions();
-    bar->addActions({actions->undo, actions->redo, actions->toggle});
+    bar->addActions({actions->undo, actions->redo, actions->toggle, actions->info});
     // Clip ▸ Info: the clip-health dialog; a mapping chosen there is stored for the library's
     // skeleton and the clip re-analysed (after the dialog has closed).
-    bar->addAction(actions->info);
-    connect(actions->info, &QAction::triggered, this, [this] {
-        const KeyposeDocument* doc = m_clipView->document();
-        if (!doc->clip() || !doc->analysis() || !m_lib)
+    m_clipShell->setRoleMappingHandler([this](const RoleMapping& mapping) {
+        const KeyposeDocument* d = m_clipDoc->document();
+        if (!d->clip() || !m_lib)
             return;
-        showClipHealth(this, *doc->clip(), *doc->analysis(), [this](const RoleMapping& mapping) {
-            const KeyposeDocument* d = m_clipView->document();
-            if (!d->clip())
-                return;
-            try {
-                m_lib->roleMappings()->remember(skeletonSignature(d->clip()->skeleton), mapping);
-            } catch (const std::exception& e) {
-                showMessage(tr("Role mapping not saved"), QString::fromUtf8(e.what()));
-                return;
-            }
-            m_clipView->session()->reanalyse();
-            statusBar()->showMessage(
-                tr("Mapping stored for this skeleton; Rescan (F5) re-analyses the library"), 10000);
-        });
+        try {
+            m_lib->roleMappings()->remember(skeletonSignature(d->clip()->skeleton), mapping);
+        } catch (const std::exception& e) {
+            showMessage(tr("Role mapping not saved"), QString::fromUtf8(e.what()));
+            return;
+        }
+        m_clipDoc->session()->reanalyse();
+        statusBar()->showMessage(
+            tr("Mapping stored for this skeleton; Rescan (F5) re-analyses the library"), 10000);
     });
+    // Edit ▸ Parameters: the clip's parameters in this library (its overrides over the
+    // library's), stored as overrides; the open clip is re-analysed with them.
+    connect(actions->settings, &QAction::triggered, this, &LibraryWindow::editClipParams);
     bar->addSeparator();
-    actions->fillToolBar(bar);
-    bar->addSeparator();
+    m_clipShell->fillToolBar(bar);
     bar->addWidget(m_clipTitle);
-    connect(m_clipView, &ClipView::clipReady, this, &LibraryWindow::onClipReady);
-    connect(m_clipView->document(), &KeyposeDocument::editsChanged, this,
+    connect(m_clipDoc, &ClipDocument::clipReady, this, &LibraryWindow::onClipReady);
+    connect(m_clipDoc->document(), &KeyposeDocument::editsChanged, this,
             &LibraryWindow::onEditsChanged);
-    connect(m_clipView->store(), &EditsStore::saved, this, &LibraryWindow::onEditsSaved);
-    connect(m_clipView->store(), &EditsStore::saveFailed, this, [this](const QString& error) {
+    connect(m_clipDoc->store(), &EditsStore::saved, this, &LibraryWindow::onEditsSaved);
+    connect(m_clipDoc->store(), &EditsStore::saveFailed, this, [this](const QString& error) {
         statusBar()->showMessage(tr("Edits NOT stored: %1").arg(error));
     });
-    connect(m_clipView, &ClipView::statusMessage, this,
+    connect(m_clipShell, &ClipShell::titleChanged, this, &LibraryWindow::updateTitle);
+    connect(m_clipDoc, &ClipDocument::statusMessage, this,
             [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
-    connect(m_clipView, &ClipView::notice, this,
+    connect(m_clipDoc, &ClipDocument::notice, this,
             [this](const QString& title, const QString& text, bool error) {
                 if (error)
                     showMessage(title, text);
                 else
                     statusBar()->showMessage(text, 10000);
             });
-    connect(m_clipView, &ClipView::loadFailed, this, [this](const QString& message) {
+    connect(m_clipDoc, &ClipDocument::loadFailed, this, [this](const QString& message) {
         statusBar()->showMessage(message, 15000);
     });
     m_pages->addWidget(page);
@@ -570,6 +578,15 @@ void LibraryWindow::buildMenus()
     m_rescanAction->setShortcut(QKeySequence(Qt::Key_F5));
     m_rescanAction->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     m_pages->widget(0)->addAction(m_rescanAction);  // F5 in the clip view re-analyses the clip
+    // The clip window's File entries (Save, Save As, Export Keyposes, Export ▸ BVH): on the
+    // clip page only.
+    QAction* clipFilePart = file->addSeparator();
+    const QList<QAction*> fileBefore = file->actions();
+    m_clipShell->fillFileMenu(file);
+    QList<QAction*> clipFile{clipFilePart};
+    for (QAction* x : file->actions())
+        if (!fileBefore.contains(x))
+            clipFile << x;
     file->addSeparator();
     file->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::closeAllWindows);
 
@@ -610,12 +627,10 @@ void LibraryWindow::buildMenus()
 
     // The clip page has the clip window's Edit, View and Playback menus and its Clip entries
     // (issue 15), from the clip view's one set of actions; on the library page they are hidden
-    // and the library's View shows. Parameters and Reset Layout belong to the standalone window
-    // (the library's parameters are the library's): left out here.
+    // and the library's View shows. Edit ▸ Parameters edits the clip's overrides in this library
+    // (editClipParams).
     ClipActions* a = m_clipView->clipActions();
     const ClipActions::Menus clipMenus = a->makeMenus(this, m_clipView->filteredCurvesMenu());
-    clipMenus.edit->removeAction(a->settings);
-    clipMenus.view->removeAction(a->resetLayout);
     menuBar()->insertMenu(view->menuAction(), clipMenus.edit);
     menuBar()->insertMenu(clip->menuAction(), clipMenus.view);
     menuBar()->addMenu(clipMenus.playback);
@@ -627,8 +642,12 @@ void LibraryWindow::buildMenus()
     clipMenus.playback->setObjectName(QStringLiteral("menuClipPlayback"));
     view->setObjectName(QStringLiteral("menuLibraryView"));
     // Back to Library only where there is a way back: from the clip page (issue 15).
-    auto pageShown = [this, view, clipMenus, clipPart, a](int page) {
+    auto pageShown = [this, view, clipMenus, clipPart, a, clipFile](int page) {
         m_backAction->setEnabled(page == 1);
+        for (QAction* x : clipFile)
+            x->setVisible(page == 1);
+        m_clipShell->setIndicatorsShown(page == 1);
+        updateTitle();
         m_tileSlider->setVisible(page == 0);
         view->menuAction()->setVisible(page == 0);
         for (QMenu* m : {clipMenus.edit, clipMenus.view, clipMenus.playback})
@@ -637,6 +656,7 @@ void LibraryWindow::buildMenus()
         a->info->setVisible(page == 1);
         a->notes->setVisible(page == 1);
         a->reanalyse->setVisible(page == 1);
+        a->settings->setVisible(page == 1);
     };
     connect(m_pages, &QStackedWidget::currentChanged, this, pageShown);
     pageShown(m_pages->currentIndex());
@@ -678,13 +698,13 @@ void LibraryWindow::applyOpened(const std::shared_ptr<Opened>& o)
     m_root = o->root;
     m_lib = o->lib;
     m_thumbLib->set(o->root.toStdString(), o->dbDir.toStdString());
-    m_clipView->store()->setBackend(std::make_unique<LibraryEditsBackend>(m_lib, m_root));
-    m_clipView->truthStore()->setBackend(std::make_unique<LibraryTruthBackend>(m_lib, m_root));
+    m_clipDoc->store()->setBackend(std::make_unique<LibraryEditsBackend>(m_lib, m_root));
+    m_clipDoc->truthStore()->setBackend(std::make_unique<LibraryTruthBackend>(m_lib, m_root));
     // Role mappings are library-wide: the clip view and the indexer read the same store.
-    m_clipView->session()->setMappingStore(m_lib->roleMappings());
+    m_clipDoc->session()->setMappingStore(m_lib->roleMappings());
     m_currentClip = -1;
     m_model->setClips(std::move(o->clips));
-    setWindowTitle(tr("%1 — Keypose Library").arg(QDir::toNativeSeparators(m_root)));
+    updateTitle();
     addRecent(m_root);
     statusBar()->showMessage(m_lib->location().fallback
                                  ? tr("The folder is read-only: the index is kept in %1")
@@ -1185,6 +1205,7 @@ void LibraryWindow::openClip(qint64 clip, int frame)
     m_pendingFrame = frame;
     m_clipLoaded = false;
     m_clipTitle->setText(QStringLiteral("  %1").arg(QString::fromStdString(row->relPath)));
+    updateTitle();
     const QModelIndex index = m_proxy->indexOfId(clip);
     m_previousAction->setEnabled(m_proxy->neighbour(clip, -1) >= 0);
     m_nextAction->setEnabled(m_proxy->neighbour(clip, +1) >= 0);
@@ -1219,13 +1240,51 @@ void LibraryWindow::openClip(qint64 clip, int frame)
             }
             return nullptr;
         };
-    m_clipView->openClip(m_currentPath, params, std::move(stored));
+    m_clipDoc->openClip(m_currentPath, params, std::move(stored));
 }
 
 bool LibraryWindow::showsCurrentClip() const
 {
     return m_currentClip >= 0 && m_lib
-        && QFileInfo(m_clipView->store()->clipPath()) == QFileInfo(m_currentPath);
+        && QFileInfo(m_clipDoc->store()->clipPath()) == QFileInfo(m_currentPath);
+}
+
+void LibraryWindow::updateTitle()
+{
+    // The clip page names the clip (and its unsaved mark, "[*]"); the library page the folder.
+    const QString library = m_root.isEmpty()
+        ? tr("Keypose Library")
+        : tr("%1 — Keypose Library").arg(QDir::toNativeSeparators(m_root));
+    if (!isShowingClip()) {
+        setWindowTitle(library);
+        setWindowModified(false);
+        return;
+    }
+    const library::ClipRow* row = m_model->clipById(m_currentClip);
+    const QString clip = row ? QString::fromStdString(row->relPath) : m_clipShell->clipTitle();
+    setWindowTitle(tr("%1[*] — %2").arg(clip, library));
+    setWindowModified(m_clipShell->hasUnsavedEdits());
+}
+
+void LibraryWindow::editClipParams()
+{
+    if (!m_lib || m_currentClip < 0)
+        return;
+    const qint64 clip = m_currentClip;
+    Params before;
+    try {
+        before = m_lib->clipParams(clip);
+    } catch (const std::exception&) {
+    }
+    chooseReanalyseParams({clip}); // stored as the clip's overrides; the tile re-analysed
+    try {
+        const Params after = m_lib->clipParams(clip);
+        if (after.list() != before.list() && m_currentClip == clip)
+            m_clipDoc->session()->setParams(after); // the open clip the same as its tile
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(tr("The library's parameters could not be read: %1")
+                                     .arg(QString::fromUtf8(e.what())), 10000);
+    }
 }
 
 void LibraryWindow::onClipReady()
@@ -1233,11 +1292,11 @@ void LibraryWindow::onClipReady()
     if (!showsCurrentClip())
         return;
     // The edits came from the library database (LibraryEditsBackend) with the clip.
-    KeyposeDocument* doc = m_clipView->document();
+    KeyposeDocument* doc = m_clipDoc->document();
     if (!m_clipLoaded) {
         m_clipLoaded = true;
         if (m_pendingFrame >= 0)
-            m_clipView->playback()->seekFrame(m_pendingFrame);
+            m_clipDoc->playback()->seekFrame(m_pendingFrame);
         m_pendingFrame = -1;
         m_model->setKeyposes(m_currentClip, doc->keyposes(), !doc->edits().empty());
         emit clipOpened(m_currentClip);
@@ -1249,7 +1308,7 @@ void LibraryWindow::onEditsChanged()
     if (!m_clipLoaded || !showsCurrentClip())
         return;
     // The tile shows the edit at once; the store writes it to the database right after.
-    KeyposeDocument* doc = m_clipView->document();
+    KeyposeDocument* doc = m_clipDoc->document();
     m_model->setKeyposes(m_currentClip, doc->keyposes(), !doc->edits().empty());
 }
 
@@ -1262,7 +1321,7 @@ void LibraryWindow::onEditsSaved()
 void LibraryWindow::showLibrary()
 {
     // Leaving the clip view: its edits are stored first (or the person says what to do).
-    if (isShowingClip() && !m_clipView->confirmDiscardEdits())
+    if (isShowingClip() && !m_clipDoc->confirmDiscardEdits())
         return;
     if (!leaveNotes(-1))
         return;
@@ -1368,8 +1427,8 @@ void LibraryWindow::checkOutsideChanges()
     int frames = 0;
     if (m_clipLoaded && showsCurrentClip()) {
         // Merged from here, outside any undo command: the stores read the database again.
-        const std::set<int> changed = m_clipView->store()->mergeOutside();
-        const bool truth = m_clipView->truthStore()->mergeOutside();
+        const std::set<int> changed = m_clipDoc->store()->mergeOutside();
+        const bool truth = m_clipDoc->truthStore()->mergeOutside();
         frames = int(changed.size());
         if (!changed.empty() || truth) {
             QStringList list;
@@ -1407,7 +1466,7 @@ void LibraryWindow::closeEvent(QCloseEvent* event)
         event->ignore();
         return;
     }
-    m_clipView->store()->flush();
+    m_clipDoc->store()->flush();
     cancelIndexing();
     event->accept();
 }

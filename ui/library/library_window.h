@@ -37,6 +37,8 @@ class FolderTreeModel;
 class IndexProgressWidget;
 class LibraryGridView;
 class LibraryModel;
+class ClipDocument;
+class ClipShell;
 class ClipView;
 class CurationFilterBar;
 class HoverPlayer;
@@ -73,7 +75,11 @@ public:
     SimilarView* similarView() const { return m_similar; }
     SimilarOptionsBar* similarOptions() const { return m_similarOptions; }
     ThumbnailScheduler* thumbnails() const { return m_thumbnails.get(); }
+    // The open clip: its document (data, undo, playback, export), the view that draws it and the
+    // clip window's chrome around it (ClipShell, shared with the standalone window).
+    ClipDocument* clipDocument() const { return m_clipDoc; }
     ClipView* clipView() const { return m_clipView; }
+    ClipShell* clipShell() const { return m_clipShell; }
     BatchRunner* batch() const { return m_batch; }
     BatchProgressWidget* batchProgress() const { return m_batchProgress; }
     HoverPlayer* hoverPlayer() const { return m_hoverPlayer; }
@@ -170,6 +176,8 @@ private:
     void drainIndexing();
     void onIndexingFinished();
     void onClipReady();
+    void updateTitle();
+    void editClipParams(); // Edit ▸ Parameters on the clip page: the clip's overrides
     void onEditsChanged();
     void onEditsSaved();
     void readFilterWidgets();
@@ -264,7 +272,9 @@ private:
     QLabel* m_counts = nullptr;
     QLabel* m_emptyNote = nullptr;
     IndexProgressWidget* m_progress = nullptr;
+    ClipDocument* m_clipDoc = nullptr;
     ClipView* m_clipView = nullptr;
+    ClipShell* m_clipShell = nullptr;
     bool m_readsCachedAnalysis = true;
     QLabel* m_clipTitle = nullptr;
     QMenu* m_recentMenu = nullptr;

@@ -1,15 +1,13 @@
 #include "ui/session/clip_view.h"
 
-#include "core/formats/asf_amc.h"
 #include "core/model/error.h"
 #include "ui/commands/keypose_commands.h"
 #include "ui/commands/truth_commands.h"
 #include "ui/models/keypose_document.h"
-#include "ui/models/keypose_list_export.h"
 #include "ui/models/ranking_model.h"
 #include "ui/session/clip_actions.h"
 #include "ui/session/clip_session.h"
-#include "ui/session/edits_store.h"
+#include "ui/session/clip_document.h"
 #include "ui/session/playback_controller.h"
 #include "ui/session/truth_store.h"
 #include "ui/views/descent_plot.h"
@@ -22,7 +20,6 @@
 #include "ui/views/timeline.h"
 
 #ifdef KEYPOSE_HAVE_RENDER
-#include "ui/export/thumbnail_renderer.h"
 #include "ui/views/keypose_strip.h"
 #include "ui/views/skeleton_view.h"
 #endif
@@ -32,14 +29,11 @@
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QFutureWatcher>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenu>
 #include <QMessageBox>
 #include <QPainter>
-#include <QPromise>
-#include <QSaveFile>
 #include <QSettings>
 #include <QSplitter>
 #include <QToolButton>
@@ -60,36 +54,24 @@ const double kOverlayHz[] = { 8.0, 4.0, 2.0, 1.0, 0.5, 0.2 };
 const char* const kTruthCategories[]
     = { "unknown", "walk", "punch", "charleston", "nishimonai", "tsugaru-jinku", "other" };
 
-// Who marks the ground truth here (its made_by): the login name.
-QString userName()
-{
-    QString name = qEnvironmentVariable("USER");
-    if (name.isEmpty())
-        name = qEnvironmentVariable("USERNAME");
-    return name.isEmpty() ? QStringLiteral("a Keypose user") : name;
-}
-
 } // namespace
 
-ClipView::ClipView(QWidget* parent)
+ClipView::ClipView(ClipDocument* document, QWidget* parent)
     : QWidget(parent)
-    , m_document(new KeyposeDocument(this))
+    , m_doc(document)
+    , m_document(document->document())
+    , m_playback(document->playback())
     , m_rankingModel(new RankingModel(m_document, this))
-    , m_store(new EditsStore(m_document, this))
-    , m_truthStore(new TruthStore(m_document, this))
-    , m_session(new ClipSession(m_document, m_store, this))
-    , m_playback(new PlaybackController(m_document, this))
     , m_actions(new ClipActions(this, m_document->undoStack()))
 {
     m_filteredMenu = new QMenu(tr("Filtered &Curves F[V,f]"), this);
-    m_methodOverlay = new MethodOverlay(m_document, this);
     buildPanes();
     connectActions();
     rebuildFilteredMenu();
+    installDialogs();
 
     connect(m_document, &KeyposeDocument::clipChanged, this, [this] {
         m_newClip = true; // the coming analysisChanged selects nothing
-        m_discarded.reset();
 #ifdef KEYPOSE_HAVE_RENDER
         // The strip's thumbnails wait for the first frame of the new clip (docs/ui.md).
         m_waitingFirstFrame = m_document->clip() != nullptr;
@@ -102,69 +84,70 @@ ClipView::ClipView(QWidget* parent)
     connect(m_document, &KeyposeDocument::editsChanged, this, &ClipView::onEditsChanged);
     connect(m_document, &KeyposeDocument::truthChanged, this, &ClipView::onTruthChanged);
     connect(m_document, &KeyposeDocument::analysisChanged, this, &ClipView::updateScore);
-    connect(m_methodOverlay, &MethodOverlay::framesChanged, this, [this] {
-        m_timeline->setMethodFrames(m_methodOverlay->frames());
-        m_speedPlot->setMethodFrames(m_methodOverlay->frames(), m_methodOverlay->method());
+    MethodOverlay* overlay = m_doc->methodOverlay();
+    connect(overlay, &MethodOverlay::framesChanged, this, [this, overlay] {
+        m_timeline->setMethodFrames(overlay->frames());
+        m_speedPlot->setMethodFrames(overlay->frames(), overlay->method());
         updateScore();
     });
-    connect(m_methodOverlay, &MethodOverlay::failed, this, [this](const QString& error) {
-        emit statusMessage(tr("%1 failed: %2").arg(m_methodOverlay->method(), error), 8000);
-    });
-    connect(m_truthStore, &TruthStore::saveFailed, this, [this](const QString& error) {
-        emit statusMessage(tr("Ground truth not saved: %1").arg(error), 8000);
-    });
-    connect(m_truthStore, &TruthStore::stateChanged, this, &ClipView::updateScore);
-    connect(m_truthStore, &TruthStore::saved, this, [this](const QString& location) {
-        if (m_truthStore->isFallback() && !m_truthFallbackSaid) {
-            m_truthFallbackSaid = true;
-            emit statusMessage(tr("The clip's folder is read-only: ground truth is kept in %1")
-                                   .arg(QDir::toNativeSeparators(location)),
-                8000);
-        }
-    });
+    connect(m_doc->truthStore(), &TruthStore::stateChanged, this, &ClipView::updateScore);
     connect(m_playback, &PlaybackController::frameChanged, this, &ClipView::onFrameChanged);
     connect(m_playback, &PlaybackController::playingChanged, this, [this](bool on) {
         m_actions->play->setText(on ? tr("&Pause") : tr("&Play"));
         m_actions->play->setIcon(
             style()->standardIcon(on ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
     });
-    // A clip about to replace the one shown: the edits made meanwhile are stored or confirmed.
-    m_session->setReplaceGuard([this] { return confirmDiscardEdits(); });
-    connect(m_session, &ClipSession::opened, this, &ClipView::onOpened);
-    connect(m_session, &ClipSession::reanalysed, this, [this](double ms) {
-        emit statusMessage(tr("Re-analysed in %1 ms").arg(ms, 0, 'f', 0), 4000);
-        applyFilteredScales();
-        emit clipReady();
-    });
-    connect(m_session, &ClipSession::failed, this,
-        [this](const QString& message, bool reanalysis, const QString& path) {
-            // The parser's message as is (file:line:column: error: ...); what was open
-            // stays open.
-            const QString name = path.isEmpty() ? tr("the demo clip") : QFileInfo(path).fileName();
-            emit notice(reanalysis ? tr("Could not re-analyse") : tr("Could not open %1").arg(name),
-                message, true);
-            emit loadFailed(message);
-        });
+    connect(m_doc, &ClipDocument::clipOpened, this, &ClipView::onOpened);
+    connect(m_doc, &ClipDocument::reanalysed, this, &ClipView::applyFilteredScales);
+    connect(m_doc, &ClipDocument::closing, this, &ClipView::onClosing);
 }
 
 ClipView::~ClipView()
 {
-    // Children go in creation order, the document first: stop the jobs (waiting for them) and
-    // store a queued edit while the document is still there. An export stops at its next
-    // picture; its thread is waited for (it reads the clip and calls this view).
-    stopExport();
-    delete m_session;
-    delete m_store;
-    delete m_truthStore;
-    delete m_methodOverlay; // waits for a running comparison
-    // The document is a child and outlives this body: disconnect it from the views first.
+    if (m_doc)
+        onClosing();
+}
+
+void ClipView::onClosing()
+{
+    // The document outlives this view or is going first: nothing of it may reach the view.
     m_document->undoStack()->disconnect(this);
     m_document->disconnect(this);
+    m_doc->disconnect(this);
+    m_doc->methodOverlay()->disconnect(this);
+    m_doc->truthStore()->disconnect(this);
+    m_playback->disconnect(this);
 #ifdef KEYPOSE_HAVE_RENDER
     // The views borrow the clip: detach them before it goes.
     m_skeletonView->setClip(nullptr);
     m_strip->setClip(nullptr);
 #endif
+    m_doc = nullptr;
+}
+
+void ClipView::installDialogs()
+{
+    // The document's questions, asked over this view (the document owns no widget).
+    DocumentDialogs dialogs;
+    dialogs.discard = [this](const QString& clipName, const QString& why) {
+        const auto answer = QMessageBox::warning(this, tr("Unsaved Edits"),
+            tr("The keypose edits of %1 are not saved%2.")
+                .arg(clipName, why.isEmpty() ? QString() : tr(" (%1)").arg(why)),
+            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+        return answer == QMessageBox::Save   ? DiscardAnswer::Save
+            : answer == QMessageBox::Discard ? DiscardAnswer::Discard
+                                             : DiscardAnswer::Cancel;
+    };
+    dialogs.saveEditsAs = [this](const QString& start) {
+        return QFileDialog::getSaveFileName(
+            this, tr("Save Edits As"), start, tr("Keypose edits (*.json)"));
+    };
+    dialogs.findSkeleton = [this](const QString& path) {
+        return QFileDialog::getOpenFileName(this,
+            tr("Skeleton for %1").arg(QFileInfo(path).fileName()),
+            QFileInfo(path).absolutePath(), tr("ASF skeleton (*.asf);;All files (*)"));
+    };
+    m_doc->setDialogs(std::move(dialogs));
 }
 
 bool ClipView::hasRenderer() const
@@ -316,7 +299,7 @@ void ClipView::buildPanes()
     bottomLayout->addWidget(buildEvaluationBar());
     bottomLayout->addWidget(m_overview);
     bottomLayout->addWidget(m_timeline);
-    connect(m_timeline, &Timeline::truthMoveRequested, this, &ClipView::moveTruth);
+    connect(m_timeline, &Timeline::truthMoveRequested, m_doc, &ClipDocument::moveTruth);
     bottomLayout->addWidget(m_plotSplitter, 1);
 
     m_mainSplitter = new QSplitter(Qt::Vertical);
@@ -374,9 +357,9 @@ void ClipView::connectActions()
     connect(a->toggle, &QAction::triggered, this, &ClipView::toggleKeypose);
     connect(a->add, &QAction::triggered, this, &ClipView::addKeyposeAtCurrentFrame);
     connect(a->remove, &QAction::triggered, this, &ClipView::removeKeypose);
-    connect(a->reset, &QAction::triggered, this, &ClipView::resetEdits);
+    connect(a->reset, &QAction::triggered, m_doc, &ClipDocument::resetEdits);
     connect(a->markTruth, &QAction::triggered, this, &ClipView::toggleTruthAtCurrentFrame);
-    connect(a->reanalyse, &QAction::triggered, m_session, &ClipSession::reanalyse);
+    connect(a->reanalyse, &QAction::triggered, m_doc->session(), &ClipSession::reanalyse);
     connect(a->errorCurve, &QAction::toggled, this, [this](bool on) {
         m_errorPlot->setVisible(on);
         m_errorPlot->setActive(on);
@@ -414,86 +397,17 @@ void ClipView::connectActions()
 // ---------------------------------------------------------------------------------------------
 // Opening
 
-void ClipView::openClip(const QString& path, const QString& asfPath)
+void ClipView::onOpened()
 {
-    openWith(path, asfPath, [this](const QString& p, const QString& asf) { m_session->open(p, asf); });
-}
-
-void ClipView::openClip(const QString& path, const Params& params,
-    std::function<std::shared_ptr<const Analysis>()> stored)
-{
-    openWith(path, {}, [&](const QString& p, const QString& asf) {
-        m_session->open(p, asf, params, std::move(stored));
-    });
-}
-
-void ClipView::openWith(const QString& path, const QString& asfPath,
-    const std::function<void(const QString&, const QString&)>& open)
-{
-    if (!confirmDiscardEdits())
-        return;
-    QString asf = asfPath;
-    if (asf.isEmpty() && QFileInfo(path).suffix().compare("amc", Qt::CaseInsensitive) == 0) {
-        try {
-            asf = QString::fromStdString(findAsfFor(path.toStdString()));
-        } catch (const ParseError& e) {
-            if (!m_interactive) {
-                emit notice(tr("Could not open clip"), QString::fromStdString(e.what()), true);
-                return;
-            }
-            asf = QFileDialog::getOpenFileName(this,
-                tr("Skeleton for %1").arg(QFileInfo(path).fileName()),
-                QFileInfo(path).absolutePath(), tr("ASF skeleton (*.asf);;All files (*)"));
-            if (asf.isEmpty())
-                return;
-        }
-    }
-    open(path, asf);
-}
-
-void ClipView::openDemo()
-{
-    if (confirmDiscardEdits())
-        m_session->openDemo();
-}
-
-void ClipView::onOpened(double milliseconds, const QString& editsProblem)
-{
+    // A new clip, before the document seeks its first frame.
     const Analysis* a = m_document->analysis();
-    m_playback->resetForNewClip();
     m_timeAxis->setClip(std::max(1, a->frames - 1) / a->fps, a->fps);
 #ifdef KEYPOSE_HAVE_RENDER
     m_skeletonView->frameSkeleton();
 #endif
-    m_playback->seekFrame(a->firstFrame);
     applyFilteredScales();
-    // The clip's stored ground truth, read now on the UI thread like its edits.
-    QString truthProblem;
-    m_truthFallbackSaid = false;
-    m_document->setTruth(m_truthStore->open(m_session->clipPath(), &truthProblem));
-    emit statusMessage(tr("Opened %1 in %2 ms")
-                           .arg(QString::fromStdString(m_document->clip()->name()))
-                           .arg(milliseconds, 0, 'f', 0),
-        5000);
-    if (m_store->isFallback())
-        emit statusMessage(tr("The clip's folder is read-only: edits are kept in %1")
-                               .arg(QDir::toNativeSeparators(m_store->location())),
-            8000);
-    if (!editsProblem.isEmpty())
-        emit notice(tr("Edits not read"),
-            tr("The saved edits for this clip could not be read and were ignored; "
-               "the file will be replaced on the next edit.\n\n%1")
-                .arg(editsProblem),
-            false);
-    if (!truthProblem.isEmpty())
-        emit notice(tr("Ground truth not read"),
-            tr("The clip's ground truth could not be read and was ignored; it will be "
-               "replaced on the next mark.\n\n%1")
-                .arg(truthProblem),
-            false);
-    emit clipReady();
 #ifndef KEYPOSE_HAVE_RENDER
-    emit firstFrameDrawn();
+    QMetaObject::invokeMethod(this, &ClipView::firstFrameDrawn, Qt::QueuedConnection);
 #endif
 }
 
@@ -573,7 +487,7 @@ void ClipView::addKeyposeAtCurrentFrame()
         return;
     const int frame = m_playback->frame();
     if (m_document->isKeypose(frame)) {
-        emit statusMessage(tr("Frame %1 is already a keypose").arg(frame), 3000);
+        emit m_doc->statusMessage(tr("Frame %1 is already a keypose").arg(frame), 3000);
         return;
     }
     m_document->undoStack()->push(new SetKeyposeCommand(m_document, frame, true));
@@ -591,16 +505,10 @@ void ClipView::removeKeypose()
     if (!m_document->isKeypose(frame))
         frame = current;
     if (!m_document->isKeypose(frame)) {
-        emit statusMessage(tr("No keypose selected or at frame %1").arg(current), 3000);
+        emit m_doc->statusMessage(tr("No keypose selected or at frame %1").arg(current), 3000);
         return;
     }
     m_document->undoStack()->push(new SetKeyposeCommand(m_document, frame, false));
-}
-
-void ClipView::resetEdits()
-{
-    if (!m_document->edits().empty())
-        m_document->undoStack()->push(new ResetEditsCommand(m_document));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -645,11 +553,11 @@ QWidget* ClipView::buildEvaluationBar()
     connect(m_methodCombo, &QComboBox::currentIndexChanged, this, [this](int index) {
         const QString name = m_methodCombo->itemData(index).toString();
         QSettings().setValue("view/compareMethod", name);
-        m_methodOverlay->setMethod(name);
+        m_doc->methodOverlay()->setMethod(name);
     });
     const int saved = m_methodCombo->findData(QSettings().value("view/compareMethod").toString());
     m_methodCombo->setCurrentIndex(std::max(0, saved));
-    m_methodOverlay->setMethod(m_methodCombo->currentData().toString());
+    m_doc->methodOverlay()->setMethod(m_methodCombo->currentData().toString());
     updateScore();
     return bar;
 }
@@ -658,18 +566,6 @@ void ClipView::setCompareMethod(const QString& name)
 {
     const int index = m_methodCombo->findData(name);
     m_methodCombo->setCurrentIndex(std::max(0, index));
-}
-
-std::optional<Score> ClipView::truthScore() const
-{
-    const std::optional<GroundTruth>& truth = m_document->truth();
-    if (!truth || !m_document->analysis() || truth->frames.empty())
-        return std::nullopt;
-    try {
-        return scoreKeyposes(m_document->keyposes(), truth->frames, truth->scoreOptions());
-    } catch (const AnalysisError&) {
-        return std::nullopt; // one mark and no tolerance: nothing to measure the distance by
-    }
 }
 
 QString ClipView::scoreText() const
@@ -682,7 +578,7 @@ QString ClipView::scoreText() const
     if (marks == 0)
         return text + tr(" · no ground truth (T marks the current frame)");
     text += tr(" · truth %1").arg(marks);
-    if (const std::optional<Score> score = truthScore())
+    if (const std::optional<Score> score = m_doc->truthScore())
         text += tr(" · P %1  R %2  F %3")
                     .arg(score->precision, 0, 'f', 2)
                     .arg(score->recall, 0, 'f', 2)
@@ -690,19 +586,21 @@ QString ClipView::scoreText() const
     else
         text += tr(" · mark one more frame to score");
     // The compared method's score on the same truth, beside the adaptive one's (issue 15).
-    const std::vector<int>& other = m_methodOverlay->frames();
-    if (truthScore() && !m_methodOverlay->method().isEmpty() && !other.empty()) {
+    const MethodOverlay* overlay = m_doc->methodOverlay();
+    const std::vector<int>& other = overlay->frames();
+    if (m_doc->truthScore() && !overlay->method().isEmpty() && !other.empty()) {
         try {
             const Score s = scoreKeyposes(other, truth->frames, truth->scoreOptions());
             text += tr(" · %1: P %2  R %3  F %4")
-                        .arg(m_methodOverlay->method())
+                        .arg(overlay->method())
                         .arg(s.precision, 0, 'f', 2)
                         .arg(s.recall, 0, 'f', 2)
                         .arg(s.f, 0, 'f', 2);
         } catch (const AnalysisError&) {
         }
     }
-    if (m_truthStore->hasUnsavedTruth() && !m_truthStore->lastError().isEmpty())
+    const TruthStore* truthStore = m_doc->truthStore();
+    if (truthStore->hasUnsavedTruth() && !truthStore->lastError().isEmpty())
         text += tr(" · not saved");
     return text;
 }
@@ -712,10 +610,11 @@ void ClipView::updateScore()
     if (!m_scoreLabel)
         return;
     m_scoreLabel->setText(scoreText());
-    const QString where = m_truthStore->location();
-    m_scoreLabel->setToolTip(m_truthStore->lastError().isEmpty()
+    const TruthStore* truthStore = m_doc->truthStore();
+    const QString where = truthStore->location();
+    m_scoreLabel->setToolTip(truthStore->lastError().isEmpty()
             ? (where.isEmpty() ? QString() : tr("Ground truth: %1").arg(where))
-            : tr("Ground truth not saved: %1").arg(m_truthStore->lastError()));
+            : tr("Ground truth not saved: %1").arg(truthStore->lastError()));
 }
 
 void ClipView::onTruthChanged()
@@ -732,23 +631,7 @@ void ClipView::onTruthChanged()
 
 void ClipView::toggleTruthAtCurrentFrame()
 {
-    const Clip* clip = m_document->clip();
-    if (!m_document->analysis() || !clip)
-        return;
-    const int frame = m_playback->frame();
-    GroundTruth fresh;
-    fresh.clip = clip->name();
-    fresh.category = m_categoryCombo->currentText().toStdString();
-    fresh.madeBy = userName().toStdString();
-    fresh.method = "marked by hand in the Keypose clip view";
-    m_document->undoStack()->push(
-        new SetTruthFrameCommand(m_document, frame, !m_document->isTruthFrame(frame), fresh));
-}
-
-void ClipView::moveTruth(int from, int to)
-{
-    if (m_document->isTruthFrame(from) && !m_document->isTruthFrame(to))
-        m_document->undoStack()->push(new MoveTruthFrameCommand(m_document, from, to));
+    m_doc->toggleTruthAt(m_playback->frame(), m_categoryCombo->currentText().toStdString());
 }
 
 void ClipView::onEditsChanged()
@@ -815,63 +698,6 @@ void ClipView::updateGhostKeys(bool always)
 #endif
 }
 
-DiscardAnswer ClipView::ask(const QString& clipName, const QString& why)
-{
-    if (m_prompt)
-        return m_prompt(clipName, why);
-    if (!m_interactive)
-        return DiscardAnswer::Discard;
-    const auto answer = QMessageBox::warning(this, tr("Unsaved Edits"),
-        tr("The keypose edits of %1 are not saved%2.")
-            .arg(clipName, why.isEmpty() ? QString() : tr(" (%1)").arg(why)),
-        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
-    return answer == QMessageBox::Save   ? DiscardAnswer::Save
-        : answer == QMessageBox::Discard ? DiscardAnswer::Discard
-                                         : DiscardAnswer::Cancel;
-}
-
-bool ClipView::confirmDiscardEdits()
-{
-    // The ground truth is written first; a truth that cannot be written is said in the status
-    // bar and, like the edits' failure, never blocks behind a dialog of its own.
-    if (m_document->clip() && !m_truthStore->flush() && !m_truthStore->clipPath().isEmpty())
-        emit statusMessage(
-            tr("Ground truth of %1 not saved: %2")
-                .arg(QString::fromStdString(m_document->clip()->name()), m_truthStore->lastError()),
-            8000);
-    if (!m_document->clip() || m_store->flush())
-        return true; // nothing open, or everything stored now
-    if (m_discarded && *m_discarded == m_document->edits())
-        return true;
-    switch (ask(QString::fromStdString(m_document->clip()->name()), m_store->lastError())) {
-    case DiscardAnswer::Discard:
-        m_discarded = m_document->edits();
-        return true;
-    case DiscardAnswer::Cancel:
-        return false;
-    case DiscardAnswer::Save:
-        break;
-    }
-    if (m_store->save())
-        return true;
-    if (!m_interactive)
-        return false;
-    // The usual place cannot take them (or there is none, for the demo clip): ask where.
-    const QString start = m_store->location().isEmpty() ? QDir::homePath() + "/demo.keypose.json"
-                                                        : m_store->location();
-    const QString path = QFileDialog::getSaveFileName(
-        this, tr("Save Edits As"), start, tr("Keypose edits (*.json)"));
-    if (path.isEmpty())
-        return false;
-    try {
-        m_store->saveCopy(path);
-        return true;
-    } catch (const std::exception& e) {
-        emit notice(tr("Edits not saved"), tr("Could not write %1: %2").arg(path, e.what()), true);
-        return false;
-    }
-}
-
 // ---------------------------------------------------------------------------------------------
 // F[V,f] overlays
 
@@ -935,157 +761,16 @@ void ClipView::paintViewInto(QImage& image, QWidget* top) const
 #endif
 }
 
-// What one export writes, read off the document when it starts.
-struct ClipView::ExportPlan {
-    std::shared_ptr<const Clip> clip; // the upright clip, as the views draw it
-    std::vector<int> frames;
-    QString dir;
-    bool thumbnails = false, sheet = false;
+ExportCamera ClipView::exportCamera() const
+{
+    ExportCamera camera;
 #ifdef KEYPOSE_HAVE_RENDER
-    ThumbnailOptions options;
+    const QMatrix4x4 view = m_skeletonView->viewMatrix();
+    std::copy(view.constData(), view.constData() + 16, camera.viewMatrix);
+    camera.fovYDegrees = m_skeletonView->fovYDegrees();
+    camera.valid = true;
 #endif
-    std::vector<std::pair<QString, QString>> lists; // file name, contents (JSON, CSV)
-};
-
-namespace {
-
-QStringList writeLists(const QString& folder, const std::vector<std::pair<QString, QString>>& lists)
-{
-    const QDir dir(folder);
-    QStringList written;
-    for (const auto& [name, text] : lists) {
-        QSaveFile file(dir.filePath(name));
-        const QByteArray bytes = text.toUtf8();
-        if (!file.open(QIODevice::WriteOnly) || file.write(bytes) != bytes.size() || !file.commit())
-            throw std::runtime_error(ClipView::tr("Cannot write %1: %2")
-                                         .arg(dir.filePath(name), file.errorString())
-                                         .toStdString());
-        written << dir.filePath(name);
-    }
-    return written;
-}
-
-} // namespace
-
-ClipView::ExportPlan ClipView::planExport(const ExportSettings& settings) const
-{
-    ExportPlan plan;
-    plan.clip = m_document->sharedDrawClip();
-    if (!plan.clip || !m_document->analysis())
-        throw std::runtime_error(tr("No clip is open").toStdString());
-    if (!QDir(settings.dir).mkpath(QStringLiteral(".")))
-        throw std::runtime_error(tr("Cannot create the folder %1").arg(settings.dir).toStdString());
-    plan.dir = settings.dir;
-    plan.frames = m_document->keyposes();
-    plan.thumbnails = settings.thumbnails && !plan.frames.empty();
-    plan.sheet = settings.sheet;
-#ifdef KEYPOSE_HAVE_RENDER
-    plan.options.size = settings.size;
-    plan.options.transparent = settings.transparent;
-    plan.options.background = settings.background;
-    plan.options.sideView = settings.sideView;
-    if (!settings.sideView) {
-        const QMatrix4x4 view = m_skeletonView->viewMatrix();
-        std::copy(view.constData(), view.constData() + 16, plan.options.viewMatrix);
-        plan.options.fovYDegrees = m_skeletonView->fovYDegrees();
-    }
-#else
-    if (settings.thumbnails)
-        throw std::runtime_error(
-            tr("Thumbnails need the 3-D renderer, not in this build").toStdString());
-#endif
-    const QString base = QFileInfo(QString::fromStdString(plan.clip->name())).completeBaseName();
-    if (settings.json)
-        plan.lists.emplace_back(
-            base + QStringLiteral("_keyposes.json"), keyposeListJson(*m_document));
-    if (settings.csv)
-        plan.lists.emplace_back(
-            base + QStringLiteral("_keyposes.csv"), keyposeListCsv(*m_document));
-    return plan;
-}
-
-QStringList ClipView::exportKeyposes(const ExportSettings& settings)
-{
-    const ExportPlan plan = planExport(settings);
-    QStringList written;
-#ifdef KEYPOSE_HAVE_RENDER
-    if (plan.thumbnails)
-        written = exportThumbnails(*plan.clip, plan.frames, plan.dir, plan.options, plan.sheet);
-#endif
-    return written + writeLists(plan.dir, plan.lists);
-}
-
-void ClipView::startExport(const ExportSettings& settings)
-{
-    if (isExporting())
-        throw std::runtime_error(tr("An export is already running").toStdString());
-    auto plan = std::make_shared<const ExportPlan>(planExport(settings));
-    QFuture<QStringList> pictures;
-#ifdef KEYPOSE_HAVE_RENDER
-    if (plan->thumbnails) {
-        // Runs on the export's thread; queued to this view, which outlives the export (the
-        // destructor waits for it).
-        auto progress = [this](int done, int total) {
-            QMetaObject::invokeMethod(
-                this, [this, done, total] { emit exportProgress(done, total); },
-                Qt::QueuedConnection);
-            return true;
-        };
-        pictures = exportThumbnailsInBackground(
-            plan->clip, plan->frames, plan->dir, plan->options, plan->sheet, progress);
-    }
-#endif
-    if (!pictures.isValid()) {
-        QPromise<QStringList> none; // no pictures: only the lists, written when it "ends"
-        pictures = none.future();
-        none.start();
-        none.addResult(QStringList());
-        none.finish();
-    }
-    m_export = pictures;
-    m_exportCancelled = false;
-    auto* watcher = new QFutureWatcher<QStringList>(this);
-    m_exportWatcher = watcher;
-    connect(watcher, &QFutureWatcher<QStringList>::finished, this, [this, watcher, plan] {
-        watcher->deleteLater();
-        m_exportWatcher = nullptr;
-        QFuture<QStringList> done = std::exchange(m_export, {});
-        QStringList written;
-        QString error;
-        const bool cancelled = m_exportCancelled;
-        try {
-            done.waitForFinished(); // rethrows the export's exception
-            if (!cancelled && done.resultCount() > 0) {
-                written = done.result();
-                written += writeLists(plan->dir, plan->lists);
-            }
-        } catch (const std::exception& e) {
-            if (!cancelled)
-                error = QString::fromStdString(e.what());
-        }
-        emit exportFinished(written, error, cancelled);
-    });
-    watcher->setFuture(pictures);
-}
-
-void ClipView::cancelExport()
-{
-    if (!isExporting())
-        return;
-    m_exportCancelled = true;
-    m_export.cancel();
-}
-
-void ClipView::stopExport()
-{
-    if (!isExporting())
-        return;
-    cancelExport();
-    try {
-        m_export.waitForFinished();
-    } catch (...) {
-        // the cancelled export's own exception: nothing to report while closing
-    }
+    return camera;
 }
 
 } // namespace keypose::ui
