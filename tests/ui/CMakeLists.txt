@@ -26,6 +26,8 @@ keypose_ui_test(keypose_ui_window_tests test_main_window.cpp gl 300)
 # sanitized) build cannot starve the X server between the two reads.
 set_tests_properties(keypose_ui_window_tests PROPERTIES RUN_SERIAL TRUE)
 keypose_ui_test(keypose_ui_clip_window_tests test_clip_window.cpp gl 300)
+# Two clip documents in one process, each with its own view (issue 15; owner: docview).
+keypose_ui_test(keypose_ui_clip_document_tests test_clip_document.cpp gl 300)
 # The reconstruction-error curve under the speed plot (issue 18; owner: recon).
 keypose_ui_test(keypose_ui_error_curve_tests test_error_curve.cpp gl 120)
 
@@ -106,7 +108,7 @@ target_link_libraries(keypose_ui_legibility_tests PRIVATE keypose_library_ui)
 # The windows read and write Qt's settings (recent libraries, the last library, splitters): in
 # test mode one file for every test process. Tests that open a window take turns with it, so one
 # test's "recent library" never becomes another's first run (ctest -j2 in CI).
-set_tests_properties(keypose_ui_window_tests keypose_ui_clip_window_tests
+set_tests_properties(keypose_ui_window_tests keypose_ui_clip_window_tests keypose_ui_clip_document_tests
   keypose_ui_error_curve_tests keypose_ui_time_window_tests keypose_ui_ground_truth_tests keypose_library_window_tests
   keypose_library_outside_tests keypose_demo_library_window_tests keypose_library_curating_tests
   keypose_ui_legibility_tests PROPERTIES RESOURCE_LOCK qt_settings)

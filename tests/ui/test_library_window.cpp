@@ -13,6 +13,7 @@
 #include "ui/library/library_window.h"
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
+#include "ui/main_window.h"
 #include "ui/session/clip_actions.h"
 #include "ui/session/clip_session.h"
 #include "ui/session/clip_view.h"
@@ -129,6 +130,7 @@ private slots:
     void pathColumnCanBeWidened();
     void tileSizeZoomsFillsTheRowAndIsRemembered();
     void clipPageHasTheClipWindowsMenus();
+    void bothWindowsReachTheSameClipActions();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -813,6 +815,139 @@ void TestLibraryWindow::clipPageHasTheClipWindowsMenus()
     QVERIFY(!w.isShowingClip());
     QVERIFY(!shown().contains(QStringLiteral("Playback")));
     QVERIFY(libraryView->menuAction()->isVisible() && !clipView->menuAction()->isVisible());
+}
+
+namespace {
+
+// What a window offers of one set of clip actions, by object name: the actions reachable from
+// its menu bar (through every submenu), those on its toolbars, and the key sequences that
+// trigger them (an action with shortcuts, added to a widget of the window or one of its menus).
+struct Offered {
+    QSet<QString> menus, toolbars;
+    QMap<QString, QStringList> shortcuts;
+};
+
+void walkMenu(QMenu* menu, const QSet<QAction*>& clip, QSet<QString>& out)
+{
+    for (QAction* a : menu->actions()) {
+        if (a->menu())
+            walkMenu(a->menu(), clip, out);
+        else if (clip.contains(a) && a->isVisible())
+            out.insert(a->objectName());
+    }
+}
+
+Offered offered(QMainWindow& window, const QSet<QAction*>& clip)
+{
+    Offered o;
+    for (QAction* top : window.menuBar()->actions())
+        if (top->menu() && top->isVisible())
+            walkMenu(top->menu(), clip, o.menus);
+    for (QToolBar* bar : window.findChildren<QToolBar*>())
+        if (bar->isVisible())
+            for (QAction* a : bar->actions())
+                if (clip.contains(a) && bar->widgetForAction(a) && bar->widgetForAction(a)->isVisible())
+                    o.toolbars.insert(a->objectName());
+    QList<QWidget*> widgets = window.findChildren<QWidget*>();
+    widgets << &window;
+    for (QWidget* w : widgets)
+        for (QAction* a : w->actions())
+            if (clip.contains(a) && !a->shortcuts().isEmpty()) {
+                QStringList keys;
+                for (const QKeySequence& k : a->shortcuts())
+                    keys << k.toString();
+                o.shortcuts[a->objectName()] = keys;
+            }
+    return o;
+}
+
+// The clip actions of one ClipActions, independently of the menus: every action the clip view
+// owns (ClipActions makes them as the view's children, object names "action<Name>").
+QSet<QAction*> clipActionsOf(ClipView* view)
+{
+    QSet<QAction*> out;
+    for (QAction* a : view->findChildren<QAction*>(Qt::FindDirectChildrenOnly))
+        if (a->objectName().startsWith(QLatin1String("action")))
+            out.insert(a);
+    return out;
+}
+
+QStringList sorted(const QSet<QString>& set)
+{
+    QStringList list(set.begin(), set.end());
+    list.sort();
+    return list;
+}
+
+} // namespace
+
+// Issue 15, one window shell: the library's clip page and the standalone clip window offer the
+// same clip actions — in their menus, on their toolbars (the library's bar adds its own and the
+// edit buttons) and by the same keys — and the same status indicators; the title names the clip.
+void TestLibraryWindow::bothWindowsReachTheSameClipActions()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow library;
+    QVERIFY(openIndexed(library, root));
+    QSignalSpy clipOpened(&library, &LibraryWindow::clipOpened);
+    const library::ClipRow row = library.model()->clips().front();
+    library.openClip(row.id);
+    QVERIFY(waitFor(clipOpened, 60000));
+
+    MainWindow standalone;
+    standalone.setInteractive(false);
+    standalone.resize(1400, 900);
+    standalone.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&standalone));
+    QSignalSpy ready(&standalone, &MainWindow::clipReady);
+    standalone.openClip(QDir(root).filePath(QString::fromStdString(row.relPath)));
+    QVERIFY(waitFor(ready, 60000));
+
+    const QSet<QAction*> libraryClip = clipActionsOf(library.clipView());
+    const QSet<QAction*> standaloneClip = clipActionsOf(standalone.clipView());
+    QSet<QString> names;
+    for (QAction* a : standaloneClip)
+        names.insert(a->objectName());
+    // ClipActions has 33 (file 3, edit 8, view 9, clip 3, playback 10).
+    QVERIFY2(names.size() >= 33, qPrintable(sorted(names).join(QLatin1Char(' '))));
+    for (QAction* a : libraryClip)
+        QVERIFY2(names.contains(a->objectName()), qPrintable(a->objectName()));
+    QCOMPARE(libraryClip.size(), standaloneClip.size());
+
+    const Offered inLibrary = offered(library, libraryClip);
+    const Offered inStandalone = offered(standalone, standaloneClip);
+    // Every clip action is in a menu of each window (the notes entry is the library's: it is
+    // off, but shown, in the standalone window).
+    QCOMPARE(sorted(inStandalone.menus), sorted(names));
+    QCOMPARE(sorted(inLibrary.menus), sorted(names));
+    // The standalone toolbar's clip controls are all on the clip page's bar.
+    for (const QString& name : inStandalone.toolbars)
+        QVERIFY2(inLibrary.toolbars.contains(name), qPrintable(name));
+    QVERIFY(inStandalone.toolbars.contains(QStringLiteral("actionPlay")));
+    // The same keys for the same actions.
+    QCOMPARE(inLibrary.shortcuts.keys(), inStandalone.shortcuts.keys());
+    for (auto it = inStandalone.shortcuts.cbegin(); it != inStandalone.shortcuts.cend(); ++it)
+        QCOMPARE(inLibrary.shortcuts.value(it.key()), it.value());
+    QVERIFY(inStandalone.shortcuts.contains(QStringLiteral("actionSettings")));
+    QVERIFY(inStandalone.shortcuts.contains(QStringLiteral("actionExport")));
+
+    // The status indicators and toolbar controls of the standalone window, on the clip page.
+    for (const char* name : {"jobProgress", "cancelJob", "exportProgress", "cancelExport",
+             "frameReadout", "clipWarnings", "playbackSpeed", "clipInfo"}) {
+        QVERIFY2(standalone.findChild<QWidget*>(QLatin1String(name)), name);
+        QVERIFY2(library.findChild<QWidget*>(QLatin1String(name)), name);
+    }
+    auto* readout = library.findChild<QLabel*>(QStringLiteral("frameReadout"));
+    QVERIFY(readout->isVisible() && readout->text().startsWith(QStringLiteral("frame ")));
+    // The library's own: Back, Previous / Next Clip, Find Similar Poses.
+    for (const char* name : {"actionBackToLibrary", "actionPreviousClip", "actionNextClip",
+             "actionFindSimilarPoses"})
+        QVERIFY2(library.findChild<QAction*>(QLatin1String(name)), name);
+    // The title names the clip.
+    QVERIFY2(library.windowTitle().contains(QString::fromStdString(row.relPath)),
+             qPrintable(library.windowTitle()));
 }
 
 int main(int argc, char** argv)
