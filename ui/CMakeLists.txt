@@ -66,6 +66,7 @@ add_library(keypose_ui STATIC
   session/clip_actions.cpp
   session/clip_document.cpp
   session/clip_view.cpp
+  session/clip_view_evaluation.cpp
   session/clip_shell.cpp
   session/bvh_export.cpp
   main_window.cpp

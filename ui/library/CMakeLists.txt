@@ -13,6 +13,10 @@ add_library(keypose_library_ui STATIC
   library_edits_backend.cpp
   library_truth_backend.cpp
   library_window.cpp
+  library_window_library_page.cpp
+  library_window_clip_page.cpp
+  library_window_indexing.cpp
+  library_window_curating.cpp
   demo_banner.cpp
   library_drawn.cpp
   curating.cpp

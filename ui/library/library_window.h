@@ -167,6 +167,7 @@ protected:
     void dropEvent(QDropEvent* event) override;
 
 private:
+    static constexpr const char* kTileSizeKey = "library/tileSize"; // logical pixels
     struct Opened;
     void buildLibraryPage();
     void buildClipPage();
