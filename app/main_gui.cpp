@@ -142,7 +142,8 @@ int main(int argc, char** argv)
         if (parser.isSet(span)) {
             keypose::ui::TimeAxisGroup* axis = window.clipView()->timeAxis();
             const double seconds = parser.value(span).toDouble();
-            const double at = window.clipDocument()->document()->analysis()->timeOf(window.clipDocument()->playback()->frame());
+            const double at = window.clipDocument()->document()->analysis()->timeOf(
+                window.clipDocument()->playback()->frame());
             axis->setRange(QCPRange(at - seconds / 2, at + seconds / 2));
         }
     });

@@ -269,8 +269,8 @@ int main(int argc, char** argv)
     window.clipDocument()->playback()->setPlaying(false);
     std::printf("playback in the 1600x1000 window: %.1f frames/s painted, clip advanced %d frames "
                 "in %.1f s (%.0f fps clip)  [target >= 60 frames/s]\n",
-                painted / seconds, window.clipDocument()->playback()->frame() - startFrame, seconds,
-                a->fps);
+        painted / seconds, window.clipDocument()->playback()->frame() - startFrame, seconds,
+        a->fps);
 
     // (6) The time window: zoom and pan steps, each until the three time panes have painted.
     auto* axis = window.clipView()->timeAxis();

@@ -12,8 +12,6 @@
 #include "ui/session/playback_controller.h"
 #include "ui/session/truth_store.h"
 
-#include <set>
-
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -35,6 +33,7 @@
 #include <QToolButton>
 #include <QUndoStack>
 #include <cmath>
+#include <set>
 
 // Resources of a static library must be registered by hand (outside any namespace).
 static void initKeyposeResources()
@@ -72,7 +71,8 @@ MainWindow::MainWindow(QWidget* parent)
     m_mappings = std::make_shared<RoleMappingStore>(
         QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString());
     m_doc->session()->setMappingStore(m_mappings);
-    m_shell->setRoleMappingHandler([this](const ClipShell::RoleMapping& m) { applyRoleMapping(m); });
+    m_shell->setRoleMappingHandler(
+        [this](const ClipShell::RoleMapping& m) { applyRoleMapping(m); });
 
     buildActions();
     buildMenus();

@@ -101,7 +101,8 @@ void TestBvhExport::initTestCase()
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
     m_window->openClip(m_clip);
-    QVERIFY(QTest::qWaitFor([&] { return m_window->clipDocument()->document()->analysis() != nullptr; }, 60000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return m_window->clipDocument()->document()->analysis() != nullptr; }, 60000));
 }
 
 void TestBvhExport::clipWindowExportsKeyframesWithTheEdits()

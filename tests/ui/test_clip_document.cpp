@@ -4,11 +4,10 @@
 // an edit, a seek and an undo in one reach neither the other's document, nor its undo stack,
 // nor its edits file; closing one (document first, then its view) leaves the other editing,
 // undoing, playing and saving. Needs a GL context: run under Xvfb (label "gl").
-#include "tests/qt_test_support.h"
-
 #include "core/formats/clip_loader.h"
-#include "core/keypose/extractor.h"
 #include "core/keypose/edits.h"
+#include "core/keypose/extractor.h"
+#include "tests/qt_test_support.h"
 #include "ui/models/keypose_document.h"
 #include "ui/models/ranking_model.h"
 #include "ui/session/clip_document.h"
@@ -85,7 +84,7 @@ void TestClipDocument::twoDocumentsAreIndependent()
     docB->setInteractive(false);
     auto viewA = std::make_unique<ClipView>(docA.get());
     auto viewB = std::make_unique<ClipView>(docB.get());
-    for (ClipView* v : {viewA.get(), viewB.get()}) {
+    for (ClipView* v : { viewA.get(), viewB.get() }) {
         v->resize(1000, 700);
         v->show();
         QVERIFY(QTest::qWaitForWindowExposed(v));
@@ -123,7 +122,8 @@ void TestClipDocument::twoDocumentsAreIndependent()
     QVERIFY(sidecarA != sidecarB);
     QVERIFY(QFileInfo::exists(sidecarA));
     QVERIFY2(!QFileInfo::exists(sidecarB), qPrintable(sidecarB));
-    QCOMPARE(loadEdits(sidecarA.toStdString()).overrides, (std::map<int, bool>{{frameA, true}}));
+    QCOMPARE(
+        loadEdits(sidecarA.toStdString()).overrides, (std::map<int, bool> { { frameA, true } }));
 
     // Undo in B has nothing to undo and leaves A's edit alone.
     b->undoStack()->undo();
@@ -142,7 +142,8 @@ void TestClipDocument::twoDocumentsAreIndependent()
     viewB->toggleKeypose();
     QVERIFY(b->isKeypose(frameB2));
     QVERIFY(docB->store()->flush());
-    QCOMPARE(loadEdits(sidecarB.toStdString()).overrides, (std::map<int, bool>{{frameB2, true}}));
+    QCOMPARE(
+        loadEdits(sidecarB.toStdString()).overrides, (std::map<int, bool> { { frameB2, true } }));
     b->undoStack()->undo();
     QCOMPARE(b->keyposes(), expectB.keyposes);
     QSignalSpy frames(docB->playback(), &PlaybackController::frameChanged);
@@ -150,7 +151,8 @@ void TestClipDocument::twoDocumentsAreIndependent()
     QVERIFY(QTest::qWaitFor([&] { return frames.count() >= 3; }, 10000));
     docB->playback()->setPlaying(false);
     // The edits file of A kept what A stored before it closed.
-    QCOMPARE(loadEdits(sidecarA.toStdString()).overrides, (std::map<int, bool>{{frameA, true}}));
+    QCOMPARE(
+        loadEdits(sidecarA.toStdString()).overrides, (std::map<int, bool> { { frameA, true } }));
 }
 
 int main(int argc, char** argv)

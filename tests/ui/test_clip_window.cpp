@@ -204,7 +204,8 @@ void TestClipWindow::paramsWhileOpeningKeepTheOpen()
     QVERIFY(waitReady(w, ready, failed));
     QCOMPARE(w.clipDocument()->session()->clipPath(), b);
     QCOMPARE(w.clipDocument()->document()->analysis()->params.k, 2.0);
-    QCOMPARE(QFileInfo(QString::fromStdString(w.clipDocument()->document()->clip()->name())).fileName(),
+    QCOMPARE(
+        QFileInfo(QString::fromStdString(w.clipDocument()->document()->clip()->name())).fileName(),
         QStringLiteral("07_02.bvh"));
 }
 
@@ -224,7 +225,8 @@ void TestClipWindow::reanalyseWhileOpeningKeepsTheOpen()
     reanalyse->trigger();
     QVERIFY(waitReady(w, ready, failed));
     QCOMPARE(w.clipDocument()->session()->clipPath(), b);
-    QCOMPARE(w.clipDocument()->document()->analysis()->frames, int(w.clipDocument()->document()->clip()->motion.frameCount()));
+    QCOMPARE(w.clipDocument()->document()->analysis()->frames,
+        int(w.clipDocument()->document()->clip()->motion.frameCount()));
 }
 
 // Re-opening the clip that is open: an edit made after the worker read the sidecar but before
@@ -388,14 +390,16 @@ void TestClipWindow::plotsFollowSelectionAfterReset()
     QVERIFY(descent);
     auto shown = [&] {
         const int row = w.clipView()->rankingView()->selectedRow();
-        return row < 0 ? -1
-                       : w.clipView()->rankingModel()->index(row, 0).data(RankingModel::CandidateRole).toInt();
+        return row < 0
+            ? -1
+            : w.clipView()->rankingModel()->index(row, 0).data(RankingModel::CandidateRole).toInt();
     };
     // Every pane rings what the table selects.
     auto consistent = [&] {
         const int c = shown();
         return w.clipView()->speedPlot()->selectedCandidate() == c
-            && w.clipView()->scaleSpacePlot()->selectedCandidate() == c && descent->selectedCandidate() == c;
+            && w.clipView()->scaleSpacePlot()->selectedCandidate() == c
+            && descent->selectedCandidate() == c;
     };
     w.clipView()->rankingView()->selectRow(2);
     QVERIFY(shown() >= 0);
@@ -468,7 +472,8 @@ void TestClipWindow::openWhileLoadingSupersedes()
     // quiet machine the engine now reads and analyses the 40-fold clip in less, so the first
     // was shown and the test failed.)
     QTest::qWait(20);
-    QVERIFY2(ready.isEmpty() && w.clipDocument()->session()->isBusy(), "the first clip loaded before the second was asked");
+    QVERIFY2(ready.isEmpty() && w.clipDocument()->session()->isBusy(),
+        "the first clip loaded before the second was asked");
     w.openClip(a);
     QVERIFY(waitReady(w, ready, failed));
     QCOMPARE(w.clipDocument()->session()->clipPath(), a);
@@ -476,7 +481,8 @@ void TestClipWindow::openWhileLoadingSupersedes()
     QTest::qWait(100);
     QCOMPARE(ready.count(), 1);
     QCOMPARE(w.clipDocument()->session()->clipPath(), a);
-    QCOMPARE(w.clipDocument()->document()->analysis()->frames, int(w.clipDocument()->document()->clip()->motion.frameCount()));
+    QCOMPARE(w.clipDocument()->document()->analysis()->frames,
+        int(w.clipDocument()->document()->clip()->motion.frameCount()));
 }
 
 // The Save / Discard / Cancel answer is injectable: each answer does what it says.
@@ -622,7 +628,8 @@ void TestClipWindow::recentFilesRoundTrip()
     QSignalSpy failed(&w, &MainWindow::loadFailed);
     recent->actions().at(1)->trigger();
     QVERIFY(waitReady(w, ready, failed));
-    QCOMPARE(QFileInfo(w.clipDocument()->session()->clipPath()).absoluteFilePath(), QFileInfo(b).absoluteFilePath());
+    QCOMPARE(QFileInfo(w.clipDocument()->session()->clipPath()).absoluteFilePath(),
+        QFileInfo(b).absoluteFilePath());
 }
 
 // Dropping a clip file opens it; other files are refused at the drag.
@@ -721,7 +728,8 @@ void TestClipWindow::readOnlyFolderUsesThePerUserStore()
         QVERIFY(w.clipDocument()->store()->location().startsWith(perUser.path()));
         QVERIFY(!QFileInfo::exists(QString::fromStdString(sidecarPath(a.toStdString()))));
         expected = { { frame, false } };
-        QCOMPARE(loadEdits(w.clipDocument()->store()->location().toStdString()).overrides, expected);
+        QCOMPARE(
+            loadEdits(w.clipDocument()->store()->location().toStdString()).overrides, expected);
     }
     MainWindow again;
     again.setInteractive(false);
@@ -751,8 +759,8 @@ void TestClipWindow::roleMappingSetOnceAppliesToTheSameSkeleton()
     auto forget = qScopeGuard([&] { store.remember(signature, {}); });
 
     w.applyRoleMapping({ { "LFinger", "lMid1" } });
-    QTRY_COMPARE_WITH_TIMEOUT(w.clipDocument()->document()->analysis()->roleJoints[finger], std::string("lMid1"),
-                              20000);
+    QTRY_COMPARE_WITH_TIMEOUT(
+        w.clipDocument()->document()->analysis()->roleJoints[finger], std::string("lMid1"), 20000);
     QVERIFY(store.lookup(signature).has_value());
 
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_02.bvh"))));
@@ -873,7 +881,8 @@ void TestClipWindow::backgroundExportWritesTheSameFiles()
     MainWindow w;
     w.setInteractive(false);
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
-    const QStringList expected = w.clipDocument()->exportKeyposes(exportSettings(here.path()), w.clipView()->exportCamera());
+    const QStringList expected = w.clipDocument()->exportKeyposes(
+        exportSettings(here.path()), w.clipView()->exportCamera());
     QVERIFY(expected.size() >= 4); // pictures, sheet, JSON, CSV
 
     int ticks = 0;
@@ -923,7 +932,8 @@ void TestClipWindow::failedExportOpensNoDialog()
     MainWindow w;
     w.setInteractive(true);
     QVERIFY(openAndWait(w, copyMocap(dir, QStringLiteral("bvh/07_01.bvh"))));
-    const QStringList expected = w.clipDocument()->exportKeyposes(exportSettings(here.path()), w.clipView()->exportCamera());
+    const QStringList expected = w.clipDocument()->exportKeyposes(
+        exportSettings(here.path()), w.clipView()->exportCamera());
     const QString blocked = QFileInfo(expected.at(1)).fileName(); // the second picture
     QVERIFY(QDir(there.path()).mkpath(blocked));
     QList<QVariant> finished;
@@ -1053,7 +1063,8 @@ void TestClipWindow::sidecarChangedOutsideIsMergedNotErased()
     QVERIFY(w.clipDocument()->document()->isKeypose(k[1]));
     QVERIFY(w.mergeOutsideChanges());
     QVERIFY(!w.clipDocument()->document()->isKeypose(k[1]));
-    QCOMPARE(w.clipDocument()->document()->undoStack()->count(), 2); // the merge is not an undo step
+    QCOMPARE(
+        w.clipDocument()->document()->undoStack()->count(), 2); // the merge is not an undo step
     QVERIFY(!w.isWindowModified());
 }
 

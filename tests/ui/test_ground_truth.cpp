@@ -228,14 +228,14 @@ void TestGroundTruth::existingTruthShowsOnOpenWithItsCategoryAndLiveF()
             .arg(s.recall, 0, 'f', 2)
             .arg(s.f, 0, 'f', 2);
     };
-#define EXPECT_SHOWN(keyposes)                                                                 \
-    do {                                                                                       \
-        const Score s_ = scoreKeyposes(keyposes, truth.frames, truth.scoreOptions());          \
-        QVERIFY2(label->text().contains(figures(s_)),                                          \
-            qPrintable(label->text() + " vs " + figures(s_)));                                 \
-        QVERIFY(view->clipDocument()->truthScore());                                                           \
-        QCOMPARE(view->clipDocument()->truthScore()->f, s_.f);                                                 \
-        QVERIFY(label->text().startsWith(QStringLiteral("%1 kp").arg((keyposes).size())));     \
+#define EXPECT_SHOWN(keyposes)                                                                     \
+    do {                                                                                           \
+        const Score s_ = scoreKeyposes(keyposes, truth.frames, truth.scoreOptions());              \
+        QVERIFY2(label->text().contains(figures(s_)),                                              \
+            qPrintable(label->text() + " vs " + figures(s_)));                                     \
+        QVERIFY(view->clipDocument()->truthScore());                                               \
+        QCOMPARE(view->clipDocument()->truthScore()->f, s_.f);                                     \
+        QVERIFY(label->text().startsWith(QStringLiteral("%1 kp").arg((keyposes).size())));         \
     } while (false)
     const std::vector<int> automatic = doc->analysis()->keyposes;
     EXPECT_SHOWN(automatic);
@@ -276,7 +276,8 @@ void TestGroundTruth::existingTruthShowsOnOpenWithItsCategoryAndLiveF()
     const QString shot = QDir(QStandardPaths::writableLocation(QStandardPaths::TempLocation))
                              .filePath("keypose-ground-truth.png");
     view->setCompareMethod("curve-simplification");
-    QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->methodOverlay()->frames().empty(); }, 20000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return !view->clipDocument()->methodOverlay()->frames().empty(); }, 20000));
     QTest::qWait(300);
     w.snapshot().save(shot);
     qInfo("screenshot: %s", qPrintable(shot));
@@ -353,14 +354,16 @@ void TestGroundTruth::methodRowShowsCurveSimplificationFrames()
     combo->setCurrentIndex(combo->findText("curve-simplification"));
     // Off the UI thread: the call returns before the result, which lands later.
     QVERIFY(view->clipDocument()->methodOverlay()->isRunning() || !changed.isEmpty());
-    QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->methodOverlay()->isRunning(); }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return !view->clipDocument()->methodOverlay()->isRunning(); }, 30000));
     QCOMPARE(view->clipDocument()->methodOverlay()->frames(), expected);
     QCOMPARE(view->speedPlot()->methodFramesShown(), expected);
 
     // Another clip: recomputed for it; "none" clears the rows.
     const QString other = copyMocap(dir.path(), "bvh/07_01.bvh");
     QVERIFY(openAndWait(w, other));
-    QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->methodOverlay()->isRunning(); }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return !view->clipDocument()->methodOverlay()->isRunning(); }, 30000));
     const Clip otherClip = loadClip(other.toStdString());
     QCOMPARE(view->clipDocument()->methodOverlay()->frames(),
         curveSimplificationKeyposes(otherClip, analyze(otherClip)));
@@ -400,7 +403,8 @@ void TestGroundTruth::libraryClipTruthGoesToTheDatabaseAndSurvivesReopening()
             view->clipDocument()->playback()->seekFrame(frame);
             view->toggleTruthAtCurrentFrame();
         }
-        QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->truthStore()->hasUnsavedTruth(); }, 5000));
+        QVERIFY(QTest::qWaitFor(
+            [&] { return !view->clipDocument()->truthStore()->hasUnsavedTruth(); }, 5000));
         QVERIFY(view->clipDocument()->truthStore()->location().contains("library.db"));
         // In library.db (read by a second connection), not beside the clip.
         const std::optional<GroundTruth> stored = lib->truth(id);
@@ -443,7 +447,8 @@ void TestGroundTruth::compareShowsTheComparedMethodsScore()
     auto* combo = view->findChild<QComboBox*>("compareMethod");
     QVERIFY(combo);
     combo->setCurrentIndex(combo->findText("curve-simplification"));
-    QVERIFY(QTest::qWaitFor([&] { return !view->clipDocument()->methodOverlay()->isRunning(); }, 30000));
+    QVERIFY(QTest::qWaitFor(
+        [&] { return !view->clipDocument()->methodOverlay()->isRunning(); }, 30000));
     QCOMPARE(view->clipDocument()->methodOverlay()->frames(), other);
     const GroundTruth& truth = *view->clipDocument()->document()->truth();
     const Score s = scoreKeyposes(other, truth.frames, truth.scoreOptions());
@@ -489,7 +494,8 @@ void TestGroundTruth::categoryChangesAfterTheFirstMark()
     // As the person chooses it: the popup's item, which emits activated().
     combo->setCurrentIndex(walk);
     emit combo->activated(walk);
-    QCOMPARE(QString::fromStdString(view->clipDocument()->document()->truth()->category), QStringLiteral("walk"));
+    QCOMPARE(QString::fromStdString(view->clipDocument()->document()->truth()->category),
+        QStringLiteral("walk"));
     QVERIFY(QTest::qWaitFor(
         [&] { return loadTruth(file.toStdString()).category == "walk"; }, 5000));
     QCOMPARE(loadTruth(file.toStdString()).frames, marked);

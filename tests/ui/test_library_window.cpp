@@ -14,12 +14,12 @@
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
 #include "ui/main_window.h"
+#include "ui/models/ranking_model.h"
 #include "ui/session/clip_actions.h"
 #include "ui/session/clip_session.h"
 #include "ui/session/clip_view.h"
 #include "ui/session/edits_store.h"
 #include "ui/session/playback_controller.h"
-#include "ui/models/ranking_model.h"
 #include "ui/views/ranking_view.h"
 #ifdef KEYPOSE_HAVE_RENDER
 #include "ui/views/keypose_strip.h"
@@ -34,30 +34,31 @@
 #include <QApplication>
 #include <QDirIterator>
 #include <QFile>
+#include <QHeaderView>
 #include <QImage>
+#include <QLabel>
+#include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMouseEvent>
-#include <QTimer>
-#include <atomic>
-#include <memory>
+#include <QScopeGuard>
 #include <QScrollBar>
+#include <QSettings>
 #include <QSignalSpy>
+#include <QSlider>
 #include <QStandardPaths>
 #include <QTableView>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
-#include <QUndoStack>
-#include <QLabel>
-#include <QHeaderView>
-#include <QLineEdit>
 #include <QTreeView>
+#include <QUndoStack>
 #include <QWheelEvent>
-#include <QSettings>
-#include <QSlider>
-#include <QScopeGuard>
 #include <QtTest>
+#include <atomic>
+#include <memory>
+#include <tuple>
 
 using namespace keypose;
 using namespace keypose::ui;
@@ -283,7 +284,8 @@ void TestLibraryWindow::browseEditBackAndNext()
     QVERIFY(waitFor(stored2, 10000));
     QCOMPARE(w.library()->edits(id).overrides.count(frame), size_t(1));
     // The library database is the one place: no sidecar beside the clip.
-    QVERIFY(!QFileInfo::exists(w.clipDocument()->store()->clipPath() + QStringLiteral(".keypose.json")));
+    QVERIFY(!QFileInfo::exists(
+        w.clipDocument()->store()->clipPath() + QStringLiteral(".keypose.json")));
 
     // Back: the library again, the tile's count one more, marked edited, and still selected.
     QAction* back = w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"));
@@ -846,7 +848,8 @@ Offered offered(QMainWindow& window, const QSet<QAction*>& clip)
     for (QToolBar* bar : window.findChildren<QToolBar*>())
         if (bar->isVisible())
             for (QAction* a : bar->actions())
-                if (clip.contains(a) && bar->widgetForAction(a) && bar->widgetForAction(a)->isVisible())
+                if (clip.contains(a) && bar->widgetForAction(a)
+                    && bar->widgetForAction(a)->isVisible())
                     o.toolbars.insert(a->objectName());
     QList<QWidget*> widgets = window.findChildren<QWidget*>();
     widgets << &window;
@@ -934,20 +937,33 @@ void TestLibraryWindow::bothWindowsReachTheSameClipActions()
     QVERIFY(inStandalone.shortcuts.contains(QStringLiteral("actionExport")));
 
     // The status indicators and toolbar controls of the standalone window, on the clip page.
-    for (const char* name : {"jobProgress", "cancelJob", "exportProgress", "cancelExport",
-             "frameReadout", "clipWarnings", "playbackSpeed", "clipInfo"}) {
+    for (const char* name : { "jobProgress", "cancelJob", "exportProgress", "cancelExport",
+             "frameReadout", "clipWarnings", "playbackSpeed", "clipInfo" }) {
         QVERIFY2(standalone.findChild<QWidget*>(QLatin1String(name)), name);
         QVERIFY2(library.findChild<QWidget*>(QLatin1String(name)), name);
     }
     auto* readout = library.findChild<QLabel*>(QStringLiteral("frameReadout"));
     QVERIFY(readout->isVisible() && readout->text().startsWith(QStringLiteral("frame ")));
     // The library's own: Back, Previous / Next Clip, Find Similar Poses.
-    for (const char* name : {"actionBackToLibrary", "actionPreviousClip", "actionNextClip",
-             "actionFindSimilarPoses"})
+    for (const char* name :
+        { "actionBackToLibrary", "actionPreviousClip", "actionNextClip", "actionFindSimilarPoses" })
         QVERIFY2(library.findChild<QAction*>(QLatin1String(name)), name);
     // The title names the clip.
     QVERIFY2(library.windowTitle().contains(QString::fromStdString(row.relPath)),
-             qPrintable(library.windowTitle()));
+        qPrintable(library.windowTitle()));
+    // Screenshots of both windows for a person to compare (KEYPOSE_SHOT_DIR set).
+    const QString shots = qEnvironmentVariable("KEYPOSE_SHOT_DIR");
+    if (!shots.isEmpty()) {
+        QTest::qWait(500);
+        for (auto [window, view, name] :
+            { std::tuple<QMainWindow*, ClipView*, const char*> {
+                  &library, library.clipView(), "library-clip-page.png" },
+                { &standalone, standalone.clipView(), "clip-window.png" } }) {
+            QImage image = window->grab().toImage();
+            view->paintViewInto(image, window);
+            QVERIFY(image.save(QDir(shots).filePath(QLatin1String(name))));
+        }
+    }
 }
 
 int main(int argc, char** argv)

@@ -101,7 +101,7 @@ void TestMainWindow::editsUndoSidecarAndReopen()
         view->setFocus();
         view->selectRow(0);
         const int first = model->frameAt(0);
-        QCOMPARE(w.clipDocument()->playback()->frame(), first);  // selecting a row seeks
+        QCOMPARE(w.clipDocument()->playback()->frame(), first); // selecting a row seeks
         QVERIFY(doc->isKeypose(first));
         QTest::keyClick(view, Qt::Key_K);
         QVERIFY(!doc->isKeypose(first));
@@ -192,7 +192,7 @@ void TestMainWindow::failedSaveKeepsEditsAndSaysSo()
     const int frame = w.clipDocument()->document()->automaticKeyposes().front();
     w.clipDocument()->playback()->seekFrame(frame);
     w.clipView()->removeKeypose();
-    QVERIFY(!w.clipDocument()->document()->isKeypose(frame));  // the edit is kept in memory
+    QVERIFY(!w.clipDocument()->document()->isKeypose(frame)); // the edit is kept in memory
     QVERIFY(w.clipShell()->hasUnsavedEdits());
     QVERIFY(w.isWindowModified());             // "*" in the title
     QTRY_VERIFY_WITH_TIMEOUT(!w.lastMessage().isEmpty(), 5000);  // the queued save failed
@@ -229,7 +229,8 @@ void TestMainWindow::brokenFileShowsParserMessageAndKeepsClip()
              qPrintable(message));
     QCOMPARE(w.lastMessage(), message);
     QVERIFY(w.clipDocument()->document()->clip());
-    QCOMPARE(w.clipDocument()->document()->clip()->name(), name);  // the app carries on with what it had
+    QCOMPARE(
+        w.clipDocument()->document()->clip()->name(), name); // the app carries on with what it had
 }
 
 void TestMainWindow::playbackFollowsWallClock()
@@ -246,24 +247,30 @@ void TestMainWindow::playbackFollowsWallClock()
     clock.start();
     w.clipDocument()->playback()->setPlaying(true);
     QTest::qWait(800);
-    const double expected = clock.elapsed() / 1000.0 * w.clipDocument()->document()->clip()->motion.fps();
+    const double expected
+        = clock.elapsed() / 1000.0 * w.clipDocument()->document()->clip()->motion.fps();
     w.clipDocument()->playback()->setPlaying(false);
     // The position follows elapsed time: never ahead of the wall clock; behind it only by what a
     // starved event loop (a loaded machine) delays the last tick.
-    QVERIFY2(w.clipDocument()->playback()->frame() <= expected + 3 && w.clipDocument()->playback()->frame() >= 0.5 * expected,
-             qPrintable(QStringLiteral("frame %1, expected about %2")
-                            .arg(w.clipDocument()->playback()->frame())
-                            .arg(expected)));
+    QVERIFY2(w.clipDocument()->playback()->frame() <= expected + 3
+            && w.clipDocument()->playback()->frame() >= 0.5 * expected,
+        qPrintable(QStringLiteral("frame %1, expected about %2")
+                       .arg(w.clipDocument()->playback()->frame())
+                       .arg(expected)));
     // Half speed covers half the frames (counting timer ticks would cover ~100 at any speed).
     w.clipDocument()->playback()->seekFrame(0);
     w.clipDocument()->playback()->setRate(0.5);
     clock.restart();
     w.clipDocument()->playback()->setPlaying(true);
     QTest::qWait(800);
-    const double half = clock.elapsed() / 1000.0 * w.clipDocument()->document()->clip()->motion.fps() * 0.5;
+    const double half
+        = clock.elapsed() / 1000.0 * w.clipDocument()->document()->clip()->motion.fps() * 0.5;
     w.clipDocument()->playback()->setPlaying(false);
-    QVERIFY2(w.clipDocument()->playback()->frame() <= half + 3 && w.clipDocument()->playback()->frame() >= 0.5 * half,
-             qPrintable(QStringLiteral("frame %1, expected about %2").arg(w.clipDocument()->playback()->frame()).arg(half)));
+    QVERIFY2(w.clipDocument()->playback()->frame() <= half + 3
+            && w.clipDocument()->playback()->frame() >= 0.5 * half,
+        qPrintable(QStringLiteral("frame %1, expected about %2")
+                       .arg(w.clipDocument()->playback()->frame())
+                       .arg(half)));
 }
 
 void TestMainWindow::exportsThumbnailsAndLists()
@@ -282,7 +289,8 @@ void TestMainWindow::exportsThumbnailsAndLists()
     settings.dir = dir.filePath(QStringLiteral("export"));
     settings.size = QSize(200, 160);
     settings.sheet = true;
-    const QStringList files = w.clipDocument()->exportKeyposes(settings, w.clipView()->exportCamera());
+    const QStringList files
+        = w.clipDocument()->exportKeyposes(settings, w.clipView()->exportCamera());
     QStringList pngs;
     for (const QString& f : files) {
         QVERIFY2(QFileInfo::exists(f), qPrintable(f));
@@ -315,7 +323,8 @@ void TestMainWindow::exportsThumbnailsAndLists()
     same.sideView = false;
     same.sheet = false;
     same.json = same.csv = false;
-    const QStringList viewFiles = w.clipDocument()->exportKeyposes(same, w.clipView()->exportCamera());
+    const QStringList viewFiles
+        = w.clipDocument()->exportKeyposes(same, w.clipView()->exportCamera());
     QCOMPARE(viewFiles.size(), int(keys.size()));
     for (int i = 0; i < viewFiles.size(); ++i) {
         const QImage image(viewFiles[i]);
@@ -376,7 +385,8 @@ void TestMainWindow::viewTakesClicksAndKeepsShortcuts()
     QSignalSpy viewDrawn(view, &SkeletonView::frameDrawn);
     const int stillBefore = view->pathCounts().still;
     QTest::keyClick(w.windowHandle(), Qt::Key_End);
-    QCOMPARE(w.clipDocument()->playback()->frame(), w.clipDocument()->document()->clip()->motion.frameCount() - 1);
+    QCOMPARE(w.clipDocument()->playback()->frame(),
+        w.clipDocument()->document()->clip()->motion.frameCount() - 1);
     // The fast frame, then the antialiased still frame once the view rests (what
     // snapshot() draws); slow under the sanitizers and on a loaded machine, where a quiet
     // 300 ms alone did not prove that the still frame had come (CI saw the fast one).

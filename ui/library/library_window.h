@@ -277,7 +277,6 @@ private:
     ClipView* m_clipView = nullptr;
     ClipShell* m_clipShell = nullptr;
     bool m_readsCachedAnalysis = true;
-    QLabel* m_clipTitle = nullptr;
     QMenu* m_recentMenu = nullptr;
     QAction* m_gridAction = nullptr;
     QAction* m_tableAction = nullptr;

@@ -106,7 +106,6 @@ void LibraryWindow::buildClipPage()
     for (QAction* a : {m_backAction, m_previousAction, m_nextAction, m_similarAction})
         a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     page->addActions({m_backAction, m_previousAction, m_nextAction});
-    m_clipTitle = new QLabel(bar);
     layout->addWidget(bar);
 
     // The clip document and its view; its edits go to the library database through the edits
@@ -151,7 +150,6 @@ void LibraryWindow::buildClipPage()
     connect(actions->settings, &QAction::triggered, this, &LibraryWindow::editClipParams);
     bar->addSeparator();
     m_clipShell->fillToolBar(bar);
-    bar->addWidget(m_clipTitle);
     connect(m_clipDoc, &ClipDocument::clipReady, this, &LibraryWindow::onClipReady);
     connect(m_clipDoc->document(), &KeyposeDocument::editsChanged, this,
             &LibraryWindow::onEditsChanged);
@@ -196,7 +194,6 @@ void LibraryWindow::openClip(qint64 clip, int frame)
         editNotes(); // the editor follows next / previous clip
     m_pendingFrame = frame;
     m_clipLoaded = false;
-    m_clipTitle->setText(QStringLiteral("  %1").arg(QString::fromStdString(row->relPath)));
     updateTitle();
     const QModelIndex index = m_proxy->indexOfId(clip);
     m_previousAction->setEnabled(m_proxy->neighbour(clip, -1) >= 0);

@@ -102,7 +102,8 @@ ClipDocument::~ClipDocument()
 
 void ClipDocument::openClip(const QString& path, const QString& asfPath)
 {
-    openWith(path, asfPath, [this](const QString& p, const QString& asf) { m_session->open(p, asf); });
+    openWith(
+        path, asfPath, [this](const QString& p, const QString& asf) { m_session->open(p, asf); });
 }
 
 void ClipDocument::openClip(const QString& path, const Params& params,

@@ -20,7 +20,7 @@
 namespace keypose {
 struct Analysis;
 struct GroundTruth;
-}
+} // namespace keypose
 
 namespace keypose::ui {
 
@@ -74,7 +74,7 @@ public:
     // A library clip: opened with the library's `params` and, when `stored` gives one, its
     // stored analysis instead of analysing again (ClipSession::open).
     void openClip(const QString& path, const Params& params,
-                  std::function<std::shared_ptr<const Analysis>()> stored);
+        std::function<std::shared_ptr<const Analysis>()> stored);
     void openDemo();
 
     // Tests, benchmarks and screenshots: no questions; messages go to notice() only.
@@ -128,7 +128,7 @@ private:
     struct ExportPlan;
     ExportPlan planExport(const ExportSettings& settings, const ExportCamera& camera) const;
     void openWith(const QString& path, const QString& asfPath,
-                  const std::function<void(const QString&, const QString&)>& open);
+        const std::function<void(const QString&, const QString&)>& open);
     void onOpened(double milliseconds, const QString& editsProblem);
     DiscardAnswer ask(const QString& clipName, const QString& why);
 

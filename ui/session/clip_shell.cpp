@@ -66,7 +66,7 @@ void ClipShell::fillFileMenu(QMenu* file)
     // The clip as BVH, the keyposes as keyframes (what the user sees: edits applied).
     KeyposeDocument* doc = m_doc->document();
     m_bvhExport = new BvhExportMenu(m_host, file, [this, doc] {
-        return BvhExportSource{ doc->sharedClip(), m_doc->session()->clipPath(), doc->keyposes() };
+        return BvhExportSource { doc->sharedClip(), m_doc->session()->clipPath(), doc->keyposes() };
     });
     for (auto signal : { &KeyposeDocument::clipChanged, &KeyposeDocument::analysisChanged,
              &KeyposeDocument::editsChanged })
@@ -86,9 +86,8 @@ void ClipShell::fillToolBar(QToolBar* bar)
         m_speedCombo->addItem(QStringLiteral("%1×").arg(s), s);
     m_speedCombo->setCurrentIndex(3);
     PlaybackController* playback = m_doc->playback();
-    connect(m_speedCombo, &QComboBox::activated, this, [this, playback](int i) {
-        playback->setRate(m_speedCombo->itemData(i).toDouble());
-    });
+    connect(m_speedCombo, &QComboBox::activated, this,
+        [this, playback](int i) { playback->setRate(m_speedCombo->itemData(i).toDouble()); });
     bar->addWidget(m_speedCombo);
     for (QAction* t : { a->loop, a->follow, a->ghosts }) {
         bar->addAction(t);
@@ -167,9 +166,8 @@ void ClipShell::connectDocument()
             m_exportCancel->hide();
             const QString dir = QDir::toNativeSeparators(m_exportSettings.dir);
             if (cancelled) {
-                m_host->statusBar()->showMessage(tr("Export cancelled (%n file(s) written)",
-                                                     nullptr, int(files.size())),
-                    6000);
+                m_host->statusBar()->showMessage(
+                    tr("Export cancelled (%n file(s) written)", nullptr, int(files.size())), 6000);
                 return;
             }
             if (error.isEmpty()) {
@@ -184,15 +182,15 @@ void ClipShell::connectDocument()
             if (!m_interactive)
                 return;
             if (!m_exportNotice) {
-                m_exportNotice = new QMessageBox(QMessageBox::Warning, tr("Export failed"), {},
-                    QMessageBox::Close, m_host);
+                m_exportNotice = new QMessageBox(
+                    QMessageBox::Warning, tr("Export failed"), {}, QMessageBox::Close, m_host);
                 m_exportNotice->setObjectName("exportNotice");
                 m_exportNotice->setModal(false);
                 m_exportNotice->setWindowModality(Qt::NonModal);
                 m_exportNotice->setAttribute(Qt::WA_DeleteOnClose);
             }
-            m_exportNotice->setText(tr("The keyposes could not be exported to %1: %2")
-                                        .arg(dir, error));
+            m_exportNotice->setText(
+                tr("The keyposes could not be exported to %1: %2").arg(dir, error));
             m_exportNotice->show();
         });
 
@@ -274,8 +272,8 @@ void ClipShell::onClipReady()
     // The badge also shows when roles were guessed (stand-ins, by structure, generic mode).
     const bool guessed = clipHealthNeedsAttention(*a);
     m_warningsButton->setVisible(m_shown && (warnings > 0 || guessed));
-    m_warningsButton->setText(warnings > 0 ? tr("%n warning(s)", nullptr, int(warnings))
-                                           : tr("Roles guessed"));
+    m_warningsButton->setText(
+        warnings > 0 ? tr("%n warning(s)", nullptr, int(warnings)) : tr("Roles guessed"));
     m_warningsButton->setToolTip(tr("Clip information: how Keypose read this clip (Ctrl+I)"));
     updateClipInfo();
     updateEnabled();
@@ -487,28 +485,30 @@ void ClipShell::showClipInfo()
         return;
     const QString path = m_doc->session()->clipPath();
     ClipFacts facts;
-    facts.append({tr("File"), path.isEmpty() ? tr("generated") : path});
+    facts.append({ tr("File"), path.isEmpty() ? tr("generated") : path });
     if (!m_doc->session()->asfPath().isEmpty())
-        facts.append({tr("Skeleton file"), m_doc->session()->asfPath()});
-    facts.append({tr("Frames"), tr("%1 at %2 fps (%3 s), analysed %4–%5")
-                                    .arg(a->frames)
-                                    .arg(a->fps)
-                                    .arg((a->frames - 1) / a->fps, 0, 'f', 2)
-                                    .arg(a->firstFrame)
-                                    .arg(a->lastFrame)});
-    facts.append({tr("Joints"), QString::number(c->skeleton.jointCount())});
+        facts.append({ tr("Skeleton file"), m_doc->session()->asfPath() });
+    facts.append({ tr("Frames"),
+        tr("%1 at %2 fps (%3 s), analysed %4–%5")
+            .arg(a->frames)
+            .arg(a->fps)
+            .arg((a->frames - 1) / a->fps, 0, 'f', 2)
+            .arg(a->firstFrame)
+            .arg(a->lastFrame) });
+    facts.append({ tr("Joints"), QString::number(c->skeleton.jointCount()) });
     facts.append(clipFileFacts(*c)); // what the reader found (FBX: takes, unit, up axis)
-    facts.append({tr("Keyposes"), tr("%1 automatic of %2 candidates (%3 clusters), %4 after edits")
-                                      .arg(a->keyposes.size())
-                                      .arg(a->candidates.size())
-                                      .arg(a->clustering.count)
-                                      .arg(doc->keyposes().size())});
+    facts.append({ tr("Keyposes"),
+        tr("%1 automatic of %2 candidates (%3 clusters), %4 after edits")
+            .arg(a->keyposes.size())
+            .arg(a->candidates.size())
+            .arg(a->clustering.count)
+            .arg(doc->keyposes().size()) });
     const EditsStore* store = m_doc->store();
-    facts.append({tr("Edits file"),
-                  path.isEmpty() ? tr("none (generated clip)")
-                                 : store->location() + (store->isFallback()
-                                                        ? tr(" (per-user: the clip's folder is read-only)")
-                                                        : QString())});
+    facts.append({ tr("Edits file"),
+        path.isEmpty() ? tr("none (generated clip)")
+                       : store->location()
+                + (store->isFallback() ? tr(" (per-user: the clip's folder is read-only)")
+                                       : QString()) });
     // The dialog is closed before the mapping is stored and the clip re-analysed: nothing is
     // saved behind a modal dialog.
     showClipHealth(
