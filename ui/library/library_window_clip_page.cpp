@@ -126,6 +126,14 @@ void LibraryWindow::buildClipPage()
     // The clip window's chrome (issue 15): the same toolbar controls, status indicators and
     // dialogs as the standalone window, over the view's one set of actions.
     m_clipShell = new ClipShell(this, m_clipDoc, m_clipView);
+    {
+        QSettings settings; // the export dialog's last choices, shared with the clip window
+        m_clipShell->restoreSettings(settings);
+    }
+    connect(m_clipShell, &ClipShell::exportSettingsChanged, this, [this] {
+        QSettings settings;
+        m_clipShell->saveSettings(settings);
+    });
     bar->addSeparator();
     ClipActions* actions = m_clipView->clipActions();
     bar->addActions({actions->undo, actions->redo, actions->toggle, actions->info});
