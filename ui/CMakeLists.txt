@@ -65,7 +65,10 @@ add_library(keypose_ui STATIC
   session/annotation_store.cpp
   session/playback_controller.cpp
   session/clip_actions.cpp
+  session/clip_document.cpp
   session/clip_view.cpp
+  session/clip_view_evaluation.cpp
+  session/clip_shell.cpp
   session/bvh_export.cpp
   main_window.cpp
   ${PROJECT_SOURCE_DIR}/resources/keypose.qrc

@@ -13,12 +13,13 @@
 #include "ui/library/library_window.h"
 #include "ui/library/similar_view.h"
 #include "ui/library/thumbnail_scheduler.h"
+#include "ui/main_window.h"
+#include "ui/models/ranking_model.h"
 #include "ui/session/clip_actions.h"
 #include "ui/session/clip_session.h"
 #include "ui/session/clip_view.h"
 #include "ui/session/annotation_store.h"
 #include "ui/session/playback_controller.h"
-#include "ui/models/ranking_model.h"
 #include "ui/views/ranking_view.h"
 #ifdef KEYPOSE_HAVE_RENDER
 #include "ui/views/keypose_strip.h"
@@ -33,30 +34,31 @@
 #include <QApplication>
 #include <QDirIterator>
 #include <QFile>
+#include <QHeaderView>
 #include <QImage>
+#include <QLabel>
+#include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMouseEvent>
-#include <QTimer>
-#include <atomic>
-#include <memory>
+#include <QScopeGuard>
 #include <QScrollBar>
+#include <QSettings>
 #include <QSignalSpy>
+#include <QSlider>
 #include <QStandardPaths>
 #include <QTableView>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
-#include <QUndoStack>
-#include <QLabel>
-#include <QHeaderView>
-#include <QLineEdit>
 #include <QTreeView>
+#include <QUndoStack>
 #include <QWheelEvent>
-#include <QSettings>
-#include <QSlider>
-#include <QScopeGuard>
 #include <QtTest>
+#include <atomic>
+#include <memory>
+#include <tuple>
 
 using namespace keypose;
 using namespace keypose::ui;
@@ -129,6 +131,7 @@ private slots:
     void pathColumnCanBeWidened();
     void tileSizeZoomsFillsTheRowAndIsRemembered();
     void clipPageHasTheClipWindowsMenus();
+    void bothWindowsReachTheSameClipActions();
 
 private:
     bool openAndIndex(LibraryWindow& w);
@@ -269,19 +272,20 @@ void TestLibraryWindow::browseEditBackAndNext()
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(clipOpened.takeFirst().at(0).toLongLong(), id);
     QVERIFY(w.isShowingClip());
-    QVERIFY(w.clipView()->annotations()->clipPath().endsWith(QString::fromStdString(before.relPath)));
-    QCOMPARE(w.clipView()->document()->keyposes(), before.keyposes);
+    QVERIFY(w.clipDocument()->annotations()->clipPath().endsWith(QString::fromStdString(before.relPath)));
+    QCOMPARE(w.clipDocument()->document()->keyposes(), before.keyposes);
 
     // Edit: a keypose at a frame between two of them.
     QVERIFY(before.keyposes.size() >= 2);
     const int frame = (before.keyposes[0] + before.keyposes[1]) / 2;
     QSignalSpy stored2(&w, &LibraryWindow::editsStored);
-    w.clipView()->playback()->seekFrame(frame);
+    w.clipDocument()->playback()->seekFrame(frame);
     w.clipView()->addKeyposeAtCurrentFrame();
     QVERIFY(waitFor(stored2, 10000));
     QCOMPARE(w.library()->edits(id).overrides.count(frame), size_t(1));
     // The library database is the one place: no sidecar beside the clip.
-    QVERIFY(!QFileInfo::exists(w.clipView()->annotations()->clipPath() + QStringLiteral(".keypose.json")));
+    QVERIFY(!QFileInfo::exists(
+        w.clipDocument()->annotations()->clipPath() + QStringLiteral(".keypose.json")));
 
     // Back: the library again, the tile's count one more, marked edited, and still selected.
     QAction* back = w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"));
@@ -306,7 +310,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     next->trigger();
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), expectedNext);
-    QVERIFY(w.clipView()->annotations()->clipPath().endsWith(
+    QVERIFY(w.clipDocument()->annotations()->clipPath().endsWith(
         QString::fromStdString(w.model()->clipById(expectedNext)->relPath)));
     QAction* previous = w.findChild<QAction*>(QStringLiteral("actionPreviousClip"));
     clipOpened.clear();
@@ -314,7 +318,7 @@ void TestLibraryWindow::browseEditBackAndNext()
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), id);
     // The edit is there when the clip comes back.
-    QCOMPARE(int(w.clipView()->document()->keyposes().size()), m_editedCount);
+    QCOMPARE(int(w.clipDocument()->document()->keyposes().size()), m_editedCount);
     back->trigger();
 }
 
@@ -398,10 +402,10 @@ void TestLibraryWindow::similarPosesOpenTheClipAtTheFrame()
     QTest::mouseClick(w.similarView()->viewport(), Qt::LeftButton, {}, r.center());
     QVERIFY(waitFor(clipOpened, 60000));
     QCOMPARE(w.currentClip(), otherClip);
-    QCOMPARE(w.clipView()->playback()->frame(), otherFrame);
+    QCOMPARE(w.clipDocument()->playback()->frame(), otherFrame);
 
     // In the clip view, a keypose's menu (strip and ranking) searches from that keypose.
-    const std::vector<int> keys = w.clipView()->document()->keyposes();
+    const std::vector<int> keys = w.clipDocument()->document()->keyposes();
     QVERIFY(keys.size() >= 2);
     const int key = keys.back();
     // The real context menus: the popup that opens carries the search (closed by a timer).
@@ -469,7 +473,7 @@ void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
 
     LibraryWindow w;
     std::atomic<int> calls {0};
-    w.clipView()->session()->setAnalyser(
+    w.clipDocument()->session()->setAnalyser(
         [&calls](const Clip& clip, const Params& p, const AnalyzeControl& control) {
             ++calls;
             return analyze(clip, p, control);
@@ -493,9 +497,9 @@ void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
         w.openClip(row.id);
         QVERIFY(waitFor(clipOpened, 60000));
         QCOMPARE(calls.load(), 0); // the cached analysis, not a new one
-        QCOMPARE(w.clipView()->document()->keyposes(), expected);
-        QCOMPARE(w.clipView()->session()->params().k, 2.5);
-        QCOMPARE(w.clipView()->session()->params().fc, 6.0);
+        QCOMPARE(w.clipDocument()->document()->keyposes(), expected);
+        QCOMPARE(w.clipDocument()->session()->params().k, 2.5);
+        QCOMPARE(w.clipDocument()->session()->params().fc, 6.0);
         QCOMPARE(w.model()->clipById(row.id)->keyposes, expected);
     }
     // The parameters matter for these clips: the test would see the defaults' result.
@@ -505,12 +509,12 @@ void TestLibraryWindow::openedClipHasTheTilesKeyposesWithoutAnalysis()
     const qint64 last = w.currentClip();
     const std::string lastPath = QDir(root)
         .filePath(QString::fromStdString(w.model()->clipById(last)->relPath)).toStdString();
-    QSignalSpy reanalysed(w.clipView()->session(), &ClipSession::reanalysed);
+    QSignalSpy reanalysed(w.clipDocument()->session(), &ClipSession::reanalysed);
     calls = 0;
-    w.clipView()->session()->setParams(Params {});
+    w.clipDocument()->session()->setParams(Params {});
     QVERIFY(waitFor(reanalysed, 60000));
     QCOMPARE(calls.load(), 1);
-    QCOMPARE(w.clipView()->document()->keyposes(), analyze(loadClip(lastPath)).keyposes);
+    QCOMPARE(w.clipDocument()->document()->keyposes(), analyze(loadClip(lastPath)).keyposes);
 }
 
 // Issue 15: the Undo / Redo buttons carried the command's whole text, so the clip page's
@@ -537,9 +541,9 @@ void TestLibraryWindow::undoRedoButtonsKeepTheirText()
     const int undoWidth = undoButton->sizeHint().width();
     const int redoWidth = redoButton->sizeHint().width();
 
-    KeyposeDocument* doc = w.clipView()->document();
+    KeyposeDocument* doc = w.clipDocument()->document();
     QVERIFY(doc->keyposes().size() >= 2);
-    w.clipView()->playback()->seekFrame((doc->keyposes()[0] + doc->keyposes()[1]) / 2);
+    w.clipDocument()->playback()->seekFrame((doc->keyposes()[0] + doc->keyposes()[1]) / 2);
     w.clipView()->addKeyposeAtCurrentFrame();
     QUndoStack* stack = doc->undoStack();
     QVERIFY(!stack->undoText().isEmpty());
@@ -800,19 +804,166 @@ void TestLibraryWindow::clipPageHasTheClipWindowsMenus()
     QVERIFY(playback->actions().contains(a->play));
     QVERIFY(a->info->isVisible());
     // The menu's Undo is the document's: an edit made through it is undone through it.
-    const std::vector<int> before = w.clipView()->document()->keyposes();
+    const std::vector<int> before = w.clipDocument()->document()->keyposes();
     QVERIFY(!before.empty());
-    w.clipView()->playback()->seekFrame(before.front());
+    w.clipDocument()->playback()->seekFrame(before.front());
     a->toggle->trigger();
-    QVERIFY(w.clipView()->document()->keyposes() != before);
+    QVERIFY(w.clipDocument()->document()->keyposes() != before);
     QVERIFY(a->undo->isEnabled());
     a->undo->trigger();
-    QCOMPARE(w.clipView()->document()->keyposes(), before);
+    QCOMPARE(w.clipDocument()->document()->keyposes(), before);
 
     w.findChild<QAction*>(QStringLiteral("actionBackToLibrary"))->trigger();
     QVERIFY(!w.isShowingClip());
     QVERIFY(!shown().contains(QStringLiteral("Playback")));
     QVERIFY(libraryView->menuAction()->isVisible() && !clipView->menuAction()->isVisible());
+}
+
+namespace {
+
+// What a window offers of one set of clip actions, by object name: the actions reachable from
+// its menu bar (through every submenu), those on its toolbars, and the key sequences that
+// trigger them (an action with shortcuts, added to a widget of the window or one of its menus).
+struct Offered {
+    QSet<QString> menus, toolbars;
+    QMap<QString, QStringList> shortcuts;
+};
+
+void walkMenu(QMenu* menu, const QSet<QAction*>& clip, QSet<QString>& out)
+{
+    for (QAction* a : menu->actions()) {
+        if (a->menu())
+            walkMenu(a->menu(), clip, out);
+        else if (clip.contains(a) && a->isVisible())
+            out.insert(a->objectName());
+    }
+}
+
+Offered offered(QMainWindow& window, const QSet<QAction*>& clip)
+{
+    Offered o;
+    for (QAction* top : window.menuBar()->actions())
+        if (top->menu() && top->isVisible())
+            walkMenu(top->menu(), clip, o.menus);
+    for (QToolBar* bar : window.findChildren<QToolBar*>())
+        if (bar->isVisible())
+            for (QAction* a : bar->actions())
+                if (clip.contains(a) && bar->widgetForAction(a)
+                    && bar->widgetForAction(a)->isVisible())
+                    o.toolbars.insert(a->objectName());
+    QList<QWidget*> widgets = window.findChildren<QWidget*>();
+    widgets << &window;
+    for (QWidget* w : widgets)
+        for (QAction* a : w->actions())
+            if (clip.contains(a) && !a->shortcuts().isEmpty()) {
+                QStringList keys;
+                for (const QKeySequence& k : a->shortcuts())
+                    keys << k.toString();
+                o.shortcuts[a->objectName()] = keys;
+            }
+    return o;
+}
+
+// The clip actions of one ClipActions, independently of the menus: every action the clip view
+// owns (ClipActions makes them as the view's children, object names "action<Name>").
+QSet<QAction*> clipActionsOf(ClipView* view)
+{
+    QSet<QAction*> out;
+    for (QAction* a : view->findChildren<QAction*>(Qt::FindDirectChildrenOnly))
+        if (a->objectName().startsWith(QLatin1String("action")))
+            out.insert(a);
+    return out;
+}
+
+QStringList sorted(const QSet<QString>& set)
+{
+    QStringList list(set.begin(), set.end());
+    list.sort();
+    return list;
+}
+
+} // namespace
+
+// Issue 15, one window shell: the library's clip page and the standalone clip window offer the
+// same clip actions — in their menus, on their toolbars (the library's bar adds its own and the
+// edit buttons) and by the same keys — and the same status indicators; the title names the clip.
+void TestLibraryWindow::bothWindowsReachTheSameClipActions()
+{
+    QTemporaryDir dir;
+    const QString root = smallLibrary(dir, m_root);
+    QVERIFY(!root.isEmpty());
+    LibraryWindow library;
+    QVERIFY(openIndexed(library, root));
+    QSignalSpy clipOpened(&library, &LibraryWindow::clipOpened);
+    const library::ClipRow row = library.model()->clips().front();
+    library.openClip(row.id);
+    QVERIFY(waitFor(clipOpened, 60000));
+
+    MainWindow standalone;
+    standalone.setInteractive(false);
+    standalone.resize(1400, 900);
+    standalone.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&standalone));
+    QSignalSpy ready(&standalone, &MainWindow::clipReady);
+    standalone.openClip(QDir(root).filePath(QString::fromStdString(row.relPath)));
+    QVERIFY(waitFor(ready, 60000));
+
+    const QSet<QAction*> libraryClip = clipActionsOf(library.clipView());
+    const QSet<QAction*> standaloneClip = clipActionsOf(standalone.clipView());
+    QSet<QString> names;
+    for (QAction* a : standaloneClip)
+        names.insert(a->objectName());
+    // ClipActions has 33 (file 3, edit 8, view 9, clip 3, playback 10).
+    QVERIFY2(names.size() >= 33, qPrintable(sorted(names).join(QLatin1Char(' '))));
+    for (QAction* a : libraryClip)
+        QVERIFY2(names.contains(a->objectName()), qPrintable(a->objectName()));
+    QCOMPARE(libraryClip.size(), standaloneClip.size());
+
+    const Offered inLibrary = offered(library, libraryClip);
+    const Offered inStandalone = offered(standalone, standaloneClip);
+    // Every clip action is in a menu of each window (the notes entry is the library's: it is
+    // off, but shown, in the standalone window).
+    QCOMPARE(sorted(inStandalone.menus), sorted(names));
+    QCOMPARE(sorted(inLibrary.menus), sorted(names));
+    // The standalone toolbar's clip controls are all on the clip page's bar.
+    for (const QString& name : inStandalone.toolbars)
+        QVERIFY2(inLibrary.toolbars.contains(name), qPrintable(name));
+    QVERIFY(inStandalone.toolbars.contains(QStringLiteral("actionPlay")));
+    // The same keys for the same actions.
+    QCOMPARE(inLibrary.shortcuts.keys(), inStandalone.shortcuts.keys());
+    for (auto it = inStandalone.shortcuts.cbegin(); it != inStandalone.shortcuts.cend(); ++it)
+        QCOMPARE(inLibrary.shortcuts.value(it.key()), it.value());
+    QVERIFY(inStandalone.shortcuts.contains(QStringLiteral("actionSettings")));
+    QVERIFY(inStandalone.shortcuts.contains(QStringLiteral("actionExport")));
+
+    // The status indicators and toolbar controls of the standalone window, on the clip page.
+    for (const char* name : { "jobProgress", "cancelJob", "exportProgress", "cancelExport",
+             "frameReadout", "clipWarnings", "playbackSpeed", "clipInfo" }) {
+        QVERIFY2(standalone.findChild<QWidget*>(QLatin1String(name)), name);
+        QVERIFY2(library.findChild<QWidget*>(QLatin1String(name)), name);
+    }
+    auto* readout = library.findChild<QLabel*>(QStringLiteral("frameReadout"));
+    QVERIFY(readout->isVisible() && readout->text().startsWith(QStringLiteral("frame ")));
+    // The library's own: Back, Previous / Next Clip, Find Similar Poses.
+    for (const char* name :
+        { "actionBackToLibrary", "actionPreviousClip", "actionNextClip", "actionFindSimilarPoses" })
+        QVERIFY2(library.findChild<QAction*>(QLatin1String(name)), name);
+    // The title names the clip.
+    QVERIFY2(library.windowTitle().contains(QString::fromStdString(row.relPath)),
+        qPrintable(library.windowTitle()));
+    // Screenshots of both windows for a person to compare (KEYPOSE_SHOT_DIR set).
+    const QString shots = qEnvironmentVariable("KEYPOSE_SHOT_DIR");
+    if (!shots.isEmpty()) {
+        QTest::qWait(500);
+        for (auto [window, view, name] :
+            { std::tuple<QMainWindow*, ClipView*, const char*> {
+                  &library, library.clipView(), "library-clip-page.png" },
+                { &standalone, standalone.clipView(), "clip-window.png" } }) {
+            QImage image = window->grab().toImage();
+            view->paintViewInto(image, window);
+            QVERIFY(image.save(QDir(shots).filePath(QLatin1String(name))));
+        }
+    }
 }
 
 int main(int argc, char** argv)
