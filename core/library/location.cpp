@@ -1,5 +1,7 @@
 #include "core/library/location.h"
 
+#include "core/clipdata/per_user.h"
+
 #include "core/library/library_error.h"
 
 #include <cerrno>
@@ -9,7 +11,6 @@
 #include <filesystem>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <xxhash.h>
 
 namespace fs = std::filesystem;
 
@@ -64,23 +65,12 @@ Location locate(const std::string& root, const std::string& dbDirOverride)
         return loc;
     }
     loc.fallback = true;
-    fs::path base;
-    if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg && fs::path(xdg).is_absolute())
-        base = xdg;
-    else if (const char* home = std::getenv("HOME"); home && *home)
-        base = fs::path(home) / ".local" / "share";
-    else if (const char* run = std::getenv("XDG_RUNTIME_DIR");
-             run && *run && fs::path(run).is_absolute())
-        base = run; // per-user, mode 0700, made by the login manager
-    else {
-        // Anyone can create a name in /tmp first: Library::open makes it 0700 and checks it.
-        base = fs::temp_directory_path(ec) / ("keypose-" + std::to_string(::getuid()));
-        loc.privateBase = base.string();
-    }
-    const XXH64_hash_t h = XXH3_64bits(loc.root.data(), loc.root.size());
-    char name[17];
-    std::snprintf(name, sizeof name, "%016llx", static_cast<unsigned long long>(h));
-    loc.dbDir = (base / "keypose" / "libraries" / name).string();
+    // The one per-user scheme (core/clipdata/per_user): a read-only library's databases under
+    // <base>/keypose/libraries/<XXH3-64 of the root>. In /tmp anyone can create a name first:
+    // Library::open makes privateBase 0700 and checks it.
+    const PerUserBase base = perUserBase();
+    loc.privateBase = base.privateBase;
+    loc.dbDir = (fs::path(base.folder) / "libraries" / xxh3Hex(loc.root)).string();
     return loc;
 }
 
