@@ -50,7 +50,7 @@ int main(int argc, char** argv)
     };
 
     CLI::App* an = app.add_subcommand("analyze", "Find the keyposes of one or more clips");
-    an->add_option("clips", analyze.clips, "BVH, AMC, glTF or FBX clips (file.glb#animation, file.fbx#take)")->required()->check(kExistingClip);
+    an->add_option("clips", analyze.clips, "BVH, AMC, C3D, glTF or FBX clips (file.glb#animation, file.fbx#take)")->required()->check(kExistingClip);
     an->add_option("--json", analyze.jsonPath, "Write the analysis as JSON to FILE ('-' = stdout)");
     an->add_option("--csv", analyze.csvPath, "Write the keyposes as CSV to FILE");
     an->add_flag("--full", analyze.full, "JSON also holds V and every scale's minima and u");
@@ -168,7 +168,7 @@ int main(int argc, char** argv)
     keypose::cli::EvalOptions evalOpts;
     CLI::App* ev = app.add_subcommand("eval", "Score each clip's keyposes against its ground truth "
                                               "(precision, recall, F as in the paper's section 4.4)");
-    ev->add_option("clips", evalOpts.clips, "BVH, AMC, glTF or FBX clips (file.glb#animation, file.fbx#take)")->required()->check(kExistingClip);
+    ev->add_option("clips", evalOpts.clips, "BVH, AMC, C3D, glTF or FBX clips (file.glb#animation, file.fbx#take)")->required()->check(kExistingClip);
     ev->add_option("--truth", evalOpts.truthDir,
                    "Folder of <clip>.truth.json files (default: beside each clip)")
         ->check(CLI::ExistingDirectory);
@@ -223,7 +223,7 @@ int main(int argc, char** argv)
     keypose::cli::CompareOptions cmpOpts;
     CLI::App* cm = app.add_subcommand("compare", "Every keypose method, each with its preset, "
                                                  "scored on each clip: the paper's Fig. 9 as a table");
-    cm->add_option("clips", cmpOpts.clips, "BVH, AMC, glTF or FBX clips (file.glb#animation, file.fbx#take)")->required()->check(kExistingClip);
+    cm->add_option("clips", cmpOpts.clips, "BVH, AMC, C3D, glTF or FBX clips (file.glb#animation, file.fbx#take)")->required()->check(kExistingClip);
     cm->add_option("--truth", cmpOpts.truthDir,
                    "Folder of <clip>.truth.json files and paper_counts.json (default: beside each clip)")
         ->check(CLI::ExistingDirectory);

@@ -127,7 +127,10 @@ void MainWindow::buildActions()
     const auto none = QStyle::StandardPixmap(-1);
     m_openAction = make("Open", tr("&Open…"), QStyle::SP_DialogOpenButton);
     m_openAction->setShortcut(QKeySequence::Open);
-    m_openAction->setToolTip(tr("Open a BVH, ASF/AMC, glTF or FBX clip (Ctrl+O)"));
+    QStringList formats; // the reader registry's, as the open dialog lists them
+    for (const ClipReader& r : clipReaders())
+        formats << QString::fromLatin1(r.label);
+    m_openAction->setToolTip(tr("Open a clip: %1 (Ctrl+O)").arg(formats.join(QStringLiteral(", "))));
     connect(m_openAction, &QAction::triggered, this, [this] {
         QSettings settings;
         const QString path = QFileDialog::getOpenFileName(this, tr("Open Motion Clip"),
