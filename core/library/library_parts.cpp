@@ -21,6 +21,18 @@ void requireClips(const Store& store, const std::vector<std::int64_t>& ids)
         if (!store.clip(id))
             throw LibraryError("no clip with id " + std::to_string(id) + " (nothing stored)");
 }
+
+// One write transaction over the clips given: every id checked first, then `change` per clip.
+template <class Change>
+void changeEachClip(LibraryState& state, const std::vector<std::int64_t>& ids, Change change)
+{
+    std::lock_guard lock(state.mutex);
+    Store::Transaction tx(*state.store);
+    requireClips(*state.store, ids);
+    for (std::int64_t id : ids)
+        change(*state.store, id);
+    tx.commit();
+}
 } // namespace
 
 void Curating::setRating(const std::vector<std::int64_t>& ids, int rating)
@@ -28,44 +40,25 @@ void Curating::setRating(const std::vector<std::int64_t>& ids, int rating)
     if (rating < 0 || rating > kMaxRating)
         throw LibraryError("rating " + std::to_string(rating)
             + ": error: a rating is 0 to " + std::to_string(kMaxRating) + " stars");
-    std::lock_guard lock(m_state.mutex);
-    Store::Transaction tx(*m_state.store);
-    requireClips(*m_state.store, ids);
-    for (std::int64_t id : ids)
-        m_state.store->setRating(id, rating);
-    tx.commit();
+    changeEachClip(m_state, ids, [&](Store& s, std::int64_t id) { s.setRating(id, rating); });
 }
 
 void Curating::setLabel(const std::vector<std::int64_t>& ids, ColourLabel label)
 {
-    std::lock_guard lock(m_state.mutex);
-    Store::Transaction tx(*m_state.store);
-    requireClips(*m_state.store, ids);
-    for (std::int64_t id : ids)
-        m_state.store->setLabel(id, labelName(label));
-    tx.commit();
+    const std::string name = labelName(label);
+    changeEachClip(m_state, ids, [&](Store& s, std::int64_t id) { s.setLabel(id, name); });
 }
 
 void Curating::addTag(const std::vector<std::int64_t>& ids, const std::string& tag)
 {
     const std::string t = normaliseTag(tag);
-    std::lock_guard lock(m_state.mutex);
-    Store::Transaction tx(*m_state.store);
-    requireClips(*m_state.store, ids);
-    for (std::int64_t id : ids)
-        m_state.store->addTag(id, t);
-    tx.commit();
+    changeEachClip(m_state, ids, [&](Store& s, std::int64_t id) { s.addTag(id, t); });
 }
 
 void Curating::removeTag(const std::vector<std::int64_t>& ids, const std::string& tag)
 {
     const std::string t = normaliseTag(tag);
-    std::lock_guard lock(m_state.mutex);
-    Store::Transaction tx(*m_state.store);
-    requireClips(*m_state.store, ids);
-    for (std::int64_t id : ids)
-        m_state.store->removeTag(id, t);
-    tx.commit();
+    changeEachClip(m_state, ids, [&](Store& s, std::int64_t id) { s.removeTag(id, t); });
 }
 
 Curation Curating::curation(std::int64_t id) const
