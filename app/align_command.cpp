@@ -51,12 +51,7 @@ int runAlign(const AlignCommandOptions& options)
             std::fprintf(stderr, "%s\n", e.what());
             return 1;
         } catch (const std::exception& e) {
-            const std::string what = e.what();
-            // alignedClip's message names the clip already.
-            if (what.rfind(path, 0) == 0)
-                std::fprintf(stderr, "%s\n", what.c_str());
-            else
-                std::fprintf(stderr, "%s: error: %s\n", path.c_str(), what.c_str());
+            std::fprintf(stderr, "%s: error: %s\n", path.c_str(), e.what());
             return 1;
         }
     }

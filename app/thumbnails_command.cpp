@@ -163,8 +163,7 @@ int runAlignedThumbnailsCommand(const std::vector<std::string>& clips, const std
             std::cerr << e.what() << '\n';
             return 1;
         } catch (const std::exception& e) {
-            const std::string what = e.what();
-            std::cerr << (what.rfind(path, 0) == 0 ? what : path + ": error: " + what) << '\n';
+            std::cerr << path << ": error: " << e.what() << '\n';
             return 1;
         }
     }

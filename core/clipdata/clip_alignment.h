@@ -13,7 +13,7 @@ struct AlignmentInput {
     AlignedClip aligned;
 };
 
-// Throws ParseError, or std::invalid_argument naming the clip for a skeleton with no human roles.
+// Throws ParseError (also for a skeleton with no human roles: alignedClip).
 AlignmentInput openForAlignment(const ClipHome& home, const ClipRef& ref, const Params& params);
 
 } // namespace keypose

@@ -2,11 +2,11 @@
 
 #include "core/kinematics/forward_kinematics.h"
 #include "core/kinematics/pose_features.h"
+#include "core/model/error.h"
 
 #include <algorithm>
 #include <limits>
 #include <numeric>
-#include <stdexcept>
 
 namespace keypose {
 
@@ -16,9 +16,9 @@ AlignedClip alignedClip(const Clip& clip, const RoleMap& roles, const std::vecto
     if (roles.generic || roles.pelvis < 0 || roles.pelvis >= joints
         || std::any_of(roles.joints.begin(), roles.joints.end(),
             [&](int j) { return j < 0 || j >= joints; }))
-        throw std::invalid_argument(clip.path
-            + ": error: no human joint roles (a generic skeleton); clips are aligned by the "
-              "poses of their 16 principal joints");
+        throw ParseError(clip.path, 0, 0,
+            "no human joint roles (a generic skeleton); clips are aligned by the poses of their "
+            "16 principal joints");
     AlignedClip out;
     out.frameTime = clip.motion.frameTime;
     out.frameCount = clip.motion.frameCount();

@@ -24,8 +24,8 @@ struct AlignedClip {
     double duration() const { return frameCount > 1 ? (frameCount - 1) * frameTime : 0.0; }
 };
 
-// The clip's keyposes `frames` with their descriptors. std::invalid_argument for a skeleton with
-// no human joint roles (a generic skeleton: the pose distance needs the 16 principal joints).
+// The clip's keyposes `frames` with their descriptors. ParseError naming the clip for a skeleton
+// with no human joint roles (a generic skeleton: the pose distance needs the 16 principal joints).
 AlignedClip alignedClip(const Clip& clip, const RoleMap& roles, const std::vector<int>& frames);
 
 struct AlignOptions {

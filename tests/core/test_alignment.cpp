@@ -292,7 +292,7 @@ TEST(Alignment, AGenericSkeletonIsRefusedWithTheClipsName)
     try {
         alignedClip(clip, roles, { 0 });
         FAIL();
-    } catch (const std::invalid_argument& e) {
+    } catch (const ParseError& e) {
         EXPECT_NE(std::string(e.what()).find("creature.bvh: error: no human joint roles"),
             std::string::npos);
     }
