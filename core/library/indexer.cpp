@@ -1,6 +1,7 @@
-#include "core/formats/reader_registry.h"
 #include "core/library/indexer.h"
 
+#include "core/clipdata/clip_home.h"
+#include "core/formats/reader_registry.h"
 #include "core/formats/safe_open.h"
 #include "core/keypose/extractor.h"
 #include "core/library/analysis_codec.h"
@@ -148,7 +149,7 @@ Result analyseClip(const std::string& root, const std::string& realRoot, bool fo
         r.entry.frames = clip.motion.frameCount();
         r.entry.fps = clip.motion.fps();
         r.entry.joints = clip.skeleton.jointCount();
-        const Params params = withMapping(w.params, clip, mappings);
+        const Params params = withRememberedMapping(w.params, clip.skeleton, mappings);
         const Analysis a = analyze(clip, params, AnalyzeControl { cancel, {} });
         r.entry.layout = a.roles.scheme;
         r.entry.automatic = a.keyposes;

@@ -105,13 +105,6 @@ void applyValues(Params& p, const NameValues& values)
         p.set(n, v);
 }
 
-// The role map analyse() would use: the clip's parameters, else the library-wide mapping — the
-// one lookup every clip's opening uses (core/clipdata: withRememberedMapping).
-Params withMapping(Params params, const Clip& clip, const RoleMappingStore* mappings)
-{
-    return withRememberedMapping(std::move(params), clip.skeleton, mappings);
-}
-
 // The clip as the library reads it: at the library's or the clip's frame rate override. Unless
 // the library follows links (index --follow-links), a clip or .asf that resolves to outside the
 // library (a link planted after indexing) is refused before anything is read.

@@ -70,8 +70,6 @@ struct LibraryState {
 // Params as NAME=VALUE rows (Params::set names, "map.ROLE" for the role map) and back.
 NameValues paramsToValues(const Params& p);
 void applyValues(Params& p, const NameValues& values);
-// The role map analyse() would use: the clip's parameters, else the library-wide mapping.
-Params withMapping(Params params, const Clip& clip, const RoleMappingStore* mappings);
 // The clip as the library reads it: at the library's or the clip's frame rate override. Unless
 // `followLinks`, a clip or companion file that resolves to outside the library is refused
 // before anything is read.

@@ -1,5 +1,6 @@
 #include "core/library/pose_index.h"
 
+#include "core/clipdata/clip_home.h"
 #include "core/keypose/params.h"
 #include "core/kinematics/forward_kinematics.h"
 #include "core/kinematics/pose_features.h"
@@ -111,7 +112,9 @@ void PoseIndex::completeDescriptors(std::unique_lock<std::mutex>& lock,
         try { // a file that changed or vanished waits for the next index
             const Clip clip = m_state.load(todo[i].first.relPath, params[i].second);
             const RoleMap roles
-                = findRoles(clip.skeleton, withMapping(params[i].second, clip, m_state.mappings.get()).roleMap);
+                = findRoles(clip.skeleton,
+                    withRememberedMapping(params[i].second, clip.skeleton, m_state.mappings.get())
+                        .roleMap);
             computed.push_back(descriptorsOf(todo[i].first.id, clip, roles, todo[i].second));
         } catch (const std::exception&) {
         }
@@ -175,7 +178,8 @@ std::vector<PoseIndex::Match> PoseIndex::similar(
         if (frame < 0 || frame >= clip.motion.frameCount())
             throw LibraryError(c->relPath + ": error: frame " + std::to_string(frame)
                 + " is outside the clip (0–" + std::to_string(clip.motion.frameCount() - 1) + ")");
-        const RoleMap roles = findRoles(clip.skeleton, withMapping(p, clip, m_state.mappings.get()).roleMap);
+        const RoleMap roles = findRoles(clip.skeleton,
+            withRememberedMapping(p, clip.skeleton, m_state.mappings.get()).roleMap);
         const StoredDescriptors d = descriptorsOf(clipId, clip, roles, { frame });
         if (d.values.size() < kDescriptorSize)
             throw LibraryError(c->relPath + ": error: no human joint roles (a generic skeleton); "
